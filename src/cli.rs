@@ -1,0 +1,152 @@
+//! The command line: `foldlings check`, `foldlings export`, and (with the app) the app itself.
+//!
+//! Exit codes: 0 the design folds; 1 a feature is refused (the message names it and why);
+//! 2 the file is not a valid design, or the command line or an output file is wrong.
+
+use crate::design::{Design, DesignError};
+use crate::export;
+use crate::model::Model;
+use crate::sketch::Refusal;
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(name = "foldlings", version, about = "Design single-sheet pop-up cards that always fold.")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Check that a design folds; print a short summary.
+    Check {
+        file: PathBuf,
+    },
+    /// Export a design as SVG (for cutters and printers) and/or FOLD (for origami tools).
+    Export {
+        file: PathBuf,
+        #[arg(long, value_name = "OUT.svg")]
+        svg: Option<PathBuf>,
+        #[arg(long, value_name = "OUT.fold")]
+        fold: Option<PathBuf>,
+        /// Opening angle of the folded form, degrees (0 closed, 90 standard, 180 flat).
+        #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
+        angle: f64,
+    },
+}
+
+/// The outcome of a command, with the text to print.
+pub struct Outcome {
+    pub code: i32,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+impl Outcome {
+    fn ok(stdout: String) -> Outcome {
+        Outcome { code: 0, stdout, stderr: String::new() }
+    }
+    fn err(code: i32, stderr: String) -> Outcome {
+        Outcome { code, stdout: String::new(), stderr }
+    }
+}
+
+enum Failure {
+    Design(DesignError),
+    Refused(Refusal),
+}
+
+fn load(path: &std::path::Path) -> Result<(Design, Model), Failure> {
+    let design = Design::load(path).map_err(Failure::Design)?;
+    let model = Model::solve(&design).map_err(Failure::Refused)?;
+    Ok((design, model))
+}
+
+fn failure(path: &std::path::Path, f: Failure) -> Outcome {
+    match f {
+        Failure::Design(e) => Outcome::err(2, format!("{}: {e}\n", path.display())),
+        Failure::Refused(r) => Outcome::err(1, format!("{}: {r}\n", path.display())),
+    }
+}
+
+/// Human summary of a solved design.
+pub fn summary(design: &Design, m: &Model) -> String {
+    let feats = m.features();
+    let holes = feats.iter().filter(|f| f.hole).count();
+    let depth = feats.iter().map(|f| f.depth).max().unwrap_or(0);
+    let paper = m.paper().count();
+    let mut mountains = 0;
+    let mut valleys = 0;
+    for f in &m.sketch.folds {
+        if f.visible.is_empty() {
+            continue;
+        }
+        match f.sense {
+            crate::sketch::Sense::Mountain => mountains += 1,
+            crate::sketch::Sense::Valley => valleys += 1,
+        }
+    }
+    let warnings = crate::fabrication::warnings(m);
+    let mut s = String::new();
+    s.push_str(&format!(
+        "design: {} ({} × {} mm)\n",
+        design.name.as_deref().unwrap_or("untitled"),
+        design.card.width,
+        design.card.height
+    ));
+    s.push_str(&format!(
+        "features: {} ({} pop-up, {} hole), deepest nesting {}\n",
+        feats.len(),
+        feats.len() - holes,
+        holes,
+        depth
+    ));
+    s.push_str(&format!("planes: {} ({} paper, {} holes)\n", m.planes.len(), paper, m.count_holes()));
+    s.push_str(&format!("folds: {mountains} mountain, {valleys} valley\n"));
+    s.push_str(&format!("warnings: {}\n", warnings.len()));
+    for w in &warnings {
+        s.push_str(&format!("warning: {w}\n"));
+    }
+    s.push_str("ok: the design folds\n");
+    s
+}
+
+/// Run a command (`None`: the caller starts the app or prints help).
+pub fn run(cmd: &Command) -> Outcome {
+    match cmd {
+        Command::Check { file } => match load(file) {
+            Ok((d, m)) => Outcome::ok(summary(&d, &m)),
+            Err(f) => failure(file, f),
+        },
+        Command::Export { file, svg, fold, angle } => {
+            if svg.is_none() && fold.is_none() {
+                return Outcome::err(2, "export: nothing to write; give --svg OUT.svg and/or --fold OUT.fold\n".into());
+            }
+            if !angle.is_finite() || !(0.0..=180.0).contains(angle) {
+                return Outcome::err(2, format!("export: --angle must be between 0 and 180 degrees, got {angle}\n"));
+            }
+            let (d, m) = match load(file) {
+                Ok(x) => x,
+                Err(f) => return failure(file, f),
+            };
+            // Everything is generated before anything is written.
+            let mut outputs: Vec<(&PathBuf, Vec<u8>)> = vec![];
+            if let Some(p) = svg {
+                outputs.push((p, export::svg(&m, d.name.as_deref()).into_bytes()));
+            }
+            if let Some(p) = fold {
+                let v = export::fold(&m, *angle, d.name.as_deref());
+                outputs.push((p, serde_json::to_vec_pretty(&v).expect("json values serialise")));
+            }
+            let mut said = String::new();
+            for (p, bytes) in outputs {
+                if let Err(e) = export::write_atomic(p, &bytes) {
+                    return Outcome::err(2, format!("{said}cannot write {}: {e}\n", p.display()));
+                }
+                said.push_str(&format!("wrote {}\n", p.display()));
+            }
+            Outcome::ok(said)
+        }
+    }
+}

@@ -1,0 +1,256 @@
+//! The design file, format 1: a JSON document in millimetres, origin at the top-left corner of the
+//! open, flat sheet, x to the right and y down (as in SVG). The master card's central valley fold
+//! is horizontal at `y = height / 2`; the top half is the backdrop, the bottom half the base.
+//!
+//! Unknown fields are ignored, so files written by later versions of the same format still load;
+//! a file that declares a newer *format* is refused with a message saying so.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// The newest design format this build reads and writes.
+pub const FORMAT: u32 = 1;
+/// Largest card side accepted (mm): 10 m is far beyond any cutter and keeps arithmetic sane.
+pub const MAX_CARD_SIDE: f64 = 10_000.0;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Design {
+    /// Format version; must be present and not newer than [`FORMAT`].
+    pub foldlings: u32,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    pub card: Card,
+    #[serde(default)]
+    pub features: Vec<FeatureSpec>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Card {
+    pub width: f64,
+    pub height: f64,
+}
+
+/// One feature as the user drew it. Later features are drawn on top of earlier ones.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase")]
+pub enum FeatureSpec {
+    /// The two diagonal corners of the drag, in either order.
+    Box { from: [f64; 2], to: [f64; 2] },
+    /// Tapped points of a closed polygon.
+    Polygon { points: Vec<[f64; 2]> },
+    /// Raw stroke samples of one closed drag.
+    Freeform { points: Vec<[f64; 2]> },
+    /// A cut crossing a fold once, and a point on that fold.
+    Vfold { cut: Vec<[f64; 2]>, point: [f64; 2] },
+}
+
+impl FeatureSpec {
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            FeatureSpec::Box { .. } => "box",
+            FeatureSpec::Polygon { .. } => "polygon",
+            FeatureSpec::Freeform { .. } => "freeform",
+            FeatureSpec::Vfold { .. } => "vfold",
+        }
+    }
+
+    fn points(&self) -> Vec<[f64; 2]> {
+        match self {
+            FeatureSpec::Box { from, to } => vec![*from, *to],
+            FeatureSpec::Polygon { points } | FeatureSpec::Freeform { points } => points.clone(),
+            FeatureSpec::Vfold { cut, point } => {
+                let mut p = cut.clone();
+                p.push(*point);
+                p
+            }
+        }
+    }
+}
+
+/// Why a file is not a valid design (exit code 2 on the command line).
+#[derive(Clone, Debug, PartialEq)]
+pub enum DesignError {
+    /// The file could not be read.
+    Io(String),
+    /// Not JSON, or not the shape of a design; the message carries line and column.
+    Syntax(String),
+    /// The file declares a format this build does not know.
+    Version(u32),
+    /// Parsed, but a value is out of range (sizes, non-finite coordinates).
+    Invalid(String),
+}
+
+impl fmt::Display for DesignError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DesignError::Io(m) => write!(f, "cannot read the design: {m}"),
+            DesignError::Syntax(m) => write!(f, "not a valid design file: {m}"),
+            DesignError::Version(v) => write!(
+                f,
+                "this design uses format {v}, which is newer than this Foldlings understands \
+                 (format {FORMAT}); please update Foldlings"
+            ),
+            DesignError::Invalid(m) => write!(f, "invalid design: {m}"),
+        }
+    }
+}
+
+impl std::error::Error for DesignError {}
+
+impl Design {
+    /// An empty master card of the given size.
+    pub fn new(width: f64, height: f64) -> Design {
+        Design { foldlings: FORMAT, name: None, card: Card { width, height }, features: vec![] }
+    }
+
+    /// Parse and validate a design from JSON text.
+    pub fn from_json(text: &str) -> Result<Design, DesignError> {
+        // Read the version first, so a newer file is refused for that reason rather than for a
+        // field this build does not know.
+        let value: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| DesignError::Syntax(e.to_string()))?;
+        let version = value
+            .get("foldlings")
+            .ok_or_else(|| {
+                DesignError::Syntax(
+                    "missing the \"foldlings\" format number (is this a Foldlings design?)".into(),
+                )
+            })?
+            .as_u64()
+            .ok_or_else(|| {
+                DesignError::Syntax("\"foldlings\" must be a whole number (the format)".into())
+            })?;
+        if version == 0 {
+            return Err(DesignError::Syntax("format 0 does not exist; use 1".into()));
+        }
+        if version > u64::from(FORMAT) {
+            return Err(DesignError::Version(u32::try_from(version).unwrap_or(u32::MAX)));
+        }
+        // Parse the text again (not the value) so that errors carry line and column.
+        let design: Design =
+            serde_json::from_str(text).map_err(|e| DesignError::Syntax(e.to_string()))?;
+        design.validate()?;
+        Ok(design)
+    }
+
+    /// Read and parse a design file.
+    pub fn load(path: &std::path::Path) -> Result<Design, DesignError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| DesignError::Io(format!("{}: {e}", path.display())))?;
+        Design::from_json(&text)
+    }
+
+    /// Values serde cannot check: sizes and coordinates.
+    pub fn validate(&self) -> Result<(), DesignError> {
+        let Card { width, height } = self.card;
+        for (name, v) in [("width", width), ("height", height)] {
+            if !v.is_finite() || v <= 0.0 {
+                return Err(DesignError::Invalid(format!(
+                    "card {name} must be a positive number of millimetres, got {v}"
+                )));
+            }
+            if v > MAX_CARD_SIDE {
+                return Err(DesignError::Invalid(format!(
+                    "card {name} of {v} mm is larger than the {MAX_CARD_SIDE} mm this program handles"
+                )));
+            }
+        }
+        for (i, f) in self.features.iter().enumerate() {
+            for p in f.points() {
+                if !p[0].is_finite() || !p[1].is_finite() {
+                    return Err(DesignError::Invalid(format!(
+                        "feature {i} ({}) has a coordinate that is not a finite number",
+                        f.kind_name()
+                    )));
+                }
+                if p[0].abs() > 10.0 * MAX_CARD_SIDE || p[1].abs() > 10.0 * MAX_CARD_SIDE {
+                    return Err(DesignError::Invalid(format!(
+                        "feature {i} ({}) has a coordinate far outside any card: [{}, {}]",
+                        f.kind_name(),
+                        p[0],
+                        p[1]
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a design always serialises")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_the_documented_example() {
+        let d = Design::from_json(
+            r#"{ "foldlings": 1, "name": "t", "card": { "width": 148, "height": 210 },
+                 "features": [ { "kind": "box", "from": [44, 80], "to": [104, 130] },
+                   { "kind": "polygon", "points": [[44,130],[104,130],[104,85],[74,60],[44,85]] },
+                   { "kind": "freeform", "points": [[1,2],[3,4],[5,1]] },
+                   { "kind": "vfold", "cut": [[50,70],[50,140]], "point": [80,105] } ] }"#,
+        )
+        .expect("the example in the issue parses");
+        assert_eq!(d.features.len(), 4, "all four kinds parse");
+        assert_eq!(d.features[0], FeatureSpec::Box { from: [44.0, 80.0], to: [104.0, 130.0] });
+        assert_eq!(d.name.as_deref(), Some("t"));
+    }
+
+    #[test]
+    fn unknown_fields_are_allowed_and_name_is_optional() {
+        let d = Design::from_json(
+            r#"{"foldlings":1,"card":{"width":100,"height":100,"colour":"red"},"extra":3,
+                "features":[{"kind":"box","from":[1,2],"to":[3,4],"later":true}]}"#,
+        )
+        .expect("unknown fields are ignored");
+        assert_eq!(d.name, None);
+        assert_eq!(d.features.len(), 1);
+    }
+
+    #[test]
+    fn newer_format_is_refused_by_version() {
+        let e = Design::from_json(r#"{"foldlings":2,"card":{"width":1,"height":1},"features":[{"kind":"spiral"}]}"#)
+            .unwrap_err();
+        assert_eq!(e, DesignError::Version(2));
+        assert!(e.to_string().contains("newer"), "message says newer: {e}");
+    }
+
+    #[test]
+    fn malformed_json_reports_line_and_column() {
+        let e = Design::from_json("{\n \"foldlings\": 1,\n \"card\": {\"width\": 1,,}}").unwrap_err();
+        let m = e.to_string();
+        assert!(m.contains("line 3") && m.contains("column"), "line and column in: {m}");
+    }
+
+    #[test]
+    fn unknown_kind_is_a_syntax_error_naming_it() {
+        let e = Design::from_json(
+            r#"{"foldlings":1,"card":{"width":10,"height":10},"features":[{"kind":"spiral"}]}"#,
+        )
+        .unwrap_err();
+        assert!(matches!(e, DesignError::Syntax(_)), "{e:?}");
+        assert!(e.to_string().contains("spiral"), "names the kind: {e}");
+    }
+
+    #[test]
+    fn bad_sizes_are_invalid() {
+        for card in [r#"{"width":0,"height":10}"#, r#"{"width":-3,"height":10}"#, r#"{"width":10,"height":1e9}"#] {
+            let e = Design::from_json(&format!(r#"{{"foldlings":1,"card":{card}}}"#)).unwrap_err();
+            assert!(matches!(e, DesignError::Invalid(_)), "{card}: {e:?}");
+        }
+        let e = Design::from_json(r#"{"foldlings":1,"card":{"width":1e999,"height":1}}"#).unwrap_err();
+        assert!(matches!(e, DesignError::Syntax(_)), "out-of-range number: {e:?}");
+    }
+
+    #[test]
+    fn round_trips() {
+        let mut d = Design::new(148.0, 210.0);
+        d.features.push(FeatureSpec::Box { from: [10.0, 20.0], to: [30.0, 40.0] });
+        let back = Design::from_json(&d.to_json()).expect("own output parses");
+        assert_eq!(back, d);
+    }
+}

@@ -1,0 +1,409 @@
+//! Small geometric helpers on kurbo segments: intersections, distances, flattening, points
+//! inside regions. Tolerances are parameters or named constants, in millimetres.
+
+use kurbo::{BezPath, Line, ParamCurve, ParamCurveDeriv, ParamCurveNearest, PathSeg, Point, Rect, Shape, Vec2};
+
+/// Points closer than this are the same point (mm).
+pub const EPS: f64 = 1e-6;
+/// The shortest cuttable edge and the closest two unrelated edges may come (mm). A later issue
+/// turns this into a per-design fabrication profile.
+pub const MIN_EDGE: f64 = 1.0;
+/// How closely curves are approximated by lines in exports and distance checks (mm).
+pub const FLATTEN_TOL: f64 = 0.05;
+
+pub fn bbox(seg: &PathSeg) -> Rect {
+    seg.bounding_box()
+}
+
+/// Where two segments meet: pairs of parameters `(t_a, t_b)` in `[0, 1]`. Collinear overlapping
+/// lines report the ends of their overlap.
+pub fn intersections(a: &PathSeg, b: &PathSeg) -> Vec<(f64, f64)> {
+    match (a, b) {
+        (PathSeg::Line(la), PathSeg::Line(lb)) => line_line(la, lb),
+        (PathSeg::Line(l), other) => other
+            .intersect_line(*l)
+            .into_iter()
+            .map(|i| (i.line_t, i.segment_t))
+            .chain(endpoint_touches(a, b))
+            .collect::<Vec<_>>()
+            .pipe(dedupe_params),
+        (other, PathSeg::Line(l)) => other
+            .intersect_line(*l)
+            .into_iter()
+            .map(|i| (i.segment_t, i.line_t))
+            .chain(endpoint_touches(a, b))
+            .collect::<Vec<_>>()
+            .pipe(dedupe_params),
+        _ => curve_curve(a, b),
+    }
+}
+
+trait Pipe: Sized {
+    fn pipe<R>(self, f: impl FnOnce(Self) -> R) -> R {
+        f(self)
+    }
+}
+impl<T> Pipe for T {}
+
+fn dedupe_params(mut v: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    v.sort_by(|x, y| x.0.total_cmp(&y.0));
+    v.dedup_by(|x, y| (x.0 - y.0).abs() < 1e-9 && (x.1 - y.1).abs() < 1e-9);
+    v
+}
+
+/// Endpoints of one segment lying on the other (kurbo's line intersection can miss exact
+/// T-junctions at the end of its parameter range).
+fn endpoint_touches(a: &PathSeg, b: &PathSeg) -> Vec<(f64, f64)> {
+    let mut out = vec![];
+    for (t, p) in [(0.0, a.start()), (1.0, a.end())] {
+        let n = b.nearest(p, 1e-12);
+        if n.distance_sq < EPS * EPS {
+            out.push((t, n.t));
+        }
+    }
+    for (t, p) in [(0.0, b.start()), (1.0, b.end())] {
+        let n = a.nearest(p, 1e-12);
+        if n.distance_sq < EPS * EPS {
+            out.push((n.t, t));
+        }
+    }
+    out
+}
+
+fn line_line(a: &Line, b: &Line) -> Vec<(f64, f64)> {
+    let d1 = a.p1 - a.p0;
+    let d2 = b.p1 - b.p0;
+    let r = b.p0 - a.p0;
+    let den = d1.cross(d2);
+    let l1 = d1.hypot();
+    let l2 = d2.hypot();
+    if l1 < EPS || l2 < EPS {
+        return vec![];
+    }
+    // Parallel (within a tolerance measured as a distance, not an angle).
+    if den.abs() <= EPS * l1.max(l2) * 1e-3 || (den / (l1 * l2)).abs() < 1e-12 {
+        // Collinear? distance of b.p0 from line a.
+        if (d1.cross(r) / l1).abs() > EPS {
+            return vec![];
+        }
+        let ta0 = r.dot(d1) / (l1 * l1);
+        let ta1 = (b.p1 - a.p0).dot(d1) / (l1 * l1);
+        let (lo, hi) = (ta0.min(ta1).max(0.0), ta0.max(ta1).min(1.0));
+        if hi < lo - EPS / l1 {
+            return vec![];
+        }
+        let tb = |ta: f64| {
+            let p = a.eval(ta);
+            ((p - b.p0).dot(d2) / (l2 * l2)).clamp(0.0, 1.0)
+        };
+        let mut v = vec![(lo, tb(lo))];
+        if hi - lo > EPS / l1 {
+            v.push((hi, tb(hi)));
+        }
+        return v;
+    }
+    let ta = r.cross(d2) / den;
+    let tb = r.cross(d1) / den;
+    let sa = EPS / l1;
+    let sb = EPS / l2;
+    if ta < -sa || ta > 1.0 + sa || tb < -sb || tb > 1.0 + sb {
+        return vec![];
+    }
+    vec![(ta.clamp(0.0, 1.0), tb.clamp(0.0, 1.0))]
+}
+
+/// Curve–curve intersections by recursive subdivision of both parameter ranges on their
+/// bounding boxes, finished by Newton steps on the true curves.
+fn curve_curve(a: &PathSeg, b: &PathSeg) -> Vec<(f64, f64)> {
+    let mut out = vec![];
+    subdivide(a, b, (0.0, 1.0), (0.0, 1.0), 0, &mut out);
+    out.extend(endpoint_touches(a, b));
+    let mut out = dedupe_params(out);
+    // Merge hits that land on the same point (subdivision reports neighbours of one crossing).
+    let mut merged: Vec<(f64, f64)> = vec![];
+    for h in out.drain(..) {
+        if !merged.iter().any(|m| (a.eval(m.0) - a.eval(h.0)).hypot() < 1e-5) {
+            merged.push(h);
+        }
+    }
+    merged
+}
+
+fn subdivide(
+    a: &PathSeg,
+    b: &PathSeg,
+    ra: (f64, f64),
+    rb: (f64, f64),
+    depth: u32,
+    out: &mut Vec<(f64, f64)>,
+) {
+    let sa = a.subsegment(ra.0..ra.1);
+    let sb = b.subsegment(rb.0..rb.1);
+    let ba = sa.bounding_box().inflate(1e-9, 1e-9);
+    let bb = sb.bounding_box().inflate(1e-9, 1e-9);
+    if ba.intersect(bb).area() < 0.0 || ba.x1 < bb.x0 || bb.x1 < ba.x0 || ba.y1 < bb.y0 || bb.y1 < ba.y0 {
+        return;
+    }
+    let size = ba.width().max(ba.height()).max(bb.width()).max(bb.height());
+    if size < 1e-3 || depth > 40 {
+        let (mut ta, mut tb) = ((ra.0 + ra.1) / 2.0, (rb.0 + rb.1) / 2.0);
+        // Newton on f(ta, tb) = a(ta) - b(tb).
+        for _ in 0..20 {
+            let f = a.eval(ta) - b.eval(tb);
+            let ja = deriv_at(a, ta);
+            let jb = -deriv_at(b, tb);
+            let det = ja.cross(jb);
+            if det.abs() < 1e-14 {
+                break;
+            }
+            let dta = f.cross(jb) / det;
+            let dtb = ja.cross(f) / det;
+            ta = (ta - dta).clamp(0.0, 1.0);
+            tb = (tb - dtb).clamp(0.0, 1.0);
+            if dta.abs() < 1e-14 && dtb.abs() < 1e-14 {
+                break;
+            }
+        }
+        if (a.eval(ta) - b.eval(tb)).hypot() < EPS {
+            out.push((ta, tb));
+        }
+        return;
+    }
+    let ma = (ra.0 + ra.1) / 2.0;
+    let mb = (rb.0 + rb.1) / 2.0;
+    for x in [(ra.0, ma), (ma, ra.1)] {
+        for y in [(rb.0, mb), (mb, rb.1)] {
+            subdivide(a, b, x, y, depth + 1, out);
+        }
+    }
+}
+
+/// The points of a segment flattened to lines within `tol` (first point included).
+pub fn flatten(seg: &PathSeg, tol: f64) -> Vec<Point> {
+    match seg {
+        PathSeg::Line(l) => vec![l.p0, l.p1],
+        _ => {
+            let mut pts = vec![];
+            let mut path = BezPath::new();
+            path.move_to(seg.start());
+            match seg {
+                PathSeg::Quad(q) => path.quad_to(q.p1, q.p2),
+                PathSeg::Cubic(c) => path.curve_to(c.p1, c.p2, c.p3),
+                PathSeg::Line(_) => unreachable!(),
+            }
+            kurbo::flatten(path, tol, |el| match el {
+                kurbo::PathEl::MoveTo(p) | kurbo::PathEl::LineTo(p) => pts.push(p),
+                _ => {}
+            });
+            pts
+        }
+    }
+}
+
+/// Distance between two points sets of segments given as polylines.
+fn polyline_distance(a: &[Point], b: &[Point]) -> f64 {
+    let mut best = f64::INFINITY;
+    for wa in a.windows(2) {
+        for wb in b.windows(2) {
+            best = best.min(segment_distance(Line::new(wa[0], wa[1]), Line::new(wb[0], wb[1])));
+        }
+    }
+    best
+}
+
+/// Closest distance between two line segments.
+pub fn segment_distance(a: Line, b: Line) -> f64 {
+    if !line_line(&a, &b).is_empty() {
+        return 0.0;
+    }
+    let pd = |p: Point, l: Line| -> f64 {
+        let d = l.p1 - l.p0;
+        let len2 = d.hypot2();
+        let t = if len2 > 0.0 { ((p - l.p0).dot(d) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        (p - (l.p0 + d * t)).hypot()
+    };
+    pd(a.p0, b).min(pd(a.p1, b)).min(pd(b.p0, a)).min(pd(b.p1, a))
+}
+
+/// Closest distance between two segments (curves are flattened within [`FLATTEN_TOL`] / 5).
+pub fn distance(a: &PathSeg, b: &PathSeg) -> f64 {
+    match (a, b) {
+        (PathSeg::Line(la), PathSeg::Line(lb)) => segment_distance(*la, *lb),
+        _ => polyline_distance(&flatten(a, FLATTEN_TOL / 5.0), &flatten(b, FLATTEN_TOL / 5.0)),
+    }
+}
+
+/// Derivative of a segment with respect to its parameter.
+pub fn deriv_at(seg: &PathSeg, t: f64) -> Vec2 {
+    match seg {
+        PathSeg::Line(l) => l.p1 - l.p0,
+        PathSeg::Quad(q) => q.deriv().eval(t).to_vec2(),
+        PathSeg::Cubic(c) => c.deriv().eval(t).to_vec2(),
+    }
+}
+
+/// Unit tangent direction at the start of the segment (falls back to the chord where the
+/// derivative vanishes, as for a cubic whose first control point sits on its start).
+pub fn start_tangent(seg: &PathSeg) -> Vec2 {
+    let d = deriv_at(seg, 0.0);
+    if d.hypot() > 1e-9 {
+        return d.normalize();
+    }
+    let d = seg.eval(1e-3) - seg.start();
+    if d.hypot() > 1e-12 {
+        return d.normalize();
+    }
+    (seg.end() - seg.start()).normalize()
+}
+
+pub fn reverse(seg: &PathSeg) -> PathSeg {
+    seg.reverse()
+}
+
+/// Replace the end points of a segment, keeping its inner control points.
+pub fn with_ends(seg: PathSeg, p0: Point, p1: Point) -> PathSeg {
+    match seg {
+        PathSeg::Line(_) => PathSeg::Line(Line::new(p0, p1)),
+        PathSeg::Quad(mut q) => {
+            q.p0 = p0;
+            q.p2 = p1;
+            PathSeg::Quad(q)
+        }
+        PathSeg::Cubic(mut c) => {
+            c.p0 = p0;
+            c.p3 = p1;
+            PathSeg::Cubic(c)
+        }
+    }
+}
+
+/// A closed ring of points: signed area (positive for the orientation used by faces here).
+pub fn ring_area(ring: &[Point]) -> f64 {
+    let n = ring.len();
+    (0..n).map(|i| ring[i].to_vec2().cross(ring[(i + 1) % n].to_vec2())).sum::<f64>() / 2.0
+}
+
+/// Even-odd point-in-polygon for a set of rings.
+pub fn inside_rings(p: Point, rings: &[Vec<Point>]) -> bool {
+    let mut inside = false;
+    for ring in rings {
+        let n = ring.len();
+        for i in 0..n {
+            let (a, b) = (ring[i], ring[(i + 1) % n]);
+            if (a.y > p.y) != (b.y > p.y) {
+                let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+                if x > p.x {
+                    inside = !inside;
+                }
+            }
+        }
+    }
+    inside
+}
+
+/// A point well inside the region bounded by `rings` (outer ring and hole rings): on the
+/// horizontal line through the widest gap between vertex heights, the middle of the widest span.
+pub fn interior_point(rings: &[Vec<Point>]) -> Option<Point> {
+    let mut ys: Vec<f64> = rings.iter().flatten().map(|p| p.y).collect();
+    ys.sort_by(f64::total_cmp);
+    ys.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    if ys.len() < 2 {
+        return None;
+    }
+    // Try gaps from the widest down, so a sliver never hides a good line.
+    let mut gaps: Vec<(f64, f64)> = ys.windows(2).map(|w| (w[1] - w[0], (w[0] + w[1]) / 2.0)).collect();
+    gaps.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for &(_, y) in gaps.iter().take(8) {
+        let mut xs = vec![];
+        for ring in rings {
+            let n = ring.len();
+            for i in 0..n {
+                let (a, b) = (ring[i], ring[(i + 1) % n]);
+                if (a.y > y) != (b.y > y) {
+                    xs.push(a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y));
+                }
+            }
+        }
+        xs.sort_by(f64::total_cmp);
+        let best = xs
+            .chunks_exact(2)
+            .map(|c| (c[1] - c[0], (c[0] + c[1]) / 2.0))
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((w, x)) = best
+            && w > 1e-9
+        {
+            return Some(Point::new(x, y));
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kurbo::CubicBez;
+
+    fn line(a: (f64, f64), b: (f64, f64)) -> PathSeg {
+        PathSeg::Line(Line::new(a, b))
+    }
+
+    #[test]
+    fn crossing_lines_meet_once_at_the_right_place() {
+        let h = intersections(&line((0., 0.), (10., 0.)), &line((4., -5.), (4., 5.)));
+        assert_eq!(h.len(), 1, "one crossing: {h:?}");
+        assert!((h[0].0 - 0.4).abs() < 1e-12 && (h[0].1 - 0.5).abs() < 1e-12, "{h:?}");
+    }
+
+    #[test]
+    fn t_junction_and_touching_ends_are_found() {
+        let h = intersections(&line((0., 0.), (10., 0.)), &line((3., 0.), (3., 7.)));
+        assert_eq!(h, vec![(0.3, 0.0)], "T-junction");
+        let h = intersections(&line((0., 0.), (10., 0.)), &line((10., 0.), (10., 7.)));
+        assert_eq!(h, vec![(1.0, 0.0)], "shared end");
+        assert!(intersections(&line((0., 0.), (10., 0.)), &line((0., 1.), (10., 1.))).is_empty(), "parallel");
+    }
+
+    #[test]
+    fn collinear_overlap_reports_its_ends() {
+        let h = intersections(&line((0., 0.), (10., 0.)), &line((5., 0.), (15., 0.)));
+        assert_eq!(h.len(), 2, "{h:?}");
+        assert!((h[0].0 - 0.5).abs() < 1e-12 && (h[1].0 - 1.0).abs() < 1e-12, "{h:?}");
+    }
+
+    #[test]
+    fn curve_meets_line_and_curve() {
+        let c = PathSeg::Cubic(CubicBez::new((0., 0.), (0., 10.), (10., 10.), (10., 0.)));
+        let h = intersections(&c, &line((-1., 5.), (11., 5.)));
+        assert_eq!(h.len(), 2, "an arch crosses a line twice: {h:?}");
+        for (tc, _) in &h {
+            assert!((c.eval(*tc).y - 5.0).abs() < 1e-9, "on the line");
+        }
+        let d = PathSeg::Cubic(CubicBez::new((0., 8.), (0., -2.), (10., -2.), (10., 8.)));
+        let h = intersections(&c, &d);
+        assert_eq!(h.len(), 2, "two arches cross twice: {h:?}");
+        for (ta, tb) in &h {
+            assert!((c.eval(*ta) - d.eval(*tb)).hypot() < 1e-6, "same point");
+        }
+    }
+
+    #[test]
+    fn distances() {
+        let d = distance(&line((0., 0.), (10., 0.)), &line((0., 3.), (10., 3.)));
+        assert!((d - 3.0).abs() < 1e-12, "{d}");
+        let d = distance(&line((0., 0.), (10., 0.)), &line((12., 0.), (12., 5.)));
+        assert!((d - 2.0).abs() < 1e-12, "{d}");
+        let c = PathSeg::Cubic(CubicBez::new((0., 0.), (0., 10.), (10., 10.), (10., 0.)));
+        let d = distance(&c, &line((0., 9.5), (10., 9.5)));
+        assert!((d - 2.0).abs() < 0.02, "the arch tops out at 7.5: {d}");
+    }
+
+    #[test]
+    fn interior_point_of_a_ring_with_a_hole() {
+        let outer = vec![Point::new(0., 0.), Point::new(10., 0.), Point::new(10., 10.), Point::new(0., 10.)];
+        let hole = vec![Point::new(2., 2.), Point::new(8., 2.), Point::new(8., 8.), Point::new(2., 8.)];
+        let rings = vec![outer, hole];
+        let p = interior_point(&rings).expect("has an interior");
+        assert!(inside_rings(p, &rings), "{p:?} inside the frame");
+        assert!(!(p.x > 2. && p.x < 8. && p.y > 2. && p.y < 8.), "{p:?} not in the hole");
+    }
+}

@@ -1,0 +1,23 @@
+//! Foldlings: design single-sheet pop-up cards (kirigami) that always fold.
+//!
+//! The geometry core is plain Rust in `f64` and imports no Bevy: [`design`] (the file format),
+//! [`sketch`] (features to cuts and folds, with the constraints), [`graph`] (the planar graph),
+//! [`model`] (planes, plane tree, refusals), [`kinematics`] (3D pose), [`folded`] (the folded
+//! mesh), [`check`] (invariants), [`export`] (SVG and FOLD) and [`cli`]. The interactive app
+//! lives in `app`, behind the default `app` feature.
+
+pub mod check;
+pub mod cli;
+pub mod design;
+pub mod export;
+pub mod fabrication;
+pub mod folded;
+pub mod geom;
+pub mod graph;
+pub mod kinematics;
+pub mod model;
+pub mod sketch;
+
+pub use design::{Design, DesignError, FeatureSpec};
+pub use model::Model;
+pub use sketch::Refusal;

@@ -1,0 +1,445 @@
+//! The solved card: the planar graph of all cuts and folds, its faces as planes, the plane tree,
+//! and the checks that refuse a design that cannot fold.
+
+use crate::design::Design;
+use crate::geom::{self, EPS, MIN_EDGE};
+use crate::graph::{self, Graph, Input};
+use crate::kinematics::{self, Pose};
+use crate::sketch::{Feature, Refusal, Sketch};
+use kurbo::{Line, ParamCurve, PathSeg, Point, Rect, Shape};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EdgeKind {
+    /// The edge of the sheet.
+    Border,
+    Cut,
+    /// A piece of fold line `n` of [`Sketch::folds`].
+    Fold(usize),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct EdgeTag {
+    pub kind: EdgeKind,
+    /// The feature the edge belongs to (`None`: the master card).
+    pub owner: Option<usize>,
+}
+
+/// Vertical or horizontal when the card stands open at 90°.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Orientation {
+    Vertical,
+    Horizontal,
+}
+
+impl Orientation {
+    pub fn flip(self) -> Orientation {
+        match self {
+            Orientation::Vertical => Orientation::Horizontal,
+            Orientation::Horizontal => Orientation::Vertical,
+        }
+    }
+}
+
+/// A face of the planar graph: a rigid piece of paper, or a hole.
+#[derive(Clone, Debug)]
+pub struct Plane {
+    /// Cut away (no paper).
+    pub hole: bool,
+    /// The feature whose region this is (`None`: the master card's backdrop or base).
+    pub feature: Option<usize>,
+    /// Across its top fold (paper), or the plane holding it (holes). `None` for the backdrop.
+    pub parent: Option<usize>,
+    /// The graph edge joining it to its parent (paper planes).
+    pub parent_edge: Option<usize>,
+    pub orientation: Orientation,
+    /// A point well inside the plane.
+    pub interior: Point,
+    pub area: f64,
+    /// Highest point (smallest y) of its outline.
+    pub top: f64,
+}
+
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub sketch: Sketch,
+    pub graph: Graph<EdgeTag>,
+    /// One plane per graph face, same index.
+    pub planes: Vec<Plane>,
+    /// The backdrop (root of the plane tree) and the base.
+    pub backdrop: usize,
+    pub base: usize,
+    /// Paper planes in tree order (every plane after its parent).
+    pub order: Vec<usize>,
+}
+
+/// Angles at which a design is checked for folding before it is accepted (degrees).
+pub const CHECK_ANGLES: [f64; 5] = [0.0, 45.0, 90.0, 135.0, 180.0];
+
+impl Model {
+    /// Solve a design: every feature, the graph, the planes, and the checks.
+    pub fn solve(design: &Design) -> Result<Model, Refusal> {
+        Model::from_sketch(Sketch::from_design(design)?)
+    }
+
+    pub fn from_sketch(sketch: Sketch) -> Result<Model, Refusal> {
+        let graph = build_graph(&sketch);
+        check_clearance(&sketch, &graph)?;
+        let mut m = Model { sketch, graph, planes: vec![], backdrop: 0, base: 0, order: vec![] };
+        m.classify_planes()?;
+        m.build_tree()?;
+        m.check_folds()?;
+        Ok(m)
+    }
+
+    pub fn features(&self) -> &[Feature] {
+        &self.sketch.features
+    }
+
+    pub fn paper(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.planes.len()).filter(|&p| !self.planes[p].hole)
+    }
+
+    fn refuse(&self, feature: Option<usize>, reason: String) -> Refusal {
+        let feature = feature.unwrap_or(0);
+        let kind = self.sketch.features.get(feature).map_or("card", |f| kind_name(f));
+        Refusal { feature, kind, reason }
+    }
+
+    fn classify_planes(&mut self) -> Result<(), Refusal> {
+        let feats = &self.sketch.features;
+        let tree = rstar::RTree::bulk_load(
+            feats
+                .iter()
+                .map(|f| rstar::primitives::GeomWithData::new(
+                    rstar::primitives::Rectangle::from_corners([f.bbox.x0, f.bbox.y0], [f.bbox.x1, f.bbox.y1]),
+                    f.index,
+                ))
+                .collect(),
+        );
+        for (fi, face) in self.graph.faces.iter().enumerate() {
+            let rings = self.graph.face_rings(fi, geom::FLATTEN_TOL);
+            let interior = geom::interior_point(&rings).unwrap_or_else(|| self.graph.vertices[self.graph.halves[face.outer].origin]);
+            // The topmost (latest) feature holding the point decides what the region is.
+            let top_feature = tree
+                .locate_all_at_point([interior.x, interior.y])
+                .map(|g| g.data)
+                .filter(|&i| feats[i].outline.winding(interior) != 0)
+                .max();
+            let hole = top_feature.is_some_and(|i| feats[i].hole);
+            let top = rings[0].iter().map(|p| p.y).fold(f64::INFINITY, f64::min);
+            self.planes.push(Plane {
+                hole,
+                feature: top_feature,
+                parent: None,
+                parent_edge: None,
+                orientation: Orientation::Vertical,
+                interior,
+                area: face.area,
+                top,
+            });
+        }
+        let sheet = self.sketch.sheet();
+        let find = |p: Point| {
+            self.paper().find(|&i| {
+                let rings = self.graph.face_rings(i, geom::FLATTEN_TOL);
+                geom::inside_rings(p, &rings)
+            })
+        };
+        let m = MIN_EDGE / 2.0;
+        let backdrop = find(Point::new(m, m));
+        let base = find(Point::new(m, sheet.y1 - m));
+        match (backdrop, base) {
+            (Some(a), Some(b)) if a != b => {
+                self.backdrop = a;
+                self.base = b;
+                Ok(())
+            }
+            _ => Err(self.refuse(None, "the card has no separate backdrop and base".into())),
+        }
+    }
+
+    /// Plane tree: visiting paper planes from the top of the sheet down, each plane's parent is
+    /// the plane across the fold through which it is first reached — its top fold.
+    fn build_tree(&mut self) -> Result<(), Refusal> {
+        let n = self.planes.len();
+        let mut seen = vec![false; n];
+        let mut heap = BinaryHeap::new();
+        let key = |p: &Plane| Reverse(((p.top * 1e6).round() as i64, 0usize));
+        heap.push((key(&self.planes[self.backdrop]), self.backdrop));
+        seen[self.backdrop] = true;
+        self.planes[self.backdrop].orientation = Orientation::Vertical;
+        while let Some((_, f)) = heap.pop() {
+            self.order.push(f);
+            let face = &self.graph.faces[f];
+            let rings: Vec<usize> = std::iter::once(face.outer).chain(face.holes.iter().copied()).collect();
+            for start in rings {
+                for h in self.graph.ring(start) {
+                    let e = h / 2;
+                    if !matches!(self.graph.edges[e].tag.kind, EdgeKind::Fold(_)) {
+                        continue;
+                    }
+                    let Some(g) = self.graph.halves[h ^ 1].face else { continue };
+                    if seen[g] || self.planes[g].hole {
+                        continue;
+                    }
+                    seen[g] = true;
+                    let o = self.planes[f].orientation.flip();
+                    let p = &mut self.planes[g];
+                    p.parent = Some(f);
+                    p.parent_edge = Some(e);
+                    p.orientation = o;
+                    heap.push((Reverse(((p.top * 1e6).round() as i64, g)), g));
+                }
+            }
+        }
+        for g in 0..n {
+            if self.planes[g].hole {
+                // Held by the paper plane across its outline.
+                let face = &self.graph.faces[g];
+                let holder = self.graph.ring(face.outer).into_iter().find_map(|h| {
+                    self.graph.halves[h ^ 1].face.filter(|&o| !self.planes[o].hole)
+                });
+                self.planes[g].parent = holder;
+                if let Some(hp) = holder {
+                    self.planes[g].orientation = self.planes[hp].orientation;
+                }
+            } else if !seen[g] {
+                return Err(self.refuse(
+                    self.planes[g].feature,
+                    format!(
+                        "a piece of paper around ({:.1}, {:.1}) is joined to the card by no fold and would fall out",
+                        self.planes[g].interior.x, self.planes[g].interior.y
+                    ),
+                ));
+            }
+        }
+        // Orientation alternates across every fold, not only tree folds.
+        for (e, edge) in self.graph.edges.iter().enumerate() {
+            if let EdgeKind::Fold(_) = edge.tag.kind
+                && let (Some(a), Some(b)) = (self.graph.halves[2 * e].face, self.graph.halves[2 * e + 1].face)
+                && !self.planes[a].hole
+                && !self.planes[b].hole
+                && self.planes[a].orientation == self.planes[b].orientation
+            {
+                return Err(self.refuse(
+                    edge.tag.owner,
+                    "its planes cannot alternate between vertical and horizontal across its folds".into(),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Every fold must close up (planes joined by a fold share it in 3D) and nothing may pass
+    /// through the base or the backdrop, at each of [`CHECK_ANGLES`].
+    fn check_folds(&self) -> Result<(), Refusal> {
+        for theta in CHECK_ANGLES {
+            let pose = kinematics::pose(self, theta);
+            if let Some((e, gap)) = kinematics::worst_fold_gap(self, &pose)
+                && gap > 1e-6
+            {
+                return Err(self.refuse(
+                    self.graph.edges[e].tag.owner,
+                    format!("its folds do not close up when the card opens to {theta}° (off by {gap:.3} mm)"),
+                ));
+            }
+            if let Some((plane, depth)) = kinematics::worst_wedge(self, &pose)
+                && depth > 1e-6
+            {
+                return Err(self.refuse(
+                    self.planes[plane].feature,
+                    format!("it would pass {depth:.2} mm through the card at an opening of {theta}°"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The graph edge's segment.
+    pub fn edge_seg(&self, e: usize) -> PathSeg {
+        self.graph.edges[e].seg
+    }
+
+    /// Paper planes on either side of graph edge `e`.
+    pub fn sides(&self, e: usize) -> (Option<usize>, Option<usize>) {
+        let paper = |f: Option<usize>| f.filter(|&f| !self.planes[f].hole);
+        (paper(self.graph.halves[2 * e].face), paper(self.graph.halves[2 * e + 1].face))
+    }
+
+    pub fn count_holes(&self) -> usize {
+        self.planes.iter().filter(|p| p.hole).count()
+    }
+}
+
+pub fn kind_name(f: &Feature) -> &'static str {
+    match f.kind {
+        crate::sketch::Kind::Box => "box",
+        crate::sketch::Kind::Polygon => "polygon",
+        crate::sketch::Kind::Freeform => "freeform",
+        crate::sketch::Kind::VFold => "vfold",
+    }
+}
+
+fn build_graph(s: &Sketch) -> Graph<EdgeTag> {
+    let sheet = s.sheet();
+    let mut inputs = vec![];
+    let corners = [
+        Point::new(sheet.x0, sheet.y0),
+        Point::new(sheet.x1, sheet.y0),
+        Point::new(sheet.x1, sheet.y1),
+        Point::new(sheet.x0, sheet.y1),
+    ];
+    for k in 0..4 {
+        inputs.push(Input {
+            seg: PathSeg::Line(Line::new(corners[k], corners[(k + 1) % 4])),
+            tag: EdgeTag { kind: EdgeKind::Border, owner: None },
+        });
+    }
+    for (i, f) in s.folds.iter().enumerate() {
+        for p in f.pieces() {
+            if (p.p1 - p.p0).hypot() > EPS {
+                inputs.push(Input { seg: PathSeg::Line(p), tag: EdgeTag { kind: EdgeKind::Fold(i), owner: f.owner } });
+            }
+        }
+    }
+    for f in &s.features {
+        for c in &f.cuts {
+            inputs.push(Input { seg: *c, tag: EdgeTag { kind: EdgeKind::Cut, owner: Some(f.index) } });
+        }
+    }
+    Graph::build(&inputs)
+}
+
+fn describe(tag: &EdgeTag) -> String {
+    let what = match tag.kind {
+        EdgeKind::Border => "the sheet's edge".to_string(),
+        EdgeKind::Cut => "a cut".to_string(),
+        EdgeKind::Fold(_) => "a fold".to_string(),
+    };
+    match (tag.kind, tag.owner) {
+        (EdgeKind::Border, _) => what,
+        (_, None) => format!("{what} of the master card"),
+        (_, Some(i)) => format!("{what} of feature {i}"),
+    }
+}
+
+/// Two edges that do not meet must stay at least [`MIN_EDGE`] apart, or the paper between them
+/// tears or burns away.
+fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
+    let segs: Vec<PathSeg> = g.edges.iter().map(|e| e.seg).collect();
+    let mut worst: Option<(f64, usize, usize)> = None;
+    for (a, b) in graph::candidate_pairs(&segs, MIN_EDGE) {
+        let (ea, eb) = (&g.edges[a], &g.edges[b]);
+        if ea.u == eb.u || ea.u == eb.v || ea.v == eb.u || ea.v == eb.v {
+            continue;
+        }
+        if ea.tag.owner.is_none() && eb.tag.owner.is_none() {
+            continue;
+        }
+        let d = geom::distance(&segs[a], &segs[b]);
+        if d < MIN_EDGE - EPS && worst.is_none_or(|w| later(ea, eb) > later(&g.edges[w.1], &g.edges[w.2]) || d < w.0) {
+            worst = Some((d, a, b));
+        }
+    }
+    if let Some((d, a, b)) = worst {
+        let (ea, eb) = (&g.edges[a], &g.edges[b]);
+        let (mine, other) = if ea.tag.owner.map_or(-1, |o| o as i64) >= eb.tag.owner.map_or(-1, |o| o as i64) { (ea, eb) } else { (eb, ea) };
+        let f = mine.tag.owner.unwrap_or(0);
+        let kind = s.features.get(f).map_or("card", kind_name);
+        return Err(Refusal {
+            feature: f,
+            kind,
+            reason: format!(
+                "{} comes {d:.2} mm from {}, closer than the {MIN_EDGE} mm paper needs; move it away or make them meet",
+                describe(&mine.tag),
+                describe(&other.tag)
+            ),
+        });
+    }
+    Ok(())
+}
+
+fn later(a: &graph::Edge<EdgeTag>, b: &graph::Edge<EdgeTag>) -> i64 {
+    a.tag.owner.map_or(-1, |o| o as i64).max(b.tag.owner.map_or(-1, |o| o as i64))
+}
+
+/// The bounding box of a plane's outline.
+pub fn plane_bbox(m: &Model, p: usize) -> Rect {
+    let ring = m.graph.ring_points(m.graph.faces[p].outer, geom::FLATTEN_TOL);
+    let mut r = Rect::from_points(ring[0], ring[0]);
+    for q in &ring {
+        r = r.union_pt(*q);
+    }
+    r
+}
+
+/// Sample point in the middle of an edge (for labels and hit tests).
+pub fn edge_mid(m: &Model, e: usize) -> Point {
+    m.graph.edges[e].seg.eval(0.5)
+}
+
+/// Pose helper re-exported for callers that only hold a model.
+pub fn pose_at(m: &Model, theta: f64) -> Pose {
+    kinematics::pose(m, theta)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::FeatureSpec;
+
+    fn design(boxes: &[([f64; 2], [f64; 2])]) -> Design {
+        let mut d = Design::new(148.0, 210.0);
+        for (a, b) in boxes {
+            d.features.push(FeatureSpec::Box { from: *a, to: *b });
+        }
+        d
+    }
+
+    #[test]
+    fn the_master_card_has_two_planes() {
+        let m = Model::solve(&design(&[])).expect("an empty card folds");
+        assert_eq!(m.planes.len(), 2, "backdrop and base");
+        assert_eq!(m.planes[m.base].parent, Some(m.backdrop), "base hangs from the backdrop");
+        assert_eq!(m.planes[m.backdrop].orientation, Orientation::Vertical);
+        assert_eq!(m.planes[m.base].orientation, Orientation::Horizontal);
+    }
+
+    #[test]
+    fn a_box_adds_two_planes_across_its_top_folds() {
+        let m = Model::solve(&design(&[([44., 80.], [104., 130.])])).expect("folds");
+        assert_eq!(m.planes.len(), 4, "backdrop, base, box top and front");
+        let boxed: Vec<usize> = m.paper().filter(|&p| m.planes[p].feature == Some(0)).collect();
+        assert_eq!(boxed.len(), 2);
+        for p in boxed {
+            let plane = &m.planes[p];
+            let e = plane.parent_edge.expect("box planes have parents");
+            let seg = m.edge_seg(e);
+            assert!((seg.start().y - plane.top).abs() < 1e-9, "parent across its top fold (y {} vs top {})", seg.start().y, plane.top);
+        }
+        let top = m.paper().find(|&p| m.planes[p].feature == Some(0) && (m.planes[p].top - 80.0).abs() < 1e-9).unwrap();
+        assert_eq!(m.planes[top].orientation, Orientation::Horizontal, "the roof is horizontal");
+        assert_eq!(m.planes[top].parent, Some(m.backdrop));
+    }
+
+    #[test]
+    fn holes_are_planes_parented_by_their_holder() {
+        let m = Model::solve(&design(&[([10., 10.], [30., 30.])])).expect("a hole folds");
+        assert_eq!(m.count_holes(), 1);
+        let h = (0..m.planes.len()).find(|&p| m.planes[p].hole).unwrap();
+        assert_eq!(m.planes[h].parent, Some(m.backdrop));
+        assert!((m.planes[h].area - 400.0).abs() < 1e-9, "20 × 20: {}", m.planes[h].area);
+    }
+
+    #[test]
+    fn boxes_too_close_are_refused_by_clearance() {
+        let e = Model::solve(&design(&[([20., 80.], [50., 130.]), ([50.5, 80.], [80., 130.])])).unwrap_err();
+        assert_eq!(e.feature, 1, "the later box is named: {e}");
+        assert!(e.reason.contains("0.50 mm"), "{e}");
+        let e = Model::solve(&design(&[([20., 90.], [50., 119.5])])).unwrap_err();
+        assert!(e.reason.contains("0.50 mm"), "middle fold 0.5 mm from the driving fold: {e}");
+        Model::solve(&design(&[([20., 90.], [50., 120.])])).expect("a symmetric box folds (middle on the driving fold)");
+    }
+}

@@ -1,0 +1,433 @@
+//! Feature-level solving: turns each feature the user drew into cuts and fold lines, in drawing
+//! order, finding its driving fold and parent and applying the constraints (parallelogram rule
+//! for box-like features). Produces the input of the planar graph.
+
+use crate::design::{Card, Design, FeatureSpec};
+use crate::geom::{self, EPS, MIN_EDGE};
+use kurbo::{BezPath, Line, ParamCurve, PathSeg, Point, Rect, Shape};
+use std::fmt;
+
+/// Mountain or valley, as seen from the design side of the sheet.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Sense {
+    Mountain,
+    Valley,
+}
+
+impl Sense {
+    pub fn opposite(self) -> Sense {
+        match self {
+            Sense::Mountain => Sense::Valley,
+            Sense::Valley => Sense::Mountain,
+        }
+    }
+    /// +1 for valley, −1 for mountain (the sign of FOLD's `edges_foldAngle`).
+    pub fn sign(self) -> f64 {
+        match self {
+            Sense::Mountain => -1.0,
+            Sense::Valley => 1.0,
+        }
+    }
+}
+
+/// Which fold of its feature a fold line is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FoldRole {
+    Master,
+    Top,
+    Middle,
+    Bottom,
+}
+
+/// A straight fold line and the parts of it that are not occluded by later features.
+#[derive(Clone, Debug)]
+pub struct FoldLine {
+    pub line: Line,
+    pub sense: Sense,
+    /// The feature that owns the fold (`None`: the master card).
+    pub owner: Option<usize>,
+    pub role: FoldRole,
+    /// Visible parameter intervals along `line`, sorted and disjoint.
+    pub visible: Vec<(f64, f64)>,
+}
+
+impl FoldLine {
+    fn new(line: Line, sense: Sense, owner: Option<usize>, role: FoldRole) -> FoldLine {
+        FoldLine { line, sense, owner, role, visible: vec![(0.0, 1.0)] }
+    }
+
+    pub fn is_horizontal(&self) -> bool {
+        (self.line.p0.y - self.line.p1.y).abs() < EPS
+    }
+
+    /// Removes `[t0, t1]` from the visible intervals.
+    fn occlude(&mut self, t0: f64, t1: f64) {
+        let mut out = vec![];
+        for &(a, b) in &self.visible {
+            if b <= t0 || a >= t1 {
+                out.push((a, b));
+                continue;
+            }
+            if a < t0 {
+                out.push((a, t0));
+            }
+            if b > t1 {
+                out.push((t1, b));
+            }
+        }
+        self.visible = out;
+    }
+
+    /// Visible pieces as segments.
+    pub fn pieces(&self) -> impl Iterator<Item = Line> + '_ {
+        self.visible.iter().map(|&(a, b)| Line::new(self.line.eval(a), self.line.eval(b)))
+    }
+
+    /// Parameter of x along a horizontal line.
+    fn t_of_x(&self, x: f64) -> f64 {
+        (x - self.line.p0.x) / (self.line.p1.x - self.line.p0.x)
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    Box,
+    Polygon,
+    Freeform,
+    VFold,
+}
+
+/// One feature after solving.
+#[derive(Clone, Debug)]
+pub struct Feature {
+    pub index: usize,
+    pub kind: Kind,
+    /// Closed outline on the sheet.
+    pub outline: BezPath,
+    pub bbox: Rect,
+    /// Spans no fold: cut out of its plane.
+    pub hole: bool,
+    /// The feature it is drawn on (`None`: the master card).
+    pub parent: Option<usize>,
+    /// The fold it spans (index into [`Sketch::folds`]).
+    pub driving: Option<usize>,
+    /// Its own fold lines (top, middle, bottom for box-like features).
+    pub folds: Vec<usize>,
+    /// Its cuts.
+    pub cuts: Vec<PathSeg>,
+    /// Nesting depth: features on the master fold have depth 1.
+    pub depth: usize,
+}
+
+/// A feature that cannot fold, and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Refusal {
+    pub feature: usize,
+    pub kind: &'static str,
+    pub reason: String,
+}
+
+impl fmt::Display for Refusal {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "feature {} ({}) refused: {}", self.feature, self.kind, self.reason)
+    }
+}
+
+impl std::error::Error for Refusal {}
+
+/// The card's features and fold lines, in drawing order.
+#[derive(Clone, Debug)]
+pub struct Sketch {
+    pub card: Card,
+    pub features: Vec<Feature>,
+    pub folds: Vec<FoldLine>,
+}
+
+/// The master card's fold is fold line 0.
+pub const MASTER_FOLD: usize = 0;
+
+impl Sketch {
+    pub fn new(card: Card) -> Sketch {
+        let y = card.height / 2.0;
+        let master = FoldLine::new(Line::new((0.0, y), (card.width, y)), Sense::Valley, None, FoldRole::Master);
+        Sketch { card, features: vec![], folds: vec![master] }
+    }
+
+    /// Solve every feature of a design in drawing order.
+    pub fn from_design(design: &Design) -> Result<Sketch, Refusal> {
+        let mut s = Sketch::new(design.card);
+        for f in &design.features {
+            s.add(f)?;
+        }
+        Ok(s)
+    }
+
+    pub fn sheet(&self) -> Rect {
+        Rect::new(0.0, 0.0, self.card.width, self.card.height)
+    }
+
+    /// Solve one more feature on top of the others. On refusal the sketch is unchanged.
+    pub fn add(&mut self, spec: &FeatureSpec) -> Result<(), Refusal> {
+        let index = self.features.len();
+        let refuse = |reason: String| Refusal { feature: index, kind: spec.kind_name(), reason };
+        match spec {
+            FeatureSpec::Box { from, to } => {
+                let r = Rect::from_points((from[0], from[1]), (to[0], to[1]));
+                self.add_box(index, r).map_err(refuse)
+            }
+            FeatureSpec::Polygon { .. } | FeatureSpec::Freeform { .. } | FeatureSpec::Vfold { .. } => Err(refuse(
+                format!("{} features are not yet supported (boxes are)", spec.kind_name()),
+            )),
+        }
+    }
+
+    fn add_box(&mut self, index: usize, r: Rect) -> Result<(), String> {
+        if r.width() < EPS || r.height() < EPS {
+            return Err(format!(
+                "the box is degenerate ({:.3} × {:.3} mm): drag a diagonal, not a line",
+                r.width(),
+                r.height()
+            ));
+        }
+        if r.width() < MIN_EDGE || r.height() < MIN_EDGE {
+            return Err(format!(
+                "the box is {:.2} × {:.2} mm, smaller than the shortest cuttable edge ({MIN_EDGE} mm)",
+                r.width(),
+                r.height()
+            ));
+        }
+        let sheet = self.sheet();
+        if r.x0 < -EPS || r.y0 < -EPS || r.x1 > sheet.x1 + EPS || r.y1 > sheet.y1 + EPS {
+            return Err(format!(
+                "the box ({:.1}, {:.1})–({:.1}, {:.1}) extends past the sheet (0, 0)–({}, {})",
+                r.x0, r.y0, r.x1, r.y1, sheet.x1, sheet.y1
+            ));
+        }
+        let outline = r.to_path(0.1);
+        self.check_overlaps(&outline, r)?;
+
+        // Folds the box spans: visible horizontal fold pieces strictly between its top and bottom.
+        let mut spans: Vec<usize> = vec![];
+        for (i, f) in self.folds.iter().enumerate() {
+            let overlaps_x = |f: &FoldLine| {
+                f.pieces().any(|p| {
+                    let (a, b) = (p.p0.x.min(p.p1.x), p.p0.x.max(p.p1.x));
+                    a < r.x1 - EPS && b > r.x0 + EPS
+                })
+            };
+            if !f.is_horizontal() {
+                let crosses = f.pieces().any(|p| {
+                    let seg = PathSeg::Line(p);
+                    (0..4).any(|k| !geom::intersections(&seg, &rect_side(r, k)).is_empty())
+                        || r.contains(p.p0)
+                });
+                if crosses {
+                    return Err("a box can only span a horizontal fold, and this one meets a slanted fold".into());
+                }
+                continue;
+            }
+            let y = f.line.p0.y;
+            if y > r.y0 + EPS && y < r.y1 - EPS && overlaps_x(f) {
+                spans.push(i);
+            } else if ((y - r.y0).abs() < MIN_EDGE || (y - r.y1).abs() < MIN_EDGE) && overlaps_x(f) {
+                return Err(format!(
+                    "its {} edge is {:.2} mm from a fold at y = {y:.2}; keep at least {MIN_EDGE} mm away, or cross the fold",
+                    if (y - r.y0).abs() < (y - r.y1).abs() { "top" } else { "bottom" },
+                    (y - r.y0).abs().min((y - r.y1).abs())
+                ));
+            }
+        }
+        if spans.len() > 1 {
+            let ys: Vec<String> = spans.iter().map(|&i| format!("{:.1}", self.folds[i].line.p0.y)).collect();
+            return Err(format!(
+                "it spans {} folds (at y = {}); a box must span exactly one fold, or none to make a hole",
+                spans.len(),
+                ys.join(", ")
+            ));
+        }
+        let cuts = (0..4).map(|k| rect_side(r, k)).collect::<Vec<_>>();
+        let Some(&driving) = spans.first() else {
+            // A hole in whatever plane holds it.
+            let parent = self.innermost_container(r);
+            self.features.push(Feature {
+                index,
+                kind: Kind::Box,
+                outline,
+                bbox: r,
+                hole: true,
+                parent,
+                driving: None,
+                folds: vec![],
+                cuts,
+                depth: parent.map_or(0, |p| self.features[p].depth),
+            });
+            return Ok(());
+        };
+        let d = &self.folds[driving];
+        // The box must lie across one visible piece of the fold.
+        let covered = d.pieces().any(|p| p.p0.x.min(p.p1.x) <= r.x0 + EPS && p.p0.x.max(p.p1.x) >= r.x1 - EPS);
+        if !covered {
+            return Err(format!(
+                "it reaches past the end of the fold it spans (y = {:.1}); keep its sides on that fold",
+                d.line.p0.y
+            ));
+        }
+        let yd = d.line.p0.y;
+        let sense = d.sense;
+        let parent = d.owner;
+        let ym = r.y0 + (r.y1 - yd);
+        let depth = parent.map_or(0, |p| self.features[p].depth) + 1;
+        let t0 = d.t_of_x(r.x0);
+        let t1 = d.t_of_x(r.x1);
+        self.folds[driving].occlude(t0.min(t1), t0.max(t1));
+        let mut folds = vec![];
+        for (y, role, s) in [(r.y0, FoldRole::Top, sense), (ym, FoldRole::Middle, sense.opposite()), (r.y1, FoldRole::Bottom, sense)] {
+            folds.push(self.folds.len());
+            self.folds.push(FoldLine::new(Line::new((r.x0, y), (r.x1, y)), s, Some(index), role));
+        }
+        self.features.push(Feature {
+            index,
+            kind: Kind::Box,
+            outline,
+            bbox: r,
+            hole: false,
+            parent,
+            driving: Some(driving),
+            folds,
+            cuts: vec![rect_side(r, 1), rect_side(r, 3)],
+            depth,
+        });
+        Ok(())
+    }
+
+    /// Until overlapping features land: a new outline may not cross or touch another, cover an
+    /// earlier feature, or sit inside a hole.
+    fn check_overlaps(&self, outline: &BezPath, r: Rect) -> Result<(), String> {
+        let segs: Vec<PathSeg> = outline.segments().collect();
+        for f in &self.features {
+            let grown = f.bbox.inflate(EPS, EPS);
+            if grown.intersect(r).is_zero_area() && !(grown.x0 <= r.x1 && r.x0 <= grown.x1 && grown.y0 <= r.y1 && r.y0 <= grown.y1) {
+                continue;
+            }
+            let meets = f.outline.segments().any(|s| segs.iter().any(|t| !geom::intersections(&s, t).is_empty()));
+            if meets {
+                return Err(format!(
+                    "its outline meets feature {}'s outline; overlapping features are not supported yet, \
+                     so draw it beside or inside the other",
+                    f.index
+                ));
+            }
+            if r.contains(f.outline.segments().next().map_or(Point::ZERO, |s| s.start())) {
+                return Err(format!("it would cover feature {}, drawn earlier", f.index));
+            }
+            if f.hole && f.outline.winding(r.center()) != 0 {
+                return Err(format!("it lies inside hole {}, where the paper has been cut away", f.index));
+            }
+        }
+        Ok(())
+    }
+
+    /// The innermost non-hole feature whose outline holds `r` (`None`: the master card).
+    fn innermost_container(&self, r: Rect) -> Option<usize> {
+        self.features
+            .iter()
+            .filter(|f| !f.hole && f.outline.winding(r.center()) != 0)
+            .min_by(|a, b| a.bbox.area().total_cmp(&b.bbox.area()))
+            .map(|f| f.index)
+    }
+}
+
+/// Side `k` of a rectangle: 0 top (left to right), 1 right (down), 2 bottom (right to left), 3 left (up).
+fn rect_side(r: Rect, k: usize) -> PathSeg {
+    let (a, b) = match k {
+        0 => ((r.x0, r.y0), (r.x1, r.y0)),
+        1 => ((r.x1, r.y0), (r.x1, r.y1)),
+        2 => ((r.x1, r.y1), (r.x0, r.y1)),
+        _ => ((r.x0, r.y1), (r.x0, r.y0)),
+    };
+    PathSeg::Line(Line::new(a, b))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn card() -> Card {
+        Card { width: 148.0, height: 210.0 }
+    }
+
+    fn bx(a: [f64; 2], b: [f64; 2]) -> FeatureSpec {
+        FeatureSpec::Box { from: a, to: b }
+    }
+
+    #[test]
+    fn a_box_on_the_master_fold_gets_the_parallelogram_middle_fold() {
+        let mut s = Sketch::new(card());
+        s.add(&bx([44., 80.], [104., 130.])).expect("a plain box folds");
+        let f = &s.features[0];
+        assert!(!f.hole && f.parent.is_none() && f.driving == Some(MASTER_FOLD));
+        let ys: Vec<f64> = f.folds.iter().map(|&i| s.folds[i].line.p0.y).collect();
+        // top 80, driving 105, bottom 130: middle = 80 + (130 - 105) = 105.
+        assert_eq!(ys, vec![80.0, 105.0, 130.0], "top, middle, bottom");
+        let senses: Vec<Sense> = f.folds.iter().map(|&i| s.folds[i].sense).collect();
+        assert_eq!(senses, vec![Sense::Valley, Sense::Mountain, Sense::Valley]);
+        assert_eq!(s.folds[MASTER_FOLD].visible.len(), 2, "the master fold is occluded inside the box");
+    }
+
+    #[test]
+    fn asymmetric_and_reversed_drag() {
+        let mut s = Sketch::new(card());
+        s.add(&bx([104., 125.], [44., 95.])).expect("reversed drag");
+        let f = &s.features[0];
+        let ym = s.folds[f.folds[1]].line.p0.y;
+        // |top - middle| = |bottom - driving|: 95 + (125 - 105) = 115.
+        assert!((ym - 115.0).abs() < 1e-12, "middle at {ym}");
+    }
+
+    #[test]
+    fn nested_boxes_alternate() {
+        let mut s = Sketch::new(card());
+        s.add(&bx([30., 70.], [118., 140.])).unwrap(); // middle at 70 + 35 = 105
+        s.add(&bx([50., 95.], [98., 115.])).unwrap(); // spans the parent's middle fold (mountain)
+        let c = &s.features[1];
+        assert_eq!(c.parent, Some(0), "parent is the first box");
+        assert_eq!(c.depth, 2);
+        assert_eq!(s.folds[c.folds[0]].sense, Sense::Mountain, "takes the driving fold's sense");
+        assert_eq!(s.folds[c.folds[1]].sense, Sense::Valley);
+    }
+
+    #[test]
+    fn holes_and_refusals() {
+        let mut s = Sketch::new(card());
+        s.add(&bx([10., 10.], [30., 30.])).expect("hole on the backdrop");
+        assert!(s.features[0].hole);
+        let cases = [
+            (bx([10., 10.], [10., 50.]), "degenerate"),
+            (bx([50., 100.], [50.5, 110.]), "shortest cuttable"),
+            (bx([140., 100.], [150., 110.]), "past the sheet"),
+            (bx([20., 20.], [40., 40.]), "meets feature 0"),
+            (bx([5., 5.], [50., 50.]), "cover feature 0"),
+            (bx([15., 15.], [20., 20.]), "inside hole 0"),
+            (bx([60., 105.5], [80., 120.]), "from a fold"),
+            (FeatureSpec::Polygon { points: vec![[0., 0.]; 3] }, "not yet supported"),
+        ];
+        for (spec, want) in cases {
+            let before = s.features.len();
+            let e = s.add(&spec).expect_err(want);
+            assert!(e.reason.contains(want), "want {want:?} in {e}");
+            assert_eq!(e.feature, before, "names the new feature");
+            assert_eq!(s.features.len(), before, "a refusal changes nothing");
+        }
+    }
+
+    #[test]
+    fn spanning_two_folds_is_refused() {
+        let mut s = Sketch::new(card());
+        s.add(&bx([30., 70.], [118., 140.])).unwrap();
+        // Inside box 0 and spanning its middle fold (105) — fine; make one spanning nothing but
+        // reaching from the top plane into the bottom plane past both: not possible without
+        // touching, so test via a wide box crossing the master fold and box 0.
+        let e = s.add(&bx([10., 60.], [138., 150.])).unwrap_err();
+        assert!(e.reason.contains("cover"), "{e}");
+    }
+}
