@@ -1,1 +1,35 @@
-fn main(){}
+//! Solving and exporting designs of 1, 10, 100 and 1000 boxes, side by side and nested.
+//! Run: `cargo bench --no-default-features --bench solve`.
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use foldlings::testing::{nested, side_by_side};
+use foldlings::{Model, export};
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    for (name, make) in [("side_by_side", side_by_side as fn(usize) -> foldlings::Design), ("nested", nested)] {
+        let mut g = c.benchmark_group(format!("solve_{name}"));
+        for n in [1usize, 10, 100, 1000] {
+            let d = make(n);
+            g.bench_with_input(BenchmarkId::from_parameter(n), &d, |b, d| {
+                b.iter(|| Model::solve(black_box(d)).expect("benchmark designs fold"))
+            });
+        }
+        g.finish();
+        let mut g = c.benchmark_group(format!("export_{name}"));
+        for n in [1usize, 10, 100, 1000] {
+            let m = Model::solve(&make(n)).expect("folds");
+            g.bench_with_input(BenchmarkId::from_parameter(n), &m, |b, m| {
+                b.iter(|| (export::svg(black_box(m), None), export::fold(black_box(m), 90.0, None)))
+            });
+        }
+        g.finish();
+    }
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(10).warm_up_time(std::time::Duration::from_millis(300)).measurement_time(std::time::Duration::from_secs(2));
+    targets = bench
+}
+criterion_main!(benches);

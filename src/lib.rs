@@ -17,6 +17,7 @@ pub mod graph;
 pub mod kinematics;
 pub mod model;
 pub mod sketch;
+pub mod testing;
 
 pub use design::{Design, DesignError, FeatureSpec};
 pub use model::Model;

@@ -109,24 +109,24 @@ impl Model {
 
     fn classify_planes(&mut self) -> Result<(), Refusal> {
         let feats = &self.sketch.features;
-        let tree = rstar::RTree::bulk_load(
-            feats
-                .iter()
-                .map(|f| rstar::primitives::GeomWithData::new(
-                    rstar::primitives::Rectangle::from_corners([f.bbox.x0, f.bbox.y0], [f.bbox.x1, f.bbox.y1]),
-                    f.index,
-                ))
-                .collect(),
-        );
         for (fi, face) in self.graph.faces.iter().enumerate() {
             let rings = self.graph.face_rings(fi, geom::FLATTEN_TOL);
             let interior = geom::interior_point(&rings).unwrap_or_else(|| self.graph.vertices[self.graph.halves[face.outer].origin]);
-            // The topmost (latest) feature holding the point decides what the region is.
-            let top_feature = tree
-                .locate_all_at_point([interior.x, interior.y])
-                .map(|g| g.data)
-                .filter(|&i| feats[i].outline.winding(interior) != 0)
-                .max();
+            // The topmost (latest) feature holding the point decides what the region is. It is
+            // the owner of one of the face's edges, or the parent of one: a region of feature f
+            // is bounded by f's own edges and by the outlines of features drawn inside f.
+            let mut candidates: Vec<usize> = vec![];
+            for start in std::iter::once(face.outer).chain(face.holes.iter().copied()) {
+                for h in self.graph.ring(start) {
+                    if let Some(o) = self.graph.edges[h / 2].tag.owner {
+                        candidates.push(o);
+                        candidates.extend(feats[o].parent);
+                    }
+                }
+            }
+            candidates.sort_unstable_by(|a, b| b.cmp(a));
+            candidates.dedup();
+            let top_feature = candidates.into_iter().find(|&i| feats[i].outline.winding(interior) != 0);
             let hole = top_feature.is_some_and(|i| feats[i].hole);
             let top = rings[0].iter().map(|p| p.y).fold(f64::INFINITY, f64::min);
             self.planes.push(Plane {

@@ -4,7 +4,9 @@
 
 use crate::design::{Card, Design, FeatureSpec};
 use crate::geom::{self, EPS, MIN_EDGE};
-use kurbo::{BezPath, Line, ParamCurve, PathSeg, Point, Rect, Shape};
+use kurbo::{BezPath, Line, ParamCurve, PathSeg, Rect, Shape};
+use rstar::primitives::{GeomWithData, Rectangle};
+use rstar::{AABB, RTree};
 use std::fmt;
 
 /// Mountain or valley, as seen from the design side of the sheet.
@@ -60,22 +62,31 @@ impl FoldLine {
         (self.line.p0.y - self.line.p1.y).abs() < EPS
     }
 
-    /// Removes `[t0, t1]` from the visible intervals.
-    fn occlude(&mut self, t0: f64, t1: f64) {
+    /// Removes `[t0, t1]` from the visible intervals; returns the intervals removed and added.
+    fn occlude(&mut self, t0: f64, t1: f64) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
         let mut out = vec![];
+        let (mut gone, mut new) = (vec![], vec![]);
         for &(a, b) in &self.visible {
             if b <= t0 || a >= t1 {
                 out.push((a, b));
                 continue;
             }
+            gone.push((a, b));
             if a < t0 {
                 out.push((a, t0));
+                new.push((a, t0));
             }
             if b > t1 {
                 out.push((t1, b));
+                new.push((t1, b));
             }
         }
         self.visible = out;
+        (gone, new)
+    }
+
+    fn piece(&self, (a, b): (f64, f64)) -> Line {
+        Line::new(self.line.eval(a), self.line.eval(b))
     }
 
     /// Visible pieces as segments.
@@ -141,6 +152,37 @@ pub struct Sketch {
     pub card: Card,
     pub features: Vec<Feature>,
     pub folds: Vec<FoldLine>,
+    index: Index,
+}
+
+type Boxed<T> = GeomWithData<Rectangle<[f64; 2]>, T>;
+
+fn boxed<T>(r: Rect, pad: f64, data: T) -> Boxed<T> {
+    GeomWithData::new(Rectangle::from_corners([r.x0 - pad, r.y0 - pad], [r.x1 + pad, r.y1 + pad]), data)
+}
+
+fn envelope(r: Rect, pad: f64) -> AABB<[f64; 2]> {
+    AABB::from_corners([r.x0 - pad, r.y0 - pad], [r.x1 + pad, r.y1 + pad])
+}
+
+/// Spatial indices, so that adding a feature costs about log n, not n.
+#[derive(Clone, Debug, Default)]
+struct Index {
+    /// Outline segments: (feature, segment).
+    outlines: RTree<Boxed<(usize, usize)>>,
+    /// Feature bounding boxes.
+    features: RTree<Boxed<usize>>,
+    /// Bounding boxes of holes.
+    holes: RTree<Boxed<usize>>,
+    /// Visible fold pieces: (fold, start parameter bits, end parameter bits).
+    pieces: RTree<Boxed<(usize, u64, u64)>>,
+}
+
+impl Index {
+    fn piece_entry(folds: &[FoldLine], f: usize, iv: (f64, f64)) -> Boxed<(usize, u64, u64)> {
+        let l = folds[f].piece(iv);
+        boxed(Rect::from_points(l.p0, l.p1), 0.0, (f, iv.0.to_bits(), iv.1.to_bits()))
+    }
 }
 
 /// The master card's fold is fold line 0.
@@ -150,7 +192,9 @@ impl Sketch {
     pub fn new(card: Card) -> Sketch {
         let y = card.height / 2.0;
         let master = FoldLine::new(Line::new((0.0, y), (card.width, y)), Sense::Valley, None, FoldRole::Master);
-        Sketch { card, features: vec![], folds: vec![master] }
+        let mut s = Sketch { card, features: vec![], folds: vec![master], index: Index::default() };
+        s.index.pieces.insert(Index::piece_entry(&s.folds, MASTER_FOLD, (0.0, 1.0)));
+        s
     }
 
     /// Solve every feature of a design in drawing order.
@@ -208,28 +252,34 @@ impl Sketch {
 
         // Folds the box spans: visible horizontal fold pieces strictly between its top and bottom.
         let mut spans: Vec<usize> = vec![];
-        for (i, f) in self.folds.iter().enumerate() {
-            let overlaps_x = |f: &FoldLine| {
-                f.pieces().any(|p| {
-                    let (a, b) = (p.p0.x.min(p.p1.x), p.p0.x.max(p.p1.x));
-                    a < r.x1 - EPS && b > r.x0 + EPS
-                })
-            };
+        let near: Vec<(usize, Line)> = self
+            .index
+            .pieces
+            .locate_in_envelope_intersecting(envelope(r, MIN_EDGE))
+            .map(|e| {
+                let (f, a, b) = e.data;
+                (f, self.folds[f].piece((f64::from_bits(a), f64::from_bits(b))))
+            })
+            .collect();
+        for (i, p) in near {
+            let f = &self.folds[i];
             if !f.is_horizontal() {
-                let crosses = f.pieces().any(|p| {
-                    let seg = PathSeg::Line(p);
-                    (0..4).any(|k| !geom::intersections(&seg, &rect_side(r, k)).is_empty())
-                        || r.contains(p.p0)
-                });
-                if crosses {
+                let seg = PathSeg::Line(p);
+                if (0..4).any(|k| !geom::intersections(&seg, &rect_side(r, k)).is_empty()) || r.contains(p.p0) {
                     return Err("a box can only span a horizontal fold, and this one meets a slanted fold".into());
                 }
                 continue;
             }
+            let (a, b) = (p.p0.x.min(p.p1.x), p.p0.x.max(p.p1.x));
+            if !(a < r.x1 - EPS && b > r.x0 + EPS) {
+                continue;
+            }
             let y = f.line.p0.y;
-            if y > r.y0 + EPS && y < r.y1 - EPS && overlaps_x(f) {
-                spans.push(i);
-            } else if ((y - r.y0).abs() < MIN_EDGE || (y - r.y1).abs() < MIN_EDGE) && overlaps_x(f) {
+            if y > r.y0 + EPS && y < r.y1 - EPS {
+                if !spans.contains(&i) {
+                    spans.push(i);
+                }
+            } else if (y - r.y0).abs() < MIN_EDGE || (y - r.y1).abs() < MIN_EDGE {
                 return Err(format!(
                     "its {} edge is {:.2} mm from a fold at y = {y:.2}; keep at least {MIN_EDGE} mm away, or cross the fold",
                     if (y - r.y0).abs() < (y - r.y1).abs() { "top" } else { "bottom" },
@@ -237,6 +287,7 @@ impl Sketch {
                 ));
             }
         }
+        spans.sort_unstable();
         if spans.len() > 1 {
             let ys: Vec<String> = spans.iter().map(|&i| format!("{:.1}", self.folds[i].line.p0.y)).collect();
             return Err(format!(
@@ -245,11 +296,11 @@ impl Sketch {
                 ys.join(", ")
             ));
         }
-        let cuts = (0..4).map(|k| rect_side(r, k)).collect::<Vec<_>>();
         let Some(&driving) = spans.first() else {
             // A hole in whatever plane holds it.
             let parent = self.innermost_container(r);
-            self.features.push(Feature {
+            let depth = parent.map_or(0, |p| self.features[p].depth);
+            self.push_feature(Feature {
                 index,
                 kind: Kind::Box,
                 outline,
@@ -258,8 +309,8 @@ impl Sketch {
                 parent,
                 driving: None,
                 folds: vec![],
-                cuts,
-                depth: parent.map_or(0, |p| self.features[p].depth),
+                cuts: (0..4).map(|k| rect_side(r, k)).collect(),
+                depth,
             });
             return Ok(());
         };
@@ -279,13 +330,12 @@ impl Sketch {
         let depth = parent.map_or(0, |p| self.features[p].depth) + 1;
         let t0 = d.t_of_x(r.x0);
         let t1 = d.t_of_x(r.x1);
-        self.folds[driving].occlude(t0.min(t1), t0.max(t1));
+        self.occlude(driving, t0.min(t1), t0.max(t1));
         let mut folds = vec![];
         for (y, role, s) in [(r.y0, FoldRole::Top, sense), (ym, FoldRole::Middle, sense.opposite()), (r.y1, FoldRole::Bottom, sense)] {
-            folds.push(self.folds.len());
-            self.folds.push(FoldLine::new(Line::new((r.x0, y), (r.x1, y)), s, Some(index), role));
+            folds.push(self.add_fold(FoldLine::new(Line::new((r.x0, y), (r.x1, y)), s, Some(index), role)));
         }
-        self.features.push(Feature {
+        self.push_feature(Feature {
             index,
             kind: Kind::Box,
             outline,
@@ -300,27 +350,58 @@ impl Sketch {
         Ok(())
     }
 
+    fn push_feature(&mut self, f: Feature) {
+        for (k, seg) in f.outline.segments().enumerate() {
+            self.index.outlines.insert(boxed(seg.bounding_box(), EPS, (f.index, k)));
+        }
+        self.index.features.insert(boxed(f.bbox, 0.0, f.index));
+        if f.hole {
+            self.index.holes.insert(boxed(f.bbox, 0.0, f.index));
+        }
+        self.features.push(f);
+    }
+
+    fn add_fold(&mut self, f: FoldLine) -> usize {
+        let i = self.folds.len();
+        self.folds.push(f);
+        for iv in self.folds[i].visible.clone() {
+            self.index.pieces.insert(Index::piece_entry(&self.folds, i, iv));
+        }
+        i
+    }
+
+    fn occlude(&mut self, fold: usize, t0: f64, t1: f64) {
+        let (gone, new) = self.folds[fold].occlude(t0, t1);
+        for iv in gone {
+            self.index.pieces.remove(&Index::piece_entry(&self.folds, fold, iv));
+        }
+        for iv in new {
+            self.index.pieces.insert(Index::piece_entry(&self.folds, fold, iv));
+        }
+    }
+
     /// Until overlapping features land: a new outline may not cross or touch another, cover an
     /// earlier feature, or sit inside a hole.
     fn check_overlaps(&self, outline: &BezPath, r: Rect) -> Result<(), String> {
-        let segs: Vec<PathSeg> = outline.segments().collect();
-        for f in &self.features {
-            let grown = f.bbox.inflate(EPS, EPS);
-            if grown.intersect(r).is_zero_area() && !(grown.x0 <= r.x1 && r.x0 <= grown.x1 && grown.y0 <= r.y1 && r.y0 <= grown.y1) {
-                continue;
+        for t in outline.segments() {
+            for e in self.index.outlines.locate_in_envelope_intersecting(envelope(t.bounding_box(), EPS)) {
+                let (fi, k) = e.data;
+                let Some(s) = self.features[fi].outline.segments().nth(k) else { continue };
+                if !geom::intersections(&s, &t).is_empty() {
+                    return Err(format!(
+                        "its outline meets feature {fi}'s outline; overlapping features are not supported yet, \
+                         so draw it beside or inside the other"
+                    ));
+                }
             }
-            let meets = f.outline.segments().any(|s| segs.iter().any(|t| !geom::intersections(&s, t).is_empty()));
-            if meets {
-                return Err(format!(
-                    "its outline meets feature {}'s outline; overlapping features are not supported yet, \
-                     so draw it beside or inside the other",
-                    f.index
-                ));
-            }
-            if r.contains(f.outline.segments().next().map_or(Point::ZERO, |s| s.start())) {
-                return Err(format!("it would cover feature {}, drawn earlier", f.index));
-            }
-            if f.hole && f.outline.winding(r.center()) != 0 {
+        }
+        if let Some(e) = self.index.features.locate_in_envelope(envelope(r, EPS)).next() {
+            return Err(format!("it would cover feature {}, drawn earlier", e.data));
+        }
+        let c = r.center();
+        for e in self.index.holes.locate_all_at_point([c.x, c.y]) {
+            let f = &self.features[e.data];
+            if f.outline.winding(c) != 0 {
                 return Err(format!("it lies inside hole {}, where the paper has been cut away", f.index));
             }
         }
@@ -329,9 +410,12 @@ impl Sketch {
 
     /// The innermost non-hole feature whose outline holds `r` (`None`: the master card).
     fn innermost_container(&self, r: Rect) -> Option<usize> {
-        self.features
-            .iter()
-            .filter(|f| !f.hole && f.outline.winding(r.center()) != 0)
+        let c = r.center();
+        self.index
+            .features
+            .locate_all_at_point([c.x, c.y])
+            .map(|e| &self.features[e.data])
+            .filter(|f| !f.hole && f.outline.winding(c) != 0)
             .min_by(|a, b| a.bbox.area().total_cmp(&b.bbox.area()))
             .map(|f| f.index)
     }

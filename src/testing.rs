@@ -1,0 +1,31 @@
+//! Design generators shared by the tests and the benchmarks.
+
+use crate::design::{Design, FeatureSpec};
+
+/// `n` boxes side by side across the master fold, each 3 mm wide with 2 mm gaps, alternating
+/// between two asymmetric shapes.
+pub fn side_by_side(n: usize) -> Design {
+    let width = 10.0 + 5.0 * n as f64;
+    let mut d = Design::new(width, 210.0);
+    for i in 0..n {
+        let x = 6.0 + 5.0 * i as f64;
+        let (top, bottom) = if i % 2 == 0 { (80.0, 125.0) } else { (90.0, 140.0) };
+        d.features.push(FeatureSpec::Box { from: [x, top], to: [x + 3.0, bottom] });
+    }
+    d
+}
+
+/// `n` boxes nested inside each other, each spanning its parent's middle fold. Every box is
+/// symmetric about its driving fold, so all middle folds lie on the master fold's line and the
+/// nesting can go as deep as the card allows.
+pub fn nested(n: usize) -> Design {
+    let (w, h) = (20.0 + 4.0 * n as f64, 20.0 + 3.0 * n as f64);
+    let mut d = Design::new(w, h);
+    let (cx, cy) = (w / 2.0, h / 2.0);
+    for k in 0..n {
+        let half_w = w / 2.0 - 5.0 - 2.0 * k as f64;
+        let half_h = h / 2.0 - 5.0 - 1.5 * k as f64;
+        d.features.push(FeatureSpec::Box { from: [cx - half_w, cy - half_h], to: [cx + half_w, cy + half_h] });
+    }
+    d
+}
