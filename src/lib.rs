@@ -19,6 +19,9 @@ pub mod model;
 pub mod sketch;
 pub mod testing;
 
+#[cfg(test)]
+mod proptests;
+
 pub use design::{Design, DesignError, FeatureSpec};
 pub use model::Model;
 pub use sketch::Refusal;

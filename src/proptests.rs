@@ -1,0 +1,71 @@
+//! Property tests: random sequences of features never panic, and every accepted design passes
+//! the invariant check at every checked angle.
+
+use crate::check;
+use crate::design::{Design, FeatureSpec};
+use crate::model::{CHECK_ANGLES, Model};
+use proptest::prelude::*;
+
+fn corner() -> impl Strategy<Value = [f64; 2]> {
+    // A little past the sheet on every side, so refusals get exercised too.
+    (-10.0f64..160.0, -10.0f64..220.0).prop_map(|(x, y)| [x, y])
+}
+
+fn boxes() -> impl Strategy<Value = Vec<([f64; 2], [f64; 2])>> {
+    prop::collection::vec((corner(), corner()), 1..12)
+}
+
+/// Add features one by one as a user would: a refused one leaves the design unchanged.
+fn build(specs: impl IntoIterator<Item = FeatureSpec>) -> (Design, Model) {
+    let mut d = Design::new(148.0, 210.0);
+    let mut m = Model::solve(&d).expect("an empty card folds");
+    for spec in specs {
+        d.features.push(spec);
+        match Model::solve(&d) {
+            Ok(next) => m = next,
+            Err(e) => {
+                assert_eq!(e.feature, d.features.len() - 1, "a refusal names the new feature: {e}");
+                d.features.pop();
+            }
+        }
+    }
+    (d, m)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_boxes_never_panic_and_accepted_designs_fold(list in boxes()) {
+        let (d, m) = build(list.into_iter().map(|(from, to)| FeatureSpec::Box { from, to }));
+        prop_assert_eq!(m.features().len(), d.features.len());
+        for theta in CHECK_ANGLES {
+            let v = check::invariants(&m, theta);
+            prop_assert!(v.is_empty(), "{} features at {}°: {:?}\n{}", d.features.len(), theta, v, d.to_json());
+        }
+    }
+
+    #[test]
+    fn nested_random_boxes_fold(insets in prop::collection::vec((1.2f64..8.0, 1.2f64..8.0, 1.2f64..8.0, 1.2f64..8.0), 1..6)) {
+        // Boxes inside boxes, each spanning its parent's middle fold when it can.
+        let mut specs = vec![];
+        let (mut x0, mut x1, mut y0, mut y1) = (10.0, 138.0, 30.0, 180.0);
+        let mut yd = 105.0;
+        for (l, r, t, b) in insets {
+            let ym = y0 + (y1 - yd);
+            let (nx0, nx1) = (x0 + l, x1 - r);
+            let (ny0, ny1) = (y0 + t, y1 - b);
+            if nx1 - nx0 < 2.0 || ny0 >= ym || ny1 <= ym {
+                break;
+            }
+            specs.push(FeatureSpec::Box { from: [nx0, ny0], to: [nx1, ny1] });
+            (x0, x1, y0, y1, yd) = (nx0, nx1, ny0, ny1, ym);
+        }
+        let first = FeatureSpec::Box { from: [10.0, 30.0], to: [138.0, 180.0] };
+        let (_, m) = build(std::iter::once(first).chain(specs));
+        for theta in CHECK_ANGLES {
+            let v = check::invariants(&m, theta);
+            prop_assert!(v.is_empty(), "at {}°: {:?}", theta, v);
+        }
+    }
+}

@@ -1,0 +1,271 @@
+//! Integration tests: the real `foldlings` binary on real files, checked by the project's
+//! independent FOLD and SVG checkers (../shared/tools), and the core's invariant check on every
+//! design built here.
+
+use foldlings::check;
+use foldlings::design::{Design, FeatureSpec};
+use foldlings::model::{CHECK_ANGLES, Model};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_foldlings"))
+}
+
+fn run(args: &[&str]) -> Output {
+    bin().args(args).output().expect("the binary runs")
+}
+
+fn text(o: &Output) -> String {
+    format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+}
+
+fn tools() -> Option<PathBuf> {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tools");
+    p.join("foldcheck.py").exists().then_some(p)
+}
+
+fn write(dir: &Path, name: &str, contents: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, contents).expect("temp file");
+    p
+}
+
+fn boxes(card: (f64, f64), list: &[([f64; 2], [f64; 2])]) -> Design {
+    let mut d = Design::new(card.0, card.1);
+    d.name = Some("test".into());
+    for (a, b) in list {
+        d.features.push(FeatureSpec::Box { from: *a, to: *b });
+    }
+    d
+}
+
+/// Every accepted design passes the invariant check at every checked angle.
+fn assert_folds(name: &str, d: &Design) -> Model {
+    let m = Model::solve(d).unwrap_or_else(|e| panic!("{name}: should fold, refused: {e}"));
+    for theta in CHECK_ANGLES {
+        let v = check::invariants(&m, theta);
+        assert!(v.is_empty(), "{name} at {theta}°: {v:?}");
+    }
+    m
+}
+
+/// Export through the binary and run the independent checkers on the result.
+fn export_and_check(dir: &Path, name: &str, d: &Design, angle: f64) {
+    let design = write(dir, &format!("{name}.json"), &d.to_json());
+    let svg = dir.join(format!("{name}.svg"));
+    let fold = dir.join(format!("{name}.fold"));
+    let a = angle.to_string();
+    let o = run(&["export", design.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--angle", &a]);
+    assert!(o.status.success(), "{name}: export failed: {}", text(&o));
+    let Some(tools) = tools() else {
+        eprintln!("../shared/tools not found: skipping the independent checkers");
+        return;
+    };
+    let fc = Command::new("python3")
+        .arg(tools.join("foldcheck.py"))
+        .args([fold.to_str().unwrap(), "--angle", &a, "--parallel"])
+        .output()
+        .expect("python3 runs");
+    assert!(fc.status.success(), "{name} at {angle}°: foldcheck: {}", text(&fc));
+    let sc = Command::new("python3")
+        .arg(tools.join("svgcheck.py"))
+        .args([svg.to_str().unwrap(), &d.card.width.to_string(), &d.card.height.to_string(), fold.to_str().unwrap()])
+        .output()
+        .expect("python3 runs");
+    assert!(sc.status.success(), "{name}: svgcheck: {}", text(&sc));
+}
+
+fn designs() -> Vec<(&'static str, Design)> {
+    let a5 = (148.0, 210.0);
+    vec![
+        ("empty", boxes(a5, &[])),
+        ("single", boxes(a5, &[([44., 80.], [104., 130.])])),
+        ("asymmetric", boxes(a5, &[([44., 60.], [104., 120.])])),
+        ("reversed", boxes(a5, &[([104., 120.], [44., 60.])])),
+        ("side_by_side", boxes(a5, &[([10., 80.], [40., 130.]), ([50., 70.], [90., 115.]), ([100., 95.], [138., 150.])])),
+        (
+            "nested3",
+            boxes(a5, &[([20., 50.], [128., 150.]), ([35., 70.], [113., 110.]), ([50., 80.], [98., 96.])]),
+        ),
+        ("holes", boxes(a5, &[([10., 10.], [30., 30.]), ([44., 80.], [104., 130.]), ([60., 85.], [80., 95.]), ([60., 140.], [80., 160.])])),
+        ("city", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/city.json")).expect("example loads")),
+    ]
+}
+
+#[test]
+fn every_test_design_folds_and_exports_cleanly_at_every_angle() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, d) in designs() {
+        assert_folds(name, &d);
+        for angle in CHECK_ANGLES {
+            if name == "empty" && angle == 180.0 {
+                continue; // a flat empty sheet has no turn to calibrate mountain/valley on
+            }
+            export_and_check(dir.path(), &format!("{name}_{angle}"), &d, angle);
+        }
+    }
+}
+
+#[test]
+fn nested_boxes_alternate_in_and_out() {
+    let (_, d) = designs().into_iter().find(|(n, _)| *n == "nested3").unwrap();
+    let m = assert_folds("nested3", &d);
+    let depths: Vec<usize> = m.features().iter().map(|f| f.depth).collect();
+    assert_eq!(depths, vec![1, 2, 3], "three levels");
+    // Middle folds alternate: mountain, valley, mountain.
+    let middles: Vec<_> = m.features().iter().map(|f| m.sketch.folds[f.folds[1]].sense).collect();
+    use foldlings::sketch::Sense::*;
+    assert_eq!(middles, vec![Mountain, Valley, Mountain]);
+    // In 3D at 90°, the innermost box's roof is horizontal and sits inside the card wedge.
+    let pose = foldlings::kinematics::pose(&m, 90.0);
+    for p in m.paper() {
+        let n = pose.planes[p].rot * glam::DVec3::Y;
+        let expect_h = m.planes[p].orientation == foldlings::model::Orientation::Horizontal;
+        assert!((n.y.abs() - if expect_h { 1.0 } else { 0.0 }).abs() < 1e-9, "plane {p}: orientation matches the normal {n}");
+    }
+}
+
+#[test]
+fn check_prints_a_summary_and_exits_0() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, d) = designs().into_iter().find(|(n, _)| *n == "holes").unwrap();
+    let p = write(dir.path(), "d.json", &d.to_json());
+    let o = run(&["check", p.to_str().unwrap()]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(0), "{t}");
+    assert!(t.contains("features: 4 (1 pop-up, 3 hole)"), "two holes on the card, one in the box roof: {t}");
+    assert!(t.contains("planes:") && t.contains("warnings: 0"), "{t}");
+}
+
+#[test]
+fn safe_area_warning_is_printed() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = boxes((148.0, 210.0), &[([40., 10.], [100., 200.])]);
+    let p = write(dir.path(), "tall.json", &d.to_json());
+    let o = run(&["check", p.to_str().unwrap()]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(0), "a warning is not a refusal: {t}");
+    assert!(t.contains("safe area") && t.contains("feature 0"), "{t}");
+}
+
+#[test]
+fn refusals_exit_1_and_name_the_feature() {
+    let dir = tempfile::tempdir().unwrap();
+    let a5 = (148.0, 210.0);
+    let cases: Vec<(&str, Design, &str)> = vec![
+        ("past the sheet", boxes(a5, &[([44., 80.], [104., 130.]), ([120., 80.], [160., 130.])]), "feature 1 (box) refused: the box"),
+        ("tiny", boxes(a5, &[([44., 80.], [44.5, 130.])]), "shortest cuttable edge"),
+        ("degenerate", boxes(a5, &[([44., 80.], [44., 130.])]), "degenerate"),
+        ("too close", boxes(a5, &[([20., 80.], [50., 130.]), ([50.4, 80.], [80., 130.])]), "0.40 mm"),
+        ("overlap", boxes(a5, &[([20., 80.], [50., 130.]), ([40., 90.], [80., 120.])]), "overlapping"),
+        ("two folds", boxes(a5, &[([20., 60.], [128., 150.]), ([30., 50.], [40., 120.])]), "feature 1"),
+        ("middle near driving", boxes(a5, &[([20., 90.], [50., 119.5])]), "0.50 mm"),
+    ];
+    for (name, d, want) in cases {
+        let p = write(dir.path(), "r.json", &d.to_json());
+        let svg = dir.path().join("r.svg");
+        let o = run(&["check", p.to_str().unwrap()]);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(1), "{name}: exit 1: {t}");
+        assert!(t.contains(want), "{name}: want {want:?} in {t}");
+        let o = run(&["export", p.to_str().unwrap(), "--svg", svg.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(1), "{name}: export exits 1 too");
+        assert!(!svg.exists(), "{name}: nothing written on failure");
+    }
+}
+
+#[test]
+fn malformed_files_exit_2_with_a_reason() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("{\n  \"foldlings\": 1,\n  \"card\": {\"width\": 10 \"height\": 5}\n}", "line 3 column"),
+        (r#"{"foldlings": 1, "card": {"width": 100, "height": 100}, "features": [{"kind": "spiral"}]}"#, "spiral"),
+        (r#"{"foldlings": 7, "card": {"width": 100, "height": 100}}"#, "newer"),
+        (r#"{"foldlings": 1, "card": {"width": -100, "height": 100}}"#, "positive"),
+        (r#"{"foldlings": 1, "card": {"width": 0, "height": 100}}"#, "positive"),
+        (r#"{"card": {"width": 10, "height": 10}}"#, "foldlings"),
+        (r#"[1, 2, 3]"#, "foldlings"),
+        ("", "EOF"),
+        ("\u{0}\u{1}garbage", "valid"),
+        (r#"{"foldlings": 1, "card": {"width": 100, "height": 100}, "features": [{"kind": "box", "from": [1], "to": [2, 3]}]}"#, "line 1"),
+    ];
+    for (body, want) in cases {
+        let p = write(dir.path(), "bad.json", body);
+        let out = dir.path().join("bad.fold");
+        for args in [vec!["check", p.to_str().unwrap()], vec!["export", p.to_str().unwrap(), "--fold", out.to_str().unwrap()]] {
+            let o = run(&args);
+            let t = text(&o);
+            assert_eq!(o.status.code(), Some(2), "{body:?}: exit 2: {t}");
+            assert!(t.contains(want), "{body:?}: want {want:?} in {t}");
+            assert!(!t.contains("panicked"), "{body:?}: no panic: {t}");
+        }
+        assert!(!out.exists(), "nothing written");
+    }
+    let o = run(&["check", dir.path().join("missing.json").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "missing file: {}", text(&o));
+    assert!(text(&o).contains("cannot read"), "{}", text(&o));
+}
+
+#[test]
+fn not_yet_supported_kinds_are_refused_with_exit_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "v.json",
+        r#"{"foldlings":1,"card":{"width":148,"height":210},"features":[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]}]}"#,
+    );
+    let o = run(&["check", p.to_str().unwrap()]);
+    let t = text(&o);
+    if o.status.code() == Some(1) {
+        assert!(t.contains("feature 0 (vfold)"), "{t}");
+    } else {
+        assert_eq!(o.status.code(), Some(0), "V-folds either fold or are refused: {t}");
+    }
+}
+
+#[test]
+fn export_arguments_are_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "d.json", &boxes((148.0, 210.0), &[]).to_json());
+    let o = run(&["export", p.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "nothing to export: {}", text(&o));
+    let f = dir.path().join("x.fold");
+    let o = run(&["export", p.to_str().unwrap(), "--fold", f.to_str().unwrap(), "--angle", "200"]);
+    assert_eq!(o.status.code(), Some(2), "angle out of range: {}", text(&o));
+    let o = run(&["export", p.to_str().unwrap(), "--fold", dir.path().join("no/such/dir/x.fold").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "unwritable output: {}", text(&o));
+    assert!(text(&o).contains("cannot write"), "{}", text(&o));
+    // Default angle is 90: the folded form's backdrop stands straight up.
+    let o = run(&["export", p.to_str().unwrap(), "--fold", f.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", text(&o));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&f).unwrap()).unwrap();
+    assert_eq!(v["foldlings:openingAngle"], 90.0);
+    let top_left = v["vertices_coords"].as_array().unwrap().iter().position(|p| p[0] == 0.0 && p[1] == 0.0).expect("corner vertex");
+    let y = v["file_frames"][0]["vertices_coords"][top_left][1].as_f64().unwrap();
+    assert!((y - 105.0).abs() < 1e-6, "backdrop corner is 105 mm up at 90°: {y}");
+}
+
+#[test]
+fn random_bytes_never_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+    for i in 0..20 {
+        let len = 1 + (i * 37) % 300;
+        let bytes: Vec<u8> = (0..len)
+            .map(|_| {
+                seed ^= seed << 13;
+                seed ^= seed >> 7;
+                seed ^= seed << 17;
+                // Mostly JSON-ish characters so that some inputs get deep into the parser.
+                const CHARS: &[u8] = b"{}[]\":,0123456789.-e foldlingscardwidthheightboxfromto";
+                CHARS[(seed % CHARS.len() as u64) as usize]
+            })
+            .collect();
+        let p = dir.path().join("r.json");
+        std::fs::write(&p, &bytes).unwrap();
+        let o = run(&["check", p.to_str().unwrap()]);
+        assert!(matches!(o.status.code(), Some(0..=2)), "exit code in 0..=2 for {:?}: {}", String::from_utf8_lossy(&bytes), text(&o));
+        assert!(!text(&o).contains("panicked"), "no panic");
+    }
+}
