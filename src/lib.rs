@@ -18,6 +18,7 @@ pub mod kinematics;
 pub mod model;
 pub mod sketch;
 pub mod testing;
+pub mod vfold;
 
 #[cfg(test)]
 mod proptests;

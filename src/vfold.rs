@@ -1,0 +1,910 @@
+//! V-folds (Glassner's single slit): the geometry on the sheet and the fold angles.
+//!
+//! The designer draws a cut that crosses a straight *driving* fold `D` once, at `q`, and picks a
+//! point `p` (the apex) on `D`. Three diagonal folds fan out of `p`:
+//!
+//! * `A`, from `p` to the cut's **start** (the first point of the cut path), on one side of `D`;
+//! * `B`, from `p` to the cut's **end**, on the other side of `D`;
+//! * the middle fold `M`, between `A` and `B`, from `p` until it meets the cut.
+//!
+//! The V-fold region is bounded by `A`, `B` and the cut. `M` splits it into two planes:
+//! [`VPlane::AM`] (between `A` and `M`) and [`VPlane::MB`] (between `M` and `B`). The part of `D`
+//! strictly between `p` and `q` lies inside the region and is no longer a fold
+//! ([`VFoldGeom::occluded`]); the rest of `D` still folds.
+//!
+//! # The angle rule, and which ray of `D` it is measured from
+//!
+//! `φ` is the angle between `A` and the ray of `D` that starts at `p` and points **toward the
+//! slit** (toward `q`); `θ_b` is the angle between `B` and the same ray. `M` makes angle `θ_b`
+//! with `A` and `φ` with `B`, inside the sector from `A` to `B` that holds `q` (whose opening is
+//! `φ + θ_b`). So `M` leaves `p` at angle `φ − θ_b` from the ray toward `q`, on `A`'s side when
+//! `φ > θ_b` and on `B`'s side when `φ < θ_b` (along `D` when they are equal).
+//!
+//! Why this ray: the vertex `p` has four folds, in order `D_out` (the ray of `D` away from the
+//! slit, which still folds), `A`, `M`, `B`, with sector angles `180° − φ`, `θ_b`, `φ`,
+//! `180° − θ_b`. Opposite sectors add up to 180° (Kawasaki), so the vertex folds flat, with one
+//! degree of freedom (the card's opening). Measured from the other ray (away from the slit) the
+//! same folds would give angles `180° − φ` and `180° − θ_b`, whose sum is above 180° for every
+//! V-fold whose diagonals open by less than 180°, so the rule would never hold. `φ + θ_b < 180°`
+//! makes the two sectors next to `M` the smallest ones, which makes `M` the odd fold out (the one
+//! of opposite sense, below); at 180° the turn formula's denominator `cos((φ+θ_b)/2)` vanishes
+//! and `A`, `B` would snap shut as soon as the card moves.
+//!
+//! # Senses
+//!
+//! `A` and `B` take the driving fold's sense, `M` the opposite one (like a box's top, bottom and
+//! middle folds): a V-fold on a valley pops out toward the viewer, inside the card. By Maekawa a
+//! degree-4 vertex has three folds of one sense and one of the other; the opposite pair `A`, `B`
+//! turns by the same amount with the same sense, the opposite pair `D_out`, `M` by the same
+//! amount with opposite senses. The tests close the kinematic loop with these senses and show
+//! that flipped senses do not close it. On a mountain driving fold every sense flips (the loop
+//! closes too; the wedge check is only made for the master card's valley).
+//!
+//! In 3D the notes' closed form for `M` has two roots; for every tested V-fold and opening
+//! exactly one lies strictly inside the open card wedge, and it is the one the forward
+//! kinematics gives (test `middle_fold_matches_the_closed_form`).
+//!
+//! # Fold angles
+//!
+//! At card opening `θ` (180° flat, 90° standard, 0° closed) the driving fold turns by
+//! `ρ_D = 180° − θ`, `M` by `ρ_M = ρ_D`, and `A`, `B` by
+//! `tan(ρ_A/2) = tan(ρ_B/2) = tan(ρ_D/2)·cos((φ−θ_b)/2)/cos((φ+θ_b)/2)` (computed with `atan2`
+//! so that the closed card gives 180° exactly). The notes' formula is confirmed by the
+//! forward-kinematics tests below to 1e-9 mm; no correction was needed.
+//!
+//! # Plane tree
+//!
+//! [`VFoldGeom::plane_tree`] hangs `AM` from the driving-fold side its `A` diagonal lies on
+//! (through `A`), and `MB` from `AM` (through `M`). The fold `B` ([`VFoldGeom::closing_hinge`])
+//! closes the loop onto the other driving-fold side; it is not a tree edge. [`Side::A`] /
+//! [`Side::B`] name the two sides of `D` (the sides holding the cut's start and end);
+//! [`VFoldGeom::side_sign`] / [`VFoldGeom::side_of`] translate them to sheet geometry.
+
+use crate::geom::{self, EPS};
+use crate::sketch::Sense;
+use kurbo::{BezPath, Line, ParamCurve, ParamCurveNearest, PathSeg, Point, Shape, Vec2};
+use std::f64::consts::PI;
+
+/// A side of the driving fold: the one holding the cut's start (`A`) or its end (`B`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Side {
+    A,
+    B,
+}
+
+impl Side {
+    pub fn other(self) -> Side {
+        match self {
+            Side::A => Side::B,
+            Side::B => Side::A,
+        }
+    }
+}
+
+/// One of the two planes of a V-fold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum VPlane {
+    /// Between the diagonal `A` and the middle fold `M` ("P1").
+    AM,
+    /// Between the middle fold `M` and the diagonal `B` ("P2").
+    MB,
+}
+
+/// One of the three diagonal folds of a V-fold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Diagonal {
+    A,
+    B,
+    M,
+}
+
+/// What a V-fold plane hangs from in the plane tree.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parent {
+    /// The plane of the driving fold's parent feature on that side of `D`.
+    Driving(Side),
+    /// The other V-fold plane.
+    Plane(VPlane),
+}
+
+/// A fold joining a V-fold plane (`child`) to its parent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hinge {
+    pub child: VPlane,
+    pub parent: Parent,
+    pub diagonal: Diagonal,
+    pub line: Line,
+    pub sense: Sense,
+}
+
+/// How far one diagonal turns at an opening angle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FoldTurn {
+    pub diagonal: Diagonal,
+    pub line: Line,
+    pub sense: Sense,
+    /// Positive magnitude, degrees.
+    pub turn_deg: f64,
+}
+
+impl FoldTurn {
+    /// Signed fold angle in FOLD's convention (degrees, + valley, − mountain).
+    pub fn signed_deg(&self) -> f64 {
+        self.sense.sign() * self.turn_deg
+    }
+}
+
+/// A solved V-fold, in sheet coordinates (mm, origin top-left, y down).
+#[derive(Clone, Debug)]
+pub struct VFoldGeom {
+    /// Apex on the driving fold.
+    pub p: Point,
+    /// Where the cut crosses the driving fold.
+    pub q: Point,
+    /// The cut's start (on side A) and end (on side B).
+    pub a_end: Point,
+    pub b_end: Point,
+    /// The diagonal folds, each from `p`. `m` ends where it meets the cut.
+    pub a: Line,
+    pub b: Line,
+    pub m: Line,
+    /// Angles (radians) of `A` and `B` from the ray of `D` from `p` toward `q`.
+    pub phi: f64,
+    pub theta_b: f64,
+    /// The side of `D` the middle fold lies on (`A` when `φ ≥ θ_b`).
+    pub m_side: Side,
+    /// Senses of `A`, `B`, `M`.
+    pub senses: (Sense, Sense, Sense),
+    /// The driving fold and its sense, as given.
+    pub driving: Line,
+    pub driving_sense: Sense,
+    /// The cut, as given.
+    pub cut: Vec<PathSeg>,
+    /// Where `M` meets the cut: (segment index, parameter).
+    pub m_hit: (usize, f64),
+}
+
+/// Unsigned angle between two vectors, in `[0, π]`.
+fn angle_between(u: Vec2, v: Vec2) -> f64 {
+    u.cross(v).abs().atan2(u.dot(v))
+}
+
+fn rotate(v: Vec2, a: f64) -> Vec2 {
+    let (s, c) = a.sin_cos();
+    Vec2::new(v.x * c - v.y * s, v.x * s + v.y * c)
+}
+
+fn finite(p: Point) -> bool {
+    p.x.is_finite() && p.y.is_finite()
+}
+
+/// Signed distance of `pt` from the line through `driving` (positive on the side where
+/// `(D.p1 − D.p0) × (pt − D.p0) > 0`; in y-down sheet coordinates, for a fold drawn left to
+/// right, that is below it).
+fn signed_distance(driving: Line, pt: Point) -> f64 {
+    let d = driving.p1 - driving.p0;
+    d.cross(pt - driving.p0) / d.hypot()
+}
+
+/// The foot of `pt` on the driving fold. Refuses a fold shorter than [`EPS`] and a point whose
+/// foot falls beyond the fold's ends.
+pub fn project_onto_fold(driving: Line, pt: Point) -> Result<Point, String> {
+    let d = driving.p1 - driving.p0;
+    let len2 = d.hypot2();
+    if !(finite(driving.p0) && finite(driving.p1) && finite(pt)) {
+        return Err("the fold or the point has a coordinate that is not a number".into());
+    }
+    if len2 < EPS * EPS {
+        return Err("the driving fold has no length".into());
+    }
+    let t = (pt - driving.p0).dot(d) / len2;
+    let slack = EPS / len2.sqrt();
+    if t < -slack || t > 1.0 + slack {
+        return Err(format!(
+            "the V-fold's point ({:.1}, {:.1}) is beyond the end of its fold; pick a point along the fold",
+            pt.x, pt.y
+        ));
+    }
+    Ok(driving.eval(t.clamp(0.0, 1.0)))
+}
+
+/// Straight cut pieces through `points` (a polyline).
+pub fn polyline(points: &[Point]) -> Vec<PathSeg> {
+    points.windows(2).map(|w| PathSeg::Line(Line::new(w[0], w[1]))).collect()
+}
+
+/// [`solve`] for a polyline cut.
+pub fn solve_polyline(
+    driving: Line,
+    driving_sense: Sense,
+    cut: &[Point],
+    p: Point,
+    min_len: f64,
+) -> Result<VFoldGeom, String> {
+    solve(driving, driving_sense, &polyline(cut), p, min_len)
+}
+
+/// Solve a V-fold on the straight fold `driving`, with the cut `cut` (a connected path; its
+/// start is the A end, its end the B end) and the apex `p` (projected onto the fold here).
+/// `min_len` (mm) is the shortest fold or gap the card can be made with.
+pub fn solve(
+    driving: Line,
+    driving_sense: Sense,
+    cut: &[PathSeg],
+    p: Point,
+    min_len: f64,
+) -> Result<VFoldGeom, String> {
+    if !(min_len.is_finite() && min_len >= 0.0) {
+        return Err(format!("the minimum length must be a non-negative number, not {min_len}"));
+    }
+    let close = min_len.max(EPS);
+    let p = project_onto_fold(driving, p)?;
+    if cut.is_empty() {
+        return Err("the V-fold has no cut".into());
+    }
+    for (i, s) in cut.iter().enumerate() {
+        let pts: &[Point] = match s {
+            PathSeg::Line(l) => &[l.p0, l.p1],
+            PathSeg::Quad(q) => &[q.p0, q.p1, q.p2],
+            PathSeg::Cubic(c) => &[c.p0, c.p1, c.p2, c.p3],
+        };
+        if !pts.iter().all(|&p| finite(p)) {
+            return Err(format!("piece {} of the cut has a coordinate that is not a number", i + 1));
+        }
+    }
+    for (i, w) in cut.windows(2).enumerate() {
+        let gap = (w[0].end() - w[1].start()).hypot();
+        if gap > EPS {
+            return Err(format!(
+                "the cut has a gap of {gap:.3} mm between its pieces {} and {}; draw it as one stroke",
+                i + 1,
+                i + 2
+            ));
+        }
+    }
+    let a_end = cut[0].start();
+    let b_end = cut[cut.len() - 1].end();
+    let dist = |pt: Point| signed_distance(driving, pt);
+
+    // The cut must cross the whole line of the fold exactly once.
+    let mut bbox = cut[0].bounding_box();
+    for s in cut {
+        bbox = bbox.union(s.bounding_box());
+    }
+    let bbox = bbox.union_pt(p).union_pt(driving.p0).union_pt(driving.p1);
+    let far = bbox.width() + bbox.height() + 1.0;
+    let u = (driving.p1 - driving.p0).normalize();
+    let long = PathSeg::Line(Line::new(driving.p0 - u * far, driving.p1 + u * far));
+    for (i, s) in cut.iter().enumerate() {
+        if let PathSeg::Line(l) = s
+            && dist(l.p0).abs() < EPS
+            && dist(l.p1).abs() < EPS
+            && l.length() > EPS
+        {
+            return Err(format!("piece {} of the cut runs along the fold; the cut must cross it", i + 1));
+        }
+    }
+    let mut crossings: Vec<Point> = vec![];
+    for s in cut {
+        for (ts, _) in geom::intersections(s, &long) {
+            let x = s.eval(ts);
+            if !crossings.iter().any(|c| (*c - x).hypot() < 10.0 * EPS) {
+                crossings.push(x);
+            }
+        }
+    }
+    let q = match crossings.as_slice() {
+        [] => return Err("the cut does not cross the fold; a V-fold's cut must cross its fold once".into()),
+        [q] => *q,
+        more => {
+            return Err(format!(
+                "the cut crosses the fold (or its extension) {} times; a V-fold's cut must cross it exactly once",
+                more.len()
+            ));
+        }
+    };
+    let (da, db) = (dist(a_end), dist(b_end));
+    for (name, d, pt) in [("start", da, a_end), ("end", db, b_end)] {
+        if d.abs() < close {
+            return Err(format!(
+                "the cut's {name} ({:.1}, {:.1}) is {:.2} mm from the fold, too close: both ends must be at least {min_len} mm clear of it",
+                pt.x,
+                pt.y,
+                d.abs()
+            ));
+        }
+    }
+    if da.signum() == db.signum() {
+        return Err("the cut only touches the fold; it must cross from one side to the other".into());
+    }
+    let tq = (q - driving.p0).dot(driving.p1 - driving.p0) / (driving.p1 - driving.p0).hypot2();
+    if !(-EPS..=1.0 + EPS).contains(&tq) {
+        return Err("the cut crosses the line of the fold beyond the fold's end; it must cross the fold itself".into());
+    }
+
+    // The apex.
+    let pq = (q - p).hypot();
+    if pq < close {
+        return Err(format!(
+            "the V-fold's point is {pq:.2} mm from where the cut crosses the fold; move it at least {min_len} mm away"
+        ));
+    }
+    let near = cut.iter().map(|s| s.nearest(p, 1e-12).distance_sq).fold(f64::INFINITY, f64::min).sqrt();
+    if near < close {
+        return Err(format!("the V-fold's point lies on the cut ({near:.2} mm away); move it along the fold"));
+    }
+
+    // Angles from the ray toward the slit.
+    let r = (q - p) / pq;
+    let (va, vb) = (a_end - p, b_end - p);
+    let phi = angle_between(r, va);
+    let theta_b = angle_between(r, vb);
+    if phi + theta_b >= PI - 1e-9 {
+        return Err(format!(
+            "the cut's ends reach back past the V-fold's point: its diagonals open by {:.1}° + {:.1}° = {:.1}°, which must stay under 180°; move the point further from the cut along the fold",
+            phi.to_degrees(),
+            theta_b.to_degrees(),
+            (phi + theta_b).to_degrees()
+        ));
+    }
+    for (name, v) in [("A (to the cut's start)", va), ("B (to the cut's end)", vb)] {
+        if v.hypot() < close {
+            return Err(format!("diagonal fold {name} is {:.2} mm long, shorter than {min_len} mm", v.hypot()));
+        }
+    }
+    // The diagonals A and B must reach their cut ends without crossing the cut.
+    for (name, end) in [("A", a_end), ("B", b_end)] {
+        let diag = PathSeg::Line(Line::new(p, end));
+        for s in cut {
+            for (ts, _) in geom::intersections(s, &diag) {
+                if (s.eval(ts) - end).hypot() > 10.0 * EPS {
+                    return Err(format!(
+                        "diagonal fold {name} from the V-fold's point to the cut's {} crosses the cut; reshape the cut or move the point",
+                        if name == "A" { "start" } else { "end" }
+                    ));
+                }
+            }
+        }
+    }
+
+    // The middle fold: at φ − θ_b from the ray toward q, turning toward A when positive.
+    let turn_a = r.cross(va).signum();
+    let dir = rotate(r, turn_a * (phi - theta_b));
+    let ray = PathSeg::Line(Line::new(p, p + dir * far));
+    let mut best: Option<(f64, usize, f64)> = None;
+    for (i, s) in cut.iter().enumerate() {
+        for (ts, tr) in geom::intersections(s, &ray) {
+            let d = tr * far;
+            if d > EPS && best.is_none_or(|b| d < b.0) {
+                best = Some((d, i, ts));
+            }
+        }
+    }
+    let Some((m_len, mi, mt)) = best else {
+        return Err("the middle fold does not meet the cut; reshape the cut".into());
+    };
+    let m_end = cut[mi].eval(mt);
+    if m_len < close {
+        return Err(format!("the middle fold is {m_len:.2} mm long, shorter than {min_len} mm"));
+    }
+    let m_side = if phi >= theta_b { Side::A } else { Side::B };
+    Ok(VFoldGeom {
+        p,
+        q,
+        a_end,
+        b_end,
+        a: Line::new(p, a_end),
+        b: Line::new(p, b_end),
+        m: Line::new(p, m_end),
+        phi,
+        theta_b,
+        m_side,
+        senses: (driving_sense, driving_sense, driving_sense.opposite()),
+        driving,
+        driving_sense,
+        cut: cut.to_vec(),
+        m_hit: (mi, mt),
+    })
+}
+
+/// Turns of `A`, `B`, `M` in degrees (positive magnitudes) at card opening `theta_deg`
+/// (clamped to 0–180): `ρ_D = 180 − θ`, `ρ_M = ρ_D`,
+/// `tan(ρ_A/2) = tan(ρ_B/2) = tan(ρ_D/2)·cos((φ−θ_b)/2)/cos((φ+θ_b)/2)`.
+pub fn fold_turns(g: &VFoldGeom, theta_deg: f64) -> (f64, f64, f64) {
+    let rho_d = 180.0 - theta_deg.clamp(0.0, 180.0);
+    let h = (rho_d / 2.0).to_radians();
+    let rho_ab = 2.0 * (h.sin() * ((g.phi - g.theta_b) / 2.0).cos()).atan2(h.cos() * ((g.phi + g.theta_b) / 2.0).cos());
+    let rho_ab = rho_ab.to_degrees();
+    (rho_ab, rho_ab, rho_d)
+}
+
+/// The three diagonals with their lines, senses and turns at card opening `theta_deg`.
+pub fn turns_at(g: &VFoldGeom, theta_deg: f64) -> [FoldTurn; 3] {
+    let (ta, tb, tm) = fold_turns(g, theta_deg);
+    let (sa, sb, sm) = g.senses;
+    [
+        FoldTurn { diagonal: Diagonal::A, line: g.a, sense: sa, turn_deg: ta },
+        FoldTurn { diagonal: Diagonal::B, line: g.b, sense: sb, turn_deg: tb },
+        FoldTurn { diagonal: Diagonal::M, line: g.m, sense: sm, turn_deg: tm },
+    ]
+}
+
+/// The driving-fold side a V-fold plane touches through its outer diagonal (`AM` through `A`,
+/// `MB` through `B`).
+pub fn hangs_from(_g: &VFoldGeom, plane: VPlane) -> Side {
+    match plane {
+        VPlane::AM => Side::A,
+        VPlane::MB => Side::B,
+    }
+}
+
+impl VFoldGeom {
+    /// +1 when side `s` is where `(D.p1 − D.p0) × (x − D.p0) > 0` (for a fold drawn left to right
+    /// in y-down sheet coordinates: below it, i.e. the base of the master card), −1 otherwise.
+    pub fn side_sign(&self, s: Side) -> f64 {
+        let end = match s {
+            Side::A => self.a_end,
+            Side::B => self.b_end,
+        };
+        signed_distance(self.driving, end).signum()
+    }
+
+    /// The side of the driving fold a sheet point lies on (`None` within [`EPS`] of its line).
+    pub fn side_of(&self, pt: Point) -> Option<Side> {
+        let d = signed_distance(self.driving, pt);
+        if d.abs() < EPS {
+            None
+        } else if d.signum() == self.side_sign(Side::A) {
+            Some(Side::A)
+        } else {
+            Some(Side::B)
+        }
+    }
+
+    /// The V-fold plane that holds the part of `D` between `p` and `q` (the one not on `M`'s
+    /// side). When `φ = θ_b`, `M` runs along that part of `D` and this returns `MB`.
+    pub fn spans_driving(&self) -> VPlane {
+        match self.m_side {
+            Side::A => VPlane::MB,
+            Side::B => VPlane::AM,
+        }
+    }
+
+    /// The part of the driving fold inside the V-fold region, which no longer folds.
+    pub fn occluded(&self) -> Line {
+        Line::new(self.p, self.q)
+    }
+
+    /// The tree edges: `AM` from the driving side of `A` through `A`, then `MB` from `AM`
+    /// through `M`.
+    pub fn plane_tree(&self) -> [Hinge; 2] {
+        let (sa, _, sm) = self.senses;
+        [
+            Hinge {
+                child: VPlane::AM,
+                parent: Parent::Driving(Side::A),
+                diagonal: Diagonal::A,
+                line: self.a,
+                sense: sa,
+            },
+            Hinge {
+                child: VPlane::MB,
+                parent: Parent::Plane(VPlane::AM),
+                diagonal: Diagonal::M,
+                line: self.m,
+                sense: sm,
+            },
+        ]
+    }
+
+    /// The fold that closes the loop: `MB` onto the driving side of `B`, through `B`.
+    pub fn closing_hinge(&self) -> Hinge {
+        Hinge {
+            child: VPlane::MB,
+            parent: Parent::Driving(Side::B),
+            diagonal: Diagonal::B,
+            line: self.b,
+            sense: self.senses.1,
+        }
+    }
+
+    /// The closed outline of a V-fold plane on the sheet, orientation not normalised:
+    /// `AM` is p → A end → cut → M end → p, `MB` is p → M end → cut → B end → p.
+    pub fn outline(&self, plane: VPlane) -> BezPath {
+        let (mi, mt) = self.m_hit;
+        let mut pieces: Vec<PathSeg> = vec![];
+        match plane {
+            VPlane::AM => {
+                pieces.extend_from_slice(&self.cut[..mi]);
+                pieces.push(self.cut[mi].subsegment(0.0..mt));
+            }
+            VPlane::MB => {
+                pieces.push(self.cut[mi].subsegment(mt..1.0));
+                pieces.extend_from_slice(&self.cut[mi + 1..]);
+            }
+        }
+        let mut path = BezPath::new();
+        path.move_to(self.p);
+        path.line_to(pieces[0].start());
+        for s in pieces.iter().filter(|s| (s.end() - s.start()).hypot() > EPS || !matches!(s, PathSeg::Line(_))) {
+            match s {
+                PathSeg::Line(l) => path.line_to(l.p1),
+                PathSeg::Quad(q) => path.quad_to(q.p1, q.p2),
+                PathSeg::Cubic(c) => path.curve_to(c.p1, c.p2, c.p3),
+            }
+        }
+        path.close_path();
+        path
+    }
+
+    /// A point well inside a V-fold plane (for the plane tree's `interior`).
+    pub fn interior(&self, plane: VPlane) -> Point {
+        let mut ring = vec![];
+        kurbo::flatten(self.outline(plane), geom::FLATTEN_TOL, |el| match el {
+            kurbo::PathEl::MoveTo(p) | kurbo::PathEl::LineTo(p) => ring.push(p),
+            _ => {}
+        });
+        geom::interior_point(&[ring]).unwrap_or_else(|| {
+            let far = if plane == VPlane::AM { self.a_end } else { self.b_end };
+            let m = self.m.p1;
+            Point::new((self.p.x + far.x + m.x) / 3.0, (self.p.y + far.y + m.y) / 3.0)
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::{Rigid, joint};
+    use glam::DVec3;
+    use kurbo::CubicBez;
+
+    const HH: f64 = 105.0;
+    const THETAS: [f64; 6] = [1.0, 30.0, 45.0, 90.0, 135.0, 179.0];
+
+    fn master() -> Line {
+        Line::new((0.0, 105.0), (148.0, 105.0))
+    }
+
+    fn lift(p: Point) -> DVec3 {
+        DVec3::new(p.x, 0.0, p.y - HH)
+    }
+
+    fn pt(x: f64, y: f64) -> Point {
+        Point::new(x, y)
+    }
+
+    fn deg(a: f64) -> f64 {
+        a.to_degrees()
+    }
+
+    /// The asymmetric V-folds on the master card used by the kinematic checks:
+    /// (cut, apex), with A on the backdrop or on the base, M on either side, p left or right.
+    fn master_cases() -> Vec<(Vec<PathSeg>, Point)> {
+        let cubic = PathSeg::Cubic(CubicBez::new((70., 45.), (95., 80.), (60., 130.), (85., 160.)));
+        vec![
+            (polyline(&[pt(74., 65.), pt(74., 175.)]), pt(34., 105.)), // φ 45°, θ_b 60.3°: M on B (base)
+            (polyline(&[pt(90., 150.), pt(70., 40.)]), pt(30., 105.)), // A on the base
+            (polyline(&[pt(40., 60.), pt(60., 160.)]), pt(120., 105.)), // apex right of the slit
+            (polyline(&[pt(80., 70.), pt(95., 100.), pt(88., 120.), pt(100., 150.)]), pt(20., 105.)),
+            (polyline(&[pt(70., 40.), pt(70., 130.)]), pt(40., 105.)), // φ 65.2°, θ_b 39.8°: M on A (backdrop)
+            (vec![cubic], pt(20., 105.)),                              // a curved cut
+        ]
+    }
+
+    /// Independent forward kinematics of a V-fold on a fold `D` whose `root` side stays put
+    /// (the base of the master card) and whose other side turns about `D` by `180 − θ`.
+    struct Fk {
+        side_a: Rigid,
+        side_b: Rigid,
+        p1: Rigid,
+        p2: Rigid,
+        /// `P2` placed from the B side through `B` instead of through `A` and `M`.
+        p2_via_b: Rigid,
+    }
+
+    fn fk(g: &VFoldGeom, theta: f64, senses: (Sense, Sense, Sense), root: Point) -> Fk {
+        let d = g.driving;
+        let root_sign = signed_distance(d, root).signum();
+        let moving = |end: Point| {
+            if signed_distance(d, end).signum() == root_sign {
+                Rigid::IDENTITY
+            } else {
+                joint(d, end, g.driving_sense, 180.0 - theta, HH)
+            }
+        };
+        let (side_a, side_b) = (moving(g.a_end), moving(g.b_end));
+        let (ra, rb, rm) = fold_turns(g, theta);
+        // Points on the right side of each fold: triangle centroids.
+        let c = |u: Point, v: Point, w: Point| pt((u.x + v.x + w.x) / 3.0, (u.y + v.y + w.y) / 3.0);
+        let in_p1 = c(g.p, g.a_end, g.m.p1);
+        let in_p2 = c(g.p, g.m.p1, g.b_end);
+        let p1 = side_a.then(&joint(g.a, in_p1, senses.0, ra, HH));
+        let p2 = p1.then(&joint(g.m, in_p2, senses.2, rm, HH));
+        let p2_via_b = side_b.then(&joint(g.b, in_p2, senses.1, rb, HH));
+        Fk { side_a, side_b, p1, p2, p2_via_b }
+    }
+
+    /// Sheet vertices of a V-fold plane: its fold ends and the flattened cut between them.
+    fn vertices(g: &VFoldGeom, plane: VPlane) -> Vec<Point> {
+        let mut ring = vec![];
+        kurbo::flatten(g.outline(plane), 0.01, |el| match el {
+            kurbo::PathEl::MoveTo(p) | kurbo::PathEl::LineTo(p) => ring.push(p),
+            _ => {}
+        });
+        ring
+    }
+
+    #[test]
+    fn symmetric_slit_by_hand() {
+        let g = solve_polyline(master(), Sense::Valley, &[pt(74., 65.), pt(74., 145.)], pt(34., 105.), 1.0).unwrap();
+        assert!((g.q - pt(74., 105.)).hypot() < 1e-9, "crossing {:?}", g.q);
+        assert!((deg(g.phi) - 45.0).abs() < 1e-9 && (deg(g.theta_b) - 45.0).abs() < 1e-9, "45° each");
+        assert!((g.m.p1 - pt(74., 105.)).hypot() < 1e-9, "M runs along D to q: {:?}", g.m);
+        assert_eq!(g.senses, (Sense::Valley, Sense::Valley, Sense::Mountain));
+        // tan(ρ_A/2) = tan 45°/cos 45° = √2 at the standard opening: the tetrahedral 109.47°.
+        let (ra, rb, rm) = fold_turns(&g, 90.0);
+        let want = 2.0 * 2f64.sqrt().atan().to_degrees();
+        assert!((ra - want).abs() < 1e-9 && (rb - want).abs() < 1e-9, "ρ_A {ra} ρ_B {rb} vs {want}");
+        assert!((rm - 90.0).abs() < 1e-12, "ρ_M {rm}");
+        let (ra, _, rm) = fold_turns(&g, 0.0);
+        assert!((ra - 180.0).abs() < 1e-9 && (rm - 180.0).abs() < 1e-12, "closed card: {ra} {rm}");
+        let (ra, _, rm) = fold_turns(&g, 180.0);
+        assert!(ra.abs() < 1e-12 && rm.abs() < 1e-12, "flat card: {ra} {rm}");
+    }
+
+    #[test]
+    fn asymmetric_slit_by_hand() {
+        // A to (74, 65): φ = 45°; B to (74, 175): tan θ_b = 70/40. M turns toward B by θ_b − φ,
+        // tan(θ_b − φ) = (1.75 − 1)/(1 + 1.75) = 3/11, so it meets the cut at y = 105 + 40·3/11.
+        let g = solve_polyline(master(), Sense::Valley, &[pt(74., 65.), pt(74., 175.)], pt(34., 105.), 1.0).unwrap();
+        assert!((deg(g.phi) - 45.0).abs() < 1e-9, "φ {}", deg(g.phi));
+        assert!((g.theta_b - 1.75f64.atan()).abs() < 1e-12, "θ_b {}", deg(g.theta_b));
+        assert_eq!(g.m_side, Side::B, "θ_b > φ puts M on B's side");
+        let want = pt(74., 105. + 120. / 11.);
+        assert!((g.m.p1 - want).hypot() < 1e-9, "M ends at {:?}, want {want:?}", g.m.p1);
+        assert_eq!(g.spans_driving(), VPlane::AM, "the A–M plane holds D between p and q");
+        assert!((g.occluded().p1 - pt(74., 105.)).hypot() < 1e-12);
+    }
+
+    #[test]
+    fn the_angle_rule_holds_for_every_case_and_a_tilted_fold() {
+        let tilted = Line::new((10., 20.), (130., 110.));
+        let mut all: Vec<(Line, Vec<PathSeg>, Point)> =
+            master_cases().into_iter().map(|(c, p)| (master(), c, p)).collect();
+        all.push((tilted, polyline(&[pt(90., 40.), pt(60., 110.)]), pt(30., 35.)));
+        for (d, cut, p) in all {
+            let g = solve(d, Sense::Valley, &cut, p, 1.0).unwrap_or_else(|e| panic!("{cut:?}: {e}"));
+            let (va, vb, vm) = (g.a.p1 - g.p, g.b.p1 - g.p, g.m.p1 - g.p);
+            let r = g.q - g.p;
+            let am = angle_between(va, vm);
+            let mb = angle_between(vm, vb);
+            assert!((am - g.theta_b).abs() < 1e-9, "∠(A, M) {} = θ_b {}", deg(am), deg(g.theta_b));
+            assert!((mb - g.phi).abs() < 1e-9, "∠(M, B) {} = φ {}", deg(mb), deg(g.phi));
+            assert!((angle_between(va, vb) - (g.phi + g.theta_b)).abs() < 1e-9, "M between A and B");
+            assert!((angle_between(r, va) - g.phi).abs() < 1e-12 && (angle_between(r, vb) - g.theta_b).abs() < 1e-12);
+            // M ends on the cut, on its side of D.
+            let on_cut = g.cut.iter().map(|s| s.nearest(g.m.p1, 1e-12).distance_sq).fold(f64::INFINITY, f64::min);
+            assert!(on_cut.sqrt() < 1e-7, "M's end is on the cut ({})", on_cut.sqrt());
+            let s = signed_distance(d, g.m.p1);
+            assert!(s.abs() < 1e-7 || g.side_of(g.m.p1) == Some(g.m_side), "M on its side");
+            assert_eq!(g.side_of(g.a_end), Some(Side::A));
+            assert_eq!(g.side_of(g.b_end), Some(Side::B));
+        }
+    }
+
+    /// The proof of the angle rule, the senses and the turn formula: the loop
+    /// side A → A → P1 → M → P2 closes onto side B through B, at every opening.
+    #[test]
+    fn forward_kinematics_closes_the_loop_on_the_master_card() {
+        let root = pt(74., 200.); // the base stays on the table
+        for (cut, p) in master_cases() {
+            let g = solve(master(), Sense::Valley, &cut, p, 1.0).unwrap();
+            assert!((g.phi - g.theta_b).abs() > 1e-3, "asymmetric: φ {} θ_b {}", deg(g.phi), deg(g.theta_b));
+            for theta in [0.0, 1.0, 30.0, 45.0, 90.0, 135.0, 179.0, 180.0] {
+                let f = fk(&g, theta, g.senses, root);
+                for end in [g.p, g.b_end] {
+                    let gap = (f.p2.apply(lift(end)) - f.side_b.apply(lift(end))).length();
+                    assert!(gap < 1e-9, "{cut:?} θ {theta}: B's end {end:?} off by {gap} mm");
+                }
+                for x in [g.m.p1, g.q, g.b_end, g.interior(VPlane::MB)] {
+                    let gap = (f.p2.apply(lift(x)) - f.p2_via_b.apply(lift(x))).length();
+                    assert!(gap < 1e-9, "{cut:?} θ {theta}: P2 through B disagrees at {x:?} by {gap} mm");
+                }
+                let gap = (f.p1.apply(lift(g.a_end)) - f.side_a.apply(lift(g.a_end))).length();
+                assert!(gap < 1e-12, "A stays on its side");
+            }
+        }
+    }
+
+    /// With the turns from the formula, only the derived senses close the loop.
+    #[test]
+    fn flipped_senses_do_not_close_the_loop() {
+        let root = pt(74., 200.);
+        for (cut, p) in master_cases() {
+            let g = solve(master(), Sense::Valley, &cut, p, 1.0).unwrap();
+            let (sa, sb, sm) = g.senses;
+            for wrong in [(sa, sb, sm.opposite()), (sa.opposite(), sb.opposite(), sm), (sa.opposite(), sb, sm)] {
+                let f = fk(&g, 90.0, wrong, root);
+                let gap = (f.p2.apply(lift(g.b_end)) - f.side_b.apply(lift(g.b_end))).length()
+                    + (f.p2.apply(lift(g.m.p1)) - f.p2_via_b.apply(lift(g.m.p1))).length();
+                assert!(gap > 1.0, "{cut:?}: senses {wrong:?} should not close, gap {gap}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_v_fold_stays_inside_the_open_card() {
+        let root = pt(74., 200.);
+        for (cut, p) in master_cases() {
+            let g = solve(master(), Sense::Valley, &cut, p, 1.0).unwrap();
+            for theta in THETAS {
+                let f = fk(&g, theta, g.senses, root);
+                let back = if g.side_sign(Side::A) < 0.0 { f.side_a } else { f.side_b };
+                let (n, o) = (back.rot * DVec3::Y, back.trans);
+                for (plane, pose) in [(VPlane::AM, f.p1), (VPlane::MB, f.p2)] {
+                    for v in vertices(&g, plane) {
+                        let w = pose.apply(lift(v));
+                        let (above, front) = (w.y, (w - o).dot(n));
+                        assert!(above > -1e-9 && front > -1e-9, "{cut:?} θ {theta}: {v:?} at {w} leaves the wedge");
+                    }
+                }
+                // The fold-free points are strictly inside.
+                for (x, pose) in [(g.m.p1, f.p1), (g.q, f.p2)] {
+                    let w = pose.apply(lift(x));
+                    assert!(w.y > 1e-6 && (w - o).dot(n) > 1e-6, "{cut:?} θ {theta}: {x:?} at {w} not inside");
+                }
+            }
+        }
+    }
+
+    /// The notes' closed form for M in 3D, checked against the forward kinematics.
+    #[test]
+    fn middle_fold_matches_the_closed_form() {
+        let root = pt(74., 200.);
+        for (cut, p) in master_cases() {
+            let g = solve(master(), Sense::Valley, &cut, p, 1.0).unwrap();
+            // The notes' A is the backdrop diagonal, B the ground one.
+            let (phi_k, phi_g) = if g.side_sign(Side::A) < 0.0 { (g.phi, g.theta_b) } else { (g.theta_b, g.phi) };
+            let e_x = lift(g.q) - lift(g.p);
+            let e_x = e_x / e_x.length();
+            let (u_g, n) = (DVec3::Z, DVec3::Y);
+            for theta in THETAS {
+                let t = theta.to_radians();
+                let u_b = t.cos() * u_g + t.sin() * n;
+                let a3 = phi_k.cos() * e_x + phi_k.sin() * u_b;
+                let b3 = phi_g.cos() * e_x + phi_g.sin() * u_g;
+                let cg = a3.dot(b3);
+                let sg2 = 1.0 - cg * cg;
+                let (beta_a, beta_b) = (phi_g, phi_k);
+                let pc = (beta_a.cos() - cg * beta_b.cos()) / sg2;
+                let qc = (beta_b.cos() - cg * beta_a.cos()) / sg2;
+                let rc = (1.0 - pc * pc - qc * qc - 2.0 * pc * qc * cg).max(0.0).sqrt();
+                let nrm = a3.cross(b3) / sg2.sqrt();
+                let roots = [pc * a3 + qc * b3 + rc * nrm, pc * a3 + qc * b3 - rc * nrm];
+                let back_n = DVec3::new(0.0, -t.cos(), t.sin()); // backdrop design normal
+                let inside = |m: DVec3| m.y > 1e-9 && m.dot(back_n) > 1e-9;
+                let ins: Vec<DVec3> = roots.iter().copied().filter(|&m| inside(m)).collect();
+                assert_eq!(ins.len(), 1, "{cut:?} θ {theta}: one root inside the wedge: {roots:?}");
+                let f = fk(&g, theta, g.senses, root);
+                let m = f.p1.rot * (lift(g.m.p1) - lift(g.p));
+                let m = m / m.length();
+                assert!((m - ins[0]).length() < 1e-9, "{cut:?} θ {theta}: FK M {m} vs closed form {}", ins[0]);
+                let back = if g.side_sign(Side::A) < 0.0 { f.side_a } else { f.side_b };
+                assert!((back.rot * DVec3::Y - back_n).length() < 1e-12, "backdrop normal");
+            }
+        }
+    }
+
+    #[test]
+    fn mountain_driving_fold_and_tilted_fold_close_too() {
+        let tilted = Line::new((10., 20.), (130., 110.));
+        let cases = [
+            (master(), Sense::Mountain, polyline(&[pt(74., 65.), pt(74., 175.)]), pt(34., 105.)),
+            (tilted, Sense::Valley, polyline(&[pt(90., 40.), pt(60., 110.)]), pt(30., 35.)),
+            (tilted, Sense::Mountain, polyline(&[pt(60., 110.), pt(95., 35.)]), pt(120., 102.)),
+        ];
+        for (d, sense, cut, p) in cases {
+            let g = solve(d, sense, &cut, p, 1.0).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(g.senses, (sense, sense, sense.opposite()));
+            let root = g.a_end; // either side may stay put
+            for theta in THETAS {
+                let f = fk(&g, theta, g.senses, root);
+                for x in [g.b_end, g.m.p1, g.q] {
+                    let gap = (f.p2.apply(lift(x)) - f.p2_via_b.apply(lift(x))).length();
+                    assert!(gap < 1e-9, "{d:?} {sense:?} θ {theta}: off by {gap} at {x:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn apex_is_projected_and_hierarchy_is_wired() {
+        let g = solve_polyline(master(), Sense::Valley, &[pt(74., 65.), pt(74., 175.)], pt(34., 101.), 1.0).unwrap();
+        assert!((g.p - pt(34., 105.)).hypot() < 1e-12, "p projected onto D: {:?}", g.p);
+        let p = project_onto_fold(Line::new((0., 0.), (10., 10.)), pt(0., 10.)).unwrap();
+        assert!((p - pt(5., 5.)).hypot() < 1e-12, "{p:?}");
+        assert!(project_onto_fold(master(), pt(160., 105.)).is_err(), "beyond the fold's end");
+        let [t1, t2] = g.plane_tree();
+        assert_eq!((t1.child, t1.parent, t1.diagonal), (VPlane::AM, Parent::Driving(Side::A), Diagonal::A));
+        assert_eq!((t2.child, t2.parent, t2.diagonal), (VPlane::MB, Parent::Plane(VPlane::AM), Diagonal::M));
+        let c = g.closing_hinge();
+        assert_eq!(
+            (c.child, c.parent, c.diagonal, c.sense),
+            (VPlane::MB, Parent::Driving(Side::B), Diagonal::B, Sense::Valley)
+        );
+        assert_eq!(hangs_from(&g, VPlane::AM), Side::A);
+        assert_eq!(hangs_from(&g, VPlane::MB), Side::B);
+        assert_eq!(g.side_sign(Side::A), -1.0, "the cut starts on the backdrop (above D)");
+        assert_eq!(g.side_of(pt(10., 200.)), Some(Side::B));
+        let turns = turns_at(&g, 90.0);
+        let (ra, rb, rm) = fold_turns(&g, 90.0);
+        assert_eq!([turns[0].turn_deg, turns[1].turn_deg, turns[2].turn_deg], [ra, rb, rm]);
+        assert_eq!(turns[2].signed_deg(), -90.0, "M is a mountain turning 90°");
+        // Interiors lie inside their outlines and on the right sides of M.
+        for plane in [VPlane::AM, VPlane::MB] {
+            let i = g.interior(plane);
+            assert!(g.outline(plane).winding(i) != 0, "{plane:?} interior {i:?}");
+            let side = (g.m.p1 - g.p).cross(i - g.p).signum();
+            let far = if plane == VPlane::AM { g.a_end } else { g.b_end };
+            assert_eq!(side, (g.m.p1 - g.p).cross(far - g.p).signum(), "{plane:?} on its side of M");
+        }
+    }
+
+    #[test]
+    fn a_crossing_at_a_joint_counts_once() {
+        let g =
+            solve_polyline(master(), Sense::Valley, &[pt(74., 65.), pt(74., 105.), pt(80., 145.)], pt(34., 105.), 1.0)
+                .unwrap();
+        assert!((g.q - pt(74., 105.)).hypot() < 1e-9, "q at the joint: {:?}", g.q);
+        // φ = 45°, tan θ_b = 40/46: M turns toward B by θ_b − φ and meets the second piece.
+        assert!((g.theta_b - (40.0f64 / 46.0).atan()).abs() < 1e-12, "θ_b {}", deg(g.theta_b));
+        assert_eq!(g.m_side, Side::A, "φ > θ_b");
+        assert_eq!(g.m_hit.0, 0, "M meets the first (upper) piece");
+    }
+
+    #[test]
+    fn refusals_say_why() {
+        let d = master();
+        let err = |cut: &[Point], p: Point| solve_polyline(d, Sense::Valley, cut, p, 1.0).unwrap_err();
+        let e = err(&[pt(74., 65.), pt(74., 95.)], pt(34., 105.));
+        assert!(e.contains("does not cross"), "{e}");
+        let e = err(&[pt(74., 65.), pt(74., 145.), pt(90., 145.), pt(90., 65.)], pt(34., 105.));
+        assert!(e.contains("2 times"), "{e}");
+        let e = err(&[pt(74., 65.), pt(74., 145.)], pt(74., 105.));
+        assert!(e.contains("from where the cut crosses"), "{e}");
+        let e = err(&[pt(74., 65.), pt(74., 145.)], pt(74.5, 105.));
+        assert!(e.contains("from where the cut crosses"), "within min_len of q: {e}");
+        // A cut that bends back over the apex.
+        let e = err(&[pt(30., 80.), pt(30., 104.5), pt(74., 104.5), pt(74., 145.)], pt(30., 105.));
+        assert!(e.contains("lies on the cut"), "{e}");
+        // φ + θ_b ≥ 180°: the ends lie behind the apex.
+        let e = err(&[pt(20., 65.), pt(74., 65.), pt(74., 145.), pt(20., 145.)], pt(34., 105.));
+        assert!(e.contains("under 180°"), "{e}");
+        let e = err(&[pt(74., 105.), pt(74., 145.)], pt(34., 105.));
+        assert!(e.contains("is 0.00 mm from the fold"), "{e}");
+        let e = err(&[pt(74., 104.5), pt(74., 145.)], pt(34., 105.));
+        assert!(e.contains("is 0.50 mm from the fold"), "end within min_len of D: {e}");
+        let e = solve_polyline(d, Sense::Valley, &[pt(74., 65.), pt(74., 145.)], pt(72., 105.), 3.0).unwrap_err();
+        assert!(e.contains("from where the cut crosses"), "{e}");
+        // Diagonal A would run through the cut's hook.
+        let e = err(&[pt(74., 65.), pt(74., 80.), pt(40., 80.), pt(40., 120.), pt(74., 145.)], pt(20., 105.));
+        assert!(e.contains("diagonal fold A") && e.contains("crosses the cut"), "{e}");
+        let e = err(&[pt(160., 65.), pt(160., 145.)], pt(34., 105.));
+        assert!(e.contains("beyond the fold's end"), "{e}");
+        let e = err(&[pt(74., 65.), pt(74., 145.)], pt(-10., 105.));
+        assert!(e.contains("beyond the end of its fold"), "{e}");
+        let e = err(&[pt(74., 65.), pt(74., 105.), pt(80., 65.)], pt(34., 105.));
+        assert!(e.contains("only touches"), "{e}");
+        let e = solve(d, Sense::Valley, &[], pt(34., 105.), 1.0).unwrap_err();
+        assert!(e.contains("no cut"), "{e}");
+        let gap =
+            [PathSeg::Line(Line::new((74., 65.), (74., 100.))), PathSeg::Line(Line::new((75., 100.), (74., 145.)))];
+        let e = solve(d, Sense::Valley, &gap, pt(34., 105.), 1.0).unwrap_err();
+        assert!(e.contains("gap"), "{e}");
+        let e =
+            solve_polyline(Line::new((5., 5.), (5., 5.)), Sense::Valley, &[pt(0., 0.), pt(1., 1.)], pt(5., 5.), 1.0)
+                .unwrap_err();
+        assert!(e.contains("no length"), "{e}");
+    }
+}
