@@ -16,6 +16,7 @@ pub mod geom;
 pub mod graph;
 pub mod kinematics;
 pub mod model;
+pub mod shape;
 pub mod sketch;
 pub mod testing;
 pub mod vfold;

@@ -1,0 +1,1334 @@
+//! Freehand shapes: from stroke samples to a closed spline, repair of self-intersections, and the
+//! truncation of a shape that spans a fold into a pop-up (top, middle and bottom folds and the two
+//! side cuts).
+//!
+//! Sheet coordinates in millimetres, origin top-left, x right, y DOWN. "Above" means smaller y.
+//!
+//! Orientation convention: a path is *positively oriented* when its signed area
+//! ([`kurbo::Shape::area`], the same sign as [`geom::ring_area`]'s shoelace sum) is positive. In
+//! these y-down coordinates that is the mathematical counter-clockwise of the formula, which looks
+//! *clockwise* on screen. [`orient_ccw`] makes a path positively oriented; [`Truncation::outline`]
+//! is positively oriented.
+
+use crate::geom::{self, EPS};
+use kurbo::{Affine, BezPath, ParamCurve, ParamCurveArclen, ParamCurveArea, ParamCurveExtrema, PathEl, PathSeg, Point};
+
+/// Heights closer than this are the same height (mm).
+const Y_TOL: f64 = 1e-9;
+
+// ---------------------------------------------------------------------------------------------
+// Stroke samples and splines
+// ---------------------------------------------------------------------------------------------
+
+/// Thins raw stroke samples: drops non-finite points, drops every sample closer than
+/// `min_spacing` to the previously kept one, and drops a last sample that comes back closer than
+/// `min_spacing` to the first (the stroke is closed anyway). A `min_spacing` below [`EPS`] (or not
+/// finite) counts as [`EPS`], so exact repeats always go.
+pub fn thin_samples(samples: &[Point], min_spacing: f64) -> Vec<Point> {
+    let spacing = if min_spacing.is_finite() { min_spacing.max(EPS) } else { EPS };
+    let mut kept: Vec<Point> = Vec::with_capacity(samples.len());
+    for &p in samples {
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            continue;
+        }
+        match kept.last() {
+            Some(&q) if (p - q).hypot() < spacing => {}
+            _ => kept.push(p),
+        }
+    }
+    if kept.len() >= 2
+        && let (Some(&first), Some(&last)) = (kept.first(), kept.last())
+        && (last - first).hypot() < spacing
+    {
+        kept.pop();
+    }
+    kept
+}
+
+/// Closed Catmull-Rom spline through `points` as cubic Béziers, one per span `P_i → P_{i+1}`
+/// (the last span returns to the first point). `alpha` is the knot exponent: 0 uniform, 0.5
+/// centripetal (no cusps or self-intersections within a span), 1 chordal; it must lie in
+/// `[0, 1]`. Consecutive repeated points (closer than [`EPS`]) are merged. The joins are G1: the
+/// tangent directions on both sides of every point agree.
+///
+/// Returns `None` for fewer than three distinct points, a non-finite point or a bad `alpha`.
+pub fn catmull_rom_closed(points: &[Point], alpha: f64) -> Option<BezPath> {
+    if !alpha.is_finite() || !(0.0..=1.0).contains(&alpha) {
+        return None;
+    }
+    let mut pts: Vec<Point> = Vec::with_capacity(points.len());
+    for &p in points {
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return None;
+        }
+        if pts.last().is_none_or(|q| (p - *q).hypot() >= EPS) {
+            pts.push(p);
+        }
+    }
+    while pts.len() >= 2 && pts.first().zip(pts.last()).is_some_and(|(a, b)| (*a - *b).hypot() < EPS) {
+        pts.pop();
+    }
+    // At least three pairwise distinct points.
+    let first = *pts.first()?;
+    let second = *pts.iter().find(|p| (**p - first).hypot() >= EPS)?;
+    pts.iter().find(|p| (**p - first).hypot() >= EPS && (**p - second).hypot() >= EPS)?;
+    let n = pts.len();
+    let mut path = BezPath::new();
+    path.move_to(first);
+    for i in 0..n {
+        let p0 = pts[(i + n - 1) % n];
+        let p1 = pts[i];
+        let p2 = pts[(i + 1) % n];
+        let p3 = pts[(i + 2) % n];
+        let (b1, b2) = catmull_rom_controls(p0, p1, p2, p3, alpha);
+        path.curve_to(b1, b2, p2);
+    }
+    path.close_path();
+    Some(path)
+}
+
+/// Inner control points of the Catmull-Rom span `p1 → p2` (Yuksel, Schaefer and Keyser's
+/// Bézier form of the parametrised Catmull-Rom spline).
+fn catmull_rom_controls(p0: Point, p1: Point, p2: Point, p3: Point, alpha: f64) -> (Point, Point) {
+    let d1 = (p1 - p0).hypot().max(EPS);
+    let d2 = (p2 - p1).hypot().max(EPS);
+    let d3 = (p3 - p2).hypot().max(EPS);
+    let (a1, a2, a3) = (d1.powf(alpha), d2.powf(alpha), d3.powf(alpha));
+    let (s1, s2, s3) = (a1 * a1, a2 * a2, a3 * a3);
+    let (v0, v1, v2, v3) = (p0.to_vec2(), p1.to_vec2(), p2.to_vec2(), p3.to_vec2());
+    let b1 = (v2 * s1 - v0 * s2 + v1 * (2.0 * s1 + 3.0 * a1 * a2 + s2)) / (3.0 * a1 * (a1 + a2));
+    let b2 = (v1 * s3 - v3 * s2 + v2 * (2.0 * s3 + 3.0 * a3 * a2 + s2)) / (3.0 * a3 * (a3 + a2));
+    (b1.to_point(), b2.to_point())
+}
+
+// ---------------------------------------------------------------------------------------------
+// Closed paths
+// ---------------------------------------------------------------------------------------------
+
+/// The segments of a single closed outline, in order. An outline that stops short of its start is
+/// closed with a line. Zero-length segments are dropped.
+fn closed_segments(path: &BezPath) -> Result<Vec<PathSeg>, String> {
+    let mut segs: Vec<PathSeg> = vec![];
+    let mut start: Option<Point> = None;
+    let mut last: Option<Point> = None;
+    let mut closed = false;
+    let finite = |p: Point| p.x.is_finite() && p.y.is_finite();
+    for el in path.elements() {
+        if closed {
+            return Err("the outline has more than one piece: draw a single closed shape".into());
+        }
+        let seg = match *el {
+            PathEl::MoveTo(p) => {
+                if start.is_some() {
+                    return Err("the outline has more than one piece: draw a single closed shape".into());
+                }
+                if !finite(p) {
+                    return Err("the outline has a point at an invalid position".into());
+                }
+                start = Some(p);
+                last = Some(p);
+                continue;
+            }
+            PathEl::LineTo(p) => last.map(|a| PathSeg::Line(kurbo::Line::new(a, p))),
+            PathEl::QuadTo(p1, p2) => last.map(|a| PathSeg::Quad(kurbo::QuadBez::new(a, p1, p2))),
+            PathEl::CurveTo(p1, p2, p3) => last.map(|a| PathSeg::Cubic(kurbo::CubicBez::new(a, p1, p2, p3))),
+            PathEl::ClosePath => {
+                closed = true;
+                match (start, last) {
+                    (Some(s), Some(l)) if s != l => Some(PathSeg::Line(kurbo::Line::new(l, s))),
+                    _ => continue,
+                }
+            }
+        };
+        let Some(seg) = seg else {
+            return Err("the outline does not start with a point".into());
+        };
+        if !control_points(&seg).iter().all(|p| finite(*p)) {
+            return Err("the outline has a point at an invalid position".into());
+        }
+        last = Some(seg.end());
+        if control_points(&seg).iter().any(|p| (*p - seg.start()).hypot() >= EPS) {
+            segs.push(seg);
+        }
+    }
+    if let (Some(s), Some(l)) = (start, last)
+        && !closed
+        && (s - l).hypot() >= EPS
+    {
+        segs.push(PathSeg::Line(kurbo::Line::new(l, s)));
+    }
+    if segs.is_empty() {
+        return Err("the outline is empty".into());
+    }
+    // Close exactly: dropped tiny segments may leave sub-EPS gaps.
+    let n = segs.len();
+    for i in 0..n {
+        let next_start = segs[(i + 1) % n].start();
+        segs[i] = geom::with_ends(segs[i], segs[i].start(), next_start);
+    }
+    Ok(segs)
+}
+
+fn control_points(seg: &PathSeg) -> Vec<Point> {
+    match *seg {
+        PathSeg::Line(l) => vec![l.p0, l.p1],
+        PathSeg::Quad(q) => vec![q.p0, q.p1, q.p2],
+        PathSeg::Cubic(c) => vec![c.p0, c.p1, c.p2, c.p3],
+    }
+}
+
+/// A closed path from consecutive segments (the first start is the move-to).
+fn path_of(segs: &[PathSeg]) -> BezPath {
+    let mut path = BezPath::new();
+    if let Some(first) = segs.first() {
+        path.move_to(first.start());
+        for s in segs {
+            path.push(s.as_path_el());
+        }
+        path.close_path();
+    }
+    path
+}
+
+fn signed_area(segs: &[PathSeg]) -> f64 {
+    segs.iter().map(|s| s.signed_area()).sum()
+}
+
+/// The path oriented so that its signed area ([`kurbo::Shape::area`]) is positive: clockwise as
+/// seen on the y-down sheet (counter-clockwise in the mathematical sense of the area formula). A
+/// path that already is comes back unchanged; an invalid path comes back as it is.
+pub fn orient_ccw(path: &BezPath) -> BezPath {
+    match closed_segments(path) {
+        Ok(segs) if signed_area(&segs) < 0.0 => {
+            let rev: Vec<PathSeg> = segs.iter().rev().map(|s| s.reverse()).collect();
+            path_of(&rev)
+        }
+        _ => path.clone(),
+    }
+}
+
+/// Whether the shape reaches strictly above and strictly below the fold at `y = fold_y`.
+pub fn spans(shape: &BezPath, fold_y: f64) -> bool {
+    let Ok(segs) = closed_segments(shape) else {
+        return false;
+    };
+    let (mut top, mut bottom) = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in &segs {
+        let b = ParamCurveExtrema::bounding_box(s);
+        top = top.min(b.y0);
+        bottom = bottom.max(b.y1);
+    }
+    fold_y.is_finite() && top < fold_y && bottom > fold_y
+}
+
+// ---------------------------------------------------------------------------------------------
+// Self-intersections
+// ---------------------------------------------------------------------------------------------
+
+/// A piece of an original segment, monotone in x and in y (so it cannot cross itself).
+#[derive(Clone, Copy, Debug)]
+struct Atom {
+    seg: usize,
+    t0: f64,
+    t1: f64,
+    sub: PathSeg,
+}
+
+/// Repairs a self-intersecting closed outline: cuts it at its self-intersections and keeps the
+/// simple loop of largest |area| (the loop the user meant; a small overshoot curl or the small lobe
+/// of a figure-eight goes). The result is closed and made of the original segments and
+/// sub-segments (curves stay curves, in the original direction). A simple outline comes back
+/// unchanged. `None` when the outline is not a single closed path or encloses no area.
+///
+/// Method: the segments are split into x- and y-monotone pieces, every pair of pieces is
+/// intersected ([`geom::intersections`]; neighbours ignore hits within 0.05 mm of their shared
+/// end), the loop is cut at every crossing, and for every crossing as a starting point the walk
+/// along the outline is loop-erased (a loop is closed off as soon as the walk returns to a
+/// crossing it has already passed). Every loop found that way passes each crossing at most once,
+/// so it is simple; the largest one wins.
+pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
+    let segs = closed_segments(path).ok()?;
+    let mut atoms: Vec<Atom> = vec![];
+    for (i, seg) in segs.iter().enumerate() {
+        let mut ts: Vec<f64> = vec![0.0];
+        let mut ex: Vec<f64> = seg.extrema().into_iter().filter(|t| *t > 1e-6 && *t < 1.0 - 1e-6).collect();
+        ex.sort_by(f64::total_cmp);
+        ts.extend(ex);
+        ts.push(1.0);
+        ts.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+        for w in ts.windows(2) {
+            let sub = if w[0] == 0.0 && w[1] == 1.0 { *seg } else { seg.subsegment(w[0]..w[1]) };
+            atoms.push(Atom { seg: i, t0: w[0], t1: w[1], sub });
+        }
+    }
+    let m = atoms.len();
+    if m < 2 {
+        return None;
+    }
+    // Crossings: (loop parameter a, loop parameter b, point).
+    let mut hits: Vec<(f64, f64, Point)> = vec![];
+    for i in 0..m {
+        for j in (i + 1)..m {
+            let (a, b) = (&atoms[i].sub, &atoms[j].sub);
+            let (ba, bb) = (ParamCurveExtrema::bounding_box(a).inflate(1e-6, 1e-6), ParamCurveExtrema::bounding_box(b).inflate(1e-6, 1e-6));
+            if ba.x1 < bb.x0 || bb.x1 < ba.x0 || ba.y1 < bb.y0 || bb.y1 < ba.y0 {
+                continue;
+            }
+            let mut shared: Vec<Point> = vec![];
+            if j == i + 1 {
+                shared.push(a.end());
+            }
+            if i == 0 && j == m - 1 {
+                shared.push(a.start());
+            }
+            let radius = 0.05_f64.min(0.25 * a.arclen(1e-3).min(b.arclen(1e-3)));
+            for (u, v) in geom::intersections(a, b) {
+                let p = a.eval(u);
+                if shared.iter().any(|s| (p - *s).hypot() < radius.max(1e-5)) {
+                    continue;
+                }
+                hits.push((i as f64 + u, j as f64 + v, p));
+            }
+        }
+    }
+    if hits.is_empty() {
+        let area = signed_area(&segs);
+        return (area.abs() > 1e-9).then(|| path.clone());
+    }
+    // Nodes: crossings clustered by position.
+    let mut nodes: Vec<Point> = vec![];
+    let mut cuts: Vec<(f64, usize)> = vec![];
+    for &(sa, sb, p) in &hits {
+        let id = match nodes.iter().position(|q| (*q - p).hypot() < 1e-5) {
+            Some(k) => k,
+            None => {
+                nodes.push(p);
+                nodes.len() - 1
+            }
+        };
+        for s in [sa, sb] {
+            let s = if s >= m as f64 - 1e-12 { 0.0 } else { s.max(0.0) };
+            cuts.push((s, id));
+        }
+    }
+    cuts.sort_by(|x, y| x.0.total_cmp(&y.0));
+    cuts.dedup_by(|x, y| x.1 == y.1 && (x.0 - y.0).abs() < 1e-6);
+    if cuts.len() >= 2
+        && let (Some(f), Some(l)) = (cuts.first(), cuts.last())
+        && f.1 == l.1
+        && (f.0 + m as f64 - l.0) < 1e-6
+    {
+        cuts.pop();
+    }
+    let k = cuts.len();
+    if k < 2 {
+        let area = signed_area(&segs);
+        return (area.abs() > 1e-9).then(|| path.clone());
+    }
+    // Pieces of the loop between consecutive cuts: (from s, to s (may exceed m), end node).
+    let pieces: Vec<(f64, f64, usize)> = (0..k)
+        .map(|c| {
+            let (s0, _) = cuts[c];
+            let (s1, n1) = cuts[(c + 1) % k];
+            let s1 = if c + 1 == k { s1 + m as f64 } else { s1 };
+            (s0, s1, n1)
+        })
+        .collect();
+    let mut best: Option<(f64, Vec<PathSeg>)> = None;
+    for start in 0..k {
+        let mut stack_nodes: Vec<usize> = vec![cuts[start].1];
+        let mut stack_pieces: Vec<usize> = vec![];
+        for step in 0..k {
+            let p = (start + step) % k;
+            let end = pieces[p].2;
+            stack_pieces.push(p);
+            if let Some(pos) = stack_nodes.iter().position(|&x| x == end) {
+                let lp: Vec<usize> = stack_pieces.drain(pos..).collect();
+                stack_nodes.truncate(pos + 1);
+                let start_node = nodes.get(end).copied();
+                if let Some(sp) = start_node
+                    && let Some(segs) = loop_segments(&segs, &atoms, &pieces, &lp, &nodes, sp)
+                {
+                    let area = signed_area(&segs).abs();
+                    if best.as_ref().is_none_or(|(a, _)| area > *a) {
+                        best = Some((area, segs));
+                    }
+                }
+            } else {
+                stack_nodes.push(end);
+            }
+        }
+    }
+    let (area, segs) = best?;
+    (area > 1e-9).then(|| path_of(&segs))
+}
+
+/// The segments of a loop made of `lp` (indices into `pieces`), snapped to the node points so the
+/// loop closes exactly. Consecutive parameter ranges of one original segment are merged.
+fn loop_segments(
+    segs: &[PathSeg],
+    atoms: &[Atom],
+    pieces: &[(f64, f64, usize)],
+    lp: &[usize],
+    nodes: &[Point],
+    start_point: Point,
+) -> Option<Vec<PathSeg>> {
+    let m = atoms.len();
+    // (original segment, t0, t1, end point forced or None)
+    let mut ranges: Vec<(usize, f64, f64, Option<Point>)> = vec![];
+    for &pi in lp {
+        let &(s0, s1, end_node) = pieces.get(pi)?;
+        let mut s = s0;
+        while s < s1 - 1e-12 {
+            let ai = (s.floor() as usize).min(2 * m);
+            let next = ((ai + 1) as f64).min(s1);
+            let atom = atoms.get(ai % m)?;
+            let (u0, u1) = (s - ai as f64, next - ai as f64);
+            let t0 = atom.t0 + u0 * (atom.t1 - atom.t0);
+            let t1 = atom.t0 + u1.min(1.0) * (atom.t1 - atom.t0);
+            if t1 > t0 {
+                match ranges.last_mut() {
+                    Some(r) if r.0 == atom.seg && (r.2 - t0).abs() < 1e-12 && r.3.is_none() => r.2 = t1,
+                    _ => ranges.push((atom.seg, t0, t1, None)),
+                }
+            }
+            s = next;
+        }
+        if let Some(r) = ranges.last_mut() {
+            r.3 = nodes.get(end_node).copied();
+        }
+    }
+    let mut out = vec![];
+    let mut prev = start_point;
+    let n = ranges.len();
+    for (idx, &(si, t0, t1, forced)) in ranges.iter().enumerate() {
+        let seg = segs.get(si)?;
+        let sub = if t0 <= 0.0 && t1 >= 1.0 { *seg } else { seg.subsegment(t0..t1) };
+        let end = if idx + 1 == n { start_point } else { forced.unwrap_or(sub.end()) };
+        out.push(geom::with_ends(sub, prev, end));
+        prev = end;
+    }
+    (!out.is_empty()).then_some(out)
+}
+
+// ---------------------------------------------------------------------------------------------
+// Horizontal cross-sections
+// ---------------------------------------------------------------------------------------------
+
+/// A piece of an outline segment on which y is monotone.
+#[derive(Clone, Copy, Debug)]
+struct Piece {
+    seg: usize,
+    t0: f64,
+    t1: f64,
+    /// End points (exact evaluations).
+    p0: Point,
+    p1: Point,
+    /// End heights snapped to the outline's critical heights (equal: a horizontal piece).
+    y0: f64,
+    y1: f64,
+}
+
+impl Piece {
+    fn ymin(&self) -> f64 {
+        self.y0.min(self.y1)
+    }
+    fn ymax(&self) -> f64 {
+        self.y0.max(self.y1)
+    }
+    fn horizontal(&self) -> bool {
+        self.y0 == self.y1
+    }
+}
+
+/// The outline cut into y-monotone pieces, with its critical heights: the heights of the piece
+/// ends (vertices and the points where dy/dt = 0). Between two consecutive critical heights the
+/// set of pieces a horizontal line crosses does not change.
+struct Section {
+    segs: Vec<PathSeg>,
+    pieces: Vec<Piece>,
+    levels: Vec<f64>,
+}
+
+/// Parameters in (0, 1) where dy/dt = 0 (exact roots of the derivative's y component).
+fn y_turns(seg: &PathSeg) -> Vec<f64> {
+    let mut ts: Vec<f64> = match *seg {
+        PathSeg::Line(_) => vec![],
+        PathSeg::Quad(q) => {
+            let den = q.p0.y - 2.0 * q.p1.y + q.p2.y;
+            let t = (q.p0.y - q.p1.y) / den;
+            if t.is_finite() { vec![t] } else { vec![] }
+        }
+        PathSeg::Cubic(c) => {
+            let (d0, d1, d2) = (c.p1.y - c.p0.y, c.p2.y - c.p1.y, c.p3.y - c.p2.y);
+            kurbo::common::solve_quadratic(d0, 2.0 * (d1 - d0), d0 - 2.0 * d1 + d2).into_iter().collect()
+        }
+    };
+    ts.retain(|t| *t > 1e-9 && *t < 1.0 - 1e-9);
+    ts.sort_by(f64::total_cmp);
+    ts
+}
+
+impl Section {
+    fn new(segs: Vec<PathSeg>) -> Section {
+        let mut pieces = vec![];
+        for (i, seg) in segs.iter().enumerate() {
+            let mut ts = vec![0.0];
+            ts.extend(y_turns(seg));
+            ts.push(1.0);
+            ts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+            for w in ts.windows(2) {
+                let p0 = if w[0] == 0.0 { seg.start() } else { seg.eval(w[0]) };
+                let p1 = if w[1] == 1.0 { seg.end() } else { seg.eval(w[1]) };
+                pieces.push(Piece { seg: i, t0: w[0], t1: w[1], p0, p1, y0: p0.y, y1: p1.y });
+            }
+        }
+        // Snap nearly equal heights to one critical height (the smallest of its cluster).
+        let mut raw: Vec<(f64, usize, bool)> = vec![];
+        for (k, p) in pieces.iter().enumerate() {
+            raw.push((p.y0, k, false));
+            raw.push((p.y1, k, true));
+        }
+        raw.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut levels: Vec<f64> = vec![];
+        let mut prev = f64::NEG_INFINITY;
+        for &(y, k, end) in &raw {
+            if levels.is_empty() || y - prev > Y_TOL {
+                levels.push(y);
+            }
+            prev = y;
+            let rep = levels.last().copied().unwrap_or(y);
+            if let Some(p) = pieces.get_mut(k) {
+                if end {
+                    p.y1 = rep;
+                } else {
+                    p.y0 = rep;
+                }
+            }
+        }
+        Section { segs, pieces, levels }
+    }
+
+    fn top(&self) -> f64 {
+        self.levels.first().copied().unwrap_or(f64::NAN)
+    }
+    fn bottom(&self) -> f64 {
+        self.levels.last().copied().unwrap_or(f64::NAN)
+    }
+
+    /// `y` snapped to a critical height within [`Y_TOL`].
+    fn snap(&self, y: f64) -> f64 {
+        let i = self.levels.partition_point(|l| *l < y);
+        for j in [i.wrapping_sub(1), i] {
+            if let Some(&l) = self.levels.get(j)
+                && (l - y).abs() <= Y_TOL
+            {
+                return l;
+            }
+        }
+        y
+    }
+
+    /// Parameter on the piece's segment where y equals `y` (within the piece's range).
+    fn t_at(&self, pc: &Piece, y: f64) -> f64 {
+        if y == pc.y0 {
+            return pc.t0;
+        }
+        if y == pc.y1 {
+            return pc.t1;
+        }
+        let Some(seg) = self.segs.get(pc.seg) else {
+            return pc.t0;
+        };
+        if let PathSeg::Line(l) = seg {
+            let dy = l.p1.y - l.p0.y;
+            if dy.abs() < 1e-300 {
+                return pc.t0;
+            }
+            return ((y - l.p0.y) / dy).clamp(0.0, 1.0);
+        }
+        // Bisection on the monotone piece.
+        let (mut lo, mut hi) = (pc.t0, pc.t1);
+        let increasing = pc.p1.y >= pc.p0.y;
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            let below = seg.eval(mid).y < y;
+            if below == increasing {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    fn point_at(&self, pc: &Piece, y: f64) -> Point {
+        let t = self.t_at(pc, y);
+        if t == pc.t0 {
+            pc.p0
+        } else if t == pc.t1 {
+            pc.p1
+        } else {
+            self.segs.get(pc.seg).map_or(pc.p0, |s| s.eval(t))
+        }
+    }
+
+    fn x_at(&self, pc: &Piece, y: f64) -> f64 {
+        self.point_at(pc, y).x
+    }
+
+    /// The cross-section of the closed region at height `y`: the sorted, disjoint closed
+    /// intervals of x with `(x, y)` inside or on the outline. At a critical height it is the union
+    /// of the limits from just above and just below and of the horizontal pieces at that height
+    /// (so the rectangle's top edge, the house's flat bottom and the W's valley count). `None` if
+    /// the crossings do not pair up (not a closed outline).
+    fn section(&self, y: f64) -> Option<Vec<(f64, f64)>> {
+        let y = self.snap(y);
+        let mut ivs: Vec<(f64, f64)> = vec![];
+        for side in [false, true] {
+            let mut xs: Vec<f64> = self
+                .pieces
+                .iter()
+                .filter(|p| !p.horizontal())
+                .filter(|p| if side { p.ymin() <= y && y < p.ymax() } else { p.ymin() < y && y <= p.ymax() })
+                .map(|p| self.x_at(p, y))
+                .collect();
+            if xs.len() % 2 != 0 {
+                return None;
+            }
+            xs.sort_by(f64::total_cmp);
+            ivs.extend(xs.chunks_exact(2).map(|c| (c[0], c[1])));
+        }
+        for p in self.pieces.iter().filter(|p| p.horizontal() && p.y0 == y) {
+            ivs.push((p.p0.x.min(p.p1.x), p.p0.x.max(p.p1.x)));
+        }
+        ivs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut merged: Vec<(f64, f64)> = vec![];
+        for iv in ivs {
+            match merged.last_mut() {
+                Some(last) if iv.0 <= last.1 + Y_TOL => last.1 = last.1.max(iv.1),
+                _ => merged.push(iv),
+            }
+        }
+        Some(merged)
+    }
+
+    /// The single chord at `y`, if the cross-section is one interval.
+    fn chord(&self, y: f64) -> Option<(f64, f64)> {
+        match self.section(y)?.as_slice() {
+            [iv] => Some(*iv),
+            _ => None,
+        }
+    }
+
+    /// The highest (smallest) y in `[top, y_lim]` whose cross-section is a single interval at
+    /// least `min_len` long. Exact: critical heights are tried as they are; between two of them
+    /// the two crossing pieces are fixed, and the width is solved for `min_len` (linearly for
+    /// lines, by bisection to 1e-12 mm for curves after a fine scan for the first height that is
+    /// wide enough).
+    fn first_chord(&self, y_lim: f64, min_len: f64) -> Result<f64, ChordMiss> {
+        let mut widest: Option<f64> = None;
+        let mut note = |w: f64| widest = Some(widest.map_or(w, |x: f64| x.max(w)));
+        for (i, &c) in self.levels.iter().enumerate() {
+            if c > y_lim {
+                break;
+            }
+            if let Some((x0, x1)) = self.chord(c) {
+                note(x1 - x0);
+                if x1 - x0 >= min_len {
+                    return Ok(c);
+                }
+            }
+            let Some(&next) = self.levels.get(i + 1) else {
+                break;
+            };
+            let hi = next.min(y_lim);
+            if hi <= c {
+                continue;
+            }
+            let hi_is_level = hi == next;
+            let active: Vec<&Piece> =
+                self.pieces.iter().filter(|p| !p.horizontal() && p.ymin() <= c && p.ymax() >= next).collect();
+            let [a, b] = active.as_slice() else {
+                continue;
+            };
+            let mid = 0.5 * (c + hi);
+            let (left, right) = if self.x_at(a, mid) <= self.x_at(b, mid) { (*a, *b) } else { (*b, *a) };
+            let width = |y: f64| self.x_at(right, y) - self.x_at(left, y);
+            let (wlo, whi) = (width(c), width(hi));
+            note(whi);
+            if wlo >= min_len {
+                // Wide enough right below a critical height whose own section is not one chord:
+                // the best is not attained; step the smallest safe amount inside.
+                return Ok(c + EPS.min(0.5 * (hi - c)));
+            }
+            let lines = |p: &Piece| matches!(self.segs.get(p.seg), Some(PathSeg::Line(_)));
+            let found = if lines(left) && lines(right) {
+                // Both crossings move linearly with y, so does the width.
+                (whi >= min_len).then(|| c + (min_len - wlo) / (whi - wlo) * (hi - c))
+            } else {
+                let n = (((hi - c) / 0.02).ceil() as usize).clamp(64, 8192);
+                let mut prev = c;
+                let mut found = None;
+                for k in 1..=n {
+                    let y = if k == n { hi } else { c + (hi - c) * k as f64 / n as f64 };
+                    let w = width(y);
+                    note(w);
+                    if w >= min_len {
+                        let (mut lo, mut up) = (prev, y);
+                        for _ in 0..200 {
+                            if up - lo <= 1e-12 {
+                                break;
+                            }
+                            let m = 0.5 * (lo + up);
+                            if width(m) >= min_len {
+                                up = m;
+                            } else {
+                                lo = m;
+                            }
+                        }
+                        found = Some(up);
+                        break;
+                    }
+                    prev = y;
+                }
+                found
+            };
+            if let Some(y) = found
+                && (y < hi || !hi_is_level)
+            {
+                return Ok(y.min(hi));
+            }
+        }
+        Err(ChordMiss { widest })
+    }
+}
+
+/// Why no chord was found: the widest single chord seen on the way (`None`: the outline never
+/// crossed a line just twice).
+struct ChordMiss {
+    widest: Option<f64>,
+}
+
+// ---------------------------------------------------------------------------------------------
+// Truncation
+// ---------------------------------------------------------------------------------------------
+
+/// A shape spanning a fold, cut down to a pop-up: its top, driving, middle and bottom folds and
+/// its two side cuts.
+#[derive(Clone, Debug)]
+pub struct Truncation {
+    /// y of the top and bottom fold chords, and their x extents [x0, x1].
+    pub top: (f64, f64, f64),
+    pub bottom: (f64, f64, f64),
+    /// The driving fold's chord through the shape at y = fold_y: [x0, x1].
+    pub driving: (f64, f64),
+    /// Middle fold by the parallelogram rule after truncation: y = top.y + (bottom.y − fold_y),
+    /// with its chord [x0, x1].
+    pub middle: (f64, f64, f64),
+    /// The two side cut paths of the truncated shape: the boundary between the top chord and the
+    /// bottom chord, left side and right side, as segments (curves stay curves), each running from
+    /// the top chord end to the bottom chord end.
+    pub left: Vec<PathSeg>,
+    pub right: Vec<PathSeg>,
+    /// The closed outline of the truncated region (top chord, right side, bottom chord reversed,
+    /// left side reversed); positively oriented (see the module documentation).
+    pub outline: BezPath,
+}
+
+/// Truncates a closed simple shape spanning the horizontal fold at `y = fold_y` into a pop-up.
+///
+/// The rule. A horizontal line at height `y` gives a *chord* when the shape's cross-section there
+/// (the closed region, boundary included) is a single interval, i.e. the line meets the outline
+/// in exactly two points or along one horizontal edge: tangent touches inside the interval (the
+/// valley of a "W" top touching the line from above) and a horizontal edge lying on the line (a
+/// flat top or bottom) are allowed.
+/// - The **top fold** is the highest line (smallest `y ≥` the shape's top) whose chord is at
+///   least `min_len` long and which lies at least `clearance` above the fold
+///   (`y ≤ fold_y − clearance`).
+/// - The **bottom fold** is the lowest such line at least `clearance` below the fold
+///   (`y ≥ fold_y + clearance`).
+/// - The **driving chord** at `fold_y` must be a single interval at least `min_len` long.
+/// - The **middle fold** is at `y_m = top + (bottom − fold_y)` (the parallelogram rule; the
+///   middle fold of a box at the top plus the depth below the fold). It must be a chord at
+///   least `min_len` long, lie at least `clearance` below the top fold and above the bottom fold,
+///   and be either on the driving fold (within 1e-9 mm, then it is set to `fold_y` exactly) or at
+///   least `clearance` away from it.
+///
+/// The heights are exact, not scanned: the cross-section only changes its structure at the
+/// critical heights (vertex heights and, for curves, the heights where dy/dt = 0, found as exact
+/// roots of the derivative). Critical heights are tried as they are (so a flat bottom edge is the
+/// bottom fold exactly at its height). Between two critical heights the two crossing pieces are
+/// fixed: for straight edges the width is linear in y and solved exactly for `min_len`; for curves
+/// the first wide-enough height of a 0.02 mm scan is refined by bisection to 1e-12 mm. When a
+/// critical height itself fails but the heights just past it are wide enough (the best is not
+/// attained), the fold goes [`EPS`] inside.
+///
+/// The side cuts are the outline between the two chords, split exactly at the chord heights;
+/// they run from the top chord's ends to the bottom chord's ends, left from x0 and right from x1.
+///
+/// Errors (in words a designer understands) when the shape does not span the fold, is too narrow
+/// or split near its top or bottom, the middle fold would land too close to another fold, or the
+/// outline is not a single closed simple shape (repair it with [`largest_simple_loop`] first).
+pub fn truncate(shape: &BezPath, fold_y: f64, min_len: f64, clearance: f64) -> Result<Truncation, String> {
+    if !fold_y.is_finite() || !min_len.is_finite() || !clearance.is_finite() || min_len < 0.0 || clearance < 0.0 {
+        return Err("the fold position, the shortest fold length and the clearance must be valid numbers ≥ 0".into());
+    }
+    let min_len = min_len.max(EPS);
+    let segs = closed_segments(shape)?;
+    if !spans(shape, fold_y) {
+        return Err("the shape does not span the fold: it must reach both above and below it".into());
+    }
+    let sec = Section::new(segs.clone());
+    let flipped = Section::new(segs.iter().map(|s| Affine::FLIP_Y * *s).collect());
+    if !(sec.top() <= fold_y - clearance) || !(sec.bottom() >= fold_y + clearance) {
+        return Err(format!(
+            "the shape must reach at least {clearance:.2} mm above and below the fold to get top and bottom folds"
+        ));
+    }
+    let miss = |m: ChordMiss, where_: &str| match m.widest {
+        Some(w) => format!(
+            "the shape is too narrow {where_}: the widest horizontal fold there is {w:.2} mm, it needs {min_len:.2} mm"
+        ),
+        None => format!(
+            "no horizontal fold fits {where_}: every horizontal line there crosses the outline more than twice"
+        ),
+    };
+    let top_y = sec.first_chord(fold_y - clearance, min_len).map_err(|m| miss(m, "above the fold"))?;
+    let bottom_y = -flipped.first_chord(-(fold_y + clearance), min_len).map_err(|m| miss(m, "below the fold"))?;
+    let internal = |what: &str| format!("could not cut the shape at its {what}: the outline is not a simple closed shape");
+    let (tx0, tx1) = sec.chord(top_y).ok_or_else(|| internal("top fold"))?;
+    let (bx0, bx1) = sec.chord(bottom_y).ok_or_else(|| internal("bottom fold"))?;
+    let (dx0, dx1) = sec.chord(fold_y).ok_or_else(|| {
+        "the shape is split in two at the fold: the driving fold must cross it in one piece".to_string()
+    })?;
+    if dx1 - dx0 < min_len {
+        return Err(format!(
+            "the shape is too narrow at the fold: {:.2} mm wide, it needs {min_len:.2} mm",
+            dx1 - dx0
+        ));
+    }
+    let mut mid_y = top_y + (bottom_y - fold_y);
+    if (mid_y - fold_y).abs() <= 1e-9 {
+        mid_y = fold_y;
+    } else if (mid_y - fold_y).abs() < clearance {
+        return Err(format!(
+            "the middle fold would land {:.2} mm from the fold (it needs {clearance:.2} mm, or exactly on it): \
+             make the shape's top and bottom more even about the fold, or clearly uneven",
+            (mid_y - fold_y).abs()
+        ));
+    }
+    if mid_y - top_y < clearance.max(EPS) || bottom_y - mid_y < clearance.max(EPS) {
+        return Err(format!(
+            "the middle fold would land too close to the top or bottom fold (it needs {clearance:.2} mm): \
+             the shape reaches much further on one side of the fold than the other"
+        ));
+    }
+    let (mx0, mx1) = sec.chord(mid_y).ok_or_else(|| {
+        "the shape is split in two at the middle fold's height: the middle fold must cross it in one piece".to_string()
+    })?;
+    if mx1 - mx0 < min_len {
+        return Err(format!(
+            "the shape is too narrow at the middle fold: {:.2} mm wide, it needs {min_len:.2} mm",
+            mx1 - mx0
+        ));
+    }
+    let (left, right) = side_cuts(&sec, top_y, bottom_y, [tx0, tx1, bx0, bx1])?;
+    let a = Point::new(tx0, top_y);
+    let b = Point::new(tx1, top_y);
+    let c = Point::new(bx0, bottom_y);
+    let mut outline = BezPath::new();
+    outline.move_to(a);
+    outline.line_to(b);
+    for s in &right {
+        outline.push(s.as_path_el());
+    }
+    outline.line_to(c);
+    for s in left.iter().rev() {
+        outline.push(s.reverse().as_path_el());
+    }
+    outline.close_path();
+    Ok(Truncation {
+        top: (top_y, tx0, tx1),
+        bottom: (bottom_y, bx0, bx1),
+        driving: (dx0, dx1),
+        middle: (mid_y, mx0, mx1),
+        left,
+        right,
+        outline,
+    })
+}
+
+/// A piece of the outline after splitting at the chord heights: (segment, t0, t1, start, end).
+type Cut = (usize, f64, f64, Point, Point);
+
+/// The outline between the top and bottom chords: left from (x0, top) to (x0', bottom), right
+/// from (x1, top) to (x1', bottom).
+fn side_cuts(sec: &Section, top: f64, bottom: f64, xs: [f64; 4]) -> Result<(Vec<PathSeg>, Vec<PathSeg>), String> {
+    let tangled = || "could not find the side cuts: the outline between the top and bottom folds is tangled".to_string();
+    let (top_s, bottom_s) = (sec.snap(top), sec.snap(bottom));
+    let mut cuts: Vec<Cut> = vec![];
+    for pc in &sec.pieces {
+        let mut splits: Vec<(f64, Point)> = vec![];
+        for y in [top_s, bottom_s] {
+            if !pc.horizontal() && pc.ymin() < y && y < pc.ymax() {
+                let t = sec.t_at(pc, y);
+                let p = sec.point_at(pc, y);
+                splits.push((t, Point::new(p.x, y)));
+            }
+        }
+        splits.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut from = (pc.t0, pc.p0);
+        for (t, p) in splits {
+            if t > from.0 && t < pc.t1 {
+                cuts.push((pc.seg, from.0, t, from.1, p));
+                from = (t, p);
+            }
+        }
+        cuts.push((pc.seg, from.0, pc.t1, from.1, pc.p1));
+    }
+    let m = cuts.len();
+    let targets = [
+        Point::new(xs[0], top),
+        Point::new(xs[1], top),
+        Point::new(xs[2], bottom),
+        Point::new(xs[3], bottom),
+    ];
+    let mut idx = [0usize; 4];
+    for (k, t) in targets.iter().enumerate() {
+        let (i, d) = cuts
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (i, (c.3 - *t).hypot()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .ok_or_else(tangled)?;
+        if d > 1e-6 {
+            return Err(tangled());
+        }
+        idx[k] = i;
+    }
+    let [ia, ib, ic, id] = idx;
+    if ia == ib || ic == id || ia == ic || ib == id || ia == id || ib == ic {
+        return Err(tangled());
+    }
+    let pos = |i: usize| (i + m - ia) % m;
+    let arc = |from: usize, to: usize| -> Vec<Cut> {
+        let mut v = vec![];
+        let mut i = from;
+        while i != to {
+            if let Some(c) = cuts.get(i) {
+                v.push(*c);
+            }
+            i = (i + 1) % m;
+        }
+        v
+    };
+    let reversed = |v: Vec<Cut>| -> Vec<Cut> { v.into_iter().rev().map(|(s, t0, t1, p, q)| (s, t1, t0, q, p)).collect() };
+    let (left, right) = if pos(ib) < pos(id) && pos(id) < pos(ic) {
+        (reversed(arc(ic, ia)), arc(ib, id))
+    } else if pos(ic) < pos(id) && pos(id) < pos(ib) {
+        (arc(ia, ic), reversed(arc(id, ib)))
+    } else {
+        return Err(tangled());
+    };
+    let build = |v: Vec<Cut>, from: Point, to: Point| -> Result<Vec<PathSeg>, String> {
+        // Merge consecutive ranges of one segment, then cut the segments out.
+        let mut merged: Vec<Cut> = vec![];
+        for c in v {
+            match merged.last_mut() {
+                Some(l) if l.0 == c.0 && l.2 == c.1 => {
+                    l.2 = c.2;
+                    l.4 = c.4;
+                }
+                _ => merged.push(c),
+            }
+        }
+        let n = merged.len();
+        let mut out = vec![];
+        for (k, (s, t0, t1, p, q)) in merged.into_iter().enumerate() {
+            let seg = sec.segs.get(s).ok_or_else(tangled)?;
+            let mid = seg.eval(0.5 * (t0 + t1)).y;
+            if mid < top - 1e-7 || mid > bottom + 1e-7 {
+                return Err(tangled());
+            }
+            let sub = if t0 == 0.0 && t1 == 1.0 {
+                *seg
+            } else if t0 == 1.0 && t1 == 0.0 {
+                seg.reverse()
+            } else {
+                seg.subsegment(t0..t1)
+            };
+            let p = if k == 0 { from } else { p };
+            let q = if k + 1 == n { to } else { q };
+            out.push(geom::with_ends(sub, p, q));
+        }
+        if out.is_empty() { Err(tangled()) } else { Ok(out) }
+    };
+    Ok((build(left, targets[0], targets[2])?, build(right, targets[1], targets[3])?))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use kurbo::{Line, Shape};
+
+    fn poly(pts: &[(f64, f64)]) -> BezPath {
+        let mut p = BezPath::new();
+        if let Some(&first) = pts.first() {
+            p.move_to(first);
+            for &q in &pts[1..] {
+                p.line_to(q);
+            }
+            p.close_path();
+        }
+        p
+    }
+
+    fn circle_spline(cx: f64, cy: f64, r: f64, n: usize) -> BezPath {
+        let pts: Vec<Point> = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / n as f64;
+                Point::new(cx + r * a.cos(), cy + r * a.sin())
+            })
+            .collect();
+        catmull_rom_closed(&pts, 0.5).expect("a circle of points makes a spline")
+    }
+
+    fn segments(p: &BezPath) -> Vec<PathSeg> {
+        p.segments().collect()
+    }
+
+    fn close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol
+    }
+
+    /// All self-intersections of a closed path, ignoring neighbours meeting at their shared end.
+    fn self_hits(p: &BezPath) -> Vec<(usize, usize, Point)> {
+        let segs = segments(p);
+        let n = segs.len();
+        let mut out = vec![];
+        for i in 0..n {
+            for j in (i + 1)..n {
+                for (u, _) in geom::intersections(&segs[i], &segs[j]) {
+                    let q = segs[i].eval(u);
+                    let neighbour_end = (j == i + 1 && (q - segs[i].end()).hypot() < 1e-6)
+                        || (i == 0 && j == n - 1 && (q - segs[i].start()).hypot() < 1e-6);
+                    if !neighbour_end {
+                        out.push((i, j, q));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    // --- thin_samples ---
+
+    #[test]
+    fn thinning_drops_close_samples_the_closing_repeat_and_nan() {
+        let s = [
+            Point::new(0., 0.),
+            Point::new(0.5, 0.),
+            Point::new(2., 0.),
+            Point::new(f64::NAN, 1.),
+            Point::new(2., 1.),
+            Point::new(2., 3.),
+            Point::new(0.3, 0.2),
+        ];
+        let t = thin_samples(&s, 1.0);
+        assert_eq!(t, vec![Point::new(0., 0.), Point::new(2., 0.), Point::new(2., 1.), Point::new(2., 3.)], "thinned");
+        let t = thin_samples(&[Point::new(1., 1.), Point::new(1., 1.), Point::new(1., 1.)], 0.0);
+        assert_eq!(t, vec![Point::new(1., 1.)], "exact repeats go even with zero spacing");
+        assert!(thin_samples(&[], 1.0).is_empty(), "no samples");
+    }
+
+    // --- catmull_rom_closed ---
+
+    #[test]
+    fn catmull_rom_passes_through_every_point_with_smooth_joins() {
+        let pts = [
+            Point::new(10., 10.),
+            Point::new(40., 12.),
+            Point::new(55., 35.),
+            Point::new(30., 60.),
+            Point::new(12., 40.),
+        ];
+        for alpha in [0.0, 0.5, 1.0] {
+            let p = catmull_rom_closed(&pts, alpha).expect("five points");
+            let segs = segments(&p);
+            assert_eq!(segs.len(), 5, "one cubic per span (alpha {alpha})");
+            for (i, s) in segs.iter().enumerate() {
+                assert!(matches!(s, PathSeg::Cubic(_)), "span {i} is a cubic");
+                assert!((s.start() - pts[i]).hypot() < 1e-12, "span {i} starts at P{i}");
+                assert!((s.end() - pts[(i + 1) % 5]).hypot() < 1e-12, "span {i} ends at P{}", (i + 1) % 5);
+                let next = &segs[(i + 1) % 5];
+                let t_out = geom::deriv_at(s, 1.0);
+                let t_in = geom::deriv_at(next, 0.0);
+                let cos = t_out.dot(t_in) / (t_out.hypot() * t_in.hypot());
+                assert!(cos > 1.0 - 1e-12, "join {} is G1 (alpha {alpha}): cos {cos}", (i + 1) % 5);
+            }
+        }
+    }
+
+    #[test]
+    fn uniform_catmull_rom_has_the_textbook_controls() {
+        // alpha = 0: b1 = P1 + (P2 - P0) / 6, b2 = P2 - (P3 - P1) / 6.
+        let pts = [Point::new(0., 0.), Point::new(12., 0.), Point::new(12., 6.), Point::new(0., 6.)];
+        let p = catmull_rom_closed(&pts, 0.0).expect("four points");
+        let Some(PathSeg::Cubic(c)) = p.segments().next() else { panic!("first span is a cubic") };
+        assert!((c.p1 - Point::new(2., -1.)).hypot() < 1e-12, "b1 = (0,0) + ((12,0) - (0,6))/6: {:?}", c.p1);
+        assert!((c.p2 - Point::new(10., -1.)).hypot() < 1e-12, "b2 = (12,0) - ((12,6) - (0,0))/6: {:?}", c.p2);
+    }
+
+    #[test]
+    fn catmull_rom_refuses_too_few_points() {
+        let a = Point::new(0., 0.);
+        let b = Point::new(5., 0.);
+        assert!(catmull_rom_closed(&[a, b], 0.5).is_none(), "two points");
+        assert!(catmull_rom_closed(&[a, b, a, b, b], 0.5).is_none(), "two distinct points repeated");
+        assert!(catmull_rom_closed(&[a, b, Point::new(1., 1.)], f64::NAN).is_none(), "bad alpha");
+        assert!(catmull_rom_closed(&[a, b, Point::new(1., 1.), a], 0.5).is_some(), "three distinct points");
+    }
+
+    // --- orientation ---
+
+    #[test]
+    fn orientation_makes_the_area_positive() {
+        let cw = poly(&[(0., 0.), (0., 10.), (10., 10.), (10., 0.)]);
+        assert!(cw.area() < 0.0, "this square starts negative: {}", cw.area());
+        let o = orient_ccw(&cw);
+        assert!(close(o.area(), 100.0, 1e-9), "reversed to +100: {}", o.area());
+        let again = orient_ccw(&o);
+        assert_eq!(segments(&again), segments(&o), "already positive: unchanged");
+    }
+
+    // --- largest_simple_loop ---
+
+    #[test]
+    fn a_bowtie_keeps_its_big_lobe() {
+        // A(0,0) -> B(40,20) -> C(40,16) -> D(0,40): AB and CD cross at X = (400/11, 200/11).
+        let p = poly(&[(0., 0.), (40., 20.), (40., 16.), (0., 40.)]);
+        let x = Point::new(400. / 11., 200. / 11.);
+        let r = largest_simple_loop(&p).expect("a loop");
+        let segs = segments(&r);
+        assert_eq!(segs.len(), 3, "the big lobe is the triangle X, D, A: {segs:?}");
+        let big = 0.5 * 40.0 * x.x; // base AD = 40 on x = 0, apex X.
+        assert!(close(r.area().abs(), big, 1e-9), "area {} vs {big}", r.area());
+        let corners: Vec<Point> = segs.iter().map(|s| s.start()).collect();
+        for q in [Point::new(0., 0.), Point::new(0., 40.), x] {
+            assert!(corners.iter().any(|c| (*c - q).hypot() < 1e-9), "{q:?} is a corner of {corners:?}");
+        }
+        assert!(self_hits(&r).is_empty(), "the result is simple");
+    }
+
+    #[test]
+    fn a_curved_figure_eight_keeps_its_big_lobe_as_curves() {
+        // Big lobe on the left (radius ~20), small lobe on the right (radius ~5), crossing near x = 50.
+        let mut pts = vec![];
+        for k in 0..12 {
+            let a = std::f64::consts::TAU * (k as f64 + 0.5) / 12.0;
+            let (s, c) = a.sin_cos();
+            if c < 0.8 {
+                pts.push(Point::new(30. + 20. * c, 50. + 20. * s));
+            }
+        }
+        // Through the waist, around the small lobe in the opposite sense.
+        pts.push(Point::new(50., 48.));
+        pts.push(Point::new(56., 53.));
+        pts.push(Point::new(60., 50.));
+        pts.push(Point::new(56., 47.));
+        pts.push(Point::new(50., 52.));
+        let spline = catmull_rom_closed(&pts, 0.5).expect("spline");
+        assert!(!self_hits(&spline).is_empty(), "the input crosses itself");
+        let r = largest_simple_loop(&spline).expect("a loop");
+        assert!(self_hits(&r).is_empty(), "the result is simple: {:?}", self_hits(&r));
+        let bb = r.bounding_box();
+        assert!(bb.x1 < 53.0 && bb.x0 < 11.0, "the big lobe stays, the small one goes: {bb:?}");
+        assert!(r.area().abs() > 1000.0, "the big lobe's area: {}", r.area());
+        assert!(r.segments().all(|s| matches!(s, PathSeg::Cubic(_))), "curves stay curves");
+        // The lobes turn in opposite senses: the whole path's signed area is big − small.
+        let full = spline.area().abs();
+        assert!(r.area().abs() > full, "the big lobe alone exceeds big − small: {} vs {full}", r.area());
+    }
+
+    #[test]
+    fn a_simple_spline_comes_back_unchanged() {
+        let c = circle_spline(74., 105., 20., 12);
+        let r = largest_simple_loop(&c).expect("a loop");
+        assert_eq!(segments(&r), segments(&c), "same segments");
+        assert!(largest_simple_loop(&BezPath::new()).is_none(), "an empty path has no loop");
+        assert!(largest_simple_loop(&poly(&[(0., 0.), (10., 0.), (20., 0.)])).is_none(), "no area");
+    }
+
+    // --- spans and truncate ---
+
+    #[test]
+    fn spanning() {
+        let r = poly(&[(10., 60.), (50., 60.), (50., 140.), (10., 140.)]);
+        assert!(spans(&r, 100.), "spans 100");
+        assert!(!spans(&r, 60.), "touching the top is not spanning");
+        assert!(!spans(&r, 150.), "below");
+    }
+
+    fn check_sides(t: &Truncation) {
+        let (ty, tx0, tx1) = t.top;
+        let (by, bx0, bx1) = t.bottom;
+        for (name, side, x0, x1) in [("left", &t.left, tx0, bx0), ("right", &t.right, tx1, bx1)] {
+            let first = side.first().expect("a side has segments");
+            let last = side.last().expect("a side has segments");
+            assert!((first.start() - Point::new(x0, ty)).hypot() < 1e-12, "{name} starts at the top chord end");
+            assert!((last.end() - Point::new(x1, by)).hypot() < 1e-12, "{name} ends at the bottom chord end");
+            for w in side.windows(2) {
+                assert!((w[0].end() - w[1].start()).hypot() < 1e-12, "{name} is continuous");
+            }
+        }
+    }
+
+    #[test]
+    fn a_rectangle_keeps_its_edges() {
+        let r = poly(&[(10., 60.), (50., 60.), (50., 140.), (10., 140.)]);
+        let t = truncate(&r, 100., 4., 2.).expect("a rectangle truncates");
+        assert_eq!(t.top, (60., 10., 50.), "top chord is the top edge");
+        assert_eq!(t.bottom, (140., 10., 50.), "bottom chord is the bottom edge");
+        assert_eq!(t.driving, (10., 50.), "driving chord");
+        assert_eq!(t.middle, (100., 10., 50.), "symmetric: the middle fold is on the fold");
+        assert_eq!(t.left, vec![PathSeg::Line(Line::new((10., 60.), (10., 140.)))], "left side");
+        assert_eq!(t.right, vec![PathSeg::Line(Line::new((50., 60.), (50., 140.)))], "right side");
+        assert!(close(t.outline.area(), 3200., 1e-9), "outline area {}", t.outline.area());
+    }
+
+    #[test]
+    fn a_diamond_is_cut_where_it_is_four_wide() {
+        let d = poly(&[(30., 60.), (50., 100.), (30., 140.), (10., 100.)]);
+        let t = truncate(&d, 100., 4., 2.).expect("a diamond truncates");
+        // width(y) = y - 60 above the fold, 140 - y below.
+        assert!(close(t.top.0, 64., 1e-9), "top y {}", t.top.0);
+        assert!(close(t.top.1, 28., 1e-9) && close(t.top.2, 32., 1e-9), "top chord {:?}", t.top);
+        assert!(close(t.bottom.0, 136., 1e-9), "bottom y {}", t.bottom.0);
+        assert!(close(t.bottom.1, 28., 1e-9) && close(t.bottom.2, 32., 1e-9), "bottom chord {:?}", t.bottom);
+        assert_eq!(t.middle.0, 100., "64 + (136 - 100) = 100, snapped onto the fold");
+        assert!(close(t.middle.1, 10., 1e-9) && close(t.middle.2, 50., 1e-9), "middle chord {:?}", t.middle);
+        assert!(close(t.driving.0, 10., 1e-9) && close(t.driving.1, 50., 1e-9), "driving {:?}", t.driving);
+        assert_eq!(t.left.len(), 2, "left: two edge pieces through (10,100): {:?}", t.left);
+        assert!((t.left[0].end() - Point::new(10., 100.)).hypot() < 1e-12, "left corner");
+        assert!((t.right[0].end() - Point::new(50., 100.)).hypot() < 1e-12, "right corner");
+        check_sides(&t);
+        // 1600 minus two corner triangles of base 4 and height 4.
+        assert!(close(t.outline.area(), 1584., 1e-6), "outline area {}", t.outline.area());
+        assert!(self_hits(&t.outline).is_empty(), "the outline is simple");
+    }
+
+    #[test]
+    fn a_house_uses_its_flat_bottom_edge() {
+        let h = poly(&[(44., 130.), (104., 130.), (104., 85.), (74., 60.), (44., 85.)]);
+        let t = truncate(&h, 105., 1., 2.).expect("a house truncates");
+        // Near the apex width = 60 (y - 60) / 25.
+        let top = 60. + 25. / 60.;
+        assert!(close(t.top.0, top, 1e-9), "top y {} vs {top}", t.top.0);
+        assert!(close(t.top.2 - t.top.1, 1.0, 1e-9), "top chord is 1 mm: {:?}", t.top);
+        assert_eq!(t.bottom, (130., 44., 104.), "the bottom edge itself");
+        let mid = top + 25.;
+        assert!(close(t.middle.0, mid, 1e-9), "middle y {} vs {mid}", t.middle.0);
+        assert!(close(t.middle.1, 44., 1e-9) && close(t.middle.2, 104., 1e-9), "middle chord {:?}", t.middle);
+        assert_eq!(t.left.len(), 2, "left: roof piece and wall {:?}", t.left);
+        assert_eq!(t.left[1], PathSeg::Line(Line::new((44., 85.), (44., 130.))), "left wall unchanged");
+        check_sides(&t);
+        // Area: walls 60 x 45 plus the roof triangle above y = 85 minus its tip above the top chord.
+        let roof = 0.5 * 60. * 25.;
+        let tip = 0.5 * 1.0 * (25. / 60.);
+        assert!(close(t.outline.area(), 2700. + roof - tip, 1e-6), "outline area {}", t.outline.area());
+    }
+
+    #[test]
+    fn a_w_top_folds_where_it_becomes_one_piece() {
+        // Peaks at (20,50) and (40,50), valley at (30,65): one interval from y = 65 on.
+        let w = poly(&[(10., 140.), (10., 70.), (20., 50.), (30., 65.), (40., 50.), (50., 70.), (50., 140.)]);
+        let t = truncate(&w, 100., 4., 2.).expect("a W truncates");
+        assert_eq!(t.top.0, 65., "the valley height");
+        assert!(close(t.top.1, 12.5, 1e-12) && close(t.top.2, 47.5, 1e-12), "top chord {:?}", t.top);
+        assert_eq!(t.bottom, (140., 10., 50.), "flat bottom");
+        assert!(close(t.middle.0, 105., 1e-12), "65 + 40 = 105: {:?}", t.middle);
+        check_sides(&t);
+        assert_eq!(t.left.len(), 2, "left: the shoulder piece and the wall: {:?}", t.left);
+        // 40 x 70 below y = 70 plus the two shoulder trapezoids between 65 and 70 (widths 17.5 + 20)/2·5 each.
+        let area = 40. * 70. + 2. * (17.5 + 20.) / 2. * 5.;
+        assert!(close(t.outline.area(), area, 1e-9), "outline area {} vs {area}", t.outline.area());
+    }
+
+    #[test]
+    fn a_round_spline_is_cut_where_its_chord_reaches_the_minimum() {
+        let c = circle_spline(74., 105., 20., 16);
+        let t = truncate(&c, 105., 4., 2.).expect("a round shape truncates");
+        let half = (20.0_f64 * 20. - 2. * 2.).sqrt();
+        assert!(close(t.top.0, 105. - half, 0.3), "top y {} vs circle {}", t.top.0, 105. - half);
+        assert!(close(t.bottom.0, 105. + half, 0.3), "bottom y {} vs circle {}", t.bottom.0, 105. + half);
+        assert!(close(t.top.2 - t.top.1, 4.0, 1e-6), "top chord is exactly min_len: {:?}", t.top);
+        assert!(close(t.bottom.2 - t.bottom.1, 4.0, 1e-6), "bottom chord is exactly min_len: {:?}", t.bottom);
+        assert!(close(t.top.1 + t.top.2, 2. * 74., 1e-6), "centred: {:?}", t.top);
+        assert_eq!(t.middle.0, 105., "symmetric: middle on the fold");
+        assert!(close(t.middle.2 - t.middle.1, 40., 0.3), "middle chord is the diameter: {:?}", t.middle);
+        assert!(t.left.iter().chain(&t.right).all(|s| matches!(s, PathSeg::Cubic(_))), "curves stay curves");
+        check_sides(&t);
+        assert!(self_hits(&t.outline).is_empty(), "the outline is simple");
+        // Just a hair above the top chord the spline is narrower than 4 mm.
+        let sec = Section::new(segments(&c));
+        let (x0, x1) = sec.chord(t.top.0 - 1e-6).expect("one chord just above");
+        assert!(x1 - x0 < 4.0, "narrower just above: {}", x1 - x0);
+    }
+
+    #[test]
+    fn an_arch_is_cut_exactly_on_its_curve() {
+        // One cubic arch (10,120) (10,60) (50,60) (50,120), closed by its flat base:
+        // x(t) = 10 + 40 (3t² − 2t³), y(t) = 120 − 180 t (1 − t); the top (t = 1/2, y = 75) is
+        // inside the segment (dy/dt = 0 there).
+        let mut arch = BezPath::new();
+        arch.move_to((10., 120.));
+        arch.curve_to((10., 60.), (50., 60.), (50., 120.));
+        arch.close_path();
+        let t = truncate(&arch, 100., 4., 2.).expect("an arch truncates");
+        // The chord is 4 mm where x(t) = 28: 3t² − 2t³ = 0.45, solved here independently.
+        let (mut lo, mut hi) = (0.0_f64, 0.5_f64);
+        for _ in 0..100 {
+            let m = 0.5 * (lo + hi);
+            if 3. * m * m - 2. * m * m * m < 0.45 { lo = m } else { hi = m }
+        }
+        let top = 120. - 180. * lo * (1. - lo);
+        assert!(close(t.top.0, top, 1e-9), "top y {} vs {top}", t.top.0);
+        assert!(close(t.top.1, 28., 1e-9) && close(t.top.2, 32., 1e-9), "top chord {:?}", t.top);
+        assert_eq!(t.bottom, (120., 10., 50.), "the flat base");
+        assert!(close(t.middle.0, top + 20., 1e-9), "middle {:?}", t.middle);
+        assert!(matches!(t.left.as_slice(), [PathSeg::Cubic(_)]), "the left side is one piece of the arch: {:?}", t.left);
+        assert!(matches!(t.right.as_slice(), [PathSeg::Cubic(_)]), "the right side too: {:?}", t.right);
+        check_sides(&t);
+        // The left side is the arch's own curve: its midpoint lies on the original cubic.
+        let arch_seg = segments(&arch)[0];
+        let mid = t.left[0].eval(0.5);
+        let n = kurbo::ParamCurveNearest::nearest(&arch_seg, mid, 1e-12);
+        assert!(n.distance_sq.sqrt() < 1e-9, "on the arch: {}", n.distance_sq.sqrt());
+    }
+
+    #[test]
+    fn refusals() {
+        let below = poly(&[(10., 110.), (50., 110.), (50., 140.), (10., 140.)]);
+        let e = truncate(&below, 100., 4., 2.).expect_err("does not span");
+        assert!(e.contains("does not span"), "{e}");
+        let thin = poly(&[(10., 60.), (10.5, 60.), (10.5, 140.), (10., 140.)]);
+        let e = truncate(&thin, 100., 1., 2.).expect_err("too narrow");
+        assert!(e.contains("too narrow"), "{e}");
+        // Top 60, bottom 142: middle at 102, 2 mm from the fold, clearance 5.
+        let uneven = poly(&[(10., 60.), (50., 60.), (50., 142.), (10., 142.)]);
+        let e = truncate(&uneven, 100., 4., 5.).expect_err("middle too close");
+        assert!(e.contains("middle fold would land 2.00 mm"), "{e}");
+        assert!(truncate(&uneven, 100., 4., 1.).is_ok(), "with 1 mm clearance it fits");
+        let tall_top = poly(&[(10., 10.), (50., 10.), (50., 101.), (10., 101.)]);
+        let e = truncate(&tall_top, 100., 4., 2.).expect_err("bottom too close to the fold");
+        assert!(e.contains("below the fold"), "{e}");
+        // An hourglass pinched at the fold.
+        let pinch = poly(&[(10., 60.), (50., 60.), (30.5, 100.), (50., 140.), (10., 140.), (29.5, 100.)]);
+        let e = truncate(&pinch, 100., 4., 2.).expect_err("pinched at the fold");
+        assert!(e.contains("too narrow at the fold"), "{e}");
+    }
+}
