@@ -335,8 +335,8 @@ pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
         })
         .collect();
     let mut best: Option<(f64, Vec<PathSeg>)> = None;
-    for start in 0..k {
-        let mut stack_nodes: Vec<usize> = vec![cuts[start].1];
+    for (start, &(_, start_node)) in cuts.iter().enumerate() {
+        let mut stack_nodes: Vec<usize> = vec![start_node];
         let mut stack_pieces: Vec<usize> = vec![];
         for step in 0..k {
             let p = (start + step) % k;
@@ -596,14 +596,22 @@ impl Section {
                 .filter(|p| if side { p.ymin() <= y && y < p.ymax() } else { p.ymin() < y && y <= p.ymax() })
                 .map(|p| self.x_at(p, y))
                 .collect();
-            if xs.len() % 2 != 0 {
+            if !xs.len().is_multiple_of(2) {
                 return None;
             }
             xs.sort_by(f64::total_cmp);
             ivs.extend(xs.chunks_exact(2).map(|c| (c[0], c[1])));
         }
         for p in self.pieces.iter().filter(|p| p.horizontal() && p.y0 == y) {
-            ivs.push((p.p0.x.min(p.p1.x), p.p0.x.max(p.p1.x)));
+            // A flat curve may bulge sideways beyond its ends: take its x extent.
+            let (x0, x1) = match self.segs.get(p.seg) {
+                Some(seg @ (PathSeg::Quad(_) | PathSeg::Cubic(_))) => {
+                    let b = ParamCurveExtrema::bounding_box(&seg.subsegment(p.t0..p.t1));
+                    (b.x0, b.x1)
+                }
+                _ => (p.p0.x.min(p.p1.x), p.p0.x.max(p.p1.x)),
+            };
+            ivs.push((x0, x1));
         }
         ivs.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut merged: Vec<(f64, f64)> = vec![];
@@ -784,7 +792,8 @@ pub fn truncate(shape: &BezPath, fold_y: f64, min_len: f64, clearance: f64) -> R
     }
     let sec = Section::new(segs.clone());
     let flipped = Section::new(segs.iter().map(|s| Affine::FLIP_Y * *s).collect());
-    if !(sec.top() <= fold_y - clearance) || !(sec.bottom() >= fold_y + clearance) {
+    let (top, bottom) = (sec.top(), sec.bottom());
+    if top.is_nan() || bottom.is_nan() || top > fold_y - clearance || bottom < fold_y + clearance {
         return Err(format!(
             "the shape must reach at least {clearance:.2} mm above and below the fold to get top and bottom folds"
         ));
@@ -1308,6 +1317,100 @@ mod tests {
         let mid = t.left[0].eval(0.5);
         let n = kurbo::ParamCurveNearest::nearest(&arch_seg, mid, 1e-12);
         assert!(n.distance_sq.sqrt() < 1e-9, "on the arch: {}", n.distance_sq.sqrt());
+    }
+
+    /// Deterministic pseudo-random numbers in [0, 1).
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn random_star_shapes_get_the_highest_and_lowest_valid_chords() {
+        let mut seed = 7u64;
+        let (fold, min_len, clearance) = (100.0, 3.0, 2.0);
+        let mut ok = 0;
+        for case in 0..60 {
+            let n = 5 + (lcg(&mut seed) * 12.0) as usize;
+            let pts: Vec<Point> = (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * (k as f64 + 0.8 * lcg(&mut seed)) / n as f64;
+                    let r = 10.0 + 30.0 * lcg(&mut seed);
+                    Point::new(70.0 + r * a.cos(), 100.0 + 10.0 * (lcg(&mut seed) - 0.5) + r * a.sin())
+                })
+                .collect();
+            let shape = if case % 2 == 0 {
+                poly(&pts.iter().map(|p| (p.x, p.y)).collect::<Vec<_>>())
+            } else {
+                catmull_rom_closed(&pts, 0.5).expect("spline")
+            };
+            let Some(shape) = largest_simple_loop(&shape) else { continue };
+            let Ok(t) = truncate(&shape, fold, min_len, clearance) else { continue };
+            ok += 1;
+            let sec = Section::new(segments(&shape));
+            let valid = |y: f64| sec.chord(y).is_some_and(|(a, b)| b - a >= min_len + 1e-7);
+            assert!(t.top.0 <= fold - clearance && t.bottom.0 >= fold + clearance, "case {case}: clearances {t:?}");
+            assert!(t.top.2 - t.top.1 >= min_len - 1e-9, "case {case}: top chord long enough {:?}", t.top);
+            assert!(t.bottom.2 - t.bottom.1 >= min_len - 1e-9, "case {case}: bottom chord long enough {:?}", t.bottom);
+            // Nothing higher than the top fold (or lower than the bottom fold) would do.
+            for k in 0..400 {
+                let f = k as f64 / 400.0;
+                let y = sec.top() + f * (t.top.0 - sec.top());
+                assert!(y >= t.top.0 - 1e-9 || !valid(y), "case {case}: y = {y} above the top fold {} is valid", t.top.0);
+                let y = sec.bottom() - f * (sec.bottom() - t.bottom.0);
+                assert!(y <= t.bottom.0 + 1e-9 || !valid(y), "case {case}: y = {y} below the bottom fold {} is valid", t.bottom.0);
+            }
+            check_sides(&t);
+            assert!(self_hits(&t.outline).is_empty(), "case {case}: the truncated outline is simple");
+            let inside = shape.area().abs() + 1e-6;
+            assert!(t.outline.area() > 0.0 && t.outline.area() <= inside, "case {case}: area {} within {inside}", t.outline.area());
+        }
+        assert!(ok >= 30, "most random stars truncate: {ok} of 60");
+    }
+
+    #[test]
+    fn a_stroke_with_an_overshoot_is_repaired_and_truncated() {
+        // A rounded stroke around (74,105), r = 20, that runs on past its start, crossing itself.
+        let mut samples: Vec<Point> = (0..=70)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 64.0;
+                Point::new(74. + 20. * a.cos(), 105. + 20. * a.sin() + 0.05 * k as f64)
+            })
+            .collect();
+        samples.insert(3, Point::new(f64::NAN, 0.));
+        // Samples are 1.96 mm apart: a 3 mm spacing keeps every other one (36 of 71).
+        let thin = thin_samples(&samples, 3.0);
+        assert_eq!(thin.len(), 36, "thinned to every other sample");
+        let spline = catmull_rom_closed(&thin, 0.5).expect("spline");
+        assert!(!self_hits(&spline).is_empty(), "the overshoot crosses the start");
+        let repaired = largest_simple_loop(&spline).expect("repaired");
+        assert!(self_hits(&repaired).is_empty(), "repaired outline is simple");
+        let t = truncate(&repaired, 105., 4., 2.).expect("truncates");
+        assert!(close(t.top.2 - t.top.1, 4., 1e-6), "top chord {:?}", t.top);
+        // The stroke drifts down 0.05 mm a sample: its top (sample 48) sits 2.4 mm low.
+        let top = 105. + 2.4 - (400.0_f64 - 4.).sqrt();
+        assert!(close(t.top.0, top, 0.3), "top {:?} near the drifted circle's {top}", t.top);
+        check_sides(&t);
+    }
+
+    #[test]
+    fn bad_input_is_refused_without_panicking() {
+        let e = truncate(&BezPath::new(), 100., 4., 2.).expect_err("empty");
+        assert!(e.contains("empty"), "{e}");
+        let mut two = poly(&[(0., 0.), (10., 0.), (10., 200.)]);
+        two.move_to((50., 50.));
+        two.line_to((60., 50.));
+        let e = truncate(&two, 100., 4., 2.).expect_err("two pieces");
+        assert!(e.contains("more than one piece"), "{e}");
+        let nan = poly(&[(0., 0.), (f64::NAN, 0.), (10., 200.)]);
+        assert!(truncate(&nan, 100., 4., 2.).is_err(), "NaN point");
+        let r = poly(&[(10., 60.), (50., 60.), (50., 140.), (10., 140.)]);
+        assert!(truncate(&r, f64::NAN, 4., 2.).is_err(), "NaN fold");
+        assert!(truncate(&r, 100., -1., 2.).is_err(), "negative length");
+        // A bowtie spanning the fold: refused or truncated, never a panic.
+        let bow = poly(&[(10., 60.), (50., 140.), (50., 60.), (10., 140.)]);
+        let _ = truncate(&bow, 100., 4., 2.);
+        assert!(!spans(&BezPath::new(), 100.), "an empty path spans nothing");
     }
 
     #[test]
