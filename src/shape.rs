@@ -1268,6 +1268,22 @@ mod tests {
     }
 
     #[test]
+    fn a_narrow_chimney_is_cut_off_at_the_shoulder() {
+        // A 2 mm chimney x ∈ [10,12] on top of a body x ∈ [10,30]: the shoulder edge at y = 60
+        // lies on the top fold, which is the first chord at least 4 mm long.
+        let s = poly(&[(10., 40.), (12., 40.), (12., 60.), (30., 60.), (30., 140.), (10., 140.)]);
+        let t = truncate(&s, 100., 4., 2.).expect("truncates");
+        assert_eq!(t.top, (60., 10., 30.), "the shoulder");
+        assert_eq!(t.bottom, (140., 10., 30.), "the base");
+        assert_eq!(t.middle, (100., 10., 30.), "60 + 40 = 100: on the fold");
+        assert_eq!(t.right, vec![PathSeg::Line(Line::new((30., 60.), (30., 140.)))], "right wall");
+        assert_eq!(t.left, vec![PathSeg::Line(Line::new((10., 60.), (10., 140.)))], "left wall, cut at 60");
+        assert!(close(t.outline.area(), 1600., 1e-9), "20 x 80: {}", t.outline.area());
+        let e = truncate(&s, 100., 25., 2.).expect_err("never 25 mm wide");
+        assert!(e.contains("widest horizontal fold there is 20.00 mm"), "{e}");
+    }
+
+    #[test]
     fn a_round_spline_is_cut_where_its_chord_reaches_the_minimum() {
         let c = circle_spline(74., 105., 20., 16);
         let t = truncate(&c, 105., 4., 2.).expect("a round shape truncates");
