@@ -14,10 +14,10 @@ use std::fmt::Write;
 pub const MOUNTAIN_DASH: &str = "1,2";
 pub const VALLEY_DASH: &str = "5,2,1,2";
 
+/// A coordinate in mm, rounded to 0.1 µm and written in its shortest form.
 fn num(v: f64) -> String {
-    let s = format!("{v:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" { "0".into() } else { s.into() }
+    let r = (v * 1e4).round() / 1e4;
+    if r == 0.0 { "0".into() } else { r.to_string() }
 }
 
 fn path_d(seg: &PathSeg) -> String {

@@ -9,7 +9,6 @@
 
 use crate::geom::{self, EPS};
 use kurbo::{ParamCurve, ParamCurveArea, PathSeg, Point, Rect};
-use rstar::{AABB, RTree, RTreeObject};
 use std::collections::HashMap;
 
 /// An input segment with the caller's tag.
@@ -59,47 +58,46 @@ pub struct Graph<T> {
     pub around: Vec<Vec<usize>>,
 }
 
-struct Env {
-    rect: AABB<[f64; 2]>,
-    idx: usize,
-}
-impl RTreeObject for Env {
-    type Envelope = AABB<[f64; 2]>;
-    fn envelope(&self) -> Self::Envelope {
-        self.rect
-    }
-}
-
-fn aabb(r: Rect, pad: f64) -> AABB<[f64; 2]> {
-    AABB::from_corners([r.x0 - pad, r.y0 - pad], [r.x1 + pad, r.y1 + pad])
-}
-
 /// Pairs of input indices whose bounding boxes, grown by `pad`, overlap (each pair once, i < j).
 pub fn candidate_pairs(segs: &[PathSeg], pad: f64) -> Vec<(usize, usize)> {
-    let tree = RTree::bulk_load(
-        segs.iter().enumerate().map(|(idx, s)| Env { rect: aabb(geom::bbox(s), pad / 2.0), idx }).collect(),
-    );
-    let mut out = vec![];
-    for (i, s) in segs.iter().enumerate() {
-        for other in tree.locate_in_envelope_intersecting(aabb(geom::bbox(s), pad / 2.0)) {
-            if other.idx > i {
-                out.push((i, other.idx));
-            }
+    let rects: Vec<Rect> = segs.iter().map(|s| geom::bbox(s).inflate(pad / 2.0, pad / 2.0)).collect();
+    crate::pairs::overlapping(&rects)
+}
+
+/// A small fast hasher for grid cells (the default SipHash is built to resist attacks on keys
+/// from outside; these keys are our own grid coordinates).
+#[derive(Default)]
+struct CellHasher(u64);
+
+impl std::hash::Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
         }
     }
-    out
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+    fn write_i64(&mut self, v: i64) {
+        self.write_u64(v as u64);
+    }
 }
+
+type Cells = HashMap<(i64, i64), Vec<usize>, std::hash::BuildHasherDefault<CellHasher>>;
 
 /// Merges points closer than [`EPS`] into one vertex.
 struct VertexMap {
-    cells: HashMap<(i64, i64), Vec<usize>>,
+    cells: Cells,
     points: Vec<Point>,
 }
 
 impl VertexMap {
     const CELL: f64 = 1e-4;
     fn new() -> Self {
-        VertexMap { cells: HashMap::new(), points: vec![] }
+        VertexMap { cells: Cells::default(), points: vec![] }
     }
     fn key(p: Point) -> (i64, i64) {
         ((p.x / Self::CELL).floor() as i64, (p.y / Self::CELL).floor() as i64)

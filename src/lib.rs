@@ -16,6 +16,7 @@ pub mod geom;
 pub mod graph;
 pub mod kinematics;
 pub mod model;
+pub mod pairs;
 pub mod shape;
 pub mod sketch;
 pub mod testing;

@@ -7,6 +7,7 @@ use crate::geom::{self, EPS, MIN_EDGE};
 use kurbo::{BezPath, Line, ParamCurve, PathSeg, Rect, Shape};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{AABB, RTree};
+use crate::pairs::SegIndex;
 use std::fmt;
 
 /// Mountain or valley, as seen from the design side of the sheet.
@@ -62,27 +63,41 @@ impl FoldLine {
         (self.line.p0.y - self.line.p1.y).abs() < EPS
     }
 
-    /// Removes `[t0, t1]` from the visible intervals; returns the intervals removed and added.
-    fn occlude(&mut self, t0: f64, t1: f64) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
-        let mut out = vec![];
-        let (mut gone, mut new) = (vec![], vec![]);
-        for &(a, b) in &self.visible {
-            if b <= t0 || a >= t1 {
-                out.push((a, b));
-                continue;
-            }
-            gone.push((a, b));
-            if a < t0 {
-                out.push((a, t0));
-                new.push((a, t0));
-            }
-            if b > t1 {
-                out.push((t1, b));
-                new.push((t1, b));
-            }
+    /// Removes `[t0, t1]` from the visible intervals (binary search and splice: O(log n + k)).
+    fn occlude(&mut self, t0: f64, t1: f64) {
+        let first = self.visible.partition_point(|&(_, b)| b <= t0);
+        let last = self.visible.partition_point(|&(a, _)| a < t1);
+        if first >= last {
+            return;
         }
-        self.visible = out;
-        (gone, new)
+        let (a, _) = self.visible[first];
+        let (_, b) = self.visible[last - 1];
+        let mut keep = vec![];
+        if a < t0 {
+            keep.push((a, t0));
+        }
+        if b > t1 {
+            keep.push((t1, b));
+        }
+        self.visible.splice(first..last, keep);
+    }
+
+    /// Visible intervals that overlap parameters `(t0, t1)` (O(log n + k)).
+    pub fn visible_within(&self, t0: f64, t1: f64) -> &[(f64, f64)] {
+        let first = self.visible.partition_point(|&(_, b)| b <= t0);
+        let last = self.visible.partition_point(|&(a, _)| a < t1).max(first);
+        &self.visible[first..last]
+    }
+
+    /// Parameter interval of the part of the line inside `r`'s x range (horizontal lines), or
+    /// the whole line otherwise.
+    fn t_range(&self, r: Rect) -> (f64, f64) {
+        if self.is_horizontal() {
+            let (a, b) = (self.t_of_x(r.x0), self.t_of_x(r.x1));
+            (a.min(b), a.max(b))
+        } else {
+            (0.0, 1.0)
+        }
     }
 
     fn piece(&self, (a, b): (f64, f64)) -> Line {
@@ -169,20 +184,13 @@ fn envelope(r: Rect, pad: f64) -> AABB<[f64; 2]> {
 #[derive(Clone, Debug, Default)]
 struct Index {
     /// Outline segments: (feature, segment).
-    outlines: RTree<Boxed<(usize, usize)>>,
-    /// Feature bounding boxes.
-    features: RTree<Boxed<usize>>,
+    outlines: SegIndex<(usize, usize)>,
+    /// One point of each feature's outline.
+    corners: RTree<GeomWithData<[f64; 2], usize>>,
     /// Bounding boxes of holes.
     holes: RTree<Boxed<usize>>,
-    /// Visible fold pieces: (fold, start parameter bits, end parameter bits).
-    pieces: RTree<Boxed<(usize, u64, u64)>>,
-}
-
-impl Index {
-    fn piece_entry(folds: &[FoldLine], f: usize, iv: (f64, f64)) -> Boxed<(usize, u64, u64)> {
-        let l = folds[f].piece(iv);
-        boxed(Rect::from_points(l.p0, l.p1), 0.0, (f, iv.0.to_bits(), iv.1.to_bits()))
-    }
+    /// Fold lines (whole; their visible intervals say what is left of them).
+    folds: SegIndex<usize>,
 }
 
 /// The master card's fold is fold line 0.
@@ -193,7 +201,7 @@ impl Sketch {
         let y = card.height / 2.0;
         let master = FoldLine::new(Line::new((0.0, y), (card.width, y)), Sense::Valley, None, FoldRole::Master);
         let mut s = Sketch { card, features: vec![], folds: vec![master], index: Index::default() };
-        s.index.pieces.insert(Index::piece_entry(&s.folds, MASTER_FOLD, (0.0, 1.0)));
+        s.index.folds.insert(Rect::from_points(s.folds[MASTER_FOLD].line.p0, s.folds[MASTER_FOLD].line.p1), MASTER_FOLD);
         s
     }
 
@@ -254,11 +262,13 @@ impl Sketch {
         let mut spans: Vec<usize> = vec![];
         let near: Vec<(usize, Line)> = self
             .index
-            .pieces
-            .locate_in_envelope_intersecting(envelope(r, MIN_EDGE))
-            .map(|e| {
-                let (f, a, b) = e.data;
-                (f, self.folds[f].piece((f64::from_bits(a), f64::from_bits(b))))
+            .folds
+            .query(r.inflate(MIN_EDGE, MIN_EDGE))
+            .into_iter()
+            .flat_map(|f| {
+                let fold = &self.folds[f];
+                let (t0, t1) = fold.t_range(r.inflate(MIN_EDGE, MIN_EDGE));
+                fold.visible_within(t0, t1).iter().map(move |&iv| (f, fold.piece(iv)))
             })
             .collect();
         for (i, p) in near {
@@ -316,7 +326,12 @@ impl Sketch {
         };
         let d = &self.folds[driving];
         // The box must lie across one visible piece of the fold.
-        let covered = d.pieces().any(|p| p.p0.x.min(p.p1.x) <= r.x0 + EPS && p.p0.x.max(p.p1.x) >= r.x1 - EPS);
+        let (t0, t1) = d.t_range(r);
+        let covered = d
+            .visible_within(t0, t1)
+            .iter()
+            .map(|&iv| d.piece(iv))
+            .any(|p| p.p0.x.min(p.p1.x) <= r.x0 + EPS && p.p0.x.max(p.p1.x) >= r.x1 - EPS);
         if !covered {
             return Err(format!(
                 "it reaches past the end of the fold it spans (y = {:.1}); keep its sides on that fold",
@@ -352,9 +367,12 @@ impl Sketch {
 
     fn push_feature(&mut self, f: Feature) {
         for (k, seg) in f.outline.segments().enumerate() {
-            self.index.outlines.insert(boxed(seg.bounding_box(), EPS, (f.index, k)));
+            self.index.outlines.insert(Shape::bounding_box(&seg), (f.index, k));
         }
-        self.index.features.insert(boxed(f.bbox, 0.0, f.index));
+        if let Some(seg) = f.outline.segments().next() {
+            let p = seg.start();
+            self.index.corners.insert(GeomWithData::new([p.x, p.y], f.index));
+        }
         if f.hole {
             self.index.holes.insert(boxed(f.bbox, 0.0, f.index));
         }
@@ -364,28 +382,19 @@ impl Sketch {
     fn add_fold(&mut self, f: FoldLine) -> usize {
         let i = self.folds.len();
         self.folds.push(f);
-        for iv in self.folds[i].visible.clone() {
-            self.index.pieces.insert(Index::piece_entry(&self.folds, i, iv));
-        }
+        self.index.folds.insert(Rect::from_points(self.folds[i].line.p0, self.folds[i].line.p1), i);
         i
     }
 
     fn occlude(&mut self, fold: usize, t0: f64, t1: f64) {
-        let (gone, new) = self.folds[fold].occlude(t0, t1);
-        for iv in gone {
-            self.index.pieces.remove(&Index::piece_entry(&self.folds, fold, iv));
-        }
-        for iv in new {
-            self.index.pieces.insert(Index::piece_entry(&self.folds, fold, iv));
-        }
+        self.folds[fold].occlude(t0, t1);
     }
 
     /// Until overlapping features land: a new outline may not cross or touch another, cover an
     /// earlier feature, or sit inside a hole.
     fn check_overlaps(&self, outline: &BezPath, r: Rect) -> Result<(), String> {
         for t in outline.segments() {
-            for e in self.index.outlines.locate_in_envelope_intersecting(envelope(t.bounding_box(), EPS)) {
-                let (fi, k) = e.data;
+            for (fi, k) in self.index.outlines.query(Shape::bounding_box(&t).inflate(EPS, EPS)) {
                 let Some(s) = self.features[fi].outline.segments().nth(k) else { continue };
                 if !geom::intersections(&s, &t).is_empty() {
                     return Err(format!(
@@ -395,7 +404,7 @@ impl Sketch {
                 }
             }
         }
-        if let Some(e) = self.index.features.locate_in_envelope(envelope(r, EPS)).next() {
+        if let Some(e) = self.index.corners.locate_in_envelope(envelope(r, EPS)).next() {
             return Err(format!("it would cover feature {}, drawn earlier", e.data));
         }
         let c = r.center();
@@ -411,11 +420,9 @@ impl Sketch {
     /// The innermost non-hole feature whose outline holds `r` (`None`: the master card).
     fn innermost_container(&self, r: Rect) -> Option<usize> {
         let c = r.center();
-        self.index
-            .features
-            .locate_all_at_point([c.x, c.y])
-            .map(|e| &self.features[e.data])
-            .filter(|f| !f.hole && f.outline.winding(c) != 0)
+        self.features
+            .iter()
+            .filter(|f| !f.hole && f.bbox.contains(c) && f.outline.winding(c) != 0)
             .min_by(|a, b| a.bbox.area().total_cmp(&b.bbox.area()))
             .map(|f| f.index)
     }

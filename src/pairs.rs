@@ -1,0 +1,319 @@
+//! Which pairs of boxes overlap: a sweep over x with two structures over y — the active boxes'
+//! lower edges in a sorted set (for boxes that start inside the new one's y range) and a
+//! segment tree of their y intervals (for boxes whose interval holds the new one's lower edge).
+//! O((n + k) log n) for n boxes and k pairs, whatever their shapes: unlike an R-tree it does not
+//! slow down where long, nested edges make bounding boxes overlap.
+
+use kurbo::Rect;
+use std::collections::BTreeSet;
+
+/// Total order key for an `f64`.
+fn key(v: f64) -> i64 {
+    let b = v.to_bits() as i64;
+    if b < 0 { b ^ i64::MAX } else { b }
+}
+
+/// Segment tree over sorted coordinates (the iterative, bottom-up kind); each node holds the
+/// ids of the intervals that cover it.
+struct Stabber {
+    n: usize,
+    nodes: Vec<Vec<u32>>,
+    /// For each interval, where it sits: (node, position in that node's list).
+    places: Vec<Vec<(u32, u32)>>,
+}
+
+impl Stabber {
+    fn new(n: usize, ids: usize) -> Stabber {
+        let n = n.max(1);
+        Stabber { n, nodes: vec![vec![]; 2 * n], places: vec![vec![]; ids] }
+    }
+
+    /// Store interval `[lo, hi]` (coordinate indices).
+    fn insert(&mut self, id: u32, lo: usize, hi: usize) {
+        if lo > hi {
+            return;
+        }
+        let (mut l, mut r) = (lo + self.n, hi + 1 + self.n);
+        while l < r {
+            if l & 1 == 1 {
+                self.put(l, id);
+                l += 1;
+            }
+            if r & 1 == 1 {
+                r -= 1;
+                self.put(r, id);
+            }
+            l >>= 1;
+            r >>= 1;
+        }
+    }
+
+    fn put(&mut self, node: usize, id: u32) {
+        self.places[id as usize].push((node as u32, self.nodes[node].len() as u32));
+        self.nodes[node].push(id);
+    }
+
+    fn remove(&mut self, id: u32) {
+        for (node, pos) in std::mem::take(&mut self.places[id as usize]) {
+            let list = &mut self.nodes[node as usize];
+            list.swap_remove(pos as usize);
+            if let Some(&moved) = list.get(pos as usize) {
+                for p in &mut self.places[moved as usize] {
+                    if p.0 == node {
+                        p.1 = pos;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Every stored interval holding coordinate index `i`.
+    fn stab(&self, i: usize, out: &mut impl FnMut(u32)) {
+        let mut node = i + self.n;
+        while node >= 1 {
+            for &id in &self.nodes[node] {
+                out(id);
+            }
+            node >>= 1;
+        }
+    }
+}
+
+/// Pairs `(i, j)`, `i < j`, of rectangles that overlap (touching counts), sorted.
+pub fn overlapping(rects: &[Rect]) -> Vec<(usize, usize)> {
+    let n = rects.len();
+    let mut ys: Vec<i64> = rects.iter().flat_map(|r| [key(r.y0), key(r.y1)]).collect();
+    ys.sort_unstable();
+    ys.dedup();
+    let idx = |v: f64| ys.partition_point(|&y| y < key(v));
+    // Events: insert at x0 before remove at x1 (closed intervals touch).
+    let mut events: Vec<(i64, u8, u32)> = Vec::with_capacity(2 * n);
+    for (i, r) in rects.iter().enumerate() {
+        events.push((key(r.x0), 0, i as u32));
+        events.push((key(r.x1), 1, i as u32));
+    }
+    events.sort_unstable();
+    let mut starts: BTreeSet<(i64, u32)> = BTreeSet::new();
+    let mut stab = Stabber::new(ys.len(), n);
+    let mut out = vec![];
+    for (_, kind, id) in events {
+        let r = rects[id as usize];
+        if kind == 1 {
+            starts.remove(&(key(r.y0), id));
+            stab.remove(id);
+            continue;
+        }
+        let (lo, hi) = (idx(r.y0), idx(r.y1));
+        // Active boxes whose lower edge lies in [y0, y1].
+        for &(_, other) in starts.range((key(r.y0), 0)..=(key(r.y1), u32::MAX)) {
+            out.push(pair(id, other));
+        }
+        // Active boxes starting strictly lower whose interval reaches y0.
+        stab.stab(lo, &mut |other| out.push(pair(id, other)));
+        starts.insert((key(r.y0), id));
+        stab.insert(id, lo + 1, hi);
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
+}
+
+fn pair(a: u32, b: u32) -> (usize, usize) {
+    (a.min(b) as usize, a.max(b) as usize)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute(rects: &[Rect]) -> Vec<(usize, usize)> {
+        let mut out = vec![];
+        for i in 0..rects.len() {
+            for j in i + 1..rects.len() {
+                let (a, b) = (rects[i], rects[j]);
+                if a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1 {
+                    out.push((i, j));
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn matches_brute_force_on_random_and_degenerate_boxes() {
+        let mut s: u64 = 12345;
+        let mut rnd = |m: f64| {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((s >> 11) as f64 / (1u64 << 53) as f64) * m
+        };
+        for round in 0..30 {
+            let mut rects = vec![];
+            for _ in 0..(20 + round * 7) {
+                let (x, y) = (rnd(100.0).round(), rnd(100.0).round());
+                let (w, h) = match round % 3 {
+                    0 => (rnd(30.0), rnd(30.0)),
+                    1 => (rnd(80.0), 0.0), // horizontal segments
+                    _ => (0.0, rnd(80.0)), // vertical ones
+                };
+                rects.push(Rect::new(x, y, x + w, y + h));
+            }
+            if round % 2 == 0 {
+                rects.push(Rect::new(0.0, 50.0, 100.0, 50.0));
+                rects.push(Rect::new(50.0, 0.0, 50.0, 100.0));
+            }
+            assert_eq!(overlapping(&rects), brute(&rects), "round {round}");
+        }
+    }
+
+    #[test]
+    fn nested_frames_find_only_their_neighbours() {
+        // Concentric squares' sides: no two frames' sides overlap.
+        let mut rects = vec![];
+        for k in 0..200 {
+            let a = k as f64;
+            let b = 1000.0 - k as f64;
+            rects.extend([Rect::new(a, a, b, a), Rect::new(a, b, b, b), Rect::new(a, a, a, b), Rect::new(b, a, b, b)]);
+        }
+        let p = overlapping(&rects);
+        assert_eq!(p.len(), 4 * 200, "each frame's four corners: {}", p.len());
+        assert_eq!(p, brute(&rects));
+    }
+}
+
+/// A dynamic index of segment bounding boxes, tuned for this program's edges: horizontal and
+/// vertical segments (most of them) in ordered maps by their constant coordinate and then their
+/// far end, the rest in a list. A query jumps from line to line of the query's range and, on
+/// each line, walks only the segments that can reach the query (the longest segment on the line
+/// bounds how far back one can start), so many short pieces on one line cost log n each.
+#[derive(Clone, Debug, Default)]
+pub struct SegIndex<T> {
+    rows: Lines<T>,
+    cols: Lines<T>,
+    other: std::collections::BTreeMap<u64, (Rect, T)>,
+    next: u64,
+}
+
+/// Axis-aligned segments on lines `c = const`, each spanning `[lo, hi]` along the line.
+#[derive(Clone, Debug)]
+struct Lines<T> {
+    map: std::collections::BTreeMap<(i64, i64, u64), (Rect, T)>,
+    longest: std::collections::HashMap<i64, f64>,
+}
+
+impl<T> Default for Lines<T> {
+    fn default() -> Self {
+        Lines { map: Default::default(), longest: Default::default() }
+    }
+}
+
+impl<T: Clone> Lines<T> {
+    fn insert(&mut self, c: f64, lo: f64, hi: f64, id: u64, v: (Rect, T)) {
+        self.map.insert((key(c), key(hi), id), v);
+        let l = self.longest.entry(key(c)).or_insert(0.0);
+        *l = l.max(hi - lo);
+    }
+
+    fn remove(&mut self, c: f64, hi: f64, id: u64) {
+        self.map.remove(&(key(c), key(hi), id));
+    }
+
+    /// Segments on lines `c0 ≤ c ≤ c1` that overlap `[lo, hi]` along the line.
+    fn query(&self, c0: f64, c1: f64, lo: f64, hi: f64, span: impl Fn(&Rect) -> (f64, f64), out: &mut Vec<T>) {
+        let mut from = (key(c0), i64::MIN, 0u64);
+        let end = key(c1);
+        loop {
+            let Some((&(c, _, _), _)) = self.map.range(from..).next() else { return };
+            if c > end {
+                return;
+            }
+            let reach = hi + self.longest.get(&c).copied().unwrap_or(0.0);
+            for (&(cc, h, _), (r, d)) in self.map.range((c, key(lo), 0)..) {
+                if cc != c {
+                    break;
+                }
+                if h > key(reach) {
+                    break;
+                }
+                let (a, b) = span(r);
+                if a <= hi && b >= lo {
+                    out.push(d.clone());
+                }
+            }
+            if c == i64::MAX {
+                return;
+            }
+            from = (c + 1, i64::MIN, 0);
+        }
+    }
+}
+
+impl<T: Clone> SegIndex<T> {
+    /// Store a box; returns the handle to remove it with.
+    pub fn insert(&mut self, r: Rect, data: T) -> u64 {
+        let id = self.next;
+        self.next += 1;
+        if r.height() == 0.0 {
+            self.rows.insert(r.y0, r.x0, r.x1, id, (r, data));
+        } else if r.width() == 0.0 {
+            self.cols.insert(r.x0, r.y0, r.y1, id, (r, data));
+        } else {
+            self.other.insert(id, (r, data));
+        }
+        id
+    }
+
+    pub fn remove(&mut self, r: Rect, id: u64) {
+        if r.height() == 0.0 {
+            self.rows.remove(r.y0, r.x1, id);
+        } else if r.width() == 0.0 {
+            self.cols.remove(r.x0, r.y1, id);
+        } else {
+            self.other.remove(&id);
+        }
+    }
+
+    /// Data of every stored box that touches `q`.
+    pub fn query(&self, q: Rect) -> Vec<T> {
+        let mut out = vec![];
+        self.rows.query(q.y0, q.y1, q.x0, q.x1, |r| (r.x0, r.x1), &mut out);
+        self.cols.query(q.x0, q.x1, q.y0, q.y1, |r| (r.y0, r.y1), &mut out);
+        for (r, d) in self.other.values() {
+            if r.x0 <= q.x1 && q.x0 <= r.x1 && r.y0 <= q.y1 && q.y0 <= r.y1 {
+                out.push(d.clone());
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod index_tests {
+    use super::*;
+
+    #[test]
+    fn finds_what_touches_and_forgets_what_is_removed() {
+        let mut ix = SegIndex::default();
+        let h = Rect::new(0.0, 5.0, 10.0, 5.0);
+        let v = Rect::new(3.0, 0.0, 3.0, 10.0);
+        let o = Rect::new(20.0, 20.0, 25.0, 30.0);
+        let ih = ix.insert(h, 'h');
+        ix.insert(v, 'v');
+        ix.insert(o, 'o');
+        let mut got = ix.query(Rect::new(2.0, 4.0, 4.0, 6.0));
+        got.sort();
+        assert_eq!(got, vec!['h', 'v'], "both lines cross the query");
+        assert_eq!(ix.query(Rect::new(21.0, 21.0, 22.0, 22.0)), vec!['o'], "inside the general box");
+        assert!(ix.query(Rect::new(11.0, 11.0, 12.0, 12.0)).is_empty(), "nothing there");
+        ix.remove(h, ih);
+        assert_eq!(ix.query(Rect::new(2.0, 4.0, 4.0, 6.0)), vec!['v'], "removed");
+        // Many short pieces and one long segment on one line.
+        let mut ix = SegIndex::default();
+        for k in 0..100 {
+            ix.insert(Rect::new(k as f64 * 3.0, 7.0, k as f64 * 3.0 + 1.0, 7.0), k);
+        }
+        ix.insert(Rect::new(-50.0, 7.0, 400.0, 7.0), 1000);
+        let mut got = ix.query(Rect::new(30.5, 6.0, 36.2, 8.0));
+        got.sort();
+        assert_eq!(got, vec![10, 11, 12, 1000], "pieces at 30, 33, 36 and the long one");
+    }
+}
