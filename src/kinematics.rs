@@ -7,7 +7,7 @@
 //! a valley fold turns the child toward the parent's design side.
 
 use crate::model::{EdgeKind, Model};
-use crate::sketch::{FoldLine, FoldRole, Sense};
+use crate::sketch::{FoldLine, Joint, Sense};
 use glam::{DMat3, DVec3};
 use kurbo::{Line, ParamCurve, Point};
 
@@ -60,9 +60,15 @@ impl Pose {
 
 /// How far a fold turns at opening angle `theta` (degrees), as a positive angle in degrees.
 pub fn fold_turn(fold: &FoldLine, theta: f64) -> f64 {
-    match fold.role {
-        // Parallel folds all turn by the same amount as the master fold.
-        FoldRole::Master | FoldRole::Top | FoldRole::Middle | FoldRole::Bottom => 180.0 - theta,
+    let rho_d = 180.0 - theta.clamp(0.0, 180.0);
+    match fold.joint {
+        // Parallel folds (and a V-fold's middle diagonal) turn by as much as the master fold.
+        Joint::Parallel => rho_d,
+        // Glassner's single slit: tan(ρ/2) = tan(ρ_D/2)·cos((φ−θ_b)/2)/cos((φ+θ_b)/2).
+        Joint::VDiagonal { phi, theta_b } => {
+            let h = (rho_d / 2.0).to_radians();
+            (2.0 * (h.sin() * ((phi - theta_b) / 2.0).cos()).atan2(h.cos() * ((phi + theta_b) / 2.0).cos())).to_degrees()
+        }
     }
 }
 

@@ -32,6 +32,34 @@ fn build(specs: impl IntoIterator<Item = FeatureSpec>) -> (Design, Model) {
     (d, m)
 }
 
+fn star(cx: f64, cy: f64, radii: &[f64]) -> Vec<[f64; 2]> {
+    let n = radii.len();
+    radii
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let a = std::f64::consts::TAU * i as f64 / n as f64;
+            [cx + r * a.cos(), cy + r * a.sin()]
+        })
+        .collect()
+}
+
+fn feature() -> impl Strategy<Value = FeatureSpec> {
+    prop_oneof![
+        (corner(), corner()).prop_map(|(from, to)| FeatureSpec::Box { from, to }),
+        (corner(), prop::collection::vec(3.0f64..40.0, 3..8))
+            .prop_map(|(c, radii)| FeatureSpec::Polygon { points: star(c[0], c[1], &radii) }),
+        (corner(), 4.0f64..35.0, prop::collection::vec(0.8f64..1.2, 12..60)).prop_map(|(c, r, wobble)| {
+            let radii: Vec<f64> = wobble.iter().map(|w| r * w).collect();
+            FeatureSpec::Freeform { points: star(c[0], c[1], &radii) }
+        }),
+        (corner(), corner(), corner()).prop_map(|(a, b, p)| FeatureSpec::Vfold { cut: vec![a, b], point: p }),
+        // V-folds across the master fold, so that many are accepted.
+        (10.0f64..138.0, 40.0f64..100.0, 10.0f64..138.0, 110.0f64..170.0, 5.0f64..143.0)
+            .prop_map(|(x0, y0, x1, y1, px)| FeatureSpec::Vfold { cut: vec![[x0, y0], [x1, y1]], point: [px, 105.0] }),
+    ]
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
 
@@ -39,6 +67,19 @@ proptest! {
     fn random_boxes_never_panic_and_accepted_designs_fold(list in boxes()) {
         let (d, m) = build(list.into_iter().map(|(from, to)| FeatureSpec::Box { from, to }));
         prop_assert_eq!(m.features().len(), d.features.len());
+        for theta in CHECK_ANGLES {
+            let v = check::invariants(&m, theta);
+            prop_assert!(v.is_empty(), "{} features at {}°: {:?}\n{}", d.features.len(), theta, v, d.to_json());
+        }
+    }
+
+    #[test]
+    fn random_mixed_features_never_panic_and_accepted_designs_fold(list in prop::collection::vec(feature(), 1..10)) {
+        let (d, m) = build(list);
+        if std::env::var("FOLDLINGS_STATS").is_ok() {
+            let kinds: Vec<&str> = d.features.iter().map(|f| f.kind_name()).collect();
+            eprintln!("accepted: {kinds:?}");
+        }
         for theta in CHECK_ANGLES {
             let v = check::invariants(&m, theta);
             prop_assert!(v.is_empty(), "{} features at {}°: {:?}\n{}", d.features.len(), theta, v, d.to_json());

@@ -4,7 +4,9 @@
 
 use crate::design::{Card, Design, FeatureSpec};
 use crate::geom::{self, EPS, MIN_EDGE};
-use kurbo::{BezPath, Line, ParamCurve, PathSeg, Rect, Shape};
+use crate::shape;
+use crate::vfold::{self, Diagonal, VFoldGeom};
+use kurbo::{BezPath, Line, ParamCurve, PathSeg, Point, Rect, Shape};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{AABB, RTree};
 use crate::pairs::SegIndex;
@@ -40,6 +42,18 @@ pub enum FoldRole {
     Top,
     Middle,
     Bottom,
+    /// One of a V-fold's three diagonals.
+    Diagonal(Diagonal),
+}
+
+/// How far a fold turns as the card opens.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Joint {
+    /// Parallel to the master fold, or a V-fold's middle diagonal: turns by `180° − θ`.
+    Parallel,
+    /// A V-fold's outer diagonal, at angles `phi` and `theta_b` (radians) from its driving fold:
+    /// `tan(ρ/2) = tan(ρ_D/2)·cos((φ−θ_b)/2)/cos((φ+θ_b)/2)` (Glassner's single slit).
+    VDiagonal { phi: f64, theta_b: f64 },
 }
 
 /// A straight fold line and the parts of it that are not occluded by later features.
@@ -50,13 +64,14 @@ pub struct FoldLine {
     /// The feature that owns the fold (`None`: the master card).
     pub owner: Option<usize>,
     pub role: FoldRole,
+    pub joint: Joint,
     /// Visible parameter intervals along `line`, sorted and disjoint.
     pub visible: Vec<(f64, f64)>,
 }
 
 impl FoldLine {
     fn new(line: Line, sense: Sense, owner: Option<usize>, role: FoldRole) -> FoldLine {
-        FoldLine { line, sense, owner, role, visible: vec![(0.0, 1.0)] }
+        FoldLine { line, sense, owner, role, joint: Joint::Parallel, visible: vec![(0.0, 1.0)] }
     }
 
     pub fn is_horizontal(&self) -> bool {
@@ -109,6 +124,12 @@ impl FoldLine {
         self.visible.iter().map(|&(a, b)| Line::new(self.line.eval(a), self.line.eval(b)))
     }
 
+    /// Parameter of the point of the line nearest `p`.
+    pub fn t_of(&self, p: Point) -> f64 {
+        let d = self.line.p1 - self.line.p0;
+        (p - self.line.p0).dot(d) / d.hypot2()
+    }
+
     /// Parameter of x along a horizontal line.
     fn t_of_x(&self, x: f64) -> f64 {
         (x - self.line.p0.x) / (self.line.p1.x - self.line.p0.x)
@@ -143,6 +164,8 @@ pub struct Feature {
     pub cuts: Vec<PathSeg>,
     /// Nesting depth: features on the master fold have depth 1.
     pub depth: usize,
+    /// The solved geometry of a V-fold.
+    pub vfold: Option<Box<VFoldGeom>>,
 }
 
 /// A feature that cannot fold, and why.
@@ -227,9 +250,15 @@ impl Sketch {
                 let r = Rect::from_points((from[0], from[1]), (to[0], to[1]));
                 self.add_box(index, r).map_err(refuse)
             }
-            FeatureSpec::Polygon { .. } | FeatureSpec::Freeform { .. } | FeatureSpec::Vfold { .. } => Err(refuse(
-                format!("{} features are not yet supported (boxes are)", spec.kind_name()),
-            )),
+            FeatureSpec::Polygon { points } => {
+                let shape = polygon_path(points).map_err(refuse)?;
+                self.add_shape(index, Kind::Polygon, shape).map_err(refuse)
+            }
+            FeatureSpec::Freeform { points } => {
+                let shape = freeform_path(points).map_err(refuse)?;
+                self.add_shape(index, Kind::Freeform, shape).map_err(refuse)
+            }
+            FeatureSpec::Vfold { cut, point } => self.add_vfold(index, cut, *point).map_err(refuse),
         }
     }
 
@@ -248,30 +277,13 @@ impl Sketch {
                 r.height()
             ));
         }
-        let sheet = self.sheet();
-        if r.x0 < -EPS || r.y0 < -EPS || r.x1 > sheet.x1 + EPS || r.y1 > sheet.y1 + EPS {
-            return Err(format!(
-                "the box ({:.1}, {:.1})–({:.1}, {:.1}) extends past the sheet (0, 0)–({}, {})",
-                r.x0, r.y0, r.x1, r.y1, sheet.x1, sheet.y1
-            ));
-        }
+        self.check_on_sheet(r, "box")?;
         let outline = r.to_path(0.1);
         self.check_overlaps(&outline, r)?;
 
         // Folds the box spans: visible horizontal fold pieces strictly between its top and bottom.
         let mut spans: Vec<usize> = vec![];
-        let near: Vec<(usize, Line)> = self
-            .index
-            .folds
-            .query(r.inflate(MIN_EDGE, MIN_EDGE))
-            .into_iter()
-            .flat_map(|f| {
-                let fold = &self.folds[f];
-                let (t0, t1) = fold.t_range(r.inflate(MIN_EDGE, MIN_EDGE));
-                fold.visible_within(t0, t1).iter().map(move |&iv| (f, fold.piece(iv)))
-            })
-            .collect();
-        for (i, p) in near {
+        for (i, p) in self.pieces_near(r, MIN_EDGE) {
             let f = &self.folds[i];
             if !f.is_horizontal() {
                 let seg = PathSeg::Line(p);
@@ -321,6 +333,7 @@ impl Sketch {
                 folds: vec![],
                 cuts: (0..4).map(|k| rect_side(r, k)).collect(),
                 depth,
+                vfold: None,
             });
             return Ok(());
         };
@@ -361,6 +374,7 @@ impl Sketch {
             folds,
             cuts: vec![rect_side(r, 1), rect_side(r, 3)],
             depth,
+            vfold: None,
         });
         Ok(())
     }
@@ -404,16 +418,226 @@ impl Sketch {
                 }
             }
         }
-        if let Some(e) = self.index.corners.locate_in_envelope(envelope(r, EPS)).next() {
-            return Err(format!("it would cover feature {}, drawn earlier", e.data));
+        for e in self.index.corners.locate_in_envelope(envelope(r, EPS)) {
+            let c = e.geom();
+            if outline.winding(Point::new(c[0], c[1])) != 0 {
+                return Err(format!("it would cover feature {}, drawn earlier", e.data));
+            }
         }
-        let c = r.center();
+        let Some(c) = outline.segments().next().map(|s| s.start()) else { return Ok(()) };
         for e in self.index.holes.locate_all_at_point([c.x, c.y]) {
             let f = &self.features[e.data];
             if f.outline.winding(c) != 0 {
                 return Err(format!("it lies inside hole {}, where the paper has been cut away", f.index));
             }
         }
+        Ok(())
+    }
+
+    fn check_on_sheet(&self, r: Rect, what: &str) -> Result<(), String> {
+        let sheet = self.sheet();
+        if r.x0 < -EPS || r.y0 < -EPS || r.x1 > sheet.x1 + EPS || r.y1 > sheet.y1 + EPS {
+            return Err(format!(
+                "the {what} ({:.1}, {:.1})–({:.1}, {:.1}) extends past the sheet (0, 0)–({}, {})",
+                r.x0, r.y0, r.x1, r.y1, sheet.x1, sheet.y1
+            ));
+        }
+        Ok(())
+    }
+
+    /// Visible fold pieces near `r` (grown by `pad`): (fold, piece).
+    fn pieces_near(&self, r: Rect, pad: f64) -> Vec<(usize, Line)> {
+        let q = r.inflate(pad, pad);
+        self.index
+            .folds
+            .query(q)
+            .into_iter()
+            .flat_map(|f| {
+                let fold = &self.folds[f];
+                let (t0, t1) = fold.t_range(q);
+                fold.visible_within(t0, t1).iter().map(move |&iv| (f, fold.piece(iv)))
+            })
+            .collect()
+    }
+
+    /// A polygon or smoothed freeform: a pop-up when it spans one fold (truncated to get its
+    /// folds), a hole when it spans none.
+    fn add_shape(&mut self, index: usize, kind: Kind, shape: BezPath) -> Result<(), String> {
+        let r = Shape::bounding_box(&shape);
+        let what = if kind == Kind::Polygon { "polygon" } else { "shape" };
+        if r.width() < MIN_EDGE || r.height() < MIN_EDGE {
+            return Err(format!(
+                "the {what} is {:.2} × {:.2} mm, smaller than the shortest cuttable edge ({MIN_EDGE} mm)",
+                r.width(),
+                r.height()
+            ));
+        }
+        self.check_on_sheet(r, what)?;
+        let segs: Vec<PathSeg> = shape.segments().collect();
+        let mut spans: Vec<usize> = vec![];
+        for (i, piece) in self.pieces_near(r, 0.0) {
+            let seg = PathSeg::Line(piece);
+            let meets = segs.iter().any(|s| !geom::intersections(s, &seg).is_empty())
+                || shape.winding(piece.eval(0.5)) != 0;
+            if !meets {
+                continue;
+            }
+            if !self.folds[i].is_horizontal() {
+                return Err(format!("a {what} can only span a horizontal fold, and this one meets a slanted fold"));
+            }
+            if shape::spans(&shape, self.folds[i].line.p0.y) && !spans.contains(&i) {
+                spans.push(i);
+            }
+        }
+        spans.sort_unstable();
+        if spans.len() > 1 {
+            let ys: Vec<String> = spans.iter().map(|&i| format!("{:.1}", self.folds[i].line.p0.y)).collect();
+            return Err(format!(
+                "it spans {} folds (at y = {}); a {what} must span exactly one fold, or none to make a hole",
+                spans.len(),
+                ys.join(", ")
+            ));
+        }
+        let Some(&driving) = spans.first() else {
+            self.check_overlaps(&shape, r)?;
+            let parent = self.innermost_container(r);
+            let depth = parent.map_or(0, |p| self.features[p].depth);
+            self.push_feature(Feature {
+                index,
+                kind,
+                outline: shape,
+                bbox: r,
+                hole: true,
+                parent,
+                driving: None,
+                folds: vec![],
+                cuts: segs,
+                depth,
+                vfold: None,
+            });
+            return Ok(());
+        };
+        let d = &self.folds[driving];
+        let yd = d.line.p0.y;
+        let t = shape::truncate(&shape, yd, MIN_EDGE, MIN_EDGE)?;
+        let (t0, t1) = (d.t_of_x(t.driving.0), d.t_of_x(t.driving.1));
+        let (t0, t1) = (t0.min(t1), t0.max(t1));
+        if !d.visible_within(t0, t1).iter().any(|&(a, b)| a <= t0 + 1e-12 && b >= t1 - 1e-12) {
+            return Err(format!("it reaches past the end of the fold it spans (y = {yd:.1}); keep it on that fold"));
+        }
+        let outline = t.outline.clone();
+        let tr = Shape::bounding_box(&outline);
+        self.check_overlaps(&outline, tr)?;
+        let sense = d.sense;
+        let parent = d.owner;
+        let depth = parent.map_or(0, |p| self.features[p].depth) + 1;
+        self.occlude(driving, t0, t1);
+        let mut folds = vec![];
+        for ((y, x0, x1), role, s) in [
+            (t.top, FoldRole::Top, sense),
+            (t.middle, FoldRole::Middle, sense.opposite()),
+            (t.bottom, FoldRole::Bottom, sense),
+        ] {
+            folds.push(self.add_fold(FoldLine::new(Line::new((x0, y), (x1, y)), s, Some(index), role)));
+        }
+        let mut cuts = t.left.clone();
+        cuts.extend(t.right.iter().copied());
+        self.push_feature(Feature {
+            index,
+            kind,
+            outline,
+            bbox: tr,
+            hole: false,
+            parent,
+            driving: Some(driving),
+            folds,
+            cuts,
+            depth,
+            vfold: None,
+        });
+        Ok(())
+    }
+
+    /// A V-fold: a cut crossing one fold once and a point on that fold.
+    fn add_vfold(&mut self, index: usize, cut: &[[f64; 2]], point: [f64; 2]) -> Result<(), String> {
+        let pts: Vec<Point> = cut.iter().map(|p| Point::new(p[0], p[1])).collect();
+        if pts.len() < 2 {
+            return Err("a V-fold's cut needs at least two points".into());
+        }
+        let segs: Vec<PathSeg> = vfold::polyline(&pts).into_iter().filter(|s| (s.end() - s.start()).hypot() > EPS).collect();
+        if segs.is_empty() {
+            return Err("the V-fold's cut has no length".into());
+        }
+        let mut r = Rect::from_points(pts[0], pts[0]);
+        for p in &pts {
+            r = r.union_pt(*p);
+        }
+        r = r.union_pt(Point::new(point[0], point[1]));
+        self.check_on_sheet(r, "V-fold")?;
+        let mut crossed: Vec<usize> = vec![];
+        for (i, piece) in self.pieces_near(r, 0.0) {
+            let seg = PathSeg::Line(piece);
+            if segs.iter().any(|s| !geom::intersections(s, &seg).is_empty()) && !crossed.contains(&i) {
+                crossed.push(i);
+            }
+        }
+        let driving = match crossed.as_slice() {
+            [] => return Err("the V-fold's cut must cross a fold once, and it crosses none".into()),
+            [one] => *one,
+            many => {
+                return Err(format!("the V-fold's cut crosses {} folds; it must cross exactly one, once", many.len()));
+            }
+        };
+        let d = &self.folds[driving];
+        if d.joint != Joint::Parallel || matches!(d.role, FoldRole::Diagonal(_)) {
+            return Err("V-folds on the diagonal fold of another V-fold are not supported: there is no exact \
+                        3D solution for them here"
+                .into());
+        }
+        let g = vfold::solve(d.line, d.sense, &segs, Point::new(point[0], point[1]), MIN_EDGE)?;
+        let (tp, tq) = (d.t_of(g.p), d.t_of(g.q));
+        let (t0, t1) = (tp.min(tq), tp.max(tq));
+        if !d.visible_within(t0, t1).iter().any(|&(a, b)| a <= t0 + 1e-12 && b >= t1 - 1e-12) {
+            return Err("the V-fold's point and cut must sit on one stretch of its fold, inside the feature it is drawn on".into());
+        }
+        let mut outline = BezPath::new();
+        outline.move_to(g.p);
+        outline.line_to(g.a_end);
+        for s in &segs {
+            match s {
+                PathSeg::Line(l) => outline.line_to(l.p1),
+                PathSeg::Quad(q) => outline.quad_to(q.p1, q.p2),
+                PathSeg::Cubic(c) => outline.curve_to(c.p1, c.p2, c.p3),
+            }
+        }
+        outline.close_path();
+        let br = Shape::bounding_box(&outline);
+        self.check_overlaps(&outline, br)?;
+        let (sense_a, sense_b, sense_m) = g.senses;
+        let parent = d.owner;
+        let depth = parent.map_or(0, |p| self.features[p].depth) + 1;
+        self.occlude(driving, t0, t1);
+        let mut folds = vec![];
+        for (line, sense, diag) in [(g.a, sense_a, Diagonal::A), (g.b, sense_b, Diagonal::B), (g.m, sense_m, Diagonal::M)] {
+            let mut f = FoldLine::new(line, sense, Some(index), FoldRole::Diagonal(diag));
+            if diag != Diagonal::M {
+                f.joint = Joint::VDiagonal { phi: g.phi, theta_b: g.theta_b };
+            }
+            folds.push(self.add_fold(f));
+        }
+        self.push_feature(Feature {
+            index,
+            kind: Kind::VFold,
+            outline,
+            bbox: br,
+            hole: false,
+            parent,
+            driving: Some(driving),
+            folds,
+            cuts: segs,
+            depth,
+            vfold: Some(Box::new(g)),
+        });
         Ok(())
     }
 
@@ -426,6 +650,46 @@ impl Sketch {
             .min_by(|a, b| a.bbox.area().total_cmp(&b.bbox.area()))
             .map(|f| f.index)
     }
+}
+
+/// Spacing below which freeform samples are dropped (mm): about 2 px on a phone, so samples end
+/// up spaced by drawing speed.
+pub const SAMPLE_SPACING: f64 = 0.5;
+
+/// A closed polygon through tapped points.
+pub fn polygon_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
+    let pts: Vec<Point> = points.iter().map(|p| Point::new(p[0], p[1])).collect();
+    let pts = shape::thin_samples(&pts, EPS);
+    if pts.len() < 3 {
+        return Err(format!("a polygon needs at least 3 distinct points, this one has {}", pts.len()));
+    }
+    let mut path = BezPath::new();
+    path.move_to(pts[0]);
+    for p in &pts[1..] {
+        path.line_to(*p);
+    }
+    path.close_path();
+    if Shape::area(&path).abs() < MIN_EDGE * MIN_EDGE {
+        return Err("the polygon's points lie (nearly) on one line: it encloses no paper".into());
+    }
+    let repaired = shape::largest_simple_loop(&path).ok_or("the polygon's outline crosses itself beyond repair")?;
+    Ok(shape::orient_ccw(&repaired))
+}
+
+/// A closed freeform stroke: thinned, smoothed by a centripetal Catmull-Rom spline, and trimmed
+/// at its self-intersections to the largest loop.
+pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
+    let pts: Vec<Point> = points.iter().map(|p| Point::new(p[0], p[1])).collect();
+    let pts = shape::thin_samples(&pts, SAMPLE_SPACING);
+    if pts.len() < 3 {
+        return Err(format!("the stroke is too short: {} usable samples, at least 3 are needed", pts.len()));
+    }
+    let spline = shape::catmull_rom_closed(&pts, 0.5).ok_or("the stroke could not be smoothed")?;
+    let repaired = shape::largest_simple_loop(&spline).ok_or("the stroke crosses itself beyond repair")?;
+    if Shape::area(&repaired).abs() < MIN_EDGE * MIN_EDGE {
+        return Err("the stroke encloses no paper".into());
+    }
+    Ok(shape::orient_ccw(&repaired))
 }
 
 /// Side `k` of a rectangle: 0 top (left to right), 1 right (down), 2 bottom (right to left), 3 left (up).
@@ -500,7 +764,7 @@ mod tests {
             (bx([5., 5.], [50., 50.]), "cover feature 0"),
             (bx([15., 15.], [20., 20.]), "inside hole 0"),
             (bx([60., 105.5], [80., 120.]), "from a fold"),
-            (FeatureSpec::Polygon { points: vec![[0., 0.]; 3] }, "not yet supported"),
+            (FeatureSpec::Polygon { points: vec![[0., 0.]; 3] }, "at least 3 distinct points"),
         ];
         for (spec, want) in cases {
             let before = s.features.len();

@@ -62,9 +62,14 @@ fn export_and_check(dir: &Path, name: &str, d: &Design, angle: f64) {
         eprintln!("../shared/tools not found: skipping the independent checkers");
         return;
     };
+    let parallel = !d.features.iter().any(|f| matches!(f, FeatureSpec::Vfold { .. }));
+    let mut args = vec![fold.to_str().unwrap().to_string(), "--angle".into(), a.clone()];
+    if parallel {
+        args.push("--parallel".into());
+    }
     let fc = Command::new("python3")
         .arg(tools.join("foldcheck.py"))
-        .args([fold.to_str().unwrap(), "--angle", &a, "--parallel"])
+        .args(&args)
         .output()
         .expect("python3 runs");
     assert!(fc.status.success(), "{name} at {angle}°: foldcheck: {}", text(&fc));
@@ -74,6 +79,22 @@ fn export_and_check(dir: &Path, name: &str, d: &Design, angle: f64) {
         .output()
         .expect("python3 runs");
     assert!(sc.status.success(), "{name}: svgcheck: {}", text(&sc));
+}
+
+fn design_json(features: &str) -> Design {
+    Design::from_json(&format!(r#"{{"foldlings":1,"name":"test","card":{{"width":148,"height":210}},"features":{features}}}"#))
+        .expect("test design parses")
+}
+
+/// Stroke samples around an ellipse, as JSON.
+fn circle(cx: f64, cy: f64, rx: f64, ry: f64, n: usize) -> String {
+    let pts: Vec<String> = (0..n)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / n as f64;
+            format!("[{:.3},{:.3}]", cx + rx * a.cos(), cy + ry * a.sin())
+        })
+        .collect();
+    format!("[{}]", pts.join(","))
 }
 
 fn designs() -> Vec<(&'static str, Design)> {
@@ -89,6 +110,23 @@ fn designs() -> Vec<(&'static str, Design)> {
             boxes(a5, &[([20., 50.], [128., 150.]), ([35., 70.], [113., 110.]), ([50., 80.], [98., 96.])]),
         ),
         ("holes", boxes(a5, &[([10., 10.], [30., 30.]), ([44., 80.], [104., 130.]), ([60., 85.], [80., 95.]), ([60., 140.], [80., 160.])])),
+        ("polygon", design_json(r#"[{"kind":"polygon","points":[[44,130],[104,130],[104,90],[74,70],[44,90]]}]"#)),
+        ("diamond", design_json(r#"[{"kind":"polygon","points":[[74,60],[104,105],[74,150],[44,105]]}]"#)),
+        ("freeform", design_json(&format!(r#"[{{"kind":"freeform","points":{}}}]"#, circle(74.0, 105.0, 22.0, 28.0, 48)))),
+        ("freeform_hole", design_json(&format!(r#"[{{"kind":"freeform","points":{}}}]"#, circle(30.0, 40.0, 8.0, 6.0, 30)))),
+        ("polygon_hole", design_json(r#"[{"kind":"polygon","points":[[10,30],[25,30],[18,20]]}]"#)),
+        ("vfold", design_json(r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]}]"#)),
+        ("vfold_asym", design_json(r#"[{"kind":"vfold","cut":[[60,80],[72,100],[66,135]],"point":[100,105]}]"#)),
+        (
+            "mixed",
+            design_json(
+                r#"[{"kind":"box","from":[30,60],"to":[118,150]},
+                   {"kind":"vfold","cut":[[60,90],[70,125]],"point":[90,105]},
+                   {"kind":"polygon","points":[[10,30],[25,30],[18,20]]},
+                   {"kind":"vfold","cut":[[125,80],[140,130]],"point":[130,105]},
+                   {"kind":"polygon","points":[[5,120],[25,120],[25,95],[15,85],[5,95]]}]"#,
+            ),
+        ),
         ("city", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/city.json")).expect("example loads")),
     ]
 }
@@ -208,19 +246,28 @@ fn malformed_files_exit_2_with_a_reason() {
 }
 
 #[test]
-fn not_yet_supported_kinds_are_refused_with_exit_1() {
+fn every_kind_is_refused_with_a_reason_when_it_cannot_fold() {
     let dir = tempfile::tempdir().unwrap();
-    let p = write(
-        dir.path(),
-        "v.json",
-        r#"{"foldlings":1,"card":{"width":148,"height":210},"features":[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]}]}"#,
-    );
-    let o = run(&["check", p.to_str().unwrap()]);
-    let t = text(&o);
-    if o.status.code() == Some(1) {
-        assert!(t.contains("feature 0 (vfold)"), "{t}");
-    } else {
-        assert_eq!(o.status.code(), Some(0), "V-folds either fold or are refused: {t}");
+    let cases = [
+        (r#"[{"kind":"vfold","cut":[[50,70],[50,90]],"point":[80,105]}]"#, "crosses none"),
+        (r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[50,105]}]"#, "feature 0 (vfold)"),
+        (r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[170,105]}]"#, "past the sheet"),
+        // Both cut ends lie behind the point: the diagonals' angles sum past 180°.
+        (r#"[{"kind":"vfold","cut":[[20,60],[62,100],[62,110],[20,150]],"point":[50,105]}]"#, "180"),
+        (r#"[{"kind":"vfold","cut":[[50,70]],"point":[80,105]}]"#, "at least two points"),
+        (r#"[{"kind":"polygon","points":[[10,10],[20,20]]}]"#, "at least 3"),
+        (r#"[{"kind":"polygon","points":[[10,10],[20,20],[30,30]]}]"#, "one line"),
+        (r#"[{"kind":"polygon","points":[[50,100],[50.5,100],[50.2,110]]}]"#, "shortest cuttable edge"),
+        (r#"[{"kind":"freeform","points":[[10,10],[10.1,10.1]]}]"#, "too short"),
+        (r#"[{"kind":"polygon","points":[[40,104.6],[100,104.6],[70,180]]}]"#, "feature 0 (polygon)"),
+        (r#"[{"kind":"box","from":[30,60],"to":[118,150]},{"kind":"polygon","points":[[20,100],[60,100],[40,120]]}]"#, "feature 1 (polygon)"),
+    ];
+    for (features, want) in cases {
+        let p = write(dir.path(), "k.json", &design_json(features).to_json());
+        let o = run(&["check", p.to_str().unwrap()]);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(1), "{features}: exit 1: {t}");
+        assert!(t.contains(want), "{features}: want {want:?} in {t}");
     }
 }
 
