@@ -1,23 +1,119 @@
 use clap::Parser;
-use foldlings::cli::{self, Cli};
+use foldlings::cli;
+#[cfg(not(feature = "app"))]
+use foldlings::cli::Cli;
 
 fn main() {
-    let args = Cli::parse();
-    let Some(cmd) = args.command else {
-        start_app();
-        return;
-    };
-    let out = cli::run(&cmd);
+    #[cfg(feature = "app")]
+    {
+        let args = app_cli::AppCli::parse();
+        match args.command {
+            None => start_app(args.design),
+            Some(app_cli::AppCommand::Render(r)) => std::process::exit(app_cli::render(r)),
+            Some(app_cli::AppCommand::Core(cmd)) => finish(cli::run(&cmd)),
+        }
+    }
+    #[cfg(not(feature = "app"))]
+    {
+        let args = Cli::parse();
+        let Some(cmd) = args.command else {
+            start_app();
+            return;
+        };
+        finish(cli::run(&cmd));
+    }
+}
+
+fn finish(out: cli::Outcome) -> ! {
     print!("{}", out.stdout);
     eprint!("{}", out.stderr);
     std::process::exit(out.code);
 }
 
+/// The app's command line: the core's commands, `render`, and an optional design to open.
 #[cfg(feature = "app")]
-fn start_app() {
-    // The interactive app arrives with its own issue; until then explain what there is.
-    use clap::CommandFactory;
-    let _ = Cli::command().print_help();
+mod app_cli {
+    use clap::{Args, Parser, Subcommand};
+    use foldlings::app::{self, render};
+    use std::path::PathBuf;
+
+    #[derive(Parser, Debug)]
+    #[command(
+        name = "foldlings",
+        version,
+        about = "Design single-sheet pop-up cards that always fold.",
+        long_about = "Design single-sheet pop-up cards that always fold.\n\nWith no command the app opens: on DESIGN if given, else on the autosaved design, else on the city example.",
+        args_conflicts_with_subcommands = true
+    )]
+    pub struct AppCli {
+        #[command(subcommand)]
+        pub command: Option<AppCommand>,
+        /// A design file to open in the app.
+        pub design: Option<PathBuf>,
+    }
+
+    #[derive(Subcommand, Debug)]
+    pub enum AppCommand {
+        /// Draw a design with the app's renderer and save a PNG.
+        Render(RenderArgs),
+        #[command(flatten)]
+        Core(foldlings::cli::Command),
+    }
+
+    #[derive(Args, Debug)]
+    pub struct RenderArgs {
+        file: PathBuf,
+        #[arg(long, value_name = "OUT.png")]
+        png: PathBuf,
+        /// sketch, preview or both.
+        #[arg(long, default_value = "both")]
+        view: String,
+        /// Opening angle, degrees (0 closed, 90 standard, 180 flat).
+        #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
+        angle: f32,
+        /// Picture size in pixels, WxH.
+        #[arg(long, default_value = "1280x800")]
+        size: String,
+        /// Frames to draw before the picture is taken.
+        #[arg(long, default_value_t = 20)]
+        frames: u32,
+    }
+
+    pub fn render(r: RenderArgs) -> i32 {
+        let job = (|| -> Result<render::RenderJob, String> {
+            if !r.angle.is_finite() || !(0.0..=180.0).contains(&r.angle) {
+                return Err(format!("--angle must be between 0 and 180 degrees, got {}", r.angle));
+            }
+            let views = render::parse_views(&r.view)?;
+            let size = render::parse_size(&r.size)?;
+            if r.png.as_os_str().is_empty() {
+                return Err("--png needs a file name".into());
+            }
+            Ok(render::RenderJob { png: r.png, views, angle: r.angle, size, frames: r.frames.max(1) })
+        })();
+        let job = match job {
+            Ok(j) => j,
+            Err(e) => {
+                eprintln!("render: {e}");
+                return 2;
+            }
+        };
+        match app::run(app::Options { design: Some(r.file), render: Some(job) }) {
+            Ok(()) => 0,
+            Err(e) => {
+                eprintln!("{e}");
+                2
+            }
+        }
+    }
+}
+
+#[cfg(feature = "app")]
+fn start_app(design: Option<std::path::PathBuf>) {
+    if let Err(e) = foldlings::app::run(foldlings::app::Options { design, render: None }) {
+        eprintln!("{e}");
+        std::process::exit(2);
+    }
 }
 
 #[cfg(not(feature = "app"))]

@@ -1,0 +1,402 @@
+//! The design as the world's source of truth: the [`Doc`] resource holds the [`Design`], its
+//! solved [`Model`], the undo history and a revision counter. All changes arrive as [`Edit`]
+//! messages and are applied in [`AppSet::Solve`](super::AppSet::Solve); the core solves only
+//! when an edit arrives, and a refused edit never changes the design.
+
+use super::AppSet;
+use crate::design::{Design, FeatureSpec};
+use crate::export;
+use crate::model::Model;
+use bevy::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// Undo steps kept (the issue asks for at least 200).
+pub const UNDO_LIMIT: usize = 500;
+/// How long a refusal stays beside the shape (seconds).
+pub const NOTICE_SECS: f32 = 4.0;
+
+/// The built-in example designs (name, JSON).
+pub const EXAMPLES: &[(&str, &str)] = &[("city", include_str!("../../assets/examples/city.json"))];
+
+#[derive(Resource)]
+pub struct Doc {
+    pub design: Design,
+    pub model: Model,
+    /// Previous designs, newest last.
+    pub undo: Vec<Design>,
+    pub redo: Vec<Design>,
+    /// Bumped on every change of `design`.
+    pub revision: u64,
+    /// Times the core solver ran (tests check that it runs only on edits).
+    pub solves: u64,
+}
+
+impl Doc {
+    /// A document for an already valid design. Errors: the core's refusal, as text.
+    pub fn new(design: Design) -> Result<Doc, String> {
+        let model = Model::solve(&design).map_err(|r| r.to_string())?;
+        Ok(Doc { design, model, undo: vec![], redo: vec![], revision: 1, solves: 1 })
+    }
+
+    /// The design to open: `path` if given, else the autosave in `data_dir`, else the city
+    /// example. A broken autosave falls back to the example with a notice (second value).
+    pub fn open(path: Option<&Path>, data_dir: &Path) -> Result<(Doc, Option<String>), String> {
+        if let Some(p) = path {
+            let d = Design::load(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            return Doc::new(d).map(|d| (d, None)).map_err(|e| format!("{}: {e}", p.display()));
+        }
+        let auto = autosave_path(data_dir);
+        let mut notice = None;
+        if auto.exists() {
+            match Design::load(&auto).map_err(|e| e.to_string()).and_then(Doc::new) {
+                Ok(d) => return Ok((d, None)),
+                Err(e) => notice = Some(format!("could not reopen the autosaved design ({e}); opened the example")),
+            }
+        }
+        let city = Design::from_json(EXAMPLES[0].1).map_err(|e| e.to_string())?;
+        Ok((Doc::new(city)?, notice))
+    }
+
+    /// Try a new design: solved and accepted (undo step recorded), or refused (unchanged).
+    pub fn propose(&mut self, design: Design) -> Result<(), crate::Refusal> {
+        self.solves += 1;
+        let model = Model::solve(&design)?;
+        let old = std::mem::replace(&mut self.design, design);
+        self.undo.push(old);
+        if self.undo.len() > UNDO_LIMIT {
+            self.undo.remove(0);
+        }
+        self.redo.clear();
+        self.model = model;
+        self.revision += 1;
+        Ok(())
+    }
+
+    fn restore(&mut self, design: Design) -> bool {
+        self.solves += 1;
+        match Model::solve(&design) {
+            Ok(m) => {
+                self.model = m;
+                self.design = design;
+                self.revision += 1;
+                true
+            }
+            Err(_) => false,
+        }
+    }
+
+    pub fn undo(&mut self) -> bool {
+        let Some(prev) = self.undo.pop() else { return false };
+        let cur = self.design.clone();
+        if self.restore(prev.clone()) {
+            self.redo.push(cur);
+            true
+        } else {
+            self.undo.push(prev);
+            false
+        }
+    }
+
+    pub fn redo(&mut self) -> bool {
+        let Some(next) = self.redo.pop() else { return false };
+        let cur = self.design.clone();
+        if self.restore(next.clone()) {
+            self.undo.push(cur);
+            true
+        } else {
+            self.redo.push(next);
+            false
+        }
+    }
+
+    /// Feature `i` and every feature drawn on it (directly or further down), ascending.
+    pub fn with_descendants(&self, i: usize) -> Vec<usize> {
+        let feats = self.model.features();
+        let mut out: Vec<usize> = (0..feats.len())
+            .filter(|&k| {
+                let mut cur = Some(k);
+                while let Some(c) = cur {
+                    if c == i {
+                        return true;
+                    }
+                    cur = feats.get(c).and_then(|f| f.parent);
+                }
+                false
+            })
+            .collect();
+        out.sort_unstable();
+        out
+    }
+}
+
+/// A change to the design.
+#[derive(Message, Clone, Debug, PartialEq)]
+pub enum Edit {
+    /// Add features (one, or two with the mirror on) in one undo step; `at` is where to
+    /// show a refusal (sheet mm).
+    Add { specs: Vec<FeatureSpec>, at: [f64; 2] },
+    /// Move feature `index` to a new spec (dragging folds).
+    Replace { index: usize, spec: FeatureSpec },
+    /// Delete a feature with its descendants.
+    Delete(usize),
+    Undo,
+    Redo,
+    /// Open another design (gallery, new).
+    Open(Design),
+}
+
+/// A user command from the toolbar or the keyboard.
+#[derive(Message, Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    Tool(super::tools::ToolKind),
+    Undo,
+    Redo,
+    DeleteSelected,
+    ToggleOpen,
+    /// Nudge the opening angle target (degrees).
+    Angle(f32),
+    ToggleMirror,
+    TogglePreview,
+    ExportSvg,
+    ExportFold,
+}
+
+/// The selected feature (index into the design's features).
+#[derive(Resource, Default, Debug, Clone, Copy, PartialEq)]
+pub struct Selection(pub Option<usize>);
+
+/// Mirror new features about the card's vertical centre line.
+#[derive(Resource, Default, Debug, Clone, Copy, PartialEq)]
+pub struct Mirror(pub bool);
+
+/// A message beside the canvas for a few seconds: a refusal (with the refused shape) or news
+/// such as "saved city.svg".
+#[derive(Resource, Default, Debug, Clone)]
+pub struct Notice {
+    pub text: String,
+    /// Where to show it (sheet mm); `None`: in the status bar.
+    pub at: Option<[f64; 2]>,
+    /// The refused shape's points, drawn in red.
+    pub shape: Vec<[f64; 2]>,
+    /// Seconds of `Time::elapsed` when it disappears.
+    pub until: f32,
+}
+
+impl Notice {
+    pub fn visible(&self, now: f32) -> bool {
+        !self.text.is_empty() && now < self.until
+    }
+}
+
+/// Text of the last refusal, kept for tests and the status line.
+#[derive(Resource, Default, Debug, Clone)]
+pub struct LastRefusal(pub Option<String>);
+
+/// A notice to show at start (a broken autosave).
+#[derive(Resource, Debug, Clone)]
+pub struct StartNotice(pub String);
+
+/// Where autosaves and exports go.
+#[derive(Resource, Debug, Clone)]
+pub struct DataDir(pub PathBuf);
+
+/// `$FOLDLINGS_DATA_DIR`, else `$XDG_DATA_HOME/foldlings`, else `~/.local/share/foldlings`.
+pub fn data_dir() -> PathBuf {
+    if let Some(d) = std::env::var_os("FOLDLINGS_DATA_DIR").filter(|d| !d.is_empty()) {
+        return PathBuf::from(d);
+    }
+    if let Some(d) = std::env::var_os("XDG_DATA_HOME").filter(|d| !d.is_empty()) {
+        return PathBuf::from(d).join("foldlings");
+    }
+    let home = std::env::var_os("HOME").map_or_else(|| PathBuf::from("."), PathBuf::from);
+    home.join(".local/share/foldlings")
+}
+
+pub fn autosave_path(data_dir: &Path) -> PathBuf {
+    data_dir.join("autosave.json")
+}
+
+/// Revision last written to disk.
+#[derive(Resource, Default)]
+struct Saved(u64);
+
+pub fn plugin(app: &mut App) {
+    app.add_message::<Edit>()
+        .add_message::<Action>()
+        .init_resource::<Selection>()
+        .init_resource::<Mirror>()
+        .init_resource::<Notice>()
+        .init_resource::<LastRefusal>()
+        .init_resource::<Saved>()
+        .add_systems(Startup, start_notice)
+        .init_resource::<LastExport>()
+        .add_systems(Update, export_actions.in_set(AppSet::Tools))
+        .add_systems(Update, (apply_edits, autosave).chain().in_set(AppSet::Solve));
+}
+
+fn start_notice(start: Option<Res<StartNotice>>, mut notice: ResMut<Notice>, time: Res<Time>, mut saved: ResMut<Saved>, doc: Res<Doc>) {
+    // The design as opened is on disk already (or is an example): no autosave until it changes.
+    saved.0 = doc.revision;
+    if let Some(s) = start {
+        *notice = Notice { text: s.0.clone(), at: None, shape: vec![], until: time.elapsed_secs() + 2.0 * NOTICE_SECS };
+    }
+}
+
+fn spec_points(s: &FeatureSpec) -> Vec<[f64; 2]> {
+    match s {
+        FeatureSpec::Box { from, to } => vec![*from, [to[0], from[1]], *to, [from[0], to[1]]],
+        FeatureSpec::Polygon { points } | FeatureSpec::Freeform { points } => points.clone(),
+        FeatureSpec::Vfold { cut, .. } => cut.clone(),
+    }
+}
+
+/// Apply edits in order; solve once per edit. A refusal keeps the design and shows the reason.
+pub fn apply_edits(
+    mut edits: MessageReader<Edit>,
+    mut doc: ResMut<Doc>,
+    mut selection: ResMut<Selection>,
+    mut notice: ResMut<Notice>,
+    mut last: ResMut<LastRefusal>,
+    time: Res<Time>,
+) {
+    for edit in edits.read() {
+        let now = time.elapsed_secs();
+        let mut refuse = |text: String, at: Option<[f64; 2]>, shape: Vec<[f64; 2]>| {
+            last.0 = Some(text.clone());
+            *notice = Notice { text, at, shape, until: now + NOTICE_SECS };
+        };
+        match edit {
+            Edit::Add { specs, at } => {
+                let mut d = doc.design.clone();
+                d.features.extend(specs.iter().cloned());
+                if let Err(e) = d.validate() {
+                    refuse(e.to_string(), Some(*at), specs.iter().flat_map(spec_points).collect());
+                    continue;
+                }
+                let n = d.features.len();
+                match doc.propose(d) {
+                    Ok(()) => selection.0 = Some(n - 1),
+                    Err(r) => refuse(r.to_string(), Some(*at), specs.iter().flat_map(spec_points).collect()),
+                }
+            }
+            Edit::Replace { index, spec } => {
+                let mut d = doc.design.clone();
+                let Some(slot) = d.features.get_mut(*index) else { continue };
+                *slot = spec.clone();
+                let at = spec_points(spec)[0];
+                if let Err(r) = doc.propose(d) {
+                    refuse(r.to_string(), Some(at), spec_points(spec));
+                }
+            }
+            Edit::Delete(i) => {
+                if *i >= doc.design.features.len() {
+                    continue;
+                }
+                let gone = doc.with_descendants(*i);
+                let mut d = doc.design.clone();
+                for &k in gone.iter().rev() {
+                    if k < d.features.len() {
+                        d.features.remove(k);
+                    }
+                }
+                match doc.propose(d) {
+                    Ok(()) => selection.0 = None,
+                    Err(r) => refuse(format!("cannot delete: {r}"), None, vec![]),
+                }
+            }
+            Edit::Undo => {
+                if doc.undo() {
+                    selection.0 = None;
+                }
+            }
+            Edit::Redo => {
+                if doc.redo() {
+                    selection.0 = None;
+                }
+            }
+            Edit::Open(design) => {
+                let design = design.clone();
+                match doc.propose(design) {
+                    Ok(()) => selection.0 = None,
+                    Err(r) => refuse(format!("cannot open: {r}"), None, vec![]),
+                }
+            }
+        }
+    }
+}
+
+/// Write the design atomically whenever it changed.
+fn autosave(doc: Res<Doc>, mut saved: ResMut<Saved>, dir: Option<Res<DataDir>>, mut notice: ResMut<Notice>, time: Res<Time>) {
+    if saved.0 == doc.revision {
+        return;
+    }
+    saved.0 = doc.revision;
+    let Some(dir) = dir else { return };
+    if let Err(e) = save(&dir.0, &doc.design) {
+        *notice = Notice {
+            text: format!("autosave failed: {e}"),
+            at: None,
+            shape: vec![],
+            until: time.elapsed_secs() + NOTICE_SECS,
+        };
+    }
+}
+
+pub fn save(dir: &Path, design: &Design) -> std::io::Result<PathBuf> {
+    std::fs::create_dir_all(dir)?;
+    let p = autosave_path(dir);
+    export::write_atomic(&p, design.to_json().as_bytes())?;
+    Ok(p)
+}
+
+/// A file-name-safe version of the design's name.
+pub fn slug(design: &Design) -> String {
+    let name = design.name.as_deref().unwrap_or("card");
+    let s: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' })
+        .collect();
+    let s = s.trim_matches('-').to_string();
+    if s.is_empty() { "card".into() } else { s }
+}
+
+/// The file the last export wrote.
+#[derive(Resource, Default, Debug, Clone)]
+pub struct LastExport(pub Option<PathBuf>);
+
+/// `$FOLDLINGS_EXPORT_DIR`, else `exports/` in the data folder.
+pub fn export_dir(data_dir: &Path) -> PathBuf {
+    std::env::var_os("FOLDLINGS_EXPORT_DIR").filter(|d| !d.is_empty()).map_or_else(|| data_dir.join("exports"), PathBuf::from)
+}
+
+/// Write the SVG or FOLD file of the design to the export folder; name it in the status bar.
+fn export_actions(
+    mut actions: MessageReader<Action>,
+    doc: Res<Doc>,
+    dir: Option<Res<DataDir>>,
+    mut notice: ResMut<Notice>,
+    mut last: ResMut<LastExport>,
+    time: Res<Time>,
+) {
+    for a in actions.read() {
+        let (ext, bytes) = match a {
+            Action::ExportSvg => ("svg", export::svg(&doc.model, doc.design.name.as_deref()).into_bytes()),
+            Action::ExportFold => {
+                let v = export::fold(&doc.model, 90.0, doc.design.name.as_deref());
+                ("fold", serde_json::to_vec_pretty(&v).unwrap_or_default())
+            }
+            _ => continue,
+        };
+        let Some(dir) = dir.as_ref() else { continue };
+        let folder = export_dir(&dir.0);
+        let path = folder.join(format!("{}.{ext}", slug(&doc.design)));
+        let text = match std::fs::create_dir_all(&folder).and_then(|()| export::write_atomic(&path, &bytes)) {
+            Ok(()) => {
+                last.0 = Some(path.clone());
+                format!("saved {}", path.display())
+            }
+            Err(e) => format!("could not save {}: {e}", path.display()),
+        };
+        *notice = Notice { text, at: None, shape: vec![], until: time.elapsed_secs() + NOTICE_SECS };
+    }
+}

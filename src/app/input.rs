@@ -1,0 +1,413 @@
+//! Input and gestures.
+//!
+//! [`AppSet::Input`]: mouse buttons, cursor moves, touches, wheel and keys become
+//! [`PointerMsg`], [`WheelMsg`] and [`Action`] messages in logical window pixels (y down).
+//! [`AppSet::Gestures`]: a pointer belongs to the view it went down in — the sketch (tool input
+//! in sheet mm) or the preview (orbit). Two fingers down anywhere are a pinch: the distance
+//! between the fingertips sets the opening angle ([`pinch_angle`]), and the tool's gesture is
+//! cancelled. The wheel over the preview turns the opening angle; with Ctrl it zooms.
+
+use super::AppSet;
+use super::doc::{Action, Doc};
+use super::opening::Opening;
+use super::tools::{ToolEvent, ToolInput, ToolKind};
+use bevy::input::ButtonState;
+use bevy::input::mouse::{MouseButtonInput, MouseScrollUnit, MouseWheel};
+use bevy::input::touch::{TouchInput, TouchPhase};
+use bevy::prelude::*;
+use bevy::window::CursorMoved;
+use std::collections::HashMap;
+
+/// Height of the egui toolbar at the top of the window (logical px).
+pub const TOOLBAR_PX: f32 = 48.0;
+/// Height of the status bar at the bottom.
+pub const STATUS_PX: f32 = 28.0;
+/// Radius of a finger-sized tap target (logical px; about 6 mm on a phone).
+pub const TAP_PX: f32 = 22.0;
+/// Fingertip distances (px) that map to a closed (0°) and a flat (180°) card.
+pub const PINCH_CLOSED_PX: f32 = 40.0;
+pub const PINCH_FLAT_PX: f32 = 400.0;
+/// Degrees per wheel line over the preview.
+pub const WHEEL_DEG: f32 = 5.0;
+/// Orbit: radians per pixel dragged.
+pub const ORBIT_RAD_PER_PX: f32 = 0.008;
+
+/// The opening angle for a fingertip distance: linear from closed to flat.
+pub fn pinch_angle(distance_px: f32) -> f32 {
+    ((distance_px - PINCH_CLOSED_PX) / (PINCH_FLAT_PX - PINCH_CLOSED_PX)).clamp(0.0, 1.0) * 180.0
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Down,
+    Move,
+    Up,
+    Cancel,
+}
+
+/// A pointer (0: the mouse, n + 1: touch n) in logical window pixels.
+#[derive(Message, Clone, Copy, Debug, PartialEq)]
+pub struct PointerMsg {
+    pub id: u64,
+    pub phase: Phase,
+    pub pos: Vec2,
+}
+
+/// Wheel lines (positive: away from the user) at the cursor.
+#[derive(Message, Clone, Copy, Debug, PartialEq)]
+pub struct WheelMsg {
+    pub pos: Vec2,
+    pub lines: f32,
+    pub ctrl: bool,
+}
+
+/// Which views are on screen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Views {
+    Sketch,
+    Preview,
+    #[default]
+    Both,
+}
+
+/// Where the views are in the window (logical px, origin top-left).
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct Layout {
+    pub window: Vec2,
+    pub top: f32,
+    pub bottom: f32,
+    pub views: Views,
+}
+
+impl Default for Layout {
+    fn default() -> Self {
+        Layout { window: Vec2::new(1280.0, 800.0), top: TOOLBAR_PX, bottom: STATUS_PX, views: Views::Both }
+    }
+}
+
+impl Layout {
+    pub fn canvas(&self) -> Rect {
+        Rect::new(0.0, self.top, self.window.x, (self.window.y - self.bottom).max(self.top + 1.0))
+    }
+    fn split(&self) -> (Rect, Rect) {
+        let c = self.canvas();
+        if c.width() >= c.height() {
+            let mid = c.min.x + c.width() / 2.0;
+            (Rect::new(c.min.x, c.min.y, mid, c.max.y), Rect::new(mid, c.min.y, c.max.x, c.max.y))
+        } else {
+            let mid = c.min.y + c.height() / 2.0;
+            (Rect::new(c.min.x, c.min.y, c.max.x, mid), Rect::new(c.min.x, mid, c.max.x, c.max.y))
+        }
+    }
+    pub fn sketch(&self) -> Option<Rect> {
+        match self.views {
+            Views::Sketch => Some(self.canvas()),
+            Views::Preview => None,
+            Views::Both => Some(self.split().0),
+        }
+    }
+    pub fn preview(&self) -> Option<Rect> {
+        match self.views {
+            Views::Sketch => None,
+            Views::Preview => Some(self.canvas()),
+            Views::Both => Some(self.split().1),
+        }
+    }
+}
+
+/// The sketch view's mapping between sheet mm (y down) and window px: the card fits the view.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SketchView {
+    pub rect: Rect,
+    pub mm_per_px: f32,
+    pub card: Vec2,
+}
+
+/// Empty space around the card in the sketch (px).
+pub const SKETCH_MARGIN_PX: f32 = 24.0;
+
+impl SketchView {
+    pub fn new(rect: Rect, card: Vec2) -> SketchView {
+        let w = (rect.width() - 2.0 * SKETCH_MARGIN_PX).max(10.0);
+        let h = (rect.height() - 2.0 * SKETCH_MARGIN_PX).max(10.0);
+        SketchView { rect, mm_per_px: (card.x / w).max(card.y / h), card }
+    }
+    pub fn of(layout: &Layout, doc: &Doc) -> Option<SketchView> {
+        let c = doc.design.card;
+        layout.sketch().map(|r| SketchView::new(r, Vec2::new(c.width as f32, c.height as f32)))
+    }
+    /// Sheet point under a window point, rounded to 0.01 mm (clean numbers in design files).
+    pub fn to_sheet(&self, px: Vec2) -> [f64; 2] {
+        let p = (px - self.rect.center()) * self.mm_per_px + self.card / 2.0;
+        let r = |v: f32| (f64::from(v) * 100.0).round() / 100.0;
+        [r(p.x), r(p.y)]
+    }
+    pub fn to_screen(&self, mm: [f64; 2]) -> Vec2 {
+        (Vec2::new(mm[0] as f32, mm[1] as f32) - self.card / 2.0) / self.mm_per_px + self.rect.center()
+    }
+}
+
+/// Sheet mm (y down) to 2D world units (mm, y up, card centred on the origin).
+pub fn sheet_to_world2d(card: Vec2, p: [f64; 2]) -> Vec2 {
+    Vec2::new(p[0] as f32 - card.x / 2.0, card.y / 2.0 - p[1] as f32)
+}
+
+/// The preview camera's orbit (radians, mm).
+#[derive(Resource, Clone, Copy, Debug, PartialEq)]
+pub struct Orbit {
+    pub yaw: f32,
+    pub pitch: f32,
+    pub distance: f32,
+}
+
+impl Default for Orbit {
+    fn default() -> Self {
+        Orbit { yaw: -0.55, pitch: 0.5, distance: 420.0 }
+    }
+}
+
+/// Set by the UI when egui is using the pointer (so the canvas ignores it).
+#[derive(Resource, Default, Clone, Copy, Debug)]
+pub struct UiCapture {
+    pub pointer: bool,
+    pub keyboard: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Target {
+    Sketch,
+    Preview,
+    /// Part of a pinch, or went down outside both views: ignored until lifted.
+    Ignored,
+}
+
+#[derive(Resource, Default, Debug)]
+pub struct Gestures {
+    targets: HashMap<u64, (Target, Vec2)>,
+    pub pinching: bool,
+}
+
+#[derive(Resource, Default, Debug)]
+struct MouseState {
+    pos: Option<Vec2>,
+    down: bool,
+}
+
+pub fn plugin(app: &mut App) {
+    // Cursor messages come from the window plugin; register them for headless apps too.
+    app.add_message::<CursorMoved>()
+        .add_message::<PointerMsg>()
+        .add_message::<WheelMsg>()
+        .init_resource::<Layout>()
+        .init_resource::<Orbit>()
+        .init_resource::<UiCapture>()
+        .init_resource::<Gestures>()
+        .init_resource::<MouseState>()
+        .add_systems(Update, (mouse_input, touch_input, key_input).in_set(AppSet::Input))
+        .add_systems(Update, (pinch, route_pointers, wheel).chain().in_set(AppSet::Gestures));
+}
+
+fn mouse_input(
+    mut moved: MessageReader<CursorMoved>,
+    mut buttons: MessageReader<MouseButtonInput>,
+    mut wheel: MessageReader<MouseWheel>,
+    mut state: ResMut<MouseState>,
+    ui: Res<UiCapture>,
+    keys: Res<ButtonInput<KeyCode>>,
+    mut out: MessageWriter<PointerMsg>,
+    mut wheel_out: MessageWriter<WheelMsg>,
+) {
+    for m in moved.read() {
+        state.pos = Some(m.position);
+        if state.down {
+            out.write(PointerMsg { id: 0, phase: Phase::Move, pos: m.position });
+        }
+    }
+    let Some(pos) = state.pos else {
+        buttons.clear();
+        wheel.clear();
+        return;
+    };
+    for b in buttons.read() {
+        if b.button != MouseButton::Left {
+            continue;
+        }
+        match b.state {
+            ButtonState::Pressed if !ui.pointer && !state.down => {
+                state.down = true;
+                out.write(PointerMsg { id: 0, phase: Phase::Down, pos });
+            }
+            ButtonState::Released if state.down => {
+                state.down = false;
+                out.write(PointerMsg { id: 0, phase: Phase::Up, pos });
+            }
+            _ => {}
+        }
+    }
+    let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]);
+    for w in wheel.read() {
+        if ui.pointer {
+            continue;
+        }
+        let lines = match w.unit {
+            MouseScrollUnit::Line => w.y,
+            MouseScrollUnit::Pixel => w.y / 20.0,
+        };
+        wheel_out.write(WheelMsg { pos, lines, ctrl });
+    }
+}
+
+fn touch_input(mut touches: MessageReader<TouchInput>, mut out: MessageWriter<PointerMsg>, ui: Res<UiCapture>) {
+    for t in touches.read() {
+        let phase = match t.phase {
+            TouchPhase::Started if ui.pointer => continue,
+            TouchPhase::Started => Phase::Down,
+            TouchPhase::Moved => Phase::Move,
+            TouchPhase::Ended => Phase::Up,
+            TouchPhase::Canceled => Phase::Cancel,
+        };
+        out.write(PointerMsg { id: t.id + 1, phase, pos: t.position });
+    }
+}
+
+fn key_input(keys: Res<ButtonInput<KeyCode>>, ui: Res<UiCapture>, mut out: MessageWriter<Action>, time: Res<Time>) {
+    if ui.keyboard {
+        return;
+    }
+    let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight, KeyCode::SuperLeft, KeyCode::SuperRight]);
+    let shift = keys.any_pressed([KeyCode::ShiftLeft, KeyCode::ShiftRight]);
+    if ctrl && keys.just_pressed(KeyCode::KeyZ) {
+        out.write(if shift { Action::Redo } else { Action::Undo });
+    }
+    if ctrl && keys.just_pressed(KeyCode::KeyY) {
+        out.write(Action::Redo);
+    }
+    if keys.any_just_pressed([KeyCode::Delete, KeyCode::Backspace]) {
+        out.write(Action::DeleteSelected);
+    }
+    if !ctrl {
+        for (k, t) in [
+            (KeyCode::KeyB, ToolKind::Box),
+            (KeyCode::KeyF, ToolKind::Freeform),
+            (KeyCode::KeyP, ToolKind::Polygon),
+            (KeyCode::KeyV, ToolKind::Vfold),
+            (KeyCode::KeyS, ToolKind::Select),
+            (KeyCode::Escape, ToolKind::Select),
+        ] {
+            if keys.just_pressed(k) {
+                out.write(Action::Tool(t));
+            }
+        }
+        if keys.just_pressed(KeyCode::KeyM) {
+            out.write(Action::ToggleMirror);
+        }
+    }
+    if keys.just_pressed(KeyCode::Space) {
+        out.write(Action::ToggleOpen);
+    }
+    // Held arrows turn the card at 90°/s.
+    let rate = 90.0 * time.delta_secs();
+    if keys.pressed(KeyCode::ArrowUp) {
+        out.write(Action::Angle(rate.max(0.5)));
+    }
+    if keys.pressed(KeyCode::ArrowDown) {
+        out.write(Action::Angle(-rate.max(0.5)));
+    }
+}
+
+/// Two fingers down: the distance between them sets the opening angle.
+fn pinch(
+    touches: Res<Touches>,
+    mut gestures: ResMut<Gestures>,
+    mut opening: ResMut<Opening>,
+    mut tools: MessageWriter<ToolInput>,
+) {
+    let down: Vec<Vec2> = touches.iter().map(|t| t.position()).collect();
+    if down.len() >= 2 {
+        if !gestures.pinching {
+            gestures.pinching = true;
+            // A tool gesture begun by the first finger is abandoned.
+            if gestures.targets.values().any(|t| t.0 == Target::Sketch) {
+                tools.write(ToolInput { event: ToolEvent::Cancel, tap_mm: 1.0 });
+            }
+            for t in gestures.targets.values_mut() {
+                t.0 = Target::Ignored;
+            }
+        }
+        let d = down[0].distance(down[1]);
+        let a = pinch_angle(d);
+        if opening.target != a || opening.angle != a {
+            opening.set(a, true);
+        }
+    } else if down.is_empty() {
+        gestures.pinching = false;
+    }
+}
+
+fn route_pointers(
+    mut msgs: MessageReader<PointerMsg>,
+    mut gestures: ResMut<Gestures>,
+    layout: Res<Layout>,
+    doc: Res<Doc>,
+    mut orbit: ResMut<Orbit>,
+    mut tools: MessageWriter<ToolInput>,
+) {
+    let view = SketchView::of(&layout, &doc);
+    let tap_mm = f64::from(TAP_PX * view.map_or(1.0, |v| v.mm_per_px));
+    for m in msgs.read() {
+        match m.phase {
+            Phase::Down => {
+                let target = if gestures.pinching || gestures.targets.values().any(|t| t.0 != Target::Ignored) {
+                    // A second pointer while one is active: the pinch system takes over.
+                    Target::Ignored
+                } else if view.is_some_and(|v| v.rect.contains(m.pos)) {
+                    Target::Sketch
+                } else if layout.preview().is_some_and(|r| r.contains(m.pos)) {
+                    Target::Preview
+                } else {
+                    Target::Ignored
+                };
+                gestures.targets.insert(m.id, (target, m.pos));
+                if let (Target::Sketch, Some(v)) = (target, view) {
+                    tools.write(ToolInput { event: ToolEvent::Down(v.to_sheet(m.pos)), tap_mm });
+                }
+            }
+            Phase::Move => {
+                let Some(&(target, last)) = gestures.targets.get(&m.id) else { continue };
+                gestures.targets.insert(m.id, (target, m.pos));
+                match (target, view) {
+                    (Target::Sketch, Some(v)) => {
+                        tools.write(ToolInput { event: ToolEvent::Move(v.to_sheet(m.pos)), tap_mm });
+                    }
+                    (Target::Preview, _) => {
+                        let d = m.pos - last;
+                        orbit.yaw -= d.x * ORBIT_RAD_PER_PX;
+                        orbit.pitch = (orbit.pitch + d.y * ORBIT_RAD_PER_PX).clamp(-1.4, 1.4);
+                    }
+                    _ => {}
+                }
+            }
+            Phase::Up | Phase::Cancel => {
+                let Some((target, _)) = gestures.targets.remove(&m.id) else { continue };
+                if let (Target::Sketch, Some(v)) = (target, view) {
+                    let event = if m.phase == Phase::Up { ToolEvent::Up(v.to_sheet(m.pos)) } else { ToolEvent::Cancel };
+                    tools.write(ToolInput { event, tap_mm });
+                }
+            }
+        }
+    }
+}
+
+fn wheel(mut wheel: MessageReader<WheelMsg>, layout: Res<Layout>, mut opening: ResMut<Opening>, mut orbit: ResMut<Orbit>) {
+    for w in wheel.read() {
+        if !layout.preview().is_some_and(|r| r.contains(w.pos)) {
+            continue;
+        }
+        if w.ctrl {
+            orbit.distance = (orbit.distance * (1.0 - 0.1 * w.lines)).clamp(50.0, 5000.0);
+        } else {
+            let t = opening.target + w.lines * WHEEL_DEG;
+            opening.set(t, false);
+        }
+    }
+}

@@ -1,0 +1,116 @@
+//! The interactive app: one Bevy world holding the design, its solved model as entities, a 2D
+//! sketch camera and a 3D fold-preview camera.
+//!
+//! # Frame order
+//!
+//! Every frame's `Update` runs these sets in this order ([`AppSet`]):
+//!
+//! 1. [`AppSet::Input`] — raw mouse, touch, wheel and keys become [`input::PointerMsg`],
+//!    [`input::WheelMsg`] and [`doc::Action`] messages (window pixels, nothing interpreted).
+//! 2. [`AppSet::Gestures`] — pointers are routed by where they went down: the sketch (tool
+//!    input in sheet millimetres), the preview (orbit), two fingers anywhere (pinch: angle).
+//! 3. [`AppSet::Tools`] — the current tool's state machine steps and may emit [`doc::Edit`]s.
+//! 4. [`AppSet::Solve`] — edits are applied to the design and the core solves it; a refusal
+//!    leaves the design alone and shows why. Only when the design changed are the feature,
+//!    plane, joint and edge entities rebuilt, and the design autosaved.
+//! 5. [`AppSet::Orientation`] — each plane's orientation is propagated down the plane tree.
+//! 6. [`AppSet::Animation`] — the opening angle eases to its target and every joint entity is
+//!    turned about its fold; Bevy's transform hierarchy then places the planes.
+//! 7. [`AppSet::Visuals`] — sketch shapes, meshes, cameras (only with the render plugins).
+//!
+//! [`logic_plugin`] is everything except rendering and windows, so tests run it headless with
+//! `MinimalPlugins`.
+
+pub mod doc;
+pub mod entities;
+pub mod input;
+pub mod opening;
+pub mod tools;
+
+pub mod preview;
+pub mod render;
+pub mod sketch;
+pub mod ui;
+
+use bevy::prelude::*;
+use std::path::PathBuf;
+
+/// The ordered stages of a frame; see the module documentation.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum AppSet {
+    Input,
+    Gestures,
+    Tools,
+    Solve,
+    Orientation,
+    Animation,
+    Visuals,
+}
+
+/// How the app starts.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Open this design file instead of the autosaved one.
+    pub design: Option<PathBuf>,
+    /// A one-shot render (`foldlings render`): draw, save the PNG, exit.
+    pub render: Option<render::RenderJob>,
+}
+
+/// The app's logic, without windows or rendering: messages, resources, and the systems of
+/// every set up to [`AppSet::Animation`]. Needs `TransformPlugin`, `InputPlugin` and time
+/// (`MinimalPlugins` gives time); [`doc::Doc`] must be inserted (see [`doc::Doc::new`]).
+pub fn logic_plugin(app: &mut App) {
+    app.configure_sets(
+        Update,
+        (
+            AppSet::Input,
+            AppSet::Gestures,
+            AppSet::Tools,
+            AppSet::Solve,
+            AppSet::Orientation,
+            AppSet::Animation,
+            AppSet::Visuals,
+        )
+            .chain(),
+    );
+    app.add_plugins((doc::plugin, input::plugin, tools::plugin, entities::plugin, opening::plugin));
+}
+
+/// Start the window app (blocks until it exits). Errors are clear messages for the terminal.
+pub fn run(options: Options) -> Result<(), String> {
+    let data_dir = doc::data_dir();
+    let (doc, notice) = doc::Doc::open(options.design.as_deref(), &data_dir)?;
+    let size = options.render.as_ref().map_or(UVec2::new(1280, 800), |r| r.size);
+    let mut app = App::new();
+    app.add_plugins(
+        DefaultPlugins
+            .set(WindowPlugin {
+                primary_window: Some(Window {
+                    title: "Foldlings".into(),
+                    resolution: bevy::window::WindowResolution::new(size.x, size.y)
+                        .with_scale_factor_override(1.0),
+                    ..default()
+                }),
+                ..default()
+            })
+            .set(bevy::log::LogPlugin { filter: "wgpu=error,naga=warn,bevy_render=warn".into(), ..default() }),
+    );
+    app.add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default());
+    app.insert_resource(doc);
+    app.insert_resource(doc::DataDir(data_dir));
+    if let Some(n) = notice {
+        app.insert_resource(doc::StartNotice(n));
+    }
+    app.add_plugins(logic_plugin);
+    app.add_plugins((sketch::plugin, preview::plugin));
+    if let Some(job) = options.render {
+        app.insert_resource(job);
+        app.add_plugins(render::plugin);
+    } else {
+        app.add_plugins((ui::plugin, render::frame_time_plugin));
+    }
+    match app.run() {
+        AppExit::Success => Ok(()),
+        AppExit::Error(c) => Err(format!("foldlings stopped with an error (code {c})")),
+    }
+}

@@ -1,0 +1,102 @@
+//! `foldlings render FILE --png OUT.png`: the real renderer draws the design, one screenshot is
+//! saved, the app exits. Also the frame-time report of the interactive app.
+
+use super::AppSet;
+use super::input::{Layout, Views};
+use super::opening::Opening;
+use bevy::diagnostic::{DiagnosticsStore, FrameTimeDiagnosticsPlugin};
+use bevy::prelude::*;
+use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
+use std::path::PathBuf;
+
+#[derive(Resource, Clone, Debug)]
+pub struct RenderJob {
+    pub png: PathBuf,
+    pub views: Views,
+    pub angle: f32,
+    pub size: UVec2,
+    /// Frames to draw before the screenshot (pipelines compile in the background).
+    pub frames: u32,
+}
+
+/// Parse `WxH`.
+pub fn parse_size(s: &str) -> Result<UVec2, String> {
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(|| format!("--size must look like 1280x800, got {s:?}"))?;
+    let w: u32 = w.trim().parse().map_err(|_| format!("--size width is not a whole number: {w:?}"))?;
+    let h: u32 = h.trim().parse().map_err(|_| format!("--size height is not a whole number: {h:?}"))?;
+    if !(64..=8192).contains(&w) || !(64..=8192).contains(&h) {
+        return Err(format!("--size must be between 64x64 and 8192x8192, got {w}x{h}"));
+    }
+    Ok(UVec2::new(w, h))
+}
+
+pub fn parse_views(s: &str) -> Result<Views, String> {
+    match s {
+        "sketch" => Ok(Views::Sketch),
+        "preview" => Ok(Views::Preview),
+        "both" => Ok(Views::Both),
+        _ => Err(format!("--view must be sketch, preview or both, got {s:?}")),
+    }
+}
+
+#[derive(Resource, Default)]
+struct Progress {
+    frames: u32,
+    shot: bool,
+}
+
+pub fn plugin(app: &mut App) {
+    app.init_resource::<Progress>()
+        .add_systems(Startup, start)
+        .add_systems(Update, step.after(AppSet::Visuals));
+}
+
+fn start(job: Res<RenderJob>, mut layout: ResMut<Layout>, mut opening: ResMut<Opening>) {
+    layout.views = job.views;
+    layout.top = 0.0;
+    layout.bottom = 0.0;
+    opening.set(job.angle, true);
+}
+
+fn step(mut commands: Commands, job: Res<RenderJob>, mut progress: ResMut<Progress>) {
+    progress.frames += 1;
+    if progress.frames >= job.frames && !progress.shot {
+        progress.shot = true;
+        let path = job.png.clone();
+        commands.spawn(Screenshot::primary_window()).observe(move |shot: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>| {
+            let saved = shot
+                .image
+                .clone()
+                .try_into_dynamic()
+                .map_err(|e| format!("{e:?}"))
+                .and_then(|img| img.to_rgb8().save(&path).map_err(|e| e.to_string()));
+            match saved {
+                Ok(()) => {
+                    println!("wrote {}", path.display());
+                    exit.write(AppExit::Success);
+                }
+                Err(e) => {
+                    eprintln!("could not write {}: {e}", path.display());
+                    exit.write(AppExit::error());
+                }
+            }
+        });
+    }
+}
+
+/// Log the smoothed frame time every few seconds (and at exit with FOLDLINGS_FRAME_LOG set).
+pub fn frame_time_plugin(app: &mut App) {
+    app.add_systems(Update, report_frame_time);
+}
+
+fn report_frame_time(store: Res<DiagnosticsStore>, time: Res<Time<Real>>, mut next: Local<f32>) {
+    let now = time.elapsed_secs();
+    if now < *next {
+        return;
+    }
+    *next = now + 5.0;
+    if let Some(ft) = store.get(&FrameTimeDiagnosticsPlugin::FRAME_TIME).and_then(|d| d.smoothed()) {
+        let fps = store.get(&FrameTimeDiagnosticsPlugin::FPS).and_then(|d| d.smoothed()).unwrap_or(0.0);
+        info!("frame time {ft:.1} ms ({fps:.0} fps)");
+    }
+}

@@ -1,0 +1,293 @@
+//! The 2D sketch view (bevy_prototype_lyon), on render layer [`SKETCH_LAYER`]: the card in true
+//! proportions, planes shaded by orientation (cool vertical, warm horizontal), holes cut out,
+//! cuts solid, folds dashed by sense (mountain: short dashes; valley: dash-dot), the selected
+//! feature outlined, the tool's live preview, and a refused shape in red.
+//!
+//! World units are millimetres with y up and the card centred on the origin
+//! ([`sheet_to_world2d`]); the camera's orthographic scale is the view's mm per pixel.
+
+use super::AppSet;
+use super::doc::{Doc, Notice, Selection};
+use super::entities::{EdgeNode, Facing, PlaneNode, Spawned};
+use super::input::{Layout, SketchView, TAP_PX, sheet_to_world2d};
+use super::tools::Tool;
+use crate::geom;
+use crate::model::{EdgeKind, Orientation};
+use crate::sketch::Sense;
+use bevy::camera::visibility::RenderLayers;
+use bevy::camera::{ClearColorConfig, Viewport};
+use bevy::prelude::*;
+use bevy_prototype_lyon::prelude::*;
+
+pub const SKETCH_LAYER: usize = 1;
+pub const BACKGROUND: Color = Color::srgb(0.16, 0.17, 0.19);
+pub const VERTICAL: Color = Color::srgb(0.70, 0.81, 0.95);
+pub const HORIZONTAL: Color = Color::srgb(0.98, 0.84, 0.66);
+pub const CUT: Color = Color::srgb(0.08, 0.08, 0.10);
+pub const MOUNTAIN: Color = Color::srgb(0.80, 0.18, 0.12);
+pub const VALLEY: Color = Color::srgb(0.10, 0.32, 0.85);
+pub const SELECTED: Color = Color::srgb(1.0, 0.78, 0.0);
+pub const TOOL: Color = Color::srgb(0.05, 0.55, 0.35);
+pub const REFUSED: Color = Color::srgb(0.9, 0.1, 0.1);
+
+pub fn orientation_color(o: Orientation) -> Color {
+    match o {
+        Orientation::Vertical => VERTICAL,
+        Orientation::Horizontal => HORIZONTAL,
+    }
+}
+
+#[derive(Component)]
+pub struct SketchCamera;
+
+/// The 2D fill of a plane (the plane entity itself lives in the 3D hierarchy).
+#[derive(Component, Debug, Clone, Copy)]
+#[relationship(relationship_target = SketchFill)]
+pub struct FillOf(pub Entity);
+
+#[derive(Component, Debug)]
+#[relationship_target(relationship = FillOf, linked_spawn)]
+pub struct SketchFill(Entity);
+
+#[derive(Component)]
+struct Highlight;
+#[derive(Component)]
+struct ToolShape;
+#[derive(Component)]
+struct RefusedShape;
+
+pub fn plugin(app: &mut App) {
+    app.add_plugins(ShapePlugin)
+        .insert_resource(ClearColor(BACKGROUND))
+        .add_systems(Startup, setup)
+        .add_systems(
+            Update,
+            (layout_from_window, sketch_camera, build_sketch, highlight, tool_preview, refused_shape)
+                .chain()
+                .in_set(AppSet::Visuals),
+        );
+}
+
+fn setup(mut commands: Commands) {
+    commands.spawn((
+        Camera2d,
+        Camera { order: 0, clear_color: ClearColorConfig::Custom(BACKGROUND), ..default() },
+        RenderLayers::layer(SKETCH_LAYER),
+        SketchCamera,
+        Name::new("sketch camera"),
+    ));
+    let empty = || ShapeBuilder::with(&shapes::Polygon { points: vec![], closed: false }).stroke(Stroke::new(CUT, 1.0)).build();
+    commands.spawn((empty(), Transform::from_xyz(0.0, 0.0, 4.0), RenderLayers::layer(SKETCH_LAYER), Highlight));
+    commands.spawn((empty(), Transform::from_xyz(0.0, 0.0, 5.0), RenderLayers::layer(SKETCH_LAYER), ToolShape));
+    commands.spawn((empty(), Transform::from_xyz(0.0, 0.0, 6.0), RenderLayers::layer(SKETCH_LAYER), RefusedShape));
+}
+
+/// Keep [`Layout`] in step with the window size.
+pub fn layout_from_window(windows: Query<&Window, With<bevy::window::PrimaryWindow>>, mut layout: ResMut<Layout>) {
+    let Ok(w) = windows.single() else { return };
+    let size = Vec2::new(w.width(), w.height());
+    if layout.window != size {
+        layout.window = size;
+    }
+}
+
+/// A camera viewport from a logical rect.
+pub fn viewport(rect: Rect, scale: f32, window_px: UVec2) -> Viewport {
+    let min = (rect.min * scale).round().max(Vec2::ZERO).as_uvec2().min(window_px.saturating_sub(UVec2::ONE));
+    let max = (rect.max * scale).round().as_uvec2().min(window_px);
+    Viewport { physical_position: min, physical_size: (max - min).max(UVec2::ONE), ..default() }
+}
+
+fn sketch_camera(
+    layout: Res<Layout>,
+    doc: Res<Doc>,
+    windows: Query<&Window, With<bevy::window::PrimaryWindow>>,
+    mut cam: Single<(&mut Camera, &mut Projection), With<SketchCamera>>,
+) {
+    if !layout.is_changed() && !doc.is_changed() {
+        return;
+    }
+    let Ok(w) = windows.single() else { return };
+    let (camera, projection) = &mut *cam;
+    let Some(view) = SketchView::of(&layout, &doc) else {
+        camera.is_active = false;
+        return;
+    };
+    camera.is_active = true;
+    camera.viewport = Some(viewport(view.rect, w.scale_factor(), w.physical_size()));
+    if let Projection::Orthographic(o) = &mut **projection {
+        o.scale = view.mm_per_px;
+    }
+}
+
+fn poly(points: impl IntoIterator<Item = Vec2>, closed: bool) -> shapes::Polygon {
+    shapes::Polygon { points: points.into_iter().collect(), closed }
+}
+
+/// Split a polyline into dashes by a pattern of (on, off) lengths.
+pub fn dashes(points: &[Vec2], pattern: &[f32]) -> Vec<Vec<Vec2>> {
+    let total: f32 = pattern.iter().sum();
+    if points.len() < 2 || total <= 0.0 {
+        return vec![];
+    }
+    let mut out = vec![];
+    let mut k = 0; // index in pattern
+    let mut left = pattern[0];
+    let mut cur: Vec<Vec2> = vec![points[0]];
+    for w in points.windows(2) {
+        let (mut a, b) = (w[0], w[1]);
+        let mut seg = a.distance(b);
+        while seg > 0.0 {
+            let step = left.min(seg);
+            let p = a + (b - a).normalize_or_zero() * step;
+            if k % 2 == 0 {
+                cur.push(p);
+            }
+            seg -= step;
+            left -= step;
+            a = p;
+            if left <= 1e-6 {
+                if k % 2 == 0 && cur.len() >= 2 {
+                    out.push(std::mem::take(&mut cur));
+                }
+                k = (k + 1) % pattern.len();
+                left = pattern[k];
+                cur = vec![a];
+            }
+        }
+    }
+    if k % 2 == 0 && cur.len() >= 2 {
+        out.push(cur);
+    }
+    out
+}
+
+fn stroke_shape(lines: &[Vec<Vec2>], color: Color, width: f32) -> Shape {
+    let mut b = ShapeBuilder::new();
+    for l in lines {
+        b = b.add(&poly(l.iter().copied(), false));
+    }
+    let mut s = Stroke::new(color, width);
+    s.options = s.options.with_line_cap(LineCap::Round).with_line_join(LineJoin::Round);
+    b.stroke(s).build()
+}
+
+/// Shapes for new plane and edge entities (and again when the zoom changes line widths).
+fn build_sketch(
+    mut commands: Commands,
+    doc: Res<Doc>,
+    layout: Res<Layout>,
+    planes: Query<(Entity, &PlaneNode, &Facing, Option<&SketchFill>)>,
+    new_facing: Query<(), Changed<Facing>>,
+    edges: Query<(Entity, &EdgeNode)>,
+    new_edges: Query<(), Added<EdgeNode>>,
+) {
+    if new_edges.is_empty() && new_facing.is_empty() && !layout.is_changed() {
+        return;
+    }
+    let Some(view) = SketchView::of(&layout, &doc) else { return };
+    let px = view.mm_per_px;
+    let m = &doc.model;
+    let card = view.card;
+    let w2 = |p: kurbo::Point| sheet_to_world2d(card, [p.x, p.y]);
+    for (e, plane, facing, fill) in &planes {
+        if let Some(f) = fill {
+            commands.entity(f.0).try_despawn();
+        }
+        let rings = m.graph.face_rings(plane.index, geom::FLATTEN_TOL);
+        let mut b = ShapeBuilder::new();
+        for r in &rings {
+            b = b.add(&poly(r.iter().map(|&p| w2(p)), true));
+        }
+        let color = if plane.hole { BACKGROUND } else { orientation_color(facing.0) };
+        let fill = Fill { options: FillOptions::even_odd(), color };
+        let z = if plane.hole { 1.5 } else { 1.0 };
+        commands.spawn((b.fill(fill).build(), Transform::from_xyz(0.0, 0.0, z), RenderLayers::layer(SKETCH_LAYER), FillOf(e), Spawned));
+    }
+    for (e, edge) in &edges {
+        let seg = m.graph.edges[edge.index].seg;
+        let pts: Vec<Vec2> = geom::flatten(&seg, geom::FLATTEN_TOL).into_iter().map(w2).collect();
+        let (shape, z) = match edge.kind {
+            EdgeKind::Border => (stroke_shape(&[pts], CUT, 1.5 * px), 2.0),
+            EdgeKind::Cut => (stroke_shape(&[pts], CUT, 2.0 * px), 3.0),
+            EdgeKind::Fold(f) => {
+                let (pattern, color) = match m.sketch.folds[f].sense {
+                    Sense::Mountain => (vec![4.0 * px, 4.0 * px], MOUNTAIN),
+                    Sense::Valley => (vec![10.0 * px, 4.0 * px, 2.0 * px, 4.0 * px], VALLEY),
+                };
+                (stroke_shape(&dashes(&pts, &pattern), color, 1.6 * px), 2.5)
+            }
+        };
+        commands.entity(e).insert((shape, Transform::from_xyz(0.0, 0.0, z), Visibility::default(), RenderLayers::layer(SKETCH_LAYER)));
+    }
+}
+
+fn bez_points(path: &kurbo::BezPath) -> Vec<Vec<kurbo::Point>> {
+    let mut out: Vec<Vec<kurbo::Point>> = vec![];
+    for seg in path.segments() {
+        let pts = geom::flatten(&seg, geom::FLATTEN_TOL);
+        match out.last_mut() {
+            Some(l) if l.last().is_some_and(|q| pts.first().is_some_and(|p| p.distance(*q) < 1e-9)) => l.extend(pts.into_iter().skip(1)),
+            _ => out.push(pts),
+        }
+    }
+    out
+}
+
+fn highlight(doc: Res<Doc>, layout: Res<Layout>, selection: Res<Selection>, mut shape: Single<&mut Shape, With<Highlight>>) {
+    if !selection.is_changed() && !doc.is_changed() && !layout.is_changed() {
+        return;
+    }
+    let Some(view) = SketchView::of(&layout, &doc) else { return };
+    let lines: Vec<Vec<Vec2>> = selection
+        .0
+        .and_then(|i| doc.model.features().get(i))
+        .map(|f| bez_points(&f.outline).into_iter().map(|r| r.into_iter().map(|p| sheet_to_world2d(view.card, [p.x, p.y])).collect()).collect())
+        .unwrap_or_default();
+    **shape = stroke_shape(&lines, SELECTED, 4.0 * view.mm_per_px);
+}
+
+fn tool_preview(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shape: Single<&mut Shape, With<ToolShape>>) {
+    if !tool.is_changed() && !layout.is_changed() {
+        return;
+    }
+    let Some(view) = SketchView::of(&layout, &doc) else { return };
+    let px = view.mm_per_px;
+    let w2 = |p: &[f64; 2]| sheet_to_world2d(view.card, *p);
+    let p = tool.preview();
+    let mut lines: Vec<Vec<Vec2>> = p.cuts.iter().map(|c| c.iter().map(w2).collect()).collect();
+    for (a, b) in &p.folds {
+        lines.extend(dashes(&[w2(a), w2(b)], &[6.0 * px, 4.0 * px]));
+    }
+    let mut b = ShapeBuilder::new();
+    for l in &lines {
+        b = b.add(&poly(l.iter().copied(), false));
+    }
+    for h in &p.handles {
+        b = b.add(&shapes::Circle { radius: TAP_PX * px * 0.6, center: w2(h) });
+    }
+    let mut s = Stroke::new(TOOL, 2.5 * px);
+    s.options = s.options.with_line_cap(LineCap::Round).with_line_join(LineJoin::Round);
+    **shape = b.stroke(s).build();
+}
+
+fn refused_shape(
+    doc: Res<Doc>,
+    layout: Res<Layout>,
+    notice: Res<Notice>,
+    time: Res<Time>,
+    mut shape: Single<(&mut Shape, &mut Visibility), With<RefusedShape>>,
+) {
+    let visible = notice.visible(time.elapsed_secs()) && !notice.shape.is_empty();
+    let (shape, vis) = &mut *shape;
+    let want = if visible { Visibility::Inherited } else { Visibility::Hidden };
+    if **vis != want {
+        **vis = want;
+    }
+    if !notice.is_changed() && !layout.is_changed() {
+        return;
+    }
+    let Some(view) = SketchView::of(&layout, &doc) else { return };
+    let pts: Vec<Vec2> = notice.shape.iter().map(|p| sheet_to_world2d(view.card, *p)).collect();
+    **shape = stroke_shape(&[pts], REFUSED, 3.0 * view.mm_per_px);
+}

@@ -1,0 +1,166 @@
+//! The egui frame around the canvas: a toolbar that always shows the selected tool, undo, redo,
+//! delete, mirror, preview toggle, the opening angle, export; a status bar; refusals beside the
+//! refused shape. Egui draws through its own full-window camera so the two canvas cameras keep
+//! their viewports.
+
+use super::AppSet;
+use super::doc::{Action, DataDir, Doc, Mirror, Notice, Selection, slug};
+use super::input::{Layout, STATUS_PX, SketchView, TOOLBAR_PX, UiCapture, Views};
+use super::opening::Opening;
+use super::tools::{Tool, ToolKind};
+use bevy::camera::ClearColorConfig;
+use bevy::camera::visibility::RenderLayers;
+use bevy::prelude::*;
+use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
+use bevy_egui::input::EguiWantsInput;
+use bevy_egui::{EguiContexts, EguiGlobalSettings, EguiPlugin, EguiPrimaryContextPass, PrimaryEguiContext, egui};
+
+pub fn plugin(app: &mut App) {
+    app.add_message::<PngRequest>()
+        .add_plugins(EguiPlugin::default())
+        .insert_resource(EguiGlobalSettings { auto_create_primary_context: false, ..default() })
+        .add_systems(Startup, setup)
+        .add_systems(Update, (capture, png_export).in_set(AppSet::Input))
+        .add_systems(EguiPrimaryContextPass, toolbar);
+}
+
+fn setup(mut commands: Commands) {
+    commands.spawn((
+        Camera2d,
+        Camera { order: 10, clear_color: ClearColorConfig::None, ..default() },
+        RenderLayers::none(),
+        PrimaryEguiContext,
+        Name::new("ui camera"),
+    ));
+}
+
+fn capture(wants: Res<EguiWantsInput>, mut cap: ResMut<UiCapture>) {
+    let c = UiCapture { pointer: wants.wants_any_pointer_input(), keyboard: wants.wants_any_keyboard_input() };
+    if cap.pointer != c.pointer || cap.keyboard != c.keyboard {
+        *cap = c;
+    }
+}
+
+/// Export the window's preview view as a PNG (the 3D card).
+fn png_export(mut actions: MessageReader<PngRequest>, mut commands: Commands, dir: Res<DataDir>, doc: Res<Doc>, layout: Res<Layout>) {
+    for _ in actions.read() {
+        let path = dir.0.join("exports").join(format!("{}.png", slug(&doc.design)));
+        let rect = layout.preview().unwrap_or(layout.canvas());
+        if let Some(d) = path.parent() {
+            let _ = std::fs::create_dir_all(d);
+        }
+        commands.spawn(Screenshot::primary_window()).observe(move |shot: On<ScreenshotCaptured>, mut notice: ResMut<Notice>, time: Res<Time>| {
+            let text = match shot.image.clone().try_into_dynamic() {
+                Ok(img) => {
+                    let img = img.crop_imm(rect.min.x as u32, rect.min.y as u32, rect.width() as u32, rect.height() as u32);
+                    match img.to_rgb8().save(&path) {
+                        Ok(()) => format!("saved {}", path.display()),
+                        Err(e) => format!("could not save {}: {e}", path.display()),
+                    }
+                }
+                Err(e) => format!("could not read the screenshot: {e:?}"),
+            };
+            *notice = Notice { text, at: None, shape: vec![], until: time.elapsed_secs() + super::doc::NOTICE_SECS };
+        });
+    }
+}
+
+/// Asks for a PNG of the preview.
+#[derive(Message, Clone, Copy, Debug)]
+pub struct PngRequest;
+
+#[allow(clippy::too_many_arguments)]
+fn toolbar(
+    mut contexts: EguiContexts,
+    tool: Res<Tool>,
+    doc: Res<Doc>,
+    mirror: Res<Mirror>,
+    selection: Res<Selection>,
+    mut layout: ResMut<Layout>,
+    mut opening: ResMut<Opening>,
+    notice: Res<Notice>,
+    time: Res<Time>,
+    mut actions: MessageWriter<Action>,
+    mut png: MessageWriter<PngRequest>,
+) -> Result {
+    let ctx = contexts.ctx_mut()?.clone();
+    let mut root = egui::Ui::new(
+        ctx.clone(),
+        "canvas frame".into(),
+        egui::UiBuilder::new().layer_id(egui::LayerId::background()).max_rect(ctx.viewport_rect()),
+    );
+    egui::Panel::top("toolbar").exact_size(TOOLBAR_PX).show(&mut root, |ui| {
+        ui.horizontal_centered(|ui| {
+            for k in ToolKind::ALL {
+                let big = egui::RichText::new(k.label()).size(15.0);
+                if ui.selectable_label(tool.kind() == k, big).clicked() {
+                    actions.write(Action::Tool(k));
+                }
+            }
+            ui.separator();
+            if ui.add_enabled(!doc.undo.is_empty(), egui::Button::new("Undo")).on_hover_text("Ctrl+Z").clicked() {
+                actions.write(Action::Undo);
+            }
+            if ui.add_enabled(!doc.redo.is_empty(), egui::Button::new("Redo")).on_hover_text("Ctrl+Shift+Z").clicked() {
+                actions.write(Action::Redo);
+            }
+            if ui.add_enabled(selection.0.is_some(), egui::Button::new("Delete")).on_hover_text("Delete").clicked() {
+                actions.write(Action::DeleteSelected);
+            }
+            if ui.selectable_label(mirror.0, "Mirror").on_hover_text("M").clicked() {
+                actions.write(Action::ToggleMirror);
+            }
+            if ui.selectable_label(layout.views != Views::Sketch, "Preview").clicked() {
+                layout.views = if layout.views == Views::Sketch { Views::Both } else { Views::Sketch };
+            }
+            ui.separator();
+            let mut a = opening.target;
+            if ui.add(egui::Slider::new(&mut a, 0.0..=180.0).suffix("°").text("open")).changed() {
+                opening.set(a, true);
+            }
+            let label = if opening.target > 45.0 { "Close" } else { "Open" };
+            if ui.button(label).on_hover_text("Space").clicked() {
+                actions.write(Action::ToggleOpen);
+            }
+            ui.separator();
+            if ui.button("SVG").on_hover_text("Export for a cutter").clicked() {
+                actions.write(Action::ExportSvg);
+            }
+            if ui.button("FOLD").clicked() {
+                actions.write(Action::ExportFold);
+            }
+            if ui.button("PNG").on_hover_text("Picture of the 3D card").clicked() {
+                png.write(PngRequest);
+            }
+        });
+    });
+    let now = time.elapsed_secs();
+    egui::Panel::bottom("status").exact_size(STATUS_PX).show(&mut root, |ui| {
+        ui.horizontal_centered(|ui| {
+            ui.label(format!(
+                "{} — {} features — tool: {}{}",
+                doc.design.name.as_deref().unwrap_or("untitled"),
+                doc.design.features.len(),
+                tool.kind().label(),
+                selection.0.map(|i| format!(" — selected feature {i}")).unwrap_or_default()
+            ));
+            if notice.visible(now) && notice.at.is_none() {
+                ui.separator();
+                ui.label(&notice.text);
+            }
+        });
+    });
+    if notice.visible(now)
+        && let Some(at) = notice.at
+        && let Some(view) = SketchView::of(&layout, &doc)
+    {
+        let p = view.to_screen(at);
+        egui::Area::new(egui::Id::new("refusal")).fixed_pos(egui::pos2(p.x + 8.0, p.y + 8.0)).show(&ctx, |ui| {
+            egui::Frame::popup(ui.style()).fill(egui::Color32::from_rgb(120, 20, 20)).show(ui, |ui| {
+                ui.set_max_width(320.0);
+                ui.colored_label(egui::Color32::WHITE, &notice.text);
+            });
+        });
+    }
+    Ok(())
+}

@@ -1,0 +1,345 @@
+//! Headless tests of the app's ECS logic: `MinimalPlugins` + input + transforms + the app's
+//! logic plugin, no window or renderer. Input is synthetic: cursor, mouse button, key and touch
+//! messages, as winit would send them.
+#![cfg(feature = "app")]
+
+use bevy::input::ButtonState;
+use bevy::input::keyboard::{Key, KeyboardInput};
+use bevy::input::mouse::MouseButtonInput;
+use bevy::input::touch::{TouchInput, TouchPhase};
+use bevy::prelude::*;
+use bevy::time::TimeUpdateStrategy;
+use bevy::window::CursorMoved;
+use foldlings::app::doc::{self, Action, DataDir, Doc, Edit, LastExport, LastRefusal, Notice, Selection};
+use foldlings::app::entities::{CardRoot, DrawnOn, EdgeNode, Facing, FeatureNode, Joint, Parts, PlaneNode};
+use foldlings::app::input::{Layout, SketchView, pinch_angle};
+use foldlings::app::opening::Opening;
+use foldlings::app::tools::{Tool, ToolKind};
+use foldlings::design::{Design, FeatureSpec};
+use foldlings::kinematics;
+use std::time::Duration;
+
+const W: Entity = Entity::PLACEHOLDER;
+
+fn app_with(design: Design) -> (App, tempfile::TempDir) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut app = App::new();
+    app.add_plugins((MinimalPlugins, bevy::input::InputPlugin, TransformPlugin));
+    app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(16)));
+    app.insert_resource(Doc::new(design).expect("test design folds"));
+    app.insert_resource(DataDir(dir.path().to_path_buf()));
+    app.add_plugins(foldlings::app::logic_plugin);
+    app.update();
+    (app, dir)
+}
+
+fn empty() -> Design {
+    Design::new(148.0, 210.0)
+}
+
+fn city() -> Design {
+    Design::from_json(doc::EXAMPLES[0].1).unwrap()
+}
+
+fn screen(app: &App, mm: [f64; 2]) -> Vec2 {
+    let view = SketchView::of(app.world().resource::<Layout>(), app.world().resource::<Doc>()).expect("sketch is shown");
+    view.to_screen(mm)
+}
+
+fn cursor(app: &mut App, pos: Vec2) {
+    app.world_mut().write_message(CursorMoved { window: W, position: pos, delta: None });
+}
+
+fn button(app: &mut App, state: ButtonState) {
+    app.world_mut().write_message(MouseButtonInput { button: MouseButton::Left, state, window: W });
+}
+
+/// A mouse drag between two sheet points, one frame per step.
+fn drag_mm(app: &mut App, from: [f64; 2], to: [f64; 2]) {
+    let (a, b) = (screen(app, from), screen(app, to));
+    cursor(app, a);
+    app.update();
+    button(app, ButtonState::Pressed);
+    app.update();
+    for i in 1..=5 {
+        cursor(app, a.lerp(b, i as f32 / 5.0));
+        app.update();
+    }
+    button(app, ButtonState::Released);
+    app.update();
+    app.update();
+}
+
+fn key(app: &mut App, code: KeyCode, state: ButtonState) {
+    let logical_key = Key::Character(format!("{code:?}").into());
+    app.world_mut().write_message(KeyboardInput { key_code: code, logical_key, state, text: None, repeat: false, window: W });
+}
+
+fn tap_key(app: &mut App, code: KeyCode) {
+    key(app, code, ButtonState::Pressed);
+    app.update();
+    key(app, code, ButtonState::Released);
+    app.update();
+}
+
+fn touch(app: &mut App, id: u64, phase: TouchPhase, pos: Vec2) {
+    app.world_mut().write_message(TouchInput { phase, position: pos, window: W, force: None, id });
+}
+
+fn count<C: Component>(app: &mut App) -> usize {
+    app.world_mut().query::<&C>().iter(app.world()).count()
+}
+
+fn doc(app: &App) -> &Doc {
+    app.world().resource::<Doc>()
+}
+
+#[test]
+fn dragging_a_box_adds_a_feature_its_entities_an_undo_step_and_an_autosave() {
+    let (mut app, dir) = app_with(empty());
+    assert_eq!(app.world().resource::<Tool>().kind(), ToolKind::Box, "the box tool is the default");
+    let solves = doc(&app).solves;
+    drag_mm(&mut app, [44.0, 80.0], [104.0, 130.0]);
+    let d = doc(&app);
+    assert_eq!(d.design.features.len(), 1, "one feature after the drag");
+    let FeatureSpec::Box { from, to } = d.design.features[0].clone() else { panic!("a box: {:?}", d.design.features) };
+    for (got, want) in [(from[0], 44.0), (from[1], 80.0), (to[0], 104.0), (to[1], 130.0)] {
+        assert!((got - want).abs() < 0.5, "box corner {got} ≈ {want} mm");
+    }
+    assert_eq!(d.solves, solves + 1, "the solver ran once, for the one edit");
+    assert_eq!(d.undo.len(), 1, "one undo step");
+    let (planes, edges) = (d.model.planes.len(), d.model.graph.edges.len());
+    assert_eq!(count::<FeatureNode>(&mut app), 1);
+    assert_eq!(count::<PlaneNode>(&mut app), planes, "one entity per plane");
+    assert_eq!(count::<EdgeNode>(&mut app), edges, "one entity per edge");
+    // The feature's parts are its planes and edges.
+    let mut q = app.world_mut().query::<(&FeatureNode, &Parts)>();
+    let (_, parts) = q.single(app.world()).expect("the feature owns parts");
+    let owned = doc(&app).model.planes.iter().filter(|p| p.feature == Some(0)).count()
+        + doc(&app).model.graph.edges.iter().filter(|e| e.tag.owner == Some(0)).count();
+    assert_eq!(parts.entities().len(), owned, "planes and edges of feature 0 belong to it");
+    // Autosaved atomically, reopened at start.
+    let saved = Design::load(&doc::autosave_path(dir.path())).expect("autosave is a design");
+    assert_eq!(saved.features.len(), 1, "autosave holds the box");
+    assert_eq!(saved.to_json(), doc(&app).design.to_json(), "autosave is the design");
+    let (reopened, notice) = Doc::open(None, dir.path()).expect("reopens");
+    assert_eq!(reopened.design.to_json(), saved.to_json());
+    assert!(notice.is_none());
+}
+
+#[test]
+fn idle_frames_and_pointer_moves_do_not_solve() {
+    let (mut app, _dir) = app_with(city());
+    let solves = doc(&app).solves;
+    for i in 0..10 {
+        cursor(&mut app, Vec2::new(100.0 + i as f32, 300.0));
+        app.update();
+    }
+    assert_eq!(doc(&app).solves, solves, "no edit, no solve");
+}
+
+#[test]
+fn a_refused_box_leaves_the_design_and_says_why() {
+    let (mut app, _dir) = app_with(city());
+    let before = doc(&app).design.clone();
+    let rev = doc(&app).revision;
+    // Crosses the card's left edge.
+    app.world_mut().write_message(Edit::Add { specs: vec![FeatureSpec::Box { from: [-10.0, 50.0], to: [60.0, 150.0] }], at: [0.0, 50.0] });
+    app.update();
+    assert_eq!(doc(&app).design, before, "refused: design unchanged");
+    assert_eq!(doc(&app).revision, rev);
+    assert!(doc(&app).undo.is_empty(), "no undo step for a refusal");
+    let why = app.world().resource::<LastRefusal>().0.clone().expect("a refusal is reported");
+    assert!(why.contains("refused"), "reason shown: {why}");
+    let notice = app.world().resource::<Notice>();
+    assert!(notice.visible(app.world().resource::<Time>().elapsed_secs()), "shown now");
+    assert_eq!(notice.at, Some([0.0, 50.0]), "beside the shape");
+    assert!(!notice.shape.is_empty(), "the refused shape is kept for drawing");
+}
+
+#[test]
+fn undo_and_redo_keep_more_than_200_steps() {
+    let (mut app, _dir) = app_with(empty());
+    let mut y = 80.0;
+    app.world_mut().write_message(Edit::Add { specs: vec![FeatureSpec::Box { from: [40.0, y], to: [100.0, 130.0] }], at: [40.0, y] });
+    app.update();
+    let first = doc(&app).design.clone();
+    for _ in 0..250 {
+        y = if y > 90.0 { 80.0 } else { y + 0.05 };
+        app.world_mut().write_message(Edit::Replace { index: 0, spec: FeatureSpec::Box { from: [40.0, y], to: [100.0, 130.0] } });
+        app.update();
+    }
+    let n = doc(&app).undo.len();
+    assert!(n > 200, "more than 200 undo steps kept: {n} ({:?})", app.world().resource::<LastRefusal>().0);
+    let last = doc(&app).design.clone();
+    for _ in 1..n {
+        app.world_mut().write_message(Action::Undo);
+        app.update();
+    }
+    assert_eq!(doc(&app).design, first, "{n} undos go back to the first box");
+    for _ in 1..n {
+        app.world_mut().write_message(Action::Redo);
+        app.update();
+    }
+    assert_eq!(doc(&app).design, last, "and as many redos forward again");
+}
+
+#[test]
+fn keyboard_shortcuts_undo_redo_and_switch_tools() {
+    let (mut app, _dir) = app_with(empty());
+    drag_mm(&mut app, [44.0, 80.0], [104.0, 130.0]);
+    assert_eq!(doc(&app).design.features.len(), 1);
+    key(&mut app, KeyCode::ControlLeft, ButtonState::Pressed);
+    tap_key(&mut app, KeyCode::KeyZ);
+    assert_eq!(doc(&app).design.features.len(), 0, "Ctrl+Z undoes");
+    key(&mut app, KeyCode::ShiftLeft, ButtonState::Pressed);
+    tap_key(&mut app, KeyCode::KeyZ);
+    assert_eq!(doc(&app).design.features.len(), 1, "Ctrl+Shift+Z redoes");
+    key(&mut app, KeyCode::ShiftLeft, ButtonState::Released);
+    key(&mut app, KeyCode::ControlLeft, ButtonState::Released);
+    app.update();
+    for (k, t) in [(KeyCode::KeyP, ToolKind::Polygon), (KeyCode::KeyF, ToolKind::Freeform), (KeyCode::KeyV, ToolKind::Vfold), (KeyCode::KeyB, ToolKind::Box)] {
+        tap_key(&mut app, k);
+        assert_eq!(app.world().resource::<Tool>().kind(), t, "{k:?} picks {t:?}");
+    }
+}
+
+#[test]
+fn tap_selects_and_delete_removes_the_feature_with_its_descendants() {
+    let (mut app, _dir) = app_with(city());
+    app.world_mut().write_message(Action::Tool(ToolKind::Select));
+    app.update();
+    // Feature 3 (62,70)-(86,100) sits on feature 0 and holds nothing... tap inside feature 0 but
+    // outside its children: near its lower-left corner.
+    let p = screen(&app, [56.0, 132.0]);
+    cursor(&mut app, p);
+    app.update();
+    button(&mut app, ButtonState::Pressed);
+    app.update();
+    button(&mut app, ButtonState::Released);
+    app.update();
+    assert_eq!(app.world().resource::<Selection>().0, Some(0), "tap selects the big box");
+    let gone = doc(&app).with_descendants(0);
+    assert!(gone.len() > 1, "feature 0 carries other features: {gone:?}");
+    // Feature hierarchy follows the driving folds.
+    let mut q = app.world_mut().query::<(&FeatureNode, Option<&DrawnOn>)>();
+    let drawn: Vec<(usize, bool)> = q.iter(app.world()).map(|(f, d)| (f.index, d.is_some())).collect();
+    for (i, has_parent) in drawn {
+        assert_eq!(has_parent, doc(&app).model.features()[i].parent.is_some(), "feature {i}'s DrawnOn matches the model");
+    }
+    let n = doc(&app).design.features.len();
+    tap_key(&mut app, KeyCode::Delete);
+    assert_eq!(doc(&app).design.features.len(), n - gone.len(), "deleted with descendants");
+    assert_eq!(count::<FeatureNode>(&mut app), n - gone.len(), "entities follow");
+    assert_eq!(app.world().resource::<Selection>().0, None);
+}
+
+#[test]
+fn joints_fold_the_planes_like_the_core_kinematics() {
+    let (mut app, _dir) = app_with(city());
+    for theta in [90.0f32, 45.0, 150.0] {
+        app.world_mut().resource_mut::<Opening>().set(theta, true);
+        app.update();
+        let pose = kinematics::pose(&doc(&app).model, f64::from(theta));
+        let model = doc(&app).model.clone();
+        let mut q = app.world_mut().query::<(&PlaneNode, &GlobalTransform, &Facing)>();
+        let mut n = 0;
+        for (p, gt, facing) in q.iter(app.world()) {
+            let pl = &model.planes[p.index];
+            let flat = pose.lift(pl.interior).as_vec3();
+            let got = gt.transform_point(flat);
+            let want = pose.world(p.index, pl.interior).as_vec3();
+            assert!(got.distance(want) < 0.05, "θ {theta}: plane {} at {got} vs core {want}", p.index);
+            if !pl.hole {
+                assert_eq!(facing.0, pl.orientation, "plane {} orientation propagated", p.index);
+            }
+            n += 1;
+        }
+        assert_eq!(n, model.planes.len());
+    }
+    // Every non-base paper plane hangs from a joint.
+    let joints = count::<Joint>(&mut app);
+    assert_eq!(joints, doc(&app).model.paper().count() - 1, "one joint per paper plane except the base");
+    assert_eq!(count::<CardRoot>(&mut app), 1);
+}
+
+#[test]
+fn space_opens_and_closes_smoothly_and_arrows_turn() {
+    let (mut app, _dir) = app_with(city());
+    assert_eq!(app.world().resource::<Opening>().angle, 90.0);
+    tap_key(&mut app, KeyCode::Space);
+    let a = app.world().resource::<Opening>().angle;
+    assert!(a < 90.0 && a > 0.0, "animating, not jumping: {a}");
+    for _ in 0..120 {
+        app.update();
+    }
+    assert_eq!(app.world().resource::<Opening>().angle, 0.0, "closed after two seconds");
+    tap_key(&mut app, KeyCode::Space);
+    for _ in 0..120 {
+        app.update();
+    }
+    assert_eq!(app.world().resource::<Opening>().angle, 90.0, "open again");
+    key(&mut app, KeyCode::ArrowUp, ButtonState::Pressed);
+    for _ in 0..10 {
+        app.update();
+    }
+    key(&mut app, KeyCode::ArrowUp, ButtonState::Released);
+    app.update();
+    assert!(app.world().resource::<Opening>().target > 95.0, "up arrow opens further");
+}
+
+#[test]
+fn two_finger_pinch_sets_the_angle_and_cancels_the_drawing() {
+    let (mut app, _dir) = app_with(empty());
+    let a = screen(&app, [40.0, 80.0]);
+    // One finger starts a box...
+    touch(&mut app, 1, TouchPhase::Started, a);
+    app.update();
+    touch(&mut app, 1, TouchPhase::Moved, a + Vec2::new(30.0, 30.0));
+    app.update();
+    // ...a second finger makes it a pinch.
+    let b = a + Vec2::new(100.0, 0.0);
+    touch(&mut app, 2, TouchPhase::Started, b);
+    app.update();
+    let d0 = (a + Vec2::new(30.0, 30.0)).distance(b);
+    let got = app.world().resource::<Opening>().angle;
+    assert!((got - pinch_angle(d0)).abs() < 0.01, "angle {got} from distance {d0}");
+    let far = b + Vec2::new(200.0, 0.0);
+    touch(&mut app, 2, TouchPhase::Moved, far);
+    app.update();
+    let d1 = (a + Vec2::new(30.0, 30.0)).distance(far);
+    let got1 = app.world().resource::<Opening>().angle;
+    assert!((got1 - pinch_angle(d1)).abs() < 0.01 && got1 > got + 10.0, "spreading opens: {got} → {got1}");
+    touch(&mut app, 1, TouchPhase::Ended, a + Vec2::new(60.0, 90.0));
+    touch(&mut app, 2, TouchPhase::Ended, far);
+    app.update();
+    app.update();
+    assert!(doc(&app).design.features.is_empty(), "the pinch drew no box");
+    // A single finger afterwards draws again.
+    let (p, q) = (screen(&app, [44.0, 80.0]), screen(&app, [104.0, 130.0]));
+    touch(&mut app, 3, TouchPhase::Started, p);
+    app.update();
+    touch(&mut app, 3, TouchPhase::Moved, q);
+    app.update();
+    touch(&mut app, 3, TouchPhase::Ended, q);
+    app.update();
+    assert_eq!(doc(&app).design.features.len(), 1, "a one-finger drag draws a box");
+}
+
+#[test]
+fn mirror_adds_both_halves_in_one_undo_step_and_exports_name_the_file() {
+    let (mut app, dir) = app_with(empty());
+    app.world_mut().write_message(Action::ToggleMirror);
+    app.update();
+    drag_mm(&mut app, [20.0, 80.0], [50.0, 130.0]);
+    let d = doc(&app);
+    assert_eq!(d.design.features.len(), 2, "box and its mirror image");
+    assert_eq!(d.undo.len(), 1, "one step");
+    app.world_mut().write_message(Action::ExportSvg);
+    app.update();
+    let p = app.world().resource::<LastExport>().0.clone().expect("exported");
+    assert!(p.starts_with(dir.path()) && p.extension().is_some_and(|e| e == "svg"), "{}", p.display());
+    let svg = std::fs::read_to_string(&p).unwrap();
+    assert!(svg.contains("<svg"), "an SVG file");
+    assert!(app.world().resource::<Notice>().text.contains("card.svg"), "file name shown");
+}
