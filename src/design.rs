@@ -22,6 +22,29 @@ pub struct Design {
     pub card: Card,
     #[serde(default)]
     pub features: Vec<FeatureSpec>,
+    /// Optional per-feature settings, stored in the file inside each feature's object (see
+    /// [`FeatureOptions`]); `options[i]` belongs to `features[i]`, and a missing entry means
+    /// the defaults.
+    #[serde(skip)]
+    pub options: Vec<FeatureOptions>,
+}
+
+/// Optional fields of a feature object in the design file. A file without them loads as before.
+///
+/// - `"mirror": true` keeps a mirrored twin of the feature across the card's vertical centre
+///   line (`x ↦ width − x`), solved right after it.
+/// - `"top_fold": y` and `"bottom_fold": y` (mm) are where the user dragged the top and bottom
+///   folds of a leaf feature (one with nothing drawn on it); the middle fold follows the
+///   parallelogram rule. For a box they replace the y of its top and bottom edges; for a polygon
+///   or freeform shape they replace the heights truncation would choose. V-folds have none.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FeatureOptions {
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub mirror: bool,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub top_fold: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bottom_fold: Option<f64>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -100,7 +123,7 @@ impl std::error::Error for DesignError {}
 impl Design {
     /// An empty master card of the given size.
     pub fn new(width: f64, height: f64) -> Design {
-        Design { foldlings: FORMAT, name: None, card: Card { width, height }, features: vec![] }
+        Design { foldlings: FORMAT, name: None, card: Card { width, height }, features: vec![], options: vec![] }
     }
 
     /// Parse and validate a design from JSON text.
@@ -127,8 +150,19 @@ impl Design {
             return Err(DesignError::Version(u32::try_from(version).unwrap_or(u32::MAX)));
         }
         // Parse the text again (not the value) so that errors carry line and column.
-        let design: Design =
+        let mut design: Design =
             serde_json::from_str(text).map_err(|e| DesignError::Syntax(e.to_string()))?;
+        if let Some(list) = value.get("features").and_then(|f| f.as_array()) {
+            let mut options = Vec::with_capacity(list.len());
+            for (i, f) in list.iter().enumerate() {
+                let o: FeatureOptions = serde_json::from_value(f.clone())
+                    .map_err(|e| DesignError::Syntax(format!("feature {i}: {e}")))?;
+                options.push(o);
+            }
+            if options.iter().any(|o| *o != FeatureOptions::default()) {
+                design.options = options;
+            }
+        }
         design.validate()?;
         Ok(design)
     }
@@ -155,6 +189,13 @@ impl Design {
                 )));
             }
         }
+        for (i, o) in self.options.iter().enumerate() {
+            for y in [o.top_fold, o.bottom_fold].into_iter().flatten() {
+                if !y.is_finite() {
+                    return Err(DesignError::Invalid(format!("feature {i} has a fold height that is not a finite number")));
+                }
+            }
+        }
         for (i, f) in self.features.iter().enumerate() {
             for p in f.points() {
                 if !p[0].is_finite() || !p[1].is_finite() {
@@ -176,8 +217,32 @@ impl Design {
         Ok(())
     }
 
+    /// The options of feature `i` (defaults where none were set).
+    pub fn options(&self, i: usize) -> FeatureOptions {
+        self.options.get(i).copied().unwrap_or_default()
+    }
+
+    /// Set the options of feature `i`.
+    pub fn set_options(&mut self, i: usize, o: FeatureOptions) {
+        if self.options.len() <= i {
+            self.options.resize(i + 1, FeatureOptions::default());
+        }
+        self.options[i] = o;
+    }
+
     pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).expect("a design always serialises")
+        let mut v = serde_json::to_value(self).expect("a design always serialises");
+        if let Some(list) = v.get_mut("features").and_then(|f| f.as_array_mut()) {
+            for (i, f) in list.iter_mut().enumerate() {
+                let o = serde_json::to_value(self.options(i)).expect("options serialise");
+                if let (Some(obj), Some(extra)) = (f.as_object_mut(), o.as_object()) {
+                    for (k, val) in extra {
+                        obj.insert(k.clone(), val.clone());
+                    }
+                }
+            }
+        }
+        serde_json::to_string_pretty(&v).expect("a design always serialises")
     }
 }
 
@@ -244,6 +309,24 @@ mod tests {
         }
         let e = Design::from_json(r#"{"foldlings":1,"card":{"width":1e999,"height":1}}"#).unwrap_err();
         assert!(matches!(e, DesignError::Syntax(_)), "out-of-range number: {e:?}");
+    }
+
+    #[test]
+    fn options_load_save_and_default() {
+        let d = Design::from_json(
+            r#"{"foldlings":1,"card":{"width":148,"height":210},"features":[
+                {"kind":"box","from":[10,80],"to":[40,130],"mirror":true,"top_fold":85},
+                {"kind":"box","from":[60,80],"to":[80,130]}]}"#,
+        )
+        .expect("options parse");
+        assert!(d.options(0).mirror && d.options(0).top_fold == Some(85.0), "{:?}", d.options(0));
+        assert_eq!(d.options(1), FeatureOptions::default());
+        assert_eq!(d.options(7), FeatureOptions::default(), "out of range means defaults");
+        let back = Design::from_json(&d.to_json()).expect("round trip");
+        assert_eq!(back.options(0), d.options(0));
+        assert!(!d.to_json().contains("bottom_fold"), "defaults are not written");
+        let e = Design::from_json(r#"{"foldlings":1,"card":{"width":1,"height":1},"features":[{"kind":"box","from":[0,0],"to":[1,1],"mirror":3}]}"#).unwrap_err();
+        assert!(e.to_string().contains("feature 0"), "{e}");
     }
 
     #[test]

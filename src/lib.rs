@@ -6,11 +6,10 @@
 //! mesh), [`check`] (invariants), [`export`] (SVG and FOLD) and [`cli`]. The interactive app
 //! lives in `app`, behind the default `app` feature.
 
-#[cfg(feature = "app")]
-pub mod app;
 pub mod check;
 pub mod cli;
 pub mod design;
+pub mod edit;
 pub mod export;
 pub mod fabrication;
 pub mod folded;

@@ -1,7 +1,7 @@
 //! The solved card: the planar graph of all cuts and folds, its faces as planes, the plane tree,
 //! and the checks that refuse a design that cannot fold.
 
-use crate::design::Design;
+use crate::design::{Design, FeatureSpec};
 use crate::geom::{self, EPS, MIN_EDGE};
 use crate::graph::{self, Graph, Input};
 use crate::kinematics::{self, Pose};
@@ -72,21 +72,38 @@ pub struct Model {
     pub base: usize,
     /// Paper planes in tree order (every plane after its parent).
     pub order: Vec<usize>,
+    /// For each solved feature (index into `sketch.features`): the design's feature it comes
+    /// from, and whether it is that feature's mirror twin.
+    pub origin: Vec<(usize, bool)>,
 }
 
 /// Angles at which a design is checked for folding before it is accepted (degrees).
 pub const CHECK_ANGLES: [f64; 5] = [0.0, 45.0, 90.0, 135.0, 180.0];
 
 impl Model {
-    /// Solve a design: every feature, the graph, the planes, and the checks.
+    /// Solve a design: every feature (and the mirror twins of mirrored ones), the graph, the
+    /// planes, and the checks. A refusal names the design's feature.
     pub fn solve(design: &Design) -> Result<Model, Refusal> {
-        Model::from_sketch(Sketch::from_design(design)?)
+        let (effective, origin) = expand_mirrors(design);
+        let map = |mut r: Refusal| {
+            let (i, twin) = origin.get(r.feature).copied().unwrap_or((r.feature, false));
+            r.feature = i;
+            if twin {
+                r.reason = format!("its mirror twin: {}", r.reason);
+            }
+            r
+        };
+        let sketch = Sketch::from_design(&effective).map_err(map)?;
+        let mut m = Model::from_sketch(sketch).map_err(map)?;
+        m.origin = origin;
+        Ok(m)
     }
 
     pub fn from_sketch(sketch: Sketch) -> Result<Model, Refusal> {
         let graph = build_graph(&sketch);
         check_clearance(&sketch, &graph)?;
-        let mut m = Model { sketch, graph, planes: vec![], backdrop: 0, base: 0, order: vec![] };
+        let origin = (0..sketch.features.len()).map(|i| (i, false)).collect();
+        let mut m = Model { sketch, graph, planes: vec![], backdrop: 0, base: 0, order: vec![], origin };
         m.classify_planes()?;
         m.build_tree()?;
         m.check_folds()?;
@@ -273,6 +290,60 @@ impl Model {
     }
 }
 
+/// The design with each mirrored feature followed by its twin across the card's vertical centre
+/// line, and where each feature came from. A feature symmetric about the centre line is its own
+/// twin and is not doubled.
+pub fn expand_mirrors(design: &Design) -> (Design, Vec<(usize, bool)>) {
+    let w = design.card.width;
+    let mut out = Design { features: vec![], options: vec![], ..design.clone() };
+    let mut origin = vec![];
+    for (i, f) in design.features.iter().enumerate() {
+        let mut o = design.options(i);
+        let mirror = std::mem::take(&mut o.mirror);
+        out.features.push(f.clone());
+        out.set_options(out.features.len() - 1, o);
+        origin.push((i, false));
+        if mirror {
+            let twin = mirrored(f, w);
+            if !same_points(f, &twin) {
+                out.features.push(twin);
+                out.set_options(out.features.len() - 1, o);
+                origin.push((i, true));
+            }
+        }
+    }
+    (out, origin)
+}
+
+fn mirrored(f: &FeatureSpec, w: f64) -> FeatureSpec {
+    let m = |p: &[f64; 2]| [w - p[0], p[1]];
+    match f {
+        FeatureSpec::Box { from, to } => FeatureSpec::Box { from: m(from), to: m(to) },
+        FeatureSpec::Polygon { points } => FeatureSpec::Polygon { points: points.iter().rev().map(m).collect() },
+        FeatureSpec::Freeform { points } => FeatureSpec::Freeform { points: points.iter().rev().map(m).collect() },
+        FeatureSpec::Vfold { cut, point } => FeatureSpec::Vfold { cut: cut.iter().map(m).collect(), point: m(point) },
+    }
+}
+
+/// Whether two features describe the same outline (as point sets).
+fn same_points(a: &FeatureSpec, b: &FeatureSpec) -> bool {
+    let pts = |f: &FeatureSpec| -> Vec<[f64; 2]> {
+        let mut v = match f {
+            FeatureSpec::Box { from, to } => {
+                let (x0, x1) = (from[0].min(to[0]), from[0].max(to[0]));
+                let (y0, y1) = (from[1].min(to[1]), from[1].max(to[1]));
+                vec![[x0, y0], [x1, y1]]
+            }
+            FeatureSpec::Polygon { points } | FeatureSpec::Freeform { points } => points.clone(),
+            FeatureSpec::Vfold { cut, point } => cut.iter().chain(std::iter::once(point)).copied().collect(),
+        };
+        v.sort_by(|p, q| p[0].total_cmp(&q[0]).then(p[1].total_cmp(&q[1])));
+        v
+    };
+    let (pa, pb) = (pts(a), pts(b));
+    pa.len() == pb.len() && pa.iter().zip(&pb).all(|(p, q)| (p[0] - q[0]).abs() < EPS && (p[1] - q[1]).abs() < EPS)
+}
+
 pub fn kind_name(f: &Feature) -> &'static str {
     match f.kind {
         crate::sketch::Kind::Box => "box",
@@ -431,6 +502,37 @@ mod tests {
         let h = (0..m.planes.len()).find(|&p| m.planes[p].hole).unwrap();
         assert_eq!(m.planes[h].parent, Some(m.backdrop));
         assert!((m.planes[h].area - 400.0).abs() < 1e-9, "20 × 20: {}", m.planes[h].area);
+    }
+
+    #[test]
+    fn mirrored_features_get_twins_and_symmetric_ones_do_not() {
+        let mut d = design(&[([20., 80.], [50., 130.]), ([54., 70.], [94., 140.])]);
+        d.set_options(0, crate::design::FeatureOptions { mirror: true, ..Default::default() });
+        d.set_options(1, crate::design::FeatureOptions { mirror: true, ..Default::default() });
+        let m = Model::solve(&d).expect("mirrored boxes fold");
+        assert_eq!(m.features().len(), 3, "one twin: the centred box is its own mirror image");
+        assert_eq!(m.origin, vec![(0, false), (0, true), (1, false)]);
+        let twin = &m.features()[1];
+        assert!((twin.bbox.x0 - 98.0).abs() < 1e-9 && (twin.bbox.x1 - 128.0).abs() < 1e-9, "148 - 50 .. 148 - 20: {:?}", twin.bbox);
+        // A twin that lands on its original is refused, naming the design's feature.
+        let mut d = design(&[([60., 80.], [80., 130.])]);
+        d.set_options(0, crate::design::FeatureOptions { mirror: true, ..Default::default() });
+        let e = Model::solve(&d).unwrap_err();
+        assert_eq!(e.feature, 0);
+        assert!(e.reason.starts_with("its mirror twin"), "{e}");
+    }
+
+    #[test]
+    fn dragged_folds_move_a_leaf_box_and_not_a_parent() {
+        let mut d = design(&[([30., 70.], [118., 140.])]);
+        d.set_options(0, crate::design::FeatureOptions { top_fold: Some(80.0), ..Default::default() });
+        let m = Model::solve(&d).expect("dragged top fold");
+        let ys: Vec<f64> = m.features()[0].folds.iter().map(|&f| m.sketch.folds[f].line.p0.y).collect();
+        assert_eq!(ys, vec![80.0, 115.0, 140.0], "middle follows: 80 + (140 - 105)");
+        d.features.push(FeatureSpec::Box { from: [50., 100.], to: [90., 125.] });
+        let e = Model::solve(&d).unwrap_err();
+        assert_eq!(e.feature, 0, "{e}");
+        assert!(e.reason.contains("feature 1 is drawn on it"), "{e}");
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! order, finding its driving fold and parent and applying the constraints (parallelogram rule
 //! for box-like features). Produces the input of the planar graph.
 
-use crate::design::{Card, Design, FeatureSpec};
+use crate::design::{Card, Design, FeatureOptions, FeatureSpec};
 use crate::geom::{self, EPS, MIN_EDGE};
 use crate::shape;
 use crate::vfold::{self, Diagonal, VFoldGeom};
@@ -228,13 +228,36 @@ impl Sketch {
         s
     }
 
-    /// Solve every feature of a design in drawing order.
+    /// Solve every feature of a design in drawing order (mirror twins are the model's business:
+    /// see [`crate::model::Model::solve`]).
     pub fn from_design(design: &Design) -> Result<Sketch, Refusal> {
         let mut s = Sketch::new(design.card);
-        for f in &design.features {
-            s.add(f)?;
+        for (i, f) in design.features.iter().enumerate() {
+            s.add_with(f, design.options(i))?;
         }
+        s.check_fold_drags(design)?;
         Ok(s)
+    }
+
+    /// Dragged folds belong to leaf features: a feature with something drawn on it keeps the
+    /// folds its children stand on.
+    fn check_fold_drags(&self, design: &Design) -> Result<(), Refusal> {
+        for f in &self.features {
+            let o = design.options(f.index);
+            if (o.top_fold.is_some() || o.bottom_fold.is_some())
+                && let Some(child) = self.features.iter().find(|c| c.parent == Some(f.index))
+            {
+                return Err(Refusal {
+                    feature: f.index,
+                    kind: design.features[f.index].kind_name(),
+                    reason: format!(
+                        "its folds were dragged, but feature {} is drawn on it; only features with nothing on them can have their folds moved",
+                        child.index
+                    ),
+                });
+            }
+        }
+        Ok(())
     }
 
     pub fn sheet(&self) -> Rect {
@@ -243,20 +266,41 @@ impl Sketch {
 
     /// Solve one more feature on top of the others. On refusal the sketch is unchanged.
     pub fn add(&mut self, spec: &FeatureSpec) -> Result<(), Refusal> {
+        self.add_with(spec, FeatureOptions::default())
+    }
+
+    /// Solve one more feature with its options (dragged folds). On refusal the sketch is unchanged.
+    pub fn add_with(&mut self, spec: &FeatureSpec, options: FeatureOptions) -> Result<(), Refusal> {
         let index = self.features.len();
         let refuse = |reason: String| Refusal { feature: index, kind: spec.kind_name(), reason };
+        let dragged = options.top_fold.is_some() || options.bottom_fold.is_some();
         match spec {
             FeatureSpec::Box { from, to } => {
-                let r = Rect::from_points((from[0], from[1]), (to[0], to[1]));
+                let mut r = Rect::from_points((from[0], from[1]), (to[0], to[1]));
+                if let Some(y) = options.top_fold {
+                    r.y0 = y;
+                }
+                if let Some(y) = options.bottom_fold {
+                    r.y1 = y;
+                }
+                if r.y0 >= r.y1 {
+                    return Err(refuse(format!(
+                        "its top fold (y = {:.1}) must stay above its bottom fold (y = {:.1})",
+                        r.y0, r.y1
+                    )));
+                }
                 self.add_box(index, r).map_err(refuse)
+            }
+            FeatureSpec::Vfold { .. } if dragged => {
+                Err(refuse("a V-fold has no top and bottom folds to drag; move its point or its cut instead".into()))
             }
             FeatureSpec::Polygon { points } => {
                 let shape = polygon_path(points).map_err(refuse)?;
-                self.add_shape(index, Kind::Polygon, shape).map_err(refuse)
+                self.add_shape(index, Kind::Polygon, shape, options).map_err(refuse)
             }
             FeatureSpec::Freeform { points } => {
                 let shape = freeform_path(points).map_err(refuse)?;
-                self.add_shape(index, Kind::Freeform, shape).map_err(refuse)
+                self.add_shape(index, Kind::Freeform, shape, options).map_err(refuse)
             }
             FeatureSpec::Vfold { cut, point } => self.add_vfold(index, cut, *point).map_err(refuse),
         }
@@ -462,7 +506,7 @@ impl Sketch {
 
     /// A polygon or smoothed freeform: a pop-up when it spans one fold (truncated to get its
     /// folds), a hole when it spans none.
-    fn add_shape(&mut self, index: usize, kind: Kind, shape: BezPath) -> Result<(), String> {
+    fn add_shape(&mut self, index: usize, kind: Kind, shape: BezPath, options: FeatureOptions) -> Result<(), String> {
         let r = Shape::bounding_box(&shape);
         let what = if kind == Kind::Polygon { "polygon" } else { "shape" };
         if r.width() < MIN_EDGE || r.height() < MIN_EDGE {
@@ -499,6 +543,9 @@ impl Sketch {
             ));
         }
         let Some(&driving) = spans.first() else {
+            if options.top_fold.is_some() || options.bottom_fold.is_some() {
+                return Err("it spans no fold, so it is a hole and has no folds to drag".into());
+            }
             self.check_overlaps(&shape, r)?;
             let parent = self.innermost_container(r);
             let depth = parent.map_or(0, |p| self.features[p].depth);
@@ -519,6 +566,9 @@ impl Sketch {
         };
         let d = &self.folds[driving];
         let yd = d.line.p0.y;
+        if options.top_fold.is_some() || options.bottom_fold.is_some() {
+            return Err("dragging the folds of polygons and freeform shapes is not supported yet".into());
+        }
         let t = shape::truncate(&shape, yd, MIN_EDGE, MIN_EDGE)?;
         let (t0, t1) = (d.t_of_x(t.driving.0), d.t_of_x(t.driving.1));
         let (t0, t1) = (t0.min(t1), t0.max(t1));
