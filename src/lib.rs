@@ -6,6 +6,8 @@
 //! mesh), [`check`] (invariants), [`export`] (SVG and FOLD) and [`cli`]. The interactive app
 //! lives in `app`, behind the default `app` feature.
 
+#[cfg(feature = "app")]
+pub mod app;
 pub mod check;
 pub mod cli;
 pub mod design;
