@@ -1,15 +1,18 @@
-//! Solving and exporting designs of 1, 10, 100 and 1000 boxes, side by side and nested.
+//! Solving and exporting designs of 1, 10, 100 and 1000 boxes, side by side and nested, and of
+//! 10 and 100 mixed features (boxes, polygons, 200-sample freeform strokes, V-folds).
 //! Run: `cargo bench --no-default-features --bench solve`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use foldlings::testing::{nested, side_by_side};
+use foldlings::testing::{mixed, nested, side_by_side};
 use foldlings::{Model, export};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    for (name, make) in [("side_by_side", side_by_side as fn(usize) -> foldlings::Design), ("nested", nested)] {
+    let kinds: [(&str, fn(usize) -> foldlings::Design, &[usize]); 3] =
+        [("side_by_side", side_by_side, &[1, 10, 100, 1000]), ("nested", nested, &[1, 10, 100, 1000]), ("mixed", mixed, &[10, 100])];
+    for (name, make, sizes) in kinds {
         let mut g = c.benchmark_group(format!("solve_{name}"));
-        for n in [1usize, 10, 100, 1000] {
+        for &n in sizes {
             let d = make(n);
             g.bench_with_input(BenchmarkId::from_parameter(n), &d, |b, d| {
                 b.iter(|| Model::solve(black_box(d)).expect("benchmark designs fold"))
@@ -17,7 +20,7 @@ fn bench(c: &mut Criterion) {
         }
         g.finish();
         let mut g = c.benchmark_group(format!("export_{name}"));
-        for n in [1usize, 10, 100, 1000] {
+        for &n in sizes {
             let m = Model::solve(&make(n)).expect("folds");
             g.bench_with_input(BenchmarkId::from_parameter(n), &m, |b, m| {
                 b.iter(|| (export::svg(black_box(m), None), export::fold(black_box(m), 90.0, None)))

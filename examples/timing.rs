@@ -1,6 +1,6 @@
 //! Quick timing of the benchmark designs without criterion:
 //! `cargo run --release --no-default-features --example timing`.
-use foldlings::testing::{nested, side_by_side};
+use foldlings::testing::{mixed, nested, side_by_side};
 use std::time::Instant;
 
 fn ms(t: Instant) -> f64 {
@@ -10,7 +10,7 @@ fn ms(t: Instant) -> f64 {
 fn main() {
     // Optional filter: `timing nested 1000`.
     let args: Vec<String> = std::env::args().skip(1).collect();
-    for (name, make) in [("side_by_side", side_by_side as fn(usize) -> foldlings::Design), ("nested", nested)] {
+    for (name, make) in [("side_by_side", side_by_side as fn(usize) -> foldlings::Design), ("nested", nested), ("mixed", mixed)] {
         for n in [1usize, 10, 100, 1000] {
             if args.first().is_some_and(|a| a != name) || args.get(1).is_some_and(|a| a.parse() != Ok(n)) {
                 continue;

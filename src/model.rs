@@ -6,7 +6,7 @@ use crate::geom::{self, EPS, MIN_EDGE};
 use crate::graph::{self, Graph, Input};
 use crate::kinematics::{self, Pose};
 use crate::sketch::{Feature, Refusal, Sketch};
-use kurbo::{Line, ParamCurve, PathSeg, Point, Rect, Shape};
+use kurbo::{Line, ParamCurve, ParamCurveArclen, PathSeg, Point, Rect, Shape};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -400,6 +400,31 @@ fn describe(tag: &EdgeTag) -> String {
 /// tears or burns away.
 fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
     let segs: Vec<PathSeg> = g.edges.iter().map(|e| e.seg).collect();
+    let lengths: Vec<f64> = segs.iter().map(|seg| seg.arclen(1e-4)).collect();
+    let owner_key = |o: Option<usize>| o.map_or(-1, |o| o as i64);
+    // A piece between two junctions (vertices where three or more edges meet) must be long
+    // enough to cut or fold: a sliver of a cut or fold between two others tears or burns away.
+    for (e, edge) in g.edges.iter().enumerate() {
+        if lengths[e] >= MIN_EDGE - EPS || g.around[edge.u].len() < 3 || g.around[edge.v].len() < 3 {
+            continue;
+        }
+        let blame = [edge.u, edge.v]
+            .iter()
+            .flat_map(|&v| g.around[v].iter().map(|&h| g.edges[h / 2].tag.owner))
+            .max_by_key(|&o| owner_key(o))
+            .flatten();
+        let f = blame.unwrap_or(0);
+        return Err(Refusal {
+            feature: f,
+            kind: s.features.get(f).map_or("card", kind_name),
+            reason: format!(
+                "it leaves a piece of {} only {:.2} mm long between the edges that meet its ends, \
+                 shorter than the {MIN_EDGE} mm paper needs; move its edges apart or make them meet",
+                describe(&edge.tag),
+                lengths[e]
+            ),
+        });
+    }
     let mut worst: Option<(f64, usize, usize)> = None;
     for (a, b) in graph::candidate_pairs(&segs, MIN_EDGE) {
         let (ea, eb) = (&g.edges[a], &g.edges[b]);
@@ -410,7 +435,10 @@ fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
             continue;
         }
         let d = geom::distance(&segs[a], &segs[b]);
-        if d < MIN_EDGE - EPS && worst.is_none_or(|w| later(ea, eb) > later(&g.edges[w.1], &g.edges[w.2]) || d < w.0) {
+        if d < MIN_EDGE - EPS
+            && !linked(g, a, b, MIN_EDGE, &lengths)
+            && worst.is_none_or(|w| later(ea, eb) > later(&g.edges[w.1], &g.edges[w.2]) || d < w.0)
+        {
             worst = Some((d, a, b));
         }
     }
@@ -430,6 +458,43 @@ fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
         });
     }
     Ok(())
+}
+
+/// Whether edges `a` and `b` are joined within `reach` of paper edges (graph distance between
+/// their ends): then they meet, they are not two edges too close together. Short pieces between
+/// junctions, which such a path might pass through, are refused on their own.
+fn linked(g: &Graph<EdgeTag>, a: usize, b: usize, reach: f64, lengths: &[f64]) -> bool {
+    let targets = [g.edges[b].u, g.edges[b].v];
+    let mut dist: Vec<(usize, f64)> = vec![(g.edges[a].u, 0.0), (g.edges[a].v, 0.0)];
+    let mut frontier = dist.clone();
+    while let Some((v, d)) = frontier.pop() {
+        if targets.contains(&v) {
+            return true;
+        }
+        for &h in &g.around[v] {
+            let e = h / 2;
+            if e == a {
+                continue;
+            }
+            let nd = d + lengths[e];
+            if nd >= reach {
+                continue;
+            }
+            let w = if g.edges[e].u == v { g.edges[e].v } else { g.edges[e].u };
+            match dist.iter_mut().find(|(x, _)| *x == w) {
+                Some(entry) if entry.1 <= nd => {}
+                Some(entry) => {
+                    entry.1 = nd;
+                    frontier.push((w, nd));
+                }
+                None => {
+                    dist.push((w, nd));
+                    frontier.push((w, nd));
+                }
+            }
+        }
+    }
+    false
 }
 
 fn later(a: &graph::Edge<EdgeTag>, b: &graph::Edge<EdgeTag>) -> i64 {

@@ -29,3 +29,46 @@ pub fn nested(n: usize) -> Design {
     }
     d
 }
+
+/// `n` features of all four kinds side by side across the master fold, in 14 mm cells: boxes,
+/// pentagon polygons, freeform strokes of 200 samples (wobbly ellipses) and V-folds.
+pub fn mixed(n: usize) -> Design {
+    let width = 10.0 + 14.0 * n as f64;
+    let mut d = Design::new(width, 210.0);
+    for i in 0..n {
+        let x = 8.0 + 14.0 * i as f64;
+        let f = match i % 4 {
+            0 => FeatureSpec::Box { from: [x, 85.0], to: [x + 9.0, 130.0] },
+            1 => FeatureSpec::Polygon {
+                points: vec![[x, 130.0], [x + 9.0, 130.0], [x + 9.0, 95.0], [x + 4.5, 80.0], [x, 95.0]],
+            },
+            2 => FeatureSpec::Freeform {
+                points: (0..200)
+                    .map(|k| {
+                        let a = std::f64::consts::TAU * k as f64 / 200.0;
+                        let r = 1.0 + 0.05 * (5.0 * a).sin();
+                        [x + 4.5 + 4.5 * r * a.cos(), 105.0 + 22.0 * r * a.sin()]
+                    })
+                    .collect(),
+            },
+            _ => FeatureSpec::Vfold { cut: vec![[x + 1.0, 80.0], [x + 8.0, 130.0]], point: [x + 12.0, 105.0] },
+        };
+        d.features.push(f);
+    }
+    d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Model;
+
+    #[test]
+    fn generated_designs_fold() {
+        for d in [side_by_side(20), nested(20), mixed(20)] {
+            let m = Model::solve(&d).unwrap_or_else(|e| panic!("generated design refused: {e}"));
+            assert_eq!(m.features().len(), 20, "every feature accepted");
+            assert!(m.features().iter().all(|f| !f.hole), "all pop-ups");
+        }
+    }
+}
