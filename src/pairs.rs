@@ -185,12 +185,19 @@ mod tests {
 /// far end, the rest in a list. A query jumps from line to line of the query's range and, on
 /// each line, walks only the segments that can reach the query (the longest segment on the line
 /// bounds how far back one can start), so many short pieces on one line cost log n each.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct SegIndex<T> {
     rows: Lines<T>,
     cols: Lines<T>,
-    other: std::collections::BTreeMap<u64, (Rect, T)>,
+    /// Curves and slanted lines: small boxes, which an R-tree handles well.
+    other: rstar::RTree<rstar::primitives::GeomWithData<rstar::primitives::Rectangle<[f64; 2]>, (u64, T)>>,
     next: u64,
+}
+
+impl<T> Default for SegIndex<T> {
+    fn default() -> Self {
+        SegIndex { rows: Lines::default(), cols: Lines::default(), other: rstar::RTree::new(), next: 0 }
+    }
 }
 
 /// Axis-aligned segments on lines `c = const`, each spanning `[lo, hi]` along the line.
@@ -247,6 +254,10 @@ impl<T: Clone> Lines<T> {
     }
 }
 
+fn other_entry<T>(r: Rect, id: u64, data: T) -> rstar::primitives::GeomWithData<rstar::primitives::Rectangle<[f64; 2]>, (u64, T)> {
+    rstar::primitives::GeomWithData::new(rstar::primitives::Rectangle::from_corners([r.x0, r.y0], [r.x1, r.y1]), (id, data))
+}
+
 impl<T: Clone> SegIndex<T> {
     /// Store a box; returns the handle to remove it with.
     pub fn insert(&mut self, r: Rect, data: T) -> u64 {
@@ -257,18 +268,25 @@ impl<T: Clone> SegIndex<T> {
         } else if r.width() == 0.0 {
             self.cols.insert(r.x0, r.y0, r.y1, id, (r, data));
         } else {
-            self.other.insert(id, (r, data));
+            self.other.insert(other_entry(r, id, data));
         }
         id
     }
 
-    pub fn remove(&mut self, r: Rect, id: u64) {
+    pub fn remove(&mut self, r: Rect, id: u64)
+    where
+        T: PartialEq,
+    {
         if r.height() == 0.0 {
             self.rows.remove(r.y0, r.x1, id);
         } else if r.width() == 0.0 {
             self.cols.remove(r.x0, r.y1, id);
         } else {
-            self.other.remove(&id);
+            let env = rstar::AABB::from_corners([r.x0, r.y0], [r.x1, r.y1]);
+            let found = self.other.locate_in_envelope(env).find(|e| e.data.0 == id).map(|e| e.data.clone());
+            if let Some((i, d)) = found {
+                self.other.remove(&other_entry(r, i, d));
+            }
         }
     }
 
@@ -277,10 +295,9 @@ impl<T: Clone> SegIndex<T> {
         let mut out = vec![];
         self.rows.query(q.y0, q.y1, q.x0, q.x1, |r| (r.x0, r.x1), &mut out);
         self.cols.query(q.x0, q.x1, q.y0, q.y1, |r| (r.y0, r.y1), &mut out);
-        for (r, d) in self.other.values() {
-            if r.x0 <= q.x1 && q.x0 <= r.x1 && r.y0 <= q.y1 && q.y0 <= r.y1 {
-                out.push(d.clone());
-            }
+        let env = rstar::AABB::from_corners([q.x0, q.y0], [q.x1, q.y1]);
+        for e in self.other.locate_in_envelope_intersecting(env) {
+            out.push(e.data.1.clone());
         }
         out
     }
