@@ -155,6 +155,8 @@ pub enum Action {
     ToggleOpen,
     /// Nudge the opening angle target (degrees).
     Angle(f32),
+    /// Set the opening angle directly (slider).
+    SetAngle(f32),
     ToggleMirror,
     TogglePreview,
     ExportSvg,

@@ -50,6 +50,7 @@ fn opening_actions(mut actions: MessageReader<Action>, mut opening: ResMut<Openi
                 let t = opening.target + d;
                 opening.set(t, false);
             }
+            Action::SetAngle(d) => opening.set(d, true),
             _ => {}
         }
     }

@@ -51,7 +51,9 @@ fn setup(mut commands: Commands, mut materials: ResMut<Assets<StandardMaterial>>
     commands.insert_resource(PlaneMaterials { vertical: paper(&mut materials, VERTICAL), horizontal: paper(&mut materials, HORIZONTAL) });
     commands.spawn((
         Camera3d::default(),
-        Camera { order: 1, clear_color: ClearColorConfig::Custom(PREVIEW_BACKGROUND), ..default() },
+        // A clear wipes the whole shared window texture, not just the viewport: the preview only
+        // clears when the sketch (which clears first) is hidden.
+        Camera { order: 1, clear_color: ClearColorConfig::None, ..default() },
         Transform::from_xyz(0.0, 200.0, 400.0).looking_at(Vec3::ZERO, Vec3::Y),
         PreviewCamera,
         Name::new("preview camera"),
@@ -153,6 +155,10 @@ fn preview_camera(
         Some(r) => {
             if !camera.is_active {
                 camera.is_active = true;
+            }
+            let clears = layout.sketch().is_none();
+            if clears != matches!(camera.clear_color, ClearColorConfig::Custom(_)) {
+                camera.clear_color = if clears { ClearColorConfig::Custom(PREVIEW_BACKGROUND) } else { ClearColorConfig::None };
             }
             let vp = viewport(r, w.scale_factor(), w.physical_size());
             let same = camera.viewport.as_ref().is_some_and(|v| v.physical_position == vp.physical_position && v.physical_size == vp.physical_size);

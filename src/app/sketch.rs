@@ -76,10 +76,10 @@ fn setup(mut commands: Commands) {
         SketchCamera,
         Name::new("sketch camera"),
     ));
-    let empty = || ShapeBuilder::with(&shapes::Polygon { points: vec![], closed: false }).stroke(Stroke::new(CUT, 1.0)).build();
-    commands.spawn((empty(), Transform::from_xyz(0.0, 0.0, 4.0), RenderLayers::layer(SKETCH_LAYER), Highlight));
-    commands.spawn((empty(), Transform::from_xyz(0.0, 0.0, 5.0), RenderLayers::layer(SKETCH_LAYER), ToolShape));
-    commands.spawn((empty(), Transform::from_xyz(0.0, 0.0, 6.0), RenderLayers::layer(SKETCH_LAYER), RefusedShape));
+    let hidden = Visibility::Hidden;
+    commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 4.0), RenderLayers::layer(SKETCH_LAYER), Highlight));
+    commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 5.0), RenderLayers::layer(SKETCH_LAYER), ToolShape));
+    commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 6.0), RenderLayers::layer(SKETCH_LAYER), RefusedShape));
 }
 
 /// Keep [`Layout`] in step with the window size.
@@ -162,7 +162,20 @@ pub fn dashes(points: &[Vec2], pattern: &[f32]) -> Vec<Vec<Vec2>> {
     out
 }
 
+/// Whether a stroke would produce any geometry (empty meshes upset the renderer).
+fn drawable(lines: &[Vec<Vec2>]) -> bool {
+    lines.iter().any(|l| l.len() >= 2)
+}
+
+/// A tiny placeholder for shapes with nothing to draw (kept hidden).
+fn speck() -> Shape {
+    ShapeBuilder::with(&shapes::Circle { radius: 0.01, center: Vec2::ZERO }).fill(Color::NONE).build()
+}
+
 fn stroke_shape(lines: &[Vec<Vec2>], color: Color, width: f32) -> Shape {
+    if !drawable(lines) {
+        return speck();
+    }
     let mut b = ShapeBuilder::new();
     for l in lines {
         b = b.add(&poly(l.iter().copied(), false));
@@ -215,7 +228,10 @@ fn build_sketch(
                     Sense::Mountain => (vec![4.0 * px, 4.0 * px], MOUNTAIN),
                     Sense::Valley => (vec![10.0 * px, 4.0 * px, 2.0 * px, 4.0 * px], VALLEY),
                 };
-                (stroke_shape(&dashes(&pts, &pattern), color, 1.6 * px), 2.5)
+                let d = dashes(&pts, &pattern);
+                // A piece shorter than one dash is drawn whole.
+                let d = if drawable(&d) { d } else { vec![pts] };
+                (stroke_shape(&d, color, 1.6 * px), 2.5)
             }
         };
         commands.entity(e).insert((shape, Transform::from_xyz(0.0, 0.0, z), Visibility::default(), RenderLayers::layer(SKETCH_LAYER)));
@@ -234,7 +250,14 @@ fn bez_points(path: &kurbo::BezPath) -> Vec<Vec<kurbo::Point>> {
     out
 }
 
-fn highlight(doc: Res<Doc>, layout: Res<Layout>, selection: Res<Selection>, mut shape: Single<&mut Shape, With<Highlight>>) {
+fn show(vis: &mut Visibility, on: bool) {
+    let want = if on { Visibility::Inherited } else { Visibility::Hidden };
+    if *vis != want {
+        *vis = want;
+    }
+}
+
+fn highlight(doc: Res<Doc>, layout: Res<Layout>, selection: Res<Selection>, mut shape: Single<(&mut Shape, &mut Visibility), With<Highlight>>) {
     if !selection.is_changed() && !doc.is_changed() && !layout.is_changed() {
         return;
     }
@@ -244,10 +267,11 @@ fn highlight(doc: Res<Doc>, layout: Res<Layout>, selection: Res<Selection>, mut 
         .and_then(|i| doc.model.features().get(i))
         .map(|f| bez_points(&f.outline).into_iter().map(|r| r.into_iter().map(|p| sheet_to_world2d(view.card, [p.x, p.y])).collect()).collect())
         .unwrap_or_default();
-    **shape = stroke_shape(&lines, SELECTED, 4.0 * view.mm_per_px);
+    show(&mut shape.1, drawable(&lines));
+    *shape.0 = stroke_shape(&lines, SELECTED, 4.0 * view.mm_per_px);
 }
 
-fn tool_preview(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shape: Single<&mut Shape, With<ToolShape>>) {
+fn tool_preview(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shape: Single<(&mut Shape, &mut Visibility), With<ToolShape>>) {
     if !tool.is_changed() && !layout.is_changed() {
         return;
     }
@@ -259,6 +283,11 @@ fn tool_preview(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shape: 
     for (a, b) in &p.folds {
         lines.extend(dashes(&[w2(a), w2(b)], &[6.0 * px, 4.0 * px]));
     }
+    let on = drawable(&lines) || !p.handles.is_empty();
+    show(&mut shape.1, on);
+    if !on {
+        return;
+    }
     let mut b = ShapeBuilder::new();
     for l in &lines {
         b = b.add(&poly(l.iter().copied(), false));
@@ -268,7 +297,7 @@ fn tool_preview(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shape: 
     }
     let mut s = Stroke::new(TOOL, 2.5 * px);
     s.options = s.options.with_line_cap(LineCap::Round).with_line_join(LineJoin::Round);
-    **shape = b.stroke(s).build();
+    *shape.0 = b.stroke(s).build();
 }
 
 fn refused_shape(
@@ -278,16 +307,16 @@ fn refused_shape(
     time: Res<Time>,
     mut shape: Single<(&mut Shape, &mut Visibility), With<RefusedShape>>,
 ) {
-    let visible = notice.visible(time.elapsed_secs()) && !notice.shape.is_empty();
+    let visible = notice.visible(time.elapsed_secs()) && notice.shape.len() >= 2;
     let (shape, vis) = &mut *shape;
-    let want = if visible { Visibility::Inherited } else { Visibility::Hidden };
-    if **vis != want {
-        **vis = want;
-    }
+    show(vis, visible);
     if !notice.is_changed() && !layout.is_changed() {
         return;
     }
     let Some(view) = SketchView::of(&layout, &doc) else { return };
-    let pts: Vec<Vec2> = notice.shape.iter().map(|p| sheet_to_world2d(view.card, *p)).collect();
+    let mut pts: Vec<Vec2> = notice.shape.iter().map(|p| sheet_to_world2d(view.card, *p)).collect();
+    if let Some(&first) = pts.first() {
+        pts.push(first);
+    }
     **shape = stroke_shape(&[pts], REFUSED, 3.0 * view.mm_per_px);
 }

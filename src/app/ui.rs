@@ -76,8 +76,8 @@ fn toolbar(
     doc: Res<Doc>,
     mirror: Res<Mirror>,
     selection: Res<Selection>,
-    mut layout: ResMut<Layout>,
-    mut opening: ResMut<Opening>,
+    layout: Res<Layout>,
+    opening: Res<Opening>,
     notice: Res<Notice>,
     time: Res<Time>,
     mut actions: MessageWriter<Action>,
@@ -111,12 +111,12 @@ fn toolbar(
                 actions.write(Action::ToggleMirror);
             }
             if ui.selectable_label(layout.views != Views::Sketch, "Preview").clicked() {
-                layout.views = if layout.views == Views::Sketch { Views::Both } else { Views::Sketch };
+                actions.write(Action::TogglePreview);
             }
             ui.separator();
             let mut a = opening.target;
             if ui.add(egui::Slider::new(&mut a, 0.0..=180.0).suffix("°").text("open")).changed() {
-                opening.set(a, true);
+                actions.write(Action::SetAngle(a));
             }
             let label = if opening.target > 45.0 { "Close" } else { "Open" };
             if ui.button(label).on_hover_text("Space").clicked() {
@@ -150,6 +150,16 @@ fn toolbar(
             }
         });
     });
+    // A thin line between the two views.
+    if let (Some(a), Some(_)) = (layout.sketch(), layout.preview()) {
+        let stroke = egui::Stroke::new(1.0, egui::Color32::from_gray(90));
+        let painter = ctx.layer_painter(egui::LayerId::background());
+        if layout.canvas().width() >= layout.canvas().height() {
+            painter.vline(a.max.x, a.min.y..=a.max.y, stroke);
+        } else {
+            painter.hline(a.min.x..=a.max.x, a.max.y, stroke);
+        }
+    }
     if notice.visible(now)
         && let Some(at) = notice.at
         && let Some(view) = SketchView::of(&layout, &doc)

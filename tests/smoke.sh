@@ -1,0 +1,51 @@
+#!/bin/sh
+# Xvfb smoke test of the real app: it starts on an empty card, a box is dragged with xdotool,
+# the screenshot is not blank, and the autosaved design on disk holds the box. Then the
+# 20-feature example is opened and animated (Space pressed repeatedly) and the frame time that
+# FrameTimeDiagnosticsPlugin measured is printed.
+#
+# Needs: xvfb-run, xdotool, ImageMagick (import, convert); a built binary:
+#   cargo build && sh tests/smoke.sh [path/to/foldlings]
+# Exit 0 on success; the screenshots stay in $OUT (default: a temporary folder).
+set -eu
+BIN=${1:-${CARGO_TARGET_DIR:-target}/debug/foldlings}
+HERE=$(cd "$(dirname "$0")/.." && pwd)
+OUT=${OUT:-$(mktemp -d)}
+DATA=$(mktemp -d)
+export FOLDLINGS_DATA_DIR="$DATA"
+printf '{"foldlings":1,"name":"smoke","card":{"width":148,"height":210},"features":[]}' > "$OUT/empty.json"
+
+fail() { echo "smoke: FAIL: $*" >&2; exit 1; }
+
+xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
+  "$0" "$1/empty.json" > "$1/app.log" 2>&1 &
+  app=$!
+  xdotool search --sync --onlyvisible --name Foldlings > /dev/null
+  sleep 4
+  # The sketch is the left half below the toolbar; the card fits it. Drag a diagonal that
+  # spans the middle fold: about (44,80)-(104,130) mm of the card.
+  xdotool mousemove 230 300 mousedown 1
+  for x in 260 290 320 350 380 410; do xdotool mousemove $x $((x + 40)); sleep 0.1; done
+  xdotool mousemove 410 470; sleep 0.2; xdotool mouseup 1
+  sleep 2
+  import -window root "$1/smoke.png"
+  kill $app; wait $app || true
+' "$BIN" "$OUT"
+
+grep -q '"box"' "$DATA/autosave.json" || fail "the autosave has no box: $(cat "$DATA/autosave.json" 2>/dev/null)"
+colours=$(convert "$OUT/smoke.png" -format %k info:)
+[ "$colours" -gt 50 ] || fail "screenshot looks blank ($colours colours)"
+echo "smoke: box autosaved in $DATA/autosave.json; screenshot $OUT/smoke.png ($colours colours)"
+
+# Frame time with a 20-feature design animating (Space every 0.7 s for ~20 s).
+xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
+  "$0" "$2/assets/examples/towers.json" > "$1/towers.log" 2>&1 &
+  app=$!
+  xdotool search --sync --onlyvisible --name Foldlings > /dev/null
+  sleep 3
+  for i in $(seq 1 30); do xdotool key space; sleep 0.7; done
+  import -window root "$1/towers.png"
+  kill $app; wait $app || true
+' "$BIN" "$OUT" "$HERE"
+grep "frame time" "$OUT/towers.log" | sed 's/.*frame time/frame time/' | tail -3
+echo "smoke: ok"
