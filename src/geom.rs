@@ -129,6 +129,29 @@ fn curve_curve(a: &PathSeg, b: &PathSeg) -> Vec<(f64, f64)> {
     merged
 }
 
+/// Bounding box of a segment's control points (contains the segment; cheap).
+fn hull(seg: &PathSeg) -> Rect {
+    match seg {
+        PathSeg::Line(l) => Rect::from_points(l.p0, l.p1),
+        PathSeg::Quad(q) => Rect::from_points(q.p0, q.p2).union_pt(q.p1),
+        PathSeg::Cubic(c) => Rect::from_points(c.p0, c.p3).union_pt(c.p1).union_pt(c.p2),
+    }
+}
+
+/// The chord of a segment whose control points lie within `tol` of it.
+fn flat(seg: &PathSeg, tol: f64) -> Option<Line> {
+    let chord = Line::new(seg.start(), seg.end());
+    let d = chord.p1 - chord.p0;
+    let len = d.hypot();
+    let off = |p: Point| if len > 0.0 { (d.cross(p - chord.p0) / len).abs() } else { (p - chord.p0).hypot() };
+    let ok = match seg {
+        PathSeg::Line(_) => true,
+        PathSeg::Quad(q) => off(q.p1) < tol,
+        PathSeg::Cubic(c) => off(c.p1) < tol && off(c.p2) < tol,
+    };
+    ok.then_some(chord)
+}
+
 fn subdivide(
     a: &PathSeg,
     b: &PathSeg,
@@ -139,41 +162,64 @@ fn subdivide(
 ) {
     let sa = a.subsegment(ra.0..ra.1);
     let sb = b.subsegment(rb.0..rb.1);
-    let ba = sa.bounding_box().inflate(1e-9, 1e-9);
-    let bb = sb.bounding_box().inflate(1e-9, 1e-9);
-    if ba.intersect(bb).area() < 0.0 || ba.x1 < bb.x0 || bb.x1 < ba.x0 || ba.y1 < bb.y0 || bb.y1 < ba.y0 {
+    let ba = hull(&sa).inflate(1e-9, 1e-9);
+    let bb = hull(&sb).inflate(1e-9, 1e-9);
+    if ba.x1 < bb.x0 || bb.x1 < ba.x0 || ba.y1 < bb.y0 || bb.y1 < ba.y0 {
         return;
     }
-    let size = ba.width().max(ba.height()).max(bb.width()).max(bb.height());
-    if size < 1e-3 || depth > 40 {
-        let (mut ta, mut tb) = ((ra.0 + ra.1) / 2.0, (rb.0 + rb.1) / 2.0);
-        // Newton on f(ta, tb) = a(ta) - b(tb).
-        for _ in 0..20 {
-            let f = a.eval(ta) - b.eval(tb);
-            let ja = deriv_at(a, ta);
-            let jb = -deriv_at(b, tb);
-            let det = ja.cross(jb);
-            if det.abs() < 1e-14 {
-                break;
+    // Once both pieces are flat, their chords stand in for them; Newton steps on the true
+    // curves finish the job. Flatness improves fourfold per split, so this ends quickly even
+    // for neighbours that meet at a shared end, tangent to each other.
+    let chords = (flat(&sa, 1e-4), flat(&sb, 1e-4));
+    if let (Some(la), Some(lb)) = chords {
+        for (u, v) in line_line(&la, &lb) {
+            let (mut ta, mut tb) = (ra.0 + u * (ra.1 - ra.0), rb.0 + v * (rb.1 - rb.0));
+            // Newton on f(ta, tb) = a(ta) - b(tb).
+            for _ in 0..20 {
+                let f = a.eval(ta) - b.eval(tb);
+                let ja = deriv_at(a, ta);
+                let jb = -deriv_at(b, tb);
+                let det = ja.cross(jb);
+                if det.abs() < 1e-14 {
+                    break;
+                }
+                let dta = f.cross(jb) / det;
+                let dtb = ja.cross(f) / det;
+                ta = (ta - dta).clamp(0.0, 1.0);
+                tb = (tb - dtb).clamp(0.0, 1.0);
+                if dta.abs() < 1e-14 && dtb.abs() < 1e-14 {
+                    break;
+                }
             }
-            let dta = f.cross(jb) / det;
-            let dtb = ja.cross(f) / det;
-            ta = (ta - dta).clamp(0.0, 1.0);
-            tb = (tb - dtb).clamp(0.0, 1.0);
-            if dta.abs() < 1e-14 && dtb.abs() < 1e-14 {
-                break;
+            if (a.eval(ta) - b.eval(tb)).hypot() < EPS {
+                out.push((ta, tb));
             }
         }
-        if (a.eval(ta) - b.eval(tb)).hypot() < EPS {
-            out.push((ta, tb));
-        }
+        return;
+    }
+    if depth > 40 {
         return;
     }
     let ma = (ra.0 + ra.1) / 2.0;
     let mb = (rb.0 + rb.1) / 2.0;
-    for x in [(ra.0, ma), (ma, ra.1)] {
-        for y in [(rb.0, mb), (mb, rb.1)] {
-            subdivide(a, b, x, y, depth + 1, out);
+    match chords {
+        // Split only what is still curved.
+        (Some(_), None) => {
+            for y in [(rb.0, mb), (mb, rb.1)] {
+                subdivide(a, b, ra, y, depth + 1, out);
+            }
+        }
+        (None, Some(_)) => {
+            for x in [(ra.0, ma), (ma, ra.1)] {
+                subdivide(a, b, x, rb, depth + 1, out);
+            }
+        }
+        _ => {
+            for x in [(ra.0, ma), (ma, ra.1)] {
+                for y in [(rb.0, mb), (mb, rb.1)] {
+                    subdivide(a, b, x, y, depth + 1, out);
+                }
+            }
         }
     }
 }
