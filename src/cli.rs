@@ -95,8 +95,10 @@ pub fn summary(design: &Design, m: &Model) -> String {
         design.card.width,
         design.card.height
     ));
+    let twins = m.origin.iter().filter(|o| o.1).count();
+    let twins = if twins > 0 { format!(", {twins} of them mirror twins") } else { String::new() };
     s.push_str(&format!(
-        "features: {} ({} pop-up, {} hole), deepest nesting {}\n",
+        "features: {} ({} pop-up, {} hole{twins}), deepest nesting {}\n",
         feats.len(),
         feats.len() - holes,
         holes,

@@ -177,6 +177,24 @@ fn check_prints_a_summary_and_exits_0() {
 }
 
 #[test]
+fn mirror_and_dragged_folds_from_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = design_json(
+        r#"[{"kind":"box","from":[20,80],"to":[50,130],"mirror":true},
+            {"kind":"box","from":[60,70],"to":[88,140],"top_fold":75,"bottom_fold":135}]"#,
+    );
+    let p = write(dir.path(), "m.json", &d.to_json());
+    let o = run(&["check", p.to_str().unwrap()]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(0), "{t}");
+    assert!(t.contains("features: 3 (3 pop-up, 0 hole, 1 of them mirror twins)"), "{t}");
+    let m = assert_folds("mirror_drag", &d);
+    let ys: Vec<f64> = m.features()[2].folds.iter().map(|&f| m.sketch.folds[f].line.p0.y).collect();
+    assert_eq!(ys, vec![75.0, 105.0, 135.0], "dragged folds, middle by the parallelogram rule");
+    export_and_check(dir.path(), "mirror_drag", &d, 90.0);
+}
+
+#[test]
 fn safe_area_warning_is_printed() {
     let dir = tempfile::tempdir().unwrap();
     let d = boxes((148.0, 210.0), &[([40., 10.], [100., 200.])]);
