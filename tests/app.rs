@@ -9,7 +9,7 @@ use bevy::input::mouse::MouseButtonInput;
 use bevy::input::touch::{TouchInput, TouchPhase};
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
-use bevy::window::CursorMoved;
+use bevy::window::{CursorMoved, WindowEvent};
 use foldlings::app::doc::{self, Action, DataDir, Doc, Edit, LastExport, LastRefusal, Notice, Selection};
 use foldlings::app::entities::{CardRoot, DrawnOn, EdgeNode, Facing, FeatureNode, Joint, Parts, PlaneNode};
 use foldlings::app::input::{Layout, SketchView, pinch_angle};
@@ -46,12 +46,16 @@ fn screen(app: &App, mm: [f64; 2]) -> Vec2 {
     view.to_screen(mm)
 }
 
+// Winit sends every input both as its own message and, in order, as a `WindowEvent`.
 fn cursor(app: &mut App, pos: Vec2) {
-    app.world_mut().write_message(CursorMoved { window: W, position: pos, delta: None });
+    let m = CursorMoved { window: W, position: pos, delta: None };
+    app.world_mut().write_message(WindowEvent::CursorMoved(m));
 }
 
 fn button(app: &mut App, state: ButtonState) {
-    app.world_mut().write_message(MouseButtonInput { button: MouseButton::Left, state, window: W });
+    let m = MouseButtonInput { button: MouseButton::Left, state, window: W };
+    app.world_mut().write_message(m);
+    app.world_mut().write_message(WindowEvent::MouseButtonInput(m));
 }
 
 /// A mouse drag between two sheet points, one frame per step.
@@ -83,7 +87,9 @@ fn tap_key(app: &mut App, code: KeyCode) {
 }
 
 fn touch(app: &mut App, id: u64, phase: TouchPhase, pos: Vec2) {
-    app.world_mut().write_message(TouchInput { phase, position: pos, window: W, force: None, id });
+    let m = TouchInput { phase, position: pos, window: W, force: None, id };
+    app.world_mut().write_message(m);
+    app.world_mut().write_message(WindowEvent::TouchInput(m));
 }
 
 fn count<C: Component>(app: &mut App) -> usize {
@@ -125,6 +131,25 @@ fn dragging_a_box_adds_a_feature_its_entities_an_undo_step_and_an_autosave() {
     let (reopened, notice) = Doc::open(None, dir.path()).expect("reopens");
     assert_eq!(reopened.design.to_json(), saved.to_json());
     assert!(notice.is_none());
+}
+
+#[test]
+fn a_whole_drag_within_one_slow_frame_keeps_its_order() {
+    let (mut app, _dir) = app_with(empty());
+    let (a, b) = (screen(&app, [44.0, 80.0]), screen(&app, [104.0, 130.0]));
+    cursor(&mut app, Vec2::new(5.0, 5.0));
+    cursor(&mut app, a);
+    button(&mut app, ButtonState::Pressed);
+    cursor(&mut app, a.lerp(b, 0.5));
+    cursor(&mut app, b);
+    button(&mut app, ButtonState::Released);
+    cursor(&mut app, b + Vec2::new(50.0, 50.0));
+    app.update();
+    app.update();
+    let f = &doc(&app).design.features;
+    let Some(FeatureSpec::Box { from, to }) = f.first() else { panic!("one box: {f:?}") };
+    assert!((from[0] - 44.0).abs() < 0.5 && (from[1] - 80.0).abs() < 0.5, "starts where the button went down: {from:?}");
+    assert!((to[0] - 104.0).abs() < 0.5 && (to[1] - 130.0).abs() < 0.5, "ends where it came up: {to:?}");
 }
 
 #[test]

@@ -20,8 +20,9 @@ fail() { echo "smoke: FAIL: $*" >&2; exit 1; }
 xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
   "$0" "$1/empty.json" > "$1/app.log" 2>&1 &
   app=$!
-  xdotool search --sync --onlyvisible --name Foldlings > /dev/null
+  wid=$(xdotool search --sync --onlyvisible --name Foldlings | head -1)
   sleep 4
+  xdotool windowfocus --sync "$wid" || true
   # The sketch is the left half below the toolbar; the card fits it. Drag a diagonal that
   # spans the middle fold: about (44,80)-(104,130) mm of the card.
   xdotool mousemove 230 300 mousedown 1
@@ -41,8 +42,9 @@ echo "smoke: box autosaved in $DATA/autosave.json; screenshot $OUT/smoke.png ($c
 xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
   "$0" "$2/assets/examples/towers.json" > "$1/towers.log" 2>&1 &
   app=$!
-  xdotool search --sync --onlyvisible --name Foldlings > /dev/null
+  wid=$(xdotool search --sync --onlyvisible --name Foldlings | head -1)
   sleep 3
+  xdotool windowfocus --sync "$wid" || true
   for i in $(seq 1 30); do xdotool key space; sleep 0.7; done
   import -window root "$1/towers.png"
   kill $app; wait $app || true

@@ -12,10 +12,10 @@ use super::doc::{Action, Doc};
 use super::opening::Opening;
 use super::tools::{ToolEvent, ToolInput, ToolKind};
 use bevy::input::ButtonState;
-use bevy::input::mouse::{MouseButtonInput, MouseScrollUnit, MouseWheel};
-use bevy::input::touch::{TouchInput, TouchPhase};
+use bevy::input::mouse::MouseScrollUnit;
+use bevy::input::touch::TouchPhase;
 use bevy::prelude::*;
-use bevy::window::CursorMoved;
+use bevy::window::WindowEvent;
 use std::collections::HashMap;
 
 /// Height of the egui toolbar at the top of the window (logical px).
@@ -194,8 +194,8 @@ struct MouseState {
 }
 
 pub fn plugin(app: &mut App) {
-    // Cursor messages come from the window plugin; register them for headless apps too.
-    app.add_message::<CursorMoved>()
+    // Window events come from the window plugin; register them for headless apps too.
+    app.add_message::<WindowEvent>()
         .add_message::<PointerMsg>()
         .add_message::<WheelMsg>()
         .init_resource::<Layout>()
@@ -203,70 +203,66 @@ pub fn plugin(app: &mut App) {
         .init_resource::<UiCapture>()
         .init_resource::<Gestures>()
         .init_resource::<MouseState>()
-        .add_systems(Update, (mouse_input, touch_input, key_input).in_set(AppSet::Input))
+        .add_systems(Update, (window_input, key_input).in_set(AppSet::Input))
         .add_systems(Update, (pinch, route_pointers, wheel).chain().in_set(AppSet::Gestures));
 }
 
-fn mouse_input(
-    mut moved: MessageReader<CursorMoved>,
-    mut buttons: MessageReader<MouseButtonInput>,
-    mut wheel: MessageReader<MouseWheel>,
+/// Mouse, wheel and touch in the order they happened (a slow frame can hold a move, a press
+/// and more moves; reading each kind separately would lose that order).
+fn window_input(
+    mut events: MessageReader<WindowEvent>,
     mut state: ResMut<MouseState>,
     ui: Res<UiCapture>,
     keys: Res<ButtonInput<KeyCode>>,
     mut out: MessageWriter<PointerMsg>,
     mut wheel_out: MessageWriter<WheelMsg>,
 ) {
-    for m in moved.read() {
-        state.pos = Some(m.position);
-        if state.down {
-            out.write(PointerMsg { id: 0, phase: Phase::Move, pos: m.position });
-        }
-    }
-    let Some(pos) = state.pos else {
-        buttons.clear();
-        wheel.clear();
-        return;
-    };
-    for b in buttons.read() {
-        if b.button != MouseButton::Left {
-            continue;
-        }
-        match b.state {
-            ButtonState::Pressed if !ui.pointer && !state.down => {
-                state.down = true;
-                out.write(PointerMsg { id: 0, phase: Phase::Down, pos });
+    let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]);
+    for ev in events.read() {
+        match ev {
+            WindowEvent::CursorMoved(m) => {
+                state.pos = Some(m.position);
+                if state.down {
+                    out.write(PointerMsg { id: 0, phase: Phase::Move, pos: m.position });
+                }
             }
-            ButtonState::Released if state.down => {
-                state.down = false;
-                out.write(PointerMsg { id: 0, phase: Phase::Up, pos });
+            WindowEvent::MouseButtonInput(b) if b.button == MouseButton::Left => {
+                let Some(pos) = state.pos else { continue };
+                match b.state {
+                    ButtonState::Pressed if !ui.pointer && !state.down => {
+                        state.down = true;
+                        out.write(PointerMsg { id: 0, phase: Phase::Down, pos });
+                    }
+                    ButtonState::Released if state.down => {
+                        state.down = false;
+                        out.write(PointerMsg { id: 0, phase: Phase::Up, pos });
+                    }
+                    _ => {}
+                }
+            }
+            WindowEvent::MouseWheel(w) => {
+                let Some(pos) = state.pos else { continue };
+                if ui.pointer {
+                    continue;
+                }
+                let lines = match w.unit {
+                    MouseScrollUnit::Line => w.y,
+                    MouseScrollUnit::Pixel => w.y / 20.0,
+                };
+                wheel_out.write(WheelMsg { pos, lines, ctrl });
+            }
+            WindowEvent::TouchInput(t) => {
+                let phase = match t.phase {
+                    TouchPhase::Started if ui.pointer => continue,
+                    TouchPhase::Started => Phase::Down,
+                    TouchPhase::Moved => Phase::Move,
+                    TouchPhase::Ended => Phase::Up,
+                    TouchPhase::Canceled => Phase::Cancel,
+                };
+                out.write(PointerMsg { id: t.id + 1, phase, pos: t.position });
             }
             _ => {}
         }
-    }
-    let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]);
-    for w in wheel.read() {
-        if ui.pointer {
-            continue;
-        }
-        let lines = match w.unit {
-            MouseScrollUnit::Line => w.y,
-            MouseScrollUnit::Pixel => w.y / 20.0,
-        };
-        wheel_out.write(WheelMsg { pos, lines, ctrl });
-    }
-}
-
-fn touch_input(mut touches: MessageReader<TouchInput>, mut out: MessageWriter<PointerMsg>, ui: Res<UiCapture>) {
-    for t in touches.read() {
-        let phase = match t.phase {
-            TouchPhase::Started if ui.pointer => continue,
-            TouchPhase::Started => Phase::Down,
-            TouchPhase::Moved => Phase::Move,
-            TouchPhase::Ended => Phase::Up,
-            TouchPhase::Canceled => Phase::Cancel,
-        };
-        out.write(PointerMsg { id: t.id + 1, phase, pos: t.position });
     }
 }
 
