@@ -118,9 +118,38 @@ impl Model {
         (0..self.planes.len()).filter(|&p| !self.planes[p].hole)
     }
 
+    /// The latest feature involved with a plane: its own, or the owner of one of its edges (a
+    /// later feature drawn over an earlier one is what changed it).
+    fn blame_plane(&self, p: usize) -> Option<usize> {
+        let face = &self.graph.faces[p];
+        std::iter::once(face.outer)
+            .chain(face.holes.iter().copied())
+            .flat_map(|h| self.graph.ring(h))
+            .filter_map(|h| self.graph.edges[h / 2].tag.owner)
+            .chain(self.planes[p].feature)
+            .max()
+    }
+
+    /// The latest feature involved with an edge: its owner or that of a plane beside it.
+    fn blame_edge(&self, e: usize) -> Option<usize> {
+        let (a, b) = (self.graph.halves[2 * e].face, self.graph.halves[2 * e + 1].face);
+        [a, b].into_iter().flatten().filter_map(|p| self.blame_plane(p)).chain(self.graph.edges[e].tag.owner).max()
+    }
+
     fn refuse(&self, feature: Option<usize>, reason: String) -> Refusal {
         let feature = feature.unwrap_or(0);
         let kind = self.sketch.features.get(feature).map_or("card", |f| kind_name(f));
+        let mut reason = reason;
+        if let Some(f) = self.sketch.features.get(feature)
+            && !f.over.is_empty()
+        {
+            let list: Vec<String> = f.over.iter().map(|i| i.to_string()).collect();
+            reason.push_str(&format!(
+                " (it is drawn over feature {}: overlapping pop-ups fold only where their folds line up, \
+                 so give them the same top and bottom folds or move it clear)",
+                list.join(", ")
+            ));
+        }
         Refusal { feature, kind, reason }
     }
 
@@ -224,7 +253,7 @@ impl Model {
                 }
             } else if !seen[g] {
                 return Err(self.refuse(
-                    self.planes[g].feature,
+                    self.blame_plane(g),
                     format!(
                         "a piece of paper around ({:.1}, {:.1}) is joined to the card by no fold and would fall out",
                         self.planes[g].interior.x, self.planes[g].interior.y
@@ -241,7 +270,7 @@ impl Model {
                 && self.planes[a].orientation == self.planes[b].orientation
             {
                 return Err(self.refuse(
-                    edge.tag.owner,
+                    self.blame_edge(e),
                     "its planes cannot alternate between vertical and horizontal across its folds".into(),
                 ));
             }
@@ -258,7 +287,7 @@ impl Model {
                 && gap > 1e-6
             {
                 return Err(self.refuse(
-                    self.graph.edges[e].tag.owner,
+                    self.blame_edge(e),
                     format!("its folds do not close up when the card opens to {theta}° (off by {gap:.3} mm)"),
                 ));
             }
@@ -266,7 +295,7 @@ impl Model {
                 && depth > 1e-6
             {
                 return Err(self.refuse(
-                    self.planes[plane].feature,
+                    self.blame_plane(plane),
                     format!("it would pass {depth:.2} mm through the card at an opening of {theta}°"),
                 ));
             }
@@ -579,11 +608,19 @@ mod tests {
         assert_eq!(m.origin, vec![(0, false), (0, true), (1, false)]);
         let twin = &m.features()[1];
         assert!((twin.bbox.x0 - 98.0).abs() < 1e-9 && (twin.bbox.x1 - 128.0).abs() < 1e-9, "148 - 50 .. 148 - 20: {:?}", twin.bbox);
-        // A twin that lands on its original is refused, naming the design's feature.
+        // A twin overlapping its original at the same heights joins it.
         let mut d = design(&[([60., 80.], [80., 130.])]);
         d.set_options(0, crate::design::FeatureOptions { mirror: true, ..Default::default() });
+        Model::solve(&d).expect("the twin joins its original");
+        // A twin that cannot fold is refused, naming the design's feature and the twin.
+        let mut d = design(&[([10., 80.], [40., 130.]), ([100., 60.], [115., 110.])]);
+        d.set_options(0, crate::design::FeatureOptions { mirror: true, ..Default::default() });
         let e = Model::solve(&d).unwrap_err();
-        assert_eq!(e.feature, 0);
+        assert_eq!(e.feature, 1, "the box the twin would overlap is drawn later: {e}");
+        let mut d = design(&[([100., 60.], [115., 110.]), ([10., 80.], [40., 130.])]);
+        d.set_options(1, crate::design::FeatureOptions { mirror: true, ..Default::default() });
+        let e = Model::solve(&d).unwrap_err();
+        assert_eq!(e.feature, 1, "{e}");
         assert!(e.reason.starts_with("its mirror twin"), "{e}");
     }
 

@@ -166,6 +166,8 @@ pub struct Feature {
     pub depth: usize,
     /// The solved geometry of a V-fold.
     pub vfold: Option<Box<VFoldGeom>>,
+    /// Earlier features whose outlines it is drawn over.
+    pub over: Vec<usize>,
 }
 
 /// A feature that cannot fold, and why.
@@ -323,7 +325,7 @@ impl Sketch {
         }
         self.check_on_sheet(r, "box")?;
         let outline = r.to_path(0.1);
-        self.check_overlaps(&outline, r)?;
+        let over = self.check_overlaps(&outline, r)?;
 
         // Folds the box spans: visible horizontal fold pieces strictly between its top and bottom.
         let mut spans: Vec<usize> = vec![];
@@ -345,7 +347,9 @@ impl Sketch {
                 if !spans.contains(&i) {
                     spans.push(i);
                 }
-            } else if (y - r.y0).abs() < MIN_EDGE || (y - r.y1).abs() < MIN_EDGE {
+            } else if ((y - r.y0).abs() < MIN_EDGE && (y - r.y0).abs() > EPS)
+                || ((y - r.y1).abs() < MIN_EDGE && (y - r.y1).abs() > EPS)
+            {
                 return Err(format!(
                     "its {} edge is {:.2} mm from a fold at y = {y:.2}; keep at least {MIN_EDGE} mm away, or cross the fold",
                     if (y - r.y0).abs() < (y - r.y1).abs() { "top" } else { "bottom" },
@@ -354,18 +358,18 @@ impl Sketch {
             }
         }
         spans.sort_unstable();
-        if spans.len() > 1 {
-            let ys: Vec<String> = spans.iter().map(|&i| format!("{:.1}", self.folds[i].line.p0.y)).collect();
-            return Err(format!(
-                "it spans {} folds (at y = {}); a box must span exactly one fold, or none to make a hole",
-                spans.len(),
+        let spans = self.driving_choice(spans).map_err(|ys| {
+            format!(
+                "it spans {} folds at the same depth (at y = {}); a box must span one fold (drawn over others, the outermost), or none to make a hole",
+                ys.len(),
                 ys.join(", ")
-            ));
-        }
+            )
+        })?;
         let Some(&driving) = spans.first() else {
             // A hole in whatever plane holds it.
             let parent = self.innermost_container(r);
             let depth = parent.map_or(0, |p| self.features[p].depth);
+            self.occlude_under(&outline, r);
             self.push_feature(Feature {
                 index,
                 kind: Kind::Box,
@@ -378,18 +382,23 @@ impl Sketch {
                 cuts: (0..4).map(|k| rect_side(r, k)).collect(),
                 depth,
                 vfold: None,
+                over,
             });
             return Ok(());
         };
         let d = &self.folds[driving];
         // The box must lie across one visible piece of the fold.
+        // Its sides must cross the fold it spans, or rest on earlier features drawn over it.
         let (t0, t1) = d.t_range(r);
-        let covered = d
-            .visible_within(t0, t1)
-            .iter()
-            .map(|&iv| d.piece(iv))
-            .any(|p| p.p0.x.min(p.p1.x) <= r.x0 + EPS && p.p0.x.max(p.p1.x) >= r.x1 - EPS);
-        if !covered {
+        let on_fold = |x: f64| {
+            let t = d.t_of_x(x);
+            d.visible_within(t - 1e-12, t + 1e-12).iter().any(|&(a, b)| a <= t && t <= b)
+        };
+        let under = |x: f64| {
+            let p = Point::new(x, d.line.p0.y);
+            self.features.iter().any(|f| f.bbox.contains(p) && f.outline.winding(p) != 0)
+        };
+        if d.visible_within(t0, t1).is_empty() || !(on_fold(r.x0) || under(r.x0)) || !(on_fold(r.x1) || under(r.x1)) {
             return Err(format!(
                 "it reaches past the end of the fold it spans (y = {:.1}); keep its sides on that fold",
                 d.line.p0.y
@@ -400,9 +409,7 @@ impl Sketch {
         let parent = d.owner;
         let ym = r.y0 + (r.y1 - yd);
         let depth = parent.map_or(0, |p| self.features[p].depth) + 1;
-        let t0 = d.t_of_x(r.x0);
-        let t1 = d.t_of_x(r.x1);
-        self.occlude(driving, t0.min(t1), t0.max(t1));
+        self.occlude_under(&outline, r);
         let mut folds = vec![];
         for (y, role, s) in [(r.y0, FoldRole::Top, sense), (ym, FoldRole::Middle, sense.opposite()), (r.y1, FoldRole::Bottom, sense)] {
             folds.push(self.add_fold(FoldLine::new(Line::new((r.x0, y), (r.x1, y)), s, Some(index), role)));
@@ -419,8 +426,22 @@ impl Sketch {
             cuts: vec![rect_side(r, 1), rect_side(r, 3)],
             depth,
             vfold: None,
+            over,
         });
         Ok(())
+    }
+
+    /// The driving fold among the folds a new feature spans: drawn over other features, it stands
+    /// on the outermost fold (the one least deep in the feature tree) and hides the others inside
+    /// its outline. Two at the same depth are ambiguous (their heights are returned).
+    fn driving_choice(&self, spans: Vec<usize>) -> Result<Vec<usize>, Vec<String>> {
+        let depth = |f: usize| self.folds[f].owner.map_or(0, |o| self.features[o].depth);
+        let Some(best) = spans.iter().map(|&f| depth(f)).min() else { return Ok(spans) };
+        let outer: Vec<usize> = spans.iter().copied().filter(|&f| depth(f) == best).collect();
+        if outer.len() > 1 {
+            return Err(outer.iter().map(|&i| format!("{:.1}", self.folds[i].line.p0.y)).collect());
+        }
+        Ok(outer)
     }
 
     fn push_feature(&mut self, f: Feature) {
@@ -448,34 +469,83 @@ impl Sketch {
         self.folds[fold].occlude(t0, t1);
     }
 
-    /// Until overlapping features land: a new outline may not cross or touch another, cover an
-    /// earlier feature, or sit inside a hole.
-    fn check_overlaps(&self, outline: &BezPath, r: Rect) -> Result<(), String> {
+    /// A new feature is drawn on top of the others and may overlap them, but not a hole (there
+    /// is no paper there to fold), not from inside one, and not so as to hide an earlier feature
+    /// completely.
+    fn check_overlaps(&self, outline: &BezPath, r: Rect) -> Result<Vec<usize>, String> {
+        let mut crossed: Vec<usize> = vec![];
         for t in outline.segments() {
             for (fi, k) in self.index.outlines.query(Shape::bounding_box(&t).inflate(EPS, EPS)) {
+                if crossed.contains(&fi) {
+                    continue;
+                }
                 let Some(s) = self.features[fi].outline.segments().nth(k) else { continue };
                 if !geom::intersections(&s, &t).is_empty() {
-                    return Err(format!(
-                        "its outline meets feature {fi}'s outline; overlapping features are not supported yet, \
-                         so draw it beside or inside the other"
-                    ));
+                    if self.features[fi].hole {
+                        return Err(format!(
+                            "it overlaps hole {fi}; draw it beside the hole (there is no paper in it to fold)"
+                        ));
+                    }
+                    crossed.push(fi);
                 }
             }
         }
         for e in self.index.corners.locate_in_envelope(envelope(r, EPS)) {
             let c = e.geom();
-            if outline.winding(Point::new(c[0], c[1])) != 0 {
-                return Err(format!("it would cover feature {}, drawn earlier", e.data));
+            if !crossed.contains(&e.data) && outline.winding(Point::new(c[0], c[1])) != 0 {
+                return Err(format!("it would hide feature {} completely; delete that one instead", e.data));
             }
         }
-        let Some(c) = outline.segments().next().map(|s| s.start()) else { return Ok(()) };
+        let Some(c) = outline.segments().next().map(|s| s.start()) else { return Ok(crossed) };
         for e in self.index.holes.locate_all_at_point([c.x, c.y]) {
             let f = &self.features[e.data];
             if f.outline.winding(c) != 0 {
                 return Err(format!("it lies inside hole {}, where the paper has been cut away", f.index));
             }
         }
-        Ok(())
+        crossed.sort_unstable();
+        Ok(crossed)
+    }
+
+    /// Hide what earlier features left inside a new outline: fold pieces and cuts strictly inside
+    /// it are occluded (pieces on its boundary stay, to merge with its own edges).
+    fn occlude_under(&mut self, outline: &BezPath, r: Rect) {
+        let q = r.inflate(EPS, EPS);
+        for f in self.index.folds.query(q) {
+            for (t0, t1) in inside_intervals(&PathSeg::Line(self.folds[f].line), outline) {
+                self.occlude(f, t0, t1);
+            }
+        }
+        let near: Vec<usize> = self
+            .index
+            .outlines
+            .query(q)
+            .into_iter()
+            .map(|(fi, _)| fi)
+            .collect::<std::collections::BTreeSet<_>>()
+            .into_iter()
+            .collect();
+        for fi in near {
+            let cuts = std::mem::take(&mut self.features[fi].cuts);
+            let mut kept = vec![];
+            for c in cuts {
+                let mut last = 0.0;
+                let mut ts: Vec<f64> = outline.segments().flat_map(|o| geom::intersections(&c, &o).into_iter().map(|h| h.0)).collect();
+                ts.push(1.0);
+                ts.sort_by(f64::total_cmp);
+                for t in ts {
+                    if t - last < 1e-9 {
+                        continue;
+                    }
+                    let piece = c.subsegment(last..t);
+                    if !strictly_inside(piece.eval(0.5), outline) {
+                        kept.push(piece);
+                    }
+                    last = t;
+                }
+            }
+            self.features[fi].cuts = kept;
+        }
     }
 
     fn check_on_sheet(&self, r: Rect, what: &str) -> Result<(), String> {
@@ -534,21 +604,21 @@ impl Sketch {
             }
         }
         spans.sort_unstable();
-        if spans.len() > 1 {
-            let ys: Vec<String> = spans.iter().map(|&i| format!("{:.1}", self.folds[i].line.p0.y)).collect();
-            return Err(format!(
-                "it spans {} folds (at y = {}); a {what} must span exactly one fold, or none to make a hole",
-                spans.len(),
+        let spans = self.driving_choice(spans).map_err(|ys| {
+            format!(
+                "it spans {} folds at the same depth (at y = {}); a {what} must span one fold (drawn over others, the outermost), or none to make a hole",
+                ys.len(),
                 ys.join(", ")
-            ));
-        }
+            )
+        })?;
         let Some(&driving) = spans.first() else {
             if options.top_fold.is_some() || options.bottom_fold.is_some() {
                 return Err("it spans no fold, so it is a hole and has no folds to drag".into());
             }
-            self.check_overlaps(&shape, r)?;
+            let over = self.check_overlaps(&shape, r)?;
             let parent = self.innermost_container(r);
             let depth = parent.map_or(0, |p| self.features[p].depth);
+            self.occlude_under(&shape, r);
             self.push_feature(Feature {
                 index,
                 kind,
@@ -561,6 +631,7 @@ impl Sketch {
                 cuts: segs,
                 depth,
                 vfold: None,
+                over,
             });
             return Ok(());
         };
@@ -572,16 +643,16 @@ impl Sketch {
         let t = shape::truncate(&shape, yd, MIN_EDGE, MIN_EDGE)?;
         let (t0, t1) = (d.t_of_x(t.driving.0), d.t_of_x(t.driving.1));
         let (t0, t1) = (t0.min(t1), t0.max(t1));
-        if !d.visible_within(t0, t1).iter().any(|&(a, b)| a <= t0 + 1e-12 && b >= t1 - 1e-12) {
+        if d.visible_within(t0, t1).is_empty() {
             return Err(format!("it reaches past the end of the fold it spans (y = {yd:.1}); keep it on that fold"));
         }
         let outline = t.outline.clone();
         let tr = Shape::bounding_box(&outline);
-        self.check_overlaps(&outline, tr)?;
+        let over = self.check_overlaps(&outline, tr)?;
         let sense = d.sense;
         let parent = d.owner;
         let depth = parent.map_or(0, |p| self.features[p].depth) + 1;
-        self.occlude(driving, t0, t1);
+        self.occlude_under(&outline, tr);
         let mut folds = vec![];
         for ((y, x0, x1), role, s) in [
             (t.top, FoldRole::Top, sense),
@@ -604,6 +675,7 @@ impl Sketch {
             cuts,
             depth,
             vfold: None,
+            over,
         });
         Ok(())
     }
@@ -662,11 +734,11 @@ impl Sketch {
         }
         outline.close_path();
         let br = Shape::bounding_box(&outline);
-        self.check_overlaps(&outline, br)?;
+        let over = self.check_overlaps(&outline, br)?;
         let (sense_a, sense_b, sense_m) = g.senses;
         let parent = d.owner;
         let depth = parent.map_or(0, |p| self.features[p].depth) + 1;
-        self.occlude(driving, t0, t1);
+        self.occlude_under(&outline, br);
         let mut folds = vec![];
         for (line, sense, diag) in [(g.a, sense_a, Diagonal::A), (g.b, sense_b, Diagonal::B), (g.m, sense_m, Diagonal::M)] {
             let mut f = FoldLine::new(line, sense, Some(index), FoldRole::Diagonal(diag));
@@ -687,6 +759,7 @@ impl Sketch {
             cuts: segs,
             depth,
             vfold: Some(Box::new(g)),
+            over,
         });
         Ok(())
     }
@@ -700,6 +773,25 @@ impl Sketch {
             .min_by(|a, b| a.bbox.area().total_cmp(&b.bbox.area()))
             .map(|f| f.index)
     }
+}
+
+/// Inside a closed outline and not on its boundary.
+fn strictly_inside(p: Point, outline: &BezPath) -> bool {
+    use kurbo::ParamCurveNearest;
+    outline.winding(p) != 0 && outline.segments().all(|s| s.nearest(p, 1e-9).distance_sq > EPS * EPS)
+}
+
+/// Parameter intervals of `seg` strictly inside `outline`.
+fn inside_intervals(seg: &PathSeg, outline: &BezPath) -> Vec<(f64, f64)> {
+    let mut ts: Vec<f64> = outline.segments().flat_map(|o| geom::intersections(seg, &o).into_iter().map(|h| h.0)).collect();
+    ts.push(0.0);
+    ts.push(1.0);
+    ts.sort_by(f64::total_cmp);
+    ts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    ts.windows(2)
+        .filter(|w| w[1] - w[0] > 1e-12 && strictly_inside(seg.eval((w[0] + w[1]) / 2.0), outline))
+        .map(|w| (w[0], w[1]))
+        .collect()
 }
 
 /// Spacing below which freeform samples are dropped (mm): about 2 px on a phone, so samples end
@@ -810,8 +902,8 @@ mod tests {
             (bx([10., 10.], [10., 50.]), "degenerate"),
             (bx([50., 100.], [50.5, 110.]), "shortest cuttable"),
             (bx([140., 100.], [150., 110.]), "past the sheet"),
-            (bx([20., 20.], [40., 40.]), "meets feature 0"),
-            (bx([5., 5.], [50., 50.]), "cover feature 0"),
+            (bx([20., 20.], [40., 40.]), "overlaps hole 0"),
+            (bx([5., 5.], [50., 50.]), "hide feature 0"),
             (bx([15., 15.], [20., 20.]), "inside hole 0"),
             (bx([60., 105.5], [80., 120.]), "from a fold"),
             (FeatureSpec::Polygon { points: vec![[0., 0.]; 3] }, "at least 3 distinct points"),
@@ -828,11 +920,26 @@ mod tests {
     #[test]
     fn spanning_two_folds_is_refused() {
         let mut s = Sketch::new(card());
-        s.add(&bx([30., 70.], [118., 140.])).unwrap();
-        // Inside box 0 and spanning its middle fold (105) — fine; make one spanning nothing but
-        // reaching from the top plane into the bottom plane past both: not possible without
-        // touching, so test via a wide box crossing the master fold and box 0.
-        let e = s.add(&bx([10., 60.], [138., 150.])).unwrap_err();
-        assert!(e.reason.contains("cover"), "{e}");
+        s.add(&bx([30., 60.], [118., 140.])).unwrap(); // middle fold at 95
+        // Two features side by side, each with its middle fold at 95: a box spanning both.
+        s.add(&bx([10., 60.], [25., 140.])).unwrap();
+        let e = s.add(&bx([20., 90.], [40., 100.])).unwrap_err();
+        assert!(e.reason.contains("spans 2 folds at the same depth"), "{e}");
+    }
+
+    #[test]
+    fn a_later_feature_occludes_what_lies_under_it() {
+        let mut s = Sketch::new(card());
+        s.add(&bx([30., 80.], [70., 125.])).unwrap(); // middle fold at 100
+        s.add(&bx([60., 80.], [100., 125.])).expect("same heights: the boxes join");
+        assert_eq!(s.features[1].driving, Some(MASTER_FOLD), "stands on the outermost fold");
+        // Box 0's right cut (x = 70) is inside box 1 and gone; its left cut stays whole.
+        let xs: Vec<f64> = s.features[0].cuts.iter().map(|c| c.start().x).collect();
+        assert_eq!(xs, vec![30.0], "only the left cut of box 0 is left: {xs:?}");
+        // Box 0's middle fold is hidden where box 1 lies: visible only for x in [30, 60].
+        let mid = &s.folds[s.features[0].folds[1]];
+        let vis: Vec<(f64, f64)> = mid.pieces().map(|l| (l.p0.x, l.p1.x)).collect();
+        assert_eq!(vis, vec![(30.0, 60.0)], "middle fold of box 0 under box 1 is occluded");
+        assert_eq!(s.folds[s.features[1].folds[1]].line.p0.y, 100.0, "box 1's middle fold lines up with box 0's");
     }
 }

@@ -127,6 +127,8 @@ fn designs() -> Vec<(&'static str, Design)> {
                    {"kind":"polygon","points":[[5,120],[25,120],[25,95],[15,85],[5,95]]}]"#,
             ),
         ),
+        ("overlap_joined", boxes(a5, &[([30., 80.], [70., 125.]), ([60., 80.], [100., 125.])])),
+        ("overlap_hole", design_json(r#"[{"kind":"box","from":[30,70],"to":[110,140]},{"kind":"polygon","points":[[100,75],[120,75],[120,95],[100,95]]}]"#)),
         ("city", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/city.json")).expect("example loads")),
     ]
 }
@@ -214,7 +216,7 @@ fn refusals_exit_1_and_name_the_feature() {
         ("tiny", boxes(a5, &[([44., 80.], [44.5, 130.])]), "shortest cuttable edge"),
         ("degenerate", boxes(a5, &[([44., 80.], [44., 130.])]), "degenerate"),
         ("too close", boxes(a5, &[([20., 80.], [50., 130.]), ([50.4, 80.], [80., 130.])]), "0.40 mm"),
-        ("overlap", boxes(a5, &[([20., 80.], [50., 130.]), ([40., 90.], [80., 120.])]), "overlapping"),
+        ("overlap", boxes(a5, &[([20., 80.], [50., 130.]), ([40., 90.], [80., 120.])]), "drawn over feature 0"),
         ("two folds", boxes(a5, &[([20., 60.], [128., 150.]), ([30., 50.], [40., 120.])]), "feature 1"),
         ("middle near driving", boxes(a5, &[([20., 90.], [50., 119.5])]), "0.50 mm"),
     ];
