@@ -638,9 +638,18 @@ impl Section {
     /// lines, by bisection to 1e-12 mm for curves after a fine scan for the first height that is
     /// wide enough).
     fn first_chord(&self, y_lim: f64, min_len: f64) -> Result<f64, ChordMiss> {
+        self.first_chord_from(self.top(), y_lim, min_len)
+    }
+
+    /// [`Section::first_chord`] starting at `y_from` instead of the shape's top: the smallest y
+    /// in `[y_from, y_lim]` whose cross-section is a single interval at least `min_len` long.
+    fn first_chord_from(&self, y_from: f64, y_lim: f64, min_len: f64) -> Result<f64, ChordMiss> {
         let mut widest: Option<f64> = None;
         let mut note = |w: f64| widest = Some(widest.map_or(w, |x: f64| x.max(w)));
-        for (i, &c) in self.levels.iter().enumerate() {
+        let start = self.snap(y_from).max(self.top());
+        let mut heights: Vec<f64> = vec![start];
+        heights.extend(self.levels.iter().copied().filter(|l| *l > start));
+        for (i, &c) in heights.iter().enumerate() {
             if c > y_lim {
                 break;
             }
@@ -650,7 +659,7 @@ impl Section {
                     return Ok(c);
                 }
             }
-            let Some(&next) = self.levels.get(i + 1) else {
+            let Some(&next) = heights.get(i + 1) else {
                 break;
             };
             let hi = next.min(y_lim);
@@ -734,8 +743,9 @@ pub struct Truncation {
     pub bottom: (f64, f64, f64),
     /// The driving fold's chord through the shape at y = fold_y: [x0, x1].
     pub driving: (f64, f64),
-    /// Middle fold by the parallelogram rule after truncation: y = top.y + (bottom.y − fold_y),
-    /// with its chord [x0, x1].
+    /// Middle fold by the parallelogram rule after truncation: y = top.y + (bottom.y − fold_y)
+    /// (set exactly onto the driving fold or onto the height of a corner of the side cuts when
+    /// within 1e-9 mm of it), with its chord [x0, x1].
     pub middle: (f64, f64, f64),
     /// The two side cut paths of the truncated shape: the boundary between the top chord and the
     /// bottom chord, left side and right side, as segments (curves stay curves), each running from
@@ -747,7 +757,8 @@ pub struct Truncation {
     pub outline: BezPath,
 }
 
-/// Truncates a closed simple shape spanning the horizontal fold at `y = fold_y` into a pop-up.
+/// Truncates a closed simple shape spanning the horizontal fold at `y = fold_y` into a pop-up,
+/// choosing all its folds: [`truncate_at`] with no fold overrides.
 ///
 /// The rule. A horizontal line at height `y` gives a *chord* when the shape's cross-section there
 /// (the closed region, boundary included) is a single interval, i.e. the line meets the outline
@@ -765,6 +776,25 @@ pub struct Truncation {
 ///   least `min_len` long, lie at least `clearance` below the top fold and above the bottom fold,
 ///   and be either on the driving fold (within 1e-9 mm, then it is set to `fold_y` exactly) or at
 ///   least `clearance` away from it.
+/// - **Corner rule.** The middle fold must also be either level with a *corner* of the side cuts
+///   (within 1e-9 mm, then it is set to that height exactly) or at least `clearance` away from
+///   the height of every corner. The corners are the vertices (segment joins) of the left and
+///   right side cuts where the outline turns (by more than 1e-3 rad), not counting the chord
+///   ends: the outline's corners strictly between the top and bottom folds. A middle fold just
+///   short of a corner would leave a stub of side cut between the corner and the fold too short
+///   to cut (the house's shoulders). The knots of a spline are joins where the outline does not
+///   turn: the cut runs smoothly through them and leaves no stub, so they are not corners (a
+///   freehand stroke has a knot every half millimetre or so, which would leave the middle fold
+///   nowhere to go).
+///
+///   When the first choice of folds passes every other rule but breaks the corner rule, the
+///   bottom fold is kept and the top fold moves down (larger y) to the smallest height at or below
+///   its first choice at which the top chord and the middle fold pass every rule (the middle fold
+///   moves down with it); if no such top fold exists (the top fold may go down to
+///   `fold_y − clearance`), the top fold is kept and the bottom fold moves up instead, to the
+///   largest height at or above its first choice that passes (the middle fold moves up with it);
+///   if that fails too, an error. A first choice that breaks one of the other rules is an error
+///   as before: it tells the designer the shape is nearly even about the fold, or too narrow.
 ///
 /// The heights are exact, not scanned: the cross-section only changes its structure at the
 /// critical heights (vertex heights and, for curves, the heights where dy/dt = 0, found as exact
@@ -773,17 +803,50 @@ pub struct Truncation {
 /// fixed: for straight edges the width is linear in y and solved exactly for `min_len`; for curves
 /// the first wide-enough height of a 0.02 mm scan is refined by bisection to 1e-12 mm. When a
 /// critical height itself fails but the heights just past it are wide enough (the best is not
-/// attained), the fold goes [`EPS`] inside.
+/// attained), the fold goes [`EPS`] inside. The corner rule's moves are exact too: the top fold
+/// jumps straight to the next height where the failing rule can hold (the middle fold level with
+/// the corner, or `clearance` past it; on the fold or `clearance` past it; the next height with a
+/// long enough chord) until every rule holds. Lengths and clearances are met to 1e-9 mm.
 ///
 /// The side cuts are the outline between the two chords, split exactly at the chord heights;
 /// they run from the top chord's ends to the bottom chord's ends, left from x0 and right from x1.
 ///
 /// Errors (in words a designer understands) when the shape does not span the fold, is too narrow
-/// or split near its top or bottom, the middle fold would land too close to another fold, or the
-/// outline is not a single closed simple shape (repair it with [`largest_simple_loop`] first).
+/// or split near its top or bottom, the middle fold would land too close to another fold or to a
+/// corner of the side cuts, or the outline is not a single closed simple shape (repair it with
+/// [`largest_simple_loop`] first).
 pub fn truncate(shape: &BezPath, fold_y: f64, min_len: f64, clearance: f64) -> Result<Truncation, String> {
+    truncate_at(shape, fold_y, None, None, min_len, clearance)
+}
+
+/// Lengths and clearances may fall short of their minimum by this much (mm): rounding in
+/// `top + (bottom − fold_y)` and in the chord ends.
+const SLACK: f64 = 1e-9;
+
+/// [`truncate`] with fold overrides, for dragging folds: `top` and `bottom`, when given, are the
+/// heights the user dragged the top and bottom folds to. Each must be a chord of the shape (a
+/// single interval at least `min_len` long, within the shape) at least `clearance` from the
+/// driving fold on its own side, else an error naming the fold and why. A fold not given is
+/// chosen by [`truncate`]'s rule (the highest or lowest valid chord). The middle fold follows
+/// the parallelogram rule and must pass every middle fold rule of [`truncate`], the corner rule
+/// included; when either fold is overridden nothing is moved to make it pass (the user's fold
+/// stays where it was dragged, and the free fold stays at its first choice so it does not jump
+/// about during a drag): a middle fold that breaks a rule is an error.
+pub fn truncate_at(
+    shape: &BezPath,
+    fold_y: f64,
+    top: Option<f64>,
+    bottom: Option<f64>,
+    min_len: f64,
+    clearance: f64,
+) -> Result<Truncation, String> {
     if !fold_y.is_finite() || !min_len.is_finite() || !clearance.is_finite() || min_len < 0.0 || clearance < 0.0 {
         return Err("the fold position, the shortest fold length and the clearance must be valid numbers ≥ 0".into());
+    }
+    for (name, y) in [("top", top), ("bottom", bottom)] {
+        if y.is_some_and(|y| !y.is_finite()) {
+            return Err(format!("the {name} fold's position must be a valid number"));
+        }
     }
     let min_len = min_len.max(EPS);
     let segs = closed_segments(shape)?;
@@ -792,8 +855,12 @@ pub fn truncate(shape: &BezPath, fold_y: f64, min_len: f64, clearance: f64) -> R
     }
     let sec = Section::new(segs.clone());
     let flipped = Section::new(segs.iter().map(|s| Affine::FLIP_Y * *s).collect());
-    let (top, bottom) = (sec.top(), sec.bottom());
-    if top.is_nan() || bottom.is_nan() || top > fold_y - clearance || bottom < fold_y + clearance {
+    let (shape_top, shape_bottom) = (sec.top(), sec.bottom());
+    if shape_top.is_nan()
+        || shape_bottom.is_nan()
+        || shape_top > fold_y - clearance
+        || shape_bottom < fold_y + clearance
+    {
         return Err(format!(
             "the shape must reach at least {clearance:.2} mm above and below the fold to get top and bottom folds"
         ));
@@ -806,11 +873,14 @@ pub fn truncate(shape: &BezPath, fold_y: f64, min_len: f64, clearance: f64) -> R
             "no horizontal fold fits {where_}: every horizontal line there crosses the outline more than twice"
         ),
     };
-    let top_y = sec.first_chord(fold_y - clearance, min_len).map_err(|m| miss(m, "above the fold"))?;
-    let bottom_y = -flipped.first_chord(-(fold_y + clearance), min_len).map_err(|m| miss(m, "below the fold"))?;
-    let internal = |what: &str| format!("could not cut the shape at its {what}: the outline is not a simple closed shape");
-    let (tx0, tx1) = sec.chord(top_y).ok_or_else(|| internal("top fold"))?;
-    let (bx0, bx1) = sec.chord(bottom_y).ok_or_else(|| internal("bottom fold"))?;
+    let top_y = match top {
+        Some(y) => override_fold(&sec, true, y, fold_y, min_len, clearance)?,
+        None => sec.first_chord(fold_y - clearance, min_len).map_err(|m| miss(m, "above the fold"))?,
+    };
+    let bottom_y = match bottom {
+        Some(y) => override_fold(&sec, false, y, fold_y, min_len, clearance)?,
+        None => -flipped.first_chord(-(fold_y + clearance), min_len).map_err(|m| miss(m, "below the fold"))?,
+    };
     let (dx0, dx1) = sec.chord(fold_y).ok_or_else(|| {
         "the shape is split in two at the fold: the driving fold must cross it in one piece".to_string()
     })?;
@@ -820,31 +890,38 @@ pub fn truncate(shape: &BezPath, fold_y: f64, min_len: f64, clearance: f64) -> R
             dx1 - dx0
         ));
     }
-    let mut mid_y = top_y + (bottom_y - fold_y);
-    if (mid_y - fold_y).abs() <= 1e-9 {
-        mid_y = fold_y;
-    } else if (mid_y - fold_y).abs() < clearance {
-        return Err(format!(
-            "the middle fold would land {:.2} mm from the fold (it needs {clearance:.2} mm, or exactly on it): \
-             make the shape's top and bottom more even about the fold, or clearly uneven",
-            (mid_y - fold_y).abs()
-        ));
-    }
-    if mid_y - top_y < clearance.max(EPS) || bottom_y - mid_y < clearance.max(EPS) {
-        return Err(format!(
-            "the middle fold would land too close to the top or bottom fold (it needs {clearance:.2} mm): \
-             the shape reaches much further on one side of the fold than the other"
-        ));
-    }
-    let (mx0, mx1) = sec.chord(mid_y).ok_or_else(|| {
-        "the shape is split in two at the middle fold's height: the middle fold must cross it in one piece".to_string()
-    })?;
-    if mx1 - mx0 < min_len {
-        return Err(format!(
-            "the shape is too narrow at the middle fold: {:.2} mm wide, it needs {min_len:.2} mm",
-            mx1 - mx0
-        ));
-    }
+    let corners = corner_heights(&sec, &segs);
+    let rules = MiddleRules { sec: &sec, fold: fold_y, min_len, clearance, corners: corners.clone() };
+    let overridden = top.is_some() || bottom.is_some();
+    let (top_y, bottom_y, mid_y) = match rules.middle(top_y, bottom_y) {
+        Ok(m) => (top_y, bottom_y, m),
+        Err(MidFail::Corner { mid, corner, dist }) if !overridden => {
+            let flipped_rules = MiddleRules {
+                sec: &flipped,
+                fold: -fold_y,
+                min_len,
+                clearance,
+                corners: corners.iter().rev().map(|h| -h).collect(),
+            };
+            if let Some((t, m)) = rules.lower_top(top_y, bottom_y) {
+                (t, bottom_y, m)
+            } else if let Some((b, m)) = flipped_rules.lower_top(-bottom_y, -top_y) {
+                (top_y, -b, -m)
+            } else {
+                return Err(format!(
+                    "the middle fold would land {dist:.2} mm from a corner of the side cuts (the middle fold at \
+                     y = {mid:.1}, the corner at y = {corner:.1}; it needs {clearance:.2} mm, or exactly level with \
+                     it), and no lower top fold or higher bottom fold avoids every corner: smooth the shape's sides \
+                     near the middle fold"
+                ));
+            }
+        }
+        Err(e) => return Err(e.message(clearance, min_len, overridden)),
+    };
+    let internal = |what: &str| format!("could not cut the shape at its {what}: the outline is not a simple closed shape");
+    let (tx0, tx1) = sec.chord(top_y).ok_or_else(|| internal("top fold"))?;
+    let (bx0, bx1) = sec.chord(bottom_y).ok_or_else(|| internal("bottom fold"))?;
+    let (mx0, mx1) = sec.chord(mid_y).ok_or_else(|| internal("middle fold"))?;
     let (left, right) = side_cuts(&sec, top_y, bottom_y, [tx0, tx1, bx0, bx1])?;
     let a = Point::new(tx0, top_y);
     let b = Point::new(tx1, top_y);
@@ -869,6 +946,230 @@ pub fn truncate(shape: &BezPath, fold_y: f64, min_len: f64, clearance: f64) -> R
         right,
         outline,
     })
+}
+
+/// Segment joins where the outline turns by more than this (radians) are corners; smoother joins
+/// (the knots of a spline, where both segments share one tangent) are not.
+const CORNER_ANGLE: f64 = 1e-3;
+
+/// The heights of the outline's corners (segment joins where it turns by more than
+/// [`CORNER_ANGLE`]), snapped to the section's critical heights, sorted. Those strictly between
+/// the top and bottom folds are the corners of the side cuts (see
+/// [`MiddleRules::corners_between`]).
+fn corner_heights(sec: &Section, segs: &[PathSeg]) -> Vec<f64> {
+    let n = segs.len();
+    let mut hs: Vec<f64> = (0..n)
+        .filter_map(|i| {
+            let (a, b) = (&segs[i], &segs[(i + 1) % n]);
+            let out = -geom::start_tangent(&a.reverse());
+            let inn = geom::start_tangent(b);
+            let turn = out.cross(inn).atan2(out.dot(inn)).abs();
+            // A NaN turn (a degenerate tangent) counts as a corner.
+            (turn > CORNER_ANGLE || turn.is_nan()).then(|| sec.snap(b.start().y))
+        })
+        .collect();
+    hs.sort_by(f64::total_cmp);
+    hs.dedup();
+    hs
+}
+
+/// Checks a dragged top (`is_top`) or bottom fold at `y`: within the shape, at least `clearance`
+/// from the fold on its own side, a single chord at least `min_len` long. Returns `y` snapped to
+/// a critical height within [`Y_TOL`].
+fn override_fold(sec: &Section, is_top: bool, y: f64, fold: f64, min_len: f64, clearance: f64) -> Result<f64, String> {
+    let name = if is_top { "top" } else { "bottom" };
+    let y = sec.snap(y);
+    if y < sec.top() {
+        return Err(format!("the {name} fold at y = {y:.1} lies above the shape (its top is at y = {:.1})", sec.top()));
+    }
+    if y > sec.bottom() {
+        return Err(format!(
+            "the {name} fold at y = {y:.1} lies below the shape (its bottom is at y = {:.1})",
+            sec.bottom()
+        ));
+    }
+    // Distance from the fold on the fold's own side (negative: on the wrong side).
+    let gap = if is_top { fold - y } else { y - fold };
+    let side = if is_top { "above" } else { "below" };
+    if gap <= 0.0 {
+        return Err(format!("the {name} fold at y = {y:.1} is not {side} the fold at y = {fold:.1}"));
+    }
+    if gap < clearance - SLACK {
+        return Err(format!(
+            "the {name} fold at y = {y:.1} is only {gap:.2} mm {side} the fold (it needs {clearance:.2} mm)"
+        ));
+    }
+    let (x0, x1) = sec.chord(y).ok_or_else(|| {
+        format!("the {name} fold at y = {y:.1} crosses the shape in more than one piece: a fold must cross it in one piece")
+    })?;
+    if x1 - x0 < min_len - SLACK {
+        return Err(format!(
+            "the {name} fold at y = {y:.1} is only {:.2} mm long (it needs {min_len:.2} mm)",
+            x1 - x0
+        ));
+    }
+    Ok(y)
+}
+
+/// Why a middle fold is refused.
+#[derive(Clone, Copy, Debug)]
+enum MidFail {
+    /// Closer than the clearance to the driving fold, but not on it (the distance).
+    Fold(f64),
+    /// Closer than the clearance to the top or bottom fold.
+    Ends,
+    /// The cross-section there is not one interval.
+    Split,
+    /// The chord there is too short (its width).
+    Narrow(f64),
+    /// Closer than the clearance to the height of a corner of the side cuts, but not level with
+    /// it (the middle fold's height, the nearest such corner's height, the distance).
+    Corner { mid: f64, corner: f64, dist: f64 },
+}
+
+impl MidFail {
+    fn message(self, clearance: f64, min_len: f64, overridden: bool) -> String {
+        match self {
+            MidFail::Fold(d) => {
+                let advice = if overridden {
+                    "move the top or bottom fold"
+                } else {
+                    "make the shape's top and bottom more even about the fold, or clearly uneven"
+                };
+                format!(
+                    "the middle fold would land {d:.2} mm from the fold (it needs {clearance:.2} mm, or exactly on it): \
+                     {advice}"
+                )
+            }
+            MidFail::Ends => format!(
+                "the middle fold would land too close to the top or bottom fold (it needs {clearance:.2} mm): \
+                 the shape reaches much further on one side of the fold than the other"
+            ),
+            MidFail::Split => {
+                "the shape is split in two at the middle fold's height: the middle fold must cross it in one piece"
+                    .to_string()
+            }
+            MidFail::Narrow(w) => {
+                format!("the shape is too narrow at the middle fold: {w:.2} mm wide, it needs {min_len:.2} mm")
+            }
+            MidFail::Corner { mid, corner, dist } => format!(
+                "the middle fold at y = {mid:.1} would land {dist:.2} mm from a corner of the side cuts at \
+                 y = {corner:.1} (it needs {clearance:.2} mm, or exactly level with it): move the top or bottom fold"
+            ),
+        }
+    }
+}
+
+/// The middle fold's rules in one orientation of the sheet (the flipped one, y → −y, moves the
+/// bottom fold by the same code that moves the top fold: there `y_m = top + (bottom − fold)`
+/// holds as well).
+struct MiddleRules<'a> {
+    sec: &'a Section,
+    fold: f64,
+    min_len: f64,
+    clearance: f64,
+    /// Heights of the outline's corners ([`corner_heights`]), sorted.
+    corners: Vec<f64>,
+}
+
+impl MiddleRules<'_> {
+    /// The corner heights of the side cuts between the top fold at `t` and the bottom fold at
+    /// `b`: the outline's corners strictly between the two chords. (For a simple outline whose
+    /// cross-sections at `t` and `b` are single intervals, the outline above `t` and below `b`
+    /// never reaches between them, so every such corner is on a side cut.)
+    fn corners_between(&self, t: f64, b: f64) -> impl Iterator<Item = f64> + '_ {
+        self.corners.iter().copied().filter(move |h| *h > t + Y_TOL && *h < b - Y_TOL)
+    }
+
+    /// Whether the chord at `y` is a single interval at least `min_len` long.
+    fn chord_ok(&self, y: f64) -> bool {
+        self.sec.chord(y).is_some_and(|(x0, x1)| x1 - x0 >= self.min_len - SLACK)
+    }
+
+    /// The middle fold for the top fold at `t` and the bottom fold at `b`, or why it is refused
+    /// (the reasons in order: the driving fold, the top and bottom folds, the chord, the corners).
+    fn middle(&self, t: f64, b: f64) -> Result<f64, MidFail> {
+        let c = self.clearance;
+        let mut m = t + (b - self.fold);
+        let on_fold = (m - self.fold).abs() <= Y_TOL;
+        if on_fold {
+            m = self.fold;
+        } else if (m - self.fold).abs() < c - SLACK {
+            return Err(MidFail::Fold((m - self.fold).abs()));
+        }
+        let gap = c.max(EPS) - SLACK;
+        if m - t < gap || b - m < gap {
+            return Err(MidFail::Ends);
+        }
+        if !on_fold
+            && let Some(h) = self
+                .corners_between(t, b)
+                .filter(|h| (m - h).abs() <= Y_TOL)
+                .min_by(|x, y| (m - x).abs().total_cmp(&(m - y).abs()))
+        {
+            m = h;
+        }
+        let (x0, x1) = self.sec.chord(m).ok_or(MidFail::Split)?;
+        if x1 - x0 < self.min_len - SLACK {
+            return Err(MidFail::Narrow(x1 - x0));
+        }
+        if let Some((h, d)) = self
+            .corner_offenders(t, b, m)
+            .map(|h| (h, (m - h).abs()))
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+        {
+            return Err(MidFail::Corner { mid: m, corner: h, dist: d });
+        }
+        Ok(m)
+    }
+
+    /// The corners of the side cuts that the middle fold at `m` is too close to (but not level
+    /// with).
+    fn corner_offenders(&self, t: f64, b: f64, m: f64) -> impl Iterator<Item = f64> + '_ {
+        let c = self.clearance;
+        self.corners_between(t, b).filter(move |h| {
+            let d = (m - h).abs();
+            d > Y_TOL && d < c - SLACK
+        })
+    }
+
+    /// The smallest top fold `t ≥ t0` (no lower than `fold − clearance`) whose chord is valid and
+    /// whose middle fold with the bottom fold at `b` passes every rule, with that middle fold.
+    ///
+    /// Each step jumps to the smallest height at which the first failing rule can hold (a lower
+    /// bound on any answer, so none is skipped): the next valid top chord; the middle fold on the
+    /// driving fold or `clearance` below it; level with the farthest corner it lies just above,
+    /// or `clearance` below the corners it lies just below; the next valid middle chord.
+    fn lower_top(&self, t0: f64, b: f64) -> Option<(f64, f64)> {
+        let (fold, c) = (self.fold, self.clearance);
+        let d = b - fold;
+        let lim = fold - c;
+        let mut t = t0;
+        let budget = 4 * (self.corners.len() + self.sec.levels.len()) + 64;
+        for _ in 0..budget {
+            if t > lim + SLACK {
+                return None;
+            }
+            let next = if !self.chord_ok(t) {
+                self.sec.first_chord_from(t, lim, self.min_len).ok()?
+            } else {
+                match self.middle(t, b) {
+                    Ok(m) => return Some((t, m)),
+                    Err(MidFail::Ends) => return None,
+                    Err(MidFail::Fold(_)) => (if t + d < fold { fold } else { fold + c }) - d,
+                    Err(MidFail::Split | MidFail::Narrow(_)) => {
+                        self.sec.first_chord_from(t + d, b - c, self.min_len).ok()? - d
+                    }
+                    Err(MidFail::Corner { .. }) => {
+                        let m = t + d;
+                        self.corner_offenders(t, b, m).map(|h| if m < h { h } else { h + c }).fold(m, f64::max) - d
+                    }
+                }
+            };
+            t = if next > t { next } else { t.next_up() };
+        }
+        None
+    }
 }
 
 /// A piece of the outline after splitting at the chord heights: (segment, t0, t1, start, end).
@@ -1234,21 +1535,203 @@ mod tests {
     fn a_house_uses_its_flat_bottom_edge() {
         let h = poly(&[(44., 130.), (104., 130.), (104., 85.), (74., 60.), (44., 85.)]);
         let t = truncate(&h, 105., 1., 2.).expect("a house truncates");
-        // Near the apex width = 60 (y - 60) / 25.
-        let top = 60. + 25. / 60.;
-        assert!(close(t.top.0, top, 1e-9), "top y {} vs {top}", t.top.0);
-        assert!(close(t.top.2 - t.top.1, 1.0, 1e-9), "top chord is 1 mm: {:?}", t.top);
+        // Near the apex width = 60 (y - 60) / 25: the first 1 mm chord is at 60 + 25/60 ≈ 60.42,
+        // which puts the middle fold at 85.42, only 0.42 mm below the shoulders (the side cuts'
+        // corners at y = 85). With 2 mm of clearance the top fold moves down until the middle fold
+        // is 2 mm below them: middle 87, top 87 - (130 - 105) = 62, a 60·2/25 = 4.8 mm chord.
+        assert!(close(t.top.0, 62., 1e-9), "top y {} vs 62", t.top.0);
+        assert!(close(t.top.1, 71.6, 1e-9) && close(t.top.2, 76.4, 1e-9), "top chord is 4.8 mm: {:?}", t.top);
         assert_eq!(t.bottom, (130., 44., 104.), "the bottom edge itself");
-        let mid = top + 25.;
-        assert!(close(t.middle.0, mid, 1e-9), "middle y {} vs {mid}", t.middle.0);
+        assert!(close(t.middle.0, 87., 1e-9), "middle y {} vs 87", t.middle.0);
         assert!(close(t.middle.1, 44., 1e-9) && close(t.middle.2, 104., 1e-9), "middle chord {:?}", t.middle);
         assert_eq!(t.left.len(), 2, "left: roof piece and wall {:?}", t.left);
         assert_eq!(t.left[1], PathSeg::Line(Line::new((44., 85.), (44., 130.))), "left wall unchanged");
         check_sides(&t);
         // Area: walls 60 x 45 plus the roof triangle above y = 85 minus its tip above the top chord.
         let roof = 0.5 * 60. * 25.;
-        let tip = 0.5 * 1.0 * (25. / 60.);
+        let tip = 0.5 * 4.8 * 2.;
         assert!(close(t.outline.area(), 2700. + roof - tip, 1e-6), "outline area {}", t.outline.area());
+    }
+
+    /// How much the outline turns from `a` into `b` at their join (radians), from the chords of
+    /// the last and first millionth of their parameter ranges.
+    fn turn(a: &PathSeg, b: &PathSeg) -> f64 {
+        let (u, v) = (a.end() - a.eval(1.0 - 1e-6), b.eval(1e-6) - b.start());
+        u.cross(v).atan2(u.dot(v)).abs()
+    }
+
+    /// The heights of the joins between consecutive segments of the side cuts that turn by more
+    /// than `min_turn` (the corners; the chord ends are not joins).
+    fn side_corners(t: &Truncation, min_turn: f64) -> Vec<f64> {
+        [&t.left, &t.right]
+            .iter()
+            .flat_map(|side| side.windows(2).filter(|w| turn(&w[0], &w[1]) > min_turn).map(|w| w[0].end().y))
+            .collect()
+    }
+
+    #[test]
+    fn a_house_middle_fold_clears_its_shoulders() {
+        // The case the fabrication check refused ("a fold comes 0.42 mm from a cut"): 1 mm folds
+        // and 1 mm clearance. The first choice, top = 60 + 25/60, gives middle 85.42, 0.42 mm
+        // below the shoulders at y = 85. Level with them would need top = 60 (the apex, no
+        // chord), so the middle goes 1 mm below them: middle 86, top 86 - 25 = 61, with a
+        // 60·1/25 = 2.4 mm chord centred on x = 74; the bottom stays the flat bottom edge.
+        let h = poly(&[(44., 130.), (104., 130.), (104., 85.), (74., 60.), (44., 85.)]);
+        let t = truncate(&h, 105., 1., 1.).expect("a house truncates");
+        assert!(close(t.top.0, 61., 1e-9), "top y {} vs 61", t.top.0);
+        assert!(close(t.top.1, 72.8, 1e-9) && close(t.top.2, 75.2, 1e-9), "top chord 2.4 mm: {:?}", t.top);
+        assert_eq!(t.bottom, (130., 44., 104.), "the bottom edge, as first chosen");
+        assert!(close(t.middle.0, 86., 1e-9), "middle y {} vs 86", t.middle.0);
+        assert!(close(t.middle.1, 44., 1e-9) && close(t.middle.2, 104., 1e-9), "middle chord {:?}", t.middle);
+        let corners = side_corners(&t, 1e-2);
+        assert_eq!(corners.len(), 2, "one shoulder on each side: {corners:?}");
+        assert!(corners.iter().all(|h| close(*h, 85., 1e-12)), "the shoulders: {corners:?}");
+        assert!(corners.iter().all(|h| (t.middle.0 - h).abs() >= 1. - 1e-9), "1 mm clear: {corners:?}");
+        check_sides(&t);
+        let area = 2700. + 750. - 0.5 * 2.4 * 1.;
+        assert!(close(t.outline.area(), area, 1e-6), "outline area {} vs {area}", t.outline.area());
+    }
+
+    #[test]
+    fn a_join_without_a_turn_is_not_a_corner() {
+        // A rectangle whose right side is two collinear edges joined at y = 100.5: the middle fold
+        // (60 + 40 = 100, on the fold) is 0.5 mm from the join, but the cut does not turn there.
+        let straight = poly(&[(10., 60.), (50., 60.), (50., 100.5), (50., 140.), (10., 140.)]);
+        let t = truncate(&straight, 100., 4., 2.).expect("truncates");
+        assert_eq!((t.top.0, t.middle.0, t.bottom.0), (60., 100., 140.), "nothing moves");
+        assert_eq!(t.right.len(), 2, "the join is still there: {:?}", t.right);
+        // Bent by 1 mm there, the join is a corner: the middle fold must be level with it (0.5 mm
+        // from the fold: refused) or 2 mm from it, so the top fold moves down to 102.5 - 40 = 62.5.
+        let bent = poly(&[(10., 60.), (50., 60.), (51., 100.5), (50., 140.), (10., 140.)]);
+        let t = truncate(&bent, 100., 4., 2.).expect("truncates");
+        assert!(close(t.top.0, 62.5, 1e-9) && close(t.middle.0, 102.5, 1e-9), "top {:?} middle {:?}", t.top, t.middle);
+        assert_eq!(t.bottom.0, 140., "the bottom stays");
+    }
+
+    #[test]
+    fn when_no_top_fold_clears_the_corners_the_bottom_fold_moves_up() {
+        // Flat top at 97 and flat bottom at 140 about the fold at 100 (1 mm folds, 1 mm
+        // clearance); the right side has corners at 137.5 and 138.2. First choice: middle
+        // 97 + 40 = 137, 0.5 mm above the corner at 137.5. The top fold can only go down to 99,
+        // moving the middle over [137, 139], and every height there is within 1 mm of one corner
+        // while level with neither or level with one and 0.7 mm from the other. So the top stays
+        // and the bottom fold moves up: the middle must come 1 mm above 137.5, to 136.5, so the
+        // bottom goes to 136.5 - 97 + 100 = 139.5 (between 138.2 and 140 the right side is x = 51).
+        let s = poly(&[(10., 97.), (50., 97.), (50., 137.5), (51., 138.2), (51., 140.), (10., 140.)]);
+        let t = truncate(&s, 100., 1., 1.).expect("truncates");
+        assert_eq!(t.top, (97., 10., 50.), "the top edge, as first chosen");
+        assert!(close(t.bottom.0, 139.5, 1e-9), "bottom y {} vs 139.5", t.bottom.0);
+        assert!(close(t.bottom.1, 10., 1e-12) && close(t.bottom.2, 51., 1e-12), "bottom chord {:?}", t.bottom);
+        assert!(close(t.middle.0, 136.5, 1e-9), "middle y {} vs 136.5", t.middle.0);
+        assert!(close(t.middle.1, 10., 1e-12) && close(t.middle.2, 50., 1e-12), "middle chord {:?}", t.middle);
+        let mut corners = side_corners(&t, 1e-2);
+        corners.sort_by(f64::total_cmp);
+        assert!(corners.len() == 2 && close(corners[0], 137.5, 1e-12) && close(corners[1], 138.2, 1e-12), "{corners:?}");
+        check_sides(&t);
+        // 40 wide from 97 to 137.5, 40 → 41 over the slanted 0.7 mm, 41 wide over the last 1.3 mm.
+        let area = 40. * 40.5 + 40.5 * 0.7 + 41. * 1.3;
+        assert!(close(t.outline.area(), area, 1e-9), "outline area {} vs {area}", t.outline.area());
+    }
+    #[test]
+    fn when_no_fold_clears_the_corners_it_is_refused() {
+        // Flat top at 96 and bottom at 103 about the fold at 100 (1 mm folds and clearance); the
+        // right side has corners at 97.6, 98, 99.4, 101.5 and 102. First choice: middle 96 + 3 = 99,
+        // 0.4 mm above the corner at 99.4. Moving the top down (to at most 99) moves the middle
+        // over [99, 102]: level with 99.4 is 0.6 mm from the fold, on the fold is 0.6 mm from 99.4,
+        // 101 is 0.5 mm from 101.5, level with 101.5 is 0.5 mm from 102, and 103 is out of reach.
+        // Moving the bottom up (to at least 101) moves the middle over [97, 99]: 98.4 is 0.4 mm from
+        // 98, level with 98 is 0.4 mm from 97.6, level with 97.6 is 0.4 mm from 98, and 97 (the
+        // bottom at 101) is 0.6 mm from 97.6.
+        let s = poly(&[
+            (10., 96.),
+            (50., 96.),
+            (50., 97.6),
+            (51., 98.),
+            (51., 99.4),
+            (52., 101.5),
+            (52., 102.),
+            (53., 103.),
+            (10., 103.),
+        ]);
+        let e = truncate(&s, 100., 1., 1.).expect_err("no fold clears the corners");
+        assert!(e.contains("0.40 mm from a corner of the side cuts"), "{e}");
+        assert!(e.contains("y = 99.0") && e.contains("y = 99.4"), "names the middle fold and the corner: {e}");
+        // With the bottom dragged to 102.5 the middle is at 96 + 2.5 = 98.5, 0.5 mm from the
+        // corner at 98 (and 0.9 mm from 97.6 and 99.4): refused, nothing is moved.
+        let e = truncate_at(&s, 100., None, Some(102.5), 1., 1.).expect_err("0.5 mm from the corner at 98");
+        assert!(e.contains("0.50 mm from a corner") && e.contains("y = 98.0"), "{e}");
+        // With no clearance needed every fold is clear: the first choice stands.
+        let t = truncate(&s, 100., 1., 0.).expect("no clearance");
+        assert_eq!((t.top.0, t.bottom.0, t.middle.0), (96., 103., 99.), "first choice with 0 clearance");
+    }
+
+    #[test]
+    fn dragged_folds_of_a_rectangle_set_the_middle_fold() {
+        let r = poly(&[(10., 60.), (50., 60.), (50., 140.), (10., 140.)]);
+        let t = truncate_at(&r, 100., Some(70.), Some(130.), 4., 2.).expect("both folds dragged");
+        assert_eq!(t.top, (70., 10., 50.), "the dragged top fold");
+        assert_eq!(t.bottom, (130., 10., 50.), "the dragged bottom fold");
+        assert_eq!(t.middle, (100., 10., 50.), "70 + (130 - 100) = 100, on the fold");
+        assert_eq!(t.left, vec![PathSeg::Line(Line::new((10., 70.), (10., 130.)))], "left side between the folds");
+        assert_eq!(t.right, vec![PathSeg::Line(Line::new((50., 70.), (50., 130.)))], "right side between the folds");
+        assert!(close(t.outline.area(), 40. * 60., 1e-9), "40 x 60: {}", t.outline.area());
+        // One fold dragged: the other is the shape's edge, as truncate picks it.
+        let t = truncate_at(&r, 100., Some(70.), None, 4., 2.).expect("top dragged");
+        assert_eq!((t.top.0, t.bottom.0, t.middle.0), (70., 140., 110.), "70 + (140 - 100) = 110");
+        let t = truncate_at(&r, 100., None, Some(130.), 4., 2.).expect("bottom dragged");
+        assert_eq!((t.top.0, t.bottom.0, t.middle.0), (60., 130., 90.), "60 + (130 - 100) = 90");
+        // No overrides is truncate.
+        let (a, b) = (truncate_at(&r, 100., None, None, 4., 2.).expect("a"), truncate(&r, 100., 4., 2.).expect("b"));
+        assert_eq!((a.top, a.middle, a.bottom), (b.top, b.middle, b.bottom), "truncate = truncate_at without overrides");
+    }
+
+    #[test]
+    fn dragged_folds_outside_the_shape_or_too_narrow_are_refused() {
+        let r = poly(&[(10., 60.), (50., 60.), (50., 140.), (10., 140.)]);
+        let e = truncate_at(&r, 100., Some(58.), None, 4., 2.).expect_err("above the shape");
+        assert!(e.contains("the top fold at y = 58.0 lies above the shape"), "{e}");
+        let e = truncate_at(&r, 100., None, Some(150.), 4., 2.).expect_err("below the shape");
+        assert!(e.contains("the bottom fold at y = 150.0 lies below the shape"), "{e}");
+        let e = truncate_at(&r, 100., Some(99.5), None, 4., 2.).expect_err("too close to the fold");
+        assert!(e.contains("the top fold at y = 99.5 is only 0.50 mm above the fold"), "{e}");
+        let e = truncate_at(&r, 100., None, Some(95.), 4., 2.).expect_err("on the wrong side");
+        assert!(e.contains("the bottom fold at y = 95.0 is not below the fold"), "{e}");
+        let e = truncate_at(&r, 100., Some(f64::NAN), None, 4., 2.).expect_err("not a number");
+        assert!(e.contains("top fold"), "{e}");
+        // The house roof is 60 (y - 60) / 25 wide: 0.4 mm at y = 60 + 1/6.
+        let h = poly(&[(44., 130.), (104., 130.), (104., 85.), (74., 60.), (44., 85.)]);
+        let e = truncate_at(&h, 105., Some(60. + 1. / 6.), None, 1., 1.).expect_err("too narrow");
+        assert!(e.contains("the top fold at y = 60.2 is only 0.40 mm long (it needs 1.00 mm)"), "{e}");
+        // The diamond is 140 - y wide below its waist: 2 mm at y = 138.
+        let d = poly(&[(30., 60.), (50., 100.), (30., 140.), (10., 100.)]);
+        let e = truncate_at(&d, 100., None, Some(138.), 4., 2.).expect_err("too narrow");
+        assert!(e.contains("the bottom fold at y = 138.0 is only 2.00 mm long"), "{e}");
+        // The W's two peaks: at y = 55 the line crosses it twice.
+        let w = poly(&[(10., 140.), (10., 70.), (20., 50.), (30., 65.), (40., 50.), (50., 70.), (50., 140.)]);
+        let e = truncate_at(&w, 100., Some(55.), None, 4., 2.).expect_err("split");
+        assert!(e.contains("the top fold at y = 55.0 crosses the shape in more than one piece"), "{e}");
+    }
+
+    #[test]
+    fn a_dragged_fold_that_puts_the_middle_fold_near_a_corner_is_refused() {
+        let h = poly(&[(44., 130.), (104., 130.), (104., 85.), (74., 60.), (44., 85.)]);
+        // Top dragged to 60.5 (a 1.2 mm chord): middle 60.5 + 25 = 85.5, 0.5 mm below the shoulders.
+        let e = truncate_at(&h, 105., Some(60.5), None, 1., 1.).expect_err("0.5 mm from the shoulders");
+        let want = "the middle fold at y = 85.5 would land 0.50 mm from a corner of the side cuts at y = 85.0";
+        assert!(e.contains(want), "{e}");
+        // Dragged to 62: middle 87, clear; the bottom stays the flat edge.
+        let t = truncate_at(&h, 105., Some(62.), None, 1., 1.).expect("2 mm below the shoulders");
+        assert_eq!((t.top.0, t.bottom.0, t.middle.0), (62., 130., 87.), "62 + 25 = 87");
+        // Bottom dragged so the middle lands level with the shoulders (top 60 + 25/60 as chosen,
+        // bottom 105 + 85 - top): within 1e-9 it is set exactly to 85, where the chord is 44..104.
+        let top = 60. + 25. / 60.;
+        let t = truncate_at(&h, 105., None, Some(105. + 85. - top), 1., 1.).expect("level with the shoulders");
+        assert!(close(t.top.0, top, 1e-9), "the top fold as truncate picks it: {:?}", t.top);
+        assert_eq!(t.middle.0, 85., "snapped onto the shoulders");
+        assert!(close(t.middle.1, 44., 1e-12) && close(t.middle.2, 104., 1e-12), "middle chord {:?}", t.middle);
+        // Bottom dragged to 129.5: middle 84.92, 0.08 mm above the shoulders.
+        let e = truncate_at(&h, 105., None, Some(129.5), 1., 1.).expect_err("just above the shoulders");
+        assert!(e.contains("0.08 mm from a corner"), "{e}");
     }
 
     #[test]
@@ -1345,7 +1828,7 @@ mod tests {
     fn random_star_shapes_get_the_highest_and_lowest_valid_chords() {
         let mut seed = 7u64;
         let (fold, min_len, clearance) = (100.0, 3.0, 2.0);
-        let mut ok = 0;
+        let (mut ok, mut moved_top, mut moved_bottom) = (0, 0, 0);
         for case in 0..60 {
             let n = 5 + (lcg(&mut seed) * 12.0) as usize;
             let pts: Vec<Point> = (0..n)
@@ -1368,13 +1851,47 @@ mod tests {
             assert!(t.top.0 <= fold - clearance && t.bottom.0 >= fold + clearance, "case {case}: clearances {t:?}");
             assert!(t.top.2 - t.top.1 >= min_len - 1e-9, "case {case}: top chord long enough {:?}", t.top);
             assert!(t.bottom.2 - t.bottom.1 >= min_len - 1e-9, "case {case}: bottom chord long enough {:?}", t.bottom);
-            // Nothing higher than the top fold (or lower than the bottom fold) would do.
-            for k in 0..400 {
-                let f = k as f64 / 400.0;
-                let y = sec.top() + f * (t.top.0 - sec.top());
-                assert!(y >= t.top.0 - 1e-9 || !valid(y), "case {case}: y = {y} above the top fold {} is valid", t.top.0);
-                let y = sec.bottom() - f * (sec.bottom() - t.bottom.0);
-                assert!(y <= t.bottom.0 + 1e-9 || !valid(y), "case {case}: y = {y} below the bottom fold {} is valid", t.bottom.0);
+            // The corner rule, on the side cuts as returned (clear turns only: fewer corners than
+            // truncate counts).
+            let m = t.middle.0;
+            for h in side_corners(&t, 1e-2) {
+                let d = (m - h).abs();
+                assert!(d <= 1e-9 || d >= clearance - 1e-9, "case {case}: middle {m} is {d} mm from a corner at {h}");
+            }
+            // Whether top `a` and bottom `b` would give a middle fold clearly passing every rule
+            // (a margin over the clearances, so heights refused by a hair do not count): a long
+            // enough chord, clear of the fold and of every corner strictly between a and b (the
+            // slightest turns too: more corners than truncate counts).
+            let segs = segments(&shape);
+            let knots: Vec<f64> = (0..segs.len())
+                .filter(|&i| turn(&segs[i], &segs[(i + 1) % segs.len()]) > 1e-4)
+                .map(|i| segs[i].end().y)
+                .collect();
+            let passes = |a: f64, b: f64| {
+                let m = a + (b - fold);
+                let clear = |h: f64| (m - h).abs() >= clearance + 1e-7;
+                clear(fold) && valid(m) && knots.iter().filter(|h| **h > a && **h < b).all(|h| clear(*h))
+            };
+            // Sampled heights above the top fold and below the bottom fold.
+            let above = |k: usize| sec.top() + k as f64 / 400.0 * (t.top.0 - sec.top());
+            let below = |k: usize| sec.bottom() - k as f64 / 400.0 * (sec.bottom() - t.bottom.0);
+            let top_first = (0..400).map(above).all(|y| y >= t.top.0 - 1e-9 || !valid(y));
+            let bottom_first = (0..400).map(below).all(|y| y <= t.bottom.0 + 1e-9 || !valid(y));
+            if bottom_first {
+                // The bottom fold is the lowest chord; the top fold is the highest chord whose
+                // middle fold passes.
+                for y in (0..400).map(above).filter(|y| *y < t.top.0 - 1e-9) {
+                    assert!(!(valid(y) && passes(y, t.bottom.0)), "case {case}: top fold {y} above {} would do", t.top.0);
+                }
+                moved_top += usize::from(!top_first);
+            } else {
+                // The bottom fold moved up: only when the top fold is its first choice, and to the
+                // lowest height whose middle fold passes.
+                assert!(top_first, "case {case}: the top fold and the bottom fold both moved: {t:?}");
+                for y in (0..400).map(below).filter(|y| *y > t.bottom.0 + 1e-9) {
+                    assert!(!(valid(y) && passes(t.top.0, y)), "case {case}: bottom fold {y} below {} would do", t.bottom.0);
+                }
+                moved_bottom += 1;
             }
             check_sides(&t);
             assert!(self_hits(&t.outline).is_empty(), "case {case}: the truncated outline is simple");
@@ -1382,6 +1899,9 @@ mod tests {
             assert!(t.outline.area() > 0.0 && t.outline.area() <= inside, "case {case}: area {} within {inside}", t.outline.area());
         }
         assert!(ok >= 30, "most random stars truncate: {ok} of 60");
+        // The seed is fixed: 12 of the 48 stars that truncate need the top fold moved for the corner
+        // rule (none needs the bottom fold moved; that case has its own test).
+        assert!(moved_top >= 6, "the corner rule moves the top fold of many stars: {moved_top} ({moved_bottom} bottoms)");
     }
 
     #[test]
@@ -1401,7 +1921,16 @@ mod tests {
         assert!(!self_hits(&spline).is_empty(), "the overshoot crosses the start");
         let repaired = largest_simple_loop(&spline).expect("repaired");
         assert!(self_hits(&repaired).is_empty(), "repaired outline is simple");
+        // Thinning keeps the even samples as spline knots; sample k sits at
+        // y = 105 + 20 sin(2πk/64) + 0.05 k, so knots 32 and 64 are at y = 106.6 and 108.2, both on
+        // the sides, 1.6 mm apart. The middle fold lands level with knot 64 (to 1e-9 mm), 1.6 mm
+        // from knot 32: closer than the 2 mm clearance, but a spline's knots are smooth joins, not
+        // corners (the cut runs through them without a turn), so nothing moves.
         let t = truncate(&repaired, 105., 4., 2.).expect("truncates");
+        assert!(close(t.middle.0, 108.2, 1e-9), "level with knot 64: {:?}", t.middle);
+        let near = |t: &Truncation| t.left.iter().chain(&t.right).any(|s| close(s.end().y, 106.6, 1e-9));
+        assert!(near(&t), "knot 32 is a join on a side cut: {:?}", t.left);
+        assert!(side_corners(&t, 1e-4).iter().all(|h| (t.middle.0 - h).abs() >= 2.), "no corner near the middle");
         assert!(close(t.top.2 - t.top.1, 4., 1e-6), "top chord {:?}", t.top);
         // The stroke drifts down 0.05 mm a sample: its top (sample 48) sits 2.4 mm low.
         let top = 105. + 2.4 - (400.0_f64 - 4.).sqrt();
