@@ -368,3 +368,34 @@ fn mirror_adds_both_halves_in_one_undo_step_and_exports_name_the_file() {
     assert!(svg.contains("<svg"), "an SVG file");
     assert!(app.world().resource::<Notice>().text.contains("card.svg"), "file name shown");
 }
+
+#[test]
+fn gallery_new_open_rename_duplicate_delete_and_autosave_to_the_gallery_file() {
+    use foldlings::app::gallery;
+    let (mut app, dir) = app_with(city());
+    let entries = gallery::list(dir.path());
+    assert!(entries.iter().any(|e| e.path.is_none() && e.name == "Little city"), "built-in examples listed");
+    assert!(entries.iter().all(|e| e.design.is_ok() && !e.thumb.is_empty()), "every example has a thumbnail");
+    let (p, d) = gallery::new_design(dir.path()).expect("new design");
+    app.world_mut().write_message(Edit::Open { design: d, file: Some(p.clone()) });
+    app.update();
+    assert!(doc(&app).design.features.is_empty(), "the new card is empty");
+    assert_eq!(doc(&app).file.as_ref(), Some(&p));
+    assert!(doc(&app).undo.is_empty(), "a new design starts its own history");
+    drag_mm(&mut app, [44.0, 80.0], [104.0, 130.0]);
+    assert_eq!(Design::load(&p).unwrap().features.len(), 1, "edits autosave to the gallery file");
+    // Reopened at start with its gallery file.
+    let (again, _) = Doc::open(None, dir.path()).unwrap();
+    assert_eq!(again.file.as_ref(), Some(&p));
+    gallery::rename(&p, "My tower").unwrap();
+    let copy = gallery::duplicate(dir.path(), &p).unwrap();
+    let names: Vec<String> = gallery::list(dir.path()).into_iter().filter(|e| e.path.is_some()).map(|e| e.name).collect();
+    assert_eq!(names.len(), 2, "{names:?}");
+    assert!(names.contains(&"My tower".to_string()) && names.contains(&"My tower copy".to_string()), "{names:?}");
+    gallery::delete(&copy).unwrap();
+    assert_eq!(gallery::list(dir.path()).iter().filter(|e| e.path.is_some()).count(), 1);
+    assert!(gallery::delete(&copy).unwrap_err().contains("cannot delete"), "a clear message, no panic");
+    std::fs::write(gallery::designs_dir(dir.path()).join("broken.json"), "{ not json").unwrap();
+    let broken = gallery::list(dir.path()).into_iter().find(|e| e.name == "broken").expect("listed");
+    assert!(broken.design.is_err(), "a broken file is shown as broken, not a crash");
+}

@@ -16,7 +16,10 @@ pub const UNDO_LIMIT: usize = 500;
 pub const NOTICE_SECS: f32 = 4.0;
 
 /// The built-in example designs (name, JSON).
-pub const EXAMPLES: &[(&str, &str)] = &[("city", include_str!("../../assets/examples/city.json"))];
+pub const EXAMPLES: &[(&str, &str)] = &[
+    ("city", include_str!("../../assets/examples/city.json")),
+    ("towers", include_str!("../../assets/examples/towers.json")),
+];
 
 #[derive(Resource)]
 pub struct Doc {
@@ -29,13 +32,15 @@ pub struct Doc {
     pub revision: u64,
     /// Times the core solver ran (tests check that it runs only on edits).
     pub solves: u64,
+    /// The gallery file this design autosaves to (`None`: `autosave.json`).
+    pub file: Option<PathBuf>,
 }
 
 impl Doc {
     /// A document for an already valid design. Errors: the core's refusal, as text.
     pub fn new(design: Design) -> Result<Doc, String> {
         let model = Model::solve(&design).map_err(|r| r.to_string())?;
-        Ok(Doc { design, model, undo: vec![], redo: vec![], revision: 1, solves: 1 })
+        Ok(Doc { design, model, undo: vec![], redo: vec![], revision: 1, solves: 1, file: None })
     }
 
     /// The design to open: `path` if given, else the autosave in `data_dir`, else the city
@@ -49,7 +54,11 @@ impl Doc {
         let mut notice = None;
         if auto.exists() {
             match Design::load(&auto).map_err(|e| e.to_string()).and_then(Doc::new) {
-                Ok(d) => return Ok((d, None)),
+                Ok(mut d) => {
+                    let link = auto.with_extension("file");
+                    d.file = std::fs::read_to_string(link).ok().map(|s| PathBuf::from(s.trim())).filter(|p| p.exists());
+                    return Ok((d, None));
+                }
                 Err(e) => notice = Some(format!("could not reopen the autosaved design ({e}); opened the example")),
             }
         }
@@ -141,8 +150,10 @@ pub enum Edit {
     Delete(usize),
     Undo,
     Redo,
-    /// Open another design (gallery, new).
-    Open(Design),
+    /// Open another design (gallery, new), autosaving to `file` from then on.
+    Open { design: Design, file: Option<PathBuf> },
+    /// Rename the design.
+    Rename(String),
 }
 
 /// A user command from the toolbar or the keyboard.
@@ -316,11 +327,24 @@ pub fn apply_edits(
                     selection.0 = None;
                 }
             }
-            Edit::Open(design) => {
+            Edit::Open { design, file } => {
                 let design = design.clone();
                 match doc.propose(design) {
-                    Ok(()) => selection.0 = None,
+                    Ok(()) => {
+                        selection.0 = None;
+                        doc.file = file.clone();
+                        // A different design: its history starts here.
+                        doc.undo.clear();
+                    }
                     Err(r) => refuse(format!("cannot open: {r}"), None, vec![]),
+                }
+            }
+            Edit::Rename(name) => {
+                let mut d = doc.design.clone();
+                let name = name.trim();
+                d.name = (!name.is_empty()).then(|| name.to_string());
+                if d != doc.design {
+                    let _ = doc.propose(d);
                 }
             }
         }
@@ -334,7 +358,17 @@ fn autosave(doc: Res<Doc>, mut saved: ResMut<Saved>, dir: Option<Res<DataDir>>, 
     }
     saved.0 = doc.revision;
     let Some(dir) = dir else { return };
-    if let Err(e) = save(&dir.0, &doc.design) {
+    // autosave.json is always the open design (reopened at start); a gallery design is also
+    // written to its own file, named in autosave.file.
+    let auto = autosave_path(&dir.0);
+    let mut result = save_to(&auto, &doc.design);
+    let link = auto.with_extension("file");
+    if let Some(f) = &doc.file {
+        result = result.and_then(|()| save_to(f, &doc.design)).and_then(|()| export::write_atomic(&link, f.to_string_lossy().as_bytes()));
+    } else if link.exists() {
+        let _ = std::fs::remove_file(&link);
+    }
+    if let Err(e) = result {
         *notice = Notice {
             text: format!("autosave failed: {e}"),
             at: None,
@@ -344,11 +378,12 @@ fn autosave(doc: Res<Doc>, mut saved: ResMut<Saved>, dir: Option<Res<DataDir>>, 
     }
 }
 
-pub fn save(dir: &Path, design: &Design) -> std::io::Result<PathBuf> {
-    std::fs::create_dir_all(dir)?;
-    let p = autosave_path(dir);
-    export::write_atomic(&p, design.to_json().as_bytes())?;
-    Ok(p)
+/// Write a design atomically, creating its folder.
+pub fn save_to(path: &Path, design: &Design) -> std::io::Result<()> {
+    if let Some(d) = path.parent() {
+        std::fs::create_dir_all(d)?;
+    }
+    export::write_atomic(path, design.to_json().as_bytes())
 }
 
 /// A file-name-safe version of the design's name.

@@ -23,6 +23,7 @@
 
 pub mod doc;
 pub mod entities;
+pub mod gallery;
 pub mod input;
 pub mod opening;
 pub mod tools;
@@ -45,6 +46,16 @@ pub enum AppSet {
     Orientation,
     Animation,
     Visuals,
+}
+
+/// Multisampling for every camera (they share the window's textures, so they must agree):
+/// 4× by default, `FOLDLINGS_MSAA=1` turns it off (software renderers: much faster).
+pub fn msaa() -> Msaa {
+    match std::env::var("FOLDLINGS_MSAA").as_deref() {
+        Ok("1") | Ok("off") => Msaa::Off,
+        Ok("2") => Msaa::Sample2,
+        _ => Msaa::Sample4,
+    }
 }
 
 /// How the app starts.
@@ -79,6 +90,8 @@ pub fn logic_plugin(app: &mut App) {
 /// Start the window app (blocks until it exits). Errors are clear messages for the terminal.
 pub fn run(options: Options) -> Result<(), String> {
     let data_dir = doc::data_dir();
+    // First run (nothing autosaved, no file given): start on the gallery, over the example.
+    let first_run = options.design.is_none() && !doc::autosave_path(&data_dir).exists();
     let (doc, notice) = doc::Doc::open(options.design.as_deref(), &data_dir)?;
     let size = options.render.as_ref().map_or(UVec2::new(1280, 800), |r| r.size);
     let mut app = App::new();
@@ -108,6 +121,7 @@ pub fn run(options: Options) -> Result<(), String> {
         app.add_plugins(render::plugin);
     } else {
         app.add_plugins((ui::plugin, render::frame_time_plugin));
+        app.insert_resource(gallery::Gallery { open: first_run, ..Default::default() });
     }
     match app.run() {
         AppExit::Success => Ok(()),

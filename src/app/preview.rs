@@ -51,6 +51,7 @@ fn setup(mut commands: Commands, mut materials: ResMut<Assets<StandardMaterial>>
     commands.insert_resource(PlaneMaterials { vertical: paper(&mut materials, VERTICAL), horizontal: paper(&mut materials, HORIZONTAL) });
     commands.spawn((
         Camera3d::default(),
+        super::msaa(),
         // A clear wipes the whole shared window texture, not just the viewport: the preview only
         // clears when the sketch (which clears first) is hidden.
         Camera { order: 1, clear_color: ClearColorConfig::None, ..default() },
@@ -68,15 +69,10 @@ fn setup(mut commands: Commands, mut materials: ResMut<Assets<StandardMaterial>>
     ));
 }
 
-/// Triangulate one plane in its flat frame (`None`: a hole, or nothing to fill).
-pub fn plane_mesh(m: &Model, plane: usize) -> Option<Mesh> {
-    if m.planes[plane].hole {
-        return None;
-    }
-    let hh = m.sketch.card.height / 2.0;
-    let rings = m.graph.face_rings(plane, geom::FLATTEN_TOL);
+/// Triangulate rings (outer first, then holes; even-odd) in the plane: vertices and indices.
+pub fn triangulate(rings: &[Vec<kurbo::Point>]) -> Option<(Vec<[f32; 2]>, Vec<u16>)> {
     let mut b = tess::path::Path::builder();
-    for r in &rings {
+    for r in rings {
         let Some(first) = r.first() else { continue };
         b.begin(tess::math::point(first.x as f32, first.y as f32));
         for p in &r[1..] {
@@ -92,9 +88,21 @@ pub fn plane_mesh(m: &Model, plane: usize) -> Option<Mesh> {
     if buffers.indices.is_empty() {
         return None;
     }
-    let pos: Vec<[f32; 3]> = buffers.vertices.iter().map(|p| [p.x, 0.0, p.y - hh as f32]).collect();
+    Some((buffers.vertices.iter().map(|p| [p.x, p.y]).collect(), buffers.indices))
+}
+
+/// Triangulate one plane in its flat frame (`None`: a hole, or nothing to fill).
+pub fn plane_mesh(m: &Model, plane: usize) -> Option<Mesh> {
+    if m.planes[plane].hole {
+        return None;
+    }
+    let hh = m.sketch.card.height / 2.0;
+    let rings = m.graph.face_rings(plane, geom::FLATTEN_TOL);
+    let (verts, indices) = triangulate(&rings)?;
+    let buffers = (verts, indices);
+    let pos: Vec<[f32; 3]> = buffers.0.iter().map(|p| [p[0], 0.0, p[1] - hh as f32]).collect();
     let mut idx: Vec<u32> = vec![];
-    for t in buffers.indices.chunks_exact(3) {
+    for t in buffers.1.chunks_exact(3) {
         let [a, b, c] = [t[0] as usize, t[1] as usize, t[2] as usize];
         let (pa, pb, pc) = (Vec3::from(pos[a]), Vec3::from(pos[b]), Vec3::from(pos[c]));
         // Counter-clockwise seen from the design side (+Y), so that side is the front face.

@@ -43,7 +43,12 @@ pub fn parse_views(s: &str) -> Result<Views, String> {
 struct Progress {
     frames: u32,
     shot: bool,
+    /// Blank pictures retaken (the first frames can come before the pipelines are ready).
+    retries: u32,
 }
+
+/// Retakes of a blank picture before giving up.
+const RETRIES: u32 = 8;
 
 pub fn plugin(app: &mut App) {
     app.init_resource::<Progress>()
@@ -60,16 +65,23 @@ fn start(job: Res<RenderJob>, mut layout: ResMut<Layout>, mut opening: ResMut<Op
 
 fn step(mut commands: Commands, job: Res<RenderJob>, mut progress: ResMut<Progress>) {
     progress.frames += 1;
-    if progress.frames >= job.frames && !progress.shot {
+    let wait = if progress.retries > 0 { 10 } else { job.frames };
+    if progress.frames >= wait && !progress.shot {
         progress.shot = true;
         let path = job.png.clone();
-        commands.spawn(Screenshot::primary_window()).observe(move |shot: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>| {
-            let saved = shot
-                .image
-                .clone()
-                .try_into_dynamic()
-                .map_err(|e| format!("{e:?}"))
-                .and_then(|img| img.to_rgb8().save(&path).map_err(|e| e.to_string()));
+        commands.spawn(Screenshot::primary_window()).observe(move |shot: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>, mut progress: ResMut<Progress>| {
+            let img = shot.image.clone().try_into_dynamic().map_err(|e| format!("{e:?}")).map(|i| i.to_rgb8());
+            if let Ok(rgb) = &img {
+                let first = rgb.pixels().next().copied();
+                let blank = rgb.pixels().all(|p| Some(*p) == first);
+                if blank && progress.retries < RETRIES {
+                    progress.retries += 1;
+                    progress.shot = false;
+                    progress.frames = 0;
+                    return;
+                }
+            }
+            let saved = img.and_then(|rgb| rgb.save(&path).map_err(|e| e.to_string()));
             match saved {
                 Ok(()) => {
                     println!("wrote {}", path.display());

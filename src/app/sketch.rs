@@ -71,6 +71,7 @@ pub fn plugin(app: &mut App) {
 fn setup(mut commands: Commands) {
     commands.spawn((
         Camera2d,
+        super::msaa(),
         Camera { order: 0, clear_color: ClearColorConfig::Custom(BACKGROUND), ..default() },
         RenderLayers::layer(SKETCH_LAYER),
         SketchCamera,

@@ -21,12 +21,14 @@ pub fn plugin(app: &mut App) {
         .insert_resource(EguiGlobalSettings { auto_create_primary_context: false, ..default() })
         .add_systems(Startup, setup)
         .add_systems(Update, (capture, png_export).in_set(AppSet::Input))
-        .add_systems(EguiPrimaryContextPass, toolbar);
+        .init_resource::<super::gallery::Gallery>()
+        .add_systems(EguiPrimaryContextPass, (toolbar, gallery_screen).chain());
 }
 
 fn setup(mut commands: Commands) {
     commands.spawn((
         Camera2d,
+        super::msaa(),
         Camera { order: 10, clear_color: ClearColorConfig::None, ..default() },
         RenderLayers::none(),
         PrimaryEguiContext,
@@ -82,6 +84,7 @@ fn toolbar(
     time: Res<Time>,
     mut actions: MessageWriter<Action>,
     mut png: MessageWriter<PngRequest>,
+    mut gallery: ResMut<super::gallery::Gallery>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?.clone();
     let mut root = egui::Ui::new(
@@ -132,6 +135,11 @@ fn toolbar(
             if ui.button("PNG").on_hover_text("Picture of the 3D card").clicked() {
                 png.write(PngRequest);
             }
+            ui.separator();
+            if ui.button("Gallery").clicked() {
+                gallery.open = true;
+                gallery.entries = None;
+            }
         });
     });
     let now = time.elapsed_secs();
@@ -171,6 +179,23 @@ fn toolbar(
                 ui.colored_label(egui::Color32::WHITE, &notice.text);
             });
         });
+    }
+    Ok(())
+}
+
+fn gallery_screen(
+    mut contexts: EguiContexts,
+    mut gallery: ResMut<super::gallery::Gallery>,
+    dir: Res<DataDir>,
+    doc: Res<Doc>,
+    mut edits: MessageWriter<super::doc::Edit>,
+) -> Result {
+    if !gallery.open {
+        return Ok(());
+    }
+    let ctx = contexts.ctx_mut()?.clone();
+    for e in super::gallery::show(&ctx, &mut gallery, &dir, &doc) {
+        edits.write(e);
     }
     Ok(())
 }
