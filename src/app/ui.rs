@@ -85,8 +85,18 @@ fn toolbar(
     mut actions: MessageWriter<Action>,
     mut png: MessageWriter<PngRequest>,
     mut gallery: ResMut<super::gallery::Gallery>,
+    mut styled: Local<bool>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?.clone();
+    if !*styled {
+        // Finger-sized buttons.
+        ctx.global_style_mut(|s| {
+            s.spacing.button_padding = egui::vec2(9.0, 6.0);
+            s.spacing.interact_size.y = 32.0;
+            s.spacing.item_spacing = egui::vec2(6.0, 6.0);
+        });
+        *styled = true;
+    }
     let mut root = egui::Ui::new(
         ctx.clone(),
         "canvas frame".into(),
