@@ -118,19 +118,14 @@ impl Model {
         (0..self.planes.len()).filter(|&p| !self.planes[p].hole)
     }
 
-    /// The latest feature involved with a plane: its own, or the owner of one of its edges (a
-    /// later feature drawn over an earlier one is what changed it).
+    /// The latest feature that touches a plane's area: a later feature drawn over or beside an
+    /// earlier one is what changed it (only used to word a refusal).
     fn blame_plane(&self, p: usize) -> Option<usize> {
-        let face = &self.graph.faces[p];
-        std::iter::once(face.outer)
-            .chain(face.holes.iter().copied())
-            .flat_map(|h| self.graph.ring(h))
-            .filter_map(|h| self.graph.edges[h / 2].tag.owner)
-            .chain(self.planes[p].feature)
-            .max()
+        let r = plane_bbox(self, p).inflate(EPS, EPS);
+        self.sketch.features.iter().rev().find(|f| f.bbox.overlaps(r)).map(|f| f.index)
     }
 
-    /// The latest feature involved with an edge: its owner or that of a plane beside it.
+    /// The latest feature involved with an edge: one touching a plane beside it, or its owner.
     fn blame_edge(&self, e: usize) -> Option<usize> {
         let (a, b) = (self.graph.halves[2 * e].face, self.graph.halves[2 * e + 1].face);
         [a, b].into_iter().flatten().filter_map(|p| self.blame_plane(p)).chain(self.graph.edges[e].tag.owner).max()
@@ -631,6 +626,16 @@ mod tests {
         let m = Model::solve(&d).expect("dragged top fold");
         let ys: Vec<f64> = m.features()[0].folds.iter().map(|&f| m.sketch.folds[f].line.p0.y).collect();
         assert_eq!(ys, vec![80.0, 115.0, 140.0], "middle follows: 80 + (140 - 105)");
+        // A dragged polygon: folds where the user put them, middle by the rule.
+        let mut p = Design::new(148.0, 210.0);
+        p.features.push(FeatureSpec::Polygon { points: vec![[44., 130.], [104., 130.], [104., 85.], [74., 60.], [44., 85.]] });
+        p.set_options(0, crate::design::FeatureOptions { top_fold: Some(70.0), bottom_fold: Some(125.0), ..Default::default() });
+        let m = Model::solve(&p).expect("dragged house folds");
+        let ys: Vec<f64> = m.features()[0].folds.iter().map(|&f| m.sketch.folds[f].line.p0.y).collect();
+        assert_eq!(ys, vec![70.0, 90.0, 125.0], "70 + (125 - 105) = 90");
+        p.set_options(0, crate::design::FeatureOptions { top_fold: Some(50.0), ..Default::default() });
+        let e = Model::solve(&p).unwrap_err();
+        assert!(e.reason.contains("top fold"), "a fold dragged off the shape is refused by name: {e}");
         d.features.push(FeatureSpec::Box { from: [50., 100.], to: [90., 125.] });
         let e = Model::solve(&d).unwrap_err();
         assert_eq!(e.feature, 0, "{e}");

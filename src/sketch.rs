@@ -637,10 +637,7 @@ impl Sketch {
         };
         let d = &self.folds[driving];
         let yd = d.line.p0.y;
-        if options.top_fold.is_some() || options.bottom_fold.is_some() {
-            return Err("dragging the folds of polygons and freeform shapes is not supported yet".into());
-        }
-        let t = shape::truncate(&shape, yd, MIN_EDGE, MIN_EDGE)?;
+        let t = shape::truncate_at(&shape, yd, options.top_fold, options.bottom_fold, MIN_EDGE, MIN_EDGE)?;
         let (t0, t1) = (d.t_of_x(t.driving.0), d.t_of_x(t.driving.1));
         let (t0, t1) = (t0.min(t1), t0.max(t1));
         if d.visible_within(t0, t1).is_empty() {

@@ -110,6 +110,11 @@ fn designs() -> Vec<(&'static str, Design)> {
             boxes(a5, &[([20., 50.], [128., 150.]), ([35., 70.], [113., 110.]), ([50., 80.], [98., 96.])]),
         ),
         ("holes", boxes(a5, &[([10., 10.], [30., 30.]), ([44., 80.], [104., 130.]), ([60., 85.], [80., 95.]), ([60., 140.], [80., 160.])])),
+        ("house", design_json(r#"[{"kind":"polygon","points":[[44,130],[104,130],[104,85],[74,60],[44,85]]}]"#)),
+        (
+            "house_dragged",
+            design_json(r#"[{"kind":"polygon","points":[[44,130],[104,130],[104,85],[74,60],[44,85]],"top_fold":70,"bottom_fold":125}]"#),
+        ),
         ("polygon", design_json(r#"[{"kind":"polygon","points":[[44,130],[104,130],[104,90],[74,70],[44,90]]}]"#)),
         ("diamond", design_json(r#"[{"kind":"polygon","points":[[74,60],[104,105],[74,150],[44,105]]}]"#)),
         ("freeform", design_json(&format!(r#"[{{"kind":"freeform","points":{}}}]"#, circle(74.0, 105.0, 22.0, 28.0, 48)))),
