@@ -267,13 +267,12 @@ pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
     }
     // Crossings: (loop parameter a, loop parameter b, point).
     let mut hits: Vec<(f64, f64, Point)> = vec![];
-    for i in 0..m {
-        for j in (i + 1)..m {
+    // Only pairs whose boxes overlap (an output-sensitive sweep, not all m² pairs).
+    let boxes: Vec<kurbo::Rect> =
+        atoms.iter().map(|a| ParamCurveExtrema::bounding_box(&a.sub).inflate(1e-6, 1e-6)).collect();
+    for (i, j) in crate::pairs::overlapping(&boxes) {
+        {
             let (a, b) = (&atoms[i].sub, &atoms[j].sub);
-            let (ba, bb) = (ParamCurveExtrema::bounding_box(a).inflate(1e-6, 1e-6), ParamCurveExtrema::bounding_box(b).inflate(1e-6, 1e-6));
-            if ba.x1 < bb.x0 || bb.x1 < ba.x0 || ba.y1 < bb.y0 || bb.y1 < ba.y0 {
-                continue;
-            }
             let mut shared: Vec<Point> = vec![];
             if j == i + 1 {
                 shared.push(a.end());
