@@ -58,6 +58,22 @@ pub fn msaa() -> Msaa {
     }
 }
 
+/// On a software renderer (llvmpipe) multisampling costs about half the frame: turn it off
+/// unless `FOLDLINGS_MSAA` asks for it.
+fn software_msaa(info: Option<Res<bevy::render::renderer::RenderAdapterInfo>>, mut cams: Query<&mut Msaa, With<Camera>>, mut done: Local<bool>) {
+    if *done {
+        return;
+    }
+    *done = true;
+    let cpu = info.is_some_and(|i| format!("{:?}", i.0.device_type) == "Cpu");
+    if cpu && std::env::var_os("FOLDLINGS_MSAA").is_none() {
+        info!("software renderer: multisampling off (FOLDLINGS_MSAA=4 turns it on)");
+        for mut m in &mut cams {
+            *m = Msaa::Off;
+        }
+    }
+}
+
 /// How the app starts.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
@@ -116,6 +132,7 @@ pub fn run(options: Options) -> Result<(), String> {
     }
     app.add_plugins(logic_plugin);
     app.add_plugins((sketch::plugin, preview::plugin));
+    app.add_systems(Update, software_msaa.run_if(not(resource_exists::<render::RenderJob>)).in_set(AppSet::Visuals));
     if let Some(job) = options.render {
         app.insert_resource(job);
         app.add_plugins(render::plugin);

@@ -72,6 +72,9 @@ fn setup(mut commands: Commands) {
     commands.spawn((
         Camera2d,
         super::msaa(),
+        // Flat 2D colours as given, and no extra full-window pass.
+        bevy::core_pipeline::tonemapping::Tonemapping::None,
+        bevy::core_pipeline::tonemapping::DebandDither::Disabled,
         Camera { order: 0, clear_color: ClearColorConfig::Custom(BACKGROUND), ..default() },
         RenderLayers::layer(SKETCH_LAYER),
         SketchCamera,
