@@ -399,3 +399,52 @@ fn gallery_new_open_rename_duplicate_delete_and_autosave_to_the_gallery_file() {
     let broken = gallery::list(dir.path()).into_iter().find(|e| e.name == "broken").expect("listed");
     assert!(broken.design.is_err(), "a broken file is shown as broken, not a crash");
 }
+
+fn click_mm(app: &mut App, p: [f64; 2]) {
+    let s = screen(app, p);
+    cursor(app, s);
+    button(app, ButtonState::Pressed);
+    app.update();
+    button(app, ButtonState::Released);
+    app.update();
+}
+
+#[test]
+fn polygon_taps_and_vfold_cut_then_point_become_features() {
+    let (mut app, _dir) = app_with(empty());
+    tap_key(&mut app, KeyCode::KeyP);
+    for p in [[30.0, 80.0], [60.0, 80.0], [60.0, 130.0], [30.0, 130.0]] {
+        click_mm(&mut app, p);
+    }
+    assert!(doc(&app).design.features.is_empty(), "not closed yet");
+    match &*app.world().resource::<Tool>() {
+        Tool::Polygon(t) => assert_eq!(t.points.len(), 4, "four vertices placed"),
+        t => panic!("polygon tool expected, got {t:?}"),
+    }
+    click_mm(&mut app, [30.5, 80.5]);
+    let f = &doc(&app).design.features;
+    assert!(matches!(f.as_slice(), [FeatureSpec::Polygon { points }] if points.len() == 4), "closed by tapping the first point: {f:?}");
+    tap_key(&mut app, KeyCode::KeyV);
+    drag_mm(&mut app, [90.0, 70.0], [90.0, 140.0]);
+    assert_eq!(doc(&app).design.features.len(), 1, "the cut alone adds nothing");
+    click_mm(&mut app, [120.0, 105.0]);
+    let f = &doc(&app).design.features;
+    assert!(matches!(f.last(), Some(FeatureSpec::Vfold { .. })), "cut then point: a V-fold, or refused with a reason: {f:?} {:?}", app.world().resource::<LastRefusal>().0);
+    assert_eq!(count::<FeatureNode>(&mut app), 2);
+}
+
+#[test]
+fn dragging_a_selected_leaf_box_by_its_top_fold_moves_that_fold_in_one_undo_step() {
+    let (mut app, _dir) = app_with(empty());
+    drag_mm(&mut app, [44.0, 80.0], [104.0, 130.0]);
+    tap_key(&mut app, KeyCode::KeyS);
+    click_mm(&mut app, [70.0, 110.0]);
+    assert_eq!(app.world().resource::<Selection>().0, Some(0));
+    let undo = doc(&app).undo.len();
+    drag_mm(&mut app, [70.0, 80.5], [70.0, 70.0]);
+    let f = &doc(&app).design.features;
+    let Some(FeatureSpec::Box { from, to }) = f.first() else { panic!("{f:?}") };
+    assert!((from[1] - 69.5).abs() < 0.6, "the top fold moved up about 10 mm: {from:?}");
+    assert!((to[1] - 130.0).abs() < 0.01, "the bottom stayed: {to:?}");
+    assert_eq!(doc(&app).undo.len(), undo + 1, "one step for the drag");
+}

@@ -432,13 +432,23 @@ pub fn tool_system(
             }
             Some(Effect::SelectAt(p)) => selection.0 = feature_at(&doc, p, input.tap_mm),
             Some(Effect::DragFold { at, dy }) => {
-                // Dragging a leaf box's folds: move the whole box vertically.
+                // Dragging a leaf box: grabbed at its top or bottom fold, that fold moves;
+                // grabbed elsewhere, the whole box (all its folds) moves.
                 let target = selection.0.filter(|&i| feature_at(&doc, at, input.tap_mm) == Some(i));
                 if let Some(i) = target
                     && doc.with_descendants(i).len() == 1
                     && let Some(FeatureSpec::Box { from, to }) = doc.design.features.get(i)
                 {
-                    let spec = FeatureSpec::Box { from: [from[0], from[1] + dy], to: [to[0], to[1] + dy] };
+                    let (mut from, mut to) = (*from, *to);
+                    if (at[1] - from[1]).abs() <= input.tap_mm {
+                        from[1] += dy;
+                    } else if (at[1] - to[1]).abs() <= input.tap_mm {
+                        to[1] += dy;
+                    } else {
+                        from[1] += dy;
+                        to[1] += dy;
+                    }
+                    let spec = FeatureSpec::Box { from: [from[0], from[1].min(to[1])], to: [to[0], from[1].max(to[1])] };
                     edits.write(Edit::Replace { index: i, spec });
                 }
             }
