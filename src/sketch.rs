@@ -512,6 +512,12 @@ impl Sketch {
     fn occlude_under(&mut self, outline: &BezPath, r: Rect) {
         let q = r.inflate(EPS, EPS);
         for f in self.index.folds.query(q) {
+            // Most folds near the outline have nothing visible under it (nested features hide
+            // their parents' folds): a binary search says so before any geometry.
+            let (a, b) = self.folds[f].t_range(q);
+            if self.folds[f].visible_within(a, b).is_empty() {
+                continue;
+            }
             for (t0, t1) in inside_intervals(&PathSeg::Line(self.folds[f].line), outline) {
                 self.occlude(f, t0, t1);
             }
