@@ -135,6 +135,7 @@ fn designs() -> Vec<(&'static str, Design)> {
         ("overlap_joined", boxes(a5, &[([30., 80.], [70., 125.]), ([60., 80.], [100., 125.])])),
         ("overlap_hole", design_json(r#"[{"kind":"box","from":[30,70],"to":[110,140]},{"kind":"polygon","points":[[100,75],[120,75],[120,95],[100,95]]}]"#)),
         ("city", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/city.json")).expect("example loads")),
+        ("garden", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/garden.json")).expect("example loads")),
     ]
 }
 
