@@ -109,7 +109,12 @@ pub fn run(options: Options) -> Result<(), String> {
     // First run (nothing autosaved, no file given): start on the gallery, over the example.
     let first_run = options.design.is_none() && !doc::autosave_path(&data_dir).exists();
     let (doc, notice) = doc::Doc::open(options.design.as_deref(), &data_dir)?;
-    let size = options.render.as_ref().map_or(UVec2::new(1280, 800), |r| r.size);
+    // FOLDLINGS_WINDOW_SIZE=WxH sets the window (tests of narrow, phone-like windows).
+    let window = match std::env::var("FOLDLINGS_WINDOW_SIZE") {
+        Ok(s) if !s.is_empty() => render::parse_size(&s).map_err(|e| format!("FOLDLINGS_WINDOW_SIZE: {e}"))?,
+        _ => UVec2::new(1280, 800),
+    };
+    let size = options.render.as_ref().map_or(window, |r| r.size);
     let mut app = App::new();
     app.add_plugins(
         DefaultPlugins

@@ -81,7 +81,7 @@ fn toolbar(
     doc: Res<Doc>,
     mirror: Res<Mirror>,
     selection: Res<Selection>,
-    layout: Res<Layout>,
+    mut layout: ResMut<Layout>,
     opening: Res<Opening>,
     notice: Res<Notice>,
     time: Res<Time>,
@@ -105,8 +105,10 @@ fn toolbar(
         "canvas frame".into(),
         egui::UiBuilder::new().layer_id(egui::LayerId::background()).max_rect(ctx.viewport_rect()),
     );
-    egui::Panel::top("toolbar").exact_size(TOOLBAR_PX).show(&mut root, |ui| {
-        ui.horizontal_centered(|ui| {
+    // The toolbar wraps on narrow windows; the canvas starts below whatever height it took.
+    let bar = egui::Panel::top("toolbar").show(&mut root, |ui| {
+        ui.set_min_height(TOOLBAR_PX - 8.0);
+        ui.horizontal_wrapped(|ui| {
             for k in ToolKind::ALL {
                 let big = egui::RichText::new(k.label()).size(15.0);
                 if ui.selectable_label(tool.kind() == k, big).clicked() {
@@ -155,6 +157,10 @@ fn toolbar(
             }
         });
     });
+    let top = bar.response.rect.height().max(TOOLBAR_PX).round();
+    if (layout.top - top).abs() > 0.5 {
+        layout.top = top;
+    }
     let now = time.elapsed_secs();
     egui::Panel::bottom("status").exact_size(STATUS_PX).show(&mut root, |ui| {
         ui.horizontal_centered(|ui| {
