@@ -16,18 +16,25 @@ fn main() {
                 continue;
             }
             let d = make(n);
-            let t = Instant::now();
-            let s = foldlings::sketch::Sketch::from_design(&d).expect("sketch");
-            let sketch = ms(t);
-            let t = Instant::now();
-            let m = foldlings::Model::from_sketch(s).expect("folds");
-            let model = ms(t);
-            let t = Instant::now();
-            let svg = foldlings::export::svg(&m, None);
-            let svg_ms = ms(t);
-            let t = Instant::now();
-            let fold = foldlings::export::fold(&m, 90.0, None).to_string();
-            let fold_ms = ms(t);
+            // The best of five runs of each step (the least disturbed by other work).
+            let (mut sketch, mut model, mut svg_ms, mut fold_ms) = (f64::MAX, f64::MAX, f64::MAX, f64::MAX);
+            let (mut m, mut svg, mut fold) = (None, String::new(), String::new());
+            for _ in 0..5 {
+                let t = Instant::now();
+                let s = foldlings::sketch::Sketch::from_design(&d).expect("sketch");
+                sketch = sketch.min(ms(t));
+                let t = Instant::now();
+                let solved = foldlings::Model::from_sketch(s).expect("folds");
+                model = model.min(ms(t));
+                let t = Instant::now();
+                svg = foldlings::export::svg(&solved, None);
+                svg_ms = svg_ms.min(ms(t));
+                let t = Instant::now();
+                fold = foldlings::export::fold(&solved, 90.0, None).to_string();
+                fold_ms = fold_ms.min(ms(t));
+                m = Some(solved);
+            }
+            let m = m.expect("ran");
             println!(
                 "{name:>12} {n:>5}: sketch {sketch:>8.3} ms, model {model:>8.3} ms, svg {svg_ms:>7.3} ms, fold {fold_ms:>8.3} ms ({} planes, {} candidate pairs, {} + {} bytes)",
                 m.planes.len(), pairs(&m), svg.len(), fold.len()
