@@ -38,6 +38,15 @@ colours=$(convert "$OUT/smoke.png" -format %k info:)
 [ "$colours" -gt 50 ] || fail "screenshot looks blank ($colours colours)"
 echo "smoke: box autosaved in $DATA/autosave.json; screenshot $OUT/smoke.png ($colours colours)"
 
+# `foldlings render` draws one frame with the real renderer and saves it.
+xvfb-run -a -s "-screen 0 1280x800x24" "$BIN" render "$HERE/assets/examples/city.json" --png "$OUT/render.png" --angle 70 --size 900x500 > "$OUT/render.log" 2>&1 \
+  || fail "render failed: $(tail -3 "$OUT/render.log")"
+size=$(convert "$OUT/render.png" -format %wx%h info:)
+[ "$size" = 900x500 ] || fail "render is $size, not 900x500"
+colours=$(convert "$OUT/render.png" -format %k info:)
+[ "$colours" -gt 50 ] || fail "render looks blank ($colours colours)"
+echo "smoke: render wrote $OUT/render.png ($size, $colours colours)"
+
 # Frame time with a 20-feature design animating (Space every 0.7 s for ~20 s).
 xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
   "$0" "$2/assets/examples/towers.json" > "$1/towers.log" 2>&1 &
