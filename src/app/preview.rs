@@ -26,6 +26,38 @@ pub struct PreviewCamera;
 struct PlaneMaterials {
     vertical: Handle<StandardMaterial>,
     horizontal: Handle<StandardMaterial>,
+    edge: Handle<StandardMaterial>,
+}
+
+/// The outline of a plane in 3D (child of the plane entity).
+#[derive(Component)]
+pub struct PlaneOutline;
+
+/// Outline lines sit this far off the paper on both sides (mm), so they are not hidden in it.
+const OUTLINE_LIFT: f32 = 0.25;
+
+/// Line segments around a plane, just off both faces, in its flat frame.
+pub fn outline_mesh(m: &Model, plane: usize) -> Option<Mesh> {
+    let hh = m.sketch.card.height as f32 / 2.0;
+    let mut pos: Vec<[f32; 3]> = vec![];
+    for r in m.graph.face_rings(plane, geom::FLATTEN_TOL) {
+        for i in 0..r.len() {
+            let (a, b) = (r[i], r[(i + 1) % r.len()]);
+            for y in [OUTLINE_LIFT, -OUTLINE_LIFT] {
+                pos.push([a.x as f32, y, a.y as f32 - hh]);
+                pos.push([b.x as f32, y, b.y as f32 - hh]);
+            }
+        }
+    }
+    if pos.is_empty() {
+        return None;
+    }
+    let normals = vec![[0.0, 1.0, 0.0]; pos.len()];
+    Some(
+        Mesh::new(PrimitiveTopology::LineList, RenderAssetUsages::default())
+            .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, pos)
+            .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals),
+    )
 }
 
 pub fn plugin(app: &mut App) {
@@ -48,7 +80,8 @@ fn paper(materials: &mut Assets<StandardMaterial>, c: Color) -> Handle<StandardM
 fn setup(mut commands: Commands, mut materials: ResMut<Assets<StandardMaterial>>, doc: Res<Doc>, mut orbit: ResMut<Orbit>) {
     let c = doc.design.card;
     orbit.distance = 1.9 * c.width.max(c.height) as f32;
-    commands.insert_resource(PlaneMaterials { vertical: paper(&mut materials, VERTICAL), horizontal: paper(&mut materials, HORIZONTAL) });
+    let edge = materials.add(StandardMaterial { base_color: Color::srgb(0.25, 0.27, 0.32), unlit: true, ..default() });
+    commands.insert_resource(PlaneMaterials { vertical: paper(&mut materials, VERTICAL), horizontal: paper(&mut materials, HORIZONTAL), edge });
     commands.spawn((
         Camera3d::default(),
         super::msaa(),
@@ -135,6 +168,9 @@ fn plane_meshes(
             Orientation::Horizontal => mats.horizontal.clone(),
         };
         commands.entity(e).insert((Mesh3d(meshes.add(mesh)), MeshMaterial3d(mat)));
+        if let Some(lines) = outline_mesh(&doc.model, plane.index) {
+            commands.spawn((Mesh3d(meshes.add(lines)), MeshMaterial3d(mats.edge.clone()), Transform::IDENTITY, PlaneOutline, ChildOf(e)));
+        }
     }
 }
 
