@@ -448,3 +448,32 @@ fn dragging_a_selected_leaf_box_by_its_top_fold_moves_that_fold_in_one_undo_step
     assert!((to[1] - 130.0).abs() < 0.01, "the bottom stayed: {to:?}");
     assert_eq!(doc(&app).undo.len(), undo + 1, "one step for the drag");
 }
+
+#[test]
+fn wheel_over_the_sketch_zooms_about_the_cursor_and_wheel_over_the_preview_turns_the_card() {
+    use bevy::input::mouse::{MouseScrollUnit, MouseWheel};
+    let (mut app, _dir) = app_with(empty());
+    let wheel = |app: &mut App, y: f32| {
+        let m = MouseWheel { unit: MouseScrollUnit::Line, x: 0.0, y, window: W, phase: TouchPhase::Moved };
+        app.world_mut().write_message(WindowEvent::MouseWheel(m));
+        app.update();
+    };
+    let p = screen(&app, [40.0, 60.0]);
+    cursor(&mut app, p);
+    for _ in 0..5 {
+        wheel(&mut app, 1.0);
+    }
+    let layout = *app.world().resource::<Layout>();
+    assert!(layout.zoom > 1.9, "zoomed in: {}", layout.zoom);
+    let back = SketchView::of(&layout, doc(&app)).unwrap().to_sheet(p);
+    assert!((back[0] - 40.0).abs() < 0.05 && (back[1] - 60.0).abs() < 0.05, "the point under the cursor stays: {back:?}");
+    drag_mm(&mut app, [44.0, 80.0], [104.0, 130.0]);
+    let f = &doc(&app).design.features;
+    assert!(matches!(f.as_slice(), [FeatureSpec::Box { from, to }] if (from[0] - 44.0).abs() < 0.2 && (to[1] - 130.0).abs() < 0.2), "drawn in sheet mm while zoomed: {f:?}");
+    tap_key(&mut app, KeyCode::Home);
+    assert_eq!(app.world().resource::<Layout>().zoom, 1.0, "Home fits the card again");
+    // Over the preview (right half) the wheel closes the card by 5° a line.
+    cursor(&mut app, Vec2::new(1000.0, 400.0));
+    wheel(&mut app, -2.0);
+    assert_eq!(app.world().resource::<Opening>().target, 80.0);
+}

@@ -170,6 +170,8 @@ pub enum Action {
     SetAngle(f32),
     ToggleMirror,
     TogglePreview,
+    /// Fit the card in the sketch view again (zoom 1, no pan).
+    FitSketch,
     ExportSvg,
     ExportFold,
 }

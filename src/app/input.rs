@@ -77,13 +77,21 @@ pub struct Layout {
     pub top: f32,
     pub bottom: f32,
     pub views: Views,
+    /// Sketch zoom (1: the card fits the view) and pan (sheet mm of the view centre from the
+    /// card centre).
+    pub zoom: f32,
+    pub pan: Vec2,
 }
 
 impl Default for Layout {
     fn default() -> Self {
-        Layout { window: Vec2::new(1280.0, 800.0), top: TOOLBAR_PX, bottom: STATUS_PX, views: Views::Both }
+        Layout { window: Vec2::new(1280.0, 800.0), top: TOOLBAR_PX, bottom: STATUS_PX, views: Views::Both, zoom: 1.0, pan: Vec2::ZERO }
     }
 }
+
+/// Sketch zoom limits.
+pub const MIN_ZOOM: f32 = 0.5;
+pub const MAX_ZOOM: f32 = 20.0;
 
 impl Layout {
     pub fn canvas(&self) -> Rect {
@@ -121,6 +129,8 @@ pub struct SketchView {
     pub rect: Rect,
     pub mm_per_px: f32,
     pub card: Vec2,
+    /// Sheet mm of the view centre, from the card centre.
+    pub pan: Vec2,
 }
 
 /// Empty space around the card in the sketch (px).
@@ -130,20 +140,25 @@ impl SketchView {
     pub fn new(rect: Rect, card: Vec2) -> SketchView {
         let w = (rect.width() - 2.0 * SKETCH_MARGIN_PX).max(10.0);
         let h = (rect.height() - 2.0 * SKETCH_MARGIN_PX).max(10.0);
-        SketchView { rect, mm_per_px: (card.x / w).max(card.y / h), card }
+        SketchView { rect, mm_per_px: (card.x / w).max(card.y / h), card, pan: Vec2::ZERO }
     }
     pub fn of(layout: &Layout, doc: &Doc) -> Option<SketchView> {
         let c = doc.design.card;
-        layout.sketch().map(|r| SketchView::new(r, Vec2::new(c.width as f32, c.height as f32)))
+        layout.sketch().map(|r| {
+            let mut v = SketchView::new(r, Vec2::new(c.width as f32, c.height as f32));
+            v.mm_per_px /= layout.zoom.clamp(MIN_ZOOM, MAX_ZOOM);
+            v.pan = layout.pan;
+            v
+        })
     }
     /// Sheet point under a window point, rounded to 0.01 mm (clean numbers in design files).
     pub fn to_sheet(&self, px: Vec2) -> [f64; 2] {
-        let p = (px - self.rect.center()) * self.mm_per_px + self.card / 2.0;
+        let p = (px - self.rect.center()) * self.mm_per_px + self.card / 2.0 + self.pan;
         let r = |v: f32| (f64::from(v) * 100.0).round() / 100.0;
         [r(p.x), r(p.y)]
     }
     pub fn to_screen(&self, mm: [f64; 2]) -> Vec2 {
-        (Vec2::new(mm[0] as f32, mm[1] as f32) - self.card / 2.0) / self.mm_per_px + self.rect.center()
+        (Vec2::new(mm[0] as f32, mm[1] as f32) - self.card / 2.0 - self.pan) / self.mm_per_px + self.rect.center()
     }
 }
 
@@ -297,6 +312,9 @@ fn key_input(keys: Res<ButtonInput<KeyCode>>, ui: Res<UiCapture>, mut out: Messa
         if keys.just_pressed(KeyCode::KeyM) {
             out.write(Action::ToggleMirror);
         }
+        if keys.any_just_pressed([KeyCode::Home, KeyCode::Digit0]) {
+            out.write(Action::FitSketch);
+        }
     }
     if keys.just_pressed(KeyCode::Space) {
         out.write(Action::ToggleOpen);
@@ -394,8 +412,29 @@ fn route_pointers(
     }
 }
 
-fn wheel(mut wheel: MessageReader<WheelMsg>, layout: Res<Layout>, mut opening: ResMut<Opening>, mut orbit: ResMut<Orbit>) {
+/// Zoom the sketch by `factor` keeping the sheet point under `px` where it is.
+pub fn zoom_sketch(layout: &mut Layout, doc: &Doc, px: Vec2, factor: f32) {
+    let Some(before) = SketchView::of(layout, doc) else { return };
+    let keep = before.to_sheet(px);
+    layout.zoom = (layout.zoom * factor).clamp(MIN_ZOOM, MAX_ZOOM);
+    if (layout.zoom - 1.0).abs() < 0.02 {
+        // Back at the fit: centre the card again.
+        layout.zoom = 1.0;
+        layout.pan = Vec2::ZERO;
+        return;
+    }
+    let Some(after) = SketchView::of(layout, doc) else { return };
+    let k = Vec2::new(keep[0] as f32, keep[1] as f32);
+    layout.pan = k - (px - after.rect.center()) * after.mm_per_px - after.card / 2.0;
+}
+
+fn wheel(mut wheel: MessageReader<WheelMsg>, mut layout: ResMut<Layout>, doc: Res<Doc>, mut opening: ResMut<Opening>, mut orbit: ResMut<Orbit>) {
     for w in wheel.read() {
+        if layout.sketch().is_some_and(|r| r.contains(w.pos)) {
+            // The wheel over the sketch zooms it about the cursor.
+            zoom_sketch(&mut layout, &doc, w.pos, 1.15f32.powf(w.lines));
+            continue;
+        }
         if !layout.preview().is_some_and(|r| r.contains(w.pos)) {
             continue;
         }

@@ -106,13 +106,13 @@ fn sketch_camera(
     layout: Res<Layout>,
     doc: Res<Doc>,
     windows: Query<&Window, With<bevy::window::PrimaryWindow>>,
-    mut cam: Single<(&mut Camera, &mut Projection), With<SketchCamera>>,
+    mut cam: Single<(&mut Camera, &mut Projection, &mut Transform), With<SketchCamera>>,
 ) {
     if !layout.is_changed() && !doc.is_changed() {
         return;
     }
     let Ok(w) = windows.single() else { return };
-    let (camera, projection) = &mut *cam;
+    let (camera, projection, tf) = &mut *cam;
     let Some(view) = SketchView::of(&layout, &doc) else {
         camera.is_active = false;
         return;
@@ -122,6 +122,7 @@ fn sketch_camera(
     if let Projection::Orthographic(o) = &mut **projection {
         o.scale = view.mm_per_px;
     }
+    tf.translation = Vec3::new(view.pan.x, -view.pan.y, tf.translation.z);
 }
 
 fn poly(points: impl IntoIterator<Item = Vec2>, closed: bool) -> shapes::Polygon {

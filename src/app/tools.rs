@@ -394,6 +394,10 @@ fn actions(
                 }
             }
             Action::ToggleMirror => mirror.0 = !mirror.0,
+            Action::FitSketch => {
+                layout.zoom = 1.0;
+                layout.pan = Vec2::ZERO;
+            }
             Action::TogglePreview => {
                 use super::input::Views;
                 layout.views = if layout.views == Views::Sketch { Views::Both } else { Views::Sketch };

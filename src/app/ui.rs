@@ -128,6 +128,9 @@ fn toolbar(
             if ui.selectable_label(mirror.0, "Mirror").on_hover_text("M").clicked() {
                 actions.write(Action::ToggleMirror);
             }
+            if ui.add_enabled(layout.zoom != 1.0, egui::Button::new("Fit")).on_hover_text("Home — the wheel over the sketch zooms").clicked() {
+                actions.write(Action::FitSketch);
+            }
             if ui.selectable_label(layout.views != Views::Sketch, "Preview").clicked() {
                 actions.write(Action::TogglePreview);
             }
