@@ -61,7 +61,7 @@ fn feature() -> impl Strategy<Value = FeatureSpec> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
     #[test]
     fn random_boxes_never_panic_and_accepted_designs_fold(list in boxes()) {

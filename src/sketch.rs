@@ -562,6 +562,13 @@ impl Sketch {
                 r.x0, r.y0, r.x1, r.y1, sheet.x1, sheet.y1
             ));
         }
+        let margin = (r.x0 - sheet.x0).min(r.y0 - sheet.y0).min(sheet.x1 - r.x1).min(sheet.y1 - r.y1);
+        if margin < MIN_EDGE - EPS {
+            return Err(format!(
+                "the {what} comes {:.2} mm from the sheet's edge; keep at least {MIN_EDGE} mm of paper around it",
+                margin.max(0.0)
+            ));
+        }
         Ok(())
     }
 
@@ -801,6 +808,10 @@ fn inside_intervals(seg: &PathSeg, outline: &BezPath) -> Vec<(f64, f64)> {
 /// up spaced by drawing speed.
 pub const SAMPLE_SPACING: f64 = 0.5;
 
+/// How far the refitted outline of a freeform stroke may stray from its spline (mm): a tenth of
+/// the closest a cutter puts two edges, invisible on paper.
+pub const SIMPLIFY_TOL: f64 = 0.02;
+
 /// A closed polygon through tapped points.
 pub fn polygon_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     let pts: Vec<Point> = points.iter().map(|p| Point::new(p[0], p[1])).collect();
@@ -830,6 +841,11 @@ pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
         return Err(format!("the stroke is too short: {} usable samples, at least 3 are needed", pts.len()));
     }
     let spline = shape::catmull_rom_closed(&pts, 0.5).ok_or("the stroke could not be smoothed")?;
+    // One cubic per sample is far more than the shape needs: refit it with as few cubics as
+    // keep within SIMPLIFY_TOL of the spline (kurbo's simplifier), which makes every later step
+    // (repair, truncation, the planar graph, export) several times cheaper.
+    let simple = kurbo::simplify::simplify_bezpath(spline.elements().iter().copied(), SIMPLIFY_TOL, &Default::default());
+    let spline = if simple.segments().count() >= 3 { simple } else { spline };
     let repaired = shape::largest_simple_loop(&spline).ok_or("the stroke crosses itself beyond repair")?;
     if Shape::area(&repaired).abs() < MIN_EDGE * MIN_EDGE {
         return Err("the stroke encloses no paper".into());
