@@ -94,9 +94,10 @@ fn toolbar(
     if !*styled {
         // Finger-sized buttons.
         ctx.global_style_mut(|s| {
-            s.spacing.button_padding = egui::vec2(9.0, 6.0);
+            s.spacing.button_padding = egui::vec2(8.0, 6.0);
             s.spacing.interact_size.y = 32.0;
-            s.spacing.item_spacing = egui::vec2(6.0, 6.0);
+            s.spacing.item_spacing = egui::vec2(5.0, 6.0);
+            s.spacing.slider_width = 90.0;
         });
         *styled = true;
     }
@@ -136,7 +137,7 @@ fn toolbar(
             }
             ui.separator();
             let mut a = opening.target;
-            if ui.add(egui::Slider::new(&mut a, 0.0..=180.0).suffix("°").text("open")).changed() {
+            if ui.add(egui::Slider::new(&mut a, 0.0..=180.0).suffix("°")).on_hover_text("Opening angle: ↑/↓, the wheel over the preview, two-finger pinch").changed() {
                 actions.write(Action::SetAngle(a));
             }
             let label = if opening.target > 45.0 { "Close" } else { "Open" };
