@@ -41,6 +41,8 @@ pub fn pinch_angle(distance_px: f32) -> f32 {
 pub enum Phase {
     Down,
     Move,
+    /// The mouse moved with no button down.
+    Hover,
     Up,
     Cancel,
 }
@@ -237,9 +239,8 @@ fn window_input(
         match ev {
             WindowEvent::CursorMoved(m) => {
                 state.pos = Some(m.position);
-                if state.down {
-                    out.write(PointerMsg { id: 0, phase: Phase::Move, pos: m.position });
-                }
+                let phase = if state.down { Phase::Move } else { Phase::Hover };
+                out.write(PointerMsg { id: 0, phase, pos: m.position });
             }
             WindowEvent::MouseButtonInput(b) if b.button == MouseButton::Left => {
                 let Some(pos) = state.pos else { continue };
@@ -384,6 +385,13 @@ fn route_pointers(
                 gestures.targets.insert(m.id, (target, m.pos));
                 if let (Target::Sketch, Some(v)) = (target, view) {
                     tools.write(ToolInput { event: ToolEvent::Down(v.to_sheet(m.pos)), tap_mm });
+                }
+            }
+            Phase::Hover => {
+                if let Some(v) = view.filter(|v| v.rect.contains(m.pos))
+                    && gestures.targets.is_empty()
+                {
+                    tools.write(ToolInput { event: ToolEvent::Hover(v.to_sheet(m.pos)), tap_mm });
                 }
             }
             Phase::Move => {

@@ -17,6 +17,8 @@ pub enum ToolEvent {
     Down(P),
     Move(P),
     Up(P),
+    /// The mouse moved over the sketch with no button down.
+    Hover(P),
     /// The gesture was taken over (a second finger: pinch) or Escape.
     Cancel,
 }
@@ -114,13 +116,20 @@ pub struct PolygonTool {
     pub grab: Option<(usize, P)>,
     /// A press on empty paper (becomes a vertex on release).
     pub press: Option<P>,
+    /// Where the mouse hovers: the preview draws the next edge to it.
+    pub hover: Option<P>,
 }
 
 impl PolygonTool {
     pub fn step(mut self, ev: ToolEvent, ctx: &Ctx) -> (Self, Option<Effect>) {
         use ToolEvent::*;
         match ev {
+            Hover(p) => {
+                self.hover = Some(p);
+                (self, None)
+            }
             Down(p) => {
+                self.hover = None;
                 match self.points.iter().position(|&q| dist(q, p) <= ctx.tap) {
                     Some(i) => self.grab = Some((i, p)),
                     None => self.press = Some(p),
@@ -294,7 +303,11 @@ impl Tool {
             }
             Tool::Freeform(FreeformTool::Stroke(pts)) => p.cuts.push(pts.clone()),
             Tool::Polygon(t) => {
-                p.cuts.push(t.points.clone());
+                let mut line = t.points.clone();
+                if let (Some(h), false) = (t.hover, t.points.is_empty()) {
+                    line.push(h);
+                }
+                p.cuts.push(line);
                 p.handles = t.points.clone();
             }
             Tool::Vfold(VfoldTool::Cutting(c) | VfoldTool::Point(c)) => p.cuts.push(c.clone()),
@@ -506,6 +519,20 @@ mod tests {
         let (t, e) = t.step(ToolEvent::Up([11., 9.]), &CTX);
         assert_eq!(e, Some(Effect::Commit(FeatureSpec::Polygon { points: vec![[10., 10.], [60., 10.], [40., 40.]] })));
         assert_eq!(t, PolygonTool::default());
+    }
+
+    #[test]
+    fn polygon_preview_runs_to_the_hovering_mouse() {
+        let t = Tool::Polygon(PolygonTool::default());
+        let (t, _) = t.step(ToolEvent::Hover([5., 5.]), &CTX);
+        assert_eq!(t.preview().cuts, vec![Vec::<P>::new()], "no edge before the first vertex");
+        let (t, _) = t.step(ToolEvent::Down([10., 10.]), &CTX);
+        let (t, _) = t.step(ToolEvent::Up([10., 10.]), &CTX);
+        let (t, _) = t.step(ToolEvent::Hover([30., 12.]), &CTX);
+        assert_eq!(t.preview().cuts, vec![vec![[10., 10.], [30., 12.]]]);
+        assert_eq!(t.preview().handles, vec![[10., 10.]], "a control circle at the vertex");
+        let b = Tool::Box(BoxTool::Idle);
+        assert_eq!(b.clone().step(ToolEvent::Hover([1., 1.]), &CTX), (b, None), "hover does not start a box");
     }
 
     #[test]
