@@ -334,7 +334,7 @@ impl Sketch {
             if !f.is_horizontal() {
                 let seg = PathSeg::Line(p);
                 if (0..4).any(|k| !geom::intersections(&seg, &rect_side(r, k)).is_empty()) || r.contains(p.p0) {
-                    return Err("a box can only span a horizontal fold, and this one meets a slanted fold".into());
+                    return Err("it meets a V-fold's slanted fold: a box can only span a horizontal fold (there is no exact 3D solution for boxes on slanted folds here)".into());
                 }
                 continue;
             }
@@ -610,7 +610,9 @@ impl Sketch {
                 continue;
             }
             if !self.folds[i].is_horizontal() {
-                return Err(format!("a {what} can only span a horizontal fold, and this one meets a slanted fold"));
+                return Err(format!(
+                    "it meets a V-fold's slanted fold: a {what} can only span a horizontal fold (there is no exact 3D solution for it on slanted folds here)"
+                ));
             }
             if shape::spans(&shape, self.folds[i].line.p0.y) && !spans.contains(&i) {
                 spans.push(i);

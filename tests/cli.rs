@@ -287,6 +287,8 @@ fn every_kind_is_refused_with_a_reason_when_it_cannot_fold() {
         (r#"[{"kind":"freeform","points":[[10,10],[10.1,10.1]]}]"#, "too short"),
         (r#"[{"kind":"polygon","points":[[40,104.6],[100,104.6],[70,180]]}]"#, "feature 0 (polygon)"),
         (r#"[{"kind":"box","from":[30,60],"to":[118,150]},{"kind":"polygon","points":[[20,100],[60,100],[40,120]]}]"#, "feature 1 (polygon)"),
+        (r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]},{"kind":"box","from":[55,80],"to":[70,95]}]"#, "no exact 3D solution"),
+        (r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]},{"kind":"vfold","cut":[[60,85],[70,90]],"point":[65,92]}]"#, "feature 1 (vfold)"),
     ];
     for (features, want) in cases {
         let p = write(dir.path(), "k.json", &design_json(features).to_json());
