@@ -302,10 +302,6 @@ pub fn start_tangent(seg: &PathSeg) -> Vec2 {
     (seg.end() - seg.start()).normalize()
 }
 
-pub fn reverse(seg: &PathSeg) -> PathSeg {
-    seg.reverse()
-}
-
 /// Replace the end points of a segment, keeping its inner control points.
 pub fn with_ends(seg: PathSeg, p0: Point, p1: Point) -> PathSeg {
     match seg {

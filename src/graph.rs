@@ -288,14 +288,6 @@ impl<T: Clone> Graph<T> {
         g
     }
 
-    pub fn twin(h: usize) -> usize {
-        h ^ 1
-    }
-
-    pub fn edge_of(h: usize) -> usize {
-        h / 2
-    }
-
     /// The segment of half-edge `h`, oriented along it.
     pub fn half_seg(&self, h: usize) -> PathSeg {
         let s = self.edges[h / 2].seg;

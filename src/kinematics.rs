@@ -159,11 +159,6 @@ pub fn plane_frame(pose: &Pose, p: usize) -> (DVec3, DVec3) {
     (r.rot * DVec3::Y, r.trans)
 }
 
-/// The point where a graph edge's midpoint sits in the world, seen from plane `p`.
-pub fn edge_mid_world(m: &Model, pose: &Pose, e: usize, p: usize) -> DVec3 {
-    pose.world(p, m.graph.edges[e].seg.eval(0.5))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

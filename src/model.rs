@@ -4,9 +4,9 @@
 use crate::design::{Design, FeatureSpec};
 use crate::geom::{self, EPS, MIN_EDGE};
 use crate::graph::{self, Graph, Input};
-use crate::kinematics::{self, Pose};
+use crate::kinematics;
 use crate::sketch::{Feature, Refusal, Sketch};
-use kurbo::{Line, ParamCurve, ParamCurveArclen, PathSeg, Point, Rect, Shape};
+use kurbo::{Line, ParamCurveArclen, PathSeg, Point, Rect, Shape};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -535,20 +535,11 @@ pub fn plane_bbox(m: &Model, p: usize) -> Rect {
     r
 }
 
-/// Sample point in the middle of an edge (for labels and hit tests).
-pub fn edge_mid(m: &Model, e: usize) -> Point {
-    m.graph.edges[e].seg.eval(0.5)
-}
-
-/// Pose helper re-exported for callers that only hold a model.
-pub fn pose_at(m: &Model, theta: f64) -> Pose {
-    kinematics::pose(m, theta)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::design::FeatureSpec;
+    use kurbo::ParamCurve;
 
     fn design(boxes: &[([f64; 2], [f64; 2])]) -> Design {
         let mut d = Design::new(148.0, 210.0);
