@@ -298,7 +298,7 @@ pub fn apply_edits(
                 let mut d = doc.design.clone();
                 let Some(slot) = d.features.get_mut(*index) else { continue };
                 *slot = spec.clone();
-                let at = spec_points(spec)[0];
+                let at = spec_points(spec).first().copied().unwrap_or_default();
                 if let Err(r) = doc.propose(d) {
                     refuse(r.to_string(), Some(at), spec_points(spec));
                 }
