@@ -282,6 +282,21 @@ fn joints_fold_the_planes_like_the_core_kinematics() {
         }
         assert_eq!(n, model.planes.len());
     }
+    // The hierarchy is the plane tree: plane → its joint → the parent plane.
+    let model = doc(&app).model.clone();
+    let mut q = app.world_mut().query::<(Entity, &PlaneNode)>();
+    let by_index: std::collections::HashMap<usize, Entity> = q.iter(app.world()).map(|(e, p)| (p.index, e)).collect();
+    for &p in &model.order {
+        let Some(parent) = model.planes[p].parent else { continue };
+        if p == model.base {
+            continue;
+        }
+        let e = by_index[&p];
+        let joint = app.world().get::<ChildOf>(e).expect("a plane has a parent entity").parent();
+        assert!(app.world().get::<Joint>(joint).is_some(), "plane {p} hangs from a joint");
+        let up = app.world().get::<ChildOf>(joint).expect("a joint has a parent").parent();
+        assert_eq!(up, by_index[&parent], "plane {p}'s joint belongs to its parent plane {parent}");
+    }
     // Every non-base paper plane hangs from a joint.
     let joints = count::<Joint>(&mut app);
     assert_eq!(joints, doc(&app).model.paper().count() - 1, "one joint per paper plane except the base");

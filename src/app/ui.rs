@@ -89,6 +89,7 @@ fn toolbar(
     mut png: MessageWriter<PngRequest>,
     mut gallery: ResMut<super::gallery::Gallery>,
     mut styled: Local<bool>,
+    diagnostics: Res<bevy::diagnostic::DiagnosticsStore>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?.clone();
     if !*styled {
@@ -175,6 +176,10 @@ fn toolbar(
                 tool.kind().label(),
                 selection.0.map(|i| format!(" — selected feature {i}")).unwrap_or_default()
             ));
+            if let Some(ft) = diagnostics.get(&bevy::diagnostic::FrameTimeDiagnosticsPlugin::FRAME_TIME).and_then(|d| d.smoothed()) {
+                ui.separator();
+                ui.label(format!("{ft:.0} ms/frame"));
+            }
             if notice.visible(now) && notice.at.is_none() {
                 ui.separator();
                 ui.label(&notice.text);
