@@ -94,9 +94,13 @@ impl Model {
             r
         };
         let sketch = Sketch::from_design(&effective).map_err(map)?;
-        let mut m = Model::from_sketch(sketch).map_err(map)?;
-        m.origin = origin;
-        Ok(m)
+        match Model::from_sketch(sketch) {
+            Ok(mut m) => {
+                m.origin = origin;
+                Ok(m)
+            }
+            Err(r) => Err(map(first_failure(&effective, r))),
+        }
     }
 
     pub fn from_sketch(sketch: Sketch) -> Result<Model, Refusal> {
@@ -311,6 +315,39 @@ impl Model {
 
     pub fn count_holes(&self) -> usize {
         self.planes.iter().filter(|p| p.hole).count()
+    }
+}
+
+/// The checks of the whole card find *that* a design cannot fold, not which feature made it so.
+/// Name the feature whose addition first breaks it, as a user adding features one by one would
+/// have seen: the shortest failing prefix, found by binary search (a few more solves, only on
+/// refusal). Falls back to the whole design's refusal where prefixes do not behave.
+fn first_failure(design: &Design, whole: Refusal) -> Refusal {
+    let prefix = |k: usize| -> Result<(), Refusal> {
+        let mut d = Design { features: design.features[..k].to_vec(), options: vec![], ..design.clone() };
+        for i in 0..k {
+            d.set_options(i, design.options(i));
+        }
+        let sketch = Sketch::from_design(&d)?;
+        Model::from_sketch(sketch).map(|_| ())
+    };
+    let n = design.features.len();
+    // Invariant: prefix `lo` folds, prefix `hi` does not.
+    let (mut lo, mut hi) = (0usize, n);
+    if prefix(0).is_err() {
+        return whole;
+    }
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if prefix(mid).is_ok() { lo = mid } else { hi = mid }
+    }
+    match prefix(hi) {
+        Err(mut r) => {
+            r.feature = hi - 1;
+            r.kind = design.features[hi - 1].kind_name();
+            r
+        }
+        Ok(()) => whole,
     }
 }
 

@@ -915,6 +915,22 @@ pub fn truncate_at(
                 ));
             }
         }
+        // A middle fold a hair off the driving fold (a shape drawn nearly symmetric about it)
+        // would leave an uncuttable sliver: move the bottom fold up, or the top fold down, by
+        // that hair so that the middle fold lands exactly on the driving fold.
+        Err(MidFail::Fold(_)) if !overridden => {
+            let level = [(top_y, 2.0 * fold_y - top_y), (2.0 * fold_y - bottom_y, bottom_y)]
+                .into_iter()
+                .find_map(|(t, b)| {
+                    let t = override_fold(&sec, true, t, fold_y, min_len, clearance).ok()?;
+                    let b = override_fold(&sec, false, b, fold_y, min_len, clearance).ok()?;
+                    rules.middle(t, b).ok().map(|m| (t, b, m))
+                });
+            match level {
+                Some(found) => found,
+                None => return Err(MidFail::Fold((top_y + bottom_y - 2.0 * fold_y).abs()).message(clearance, min_len, false)),
+            }
+        }
         Err(e) => return Err(e.message(clearance, min_len, overridden)),
     };
     let internal = |what: &str| format!("could not cut the shape at its {what}: the outline is not a simple closed shape");
@@ -1569,6 +1585,17 @@ mod tests {
     }
 
     #[test]
+    fn a_nearly_symmetric_shape_gets_its_middle_fold_on_the_driving_fold() {
+        // A diamond 0.3 mm taller below the fold than above: the middle fold would land 0.3 mm
+        // below the driving fold; the bottom fold moves up 0.3 mm instead.
+        let d = poly(&[(30.0, 60.0), (50.0, 100.0), (30.0, 140.3), (10.0, 100.0)]);
+        let t = truncate(&d, 100.0, 4.0, 1.0).expect("nearly symmetric diamond truncates");
+        assert!((t.middle.0 - 100.0).abs() < 1e-9, "middle on the driving fold: {}", t.middle.0);
+        assert!((t.top.0 + t.bottom.0 - 200.0).abs() < 1e-9, "top and bottom even about it: {} {}", t.top.0, t.bottom.0);
+        assert!((t.top.0 - 64.0).abs() < 1e-9, "top stays where the rule put it: {}", t.top.0);
+    }
+
+    #[test]
     fn a_house_middle_fold_clears_its_shoulders() {
         // The case the fabrication check refused ("a fold comes 0.42 mm from a cut"): 1 mm folds
         // and 1 mm clearance. The first choice, top = 60 + 25/60, gives middle 85.42, 0.42 mm
@@ -1967,7 +1994,11 @@ mod tests {
         assert!(e.contains("too narrow"), "{e}");
         // Top 60, bottom 142: middle at 102, 2 mm from the fold, clearance 5.
         let uneven = poly(&[(10., 60.), (50., 60.), (50., 142.), (10., 142.)]);
-        let e = truncate(&uneven, 100., 4., 5.).expect_err("middle too close");
+        // The rule moves the bottom fold up by those 2 mm so the middle lands on the fold...
+        let t = truncate(&uneven, 100., 4., 5.).expect("the bottom fold moves up instead");
+        assert!((t.bottom.0 - 140.0).abs() < 1e-9 && (t.middle.0 - 100.0).abs() < 1e-9, "{:?} {:?}", t.bottom, t.middle);
+        // ...but folds the user dragged there stay, and are refused.
+        let e = truncate_at(&uneven, 100., Some(60.), Some(142.), 4., 5.).expect_err("middle too close");
         assert!(e.contains("middle fold would land 2.00 mm"), "{e}");
         assert!(truncate(&uneven, 100., 4., 1.).is_ok(), "with 1 mm clearance it fits");
         let tall_top = poly(&[(10., 10.), (50., 10.), (50., 101.), (10., 101.)]);
