@@ -848,7 +848,10 @@ pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     // (repair, truncation, the planar graph, export) several times cheaper.
     let simple = kurbo::simplify::simplify_bezpath(spline.elements().iter().copied(), SIMPLIFY_TOL, &Default::default());
     let spline = if simple.segments().count() >= 3 { simple } else { spline };
-    let repaired = shape::largest_simple_loop(&spline).ok_or("the stroke crosses itself beyond repair")?;
+    let repaired = shape::largest_simple_loop(&spline).ok_or_else(|| {
+        // A stroke back and forth along a line has nothing to repair: it encloses nothing.
+        if Shape::area(&spline).abs() < MIN_EDGE * MIN_EDGE { "the stroke encloses no paper" } else { "the stroke crosses itself beyond repair" }
+    })?;
     if Shape::area(&repaired).abs() < MIN_EDGE * MIN_EDGE {
         return Err("the stroke encloses no paper".into());
     }

@@ -285,6 +285,7 @@ fn every_kind_is_refused_with_a_reason_when_it_cannot_fold() {
         (r#"[{"kind":"polygon","points":[[10,10],[20,20],[30,30]]}]"#, "one line"),
         (r#"[{"kind":"polygon","points":[[50,100],[50.5,100],[50.2,110]]}]"#, "shortest cuttable edge"),
         (r#"[{"kind":"freeform","points":[[10,10],[10.1,10.1]]}]"#, "too short"),
+        (r#"[{"kind":"freeform","points":[[10,100],[20,100],[30,100],[40,100],[50,100]]}]"#, "encloses no paper"),
         (r#"[{"kind":"polygon","points":[[40,104.6],[100,104.6],[70,180]]}]"#, "feature 0 (polygon)"),
         (r#"[{"kind":"box","from":[30,60],"to":[118,150]},{"kind":"polygon","points":[[20,100],[60,100],[40,120]]}]"#, "feature 1 (polygon)"),
         (r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]},{"kind":"box","from":[55,80],"to":[70,95]}]"#, "no exact 3D solution"),
