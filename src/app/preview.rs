@@ -188,7 +188,8 @@ fn plane_colours(mats: Res<PlaneMaterials>, mut planes: Query<(&Facing, &mut Mes
 
 fn preview_camera(
     layout: Res<Layout>,
-    orbit: Res<Orbit>,
+    mut orbit: ResMut<Orbit>,
+    mut card_seen: Local<Option<(f64, f64)>>,
     doc: Res<Doc>,
     windows: Query<&Window, With<bevy::window::PrimaryWindow>>,
     mut cam: Single<(&mut Camera, &mut Transform), With<PreviewCamera>>,
@@ -217,10 +218,17 @@ fn preview_camera(
             return;
         }
     }
+    let c = doc.design.card;
+    if *card_seen != Some((c.width, c.height)) {
+        // Another card size (a design opened): frame it again.
+        if card_seen.is_some() {
+            orbit.distance = 1.9 * c.width.max(c.height) as f32;
+        }
+        *card_seen = Some((c.width, c.height));
+    }
     if !orbit.is_changed() && !doc.is_changed() && !layout.is_changed() {
         return;
     }
-    let c = doc.design.card;
     let target = Vec3::new(c.width as f32 / 2.0, c.height as f32 / 8.0, c.height as f32 / 8.0);
     let dir = Vec3::new(orbit.pitch.cos() * orbit.yaw.sin(), orbit.pitch.sin(), orbit.pitch.cos() * orbit.yaw.cos());
     **tf = Transform::from_translation(target + dir * orbit.distance).looking_at(target, Vec3::Y);
