@@ -671,6 +671,16 @@ mod tests {
     }
 
     #[test]
+    fn a_card_level_refusal_names_the_feature_that_broke_the_design() {
+        // Box 1 overlaps box 0 at other heights: the card cannot fold. Box 2, far away, is fine,
+        // and the backdrop touches all three: the refusal must still name box 1.
+        let d = design(&[([20., 80.], [50., 130.]), ([40., 90.], [80., 120.]), ([100., 70.], [130., 140.])]);
+        let e = Model::solve(&d).unwrap_err();
+        assert_eq!(e.feature, 1, "{e}");
+        assert!(e.reason.contains("drawn over feature 0"), "{e}");
+    }
+
+    #[test]
     fn boxes_too_close_are_refused_by_clearance() {
         let e = Model::solve(&design(&[([20., 80.], [50., 130.]), ([50.5, 80.], [80., 130.])])).unwrap_err();
         assert_eq!(e.feature, 1, "the later box is named: {e}");
