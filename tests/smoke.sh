@@ -44,7 +44,7 @@ xvfb-run -a -s "-screen 0 1280x800x24" "$BIN" render "$HERE/assets/examples/city
 size=$(convert "$OUT/render.png" -format %wx%h info:)
 [ "$size" = 900x500 ] || fail "render is $size, not 900x500"
 colours=$(convert "$OUT/render.png" -format %k info:)
-[ "$colours" -gt 50 ] || fail "render looks blank ($colours colours)"
+[ "$colours" -gt 100 ] || fail "render looks blank or lacks the 3D view ($colours colours)"
 echo "smoke: render wrote $OUT/render.png ($size, $colours colours)"
 
 # Frame time with a 20-feature design animating (Space every 0.7 s for ~20 s).

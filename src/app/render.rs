@@ -42,6 +42,8 @@ pub fn parse_views(s: &str) -> Result<Views, String> {
 #[derive(Resource, Default)]
 struct Progress {
     frames: u32,
+    /// Consecutive frames with no pipeline compiling.
+    settled: u32,
     shot: bool,
     /// Blank pictures retaken (the first frames can come before the pipelines are ready).
     retries: u32,
@@ -50,10 +52,27 @@ struct Progress {
 /// Retakes of a blank picture before giving up.
 const RETRIES: u32 = 8;
 
+/// Pipelines still compiling in the render world (shared with the main world).
+#[derive(Resource, Clone, Default)]
+struct Waiting(std::sync::Arc<std::sync::atomic::AtomicUsize>);
+
+fn count_waiting(cache: Res<bevy::render::render_resource::PipelineCache>, waiting: Res<Waiting>) {
+    waiting.0.store(cache.waiting_pipelines().count(), std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Frames with nothing compiling before the picture is taken, and the most frames to wait.
+const SETTLED_FRAMES: u32 = 5;
+const MAX_FRAMES: u32 = 1200;
+
 pub fn plugin(app: &mut App) {
+    let waiting = Waiting::default();
     app.init_resource::<Progress>()
+        .insert_resource(waiting.clone())
         .add_systems(Startup, start)
         .add_systems(Update, step.after(AppSet::Visuals));
+    if let Some(render) = app.get_sub_app_mut(bevy::render::RenderApp) {
+        render.insert_resource(waiting).add_systems(bevy::render::Render, count_waiting.in_set(bevy::render::RenderSystems::Cleanup));
+    }
 }
 
 fn start(job: Res<RenderJob>, mut layout: ResMut<Layout>, mut opening: ResMut<Opening>) {
@@ -63,10 +82,18 @@ fn start(job: Res<RenderJob>, mut layout: ResMut<Layout>, mut opening: ResMut<Op
     opening.set(job.angle, true);
 }
 
-fn step(mut commands: Commands, job: Res<RenderJob>, mut progress: ResMut<Progress>) {
+fn step(mut commands: Commands, job: Res<RenderJob>, mut progress: ResMut<Progress>, waiting: Res<Waiting>) {
     progress.frames += 1;
+    // Shaders compile in the background (slowly on software renderers): wait until none is
+    // compiling for a few frames, so the picture has every pass in it.
+    if waiting.0.load(std::sync::atomic::Ordering::Relaxed) == 0 {
+        progress.settled += 1;
+    } else {
+        progress.settled = 0;
+    }
     let wait = if progress.retries > 0 { 10 } else { job.frames };
-    if progress.frames >= wait && !progress.shot {
+    let ready = progress.settled >= SETTLED_FRAMES || progress.frames >= MAX_FRAMES;
+    if progress.frames >= wait && ready && !progress.shot {
         progress.shot = true;
         let path = job.png.clone();
         commands.spawn(Screenshot::primary_window()).observe(move |shot: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>, mut progress: ResMut<Progress>| {
