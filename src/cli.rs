@@ -5,6 +5,7 @@
 
 use crate::design::{Design, DesignError};
 use crate::export;
+use crate::fabrication;
 use crate::model::Model;
 use crate::sketch::Refusal;
 use clap::{Parser, Subcommand};
@@ -22,6 +23,13 @@ pub enum Command {
     /// Check that a design folds; print a short summary.
     Check {
         file: PathBuf,
+        /// Fabrication profile to check against: hand, laser or plotter (default: the
+        /// design's "profile", else hand). Violations are warnings.
+        #[arg(long, value_name = "NAME")]
+        profile: Option<String>,
+        /// Exit 1 when the profile has violations.
+        #[arg(long)]
+        strict: bool,
     },
     /// Export a design as SVG (for cutters and printers) and/or FOLD (for origami tools).
     Export {
@@ -33,6 +41,13 @@ pub enum Command {
         /// Opening angle of the folded form, degrees (0 closed, 90 standard, 180 flat).
         #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
         angle: f64,
+        /// Kind of SVG: print (printed template, the default), laser (laser cutter) or
+        /// plotter (Cricut, Silhouette).
+        #[arg(long = "svg-flavor", value_name = "FLAVOR", default_value = "print")]
+        svg_flavor: String,
+        /// Add a 50 mm scale bar to a print SVG (it is not a cut or fold line).
+        #[arg(long = "scale-bar")]
+        scale_bar: bool,
     },
 }
 
@@ -114,14 +129,66 @@ pub fn summary(design: &Design, m: &Model) -> String {
     s
 }
 
+fn unknown_profile(name: &str, source: &str) -> Outcome {
+    Outcome::err(2, format!("{source}: unknown profile {name:?}; known profiles: {}\n", fabrication::profile_names()))
+}
+
+/// The profile lines of `check`: a header with the limits, then one line per violation, each
+/// starting `profile NAME:`.
+pub fn profile_report(p: &fabrication::Profile, v: &[fabrication::Violation]) -> String {
+    let mut s = format!(
+        "profile {}: {} (shortest edge {} mm, cut to fold {} mm, cut to cut {} mm, paper {} mm, kerf {} mm): {}\n",
+        p.name,
+        p.about,
+        p.min_edge,
+        p.cut_fold,
+        p.cut_cut,
+        p.thickness,
+        p.kerf,
+        match v.len() {
+            0 => "no violations".to_string(),
+            1 => "1 violation".to_string(),
+            n => format!("{n} violations"),
+        }
+    );
+    for x in v {
+        s.push_str(&x.line(p));
+        s.push('\n');
+    }
+    s
+}
+
 /// Run a command (`None`: the caller starts the app or prints help).
 pub fn run(cmd: &Command) -> Outcome {
     match cmd {
-        Command::Check { file } => match load(file) {
-            Ok((d, m)) => Outcome::ok(summary(&d, &m)),
-            Err(f) => failure(file, f),
-        },
-        Command::Export { file, svg, fold, angle } => {
+        Command::Check { file, profile, strict } => {
+            if let Some(name) = profile
+                && fabrication::profile(name).is_none()
+            {
+                return unknown_profile(name, "--profile");
+            }
+            match load(file) {
+                Ok((d, m)) => {
+                    let name = profile.as_deref().unwrap_or(&d.profile);
+                    let Some(p) = fabrication::profile(name) else {
+                        return unknown_profile(name, &format!("{}: the design's \"profile\"", file.display()));
+                    };
+                    let mut out = summary(&d, &m);
+                    let v = fabrication::violations(&m, p);
+                    out.push_str(&profile_report(p, &v));
+                    Outcome { code: if *strict && !v.is_empty() { 1 } else { 0 }, stdout: out, stderr: String::new() }
+                }
+                Err(f) => failure(file, f),
+            }
+        }
+        Command::Export { file, svg, fold, angle, svg_flavor, scale_bar } => {
+            let Some(flavor) = export::Flavor::parse(svg_flavor) else {
+                let known: Vec<&str> = export::Flavor::ALL.iter().map(|f| f.name()).collect();
+                return Outcome::err(2, format!("export: unknown --svg-flavor {svg_flavor:?}; known flavours: {}\n", known.join(", ")));
+            };
+            if svg.is_none() && (*scale_bar || flavor != export::Flavor::Print) {
+                return Outcome::err(2, "export: --svg-flavor and --scale-bar shape the SVG; give --svg OUT.svg\n".into());
+            }
             if svg.is_none() && fold.is_none() {
                 return Outcome::err(2, "export: nothing to write; give --svg OUT.svg and/or --fold OUT.fold\n".into());
             }
@@ -135,7 +202,10 @@ pub fn run(cmd: &Command) -> Outcome {
             // Everything is generated before anything is written.
             let mut outputs: Vec<(&PathBuf, Vec<u8>)> = vec![];
             if let Some(p) = svg {
-                outputs.push((p, export::svg(&m, d.name.as_deref()).into_bytes()));
+                match export::svg_flavored(&m, d.name.as_deref(), flavor, *scale_bar) {
+                    Ok(s) => outputs.push((p, s.into_bytes())),
+                    Err(e) => return Outcome::err(2, format!("export: {e}\n")),
+                }
             }
             if let Some(p) = fold {
                 let v = export::fold(&m, *angle, d.name.as_deref());

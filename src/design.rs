@@ -20,6 +20,12 @@ pub struct Design {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     pub card: Card,
+    /// How the card will be made: a fabrication profile's name (`hand`, `laser`, `plotter`,
+    /// see `crate::fabrication::PROFILES`), checked by `foldlings check`. Missing means
+    /// `hand`, which is not written; an unknown name loads (a later version may know it) and
+    /// is reported when a check needs it.
+    #[serde(default = "default_profile", skip_serializing_if = "is_default_profile")]
+    pub profile: String,
     #[serde(default)]
     pub features: Vec<FeatureSpec>,
     /// Optional per-feature settings, stored in the file inside each feature's object (see
@@ -27,6 +33,14 @@ pub struct Design {
     /// the defaults.
     #[serde(skip)]
     pub options: Vec<FeatureOptions>,
+}
+
+fn default_profile() -> String {
+    crate::fabrication::DEFAULT_PROFILE.to_string()
+}
+
+fn is_default_profile(p: &str) -> bool {
+    p == crate::fabrication::DEFAULT_PROFILE
 }
 
 /// Optional fields of a feature object in the design file. A file without them loads as before.
@@ -123,7 +137,14 @@ impl std::error::Error for DesignError {}
 impl Design {
     /// An empty master card of the given size.
     pub fn new(width: f64, height: f64) -> Design {
-        Design { foldlings: FORMAT, name: None, card: Card { width, height }, features: vec![], options: vec![] }
+        Design {
+            foldlings: FORMAT,
+            name: None,
+            card: Card { width, height },
+            profile: default_profile(),
+            features: vec![],
+            options: vec![],
+        }
     }
 
     /// Parse and validate a design from JSON text.
@@ -327,6 +348,19 @@ mod tests {
         assert!(!d.to_json().contains("bottom_fold"), "defaults are not written");
         let e = Design::from_json(r#"{"foldlings":1,"card":{"width":1,"height":1},"features":[{"kind":"box","from":[0,0],"to":[1,1],"mirror":3}]}"#).unwrap_err();
         assert!(e.to_string().contains("feature 0"), "{e}");
+    }
+
+    #[test]
+    fn profile_is_optional_defaults_to_hand_and_is_written_only_when_set() {
+        let d = Design::from_json(r#"{"foldlings":1,"card":{"width":148,"height":210}}"#).expect("no profile loads");
+        assert_eq!(d.profile, "hand");
+        assert!(!d.to_json().contains("profile"), "the default is not written: {}", d.to_json());
+        let d = Design::from_json(r#"{"foldlings":1,"card":{"width":148,"height":210},"profile":"laser"}"#).expect("loads");
+        assert_eq!(d.profile, "laser");
+        let back = Design::from_json(&d.to_json()).expect("round trip");
+        assert_eq!(back.profile, "laser", "{}", d.to_json());
+        let e = Design::from_json(r#"{"foldlings":1,"card":{"width":148,"height":210},"profile":3}"#).unwrap_err();
+        assert!(matches!(e, DesignError::Syntax(_)) && e.to_string().contains("string"), "{e}");
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! Exporters: SVG for cutters and printers (real millimetres, cut / mountain / valley groups),
 //! FOLD 1.2 for origami tools (crease pattern plus the folded form at an opening angle).
 
+use crate::fabrication::{self, Line, Profile};
 use crate::folded::{self, Assign};
 use crate::geom::FLATTEN_TOL;
 use crate::model::{EdgeKind, Model};
@@ -81,6 +82,153 @@ pub fn svg(m: &Model, title: Option<&str>) -> String {
     }
     out.push_str("</svg>\n");
     out
+}
+
+/// The kinds of SVG `foldlings export --svg-flavor` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flavor {
+    /// A printed template ([`svg`]): black lines, mountain dotted, valley dot-dash, folds whole.
+    Print,
+    /// A laser cutter: hairline strokes, cuts red, mountain folds blue and valley folds light
+    /// blue, folds as perforations stopped short of the cuts (laser profile).
+    Laser,
+    /// A cutting plotter (Cricut Design Space, Silhouette Studio): layers `cut`,
+    /// `score-mountain` and `score-valley`, folds as perforations stopped short of the cuts
+    /// (plotter profile).
+    Plotter,
+}
+
+impl Flavor {
+    pub const ALL: [Flavor; 3] = [Flavor::Print, Flavor::Laser, Flavor::Plotter];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Flavor::Print => "print",
+            Flavor::Laser => "laser",
+            Flavor::Plotter => "plotter",
+        }
+    }
+
+    /// A flavour by name (case-insensitive).
+    pub fn parse(name: &str) -> Option<Flavor> {
+        Flavor::ALL.into_iter().find(|f| f.name().eq_ignore_ascii_case(name.trim()))
+    }
+
+    /// The fabrication profile whose limits shape the folds (none for print: folds are drawn
+    /// whole, as the crease pattern has them).
+    pub fn profile(self) -> Option<&'static Profile> {
+        match self {
+            Flavor::Print => None,
+            Flavor::Laser => fabrication::profile("laser"),
+            Flavor::Plotter => fabrication::profile("plotter"),
+        }
+    }
+}
+
+/// Laser colours (RGB, the convention of laser-cutting services): cut red, score blue; valleys
+/// a second blue so the operator can give them their own power or send them to the back.
+pub const LASER_CUT: &str = "#FF0000";
+pub const LASER_MOUNTAIN: &str = "#0000FF";
+pub const LASER_VALLEY: &str = "#00A0FF";
+/// A laser's hairline: thin enough that every driver treats it as a vector line (mm).
+pub const LASER_STROKE: f64 = 0.01;
+/// Plotter layer colours (Cricut Design Space and Silhouette Studio sort by layer and colour).
+pub const PLOTTER_CUT: &str = "#000000";
+pub const PLOTTER_MOUNTAIN: &str = "#0000FF";
+pub const PLOTTER_VALLEY: &str = "#00A0FF";
+pub const PLOTTER_STROKE: f64 = 0.1;
+/// The print flavour's optional scale bar: its length and where it starts (mm from the
+/// bottom-left corner of the sheet).
+pub const SCALE_BAR: f64 = 50.0;
+pub const SCALE_BAR_MARGIN: f64 = 5.0;
+
+/// SVG of the flat pattern in a flavour. `Print` without a scale bar is exactly [`svg`]. The
+/// scale bar (print only; a 50 mm line with end ticks in a group `scale`, 5 mm from the
+/// bottom-left corner) is for checking a print's size; it is not a cut, mountain or valley
+/// line, so a checker that wants every line to be one refuses it, and a cutter would cut it.
+/// Errors: a scale bar on another flavour, or on a card too small to hold it.
+pub fn svg_flavored(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: bool) -> Result<String, String> {
+    let (w, h) = (m.sketch.card.width, m.sketch.card.height);
+    match (flavor, scale_bar) {
+        (Flavor::Print, false) => return Ok(svg(m, title)),
+        (Flavor::Print, true) => {
+            if w < SCALE_BAR + 2.0 * SCALE_BAR_MARGIN || h < 4.0 * SCALE_BAR_MARGIN {
+                return Err(format!(
+                    "the card ({} × {} mm) is too small for the {} mm scale bar (it needs {} × {} mm)",
+                    num(w), num(h), num(SCALE_BAR), num(SCALE_BAR + 2.0 * SCALE_BAR_MARGIN), num(4.0 * SCALE_BAR_MARGIN)
+                ));
+            }
+            let mut s = svg(m, title);
+            let (x0, x1, y) = (SCALE_BAR_MARGIN, SCALE_BAR_MARGIN + SCALE_BAR, h - SCALE_BAR_MARGIN);
+            let tick = 1.5;
+            let bar = format!(
+                "  <g id=\"scale\" inkscape:groupmode=\"layer\" inkscape:label=\"scale\" fill=\"none\" stroke=\"#000000\" stroke-width=\"0.25\">\n\
+                 \x20   <path d=\"M{a} {y} L{b} {y} M{a} {t0} L{a} {t1} M{b} {t0} L{b} {t1}\"/>\n\
+                 \x20   <text x=\"{a}\" y=\"{ty}\" font-family=\"sans-serif\" font-size=\"3\" fill=\"#000000\" stroke=\"none\">{len} mm</text>\n\
+                 \x20 </g>\n",
+                a = num(x0), b = num(x1), y = num(y), t0 = num(y - tick), t1 = num(y + tick), ty = num(y - 2.0 * tick), len = num(SCALE_BAR)
+            );
+            let at = s.rfind("</svg>").expect("svg() closes its root");
+            s.insert_str(at, &bar);
+            return Ok(s);
+        }
+        (_, true) => {
+            return Err(format!(
+                "a scale bar is only for --svg-flavor print: a {} would cut it",
+                if flavor == Flavor::Laser { "laser" } else { "plotter" }
+            ));
+        }
+        _ => {}
+    }
+    let p = flavor.profile().expect("cutting flavours have a profile");
+    let (ids, colours, stroke) = match flavor {
+        Flavor::Laser => (["cut", "mountain", "valley"], [LASER_CUT, LASER_MOUNTAIN, LASER_VALLEY], LASER_STROKE),
+        _ => (["cut", "score-mountain", "score-valley"], [PLOTTER_CUT, PLOTTER_MOUNTAIN, PLOTTER_VALLEY], PLOTTER_STROKE),
+    };
+    let mut bodies: [String; 3] = Default::default();
+    for e in 0..m.graph.edges.len() {
+        let Some(line) = fabrication::line_of(m, e) else { continue };
+        let (g, sense) = match line {
+            Line::Cut => {
+                let _ = writeln!(bodies[0], "    <path d=\"{}\"/>", path_d(&m.graph.edges[e].seg));
+                continue;
+            }
+            Line::Mountain => (1, Sense::Mountain),
+            Line::Valley => (2, Sense::Valley),
+        };
+        let seg = fabrication::fold_piece(m, e, p);
+        let len = fabrication::length(&seg);
+        let dash = fabrication::fold_dashes(len, p, sense).unwrap_or_else(|| vec![len, fabrication::min_gap(p)]);
+        let dash: Vec<String> = dash.iter().map(|&v| num(v)).collect();
+        let _ = writeln!(bodies[g], "    <path d=\"{}\" stroke-dasharray=\"{}\"/>", path_d(&seg), dash.join(","));
+    }
+    let mut out = String::new();
+    let _ = writeln!(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
+    let _ = writeln!(
+        out,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" \
+         width=\"{}mm\" height=\"{}mm\" viewBox=\"0 0 {} {}\">",
+        num(w), num(h), num(w), num(h)
+    );
+    let _ = writeln!(out, "  <title>{}</title>", xml_escape(title.unwrap_or("Foldlings pop-up card")));
+    let _ = writeln!(
+        out,
+        "  <desc>Foldlings {} export: folds are perforations for the {} profile (dashes at least {} mm, gaps at least {} mm), \
+         stopped {} mm short of the cuts they meet.</desc>",
+        flavor.name(), p.name, num(p.min_edge), num(fabrication::min_gap(p)), num(p.cut_fold)
+    );
+    for ((id, colour), body) in ids.iter().zip(colours).zip(&bodies) {
+        let _ = writeln!(
+            out,
+            "  <g id=\"{id}\" inkscape:groupmode=\"layer\" inkscape:label=\"{id}\" fill=\"none\" stroke=\"{colour}\" \
+             stroke-width=\"{}\" stroke-linecap=\"butt\">",
+            num(stroke)
+        );
+        out.push_str(body);
+        let _ = writeln!(out, "  </g>");
+    }
+    out.push_str("</svg>\n");
+    Ok(out)
 }
 
 /// FOLD 1.2: the crease pattern as the top-level frame and the folded form at `theta` degrees
@@ -167,6 +315,66 @@ mod tests {
         assert!(s.contains("a &lt;b&gt;"), "title escaped");
         let mountain = s.split("<g id=\"mountain\"").nth(1).unwrap().split("</g>").next().unwrap();
         assert_eq!(mountain.matches("<path").count(), 1, "one mountain fold (the middle)");
+    }
+
+    /// The body of group `id` in an SVG.
+    fn group<'a>(s: &'a str, id: &str) -> &'a str {
+        let open = format!("<g id=\"{id}\"");
+        s.split(open.as_str()).nth(1).unwrap_or_else(|| panic!("no group {id} in {s}")).split("</g>").next().unwrap()
+    }
+
+    #[test]
+    fn print_flavour_is_todays_svg_and_the_scale_bar_is_opt_in() {
+        let m = model();
+        assert_eq!(svg_flavored(&m, Some("t"), Flavor::Print, false).unwrap(), svg(&m, Some("t")), "print is unchanged");
+        let s = svg_flavored(&m, Some("t"), Flavor::Print, true).unwrap();
+        let bar = group(&s, "scale");
+        assert!(bar.contains("M5 205 L55 205"), "50 mm long, 5 mm from the bottom-left corner: {bar}");
+        assert!(bar.contains(">50 mm</text>"), "{bar}");
+        assert_eq!(s.replace(&s[s.find("  <g id=\"scale\"").unwrap()..s.rfind("</svg>").unwrap()], ""), svg(&m, Some("t")), "only the bar is added");
+        let e = svg_flavored(&m, None, Flavor::Laser, true).unwrap_err();
+        assert!(e.contains("only for --svg-flavor print"), "{e}");
+        let small = Model::solve(&Design::new(40.0, 80.0)).unwrap();
+        let e = svg_flavored(&small, None, Flavor::Print, true).unwrap_err();
+        assert!(e.contains("too small"), "{e}");
+    }
+
+    #[test]
+    fn laser_and_plotter_flavours_have_their_layers_colours_and_perforations() {
+        let m = model();
+        for (flavor, ids, colours, width) in [
+            (Flavor::Laser, ["cut", "mountain", "valley"], [LASER_CUT, LASER_MOUNTAIN, LASER_VALLEY], "0.01"),
+            (Flavor::Plotter, ["cut", "score-mountain", "score-valley"], [PLOTTER_CUT, PLOTTER_MOUNTAIN, PLOTTER_VALLEY], "0.1"),
+        ] {
+            let s = svg_flavored(&m, None, flavor, false).unwrap();
+            assert!(s.contains("width=\"148mm\" height=\"210mm\" viewBox=\"0 0 148 210\""), "{flavor:?}: mm units");
+            let p = flavor.profile().unwrap();
+            for (id, colour) in ids.iter().zip(colours) {
+                let head = s.split(&format!("<g id=\"{id}\"")).nth(1).unwrap().split('>').next().unwrap();
+                assert!(head.contains(&format!("stroke=\"{colour}\"")) && head.contains(&format!("stroke-width=\"{width}\"")), "{flavor:?} {id}: {head}");
+                assert!(head.contains(&format!("inkscape:label=\"{id}\"")), "a layer: {head}");
+            }
+            let cut = group(&s, "cut");
+            assert!(!cut.contains("dasharray"), "{flavor:?}: cuts solid");
+            assert_eq!(cut.matches("<path").count(), 4 + 2 + 2 + 2, "{flavor:?}: the sheet edge in 6 pieces (split by the master fold), the two sides in 2 each: {cut}");
+            let mountain = group(&s, ids[1]);
+            assert_eq!(mountain.matches("<path").count(), 1, "{flavor:?}: the middle fold");
+            // The middle fold runs 44..104 at y = 105 and stops short of both side cuts.
+            let a = num(44.0 + p.cut_fold);
+            let b = num(104.0 - p.cut_fold);
+            assert!(mountain.contains(&format!("M{a} 105 L{b} 105")), "{flavor:?}: shortened by {}: {mountain}", p.cut_fold);
+            for (g, sense) in [(ids[1], Sense::Mountain), (ids[2], Sense::Valley)] {
+                for path in group(&s, g).split("<path").skip(1) {
+                    let dash: Vec<f64> = path.split("stroke-dasharray=\"").nth(1).unwrap().split('"').next().unwrap()
+                        .split(',').map(|v| v.parse().unwrap()).collect();
+                    assert_eq!(dash.len(), if sense == Sense::Mountain { 2 } else { 4 }, "{flavor:?} {g}: {path}");
+                    assert!(dash.iter().step_by(2).all(|&d| d >= p.min_edge - 1e-3), "{flavor:?}: dashes ≥ {}: {dash:?}", p.min_edge);
+                    assert!(dash.iter().skip(1).step_by(2).all(|&d| d >= fabrication::min_gap(p) - 1e-3), "{flavor:?}: gaps: {dash:?}");
+                }
+            }
+        }
+        assert_eq!(Flavor::parse("Laser"), Some(Flavor::Laser));
+        assert_eq!(Flavor::parse("pdf"), None);
     }
 
     #[test]

@@ -1,7 +1,18 @@
-//! Fabrication checks that warn rather than refuse.
+//! Fabrication: checks that warn rather than refuse (safe area, the limits of a way of making
+//! the card), fold-line dash patterns for cutters, and card presets.
+//!
+//! The solver refuses anything finer than [`crate::geom::MIN_EDGE`] (1 mm), the strictest limit paper
+//! itself sets. A [`Profile`] describes one way of making the card — by hand from a printed
+//! template, on a laser cutter, on a cutting plotter — and [`violations`] checks a solved design
+//! against it on top of that. The values and their sources are in `docs/FABRICATION.md`.
 
+use crate::design::Card;
+use crate::geom::{self, EPS};
+use crate::graph::{self, Graph};
 use crate::kinematics;
-use crate::model::{kind_name, Model};
+use crate::model::{kind_name, EdgeKind, EdgeTag, Model};
+use crate::sketch::Sense;
+use kurbo::{ParamCurve, ParamCurveArclen, PathSeg};
 
 /// Warnings for a solved design: features that stick out of the closed card (safe area).
 pub fn warnings(m: &Model) -> Vec<String> {
@@ -33,6 +44,450 @@ pub fn safe_area(m: &Model) -> Vec<(usize, f64)> {
     worst.into_iter().enumerate().filter(|&(_, o)| o > 1e-6).collect()
 }
 
+// ---------------------------------------------------------------------------------------------
+// Profiles
+
+/// The limits of one way of making a card (all in mm).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Profile {
+    pub name: &'static str,
+    /// What it is, for messages and `--help`.
+    pub about: &'static str,
+    /// Shortest piece of edge between two junctions that survives (and shortest dash of a
+    /// perforated fold).
+    pub min_edge: f64,
+    /// Closest a cut may come to a fold it does not meet; folds also stop this far short of
+    /// the cuts they meet.
+    pub cut_fold: f64,
+    /// Closest two cuts (or a cut and the sheet's edge) may come where they do not meet.
+    pub cut_cut: f64,
+    /// Paper thickness the limits assume.
+    pub thickness: f64,
+    /// Width of paper a cut takes away, or how far its effect spreads (laser: burnt width;
+    /// plotter: the drag blade's offset, by which dash ends overshoot; hand: the printed line's
+    /// width, within which the knife lands).
+    pub kerf: f64,
+}
+
+/// A gap of a perforated fold is at least this many kerfs, so that neighbouring dashes do not
+/// merge into one cut.
+pub const GAP_KERFS: f64 = 5.0;
+
+/// The known profiles; the first is the default.
+pub const PROFILES: [Profile; 3] = [
+    Profile {
+        name: "hand",
+        about: "knife or scissors on a printed template",
+        min_edge: 2.0,
+        cut_fold: 2.0,
+        cut_cut: 2.0,
+        thickness: 0.3,
+        kerf: 0.25,
+    },
+    Profile {
+        name: "laser",
+        about: "laser cutter (CO2, paper or cardstock)",
+        min_edge: 0.5,
+        cut_fold: 0.5,
+        cut_cut: 1.0,
+        thickness: 0.3,
+        kerf: 0.08,
+    },
+    Profile {
+        name: "plotter",
+        about: "cutting plotter (Cricut, Silhouette) with a drag blade",
+        min_edge: 1.5,
+        cut_fold: 1.0,
+        cut_cut: 2.0,
+        thickness: 0.3,
+        kerf: 0.3,
+    },
+];
+
+/// The default profile's name (a design without a `"profile"` field uses it).
+pub const DEFAULT_PROFILE: &str = "hand";
+
+/// A profile by name (case-insensitive).
+pub fn profile(name: &str) -> Option<&'static Profile> {
+    PROFILES.iter().find(|p| p.name.eq_ignore_ascii_case(name.trim()))
+}
+
+/// The names of the known profiles, for messages: `hand, laser, plotter`.
+pub fn profile_names() -> String {
+    PROFILES.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+}
+
+/// How an edge of the solved card is made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Line {
+    /// A cut, the sheet's edge, or a fold with paper on one side only (it is cut).
+    Cut,
+    Mountain,
+    Valley,
+}
+
+/// How graph edge `e` is made, `None` inside a hole (nothing left to cut). The same rule as
+/// [`crate::export::svg`].
+pub fn line_of(m: &Model, e: usize) -> Option<Line> {
+    let (a, b) = m.sides(e);
+    if a.is_none() && b.is_none() {
+        return None;
+    }
+    Some(match m.graph.edges[e].tag.kind {
+        EdgeKind::Border | EdgeKind::Cut => Line::Cut,
+        EdgeKind::Fold(f) => match (a.is_some() && b.is_some(), m.sketch.folds[f].sense) {
+            (false, _) => Line::Cut,
+            (true, Sense::Mountain) => Line::Mountain,
+            (true, Sense::Valley) => Line::Valley,
+        },
+    })
+}
+
+/// What a profile check found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Check {
+    /// A piece of edge between two junctions is shorter than [`Profile::min_edge`].
+    ShortEdge,
+    /// A cut comes closer than [`Profile::cut_fold`] to a fold it does not meet.
+    CutFold,
+    /// Two cuts come closer than [`Profile::cut_cut`] where they do not meet.
+    CutCut,
+}
+
+/// One place where a design asks more than a profile can make.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Violation {
+    pub check: Check,
+    /// The design's feature to blame (`None`: the master card).
+    pub feature: Option<usize>,
+    /// The feature's kind (`card` for the master card).
+    pub kind: &'static str,
+    /// What and where, e.g. `a cut of feature 1 comes 1.50 mm from a fold of feature 0`.
+    pub what: String,
+    pub measured: f64,
+    pub limit: f64,
+}
+
+impl Violation {
+    /// The line `foldlings check` prints, e.g. `profile hand: feature 1 (box): a cut of
+    /// feature 1 comes 1.50 mm from a cut of feature 0; the limit is 2 mm (cut to cut) for …`.
+    pub fn line(&self, profile: &Profile) -> String {
+        let who = match self.feature {
+            Some(f) => format!("feature {f} ({})", self.kind),
+            None => "the master card".to_string(),
+        };
+        let limit = match self.check {
+            Check::ShortEdge => "shortest edge",
+            Check::CutFold => "cut to fold",
+            Check::CutCut => "cut to cut",
+        };
+        format!("profile {}: {who}: {}; the limit is {} mm ({limit}) for {}", profile.name, self.what, num(self.limit), profile.about)
+    }
+}
+
+fn num(v: f64) -> String {
+    let r = (v * 1e4).round() / 1e4;
+    r.to_string()
+}
+
+fn describe(m: &Model, tag: &EdgeTag, line: Line) -> String {
+    let what = match (tag.kind, line) {
+        (EdgeKind::Border, _) => return "the sheet's edge".to_string(),
+        (_, Line::Cut) => "a cut",
+        (_, Line::Mountain) => "a mountain fold",
+        (_, Line::Valley) => "a valley fold",
+    };
+    match tag.owner {
+        None => format!("{what} of the master card"),
+        Some(i) => format!("{what} of feature {}", design_feature(m, i)),
+    }
+}
+
+/// The design's feature a solved feature comes from (mirror twins map to their original).
+fn design_feature(m: &Model, i: usize) -> usize {
+    m.origin.get(i).map_or(i, |o| o.0)
+}
+
+fn blame(m: &Model, owner: Option<usize>) -> (Option<usize>, &'static str) {
+    match owner {
+        None => (None, "card"),
+        Some(i) => (Some(design_feature(m, i)), m.features().get(i).map_or("card", kind_name)),
+    }
+}
+
+fn owner_key(o: Option<usize>) -> i64 {
+    o.map_or(-1, |o| o as i64)
+}
+
+/// Where a solved design asks more than `p` can make: pieces of edge between junctions shorter
+/// than `p.min_edge`, and cuts closer than `p.cut_fold` to a fold or `p.cut_cut` to another cut
+/// where they do not meet (edges joined within the limit along the paper's edges meet; see
+/// `model::check_clearance`). Each pair of drawn lines is reported once, at its closest;
+/// the list is sorted by feature, then by distance.
+pub fn violations(m: &Model, p: &Profile) -> Vec<Violation> {
+    let g = &m.graph;
+    let segs: Vec<PathSeg> = g.edges.iter().map(|e| e.seg).collect();
+    let lengths: Vec<f64> = segs.iter().map(|s| s.arclen(1e-4)).collect();
+    let lines: Vec<Option<Line>> = (0..g.edges.len()).map(|e| line_of(m, e)).collect();
+    let mut out: Vec<Violation> = vec![];
+    for (e, edge) in g.edges.iter().enumerate() {
+        let Some(line) = lines[e] else { continue };
+        if lengths[e] >= p.min_edge - EPS || g.around[edge.u].len() < 3 || g.around[edge.v].len() < 3 {
+            continue;
+        }
+        let owner = [edge.u, edge.v]
+            .iter()
+            .flat_map(|&v| g.around[v].iter().map(|&h| g.edges[h / 2].tag.owner))
+            .max_by_key(|&o| owner_key(o))
+            .flatten();
+        let (feature, kind) = blame(m, owner);
+        out.push(Violation {
+            check: Check::ShortEdge,
+            feature,
+            kind,
+            what: format!("a piece of {} between two junctions is {:.2} mm long", describe(m, &edge.tag, line), lengths[e]),
+            measured: lengths[e],
+            limit: p.min_edge,
+        });
+    }
+    let reach = p.cut_fold.max(p.cut_cut);
+    // Closest distance per pair of input segments (a segment split by the graph is one line).
+    let mut pairs: Vec<((usize, usize), f64, usize, usize)> = vec![];
+    for (a, b) in graph::candidate_pairs(&segs, reach) {
+        let (ea, eb) = (&g.edges[a], &g.edges[b]);
+        let (Some(la), Some(lb)) = (lines[a], lines[b]) else { continue };
+        if ea.u == eb.u || ea.u == eb.v || ea.v == eb.u || ea.v == eb.v {
+            continue;
+        }
+        if ea.tag.owner.is_none() && eb.tag.owner.is_none() {
+            continue; // the master card's own edges are as the sheet is
+        }
+        let limit = match (la == Line::Cut, lb == Line::Cut) {
+            (true, true) => p.cut_cut,
+            (true, false) | (false, true) => p.cut_fold,
+            (false, false) => continue,
+        };
+        let d = geom::distance(&segs[a], &segs[b]);
+        if d >= limit - EPS || linked(g, a, b, limit, &lengths) {
+            continue;
+        }
+        let key = (ea.source.min(eb.source), ea.source.max(eb.source));
+        match pairs.iter_mut().find(|x| x.0 == key) {
+            Some(x) if x.1 <= d => {}
+            Some(x) => *x = (key, d, a, b),
+            None => pairs.push((key, d, a, b)),
+        }
+    }
+    for (_, d, a, b) in pairs {
+        let (ea, eb) = (&g.edges[a], &g.edges[b]);
+        let (la, lb) = (lines[a].unwrap_or(Line::Cut), lines[b].unwrap_or(Line::Cut));
+        let ((mine, lm), (other, lo)) =
+            if owner_key(ea.tag.owner) >= owner_key(eb.tag.owner) { ((ea, la), (eb, lb)) } else { ((eb, lb), (ea, la)) };
+        let (check, limit) = if la == Line::Cut && lb == Line::Cut { (Check::CutCut, p.cut_cut) } else { (Check::CutFold, p.cut_fold) };
+        let (feature, kind) = blame(m, mine.tag.owner);
+        out.push(Violation {
+            check,
+            feature,
+            kind,
+            what: format!("{} comes {d:.2} mm from {}", describe(m, &mine.tag, lm), describe(m, &other.tag, lo)),
+            measured: d,
+            limit,
+        });
+    }
+    out.sort_by(|x, y| owner_key(x.feature).cmp(&owner_key(y.feature)).then(x.measured.total_cmp(&y.measured)));
+    // Pieces of different lines can read the same (the same two features, the same distance).
+    let mut seen: Vec<(Check, String)> = vec![];
+    out.retain(|v| {
+        let key = (v.check, v.what.clone());
+        let new = !seen.contains(&key);
+        seen.push(key);
+        new
+    });
+    out
+}
+
+/// Whether edges `a` and `b` are joined within `reach` along the graph's edges (then they meet
+/// rather than run close). The same walk as `model::linked`, which is private to the solver.
+fn linked(g: &Graph<EdgeTag>, a: usize, b: usize, reach: f64, lengths: &[f64]) -> bool {
+    let targets = [g.edges[b].u, g.edges[b].v];
+    let mut dist: Vec<(usize, f64)> = vec![(g.edges[a].u, 0.0), (g.edges[a].v, 0.0)];
+    let mut frontier = dist.clone();
+    while let Some((v, d)) = frontier.pop() {
+        if targets.contains(&v) {
+            return true;
+        }
+        for &h in &g.around[v] {
+            let e = h / 2;
+            if e == a {
+                continue;
+            }
+            let nd = d + lengths[e];
+            if nd >= reach {
+                continue;
+            }
+            let w = if g.edges[e].u == v { g.edges[e].v } else { g.edges[e].u };
+            match dist.iter_mut().find(|(x, _)| *x == w) {
+                Some(entry) if entry.1 <= nd => {}
+                Some(entry) => {
+                    entry.1 = nd;
+                    frontier.push((w, nd));
+                }
+                None => {
+                    dist.push((w, nd));
+                    frontier.push((w, nd));
+                }
+            }
+        }
+    }
+    false
+}
+
+// ---------------------------------------------------------------------------------------------
+// Fold-line patterns
+
+/// Shortest gap of a perforated fold for `p`: [`GAP_KERFS`] kerfs.
+pub fn min_gap(p: &Profile) -> f64 {
+    GAP_KERFS * p.kerf
+}
+
+/// The SVG `stroke-dasharray` (mm) of a fold of length `len` cut as a perforation with profile
+/// `p`: mountains as even dashes (`2d, g`), valleys as long and short dashes (`3d, g, d, g`),
+/// where `d` is the profile's shortest edge and `g` its [`min_gap`]. The number of repeats is
+/// the largest that fits, and the pattern is then stretched evenly so that it starts and ends
+/// with a (long) dash exactly at the fold's ends: no dash drawn is shorter than `d` and no gap
+/// shorter than `g`. A fold too short for one gap is one dash. `None` if `len` is shorter than
+/// `d` (or not a positive finite number): no dash would survive.
+pub fn fold_dashes(len: f64, p: &Profile, sense: Sense) -> Option<Vec<f64>> {
+    dashes(len, p.min_edge, min_gap(p), sense)
+}
+
+/// [`fold_dashes`] with explicit shortest dash `d` and gap `g`.
+pub fn dashes(len: f64, d: f64, g: f64, sense: Sense) -> Option<Vec<f64>> {
+    if !len.is_finite() || !d.is_finite() || !g.is_finite() || d <= 0.0 || g <= 0.0 || len < d - EPS {
+        return None;
+    }
+    match sense {
+        Sense::Mountain => {
+            // n dashes of 2d and n - 1 gaps of g: len = n·2d + (n - 1)·g.
+            let n = ((len + g) / (2.0 * d + g)).floor().max(1.0);
+            if n == 1.0 {
+                return Some(vec![len, g]);
+            }
+            let s = len / (n * 2.0 * d + (n - 1.0) * g);
+            Some(vec![2.0 * d * s, g * s])
+        }
+        Sense::Valley => {
+            // n long dashes 3d, n - 1 short dashes d, 2(n - 1) gaps g:
+            // len = n·3d + (n - 1)·(d + 2g).
+            let n = ((len + d + 2.0 * g) / (4.0 * d + 2.0 * g)).floor().max(1.0);
+            if n == 1.0 {
+                return Some(vec![len, g, d, g]);
+            }
+            let s = len / (n * 3.0 * d + (n - 1.0) * (d + 2.0 * g));
+            Some(vec![3.0 * d * s, g * s, d * s, g * s])
+        }
+    }
+}
+
+/// The dashes and gaps a dash array draws along `len` (as an SVG renderer does: the array
+/// repeats from the start), as `(dashes, gaps)`; the last dash is cut off at `len`.
+pub fn drawn(array: &[f64], len: f64) -> (Vec<f64>, Vec<f64>) {
+    let (mut dashes, mut gaps) = (vec![], vec![]);
+    let mut at = 0.0;
+    let mut i = 0;
+    while at < len - 1e-9 && !array.is_empty() {
+        let step = array[i % array.len()].min(len - at);
+        if i % 2 == 0 { dashes.push(step) } else { gaps.push(step) }
+        at += step;
+        i += 1;
+    }
+    (dashes, gaps)
+}
+
+/// A fold piece `seg`, shortened by `by` at its start and/or end. `None` when less than
+/// `keep` would be left.
+pub fn shorten(seg: &PathSeg, start: bool, end: bool, by: f64, keep: f64) -> Option<PathSeg> {
+    let len = seg.arclen(1e-6);
+    let cut = by * (f64::from(u8::from(start)) + f64::from(u8::from(end)));
+    if len - cut < keep - EPS {
+        return None;
+    }
+    let t0 = if start { seg.inv_arclen(by, 1e-6) } else { 0.0 };
+    let t1 = if end { seg.inv_arclen(len - by, 1e-6) } else { 1.0 };
+    Some(seg.subsegment(t0..t1))
+}
+
+/// Whether vertex `v` of the graph is on a cut (an edge made as [`Line::Cut`] that is not the
+/// sheet's edge): folds stop short of such vertices.
+pub fn on_cut(m: &Model, v: usize) -> bool {
+    m.graph.around[v].iter().any(|&h| {
+        let e = h / 2;
+        m.graph.edges[e].tag.kind != EdgeKind::Border && line_of(m, e) == Some(Line::Cut)
+    })
+}
+
+/// A fold piece as a cutter should make it with profile `p`: stopped `p.cut_fold` short of
+/// each end on a cut (the sheet's edge does not count), unless less than one shortest dash
+/// would be left, then whole.
+pub fn fold_piece(m: &Model, e: usize, p: &Profile) -> PathSeg {
+    let edge = &m.graph.edges[e];
+    let seg = edge.seg;
+    let (s, t) = (on_cut(m, edge.u), on_cut(m, edge.v));
+    if !(s || t) {
+        return seg;
+    }
+    shorten(&seg, s, t, p.cut_fold, p.min_edge).unwrap_or(seg)
+}
+
+/// The path length of a segment (for callers that pattern it).
+pub fn length(seg: &PathSeg) -> f64 {
+    seg.arclen(1e-6)
+}
+
+#[cfg(test)]
+fn ends(seg: &PathSeg) -> (kurbo::Point, kurbo::Point) {
+    (seg.start(), seg.end())
+}
+
+// ---------------------------------------------------------------------------------------------
+// Card presets
+
+/// Millimetres per inch.
+pub const MM_PER_INCH: f64 = 25.4;
+
+/// A card size as sold: the size of the *folded* card, `width` along the fold and `height`
+/// from the fold, in mm. A design's card is the open sheet with the fold at mid-height, so
+/// the preset's card is `width × 2·height` (see [`Preset::card`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Preset {
+    pub name: &'static str,
+    pub label: &'static str,
+    pub folded_width: f64,
+    pub folded_height: f64,
+}
+
+impl Preset {
+    /// The open sheet: as wide as the folded card, twice as tall.
+    pub fn card(&self) -> Card {
+        Card { width: self.folded_width, height: 2.0 * self.folded_height }
+    }
+}
+
+/// Card presets by folded size: ISO A6/A5/A4, US A2 (4¼ × 5½ in), 5 × 7 in, 150 mm square.
+pub const PRESETS: [Preset; 6] = [
+    Preset { name: "a6", label: "A6 (105 × 148 mm folded)", folded_width: 105.0, folded_height: 148.0 },
+    Preset { name: "a5", label: "A5 (148 × 210 mm folded)", folded_width: 148.0, folded_height: 210.0 },
+    Preset { name: "a4", label: "A4 (210 × 297 mm folded)", folded_width: 210.0, folded_height: 297.0 },
+    Preset { name: "us-a2", label: "US A2 (4¼ × 5½ in folded)", folded_width: 4.25 * MM_PER_INCH, folded_height: 5.5 * MM_PER_INCH },
+    Preset { name: "5x7", label: "5 × 7 in (folded)", folded_width: 5.0 * MM_PER_INCH, folded_height: 7.0 * MM_PER_INCH },
+    Preset { name: "square-150", label: "square 150 mm (folded)", folded_width: 150.0, folded_height: 150.0 },
+];
+
+/// The open card of a preset by name (case-insensitive), e.g. `preset("a6")` is 105 × 296 mm.
+pub fn preset(name: &str) -> Option<Card> {
+    PRESETS.iter().find(|p| p.name.eq_ignore_ascii_case(name.trim())).map(Preset::card)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -49,5 +504,206 @@ mod tests {
         assert_eq!(s[0].0, 1, "the tall box");
         assert!((s[0].1 - 65.0).abs() < 1e-6, "sticks out 170 - 105 = 65 mm: {}", s[0].1);
         assert!(warnings(&m)[0].contains("safe area"));
+    }
+
+    fn boxes(list: &[([f64; 2], [f64; 2])]) -> Model {
+        let mut d = Design::new(148.0, 210.0);
+        for (a, b) in list {
+            d.features.push(FeatureSpec::Box { from: *a, to: *b });
+        }
+        Model::solve(&d).expect("test design folds")
+    }
+
+    #[test]
+    fn profiles_by_name_and_never_below_what_the_solver_allows_for_hand() {
+        assert_eq!(profile("hand").unwrap().name, "hand");
+        assert_eq!(profile(" LASER ").unwrap().name, "laser", "case and spaces do not matter");
+        assert!(profile("waterjet").is_none());
+        assert_eq!(profile_names(), "hand, laser, plotter");
+        assert_eq!(PROFILES[0].name, DEFAULT_PROFILE);
+        for p in &PROFILES {
+            assert!(p.min_edge > 0.0 && p.cut_fold > 0.0 && p.cut_cut > 0.0 && p.kerf > 0.0 && p.thickness > 0.0, "{p:?}");
+        }
+        let laser = profile("laser").unwrap();
+        assert_eq!((laser.kerf, laser.min_edge, laser.cut_cut, laser.cut_fold), (0.08, 0.5, 1.0, 0.5));
+    }
+
+    #[test]
+    fn boxes_1_5_mm_apart_violate_hand_but_not_laser_or_plotter() {
+        // Solver limit 1 mm: accepted. Hand wants 2 mm between a cut and a fold, laser 0.5.
+        let m = boxes(&[([20., 80.], [50., 130.]), ([51.5, 80.], [80., 130.])]);
+        let hand = violations(&m, profile("hand").unwrap());
+        let cf: Vec<&Violation> = hand.iter().filter(|v| v.check == Check::CutFold).collect();
+        assert!(!cf.is_empty(), "each box's folds run 1.5 mm from the other's side cut: {hand:?}");
+        assert!(cf.iter().all(|v| v.feature == Some(1) && v.kind == "box" && (v.measured - 1.5).abs() < 1e-9), "{cf:?}");
+        let line = cf[0].line(profile("hand").unwrap());
+        assert!(line.starts_with("profile hand: feature 1 (box): a "), "{line}");
+        assert!(line.contains(" comes 1.50 mm from a ") && line.contains("; the limit is 2 mm (cut to fold) for knife"), "{line}");
+        let texts: Vec<&String> = hand.iter().map(|v| &v.what).collect();
+        let mut unique = texts.clone();
+        unique.dedup();
+        assert_eq!(texts, unique, "no line twice");
+        assert_eq!(violations(&m, profile("plotter").unwrap()), vec![], "plotter: 1 mm cut to fold and 1.5 mm edges, met");
+        assert_eq!(violations(&m, profile("laser").unwrap()), vec![], "laser makes 1.5 mm");
+    }
+
+    #[test]
+    fn cuts_close_to_cuts_and_to_the_sheet_edge_are_cut_cut_violations() {
+        // Two holes 1.5 mm apart, the first 1.2 mm from the sheet's left edge.
+        let m = boxes(&[([1.2, 20.], [30., 40.]), ([31.5, 20.], [60., 40.])]);
+        let v = violations(&m, profile("hand").unwrap());
+        assert!(v.iter().all(|v| v.check == Check::CutCut), "{v:?}");
+        let between: Vec<&Violation> = v.iter().filter(|v| v.feature == Some(1)).collect();
+        assert_eq!(between.len(), 1, "{v:?}");
+        assert!((between[0].measured - 1.5).abs() < 1e-9 && between[0].what == "a cut of feature 1 comes 1.50 mm from a cut of feature 0", "{between:?}");
+        let edge: Vec<&Violation> = v.iter().filter(|v| v.feature == Some(0)).collect();
+        assert_eq!(edge.len(), 1, "{v:?}");
+        assert!((edge[0].measured - 1.2).abs() < 1e-9 && edge[0].what.ends_with("from the sheet's edge"), "{edge:?}");
+        assert!(edge[0].line(profile("hand").unwrap()).contains("(cut to cut)"));
+        let laser = violations(&m, profile("laser").unwrap());
+        assert!(laser.is_empty(), "laser: 1 mm between cuts: {laser:?}");
+        let plotter = violations(&m, profile("plotter").unwrap());
+        assert_eq!(plotter.len(), 2, "plotter: 2 mm between cuts: {plotter:?}");
+    }
+
+    #[test]
+    fn a_cut_near_a_fold_it_does_not_meet_is_a_cut_fold_violation() {
+        // A hole whose bottom cut runs 1.5 mm above the master fold (y = 105).
+        let m = boxes(&[([20., 80.], [50., 103.5])]);
+        let v = violations(&m, profile("hand").unwrap());
+        let cf: Vec<&Violation> = v.iter().filter(|v| v.check == Check::CutFold).collect();
+        assert!(!cf.is_empty(), "{v:?}");
+        assert!(cf.iter().all(|v| (v.measured - 1.5).abs() < 1e-9 && v.limit == 2.0 && v.feature == Some(0)), "{cf:?}");
+        assert!(cf[0].what.contains("valley fold of the master card"), "{}", cf[0].what);
+        assert!(v.iter().all(|v| v.check == Check::CutFold), "nothing else: {v:?}");
+        assert_eq!(violations(&m, profile("laser").unwrap()), vec![]);
+    }
+
+    #[test]
+    fn a_short_piece_between_junctions_is_a_short_edge_violation() {
+        // Two boxes 1.5 mm apart leave a 1.5 mm piece of the master fold between their side
+        // cuts, each end a junction.
+        let m = boxes(&[([20., 80.], [50., 130.]), ([51.5, 80.], [80., 130.])]);
+        let v = violations(&m, profile("hand").unwrap());
+        let short: Vec<&Violation> = v.iter().filter(|v| v.check == Check::ShortEdge).collect();
+        assert_eq!(short.len(), 1, "{v:?}");
+        assert!((short[0].measured - 1.5).abs() < 1e-6 && short[0].limit == 2.0, "{short:?}");
+        assert!(short[0].what.contains("valley fold of the master card"), "{}", short[0].what);
+        assert_eq!(short[0].feature, Some(1), "blamed on the later box");
+        let plotter = violations(&m, profile("plotter").unwrap());
+        assert!(!plotter.iter().any(|v| v.check == Check::ShortEdge), "1.5 mm is exactly the plotter's limit: {plotter:?}");
+    }
+
+    #[test]
+    fn a_roomy_design_has_no_violations_in_any_profile() {
+        let m = boxes(&[([44., 80.], [104., 130.])]);
+        for p in &PROFILES {
+            assert_eq!(violations(&m, p), vec![], "{}", p.name);
+        }
+    }
+
+    /// Checks a pattern drawn along `len`: at least `d` per dash, `g` per gap, and the last
+    /// dash ends at the fold's end and is whole (a full dash of the pattern).
+    fn assert_fits(array: &[f64], len: f64, d: f64, g: f64, what: &str) {
+        let (ds, gs) = drawn(array, len);
+        assert_eq!(ds.len(), gs.len() + 1, "{what}: starts and ends with a dash: {ds:?} {gs:?}");
+        assert!(ds.iter().all(|&x| x >= d - 1e-9), "{what}: no dash under {d}: {ds:?}");
+        assert!(gs.iter().all(|&x| x >= g - 1e-9), "{what}: no gap under {g}: {gs:?}");
+        let total: f64 = ds.iter().chain(&gs).sum();
+        assert!((total - len).abs() < 1e-9, "{what}: fills the fold: {total} vs {len}");
+        let last = *ds.last().unwrap();
+        if array[0] <= len {
+            assert!((last - array[0]).abs() < 1e-9 || ds.len() == 1, "{what}: the last dash is a whole long dash: {last} vs {}", array[0]);
+        }
+    }
+
+    #[test]
+    fn dash_arithmetic() {
+        // Mountain, d = 1, g = 0.5: unit 2 + 0.5. 10 mm: n = floor(10.5 / 2.5) = 4 dashes,
+        // 4·2 + 3·0.5 = 9.5, stretched by 10/9.5.
+        let a = dashes(10.0, 1.0, 0.5, Sense::Mountain).unwrap();
+        let s = 10.0 / 9.5;
+        assert!((a[0] - 2.0 * s).abs() < 1e-12 && (a[1] - 0.5 * s).abs() < 1e-12, "{a:?}");
+        assert_fits(&a, 10.0, 1.0, 0.5, "mountain 10");
+        assert_eq!(drawn(&a, 10.0).0.len(), 4);
+        // Exactly fitting: 4·2 + 3·0.5 = 9.5 is not stretched.
+        assert_eq!(dashes(9.5, 1.0, 0.5, Sense::Mountain).unwrap(), vec![2.0, 0.5]);
+        // Valley, d = 1, g = 0.5: 3 + 0.5 + 1 + 0.5 per repeat; 10 mm: n = floor(12 / 5) = 2
+        // long dashes, one short: 2·3 + 1·2 = 8, stretched by 10/8.
+        let v = dashes(10.0, 1.0, 0.5, Sense::Valley).unwrap();
+        assert!((v[0] - 3.75).abs() < 1e-12 && (v[2] - 1.25).abs() < 1e-12 && (v[1] - 0.625).abs() < 1e-12, "{v:?}");
+        assert_fits(&v, 10.0, 1.0, 0.5, "valley 10");
+        assert_eq!(drawn(&v, 10.0).0, vec![3.75, 1.25, 3.75]);
+        // Too short for a gap: one dash; shorter than a dash: none.
+        assert_eq!(dashes(1.5, 1.0, 0.5, Sense::Mountain).unwrap()[0], 1.5);
+        assert_eq!(drawn(&dashes(2.9, 1.0, 0.5, Sense::Valley).unwrap(), 2.9).0, vec![2.9]);
+        assert_eq!(dashes(0.9, 1.0, 0.5, Sense::Mountain), None);
+        assert_eq!(dashes(f64::NAN, 1.0, 0.5, Sense::Valley), None);
+        assert_eq!(dashes(5.0, 1.0, 0.0, Sense::Valley), None, "a zero gap is no pattern");
+        // Every length and profile: fits, no dash or gap too small.
+        for p in &PROFILES {
+            for i in 0..400 {
+                let len = p.min_edge + i as f64 * 0.37;
+                for sense in [Sense::Mountain, Sense::Valley] {
+                    let a = fold_dashes(len, p, sense).unwrap();
+                    assert_fits(&a, len, p.min_edge, min_gap(p), &format!("{} {sense:?} {len}", p.name));
+                    // Mountain and valley are told apart by the number of entries.
+                    assert_eq!(a.len(), if sense == Sense::Mountain { 2 } else { 4 });
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn gaps_are_kerfs_wide() {
+        assert!((min_gap(profile("laser").unwrap()) - 0.4).abs() < 1e-12, "5 × 0.08 mm");
+        for p in &PROFILES {
+            assert!(min_gap(p) > 2.0 * p.kerf, "{}: a gap survives the kerf at both dash ends", p.name);
+        }
+    }
+
+    #[test]
+    fn folds_stop_short_of_cuts_but_not_of_the_sheet_edge() {
+        let m = boxes(&[([44., 80.], [104., 130.])]);
+        let laser = profile("laser").unwrap();
+        let mut seen = 0;
+        for (e, edge) in m.graph.edges.iter().enumerate() {
+            let Some(Line::Mountain | Line::Valley) = line_of(&m, e) else { continue };
+            let full = length(&edge.seg);
+            let piece = fold_piece(&m, e, laser);
+            let (a, b) = ends(&edge.seg);
+            let y = a.y;
+            if (y - 105.0).abs() < 1e-9 && (a.x == 0.0 || b.x == 0.0 || a.x == 148.0 || b.x == 148.0) {
+                // The master fold from the sheet's edge to the box's side cut: one end shortened.
+                assert!((length(&piece) - (full - 0.5)).abs() < 1e-6, "{full} → {}", length(&piece));
+                let (p0, p1) = ends(&piece);
+                assert!(p0.x.min(p1.x) == 0.0 || p0.x.max(p1.x) == 148.0, "still reaches the sheet's edge");
+            } else {
+                // The box's own folds run from side cut to side cut.
+                assert!((length(&piece) - (full - 1.0)).abs() < 1e-6, "fold at {y}: {full} → {}", length(&piece));
+            }
+            seen += 1;
+        }
+        assert_eq!(seen, 5, "three box folds and two pieces of the master fold");
+        let l = kurbo::Line::new((0.0, 0.0), (1.2, 0.0));
+        assert!(shorten(&PathSeg::Line(l), true, true, 0.5, 0.5).is_none(), "0.2 mm would be left");
+    }
+
+    #[test]
+    fn presets_convert_inches_and_open_to_twice_the_height() {
+        assert_eq!(preset("a6"), Some(Card { width: 105.0, height: 296.0 }));
+        assert_eq!(preset("A5"), Some(Card { width: 148.0, height: 420.0 }));
+        assert_eq!(preset("a4"), Some(Card { width: 210.0, height: 594.0 }));
+        let a2 = preset("us-a2").unwrap();
+        assert!((a2.width - 107.95).abs() < 1e-9 && (a2.height - 279.4).abs() < 1e-9, "4.25 × 25.4, 2 × 5.5 × 25.4: {a2:?}");
+        let c = preset("5x7").unwrap();
+        assert!((c.width - 127.0).abs() < 1e-9 && (c.height - 355.6).abs() < 1e-9, "{c:?}");
+        assert_eq!(preset("square-150"), Some(Card { width: 150.0, height: 300.0 }));
+        assert_eq!(preset("letter"), None);
+        for p in &PRESETS {
+            let d = Design::new(p.card().width, p.card().height);
+            d.validate().expect("a preset is a valid card");
+            Model::solve(&d).unwrap_or_else(|e| panic!("{}: an empty preset card folds: {e}", p.name));
+        }
     }
 }
