@@ -169,7 +169,7 @@ fn a_refused_box_leaves_the_design_and_says_why() {
     let before = doc(&app).design.clone();
     let rev = doc(&app).revision;
     // Crosses the card's left edge.
-    app.world_mut().write_message(Edit::Add { specs: vec![FeatureSpec::Box { from: [-10.0, 50.0], to: [60.0, 150.0] }], at: [0.0, 50.0] });
+    app.world_mut().write_message(Edit::Add { specs: vec![FeatureSpec::Box { from: [-10.0, 50.0], to: [60.0, 150.0] }], at: [0.0, 50.0], mirror: false });
     app.update();
     assert_eq!(doc(&app).design, before, "refused: design unchanged");
     assert_eq!(doc(&app).revision, rev);
@@ -186,7 +186,7 @@ fn a_refused_box_leaves_the_design_and_says_why() {
 fn undo_and_redo_keep_more_than_200_steps() {
     let (mut app, _dir) = app_with(empty());
     let mut y = 80.0;
-    app.world_mut().write_message(Edit::Add { specs: vec![FeatureSpec::Box { from: [40.0, y], to: [100.0, 130.0] }], at: [40.0, y] });
+    app.world_mut().write_message(Edit::Add { specs: vec![FeatureSpec::Box { from: [40.0, y], to: [100.0, 130.0] }], at: [40.0, y], mirror: false });
     app.update();
     let first = doc(&app).design.clone();
     for _ in 0..250 {
@@ -373,8 +373,17 @@ fn mirror_adds_both_halves_in_one_undo_step_and_exports_name_the_file() {
     app.update();
     drag_mm(&mut app, [20.0, 80.0], [50.0, 130.0]);
     let d = doc(&app);
-    assert_eq!(d.design.features.len(), 2, "box and its mirror image");
+    assert_eq!(d.design.features.len(), 1, "one feature...");
+    assert!(d.design.options(0).mirror, "...kept mirrored by the core");
+    assert_eq!(d.model.features().len(), 2, "the box and its twin are solved");
+    assert_eq!(d.solved_of(0).len(), 2);
     assert_eq!(d.undo.len(), 1, "one step");
+    assert_eq!(count::<FeatureNode>(&mut app), 2, "an entity for the twin too");
+    // Tapping the twin selects the mirrored feature.
+    app.world_mut().write_message(Action::Tool(ToolKind::Select));
+    app.update();
+    click_mm(&mut app, [148.0 - 35.0, 100.0]);
+    assert_eq!(app.world().resource::<Selection>().0, Some(0), "the twin belongs to feature 0");
     app.world_mut().write_message(Action::ExportSvg);
     app.update();
     let p = app.world().resource::<LastExport>().0.clone().expect("exported");

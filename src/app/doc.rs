@@ -4,7 +4,7 @@
 //! when an edit arrives, and a refused edit never changes the design.
 
 use super::AppSet;
-use crate::design::{Design, FeatureSpec};
+use crate::design::{Design, FeatureOptions, FeatureSpec};
 use crate::export;
 use crate::model::Model;
 use bevy::prelude::*;
@@ -118,32 +118,48 @@ impl Doc {
         }
     }
 
-    /// Feature `i` and every feature drawn on it (directly or further down), ascending.
+    /// Design feature `i` and every design feature drawn on it (directly or further down,
+    /// mirror twins included), ascending.
     pub fn with_descendants(&self, i: usize) -> Vec<usize> {
-        let feats = self.model.features();
+        let m = &self.model;
+        let feats = m.features();
+        let origin = |s: usize| m.origin.get(s).map_or(s, |o| o.0);
         let mut out: Vec<usize> = (0..feats.len())
             .filter(|&k| {
                 let mut cur = Some(k);
                 while let Some(c) = cur {
-                    if c == i {
+                    if origin(c) == i {
                         return true;
                     }
                     cur = feats.get(c).and_then(|f| f.parent);
                 }
                 false
             })
+            .map(origin)
             .collect();
         out.sort_unstable();
+        out.dedup();
         out
+    }
+
+    /// The solved features (indices into `model.features()`) that design feature `i` became:
+    /// itself and its mirror twin.
+    pub fn solved_of(&self, i: usize) -> Vec<usize> {
+        (0..self.model.features().len()).filter(|&s| self.model.origin.get(s).map_or(s, |o| o.0) == i).collect()
+    }
+
+    /// The design feature a solved feature comes from.
+    pub fn design_of(&self, solved: usize) -> usize {
+        self.model.origin.get(solved).map_or(solved, |o| o.0)
     }
 }
 
 /// A change to the design.
 #[derive(Message, Clone, Debug, PartialEq)]
 pub enum Edit {
-    /// Add features (one, or two with the mirror on) in one undo step; `at` is where to
+    /// Add features in one undo step, each with a mirror twin if `mirror`; `at` is where to
     /// show a refusal (sheet mm).
-    Add { specs: Vec<FeatureSpec>, at: [f64; 2] },
+    Add { specs: Vec<FeatureSpec>, at: [f64; 2], mirror: bool },
     /// Move feature `index` to a new spec (dragging folds).
     Replace { index: usize, spec: FeatureSpec },
     /// Delete a feature with its descendants.
@@ -281,9 +297,15 @@ pub fn apply_edits(
             *notice = Notice { text, at, shape, until: now + NOTICE_SECS };
         };
         match edit {
-            Edit::Add { specs, at } => {
+            Edit::Add { specs, at, mirror } => {
                 let mut d = doc.design.clone();
-                d.features.extend(specs.iter().cloned());
+                for s in specs {
+                    d.features.push(s.clone());
+                    if *mirror {
+                        let k = d.features.len() - 1;
+                        d.set_options(k, FeatureOptions { mirror: true, ..FeatureOptions::default() });
+                    }
+                }
                 if let Err(e) = d.validate() {
                     refuse(e.to_string(), Some(*at), specs.iter().flat_map(spec_points).collect());
                     continue;
@@ -298,6 +320,9 @@ pub fn apply_edits(
                 let mut d = doc.design.clone();
                 let Some(slot) = d.features.get_mut(*index) else { continue };
                 *slot = spec.clone();
+                // The spec now says where the folds are.
+                let o = d.options(*index);
+                d.set_options(*index, FeatureOptions { top_fold: None, bottom_fold: None, ..o });
                 let at = spec_points(spec).first().copied().unwrap_or_default();
                 if let Err(r) = doc.propose(d) {
                     refuse(r.to_string(), Some(at), spec_points(spec));
@@ -307,14 +332,10 @@ pub fn apply_edits(
                 if *i >= doc.design.features.len() {
                     continue;
                 }
-                let gone = doc.with_descendants(*i);
-                let mut d = doc.design.clone();
-                for &k in gone.iter().rev() {
-                    if k < d.features.len() {
-                        d.features.remove(k);
-                    }
-                }
-                match doc.propose(d) {
+                // The core removes the feature with everything drawn on it (and keeps the
+                // per-feature options in step).
+                let outcome = crate::edit::delete(&doc.design, *i).and_then(|(d, _)| doc.propose(d));
+                match outcome {
                     Ok(()) => selection.0 = None,
                     Err(r) => refuse(format!("cannot delete: {r}"), None, vec![]),
                 }

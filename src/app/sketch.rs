@@ -267,11 +267,15 @@ fn highlight(doc: Res<Doc>, layout: Res<Layout>, selection: Res<Selection>, mut 
         return;
     }
     let Some(view) = SketchView::of(&layout, &doc) else { return };
+    // The selected design feature's outline, and its mirror twin's.
     let lines: Vec<Vec<Vec2>> = selection
         .0
-        .and_then(|i| doc.model.features().get(i))
-        .map(|f| bez_points(&f.outline).into_iter().map(|r| r.into_iter().map(|p| sheet_to_world2d(view.card, [p.x, p.y])).collect()).collect())
-        .unwrap_or_default();
+        .map(|i| doc.solved_of(i))
+        .unwrap_or_default()
+        .into_iter()
+        .filter_map(|s| doc.model.features().get(s))
+        .flat_map(|f| bez_points(&f.outline).into_iter().map(|r| r.into_iter().map(|p| sheet_to_world2d(view.card, [p.x, p.y])).collect::<Vec<_>>()))
+        .collect();
     show(&mut shape.1, drawable(&lines));
     *shape.0 = stroke_shape(&lines, SELECTED, 4.0 * view.mm_per_px);
 }

@@ -342,8 +342,12 @@ pub fn plugin(app: &mut App) {
         .add_systems(Update, (actions, tool_system).chain().in_set(AppSet::Tools));
 }
 
-/// The topmost feature under `p`, or within `tap` mm of its outline.
+/// The design feature whose (solved) outline is topmost under `p`, or within `tap` mm of it.
 pub fn feature_at(doc: &Doc, p: P, tap: f64) -> Option<usize> {
+    solved_at(doc, p, tap).map(|s| doc.design_of(s))
+}
+
+fn solved_at(doc: &Doc, p: P, tap: f64) -> Option<usize> {
     let pt = kurbo::Point::new(p[0], p[1]);
     let feats = doc.model.features();
     feats.iter().rev().find(|f| f.outline.winding(pt) != 0).map(|f| f.index).or_else(|| {
@@ -358,17 +362,6 @@ pub fn feature_at(doc: &Doc, p: P, tap: f64) -> Option<usize> {
             })
             .map(|f| f.index)
     })
-}
-
-/// A spec mirrored about the card's vertical centre line.
-pub fn mirrored(spec: &FeatureSpec, width: f64) -> FeatureSpec {
-    let m = |p: &P| [width - p[0], p[1]];
-    match spec {
-        FeatureSpec::Box { from, to } => FeatureSpec::Box { from: [width - to[0], from[1]], to: [width - from[0], to[1]] },
-        FeatureSpec::Polygon { points } => FeatureSpec::Polygon { points: points.iter().map(m).collect() },
-        FeatureSpec::Freeform { points } => FeatureSpec::Freeform { points: points.iter().map(m).collect() },
-        FeatureSpec::Vfold { cut, point } => FeatureSpec::Vfold { cut: cut.iter().map(m).collect(), point: m(point) },
-    }
 }
 
 fn spec_anchor(spec: &FeatureSpec) -> P {
@@ -438,14 +431,8 @@ pub fn tool_system(
         match effect {
             Some(Effect::Commit(spec)) => {
                 let at = spec_anchor(&spec);
-                let mut specs = vec![spec.clone()];
-                if mirror.0 {
-                    let m = mirrored(&spec, doc.design.card.width);
-                    if m != spec {
-                        specs.push(m);
-                    }
-                }
-                edits.write(Edit::Add { specs, at });
+                // With the mirror on, the core keeps a mirrored twin of the feature.
+                edits.write(Edit::Add { specs: vec![spec], at, mirror: mirror.0 });
             }
             Some(Effect::SelectAt(p)) => selection.0 = feature_at(&doc, p, input.tap_mm),
             Some(Effect::DragFold { at, dy }) => {
@@ -454,6 +441,7 @@ pub fn tool_system(
                 let target = selection.0.filter(|&i| feature_at(&doc, at, input.tap_mm) == Some(i));
                 if let Some(i) = target
                     && doc.with_descendants(i).len() == 1
+                    && !doc.design.options(i).mirror
                     && let Some(FeatureSpec::Box { from, to }) = doc.design.features.get(i)
                 {
                     let (mut from, mut to) = (*from, *to);
