@@ -198,7 +198,12 @@ pub fn svg_flavored(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: b
         };
         let seg = fabrication::fold_piece(m, e, p);
         let len = fabrication::length(&seg);
-        let dash = fabrication::fold_dashes(len, p, sense).unwrap_or_else(|| vec![len, fabrication::min_gap(p)]);
+        // A piece shorter than the profile's shortest dash is one dash (`check --profile`
+        // reports it), in the pattern's shape so mountains and valleys stay told apart.
+        let dash = fabrication::fold_dashes(len, p, sense).unwrap_or_else(|| {
+            let g = fabrication::min_gap(p);
+            if sense == Sense::Mountain { vec![len, g] } else { vec![len, g, p.min_edge, g] }
+        });
         let dash: Vec<String> = dash.iter().map(|&v| num(v)).collect();
         let _ = writeln!(bodies[g], "    <path d=\"{}\" stroke-dasharray=\"{}\"/>", path_d(&seg), dash.join(","));
     }

@@ -97,7 +97,7 @@ pub const PROFILES: [Profile; 3] = [
         name: "plotter",
         about: "cutting plotter (Cricut, Silhouette) with a drag blade",
         min_edge: 1.5,
-        cut_fold: 1.0,
+        cut_fold: 0.5,
         cut_cut: 2.0,
         thickness: 0.3,
         kerf: 0.3,

@@ -345,3 +345,253 @@ fn random_bytes_never_panic() {
         assert!(!text(&o).contains("panicked"), "no panic");
     }
 }
+
+/// The attribute `name` of the first element of `tag` whose text starts `start`.
+fn attr(svg: &str, start: &str, name: &str) -> Option<String> {
+    let el = svg.split(start).nth(1)?.split('>').next()?;
+    Some(el.split(&format!(" {name}=\"")).nth(1)?.split('"').next()?.to_string())
+}
+
+/// The `<g id="...">` groups of an SVG, in order.
+fn group_ids(svg: &str) -> Vec<String> {
+    svg.split("<g id=\"").skip(1).map(|s| s.split('"').next().unwrap().to_string()).collect()
+}
+
+fn svgcheck(svg: &Path, d: &Design, fold: &Path) -> Option<Output> {
+    let tools = tools()?;
+    Some(
+        Command::new("python3")
+            .arg(tools.join("svgcheck.py"))
+            .args([svg.to_str().unwrap(), &d.card.width.to_string(), &d.card.height.to_string(), fold.to_str().unwrap()])
+            .output()
+            .expect("python3 runs"),
+    )
+}
+
+fn svgcheck_structure(svg: &Path, d: &Design) -> Option<Output> {
+    let tools = tools()?;
+    Some(
+        Command::new("python3")
+            .arg(tools.join("svgcheck.py"))
+            .args([svg.to_str().unwrap(), &d.card.width.to_string(), &d.card.height.to_string()])
+            .output()
+            .expect("python3 runs"),
+    )
+}
+
+/// The total length of the straight `M x y L x y` paths of group `id` (folds are straight).
+fn fold_total(svg: &str, id: &str) -> f64 {
+    let body = svg.split(&format!("<g id=\"{id}\"")).nth(1).unwrap().split("</g>").next().unwrap();
+    body.split("<path d=\"M")
+        .skip(1)
+        .map(|p| {
+            let d = p.split('"').next().unwrap();
+            let n: Vec<f64> = d.replace('L', " ").split_whitespace().map(|v| v.parse().expect("a straight fold")).collect();
+            assert_eq!(n.len(), 4, "one straight line: {d}");
+            (n[2] - n[0]).hypot(n[3] - n[1])
+        })
+        .sum()
+}
+
+/// Mountain and valley lengths of a cutter SVG are the FOLD file's less the profile's
+/// cut-to-fold distance at every fold end on a cut (counted on the solved model).
+fn assert_fold_lengths(name: &str, flavor: &str, svg: &str, fold: &Path, d: &Design, ids: [&str; 2]) {
+    use foldlings::fabrication::{self, Line};
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(fold).unwrap()).unwrap();
+    let xy = v["vertices_coords"].as_array().unwrap();
+    let mut want = [0.0, 0.0];
+    for (e, a) in v["edges_vertices"].as_array().unwrap().iter().zip(v["edges_assignment"].as_array().unwrap()) {
+        let (p, q) = (&xy[e[0].as_u64().unwrap() as usize], &xy[e[1].as_u64().unwrap() as usize]);
+        let len = (p[0].as_f64().unwrap() - q[0].as_f64().unwrap()).hypot(p[1].as_f64().unwrap() - q[1].as_f64().unwrap());
+        match a.as_str().unwrap() {
+            "M" => want[0] += len,
+            "V" => want[1] += len,
+            _ => {}
+        }
+    }
+    let m = Model::solve(d).unwrap();
+    let p = fabrication::profile(flavor).unwrap();
+    for (e, edge) in m.graph.edges.iter().enumerate() {
+        let k = match fabrication::line_of(&m, e) {
+            Some(Line::Mountain) => 0,
+            Some(Line::Valley) => 1,
+            _ => continue,
+        };
+        let ends = [edge.u, edge.v].iter().filter(|&&v| fabrication::on_cut(&m, v)).count() as f64;
+        let len = fabrication::length(&edge.seg);
+        if len - ends * p.cut_fold >= p.min_edge {
+            want[k] -= ends * p.cut_fold;
+        }
+    }
+    for (k, id) in ids.iter().enumerate() {
+        let got = fold_total(svg, id);
+        assert!((got - want[k]).abs() < 2e-3, "{name} {flavor} {id}: {got:.4} mm drawn, {:.4} mm expected", want[k]);
+    }
+}
+
+#[test]
+fn every_svg_flavour_of_every_design_passes_svgcheck() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut checked = 0;
+    for (name, d) in designs() {
+        let design = write(dir.path(), &format!("{name}.json"), &d.to_json());
+        let fold = dir.path().join(format!("{name}.fold"));
+        let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap()]);
+        assert!(o.status.success(), "{name}: {}", text(&o));
+        let plain = dir.path().join(format!("{name}.svg"));
+        let o = run(&["export", design.to_str().unwrap(), "--svg", plain.to_str().unwrap()]);
+        assert!(o.status.success(), "{name}: {}", text(&o));
+        for (flavor, ids, cut_colour) in [
+            ("print", ["cut", "mountain", "valley"], "#000000"),
+            ("laser", ["cut", "mountain", "valley"], "#FF0000"),
+            ("plotter", ["cut", "score-mountain", "score-valley"], "#000000"),
+        ] {
+            let svg = dir.path().join(format!("{name}-{flavor}.svg"));
+            let o = run(&["export", design.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--svg-flavor", flavor]);
+            assert!(o.status.success(), "{name} {flavor}: {}", text(&o));
+            let s = std::fs::read_to_string(&svg).unwrap();
+            let (w, h) = (d.card.width.to_string(), d.card.height.to_string());
+            assert_eq!(attr(&s, "<svg", "width"), Some(format!("{w}mm")), "{name} {flavor}");
+            assert_eq!(attr(&s, "<svg", "height"), Some(format!("{h}mm")), "{name} {flavor}");
+            assert_eq!(attr(&s, "<svg", "viewBox"), Some(format!("0 0 {w} {h}")), "{name} {flavor}");
+            assert_eq!(group_ids(&s), ids, "{name} {flavor}: one group per kind of line");
+            assert_eq!(attr(&s, "<g id=\"cut\"", "stroke").as_deref(), Some(cut_colour), "{name} {flavor}");
+            assert_eq!(s.matches("<g ").count(), s.matches("</g>").count(), "{name} {flavor}: groups closed");
+            match flavor {
+                "print" => assert_eq!(s, std::fs::read_to_string(&plain).unwrap(), "{name}: print is the default SVG"),
+                "laser" => {
+                    assert_eq!(attr(&s, "<g id=\"mountain\"", "stroke").as_deref(), Some("#0000FF"), "{name}");
+                    assert_eq!(attr(&s, "<g id=\"valley\"", "stroke").as_deref(), Some("#00A0FF"), "{name}");
+                    for id in ids {
+                        assert_eq!(attr(&s, &format!("<g id=\"{id}\""), "stroke-width").as_deref(), Some("0.01"), "{name}: hairline {id}");
+                    }
+                }
+                _ => {
+                    for id in &ids[1..] {
+                        assert!(attr(&s, &format!("<g id=\"{id}\""), "inkscape:groupmode").as_deref() == Some("layer"), "{name}: {id} is a layer");
+                    }
+                }
+            }
+            if flavor != "print" {
+                // Each fold has its own perforation: two numbers for mountains, four for valleys.
+                for (id, n) in [(ids[1], 2), (ids[2], 4)] {
+                    let body = s.split(&format!("<g id=\"{id}\"")).nth(1).unwrap().split("</g>").next().unwrap();
+                    for path in body.split("<path").skip(1) {
+                        let dash = path.split("stroke-dasharray=\"").nth(1).expect("dashed").split('"').next().unwrap();
+                        assert_eq!(dash.split(',').count(), n, "{name} {flavor} {id}: {dash}");
+                    }
+                }
+            }
+            if flavor != "print" {
+                // Cuts are the print SVG's cuts, path for path.
+                let paths = |svg: &str, id: &str| -> Vec<String> {
+                    let body = svg.split(&format!("<g id=\"{id}\"")).nth(1).unwrap().split("</g>").next().unwrap();
+                    let mut v: Vec<String> = body.split("<path d=\"").skip(1).map(|p| p.split('"').next().unwrap().to_string()).collect();
+                    v.sort();
+                    v
+                };
+                assert_eq!(paths(&s, "cut"), paths(&std::fs::read_to_string(&plain).unwrap(), "cut"), "{name} {flavor}: the same cuts");
+                // Folds are the FOLD file's, less what stops short of the cuts.
+                assert_fold_lengths(name, flavor, &s, &fold, &d, [ids[1], ids[2]]);
+            }
+            if let Some(sc) = svgcheck(&svg, &d, &fold) {
+                if flavor == "print" {
+                    assert!(sc.status.success(), "{name} {flavor}: svgcheck: {}", text(&sc));
+                } else {
+                    // Shortened folds are shorter than the crease pattern's (checked above, to
+                    // the 0.001 mm); everything else svgcheck checks must pass.
+                    let t = text(&sc);
+                    let other: Vec<&str> = t.lines().filter(|l| !l.starts_with("svgcheck:") && !l.starts_with("mountain:") && !l.starts_with("valley:")).collect();
+                    assert!(other.is_empty(), "{name} {flavor}: svgcheck: {t}");
+                    let sc = svgcheck_structure(&svg, &d).unwrap();
+                    assert!(sc.status.success(), "{name} {flavor}: svgcheck without the FOLD file: {}", text(&sc));
+                }
+                checked += 1;
+            }
+        }
+    }
+    if tools().is_some() {
+        assert_eq!(checked, 3 * designs().len(), "every flavour of every design was checked");
+    } else {
+        eprintln!("../shared/tools not found: skipping the independent checkers");
+    }
+}
+
+#[test]
+fn export_flavour_and_scale_bar_arguments_are_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, d) = designs().into_iter().find(|(n, _)| *n == "single").unwrap();
+    let p = write(dir.path(), "d.json", &d.to_json());
+    let svg = dir.path().join("x.svg");
+    let o = run(&["export", p.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--svg-flavor", "pdf"]);
+    assert_eq!(o.status.code(), Some(2), "unknown flavour: {}", text(&o));
+    assert!(text(&o).contains("known flavours: print, laser, plotter"), "{}", text(&o));
+    let o = run(&["export", p.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--svg-flavor", "laser", "--scale-bar"]);
+    assert_eq!(o.status.code(), Some(2), "a laser would cut the scale bar: {}", text(&o));
+    assert!(!svg.exists(), "nothing written");
+    let o = run(&["export", p.to_str().unwrap(), "--fold", dir.path().join("x.fold").to_str().unwrap(), "--svg-flavor", "laser"]);
+    assert_eq!(o.status.code(), Some(2), "a flavour without --svg: {}", text(&o));
+    let o = run(&["export", p.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--scale-bar"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let s = std::fs::read_to_string(&svg).unwrap();
+    assert!(group_ids(&s).contains(&"scale".to_string()), "{s}");
+    assert!(s.contains("M5 205 L55 205"), "a 50 mm bar 5 mm above the bottom edge: {s}");
+    // As documented, the scale bar is no cut, mountain or valley line: svgcheck refuses it.
+    let fold = dir.path().join("x.fold");
+    assert!(run(&["export", p.to_str().unwrap(), "--fold", fold.to_str().unwrap()]).status.success());
+    if let Some(sc) = svgcheck(&svg, &d, &fold) {
+        assert!(!sc.status.success() && text(&sc).contains("not in a cut, mountain or valley group"), "{}", text(&sc));
+    }
+}
+
+#[test]
+fn check_reports_the_profile_and_strict_fails_on_violations() {
+    let dir = tempfile::tempdir().unwrap();
+    // Two boxes 1.5 mm apart: the solver's 1 mm is met, a hand cutter's 2 mm is not.
+    let close = boxes((148.0, 210.0), &[([20., 80.], [50., 130.]), ([51.5, 80.], [80., 130.])]);
+    let p = write(dir.path(), "close.json", &close.to_json());
+    let f = p.to_str().unwrap();
+    let o = run(&["check", f]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(0), "violations are warnings: {t}");
+    assert!(t.contains("ok: the design folds"), "{t}");
+    let lines: Vec<&str> = t.lines().filter(|l| l.starts_with("profile hand:")).collect();
+    assert!(lines.len() >= 3, "header and violations, hand by default: {t}");
+    assert!(lines[0].contains("violations") && lines[0].contains("shortest edge 2 mm"), "{t}");
+    assert!(lines[1..].iter().all(|l| l.contains("feature 1 (box)") && l.contains("1.50 mm") && l.contains("the limit is 2 mm")), "{t}");
+    assert!(lines.iter().any(|l| l.contains("between two junctions")), "the 1.5 mm piece of the master fold: {t}");
+    let o = run(&["check", f, "--strict"]);
+    assert_eq!(o.status.code(), Some(1), "strict: {}", text(&o));
+    let o = run(&["check", f, "--profile", "laser", "--strict"]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(0), "laser makes it: {t}");
+    assert!(t.contains("profile laser: ") && t.contains("no violations") && !t.contains("profile hand"), "{t}");
+    // The design's own profile is the default; the flag overrides it.
+    let mut laser = close.clone();
+    laser.profile = "laser".into();
+    let p2 = write(dir.path(), "laser.json", &laser.to_json());
+    assert!(std::fs::read_to_string(&p2).unwrap().contains("\"profile\": \"laser\""));
+    let o = run(&["check", p2.to_str().unwrap(), "--strict"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(text(&o).contains("profile laser: "), "{}", text(&o));
+    let o = run(&["check", p2.to_str().unwrap(), "--profile", "plotter"]);
+    assert!(text(&o).contains("profile plotter: "), "{}", text(&o));
+    // Unknown names exit 2 with the known ones.
+    let o = run(&["check", f, "--profile", "waterjet"]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("unknown profile \"waterjet\"; known profiles: hand, laser, plotter"), "{}", text(&o));
+    let mut odd = close.clone();
+    odd.profile = "waterjet".into();
+    let p3 = write(dir.path(), "odd.json", &odd.to_json());
+    let o = run(&["check", p3.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "{}", text(&o));
+    assert!(text(&o).contains("the design's \"profile\": unknown profile \"waterjet\"") && !text(&o).contains("panicked"), "{}", text(&o));
+    // A roomy design has none in any profile.
+    let (_, single) = designs().into_iter().find(|(n, _)| *n == "single").unwrap();
+    let p4 = write(dir.path(), "single.json", &single.to_json());
+    for profile in ["hand", "laser", "plotter"] {
+        let o = run(&["check", p4.to_str().unwrap(), "--profile", profile, "--strict"]);
+        assert_eq!(o.status.code(), Some(0), "{profile}: {}", text(&o));
+        assert!(text(&o).contains(&format!("profile {profile}: ")) && text(&o).contains("no violations"), "{}", text(&o));
+    }
+}
