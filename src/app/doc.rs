@@ -19,6 +19,7 @@ pub const NOTICE_SECS: f32 = 4.0;
 pub const EXAMPLES: &[(&str, &str)] = &[
     ("city", include_str!("../../assets/examples/city.json")),
     ("towers", include_str!("../../assets/examples/towers.json")),
+    ("garden", include_str!("../../assets/examples/garden.json")),
 ];
 
 #[derive(Resource)]
