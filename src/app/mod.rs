@@ -115,14 +115,16 @@ pub fn run(options: Options) -> Result<(), String> {
         _ => UVec2::new(1280, 800),
     };
     let size = options.render.as_ref().map_or(window, |r| r.size);
+    // Pictures are exactly --size pixels; the interactive window follows the screen's scale.
+    let resolution = bevy::window::WindowResolution::new(size.x, size.y);
+    let resolution = if options.render.is_some() { resolution.with_scale_factor_override(1.0) } else { resolution };
     let mut app = App::new();
     app.add_plugins(
         DefaultPlugins
             .set(WindowPlugin {
                 primary_window: Some(Window {
                     title: "Foldlings".into(),
-                    resolution: bevy::window::WindowResolution::new(size.x, size.y)
-                        .with_scale_factor_override(1.0),
+                    resolution,
                     ..default()
                 }),
                 ..default()

@@ -47,10 +47,20 @@ fn capture(wants: Res<EguiWantsInput>, mut cap: ResMut<UiCapture>) {
 }
 
 /// Export the window's preview view as a PNG (the 3D card).
-fn png_export(mut actions: MessageReader<PngRequest>, mut commands: Commands, dir: Res<DataDir>, doc: Res<Doc>, layout: Res<Layout>) {
+fn png_export(
+    mut actions: MessageReader<PngRequest>,
+    mut commands: Commands,
+    dir: Res<DataDir>,
+    doc: Res<Doc>,
+    layout: Res<Layout>,
+    windows: Query<&Window, With<bevy::window::PrimaryWindow>>,
+) {
     for _ in actions.read() {
-        let path = dir.0.join("exports").join(format!("{}.png", slug(&doc.design)));
-        let rect = layout.preview().unwrap_or(layout.canvas());
+        let path = super::doc::export_dir(&dir.0).join(format!("{}.png", slug(&doc.design)));
+        let scale = windows.single().map_or(1.0, |w| w.scale_factor());
+        let logical = layout.preview().unwrap_or(layout.canvas());
+        // The screenshot is in physical pixels.
+        let rect = Rect::from_corners(logical.min * scale, logical.max * scale);
         if let Some(d) = path.parent() {
             let _ = std::fs::create_dir_all(d);
         }
