@@ -33,6 +33,20 @@ fn path_d(seg: &PathSeg) -> String {
     }
 }
 
+/// The SVG root in real millimetres and its title: what every flavour starts with.
+fn svg_header(w: f64, h: f64, title: Option<&str>) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
+    let _ = writeln!(
+        out,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" \
+         width=\"{}mm\" height=\"{}mm\" viewBox=\"0 0 {} {}\">",
+        num(w), num(h), num(w), num(h)
+    );
+    let _ = writeln!(out, "  <title>{}</title>", xml_escape(title.unwrap_or("Foldlings pop-up card")));
+    out
+}
+
 fn xml_escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
@@ -61,15 +75,7 @@ pub fn svg(m: &Model, title: Option<&str>) -> String {
         };
         let _ = writeln!(groups[g].2, "    <path d=\"{}\"/>", path_d(&edge.seg));
     }
-    let mut out = String::new();
-    let _ = writeln!(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
-    let _ = writeln!(
-        out,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" \
-         width=\"{}mm\" height=\"{}mm\" viewBox=\"0 0 {} {}\">",
-        num(w), num(h), num(w), num(h)
-    );
-    let _ = writeln!(out, "  <title>{}</title>", xml_escape(title.unwrap_or("Foldlings pop-up card")));
+    let mut out = svg_header(w, h, title);
     for (id, dash, body) in &groups {
         let dash_attr = if *dash == "none" { String::new() } else { format!(" stroke-dasharray=\"{dash}\"") };
         let _ = writeln!(
@@ -207,15 +213,7 @@ pub fn svg_flavored(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: b
         let dash: Vec<String> = dash.iter().map(|&v| num(v)).collect();
         let _ = writeln!(bodies[g], "    <path d=\"{}\" stroke-dasharray=\"{}\"/>", path_d(&seg), dash.join(","));
     }
-    let mut out = String::new();
-    let _ = writeln!(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
-    let _ = writeln!(
-        out,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" \
-         width=\"{}mm\" height=\"{}mm\" viewBox=\"0 0 {} {}\">",
-        num(w), num(h), num(w), num(h)
-    );
-    let _ = writeln!(out, "  <title>{}</title>", xml_escape(title.unwrap_or("Foldlings pop-up card")));
+    let mut out = svg_header(w, h, title);
     let _ = writeln!(
         out,
         "  <desc>Foldlings {} export: folds are perforations for the {} profile (dashes at least {} mm, gaps at least {} mm), \

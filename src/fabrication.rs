@@ -8,9 +8,9 @@
 
 use crate::design::Card;
 use crate::geom::{self, EPS};
-use crate::graph::{self, Graph};
+use crate::graph;
 use crate::kinematics;
-use crate::model::{kind_name, EdgeKind, EdgeTag, Model};
+use crate::model::{linked, kind_name, EdgeKind, EdgeTag, Model};
 use crate::sketch::Sense;
 use kurbo::{ParamCurve, ParamCurveArclen, PathSeg};
 
@@ -304,42 +304,6 @@ pub fn violations(m: &Model, p: &Profile) -> Vec<Violation> {
         new
     });
     out
-}
-
-/// Whether edges `a` and `b` are joined within `reach` along the graph's edges (then they meet
-/// rather than run close). The same walk as `model::linked`, which is private to the solver.
-fn linked(g: &Graph<EdgeTag>, a: usize, b: usize, reach: f64, lengths: &[f64]) -> bool {
-    let targets = [g.edges[b].u, g.edges[b].v];
-    let mut dist: Vec<(usize, f64)> = vec![(g.edges[a].u, 0.0), (g.edges[a].v, 0.0)];
-    let mut frontier = dist.clone();
-    while let Some((v, d)) = frontier.pop() {
-        if targets.contains(&v) {
-            return true;
-        }
-        for &h in &g.around[v] {
-            let e = h / 2;
-            if e == a {
-                continue;
-            }
-            let nd = d + lengths[e];
-            if nd >= reach {
-                continue;
-            }
-            let w = if g.edges[e].u == v { g.edges[e].v } else { g.edges[e].u };
-            match dist.iter_mut().find(|(x, _)| *x == w) {
-                Some(entry) if entry.1 <= nd => {}
-                Some(entry) => {
-                    entry.1 = nd;
-                    frontier.push((w, nd));
-                }
-                None => {
-                    dist.push((w, nd));
-                    frontier.push((w, nd));
-                }
-            }
-        }
-    }
-    false
 }
 
 // ---------------------------------------------------------------------------------------------

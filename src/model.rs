@@ -524,7 +524,7 @@ fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
 /// Whether edges `a` and `b` are joined within `reach` of paper edges (graph distance between
 /// their ends): then they meet, they are not two edges too close together. Short pieces between
 /// junctions, which such a path might pass through, are refused on their own.
-fn linked(g: &Graph<EdgeTag>, a: usize, b: usize, reach: f64, lengths: &[f64]) -> bool {
+pub(crate) fn linked(g: &Graph<EdgeTag>, a: usize, b: usize, reach: f64, lengths: &[f64]) -> bool {
     let targets = [g.edges[b].u, g.edges[b].v];
     let mut dist: Vec<(usize, f64)> = vec![(g.edges[a].u, 0.0), (g.edges[a].v, 0.0)];
     let mut frontier = dist.clone();
