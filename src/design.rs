@@ -91,7 +91,8 @@ impl FeatureSpec {
         }
     }
 
-    fn points(&self) -> Vec<[f64; 2]> {
+    /// Every point the user gave (corners, samples, the cut and its point), in order.
+    pub fn points(&self) -> Vec<[f64; 2]> {
         match self {
             FeatureSpec::Box { from, to } => vec![*from, *to],
             FeatureSpec::Polygon { points } | FeatureSpec::Freeform { points } => points.clone(),
@@ -361,6 +362,14 @@ mod tests {
         assert_eq!(back.profile, "laser", "{}", d.to_json());
         let e = Design::from_json(r#"{"foldlings":1,"card":{"width":148,"height":210},"profile":3}"#).unwrap_err();
         assert!(matches!(e, DesignError::Syntax(_)) && e.to_string().contains("string"), "{e}");
+    }
+
+    #[test]
+    fn floats_round_trip_exactly() {
+        let mut d = Design::new(148.0, 210.0);
+        d.features.push(FeatureSpec::Box { from: [103.99999237060548, 0.1 + 0.2], to: [1.0 / 3.0, 2.0f64.sqrt()] });
+        let back = Design::from_json(&d.to_json()).expect("own output parses");
+        assert_eq!(back.features, d.features, "every coordinate comes back bit for bit (autosave then reload)");
     }
 
     #[test]
