@@ -88,6 +88,7 @@ impl Model {
         let map = |mut r: Refusal| {
             let (i, twin) = origin.get(r.feature).copied().unwrap_or((r.feature, false));
             r.feature = i;
+            r.reason = renumber(&r.reason, &origin);
             if twin {
                 r.reason = format!("its mirror twin: {}", r.reason);
             }
@@ -316,6 +317,36 @@ impl Model {
     pub fn count_holes(&self) -> usize {
         self.planes.iter().filter(|p| p.hole).count()
     }
+}
+
+/// Rewrite "feature N" and "hole N" in a message from solved-feature numbers to the design's, where mirror
+/// twins make them differ ("feature 3" may be the twin of the design's feature 2).
+fn renumber(text: &str, origin: &[(usize, bool)]) -> String {
+    if origin.iter().enumerate().all(|(i, o)| *o == (i, false)) {
+        return text.to_string();
+    }
+    let mut out = String::new();
+    let mut rest = text;
+    let next = |r: &str| {
+        ["feature ", "hole "].iter().filter_map(|w| r.find(w).map(|at| at + w.len())).min()
+    };
+    while let Some(at) = next(rest) {
+        let (head, tail) = rest.split_at(at);
+        out.push_str(head);
+        let digits: String = tail.chars().take_while(|c| c.is_ascii_digit()).collect();
+        match digits.parse::<usize>().ok().and_then(|n| origin.get(n)) {
+            Some(&(i, twin)) => {
+                out.push_str(&i.to_string());
+                if twin {
+                    out.push_str("'s mirror twin");
+                }
+            }
+            None => out.push_str(&digits),
+        }
+        rest = &tail[digits.len()..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// The checks of the whole card find *that* a design cannot fold, not which feature made it so.
@@ -668,6 +699,23 @@ mod tests {
         let e = Model::solve(&d).unwrap_err();
         assert_eq!(e.feature, 0, "{e}");
         assert!(e.reason.contains("feature 1 is drawn on it"), "{e}");
+    }
+
+    #[test]
+    fn messages_name_the_design_features_when_twins_shift_the_numbers() {
+        let origin = [(0, false), (0, true), (1, false), (2, false)];
+        assert_eq!(
+            renumber("it overlaps hole 3, drawn over feature 1 and feature 3; feature 12 is not one", &origin),
+            "it overlaps hole 2, drawn over feature 0's mirror twin and feature 2; feature 12 is not one",
+            "solved numbers become design numbers"
+        );
+        assert_eq!(renumber("feature 1 here", &[(0, false), (1, false)]), "feature 1 here", "no twins, no change");
+        // Through a solve: box 1's twin... the design's box 2 overlaps the twin of box 0.
+        let mut d = design(&[([10., 80.], [40., 130.]), ([60., 20.], [70., 30.]), ([100., 60.], [115., 110.])]);
+        d.set_options(0, crate::design::FeatureOptions { mirror: true, ..Default::default() });
+        let e = Model::solve(&d).unwrap_err();
+        assert_eq!(e.feature, 2, "{e}");
+        assert!(e.reason.contains("feature 0's mirror twin"), "names the twin by the design's number: {e}");
     }
 
     #[test]
