@@ -48,6 +48,18 @@ pub enum AppSet {
     Visuals,
 }
 
+/// A 2D camera that draws flat colours as given (no tonemapping or dithering pass), in the
+/// shared window's multisampling, at draw order `order`.
+pub fn flat_camera(order: isize, clear_color: bevy::camera::ClearColorConfig) -> impl Bundle {
+    (
+        Camera2d,
+        msaa(),
+        bevy::core_pipeline::tonemapping::Tonemapping::None,
+        bevy::core_pipeline::tonemapping::DebandDither::Disabled,
+        Camera { order, clear_color, ..default() },
+    )
+}
+
 /// Multisampling for every camera (they share the window's textures, so they must agree):
 /// 4× by default, `FOLDLINGS_MSAA=1` turns it off (software renderers: much faster).
 pub fn msaa() -> Msaa {

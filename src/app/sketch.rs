@@ -70,12 +70,7 @@ pub fn plugin(app: &mut App) {
 
 fn setup(mut commands: Commands) {
     commands.spawn((
-        Camera2d,
-        super::msaa(),
-        // Flat 2D colours as given, and no extra full-window pass.
-        bevy::core_pipeline::tonemapping::Tonemapping::None,
-        bevy::core_pipeline::tonemapping::DebandDither::Disabled,
-        Camera { order: 0, clear_color: ClearColorConfig::Custom(BACKGROUND), ..default() },
+        super::flat_camera(0, ClearColorConfig::Custom(BACKGROUND)),
         RenderLayers::layer(SKETCH_LAYER),
         SketchCamera,
         Name::new("sketch camera"),

@@ -27,12 +27,7 @@ pub fn plugin(app: &mut App) {
 
 fn setup(mut commands: Commands) {
     commands.spawn((
-        Camera2d,
-        super::msaa(),
-        // Flat 2D colours as given, and no extra full-window pass.
-        bevy::core_pipeline::tonemapping::Tonemapping::None,
-        bevy::core_pipeline::tonemapping::DebandDither::Disabled,
-        Camera { order: 10, clear_color: ClearColorConfig::None, ..default() },
+        super::flat_camera(10, ClearColorConfig::None),
         RenderLayers::none(),
         PrimaryEguiContext,
         Name::new("ui camera"),
