@@ -33,7 +33,12 @@ pub enum Command {
     },
     /// Export a design as SVG (for cutters and printers) and/or FOLD (for origami tools).
     Export {
-        file: PathBuf,
+        /// One design, or several with `--sheet` to lay them out on one cutter sheet.
+        #[arg(required = true, num_args = 1.., value_name = "FILE")]
+        files: Vec<PathBuf>,
+        /// Lay the designs out on one sheet of this size in mm (e.g. 600x400), for batches.
+        #[arg(long, value_name = "WxH")]
+        sheet: Option<String>,
         #[arg(long, value_name = "OUT.svg")]
         svg: Option<PathBuf>,
         #[arg(long, value_name = "OUT.fold")]
@@ -158,6 +163,50 @@ pub fn profile_report(p: &fabrication::Profile, v: &[fabrication::Violation]) ->
     s
 }
 
+/// `foldlings export a.json b.json … --sheet WxH --svg OUT.svg`: several designs on one sheet.
+fn export_sheet(
+    files: &[PathBuf],
+    sheet: Option<&str>,
+    svg: Option<&PathBuf>,
+    fold: bool,
+    svg_flavor: &str,
+    scale_bar: bool,
+) -> Outcome {
+    let Some(sheet) = sheet else {
+        return Outcome::err(2, "export: several designs go on one sheet: give --sheet WxH (mm), e.g. --sheet 600x400\n".into());
+    };
+    let size = sheet.split_once(['x', 'X']).and_then(|(w, h)| Some((w.trim().parse::<f64>().ok()?, h.trim().parse::<f64>().ok()?)));
+    let Some(size) = size.filter(|(w, h)| w.is_finite() && h.is_finite() && *w > 0.0 && *h > 0.0 && *w <= 1e5 && *h <= 1e5) else {
+        return Outcome::err(2, format!("export: --sheet wants WIDTHxHEIGHT in mm, like 600x400, not {sheet:?}\n"));
+    };
+    if fold || scale_bar {
+        return Outcome::err(2, "export: a sheet is an SVG for a cutter: --fold and --scale-bar take one design\n".into());
+    }
+    let Some(out) = svg else {
+        return Outcome::err(2, "export: give --svg OUT.svg for the sheet\n".into());
+    };
+    let Some(flavor) = export::Flavor::parse(svg_flavor) else {
+        let known: Vec<&str> = export::Flavor::ALL.iter().map(|f| f.name()).collect();
+        return Outcome::err(2, format!("export: unknown --svg-flavor {svg_flavor:?}; known flavours: {}\n", known.join(", ")));
+    };
+    let mut solved = vec![];
+    for f in files {
+        match load(f) {
+            Ok(x) => solved.push(x),
+            Err(e) => return failure(f, e),
+        }
+    }
+    let parts: Vec<(&Model, Option<&str>)> = solved.iter().map(|(d, m)| (m, d.name.as_deref())).collect();
+    let text = match export::svg_sheet(&parts, size, flavor) {
+        Ok(t) => t,
+        Err(e) => return Outcome::err(2, format!("export: {e}\n")),
+    };
+    match export::write_atomic(out, text.as_bytes()) {
+        Ok(()) => Outcome::ok(format!("wrote {} ({} designs on a {} × {} mm sheet)\n", out.display(), files.len(), size.0, size.1)),
+        Err(e) => Outcome::err(2, format!("cannot write {}: {e}\n", out.display())),
+    }
+}
+
 /// Run a command (`None`: the caller starts the app or prints help).
 pub fn run(cmd: &Command) -> Outcome {
     match cmd {
@@ -181,7 +230,11 @@ pub fn run(cmd: &Command) -> Outcome {
                 Err(f) => failure(file, f),
             }
         }
-        Command::Export { file, svg, fold, angle, svg_flavor, scale_bar } => {
+        Command::Export { files, sheet, svg, fold, angle, svg_flavor, scale_bar } => {
+            if sheet.is_some() || files.len() > 1 {
+                return export_sheet(files, sheet.as_deref(), svg.as_ref(), fold.is_some(), svg_flavor, *scale_bar);
+            }
+            let file = &files[0];
             let Some(flavor) = export::Flavor::parse(svg_flavor) else {
                 let known: Vec<&str> = export::Flavor::ALL.iter().map(|f| f.name()).collect();
                 return Outcome::err(2, format!("export: unknown --svg-flavor {svg_flavor:?}; known flavours: {}\n", known.join(", ")));

@@ -405,3 +405,126 @@ mod tests {
         assert!(write_atomic(&dir.path().join("missing/x.svg"), b"x").is_err(), "missing folder is an error");
     }
 }
+
+/// Margin around a cutter sheet and gap between the designs laid out on it (mm).
+pub const SHEET_MARGIN: f64 = 10.0;
+pub const SHEET_GAP: f64 = 5.0;
+
+/// Where each card goes on a `sheet` (width, height) in mm: rows left to right, in the given
+/// order, a row as tall as its tallest card ("shelf" packing). `Err(i)` names the first card
+/// that does not fit.
+pub fn layout(cards: &[(f64, f64)], sheet: (f64, f64)) -> Result<Vec<(f64, f64)>, usize> {
+    let (mut x, mut y, mut row) = (SHEET_MARGIN, SHEET_MARGIN, 0.0f64);
+    let mut out = vec![];
+    for (i, &(w, h)) in cards.iter().enumerate() {
+        if x + w > sheet.0 - SHEET_MARGIN + 1e-9 && x > SHEET_MARGIN {
+            x = SHEET_MARGIN;
+            y += row + SHEET_GAP;
+            row = 0.0;
+        }
+        if x + w > sheet.0 - SHEET_MARGIN + 1e-9 || y + h > sheet.1 - SHEET_MARGIN + 1e-9 {
+            return Err(i);
+        }
+        out.push((x, y));
+        x += w + SHEET_GAP;
+        row = row.max(h);
+    }
+    Ok(out)
+}
+
+/// Several designs on one cutter sheet: each design's layers (as its flavour draws them) go
+/// into the sheet's layers of the same id, moved into place with a translation.
+pub fn svg_sheet(parts: &[(&Model, Option<&str>)], sheet: (f64, f64), flavor: Flavor) -> Result<String, String> {
+    let cards: Vec<(f64, f64)> = parts.iter().map(|(m, _)| (m.sketch.card.width, m.sketch.card.height)).collect();
+    let places = layout(&cards, sheet).map_err(|i| {
+        format!(
+            "design {} ({} × {} mm) does not fit on the {} × {} mm sheet after the ones before it",
+            i + 1,
+            cards[i].0,
+            cards[i].1,
+            sheet.0,
+            sheet.1
+        )
+    })?;
+    // Layer id -> (opening tag, bodies of every design).
+    let mut layers: Vec<(String, String, String)> = vec![];
+    for ((m, title), (x, y)) in parts.iter().zip(&places) {
+        let one = svg_flavored(m, *title, flavor, false)?;
+        for (open, id, body) in top_groups(&one) {
+            let moved = format!("    <g transform=\"translate({} {})\">\n{body}    </g>\n", num(*x), num(*y));
+            match layers.iter_mut().find(|l| l.1 == id) {
+                Some(l) => l.2.push_str(&moved),
+                None => layers.push((open, id, moved)),
+            }
+        }
+    }
+    let mut out = svg_header(sheet.0, sheet.1, Some(&format!("{} Foldlings designs on one sheet", parts.len())));
+    for (open, _, body) in layers {
+        let _ = writeln!(out, "{open}");
+        out.push_str(&body);
+        let _ = writeln!(out, "  </g>");
+    }
+    out.push_str("</svg>\n");
+    Ok(out)
+}
+
+/// The top-level `<g …>` elements of an SVG this module wrote: (opening tag, id, inner text).
+fn top_groups(svg: &str) -> Vec<(String, String, String)> {
+    let mut out = vec![];
+    let mut lines = svg.lines();
+    while let Some(line) = lines.next() {
+        if !line.starts_with("  <g ") {
+            continue;
+        }
+        let id = line.split("id=\"").nth(1).and_then(|r| r.split('"').next()).unwrap_or("").to_string();
+        let mut body = String::new();
+        for inner in lines.by_ref() {
+            if inner == "  </g>" {
+                break;
+            }
+            body.push_str("  ");
+            body.push_str(inner);
+            body.push('\n');
+        }
+        out.push((line.to_string(), id, body));
+    }
+    out
+}
+
+#[cfg(test)]
+mod sheet_tests {
+    use super::*;
+    use crate::design::{Design, FeatureSpec};
+
+    #[test]
+    fn shelf_layout_fills_rows_and_names_what_does_not_fit() {
+        let p = layout(&[(148.0, 210.0), (148.0, 210.0), (148.0, 210.0), (100.0, 100.0)], (600.0, 500.0)).unwrap();
+        assert_eq!(p[0], (10.0, 10.0));
+        assert_eq!(p[1], (163.0, 10.0), "10 + 148 + 5");
+        assert_eq!(p[2], (316.0, 10.0));
+        assert_eq!(p[3], (469.0, 10.0), "the small card still fits in the first row");
+        let p = layout(&[(300.0, 100.0), (300.0, 100.0)], (600.0, 500.0)).unwrap();
+        assert_eq!(p[1], (10.0, 115.0), "a new row below the tallest of the first");
+        assert_eq!(layout(&[(300.0, 100.0); 5], (600.0, 300.0)), Err(2), "two rows of one fit, the third card does not");
+        assert_eq!(layout(&[(700.0, 100.0)], (600.0, 300.0)), Err(0), "too wide for any row");
+    }
+
+    #[test]
+    fn every_design_lands_in_its_layer_moved_into_place() {
+        let mut a = Design::new(148.0, 210.0);
+        a.features.push(FeatureSpec::Box { from: [44., 80.], to: [104., 125.] });
+        let b = Design::new(100.0, 150.0);
+        let (ma, mb) = (Model::solve(&a).unwrap(), Model::solve(&b).unwrap());
+        for flavor in Flavor::ALL {
+            let s = svg_sheet(&[(&ma, None), (&mb, None)], (600.0, 400.0), flavor).unwrap();
+            assert!(s.contains("width=\"600mm\" height=\"400mm\" viewBox=\"0 0 600 400\""), "{flavor:?}");
+            assert_eq!(s.matches("translate(").count() % 2, 0, "{flavor:?}: each layer holds both designs");
+            assert!(s.contains("translate(10 10)") && s.contains("translate(163 10)"), "{flavor:?}: placed by the layout");
+            let single = svg_flavored(&ma, None, flavor, false).unwrap();
+            let paths = |t: &str| t.matches("<path").count();
+            assert_eq!(paths(&s), paths(&single) + paths(&svg_flavored(&mb, None, flavor, false).unwrap()), "{flavor:?}: nothing lost");
+        }
+        let e = svg_sheet(&[(&ma, None), (&ma, None)], (300.0, 230.0), Flavor::Print).unwrap_err();
+        assert!(e.contains("design 2"), "{e}");
+    }
+}

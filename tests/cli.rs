@@ -595,3 +595,46 @@ fn check_reports_the_profile_and_strict_fails_on_violations() {
         assert!(text(&o).contains(&format!("profile {profile}: ")) && text(&o).contains("no violations"), "{}", text(&o));
     }
 }
+
+#[test]
+fn several_designs_go_on_one_cutter_sheet() {
+    let dir = tempfile::tempdir().unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples");
+    let files: Vec<String> = ["city.json", "garden.json", "towers.json"].iter().map(|f| root.join(f).to_string_lossy().into_owned()).collect();
+    for flavor in ["print", "laser", "plotter"] {
+        let out = dir.path().join(format!("sheet-{flavor}.svg"));
+        let mut args: Vec<&str> = vec!["export"];
+        args.extend(files.iter().map(|s| s.as_str()));
+        // city and garden (148 × 210) share the first row; towers (300 × 210) takes the second.
+        args.extend(["--sheet", "600x500", "--svg", out.to_str().unwrap(), "--svg-flavor", flavor]);
+        let o = run(&args);
+        assert!(o.status.success(), "{flavor}: {}", text(&o));
+        let svg = std::fs::read_to_string(&out).unwrap();
+        assert!(svg.contains("width=\"600mm\" height=\"500mm\""), "{flavor}: sheet size in mm");
+        for place in ["translate(10 10)", "translate(163 10)", "translate(10 225)"] {
+            assert!(svg.contains(place), "{flavor}: a design at {place}");
+        }
+        if let Some(tools) = tools() {
+            let sc = Command::new("python3").arg(tools.join("svgcheck.py")).args([out.to_str().unwrap(), "600", "500"]).output().unwrap();
+            assert!(sc.status.success(), "{flavor}: svgcheck on the sheet: {}", text(&sc));
+        }
+    }
+    // Too small a sheet, a bad size, and a FOLD asked for a sheet are refused with exit 2.
+    let out = dir.path().join("small.svg");
+    let mut args: Vec<&str> = vec!["export"];
+    args.extend(files.iter().map(|s| s.as_str()));
+    for (sheet, extra, want) in [("200x250", None, "does not fit"), ("600by400", None, "WIDTHxHEIGHT"), ("600x400", Some("--fold"), "one design")] {
+        let mut a = args.clone();
+        a.extend(["--sheet", sheet, "--svg", out.to_str().unwrap()]);
+        let f = dir.path().join("x.fold");
+        if let Some(flag) = extra {
+            a.extend([flag, f.to_str().unwrap()]);
+        }
+        let o = run(&a);
+        assert_eq!(o.status.code(), Some(2), "{sheet}: {}", text(&o));
+        assert!(text(&o).contains(want), "{sheet}: want {want:?} in {}", text(&o));
+        assert!(!out.exists(), "nothing written");
+    }
+    let o = run(&["export", &files[0], &files[1], "--svg", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "several designs need --sheet: {}", text(&o));
+}
