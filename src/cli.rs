@@ -43,6 +43,12 @@ pub enum Command {
         svg: Option<PathBuf>,
         #[arg(long, value_name = "OUT.fold")]
         fold: Option<PathBuf>,
+        /// A printable PDF at 1:1 (pattern, scale bar, legend, folding guide).
+        #[arg(long, value_name = "OUT.pdf")]
+        pdf: Option<PathBuf>,
+        /// Paper of the PDF: a4 or letter.
+        #[arg(long, default_value = "a4")]
+        paper: String,
         /// Opening angle of the folded form, degrees (0 closed, 90 standard, 180 flat).
         #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
         angle: f64,
@@ -180,7 +186,7 @@ fn export_sheet(
         return Outcome::err(2, format!("export: --sheet wants WIDTHxHEIGHT in mm, like 600x400, not {sheet:?}\n"));
     };
     if fold || scale_bar {
-        return Outcome::err(2, "export: a sheet is an SVG for a cutter: --fold and --scale-bar take one design\n".into());
+        return Outcome::err(2, "export: a sheet is an SVG for a cutter: --fold, --pdf and --scale-bar take one design\n".into());
     }
     let Some(out) = svg else {
         return Outcome::err(2, "export: give --svg OUT.svg for the sheet\n".into());
@@ -230,10 +236,13 @@ pub fn run(cmd: &Command) -> Outcome {
                 Err(f) => failure(file, f),
             }
         }
-        Command::Export { files, sheet, svg, fold, angle, svg_flavor, scale_bar } => {
+        Command::Export { files, sheet, svg, fold, pdf, paper, angle, svg_flavor, scale_bar } => {
             if sheet.is_some() || files.len() > 1 {
-                return export_sheet(files, sheet.as_deref(), svg.as_ref(), fold.is_some(), svg_flavor, *scale_bar);
+                return export_sheet(files, sheet.as_deref(), svg.as_ref(), fold.is_some() || pdf.is_some(), svg_flavor, *scale_bar);
             }
+            let Some(paper) = crate::pdf::Paper::parse(paper) else {
+                return Outcome::err(2, format!("export: unknown --paper {paper:?}; known: a4, letter\n"));
+            };
             let file = &files[0];
             let Some(flavor) = export::Flavor::parse(svg_flavor) else {
                 let known: Vec<&str> = export::Flavor::ALL.iter().map(|f| f.name()).collect();
@@ -242,8 +251,8 @@ pub fn run(cmd: &Command) -> Outcome {
             if svg.is_none() && (*scale_bar || flavor != export::Flavor::Print) {
                 return Outcome::err(2, "export: --svg-flavor and --scale-bar shape the SVG; give --svg OUT.svg\n".into());
             }
-            if svg.is_none() && fold.is_none() {
-                return Outcome::err(2, "export: nothing to write; give --svg OUT.svg and/or --fold OUT.fold\n".into());
+            if svg.is_none() && fold.is_none() && pdf.is_none() {
+                return Outcome::err(2, "export: nothing to write; give --svg OUT.svg, --fold OUT.fold and/or --pdf OUT.pdf\n".into());
             }
             if !angle.is_finite() || !(0.0..=180.0).contains(angle) {
                 return Outcome::err(2, format!("export: --angle must be between 0 and 180 degrees, got {angle}\n"));
@@ -263,6 +272,12 @@ pub fn run(cmd: &Command) -> Outcome {
             if let Some(p) = fold {
                 let v = export::fold(&m, *angle, d.name.as_deref());
                 outputs.push((p, serde_json::to_vec_pretty(&v).expect("json values serialise")));
+            }
+            if let Some(p) = pdf {
+                match crate::pdf::printable(&m, d.name.as_deref(), paper) {
+                    Ok(bytes) => outputs.push((p, bytes)),
+                    Err(e) => return Outcome::err(2, format!("export: {e}\n")),
+                }
             }
             let mut said = String::new();
             for (p, bytes) in outputs {

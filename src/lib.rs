@@ -20,6 +20,7 @@ pub mod graph;
 pub mod kinematics;
 pub mod model;
 pub mod pairs;
+pub mod pdf;
 pub mod shape;
 pub mod sketch;
 pub mod testing;

@@ -597,6 +597,29 @@ fn check_reports_the_profile_and_strict_fails_on_violations() {
 }
 
 #[test]
+fn a_printable_pdf_at_one_to_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let garden = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/garden.json");
+    for paper in ["a4", "letter"] {
+        let out = dir.path().join(format!("g-{paper}.pdf"));
+        let o = run(&["export", garden.to_str().unwrap(), "--pdf", out.to_str().unwrap(), "--paper", paper]);
+        assert!(o.status.success(), "{paper}: {}", text(&o));
+        let bytes = std::fs::read(&out).unwrap();
+        let s = String::from_utf8_lossy(&bytes);
+        assert!(s.starts_with("%PDF-") && s.contains("/Count 2"), "{paper}: a two-page PDF");
+        assert!(s.contains("(Garden) Tj") && s.contains("(Folding guide) Tj"), "{paper}: title and guide");
+    }
+    let big = write(dir.path(), "big.json", &boxes((200.0, 280.0), &[]).to_json());
+    let out = dir.path().join("big.pdf");
+    let o = run(&["export", big.to_str().unwrap(), "--pdf", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2), "too big for A4 at 1:1: {}", text(&o));
+    assert!(text(&o).contains("does not fit"), "{}", text(&o));
+    assert!(!out.exists(), "nothing written");
+    let o = run(&["export", garden.to_str().unwrap(), "--pdf", out.to_str().unwrap(), "--paper", "a3"]);
+    assert_eq!(o.status.code(), Some(2), "unknown paper: {}", text(&o));
+}
+
+#[test]
 fn several_designs_go_on_one_cutter_sheet() {
     let dir = tempfile::tempdir().unwrap();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples");
