@@ -10,7 +10,7 @@ use crate::design::Card;
 use crate::geom::{self, EPS};
 use crate::graph;
 use crate::kinematics;
-use crate::model::{linked, kind_name, EdgeKind, EdgeTag, Model};
+use crate::model::{kind_name, latest_owner_at_ends, linked, short_between_junctions, EdgeKind, EdgeTag, Model};
 use crate::sketch::Sense;
 use kurbo::{ParamCurve, ParamCurveArclen, PathSeg};
 
@@ -232,15 +232,10 @@ pub fn violations(m: &Model, p: &Profile) -> Vec<Violation> {
     let mut out: Vec<Violation> = vec![];
     for (e, edge) in g.edges.iter().enumerate() {
         let Some(line) = lines[e] else { continue };
-        if lengths[e] >= p.min_edge - EPS || g.around[edge.u].len() < 3 || g.around[edge.v].len() < 3 {
+        if !short_between_junctions(g, e, &lengths, p.min_edge) {
             continue;
         }
-        let owner = [edge.u, edge.v]
-            .iter()
-            .flat_map(|&v| g.around[v].iter().map(|&h| g.edges[h / 2].tag.owner))
-            .max_by_key(|&o| owner_key(o))
-            .flatten();
-        let (feature, kind) = blame(m, owner);
+        let (feature, kind) = blame(m, latest_owner_at_ends(g, e));
         out.push(Violation {
             check: Check::ShortEdge,
             feature,

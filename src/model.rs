@@ -493,19 +493,13 @@ fn describe(tag: &EdgeTag) -> String {
 fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
     let segs: Vec<PathSeg> = g.edges.iter().map(|e| e.seg).collect();
     let lengths: Vec<f64> = segs.iter().map(|seg| seg.arclen(1e-4)).collect();
-    let owner_key = |o: Option<usize>| o.map_or(-1, |o| o as i64);
     // A piece between two junctions (vertices where three or more edges meet) must be long
     // enough to cut or fold: a sliver of a cut or fold between two others tears or burns away.
     for (e, edge) in g.edges.iter().enumerate() {
-        if lengths[e] >= MIN_EDGE - EPS || g.around[edge.u].len() < 3 || g.around[edge.v].len() < 3 {
+        if !short_between_junctions(g, e, &lengths, MIN_EDGE) {
             continue;
         }
-        let blame = [edge.u, edge.v]
-            .iter()
-            .flat_map(|&v| g.around[v].iter().map(|&h| g.edges[h / 2].tag.owner))
-            .max_by_key(|&o| owner_key(o))
-            .flatten();
-        let f = blame.unwrap_or(0);
+        let f = latest_owner_at_ends(g, e).unwrap_or(0);
         return Err(Refusal {
             feature: f,
             kind: s.features.get(f).map_or("card", kind_name),
@@ -550,6 +544,20 @@ fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
         });
     }
     Ok(())
+}
+
+/// Whether edge `e` is shorter than `limit` (less [`EPS`]) with three or more edges meeting at
+/// each of its ends: a sliver between junctions.
+pub(crate) fn short_between_junctions(g: &Graph<EdgeTag>, e: usize, lengths: &[f64], limit: f64) -> bool {
+    let edge = &g.edges[e];
+    lengths[e] < limit - EPS && g.around[edge.u].len() >= 3 && g.around[edge.v].len() >= 3
+}
+
+/// The latest feature owning an edge that meets edge `e` at either end (`None`: only the
+/// master card's edges meet there).
+pub(crate) fn latest_owner_at_ends(g: &Graph<EdgeTag>, e: usize) -> Option<usize> {
+    let edge = &g.edges[e];
+    [edge.u, edge.v].iter().flat_map(|&v| g.around[v].iter().filter_map(|&h| g.edges[h / 2].tag.owner)).max()
 }
 
 /// Whether edges `a` and `b` are joined within `reach` of paper edges (graph distance between
