@@ -8,7 +8,7 @@ fn main() {
     {
         let args = app_cli::AppCli::parse();
         match args.command {
-            None => start_app(args.design),
+            None => start_app(args.design, args.kiosk.then(|| app_cli::kiosk_options(args.export_dir, args.idle_minutes))),
             Some(app_cli::AppCommand::Render(r)) => std::process::exit(app_cli::render(r)),
             Some(app_cli::AppCommand::Core(cmd)) => finish(cli::run(&cmd)),
         }
@@ -50,6 +50,25 @@ mod app_cli {
         pub command: Option<AppCommand>,
         /// A design file to open in the app.
         pub design: Option<PathBuf>,
+        /// Exhibition kiosk mode: fullscreen and touch-sized, visitors design one card each and
+        /// "Make my card" writes it to the export folder under a ticket number. Nothing quits or
+        /// leaves the app but the operator's key chord, Ctrl+Alt+Shift+O.
+        #[arg(long, conflicts_with = "design")]
+        pub kiosk: bool,
+        /// Kiosk: the folder for cutter files, designs and kiosk.json (default: kiosk/ in the
+        /// export folder).
+        #[arg(long, value_name = "DIR", requires = "kiosk")]
+        pub export_dir: Option<PathBuf>,
+        /// Kiosk: minutes without input before the design is queued and the attract screen shown
+        /// (a whole number above 0; default 3).
+        #[arg(long, value_name = "N", requires = "kiosk", value_parser = app::kiosk::parse_idle_minutes)]
+        pub idle_minutes: Option<u32>,
+    }
+
+    pub fn kiosk_options(export_dir: Option<PathBuf>, idle_minutes: Option<u32>) -> app::kiosk::KioskOptions {
+        let export_dir = export_dir.unwrap_or_else(|| app::doc::export_dir(&app::doc::data_dir()).join("kiosk"));
+        let minutes = idle_minutes.unwrap_or(app::kiosk::DEFAULT_IDLE_MINUTES);
+        app::kiosk::KioskOptions { export_dir, idle: std::time::Duration::from_secs(u64::from(minutes) * 60) }
     }
 
     #[derive(Subcommand, Debug)]
@@ -98,7 +117,7 @@ mod app_cli {
                 return 2;
             }
         };
-        match app::run(app::Options { design: Some(r.file), render: Some(job) }) {
+        match app::run(app::Options { design: Some(r.file), render: Some(job), kiosk: None }) {
             Ok(()) => 0,
             Err(e) => {
                 eprintln!("{e}");
@@ -109,8 +128,8 @@ mod app_cli {
 }
 
 #[cfg(feature = "app")]
-fn start_app(design: Option<std::path::PathBuf>) {
-    if let Err(e) = foldlings::app::run(foldlings::app::Options { design, render: None }) {
+fn start_app(design: Option<std::path::PathBuf>, kiosk: Option<foldlings::app::kiosk::KioskOptions>) {
+    if let Err(e) = foldlings::app::run(foldlings::app::Options { design, render: None, kiosk }) {
         eprintln!("{e}");
         std::process::exit(2);
     }

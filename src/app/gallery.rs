@@ -22,7 +22,7 @@ pub struct Entry {
     pub thumb: Vec<(Vec<[f32; 2]>, Vec<u16>, Orientation)>,
 }
 
-fn thumb(d: &Design) -> Vec<(Vec<[f32; 2]>, Vec<u16>, Orientation)> {
+pub fn thumb(d: &Design) -> Vec<(Vec<[f32; 2]>, Vec<u16>, Orientation)> {
     let Ok(m) = Model::solve(d) else { return vec![] };
     m.paper()
         .filter_map(|p| {
@@ -221,7 +221,7 @@ pub fn show(ctx: &bevy_egui::egui::Context, g: &mut Gallery, dir: &DataDir, doc:
     edits
 }
 
-fn paint_thumb(ui: &bevy_egui::egui::Ui, rect: bevy_egui::egui::Rect, e: &Entry) {
+pub fn paint_thumb(ui: &bevy_egui::egui::Ui, rect: bevy_egui::egui::Rect, e: &Entry) {
     use bevy_egui::egui;
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 4.0, egui::Color32::from_gray(40));

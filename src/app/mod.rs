@@ -24,11 +24,14 @@
 pub mod doc;
 pub mod entities;
 pub mod gallery;
+pub mod guide;
 pub mod input;
+pub mod kiosk;
 pub mod opening;
 pub mod tools;
 
 pub mod preview;
+pub mod kiosk_ui;
 pub mod render;
 pub mod sketch;
 pub mod ui;
@@ -93,6 +96,8 @@ pub struct Options {
     pub design: Option<PathBuf>,
     /// A one-shot render (`foldlings render`): draw, save the PNG, exit.
     pub render: Option<render::RenderJob>,
+    /// Exhibition kiosk mode (`--kiosk`): fullscreen, no way out without the operator's chord.
+    pub kiosk: Option<kiosk::KioskOptions>,
 }
 
 /// The app's logic, without windows or rendering: messages, resources, and the systems of
@@ -112,15 +117,17 @@ pub fn logic_plugin(app: &mut App) {
         )
             .chain(),
     );
-    app.add_plugins((doc::plugin, input::plugin, tools::plugin, entities::plugin, opening::plugin));
+    app.add_plugins((doc::plugin, input::plugin, tools::plugin, entities::plugin, opening::plugin, guide::plugin));
 }
 
 /// Start the window app (blocks until it exits). Errors are clear messages for the terminal.
 pub fn run(options: Options) -> Result<(), String> {
-    let data_dir = doc::data_dir();
+    let kiosk = options.kiosk.clone();
+    // The kiosk keeps its autosave apart from the user's and starts every visitor on a blank card.
+    let data_dir = if kiosk.is_some() { doc::data_dir().join("kiosk") } else { doc::data_dir() };
     // First run (nothing autosaved, no file given): start on the gallery, over the example.
     let first_run = options.design.is_none() && !doc::autosave_path(&data_dir).exists();
-    let (doc, notice) = doc::Doc::open(options.design.as_deref(), &data_dir)?;
+    let (doc, notice) = if kiosk.is_some() { (doc::Doc::new(kiosk::blank())?, None) } else { doc::Doc::open(options.design.as_deref(), &data_dir)? };
     // FOLDLINGS_WINDOW_SIZE=WxH sets the window (tests of narrow, phone-like windows).
     let window = match std::env::var("FOLDLINGS_WINDOW_SIZE") {
         Ok(s) if !s.is_empty() => render::parse_size(&s).map_err(|e| format!("FOLDLINGS_WINDOW_SIZE: {e}"))?,
@@ -130,22 +137,24 @@ pub fn run(options: Options) -> Result<(), String> {
     // Pictures are exactly --size pixels; the interactive window follows the screen's scale.
     let resolution = bevy::window::WindowResolution::new(size.x, size.y);
     let resolution = if options.render.is_some() { resolution.with_scale_factor_override(1.0) } else { resolution };
+    let mut window = Window { title: "Foldlings".into(), resolution, ..default() };
+    let mut window_plugin = WindowPlugin::default();
+    if kiosk.is_some() {
+        // Fullscreen, and closing the window (Alt+F4, the close button) does nothing.
+        window.mode = bevy::window::WindowMode::BorderlessFullscreen(bevy::window::MonitorSelection::Primary);
+        window.decorations = false;
+        window_plugin.close_when_requested = false;
+        window_plugin.exit_condition = bevy::window::ExitCondition::DontExit;
+    }
     let mut app = App::new();
     app.add_plugins(
         DefaultPlugins
-            .set(WindowPlugin {
-                primary_window: Some(Window {
-                    title: "Foldlings".into(),
-                    resolution,
-                    ..default()
-                }),
-                ..default()
-            })
+            .set(WindowPlugin { primary_window: Some(window), ..window_plugin })
             .set(bevy::log::LogPlugin { filter: "wgpu=error,naga=warn,bevy_render=warn".into(), ..default() }),
     );
     app.add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default());
     app.insert_resource(doc);
-    app.insert_resource(doc::DataDir(data_dir));
+    app.insert_resource(doc::DataDir(data_dir.clone()));
     if let Some(n) = notice {
         app.insert_resource(doc::StartNotice(n));
     }
@@ -156,8 +165,16 @@ pub fn run(options: Options) -> Result<(), String> {
         app.insert_resource(job);
         app.add_plugins(render::plugin);
     } else {
-        app.add_plugins((ui::plugin, render::frame_time_plugin));
-        app.insert_resource(gallery::Gallery { open: first_run, ..Default::default() });
+        app.add_plugins((ui::plugin, render::frame_time_plugin, guide::ui_plugin));
+        app.insert_resource(guide::Guide::at_start(&data_dir, kiosk.is_some()));
+        match kiosk {
+            Some(k) => {
+                app.add_plugins((kiosk::KioskPlugin(k), kiosk_ui::plugin));
+            }
+            None => {
+                app.insert_resource(gallery::Gallery { open: first_run, ..Default::default() });
+            }
+        }
     }
     match app.run() {
         AppExit::Success => Ok(()),

@@ -22,7 +22,8 @@ pub fn plugin(app: &mut App) {
         .add_systems(Startup, setup)
         .add_systems(Update, (capture, png_export).in_set(AppSet::Input))
         .init_resource::<super::gallery::Gallery>()
-        .add_systems(EguiPrimaryContextPass, (toolbar, gallery_screen).chain());
+        // The kiosk has its own screens (kiosk_ui).
+        .add_systems(EguiPrimaryContextPass, (toolbar, gallery_screen).chain().run_if(not(resource_exists::<super::kiosk::Kiosk>)));
 }
 
 fn setup(mut commands: Commands) {
