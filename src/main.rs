@@ -61,7 +61,7 @@ mod app_cli {
         pub export_dir: Option<PathBuf>,
         /// Kiosk: minutes without input before the design is queued and the attract screen shown
         /// (a whole number above 0; default 3).
-        #[arg(long, value_name = "N", requires = "kiosk", value_parser = app::kiosk::parse_idle_minutes)]
+        #[arg(long, value_name = "N", requires = "kiosk", allow_negative_numbers = true, value_parser = app::kiosk::parse_idle_minutes)]
         pub idle_minutes: Option<u32>,
     }
 

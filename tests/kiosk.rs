@@ -395,3 +395,21 @@ fn a_skipped_guide_stays_away_but_every_kiosk_visitor_gets_it() {
     assert_eq!(step(&app), Some(Step::Done), "Make my card is the kiosk's export");
     assert_eq!(std::fs::read_to_string(guide::flag_path(_data.path())).unwrap(), "skipped", "the kiosk does not touch the flag");
 }
+
+#[test]
+fn kiosk_flags_are_checked_before_any_window_opens() {
+    let bin = env!("CARGO_BIN_EXE_foldlings");
+    let cases: [(&[&str], &str); 5] = [
+        (&["--kiosk", "--idle-minutes", "0"], "--idle-minutes must be between 1 and 1440, got 0"),
+        (&["--kiosk", "--idle-minutes", "soon"], "whole number of minutes above 0"),
+        (&["--kiosk", "--idle-minutes", "-3"], "whole number of minutes above 0"),
+        (&["--export-dir", "/tmp/somewhere"], "--kiosk"),
+        (&["--idle-minutes", "5"], "--kiosk"),
+    ];
+    for (args, want) in cases {
+        let out = std::process::Command::new(bin).args(args).env("FOLDLINGS_DATA_DIR", std::env::temp_dir()).output().expect("runs");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?} exits 2: {err}");
+        assert!(err.contains(want), "{args:?} says {want:?}: {err}");
+    }
+}

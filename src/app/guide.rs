@@ -207,7 +207,7 @@ fn advance(mut guide: ResMut<Guide>, doc: Res<Doc>, opening: Res<Opening>, last:
     }
 }
 
-/// The guide's window (bottom left, above the status bar).
+/// The guide's window (top right, below the toolbar).
 pub fn ui_plugin(app: &mut App) {
     app.add_systems(bevy_egui::EguiPrimaryContextPass, show);
 }
@@ -217,6 +217,7 @@ fn show(
     guide: Res<Guide>,
     gallery: Option<Res<super::gallery::Gallery>>,
     kiosk: Option<Res<super::kiosk::KioskState>>,
+    layout: Res<super::input::Layout>,
     mut cmds: MessageWriter<GuideCmd>,
 ) -> Result {
     use bevy_egui::egui;
@@ -230,7 +231,8 @@ fn show(
         .id(egui::Id::new("guide"))
         .collapsible(false)
         .resizable(false)
-        .anchor(egui::Align2::LEFT_BOTTOM, [12.0, -44.0 * big])
+        // Top right, over the empty sky of the 3D view, clear of the sketch.
+        .anchor(egui::Align2::RIGHT_TOP, [-12.0, layout.top + 10.0])
         .default_width(330.0 * big)
         .show(&ctx, |ui| {
             ui.set_max_width(330.0 * big);

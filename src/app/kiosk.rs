@@ -51,13 +51,38 @@ pub struct Mods {
     pub shift: bool,
 }
 
-impl Mods {
-    pub fn of(keys: &ButtonInput<KeyCode>) -> Mods {
+/// Follows the modifier keys through key events *in order* (a quick chord can press and
+/// release every key within one slow frame, so the frame's `ButtonInput` would show none of them
+/// held) and says when the operator's chord is struck.
+#[derive(Resource, Clone, Debug, Default, PartialEq, Eq)]
+pub struct ChordTracker {
+    held: Vec<KeyCode>,
+}
+
+impl ChordTracker {
+    pub fn mods(&self) -> Mods {
+        let any = |a: KeyCode, b: KeyCode| self.held.contains(&a) || self.held.contains(&b);
         Mods {
-            ctrl: keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight]),
-            alt: keys.any_pressed([KeyCode::AltLeft, KeyCode::AltRight]),
-            shift: keys.any_pressed([KeyCode::ShiftLeft, KeyCode::ShiftRight]),
+            ctrl: any(KeyCode::ControlLeft, KeyCode::ControlRight),
+            alt: any(KeyCode::AltLeft, KeyCode::AltRight),
+            shift: any(KeyCode::ShiftLeft, KeyCode::ShiftRight),
         }
+    }
+
+    /// One key event; true when it strikes the chord.
+    pub fn feed(&mut self, key: KeyCode, pressed: bool) -> bool {
+        let modifier = matches!(
+            key,
+            KeyCode::ControlLeft | KeyCode::ControlRight | KeyCode::AltLeft | KeyCode::AltRight | KeyCode::ShiftLeft | KeyCode::ShiftRight
+        );
+        if modifier {
+            self.held.retain(|&k| k != key);
+            if pressed {
+                self.held.push(key);
+            }
+            return false;
+        }
+        pressed && is_operator_chord(self.mods(), key)
     }
 }
 
@@ -555,6 +580,7 @@ impl Plugin for KioskPlugin {
         app.insert_resource(Kiosk { export_dir: o.export_dir.clone(), idle: o.idle, settings })
             .insert_resource(state)
             .init_resource::<Idle>()
+            .init_resource::<ChordTracker>()
             .add_message::<KioskCmd>()
             .add_message::<KeyboardInput>()
             .add_message::<bevy::window::WindowCloseRequested>()
@@ -591,7 +617,7 @@ fn recover(dir: Option<Res<doc::DataDir>>, kiosk: Res<Kiosk>, mut state: ResMut<
 fn watch_input(
     mut window: MessageReader<WindowEvent>,
     mut keyboard: MessageReader<KeyboardInput>,
-    keys: Res<ButtonInput<KeyCode>>,
+    mut tracker: ResMut<ChordTracker>,
     time: Res<Time>,
     mut idle: ResMut<Idle>,
     mut state: ResMut<KioskState>,
@@ -613,12 +639,16 @@ fn watch_input(
             _ => {}
         }
     }
-    input |= keyboard.read().count() > 0;
+    let mut struck = false;
+    for k in keyboard.read() {
+        input = true;
+        // Held-key repeats are not new presses.
+        struck |= tracker.feed(k.key_code, k.state == ButtonState::Pressed && !k.repeat);
+    }
     if input {
         idle.last_input = time.elapsed_secs_f64();
     }
-    let mods = Mods::of(&keys);
-    if keys.get_just_pressed().any(|&k| is_operator_chord(mods, k)) {
+    if struck {
         state.operator = !state.operator;
         if state.operator {
             state.operator_message = None;
@@ -805,6 +835,24 @@ mod tests {
         for k in [KeyCode::KeyQ, KeyCode::Escape, KeyCode::F4, KeyCode::KeyW, KeyCode::Delete] {
             assert!(!is_operator_chord(all, k), "Ctrl+Alt+Shift+{k:?} is not the chord");
         }
+    }
+
+    #[test]
+    fn the_chord_is_followed_through_key_events_in_order() {
+        use KeyCode::*;
+        let strike = |events: &[(KeyCode, bool)]| {
+            let mut t = ChordTracker::default();
+            events.iter().map(|&(k, p)| t.feed(k, p)).filter(|&s| s).count()
+        };
+        // All of it within one frame, as xdotool or a fast hand sends it.
+        let quick = [(ControlLeft, true), (AltLeft, true), (ShiftLeft, true), (KeyO, true), (KeyO, false), (ShiftLeft, false), (AltLeft, false), (ControlLeft, false)];
+        assert_eq!(strike(&quick), 1, "a quick chord counts once");
+        assert_eq!(strike(&[(ControlRight, true), (AltRight, true), (ShiftRight, true), (KeyO, true)]), 1, "right-hand modifiers");
+        assert_eq!(strike(&[(ControlLeft, true), (AltLeft, true), (ShiftLeft, true), (ShiftLeft, false), (KeyO, true)]), 0, "Shift let go before O");
+        assert_eq!(strike(&[(KeyO, true), (ControlLeft, true), (AltLeft, true), (ShiftLeft, true), (KeyO, false)]), 0, "O before the modifiers");
+        assert_eq!(strike(&[(ControlLeft, true), (AltLeft, true), (KeyQ, true), (F4, true), (Escape, true), (KeyO, true)]), 0, "no shift: no chord");
+        // Left Shift let go while right Shift is still held: still held.
+        assert_eq!(strike(&[(ControlLeft, true), (AltLeft, true), (ShiftLeft, true), (ShiftRight, true), (ShiftLeft, false), (KeyO, true)]), 1);
     }
 
     #[test]

@@ -17,7 +17,26 @@ use std::path::PathBuf;
 use std::time::SystemTime;
 
 pub fn plugin(app: &mut App) {
-    app.init_resource::<OperatorView>().add_systems(EguiPrimaryContextPass, screens);
+    app.init_resource::<OperatorView>().add_systems(EguiPrimaryContextPass, screens).add_systems(Update, fill_monitor);
+}
+
+/// Cover the primary monitor: its size and position (which works without a window manager),
+/// then borderless fullscreen (which needs one). Once, as soon as the monitor is known.
+fn fill_monitor(
+    monitors: Query<&bevy::window::Monitor, With<bevy::window::PrimaryMonitor>>,
+    mut windows: Query<&mut Window, With<bevy::window::PrimaryWindow>>,
+    mut done: Local<bool>,
+) {
+    if *done {
+        return;
+    }
+    let (Ok(m), Ok(mut w)) = (monitors.single(), windows.single_mut()) else { return };
+    *done = true;
+    if m.physical_width > 0 && m.physical_height > 0 {
+        w.position = bevy::window::WindowPosition::At(m.physical_position);
+        w.resolution.set_physical_resolution(m.physical_width, m.physical_height);
+    }
+    w.mode = bevy::window::WindowMode::BorderlessFullscreen(bevy::window::MonitorSelection::Primary);
 }
 
 /// The operator screen's list (read when it opens and after each change).
@@ -34,11 +53,11 @@ const MAKE: egui::Color32 = egui::Color32::from_rgb(30, 140, 60);
 fn style(ctx: &egui::Context) {
     ctx.global_style_mut(|s| {
         use egui::{FontId, TextStyle};
-        s.text_styles.insert(TextStyle::Button, FontId::proportional(24.0));
+        s.text_styles.insert(TextStyle::Button, FontId::proportional(22.0));
         s.text_styles.insert(TextStyle::Body, FontId::proportional(20.0));
-        s.text_styles.insert(TextStyle::Heading, FontId::proportional(34.0));
+        s.text_styles.insert(TextStyle::Heading, FontId::proportional(24.0));
         s.text_styles.insert(TextStyle::Small, FontId::proportional(15.0));
-        s.spacing.button_padding = egui::vec2(16.0, 10.0);
+        s.spacing.button_padding = egui::vec2(14.0, 10.0);
         s.spacing.interact_size = egui::vec2(48.0, 52.0);
         s.spacing.item_spacing = egui::vec2(10.0, 8.0);
         s.spacing.icon_width = 26.0;
@@ -143,7 +162,9 @@ fn design_frame(
         ui.add_space(4.0);
         ui.horizontal_wrapped(|ui| {
             for k in [ToolKind::Box, ToolKind::Freeform, ToolKind::Polygon, ToolKind::Vfold, ToolKind::Select] {
-                if ui.selectable_label(tool.kind() == k, egui::RichText::new(k.label()).size(24.0)).clicked() {
+                // Without the keyboard shortcut ("Box (B)" → "Box").
+                let name = k.label().split(" (").next().unwrap_or(k.label());
+                if ui.selectable_label(tool.kind() == k, egui::RichText::new(name).size(24.0)).clicked() {
                     actions.write(Action::Tool(k));
                 }
             }
@@ -177,7 +198,8 @@ fn design_frame(
             } else if doc.design.features.is_empty() {
                 "Draw on the card with your finger: pick a tool at the top. Two fingers open and close the card.".into()
             } else {
-                format!("{} shapes — drag in the 3D view to turn the card", doc.design.features.len())
+                let n = doc.design.features.len();
+                format!("{n} shape{} — drag in the 3D view to turn the card", if n == 1 { "" } else { "s" })
             };
             ui.label(egui::RichText::new(text).size(18.0));
         });

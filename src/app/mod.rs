@@ -140,8 +140,8 @@ pub fn run(options: Options) -> Result<(), String> {
     let mut window = Window { title: "Foldlings".into(), resolution, ..default() };
     let mut window_plugin = WindowPlugin::default();
     if kiosk.is_some() {
-        // Fullscreen, and closing the window (Alt+F4, the close button) does nothing.
-        window.mode = bevy::window::WindowMode::BorderlessFullscreen(bevy::window::MonitorSelection::Primary);
+        // Fullscreen (kiosk_ui::fill_monitor, once the monitor is known), and closing the
+        // window (Alt+F4, the close button) does nothing.
         window.decorations = false;
         window_plugin.close_when_requested = false;
         window_plugin.exit_condition = bevy::window::ExitCondition::DontExit;
