@@ -474,6 +474,30 @@ fn dragging_a_selected_leaf_box_by_its_top_fold_moves_that_fold_in_one_undo_step
 }
 
 #[test]
+fn dragging_a_polygons_bottom_fold_stores_it_and_the_solved_fold_follows() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Polygon { points: vec![[40., 60.], [100., 60.], [110., 150.], [30., 150.]] });
+    let (mut app, _dir) = app_with(d);
+    let bottom = |app: &App| {
+        let m = &doc(app).model;
+        let f = &m.features()[0];
+        f.folds.iter().map(|&k| &m.sketch.folds[k]).find(|fl| fl.role == foldlings::sketch::FoldRole::Bottom).map(|fl| fl.line.p0.y).expect("a bottom fold")
+    };
+    let before = bottom(&app);
+    tap_key(&mut app, KeyCode::KeyS);
+    click_mm(&mut app, [70.0, 110.0]);
+    assert_eq!(app.world().resource::<Selection>().0, Some(0), "the polygon is selected");
+    let undo = doc(&app).undo.len();
+    drag_mm(&mut app, [70.0, before - 0.5], [70.0, before - 10.5]);
+    let after = bottom(&app);
+    assert!((after - (before - 10.0)).abs() < 0.6, "the bottom fold moved up about 10 mm: {before} -> {after} ({:?})", app.world().resource::<LastRefusal>().0);
+    let o = doc(&app).design.options(0);
+    assert!(o.bottom_fold.is_some_and(|y| (y - after).abs() < 1e-6) && o.top_fold.is_none(), "stored in the design as bottom_fold: {o:?}");
+    assert!(matches!(&doc(&app).design.features[0], FeatureSpec::Polygon { points } if points[0] == [40., 60.]), "the outline stays");
+    assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step for the drag");
+}
+
+#[test]
 fn wheel_over_the_sketch_zooms_about_the_cursor_and_wheel_over_the_preview_turns_the_card() {
     use bevy::input::mouse::{MouseScrollUnit, MouseWheel};
     let (mut app, _dir) = app_with(empty());

@@ -163,6 +163,9 @@ pub enum Edit {
     Add { specs: Vec<FeatureSpec>, at: [f64; 2], mirror: bool },
     /// Move feature `index` to a new spec (dragging folds).
     Replace { index: usize, spec: FeatureSpec },
+    /// Move the top and/or bottom fold of a polygon or freeform feature (`None`: leave it);
+    /// the middle fold follows the parallelogram rule.
+    SetFolds { index: usize, top: Option<f64>, bottom: Option<f64> },
     /// Delete a feature with its descendants.
     Delete(usize),
     Undo,
@@ -327,6 +330,22 @@ pub fn apply_edits(
                 let at = spec_points(spec).first().copied().unwrap_or_default();
                 if let Err(r) = doc.propose(d) {
                     refuse(r.to_string(), Some(at), spec_points(spec));
+                }
+            }
+            Edit::SetFolds { index, top, bottom } => {
+                if *index >= doc.design.features.len() {
+                    continue;
+                }
+                let mut d = doc.design.clone();
+                let o = d.options(*index);
+                d.set_options(*index, FeatureOptions { top_fold: top.or(o.top_fold), bottom_fold: bottom.or(o.bottom_fold), ..o });
+                let at = [spec_points(&d.features[*index]).first().map_or(0.0, |p| p[0]), top.or(*bottom).unwrap_or_default()];
+                if let Err(e) = d.validate() {
+                    refuse(e.to_string(), Some(at), vec![]);
+                    continue;
+                }
+                if let Err(r) = doc.propose(d) {
+                    refuse(r.to_string(), Some(at), vec![]);
                 }
             }
             Edit::Delete(i) => {

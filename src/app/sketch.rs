@@ -284,10 +284,21 @@ fn tool_preview(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shape: 
     let w2 = |p: &[f64; 2]| sheet_to_world2d(view.card, *p);
     let p = tool.preview();
     let mut lines: Vec<Vec<Vec2>> = p.cuts.iter().map(|c| c.iter().map(w2).collect()).collect();
-    for (a, b) in &p.folds {
+    let mut handles = p.handles.clone();
+    let mut folds = p.folds.clone();
+    // A V-fold waiting for its point: mark it on the fold, with the diagonals to the cut's ends.
+    if let Some((cut, at)) = &p.apex
+        && let Some(apex) = super::tools::vfold_apex(&doc, cut, *at)
+    {
+        handles.push(apex);
+        for end in [cut.first(), cut.last()].into_iter().flatten() {
+            folds.push((apex, *end));
+        }
+    }
+    for (a, b) in &folds {
         lines.extend(dashes(&[w2(a), w2(b)], &[6.0 * px, 4.0 * px]));
     }
-    let on = drawable(&lines) || !p.handles.is_empty();
+    let on = drawable(&lines) || !handles.is_empty();
     show(&mut shape.1, on);
     if !on {
         return;
@@ -296,7 +307,7 @@ fn tool_preview(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shape: 
     for l in &lines {
         b = b.add(&poly(l.iter().copied(), false));
     }
-    for h in &p.handles {
+    for h in &handles {
         b = b.add(&shapes::Circle { radius: TAP_PX * px * 0.6, center: w2(h) });
     }
     let mut s = Stroke::new(TOOL, 2.5 * px);

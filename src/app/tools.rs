@@ -6,6 +6,7 @@
 use super::AppSet;
 use super::doc::{Action, Doc, Edit, Mirror, Selection};
 use crate::design::FeatureSpec;
+use crate::sketch::FoldRole;
 use bevy::prelude::*;
 use kurbo::Shape as _;
 
@@ -165,8 +166,9 @@ pub enum VfoldTool {
     #[default]
     Idle,
     Cutting(Vec<P>),
-    /// The cut is drawn; waiting for the tap on the fold.
-    Point(Vec<P>),
+    /// The cut is drawn; waiting for the tap on the fold. The second field is where the
+    /// mouse hovers or the finger rests (the preview marks the point there, snapped to the fold).
+    Point(Vec<P>, Option<P>),
 }
 
 impl VfoldTool {
@@ -184,9 +186,10 @@ impl VfoldTool {
                 if c.last().is_none_or(|&l| dist(l, p) >= SAMPLE_MM) {
                     c.push(p);
                 }
-                if c.len() >= 2 { (VfoldTool::Point(c), None) } else { (VfoldTool::Idle, None) }
+                if c.len() >= 2 { (VfoldTool::Point(c, None), None) } else { (VfoldTool::Idle, None) }
             }
-            (VfoldTool::Point(c), Up(p)) => (VfoldTool::Idle, Some(Effect::Commit(FeatureSpec::Vfold { cut: c, point: p }))),
+            (VfoldTool::Point(c, _), Hover(p) | Down(p) | Move(p)) => (VfoldTool::Point(c, Some(p)), None),
+            (VfoldTool::Point(c, _), Up(p)) => (VfoldTool::Idle, Some(Effect::Commit(FeatureSpec::Vfold { cut: c, point: p }))),
             (_, Cancel) => (VfoldTool::Idle, None),
             (s, _) => (s, None),
         }
@@ -310,7 +313,11 @@ impl Tool {
                 p.cuts.push(line);
                 p.handles = t.points.clone();
             }
-            Tool::Vfold(VfoldTool::Cutting(c) | VfoldTool::Point(c)) => p.cuts.push(c.clone()),
+            Tool::Vfold(VfoldTool::Cutting(c)) => p.cuts.push(c.clone()),
+            Tool::Vfold(VfoldTool::Point(c, at)) => {
+                p.cuts.push(c.clone());
+                p.apex = at.map(|a| (c.clone(), a));
+            }
             _ => {}
         }
         p
@@ -326,7 +333,33 @@ pub struct ToolPreview {
     pub cuts: Vec<Vec<P>>,
     pub folds: Vec<(P, P)>,
     pub handles: Vec<P>,
+    /// A V-fold waiting for its point: the cut and where the pointer is. The sketch snaps the
+    /// point onto the fold the cut crosses ([`vfold_apex`]) and previews the two diagonals.
+    pub apex: Option<(Vec<P>, P)>,
 }
+
+/// Where a V-fold's point would land for a pointer at `at`: its foot on the visible fold that
+/// the cut crosses, nearest to `at` (`None`: the cut crosses no fold, or the foot is off it).
+pub fn vfold_apex(doc: &Doc, cut: &[P], at: P) -> Option<P> {
+    use kurbo::{Line, ParamCurve, ParamCurveNearest, Point};
+    let pt = |p: &P| Point::new(p[0], p[1]);
+    let pieces: Vec<Line> = cut.windows(2).map(|w| Line::new(pt(&w[0]), pt(&w[1]))).collect();
+    let crosses = |l: &Line| pieces.iter().any(|c| !kurbo::PathSeg::Line(*c).intersect_line(*l).is_empty());
+    doc.model
+        .sketch
+        .folds
+        .iter()
+        .filter(|f| matches!(f.role, FoldRole::Master | FoldRole::Top | FoldRole::Middle | FoldRole::Bottom))
+        .flat_map(|f| f.visible.iter().map(move |&(a, b)| Line::new(f.line.eval(a), f.line.eval(b))))
+        .filter(|l| crosses(l))
+        .map(|l| {
+            let n = l.nearest(pt(&at), 1e-9);
+            (n.distance_sq, l.eval(n.t))
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, p)| [p.x, p.y])
+}
+
 
 /// Tool input from the gesture layer.
 #[derive(Message, Clone, Copy, Debug, PartialEq)]
@@ -436,29 +469,63 @@ pub fn tool_system(
             }
             Some(Effect::SelectAt(p)) => selection.0 = feature_at(&doc, p, input.tap_mm),
             Some(Effect::DragFold { at, dy }) => {
-                // Dragging a leaf box: grabbed at its top or bottom fold, that fold moves;
-                // grabbed elsewhere, the whole box (all its folds) moves.
-                let target = selection.0.filter(|&i| feature_at(&doc, at, input.tap_mm) == Some(i));
-                if let Some(i) = target
-                    && doc.with_descendants(i).len() == 1
-                    && !doc.design.options(i).mirror
-                    && let Some(FeatureSpec::Box { from, to }) = doc.design.features.get(i)
-                {
-                    let (mut from, mut to) = (*from, *to);
-                    if (at[1] - from[1]).abs() <= input.tap_mm {
-                        from[1] += dy;
-                    } else if (at[1] - to[1]).abs() <= input.tap_mm {
-                        to[1] += dy;
-                    } else {
-                        from[1] += dy;
-                        to[1] += dy;
-                    }
-                    let spec = FeatureSpec::Box { from: [from[0], from[1].min(to[1])], to: [to[0], from[1].max(to[1])] };
-                    edits.write(Edit::Replace { index: i, spec });
+                if let Some(e) = fold_drag(&doc, selection.0, at, dy, input.tap_mm) {
+                    edits.write(e);
                 }
             }
             None => {}
         }
+    }
+}
+
+/// The edit a vertical drag by `dy` mm from `at` makes of the selected feature, if it is a
+/// leaf (nothing drawn on it) without a mirror twin.
+///
+/// Grabbed within `tap` mm of its top or bottom fold, that fold moves and the middle fold
+/// follows the parallelogram rule; grabbed elsewhere, the whole feature moves. Boxes change
+/// their corners; polygons and freeform shapes keep their outline and store the dragged fold
+/// heights (`top_fold`/`bottom_fold` in the design file). V-folds have no such folds.
+pub fn fold_drag(doc: &Doc, selected: Option<usize>, at: P, dy: f64, tap: f64) -> Option<Edit> {
+    let i = selected.filter(|&i| feature_at(doc, at, tap) == Some(i))?;
+    if doc.with_descendants(i).len() != 1 || doc.design.options(i).mirror || dy == 0.0 || !dy.is_finite() {
+        return None;
+    }
+    match doc.design.features.get(i)? {
+        FeatureSpec::Box { from, to } => {
+            let (mut from, mut to) = (*from, *to);
+            if (at[1] - from[1]).abs() <= tap {
+                from[1] += dy;
+            } else if (at[1] - to[1]).abs() <= tap {
+                to[1] += dy;
+            } else {
+                from[1] += dy;
+                to[1] += dy;
+            }
+            let spec = FeatureSpec::Box { from: [from[0], from[1].min(to[1])], to: [to[0], from[1].max(to[1])] };
+            Some(Edit::Replace { index: i, spec })
+        }
+        spec @ (FeatureSpec::Polygon { points } | FeatureSpec::Freeform { points }) => {
+            let s = *doc.solved_of(i).first()?;
+            let f = doc.model.features().get(s)?;
+            let height = |role: FoldRole| {
+                f.folds.iter().map(|&k| &doc.model.sketch.folds[k]).find(|fl| fl.role == role).map(|fl| fl.line.p0.y)
+            };
+            let (top, bottom) = (height(FoldRole::Top), height(FoldRole::Bottom));
+            if let Some(y) = top.filter(|y| (at[1] - y).abs() <= tap) {
+                return Some(Edit::SetFolds { index: i, top: Some(y + dy), bottom: None });
+            }
+            if let Some(y) = bottom.filter(|y| (at[1] - y).abs() <= tap) {
+                return Some(Edit::SetFolds { index: i, top: None, bottom: Some(y + dy) });
+            }
+            // The whole shape moves; its folds are chosen afresh.
+            let moved: Vec<P> = points.iter().map(|p| [p[0], p[1] + dy]).collect();
+            let spec = match spec {
+                FeatureSpec::Polygon { .. } => FeatureSpec::Polygon { points: moved },
+                _ => FeatureSpec::Freeform { points: moved },
+            };
+            Some(Edit::Replace { index: i, spec })
+        }
+        FeatureSpec::Vfold { .. } => None,
     }
 }
 
@@ -537,10 +604,49 @@ mod tests {
         let v = v.step(ToolEvent::Move([50., 140.]), &CTX).0;
         let (v, e) = v.step(ToolEvent::Up([50., 140.]), &CTX);
         assert!(e.is_none(), "cut alone does not commit");
-        assert_eq!(v, VfoldTool::Point(vec![[50., 70.], [50., 140.]]));
+        assert_eq!(v, VfoldTool::Point(vec![[50., 70.], [50., 140.]], None));
         let v = v.step(ToolEvent::Down([80., 105.]), &CTX).0;
         let (_, e) = v.step(ToolEvent::Up([80., 105.]), &CTX);
         assert_eq!(e, Some(Effect::Commit(FeatureSpec::Vfold { cut: vec![[50., 70.], [50., 140.]], point: [80., 105.] })));
+    }
+
+    #[test]
+    fn vfold_point_is_previewed_on_the_fold_with_its_diagonals() {
+        let doc = Doc::new(crate::design::Design::new(148.0, 210.0)).expect("a blank card solves");
+        let cut = vec![[50., 70.], [50., 140.]];
+        let t = Tool::Vfold(VfoldTool::Point(cut.clone(), None));
+        assert_eq!(t.preview().apex, None, "no marker before the pointer is seen");
+        let (t, e) = t.step(ToolEvent::Hover([80., 99.]), &CTX);
+        assert!(e.is_none(), "hovering commits nothing");
+        let (c, at) = t.preview().apex.expect("a marker follows the pointer");
+        assert_eq!((c, at), (cut.clone(), [80., 99.]));
+        let apex = vfold_apex(&doc, &cut, at).expect("the cut crosses the master fold");
+        assert!((apex[0] - 80.0).abs() < 1e-9 && (apex[1] - 105.0).abs() < 1e-9, "snapped onto the fold at y = 105: {apex:?}");
+        assert_eq!(vfold_apex(&doc, &[[50., 20.], [50., 60.]], at), None, "a cut that crosses no fold has no point");
+        // A finger resting before lifting moves the marker too.
+        let (t, _) = t.step(ToolEvent::Down([90., 110.]), &CTX);
+        assert_eq!(t.preview().apex.map(|a| a.1), Some([90., 110.]));
+    }
+
+    #[test]
+    fn dragging_a_polygon_fold_moves_that_fold_only() {
+        let mut d = crate::design::Design::new(148.0, 210.0);
+        d.features.push(FeatureSpec::Polygon { points: vec![[40., 60.], [100., 60.], [110., 150.], [30., 150.]] });
+        let doc = Doc::new(d).expect("the trapezoid folds");
+        let s = doc.solved_of(0)[0];
+        let f = &doc.model.features()[s];
+        let y = |role| f.folds.iter().map(|&k| &doc.model.sketch.folds[k]).find(|fl| fl.role == role).map(|fl| fl.line.p0.y);
+        let (top, bottom) = (y(FoldRole::Top).expect("top fold"), y(FoldRole::Bottom).expect("bottom fold"));
+        assert!(top < 105.0 && bottom > 105.0, "folds either side of the card's fold: {top} {bottom}");
+        let e = fold_drag(&doc, Some(0), [70., top + 1.0], 8.0, 4.0);
+        assert_eq!(e, Some(Edit::SetFolds { index: 0, top: Some(top + 8.0), bottom: None }), "grabbed at the top fold");
+        let e = fold_drag(&doc, Some(0), [70., bottom - 1.0], -5.0, 4.0);
+        assert_eq!(e, Some(Edit::SetFolds { index: 0, top: None, bottom: Some(bottom - 5.0) }), "grabbed at the bottom fold");
+        let e = fold_drag(&doc, Some(0), [70., 125.0], 3.0, 4.0);
+        let Some(Edit::Replace { index: 0, spec: FeatureSpec::Polygon { points } }) = e else { panic!("grabbed inside: the shape moves, got {e:?}") };
+        assert!((points[0][1] - 63.0).abs() < 1e-9 && (points[2][1] - 153.0).abs() < 1e-9, "moved down by 3 mm: {points:?}");
+        assert_eq!(fold_drag(&doc, None, [70., top], 8.0, 4.0), None, "nothing selected, nothing moves");
+        assert_eq!(fold_drag(&doc, Some(0), [5., 5.], 8.0, 4.0), None, "a drag that starts off the selected feature");
     }
 
     #[test]
