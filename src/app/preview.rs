@@ -2,6 +2,12 @@
 //! (`(x, 0, y − H/2)`), on the plane entity; the joint entities above it turn it about its
 //! folds, so the transform hierarchy folds the card. Shaded by orientation, soft light; the
 //! camera orbits the card ([`Orbit`]).
+//!
+//! The light is computed here, once per plane and frame ([`shade`]: ambient plus two soft
+//! directional lights on the side of the paper the camera sees), and drawn with unlit materials
+//! and no tonemapping pass. A paper plane is flat, so per-pixel PBR lighting would only repeat
+//! the same sum over every pixel: on a software renderer (llvmpipe) it and the tonemapping pass
+//! were most of the frame.
 
 use super::AppSet;
 use super::doc::Doc;
@@ -12,7 +18,6 @@ use crate::geom;
 use crate::model::{Model, Orientation};
 use bevy::asset::RenderAssetUsages;
 use bevy::camera::ClearColorConfig;
-use bevy::light::GlobalAmbientLight;
 use bevy::mesh::{Indices, PrimitiveTopology};
 use bevy::prelude::*;
 use bevy_prototype_lyon::prelude::tess;
@@ -24,9 +29,55 @@ pub struct PreviewCamera;
 
 #[derive(Resource)]
 struct PlaneMaterials {
-    vertical: Handle<StandardMaterial>,
-    horizontal: Handle<StandardMaterial>,
-    edge: Handle<StandardMaterial>,
+    edge: Handle<PaperMaterial>,
+}
+
+/// A flat colour on both faces, nothing else: the whole fragment shader returns `color`
+/// (`paper.wgsl`). Bevy's `StandardMaterial`, even unlit, cost about 250 ns a pixel on llvmpipe.
+#[derive(Asset, TypePath, bevy::render::render_resource::AsBindGroup, Debug, Clone)]
+pub struct PaperMaterial {
+    #[uniform(0)]
+    pub color: LinearRgba,
+}
+
+impl Material for PaperMaterial {
+    fn fragment_shader() -> bevy::shader::ShaderRef {
+        "embedded://foldlings/app/paper.wgsl".into()
+    }
+
+    fn enable_prepass() -> bool {
+        false
+    }
+
+    fn enable_shadows() -> bool {
+        false
+    }
+
+    fn specialize(
+        _pipeline: &bevy::pbr::MaterialPipeline,
+        descriptor: &mut bevy::render::render_resource::RenderPipelineDescriptor,
+        _layout: &bevy::mesh::MeshVertexBufferLayoutRef,
+        _key: bevy::pbr::MaterialPipelineKey<Self>,
+    ) -> Result<(), bevy::render::render_resource::SpecializedMeshPipelineError> {
+        // Paper has two faces.
+        descriptor.primitive.cull_mode = None;
+        Ok(())
+    }
+}
+
+/// Light falling on a plane: ambient plus two directional lights, key and fill.
+pub const AMBIENT: f32 = 0.58;
+pub const KEY: (Vec3, f32) = (Vec3::new(-0.4, 1.0, 0.8), 0.42);
+pub const FILL: (Vec3, f32) = (Vec3::new(0.6, 0.3, -1.0), 0.12);
+
+/// The colour of paper of colour `base` whose surface normal is `normal`, seen from direction
+/// `to_eye` (both world space): the side the eye sees is lit, so both faces of the card look alike.
+pub fn shade(base: Color, normal: Vec3, to_eye: Vec3) -> Color {
+    let n = normal.normalize_or_zero();
+    let n = if n.dot(to_eye) < 0.0 { -n } else { n };
+    let k = AMBIENT + KEY.1 * n.dot(KEY.0.normalize()).max(0.0) + FILL.1 * n.dot(FILL.0.normalize()).max(0.0);
+    let c = base.to_linear();
+    Color::linear_rgb((c.red * k).min(1.0), (c.green * k).min(1.0), (c.blue * k).min(1.0))
 }
 
 /// The outline of a plane in 3D (child of the plane entity).
@@ -61,44 +112,41 @@ pub fn outline_mesh(m: &Model, plane: usize) -> Option<Mesh> {
 }
 
 pub fn plugin(app: &mut App) {
-    app.insert_resource(GlobalAmbientLight { color: Color::WHITE, brightness: 600.0, ..default() })
+    bevy::asset::embedded_asset!(app, "paper.wgsl");
+    app.add_plugins(MaterialPlugin::<PaperMaterial>::default())
         .add_systems(Startup, setup)
-        .add_systems(Update, (plane_meshes, plane_colours, preview_camera).in_set(AppSet::Visuals));
+        .add_systems(Update, (plane_meshes, preview_camera).in_set(AppSet::Visuals))
+        .add_systems(PostUpdate, plane_shading.after(bevy::transform::TransformSystems::Propagate));
 }
 
-fn paper(materials: &mut Assets<StandardMaterial>, c: Color) -> Handle<StandardMaterial> {
-    materials.add(StandardMaterial {
-        base_color: c,
-        perceptual_roughness: 0.95,
-        reflectance: 0.2,
-        double_sided: true,
-        cull_mode: None,
-        ..default()
-    })
+fn paper(materials: &mut Assets<PaperMaterial>, c: Color) -> Handle<PaperMaterial> {
+    materials.add(PaperMaterial { color: c.to_linear() })
 }
 
-fn setup(mut commands: Commands, mut materials: ResMut<Assets<StandardMaterial>>, doc: Res<Doc>, mut orbit: ResMut<Orbit>) {
+fn base_colour(f: Orientation) -> Color {
+    match f {
+        Orientation::Vertical => VERTICAL,
+        Orientation::Horizontal => HORIZONTAL,
+    }
+}
+
+fn setup(mut commands: Commands, mut materials: ResMut<Assets<PaperMaterial>>, doc: Res<Doc>, mut orbit: ResMut<Orbit>) {
     let c = doc.design.card;
     orbit.distance = 1.9 * c.width.max(c.height) as f32;
-    let edge = materials.add(StandardMaterial { base_color: Color::srgb(0.25, 0.27, 0.32), unlit: true, ..default() });
-    commands.insert_resource(PlaneMaterials { vertical: paper(&mut materials, VERTICAL), horizontal: paper(&mut materials, HORIZONTAL), edge });
+    let edge = paper(&mut materials, Color::srgb(0.25, 0.27, 0.32));
+    commands.insert_resource(PlaneMaterials { edge });
     commands.spawn((
         Camera3d::default(),
         super::msaa(),
+        // Colours are final (see `shade`): no tonemapping or dithering pass.
+        bevy::core_pipeline::tonemapping::Tonemapping::None,
+        bevy::core_pipeline::tonemapping::DebandDither::Disabled,
         // A clear wipes the whole shared window texture, not just the viewport: the preview only
         // clears when the sketch (which clears first) is hidden.
         Camera { order: 1, clear_color: ClearColorConfig::None, ..default() },
         Transform::from_xyz(0.0, 200.0, 400.0).looking_at(Vec3::ZERO, Vec3::Y),
         PreviewCamera,
         Name::new("preview camera"),
-    ));
-    commands.spawn((
-        DirectionalLight { illuminance: 6000.0, shadow_maps_enabled: false, ..default() },
-        Transform::from_xyz(-0.4, 1.0, 0.8).looking_at(Vec3::ZERO, Vec3::Y),
-    ));
-    commands.spawn((
-        DirectionalLight { illuminance: 1500.0, shadow_maps_enabled: false, ..default() },
-        Transform::from_xyz(0.6, 0.3, -1.0).looking_at(Vec3::ZERO, Vec3::Y),
     ));
 }
 
@@ -159,14 +207,13 @@ fn plane_meshes(
     doc: Res<Doc>,
     planes: Query<(Entity, &PlaneNode, &Facing), Added<PlaneNode>>,
     mut meshes: ResMut<Assets<Mesh>>,
+    mut materials: ResMut<Assets<PaperMaterial>>,
     mats: Res<PlaneMaterials>,
 ) {
     for (e, plane, facing) in &planes {
         let Some(mesh) = plane_mesh(&doc.model, plane.index) else { continue };
-        let mat = match facing.0 {
-            Orientation::Vertical => mats.vertical.clone(),
-            Orientation::Horizontal => mats.horizontal.clone(),
-        };
+        // Each plane has its own material: its light depends on how it is turned.
+        let mat = paper(&mut materials, base_colour(facing.0));
         commands.entity(e).insert((Mesh3d(meshes.add(mesh)), MeshMaterial3d(mat)));
         if let Some(lines) = outline_mesh(&doc.model, plane.index) {
             commands.spawn((Mesh3d(meshes.add(lines)), MeshMaterial3d(mats.edge.clone()), Transform::IDENTITY, PlaneOutline, ChildOf(e)));
@@ -174,14 +221,23 @@ fn plane_meshes(
     }
 }
 
-fn plane_colours(mats: Res<PlaneMaterials>, mut planes: Query<(&Facing, &mut MeshMaterial3d<StandardMaterial>), Changed<Facing>>) {
-    for (f, mut m) in &mut planes {
-        let want = match f.0 {
-            Orientation::Vertical => &mats.vertical,
-            Orientation::Horizontal => &mats.horizontal,
-        };
-        if m.0 != *want {
-            m.0 = want.clone();
+/// Light each plane for where it is now (after the joints turned it) and where the camera is.
+fn plane_shading(
+    mut materials: ResMut<Assets<PaperMaterial>>,
+    planes: Query<(&Facing, &GlobalTransform, &MeshMaterial3d<PaperMaterial>), With<PlaneNode>>,
+    cam: Single<&GlobalTransform, With<PreviewCamera>>,
+) {
+    let eye = cam.translation();
+    for (f, tf, m) in &planes {
+        let normal = tf.affine().transform_vector3(Vec3::Y);
+        let c = shade(base_colour(f.0), normal, eye - tf.translation());
+        // Only touch materials whose colour changed visibly (a changed asset is uploaded again).
+        let same = materials.get(&m.0).is_some_and(|mat| {
+            let (a, b) = (mat.color, c.to_linear());
+            (a.red - b.red).abs() + (a.green - b.green).abs() + (a.blue - b.blue).abs() < 1.0 / 512.0
+        });
+        if !same && let Some(mut mat) = materials.get_mut(&m.0) {
+            mat.color = c.to_linear();
         }
     }
 }
@@ -232,4 +288,30 @@ fn preview_camera(
     let target = Vec3::new(c.width as f32 / 2.0, c.height as f32 / 8.0, c.height as f32 / 8.0);
     let dir = Vec3::new(orbit.pitch.cos() * orbit.yaw.sin(), orbit.pitch.sin(), orbit.pitch.cos() * orbit.yaw.cos());
     **tf = Transform::from_translation(target + dir * orbit.distance).looking_at(target, Vec3::Y);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lin(c: Color) -> Vec3 {
+        let c = c.to_linear();
+        Vec3::new(c.red, c.green, c.blue)
+    }
+
+    #[test]
+    fn both_faces_of_a_plane_are_lit_alike_and_the_key_light_brightens() {
+        let base = Color::linear_rgb(0.5, 0.4, 0.3);
+        let up = Vec3::Y;
+        let front = lin(shade(base, up, Vec3::new(0.0, 1.0, 0.2)));
+        let back = lin(shade(base, -up, Vec3::new(0.0, 1.0, 0.2)));
+        assert!((front - back).length() < 1e-6, "the side the eye sees is lit whichever way the normal points: {front} {back}");
+        let toward_key = lin(shade(base, KEY.0, KEY.0));
+        let away = lin(shade(base, Vec3::new(0.4, -1.0, -0.8).cross(Vec3::X).normalize(), Vec3::Z));
+        assert!(toward_key.x > front.x && toward_key.x > away.x, "facing the key light is brightest: {toward_key} {front} {away}");
+        let dark = lin(shade(base, Vec3::new(1.0, -0.3, 0.2), Vec3::new(1.0, 0.0, 0.0)));
+        assert!(dark.x >= 0.5 * AMBIENT - 1e-6, "never darker than the ambient light: {dark}");
+        let white = lin(shade(Color::WHITE, KEY.0, KEY.0));
+        assert!(white.max_element() <= 1.0 + 1e-6, "clamped to white: {white}");
+    }
 }

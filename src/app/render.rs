@@ -126,6 +126,10 @@ fn step(mut commands: Commands, job: Res<RenderJob>, mut progress: ResMut<Progre
 /// Log the smoothed frame time every few seconds (and at exit with FOLDLINGS_FRAME_LOG set).
 pub fn frame_time_plugin(app: &mut App) {
     app.add_systems(Update, report_frame_time);
+    // FOLDLINGS_PASS_TIMES=1: log the time of every render pass each second (profiling).
+    if std::env::var_os("FOLDLINGS_PASS_TIMES").is_some() {
+        app.add_plugins((bevy::render::diagnostic::RenderDiagnosticsPlugin, bevy::diagnostic::LogDiagnosticsPlugin::default()));
+    }
 }
 
 fn report_frame_time(store: Res<DiagnosticsStore>, time: Res<Time<Real>>, mut next: Local<f32>) {

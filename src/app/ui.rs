@@ -21,6 +21,7 @@ pub fn plugin(app: &mut App) {
         .insert_resource(EguiGlobalSettings { auto_create_primary_context: false, ..default() })
         .add_systems(Startup, setup)
         .add_systems(Update, (capture, png_export).in_set(AppSet::Input))
+        .add_systems(Update, one_window_write.in_set(AppSet::Visuals))
         .init_resource::<super::gallery::Gallery>()
         .add_systems(EguiPrimaryContextPass, (toolbar, gallery_screen).chain());
 }
@@ -32,6 +33,15 @@ fn setup(mut commands: Commands) {
         PrimaryEguiContext,
         Name::new("ui camera"),
     ));
+}
+
+/// The cameras share one picture of the window; each would copy all of it to the screen (a
+/// full-window blit per camera, costly on a software renderer). Only the UI camera, drawn last,
+/// copies it: the sketch and preview cameras skip their output.
+fn one_window_write(mut cams: Query<&mut Camera, (Added<Camera>, Without<PrimaryEguiContext>)>) {
+    for mut c in &mut cams {
+        c.output_mode = bevy::camera::CameraOutputMode::Skip;
+    }
 }
 
 fn capture(wants: Res<EguiWantsInput>, mut cap: ResMut<UiCapture>) {
