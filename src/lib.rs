@@ -22,6 +22,7 @@ pub mod model;
 pub mod pairs;
 pub mod pdf;
 pub mod shape;
+pub mod snap;
 pub mod sketch;
 pub mod testing;
 pub mod vfold;

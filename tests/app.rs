@@ -184,7 +184,11 @@ fn a_refused_box_leaves_the_design_and_says_why() {
 
 #[test]
 fn undo_and_redo_keep_more_than_200_steps() {
-    let (mut app, _dir) = app_with(empty());
+    // Laser limits: the 0.05 mm steps pass through folds 1.95 mm apart, which the hand profile
+    // (2 mm) refuses.
+    let mut d = empty();
+    d.profile = "laser".into();
+    let (mut app, _dir) = app_with(d);
     let mut y = 80.0;
     app.world_mut().write_message(Edit::Add { specs: vec![FeatureSpec::Box { from: [40.0, y], to: [100.0, 130.0] }], at: [40.0, y], mirror: false });
     app.update();
@@ -495,6 +499,28 @@ fn dragging_a_polygons_bottom_fold_stores_it_and_the_solved_fold_follows() {
     assert!(o.bottom_fold.is_some_and(|y| (y - after).abs() < 1e-6) && o.top_fold.is_none(), "stored in the design as bottom_fold: {o:?}");
     assert!(matches!(&doc(&app).design.features[0], FeatureSpec::Polygon { points } if points[0] == [40., 60.]), "the outline stays");
     assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step for the drag");
+}
+
+#[test]
+fn a_box_drawn_too_close_for_the_profile_is_nudged_and_says_so() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [20., 60.], to: [50., 150.] });
+    let (mut app, _dir) = app_with(d);
+    // 1.5 mm right of box 0: the solver would take it, the hand profile (2 mm) does not.
+    drag_mm(&mut app, [51.5, 70.0], [80.0, 140.0]);
+    let f = &doc(&app).design.features;
+    let Some(FeatureSpec::Box { from, .. }) = f.get(1) else { panic!("the box is kept, nudged: {f:?} {:?}", app.world().resource::<LastRefusal>().0) };
+    assert!(from[0] >= 52.0 - 0.05 && from[0] <= 53.0, "nudged right to about 2 mm from box 0: {from:?}");
+    let n = app.world().resource::<Notice>();
+    assert!(n.text.contains("moved") && n.text.contains("hand"), "the notice says it moved and why: {}", n.text);
+    // On a laser profile the same stroke stays where it was drawn.
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [20., 60.], to: [50., 150.] });
+    d.profile = "laser".into();
+    let (mut app, _dir) = app_with(d);
+    drag_mm(&mut app, [51.5, 70.0], [80.0, 140.0]);
+    let f = &doc(&app).design.features;
+    assert!(matches!(f.get(1), Some(FeatureSpec::Box { from, .. }) if (from[0] - 51.5).abs() < 0.2), "laser cuts 1.5 mm apart: {f:?}");
 }
 
 #[test]

@@ -315,8 +315,39 @@ pub fn apply_edits(
                     continue;
                 }
                 let n = d.features.len();
+                // Drawn within the design's fabrication profile: nudged out of a violation, or refused.
+                let profile = profile_of(&d);
+                let mut nudged = None;
+                let mut refused = None;
+                for k in n - specs.len()..n {
+                    match crate::snap::fit(&d, k, profile) {
+                        Ok(crate::snap::Fit::AsDrawn(x)) => d = x,
+                        Ok(crate::snap::Fit::Moved(x, off)) => {
+                            d = x;
+                            nudged = Some(off);
+                        }
+                        Err(e) => {
+                            refused = Some(e);
+                            break;
+                        }
+                    }
+                }
+                if let Some(e) = refused {
+                    refuse(e, Some(*at), specs.iter().flat_map(spec_points).collect());
+                    continue;
+                }
                 match doc.propose(d) {
-                    Ok(()) => selection.0 = Some(n - 1),
+                    Ok(()) => {
+                        selection.0 = Some(n - 1);
+                        if let Some([dx, dy]) = nudged {
+                            *notice = Notice {
+                                text: format!("moved {:.2} mm to keep within the {} profile's limits", dx.hypot(dy), profile.name),
+                                at: Some(*at),
+                                shape: vec![],
+                                until: now + NOTICE_SECS,
+                            };
+                        }
+                    }
                     Err(r) => refuse(r.to_string(), Some(*at), specs.iter().flat_map(spec_points).collect()),
                 }
             }
@@ -328,6 +359,10 @@ pub fn apply_edits(
                 let o = d.options(*index);
                 d.set_options(*index, FeatureOptions { top_fold: None, bottom_fold: None, ..o });
                 let at = spec_points(spec).first().copied().unwrap_or_default();
+                if let Some(e) = profile_refusal(&d, *index) {
+                    refuse(e, Some(at), spec_points(spec));
+                    continue;
+                }
                 if let Err(r) = doc.propose(d) {
                     refuse(r.to_string(), Some(at), spec_points(spec));
                 }
@@ -342,6 +377,10 @@ pub fn apply_edits(
                 let at = [spec_points(&d.features[*index]).first().map_or(0.0, |p| p[0]), top.or(*bottom).unwrap_or_default()];
                 if let Err(e) = d.validate() {
                     refuse(e.to_string(), Some(at), vec![]);
+                    continue;
+                }
+                if let Some(e) = profile_refusal(&d, *index) {
+                    refuse(e, Some(at), vec![]);
                     continue;
                 }
                 if let Err(r) = doc.propose(d) {
@@ -392,6 +431,19 @@ pub fn apply_edits(
             }
         }
     }
+}
+
+/// The design's fabrication profile (an unknown name falls back to the default).
+pub fn profile_of(d: &Design) -> &'static crate::fabrication::Profile {
+    crate::fabrication::profile(&d.profile).unwrap_or(&crate::fabrication::PROFILES[0])
+}
+
+/// Why feature `index` of `d` breaks the design's profile (`None`: it does not, or the solver
+/// refuses it, which `propose` then reports).
+fn profile_refusal(d: &Design, index: usize) -> Option<String> {
+    let m = Model::solve(d).ok()?;
+    let p = profile_of(d);
+    crate::snap::blamed(&m, index, p).first().map(|v| v.line(p))
 }
 
 /// Write the design atomically whenever it changed.

@@ -1,0 +1,160 @@
+//! Drawing within a fabrication profile: a feature just drawn that the profile cannot make is
+//! moved the least distance that makes it (snapping out of the violation), or refused with the
+//! profile's reason.
+//!
+//! The rule, as a designer would expect it: a shape drawn a little too close to a fold or to
+//! another cut is nudged away by a small step, at most [`MAX_NUDGE_FACTOR`] times the profile's
+//! largest limit; the smallest nudge wins, straight moves before diagonal ones. Only the
+//! violations the new feature is blamed for count (an old design's own violations are not the
+//! new shape's fault). A feature that no such nudge fixes is refused, with the first violation
+//! in the profile's words.
+
+use crate::design::{Design, FeatureOptions, FeatureSpec};
+use crate::fabrication::{self, Profile, Violation};
+use crate::model::Model;
+
+/// The largest nudge, as a multiple of the profile's largest limit.
+pub const MAX_NUDGE_FACTOR: f64 = 1.5;
+
+/// What [`fit`] did with a new feature.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Fit {
+    /// It is fine where it was drawn.
+    AsDrawn(Design),
+    /// It was moved by `[dx, dy]` mm; the design holds the moved feature.
+    Moved(Design, [f64; 2]),
+}
+
+/// The profile violations design feature `index` is blamed for.
+pub fn blamed(m: &Model, index: usize, p: &Profile) -> Vec<Violation> {
+    fabrication::violations(m, p).into_iter().filter(|v| v.feature == Some(index)).collect()
+}
+
+/// Check feature `index` of `design` (just drawn) against profile `p`, nudging it out of
+/// violations if a small move does it. `Err`: the solver's refusal of the design as drawn, or
+/// the profile's reason when no nudge helps.
+pub fn fit(design: &Design, index: usize, p: &Profile) -> Result<Fit, String> {
+    let m = Model::solve(design).map_err(|r| r.to_string())?;
+    let first = blamed(&m, index, p);
+    let Some(reason) = first.first() else { return Ok(Fit::AsDrawn(design.clone())) };
+    let reach = p.min_edge.max(p.cut_fold).max(p.cut_cut) * MAX_NUDGE_FACTOR;
+    for offset in nudges(reach) {
+        let Some(moved) = translated(design, index, offset) else { continue };
+        if moved.validate().is_err() {
+            continue;
+        }
+        let Ok(m) = Model::solve(&moved) else { continue };
+        if blamed(&m, index, p).is_empty() {
+            return Ok(Fit::Moved(moved, offset));
+        }
+    }
+    Err(format!("{} (and no nudge of up to {:.1} mm fixes it)", reason.line(p), reach))
+}
+
+/// Candidate moves, shortest first: steps of a quarter millimetre up to `reach`, in the four
+/// straight directions, then the four diagonals.
+fn nudges(reach: f64) -> Vec<[f64; 2]> {
+    let mut out = vec![];
+    let steps = (reach / 0.25).ceil().max(1.0) as usize;
+    for k in 1..=steps {
+        let r = k as f64 * 0.25;
+        out.extend([[0.0, -r], [0.0, r], [-r, 0.0], [r, 0.0]]);
+        let d = r / std::f64::consts::SQRT_2;
+        out.extend([[-d, -d], [d, -d], [-d, d], [d, d]]);
+    }
+    out
+}
+
+/// The design with feature `index` (and any dragged fold heights) moved by `offset` mm.
+pub fn translated(design: &Design, index: usize, [dx, dy]: [f64; 2]) -> Option<Design> {
+    let mut d = design.clone();
+    let mv = |p: &[f64; 2]| [p[0] + dx, p[1] + dy];
+    let spec = match d.features.get(index)? {
+        FeatureSpec::Box { from, to } => FeatureSpec::Box { from: mv(from), to: mv(to) },
+        FeatureSpec::Polygon { points } => FeatureSpec::Polygon { points: points.iter().map(mv).collect() },
+        FeatureSpec::Freeform { points } => FeatureSpec::Freeform { points: points.iter().map(mv).collect() },
+        FeatureSpec::Vfold { cut, point } => FeatureSpec::Vfold { cut: cut.iter().map(mv).collect(), point: mv(point) },
+    };
+    d.features[index] = spec;
+    let o = d.options(index);
+    d.set_options(index, FeatureOptions { top_fold: o.top_fold.map(|y| y + dy), bottom_fold: o.bottom_fold.map(|y| y + dy), ..o });
+    Some(d)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fabrication::profile;
+
+    fn card_with(boxes: &[([f64; 2], [f64; 2])]) -> Design {
+        let mut d = Design::new(148.0, 210.0);
+        for &(from, to) in boxes {
+            d.features.push(FeatureSpec::Box { from, to });
+        }
+        d
+    }
+
+    #[test]
+    fn a_box_drawn_too_close_to_a_neighbour_is_nudged_just_clear_of_it() {
+        let hand = profile("hand").expect("hand profile");
+        // Box 1's left side is 1.5 mm from box 0's right side: the solver takes it (> 1 mm), the
+        // hand profile (2 mm between cuts) does not.
+        let d = card_with(&[([20., 60.], [50., 150.]), ([51.5, 70.], [80., 140.])]);
+        Model::solve(&d).expect("the solver accepts 1.5 mm");
+        let m = Model::solve(&d).unwrap();
+        assert!(!blamed(&m, 1, hand).is_empty(), "1.5 mm breaks the hand profile");
+        let Fit::Moved(moved, [dx, dy]) = fit(&d, 1, hand).expect("a nudge fixes it") else { panic!("expected a move") };
+        assert!(dx > 0.0 && dy.abs() < 1e-9, "moved right, away from box 0: {dx} {dy}");
+        assert!((0.5..=1.0 + 1e-9).contains(&dx), "by little more than the shortfall of 0.5 mm: {dx}");
+        let m = Model::solve(&moved).expect("the moved design folds");
+        assert!(blamed(&m, 1, hand).is_empty(), "no violation left: {:?}", blamed(&m, 1, hand));
+        assert_eq!(moved.features[0], d.features[0], "the old box stays");
+    }
+
+    #[test]
+    fn a_box_fine_for_the_profile_is_left_alone_and_laser_allows_closer_work() {
+        let hand = profile("hand").unwrap();
+        let laser = profile("laser").unwrap();
+        let d = card_with(&[([20., 60.], [50., 150.]), ([53., 70.], [80., 140.])]);
+        assert_eq!(fit(&d, 1, hand), Ok(Fit::AsDrawn(d.clone())), "3 mm apart is fine by hand");
+        let close = card_with(&[([20., 60.], [50., 150.]), ([51.5, 70.], [80., 140.])]);
+        assert_eq!(fit(&close, 1, laser), Ok(Fit::AsDrawn(close.clone())), "1.5 mm is fine on a laser (1 mm between cuts)");
+    }
+
+    #[test]
+    fn a_feature_no_nudge_can_fix_is_refused_with_the_profiles_reason() {
+        let hand = profile("hand").unwrap();
+        // A box 5 mm from both sides of the sheet, for a profile whose shortest edge is 6 mm:
+        // the card's fold is left 5 mm long each side, and moving away from one edge shortens
+        // the other piece.
+        let wide = Profile { name: "wide", about: "a test profile", min_edge: 6.0, cut_fold: 2.0, cut_cut: 2.0, thickness: 0.3, kerf: 0.1 };
+        let d = card_with(&[([5., 60.], [143., 150.])]);
+        let m = Model::solve(&d).expect("the solver takes 5 mm margins");
+        let v = blamed(&m, 0, &wide);
+        assert!(v.iter().any(|v| v.what.contains("between two junctions is 5.00 mm")), "the margins break the profile: {v:?}");
+        let e = fit(&d, 0, &wide).expect_err("too wide for the profile wherever it goes");
+        assert!(e.contains("profile wide") && e.contains("no nudge"), "says the profile and that nudging did not help: {e}");
+        // Squeezed 1.5 mm between two boxes, the hand profile snaps the new box's side onto its
+        // neighbour's cut (they become one cut), which the solver accepts.
+        let d = card_with(&[([20., 60.], [50., 150.]), ([80., 60.], [110., 150.]), ([51.5, 70.], [78.5, 140.])]);
+        let Ok(Fit::Moved(moved, [dx, _])) = fit(&d, 2, hand) else { panic!("expected a snap onto a neighbour") };
+        assert!((dx.abs() - 1.5).abs() < 1e-9, "moved by the gap, onto a neighbour's cut: {dx}");
+        Model::solve(&moved).expect("the snapped design folds");
+        // A design the solver refuses is refused with the solver's reason.
+        let bad = card_with(&[([140., 60.], [160., 150.])]);
+        let e = fit(&bad, 0, hand).expect_err("past the sheet's edge");
+        assert!(!e.contains("profile"), "the solver's own reason, not the profile's: {e}");
+    }
+
+    #[test]
+    fn translation_moves_every_point_and_dragged_folds() {
+        let mut d = Design::new(148.0, 210.0);
+        d.features.push(FeatureSpec::Polygon { points: vec![[40., 60.], [100., 60.], [110., 150.]] });
+        d.set_options(0, FeatureOptions { top_fold: Some(80.0), ..FeatureOptions::default() });
+        let t = translated(&d, 0, [1.0, -2.0]).expect("feature 0 exists");
+        assert_eq!(t.features[0], FeatureSpec::Polygon { points: vec![[41., 58.], [101., 58.], [111., 148.]] });
+        assert_eq!(t.options(0).top_fold, Some(78.0), "the dragged fold moves with it");
+        assert!(translated(&d, 3, [1.0, 0.0]).is_none(), "no feature 3");
+        assert_eq!(nudges(0.5)[..4], [[0.0, -0.25], [0.0, 0.25], [-0.25, 0.0], [0.25, 0.0]], "shortest, straight moves first");
+    }
+}
