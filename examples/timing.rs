@@ -35,6 +35,18 @@ fn main() {
                 m = Some(solved);
             }
             let m = m.expect("ran");
+            // The collision check: the solver's part (45°–135°, included in "model" above) and
+            // the full sweep `foldlings check` runs (2°–178°).
+            let (mut display, mut sweep) = (f64::MAX, f64::MAX);
+            for _ in 0..5 {
+                let t = Instant::now();
+                assert!(foldlings::collision::display_collision(&m).is_none(), "benchmark designs are collision-free");
+                display = display.min(ms(t));
+                let t = Instant::now();
+                assert!(foldlings::collision::sweep(&m).is_empty(), "benchmark designs are collision-free");
+                sweep = sweep.min(ms(t));
+            }
+            println!("{name:>12} {n:>5}: collision check in solve {display:>8.3} ms, full sweep (check) {sweep:>8.3} ms");
             println!(
                 "{name:>12} {n:>5}: sketch {sketch:>8.3} ms, model {model:>8.3} ms, svg {svg_ms:>7.3} ms, fold {fold_ms:>8.3} ms ({} planes, {} candidate pairs, {} + {} bytes)",
                 m.planes.len(), pairs(&m), svg.len(), fold.len()

@@ -96,7 +96,8 @@ fn failure(path: &std::path::Path, f: Failure) -> Outcome {
     }
 }
 
-/// Human summary of a solved design.
+/// Human summary of a solved design, with the warnings and the collisions that are only
+/// flagged ([`crate::collision`]).
 pub fn summary(design: &Design, m: &Model) -> String {
     let feats = m.features();
     let holes = feats.iter().filter(|f| f.hole).count();
@@ -135,6 +136,18 @@ pub fn summary(design: &Design, m: &Model) -> String {
     s.push_str(&format!("warnings: {}\n", warnings.len()));
     for w in &warnings {
         s.push_str(&format!("warning: {w}\n"));
+    }
+    let collisions = crate::collision::report(m, &crate::collision::sweep(m));
+    s.push_str(&format!(
+        "collisions: {} (opening sampled every {}° from {}° to {}°)\n",
+        collisions.len(),
+        crate::collision::STEP,
+        crate::collision::STEP,
+        180.0 - crate::collision::STEP
+    ));
+    for c in &collisions {
+        s.push_str(c);
+        s.push('\n');
     }
     s.push_str("ok: the design folds\n");
     s

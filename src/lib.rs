@@ -2,13 +2,15 @@
 //!
 //! The geometry core is plain Rust in `f64` and imports no Bevy: [`design`] (the file format),
 //! [`sketch`] (features to cuts and folds, with the constraints), [`graph`] (the planar graph),
-//! [`model`] (planes, plane tree, refusals), [`kinematics`] (3D pose), [`folded`] (the folded
+//! [`model`] (planes, plane tree, refusals), [`kinematics`] (3D pose), [`collision`] (planes passing
+//! through each other while the card opens), [`folded`] (the folded
 //! mesh), [`check`] (invariants), [`export`] (SVG and FOLD) and [`cli`]. The interactive app
 //! lives in `app`, behind the default `app` feature.
 
 #[cfg(feature = "app")]
 pub mod app;
 pub mod check;
+pub mod collision;
 pub mod cli;
 pub mod design;
 pub mod edit;

@@ -105,6 +105,13 @@ impl Model {
     }
 
     pub fn from_sketch(sketch: Sketch) -> Result<Model, Refusal> {
+        let m = Model::without_collision_check(sketch)?;
+        m.check_collisions()?;
+        Ok(m)
+    }
+
+    /// Every check but the collisions (tests look at refused collisions with it).
+    pub(crate) fn without_collision_check(sketch: Sketch) -> Result<Model, Refusal> {
         let graph = build_graph(&sketch);
         check_clearance(&sketch, &graph)?;
         let origin = (0..sketch.features.len()).map(|i| (i, false)).collect();
@@ -113,6 +120,15 @@ impl Model {
         m.build_tree()?;
         m.check_folds()?;
         Ok(m)
+    }
+
+    /// No two planes may pass through each other while the card stands open, between 45° and
+    /// 135° ([`crate::collision`], which also says what is only flagged).
+    fn check_collisions(&self) -> Result<(), Refusal> {
+        match crate::collision::display_collision(self) {
+            Some(c) => Err(self.refuse(c.newest(), crate::collision::refusal_reason(self, &c))),
+            None => Ok(()),
+        }
     }
 
     pub fn features(&self) -> &[Feature] {

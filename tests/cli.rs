@@ -203,6 +203,56 @@ fn mirror_and_dragged_folds_from_the_file() {
 }
 
 #[test]
+fn check_flags_collisions_and_refuses_them_when_the_card_stands_open() {
+    let dir = tempfile::tempdir().unwrap();
+    // A V-fold beside a box: they pass through each other only while the card is nearly closed.
+    let flagged = design_json(
+        r#"[{"kind":"box","from":[45,80],"to":[57,112]},{"kind":"vfold","cut":[[16,50],[17,131]],"point":[37,105]}]"#,
+    );
+    let p = write(dir.path(), "flagged.json", &flagged.to_json());
+    let o = run(&["check", p.to_str().unwrap()]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(0), "flagged, not refused: {t}");
+    assert!(t.contains("collisions: 1 (opening sampled every 2° from 2° to 178°)"), "{t}");
+    let line = t.lines().find(|l| l.starts_with("collision: ")).unwrap_or_else(|| panic!("a collision line: {t}"));
+    assert!(
+        line.starts_with("collision: feature 1 (vfold) and feature 0 (box) pass through each other from 2° to "),
+        "names both features and the first angle: {line}"
+    );
+    assert!(line.contains("nearly closed"), "{line}");
+    // Nearer the box's side, the V-fold swings through it at 45° too: refused, exit 1.
+    let refused = design_json(
+        r#"[{"kind":"box","from":[38,40],"to":[54,113]},{"kind":"vfold","cut":[[70,40],[137,163]],"point":[58,105]}]"#,
+    );
+    let p = write(dir.path(), "refused.json", &refused.to_json());
+    let svg = dir.path().join("refused.svg");
+    let o = run(&["check", p.to_str().unwrap()]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    assert!(t.contains("feature 1 (vfold) refused: it would pass through feature 0 (box) at an opening of 45°"), "{t}");
+    let o = run(&["export", p.to_str().unwrap(), "--svg", svg.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "export refuses it too: {}", text(&o));
+    assert!(!svg.exists(), "nothing written");
+}
+
+#[test]
+fn every_test_design_and_example_is_collision_free() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut all = designs();
+    let towers = Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/towers.json")).expect("example loads");
+    all.push(("towers", towers));
+    for (name, d) in all {
+        let m = assert_folds(name, &d);
+        let found = foldlings::collision::sweep(&m);
+        assert!(found.is_empty(), "{name}: {:?}", foldlings::collision::report(&m, &found));
+        let p = write(dir.path(), &format!("{name}.json"), &d.to_json());
+        let o = run(&["check", p.to_str().unwrap()]);
+        let t = text(&o);
+        assert!(t.contains("collisions: 0 (") && !t.contains("collision: "), "{name}: {t}");
+    }
+}
+
+#[test]
 fn safe_area_warning_is_printed() {
     let dir = tempfile::tempdir().unwrap();
     let d = boxes((148.0, 210.0), &[([40., 10.], [100., 200.])]);
