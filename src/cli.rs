@@ -1,4 +1,5 @@
-//! The command line: `foldlings check`, `foldlings export`, and (with the app) the app itself.
+//! The command line: `foldlings check`, `foldlings export`, `foldlings resize`, and (with the
+//! app) the app itself.
 //!
 //! Exit codes: 0 the design folds; 1 a feature is refused (the message names it and why);
 //! 2 the file is not a valid design, or the command line or an output file is wrong.
@@ -59,6 +60,19 @@ pub enum Command {
         /// Add a 50 mm scale bar to a print SVG (it is not a cut or fold line).
         #[arg(long = "scale-bar")]
         scale_bar: bool,
+    },
+    /// Resize the card, keeping every feature where it is relative to the central fold and the
+    /// centre line; refused (exit 1) when a feature would leave the card or come within 1 mm
+    /// of its edge. Nothing is written on failure.
+    Resize {
+        file: PathBuf,
+        /// New open-card size in mm, WIDTHxHEIGHT (e.g. 160x240), or a preset (a6, a5, a4,
+        /// us-a2, 5x7, square-150).
+        #[arg(long, value_name = "WxH")]
+        size: String,
+        /// Where to write the resized design (default: print it).
+        #[arg(short = 'o', long = "out", value_name = "OUT.json")]
+        out: Option<PathBuf>,
     },
 }
 
@@ -226,6 +240,46 @@ fn export_sheet(
     }
 }
 
+/// A card size: `WIDTHxHEIGHT` in mm, or a preset's name. Range checks are `edit::resize`'s.
+fn parse_size(text: &str) -> Option<(f64, f64)> {
+    if let Some(c) = fabrication::preset(text) {
+        return Some((c.width, c.height));
+    }
+    let (w, h) = text.split_once(['x', 'X', '×'])?;
+    Some((w.trim().parse().ok()?, h.trim().parse().ok()?))
+}
+
+/// `foldlings resize FILE --size WxH [-o OUT]`.
+fn resize(file: &std::path::Path, size: &str, out: Option<&PathBuf>) -> Outcome {
+    let Some((w, h)) = parse_size(size) else {
+        return Outcome::err(
+            2,
+            format!("resize: --size wants WIDTHxHEIGHT in mm, like 160x240, or a preset ({}), not {size:?}\n", preset_names()),
+        );
+    };
+    let design = match Design::load(file) {
+        Ok(d) => d,
+        Err(e) => return failure(file, Failure::Design(e)),
+    };
+    let resized = match crate::edit::resize(&design, w, h) {
+        Ok(d) => d,
+        Err(crate::edit::ResizeError::Invalid(m)) => return Outcome::err(2, format!("resize: {m}\n")),
+        Err(crate::edit::ResizeError::Refused(r)) => return failure(file, Failure::Refused(r)),
+    };
+    let text = resized.to_json() + "\n";
+    match out {
+        None => Outcome::ok(text),
+        Some(p) => match export::write_atomic(p, text.as_bytes()) {
+            Ok(()) => Outcome::ok(format!("wrote {} ({} × {} mm)\n", p.display(), w, h)),
+            Err(e) => Outcome::err(2, format!("cannot write {}: {e}\n", p.display())),
+        },
+    }
+}
+
+fn preset_names() -> String {
+    fabrication::PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+}
+
 /// Run a command (`None`: the caller starts the app or prints help).
 pub fn run(cmd: &Command) -> Outcome {
     match cmd {
@@ -249,6 +303,7 @@ pub fn run(cmd: &Command) -> Outcome {
                 Err(f) => failure(file, f),
             }
         }
+        Command::Resize { file, size, out } => resize(file, size, out.as_ref()),
         Command::Export { files, sheet, svg, fold, pdf, paper, angle, svg_flavor, scale_bar } => {
             if sheet.is_some() || files.len() > 1 {
                 return export_sheet(files, sheet.as_deref(), svg.as_ref(), fold.is_some() || pdf.is_some(), svg_flavor, *scale_bar);

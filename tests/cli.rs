@@ -253,6 +253,47 @@ fn every_test_design_and_example_is_collision_free() {
 }
 
 #[test]
+fn resize_keeps_features_in_place_and_refuses_what_would_leave_the_card() {
+    let dir = tempfile::tempdir().unwrap();
+    let city = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/city.json");
+    let out = dir.path().join("big.json");
+    let o = run(&["resize", city.to_str().unwrap(), "--size", "200x300", "-o", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(text(&o).contains("wrote") && text(&o).contains("200 × 300 mm"), "{}", text(&o));
+    let big = Design::load(&out).expect("the resized file loads");
+    assert_eq!((big.card.width, big.card.height), (200.0, 300.0), "new size");
+    let before = Design::load(&city).unwrap();
+    let (FeatureSpec::Box { from: a, .. }, FeatureSpec::Box { from: b, .. }) = (&before.features[0], &big.features[0]) else {
+        panic!("city's first feature is a box")
+    };
+    assert!((b[0] - a[0] - 26.0).abs() < 1e-9 && (b[1] - a[1] - 45.0).abs() < 1e-9, "moved by half the growth: {a:?} → {b:?}");
+    assert_folds("city_resized", &big);
+    export_and_check(dir.path(), "city_resized", &big, 90.0);
+    let o = run(&["check", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "the resized card checks: {}", text(&o));
+    // Without -o the design is printed; a preset name is a size.
+    let o = run(&["resize", city.to_str().unwrap(), "--size", "a5"]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let printed = Design::from_json(&String::from_utf8_lossy(&o.stdout)).expect("stdout is the design");
+    assert_eq!((printed.card.width, printed.card.height), (148.0, 420.0), "A5 folded is 148 × 420 open");
+    // Too small: refused naming the feature, exit 1, nothing written.
+    let small = dir.path().join("small.json");
+    let o = run(&["resize", city.to_str().unwrap(), "--size", "100x150", "-o", small.to_str().unwrap()]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "{t}");
+    assert!(t.contains("feature 1 (box) refused: at 100 × 150 mm it would"), "names the first feature that does not fit: {t}");
+    assert!(!small.exists(), "nothing written on failure");
+    // Bad input: exit 2, nothing written.
+    for size in ["abc", "0x100", "NaNx100", "100x1e6", "100"] {
+        let o = run(&["resize", city.to_str().unwrap(), "--size", size, "-o", small.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{size}: {}", text(&o));
+        assert!(!small.exists(), "{size}: nothing written");
+    }
+    let o = run(&["resize", dir.path().join("missing.json").to_str().unwrap(), "--size", "200x300"]);
+    assert_eq!(o.status.code(), Some(2), "a missing file is bad input: {}", text(&o));
+}
+
+#[test]
 fn safe_area_warning_is_printed() {
     let dir = tempfile::tempdir().unwrap();
     let d = boxes((148.0, 210.0), &[([40., 10.], [100., 200.])]);
