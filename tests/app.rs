@@ -524,6 +524,43 @@ fn a_box_drawn_too_close_for_the_profile_is_nudged_and_says_so() {
 }
 
 #[test]
+fn resizing_the_card_keeps_features_about_the_fold_and_a_refused_size_changes_nothing() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [44., 80.], to: [104., 130.] });
+    let (mut app, _dir) = app_with(d);
+    let undo = doc(&app).undo.len();
+    app.world_mut().write_message(Edit::Resize { width: 210.0, height: 297.0 });
+    app.update();
+    let d = &doc(&app).design;
+    assert_eq!((d.card.width, d.card.height), (210.0, 297.0), "resized: {:?}", app.world().resource::<LastRefusal>().0);
+    let Some(FeatureSpec::Box { from, to }) = d.features.first() else { panic!("{:?}", d.features) };
+    assert!((from[0] - 75.0).abs() < 1e-9 && (from[1] - 123.5).abs() < 1e-9 && (to[1] - 173.5).abs() < 1e-9, "moved by half the change: {from:?} {to:?}");
+    assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step");
+    let before = doc(&app).design.clone();
+    app.world_mut().write_message(Edit::Resize { width: 60.0, height: 297.0 });
+    app.update();
+    assert_eq!(doc(&app).design, before, "a card too narrow for the box is refused");
+    let why = app.world().resource::<LastRefusal>().0.clone().unwrap_or_default();
+    assert!(why.contains("cannot resize") && why.contains("feature 0"), "names the feature: {why}");
+    app.world_mut().write_message(Edit::Resize { width: f64::NAN, height: 297.0 });
+    app.update();
+    assert_eq!(doc(&app).design, before, "not a number: nothing changes");
+}
+
+#[test]
+fn choosing_a_profile_is_stored_and_an_unknown_one_is_refused() {
+    let (mut app, _dir) = app_with(empty());
+    app.world_mut().write_message(Edit::SetProfile("laser".into()));
+    app.update();
+    assert_eq!(doc(&app).design.profile, "laser", "stored in the design");
+    app.world_mut().write_message(Edit::SetProfile("waterjet".into()));
+    app.update();
+    assert_eq!(doc(&app).design.profile, "laser", "an unknown profile changes nothing");
+    let why = app.world().resource::<LastRefusal>().0.clone().unwrap_or_default();
+    assert!(why.contains("hand, laser, plotter"), "lists the profiles: {why}");
+}
+
+#[test]
 fn wheel_over_the_sketch_zooms_about_the_cursor_and_wheel_over_the_preview_turns_the_card() {
     use bevy::input::mouse::{MouseScrollUnit, MouseWheel};
     let (mut app, _dir) = app_with(empty());

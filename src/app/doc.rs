@@ -174,6 +174,10 @@ pub enum Edit {
     Open { design: Design, file: Option<PathBuf> },
     /// Rename the design.
     Rename(String),
+    /// Resize the card (open sheet, mm); features keep their place about the central fold.
+    Resize { width: f64, height: f64 },
+    /// Choose the fabrication profile by name (`hand`, `laser`, `plotter`).
+    SetProfile(String),
 }
 
 /// A user command from the toolbar or the keyboard.
@@ -419,6 +423,31 @@ pub fn apply_edits(
                         doc.undo.clear();
                     }
                     Err(r) => refuse(format!("cannot open: {r}"), None, vec![]),
+                }
+            }
+            Edit::Resize { width, height } => match crate::edit::resize(&doc.design, *width, *height) {
+                Ok(d) => {
+                    if let Err(r) = doc.propose(d) {
+                        refuse(format!("cannot resize: {r}"), None, vec![]);
+                    }
+                }
+                Err(e) => refuse(format!("cannot resize: {e}"), None, vec![]),
+            },
+            Edit::SetProfile(name) => {
+                let Some(p) = crate::fabrication::profile(name) else {
+                    refuse(format!("no profile called {name:?}; the profiles are {}", crate::fabrication::profile_names()), None, vec![]);
+                    continue;
+                };
+                let mut d = doc.design.clone();
+                d.profile = p.name.to_string();
+                if d != doc.design {
+                    // Choosing a profile never refuses: what the design already holds is
+                    // reported (as `foldlings check --profile` would), new drawing keeps to it.
+                    let m = Model::solve(&d).ok();
+                    let n = m.as_ref().map_or(0, |m| crate::fabrication::violations(m, p).len());
+                    if doc.propose(d).is_ok() && n > 0 {
+                        refuse(format!("{n} places in this design are finer than the {} profile makes (foldlings check --profile {} lists them)", p.name, p.name), None, vec![]);
+                    }
                 }
             }
             Edit::Rename(name) => {

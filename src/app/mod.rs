@@ -21,6 +21,7 @@
 //! [`logic_plugin`] is everything except rendering and windows, so tests run it headless with
 //! `MinimalPlugins`.
 
+pub mod card;
 pub mod doc;
 pub mod entities;
 pub mod gallery;

@@ -23,7 +23,9 @@ pub fn plugin(app: &mut App) {
         .add_systems(Update, (capture, png_export).in_set(AppSet::Input))
         .add_systems(Update, one_window_write.in_set(AppSet::Visuals))
         .init_resource::<super::gallery::Gallery>()
-        .add_systems(EguiPrimaryContextPass, (toolbar, gallery_screen).chain());
+        .init_resource::<super::card::CardPanel>()
+        .init_resource::<super::card::Units>()
+        .add_systems(EguiPrimaryContextPass, (toolbar, card_screen, gallery_screen).chain());
 }
 
 fn setup(mut commands: Commands) {
@@ -103,6 +105,8 @@ fn toolbar(
     mut actions: MessageWriter<Action>,
     mut png: MessageWriter<PngRequest>,
     mut gallery: ResMut<super::gallery::Gallery>,
+    mut card_panel: ResMut<super::card::CardPanel>,
+    units: Res<super::card::Units>,
     mut styled: Local<bool>,
     diagnostics: Res<bevy::diagnostic::DiagnosticsStore>,
 ) -> Result {
@@ -171,6 +175,9 @@ fn toolbar(
                 png.write(PngRequest);
             }
             ui.separator();
+            if ui.selectable_label(card_panel.open, "Card").on_hover_text("size, units, how it is made").clicked() {
+                card_panel.open = !card_panel.open;
+            }
             if ui.button("Gallery").clicked() {
                 gallery.open = true;
                 gallery.entries = None;
@@ -185,8 +192,9 @@ fn toolbar(
     egui::Panel::bottom("status").exact_size(STATUS_PX).show(&mut root, |ui| {
         ui.horizontal_centered(|ui| {
             ui.label(format!(
-                "{} — {} features — tool: {}{}",
+                "{} — {} — {} features — tool: {}{}",
                 doc.design.name.as_deref().unwrap_or("untitled"),
+                units.card(doc.design.card.width, doc.design.card.height),
                 doc.design.features.len(),
                 tool.kind().label(),
                 selection.0.map(|i| format!(" — selected feature {i}")).unwrap_or_default()
@@ -222,6 +230,23 @@ fn toolbar(
                 ui.colored_label(egui::Color32::WHITE, &notice.text);
             });
         });
+    }
+    Ok(())
+}
+
+fn card_screen(
+    mut contexts: EguiContexts,
+    mut panel: ResMut<super::card::CardPanel>,
+    mut units: ResMut<super::card::Units>,
+    doc: Res<Doc>,
+    mut edits: MessageWriter<super::doc::Edit>,
+) -> Result {
+    if !panel.open {
+        return Ok(());
+    }
+    let ctx = contexts.ctx_mut()?.clone();
+    for e in super::card::show(&ctx, &mut panel, &mut units, &doc) {
+        edits.write(e);
     }
     Ok(())
 }
