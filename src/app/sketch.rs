@@ -55,6 +55,12 @@ struct Highlight;
 struct ToolShape;
 #[derive(Component)]
 struct RefusedShape;
+/// Dashed outlines of the features that stick out of the closed card (outside the safe area).
+#[derive(Component)]
+struct SafeAreaShape;
+
+/// Features that stick out of the closed card are outlined in this colour.
+pub const OUTSIDE_SAFE_AREA: Color = Color::srgb(0.85, 0.2, 0.75);
 
 pub fn plugin(app: &mut App) {
     app.add_plugins(ShapePlugin)
@@ -62,7 +68,7 @@ pub fn plugin(app: &mut App) {
         .add_systems(Startup, setup)
         .add_systems(
             Update,
-            (layout_from_window, sketch_camera, build_sketch, highlight, tool_preview, refused_shape)
+            (layout_from_window, sketch_camera, build_sketch, highlight, safe_area_marks, tool_preview, refused_shape)
                 .chain()
                 .in_set(AppSet::Visuals),
         );
@@ -77,6 +83,7 @@ fn setup(mut commands: Commands) {
     ));
     let hidden = Visibility::Hidden;
     commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 4.0), RenderLayers::layer(SKETCH_LAYER), Highlight));
+    commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 4.5), RenderLayers::layer(SKETCH_LAYER), SafeAreaShape));
     commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 5.0), RenderLayers::layer(SKETCH_LAYER), ToolShape));
     commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 6.0), RenderLayers::layer(SKETCH_LAYER), RefusedShape));
 }
@@ -273,6 +280,29 @@ fn highlight(doc: Res<Doc>, layout: Res<Layout>, selection: Res<Selection>, mut 
         .collect();
     show(&mut shape.1, drawable(&lines));
     *shape.0 = stroke_shape(&lines, SELECTED, 4.0 * view.mm_per_px);
+}
+
+/// Mark the features that stick out past the closed card (`fabrication::safe_area`): the card
+/// would not fit its envelope. The status bar counts them.
+fn safe_area_marks(doc: Res<Doc>, layout: Res<Layout>, mut shape: Single<(&mut Shape, &mut Visibility), With<SafeAreaShape>>) {
+    if !doc.is_changed() && !layout.is_changed() {
+        return;
+    }
+    let Some(view) = SketchView::of(&layout, &doc) else { return };
+    let px = view.mm_per_px;
+    let mut lines = vec![];
+    for (i, _) in crate::fabrication::safe_area(&doc.model) {
+        let Some(f) = doc.model.features().get(i) else { continue };
+        for ring in bez_points(&f.outline) {
+            let mut pts: Vec<Vec2> = ring.into_iter().map(|p| sheet_to_world2d(view.card, [p.x, p.y])).collect();
+            if let Some(&first) = pts.first() {
+                pts.push(first);
+            }
+            lines.extend(dashes(&pts, &[5.0 * px, 3.0 * px]));
+        }
+    }
+    show(&mut shape.1, drawable(&lines));
+    *shape.0 = stroke_shape(&lines, OUTSIDE_SAFE_AREA, 3.0 * px);
 }
 
 fn tool_preview(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shape: Single<(&mut Shape, &mut Visibility), With<ToolShape>>) {

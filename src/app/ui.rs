@@ -107,11 +107,12 @@ fn toolbar(
     mut gallery: ResMut<super::gallery::Gallery>,
     mut card_panel: ResMut<super::card::CardPanel>,
     units: Res<super::card::Units>,
-    mut styled: Local<bool>,
+    // (styled yet, revision seen, features outside the safe area at it)
+    mut seen: Local<(bool, u64, usize)>,
     diagnostics: Res<bevy::diagnostic::DiagnosticsStore>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?.clone();
-    if !*styled {
+    if !seen.0 {
         // Finger-sized buttons.
         ctx.global_style_mut(|s| {
             s.spacing.button_padding = egui::vec2(8.0, 6.0);
@@ -119,7 +120,7 @@ fn toolbar(
             s.spacing.item_spacing = egui::vec2(5.0, 6.0);
             s.spacing.slider_width = 90.0;
         });
-        *styled = true;
+        seen.0 = true;
     }
     let mut root = egui::Ui::new(
         ctx.clone(),
@@ -199,6 +200,15 @@ fn toolbar(
                 tool.kind().label(),
                 selection.0.map(|i| format!(" — selected feature {i}")).unwrap_or_default()
             ));
+            if seen.1 != doc.revision {
+                (seen.1, seen.2) = (doc.revision, crate::fabrication::safe_area(&doc.model).len());
+            }
+            let outside = seen.2;
+            if outside > 0 {
+                ui.separator();
+                ui.colored_label(egui::Color32::from_rgb(217, 51, 191), format!("{outside} outside the safe area (sticks out of the closed card)"))
+                    .on_hover_text("outlined in the sketch; the closed card would not fit its envelope");
+            }
             if let Some(ft) = diagnostics.get(&bevy::diagnostic::FrameTimeDiagnosticsPlugin::FRAME_TIME).and_then(|d| d.smoothed()) {
                 ui.separator();
                 ui.label(format!("{ft:.0} ms/frame"));
