@@ -767,8 +767,8 @@ mod tests {
 
     #[test]
     fn a_near_miss_is_not_a_collision() {
-        // Slide the box of `box_v` left until the sweep finds nothing, in 0.25 mm steps; the
-        // first clear position is a near miss.
+        // Slide the box of `box_v` left until the sweep finds nothing, in 0.25 mm steps: the
+        // first clear position is a near miss (the last collisions go while the card closes).
         let at = |dx: f64| {
             let mut f = box_v();
             f[0] = FeatureSpec::Box { from: [38. - dx, 40.], to: [54. - dx, 113.] };
@@ -791,13 +791,47 @@ mod tests {
             for &p in &v {
                 for &q in &b {
                     assert!(witness(&clear, &pose, p, q, 0.5, 0.02).is_none(), "no crossing at {theta}° (box moved {dx} mm)");
+                    if theta <= 10.0 {
+                        assert!(witness(&clear, &pose, q, p, 0.05, 1e-3).is_none(), "none on a fine grid either at {theta}°");
+                    }
                     closest = closest.min(gap(&clear, &pose, p, q, 0.5));
                 }
             }
         }
-        assert!(closest < 1.0, "a near miss: the planes come within {closest:.2} mm (box moved {dx} mm)");
+        assert!(closest < 0.05, "a near miss: the planes come within {closest:.3} mm (box moved {dx} mm)");
+        // 0.25 mm closer the sweep flags it, and the grid finds the crossing on its own.
         let before = unchecked(&at(dx - 0.25));
-        assert!(!sweep(&before).is_empty(), "0.25 mm closer it collides");
+        let found = sweep(&before);
+        let c = found.first().unwrap_or_else(|| panic!("0.25 mm closer it collides (box moved {} mm)", dx - 0.25));
+        let pose = kinematics::pose(&before, c.theta);
+        let (p, q) = if c.features.0 == Some(0) { c.planes } else { (c.planes.1, c.planes.0) };
+        assert!(witness(&before, &pose, p, q, 0.05, 1e-3).is_some(), "a genuine crossing at {}°: {c:?}", c.theta);
+    }
+
+    #[test]
+    fn at_one_angle_the_test_resolves_a_tenth_of_a_millimetre() {
+        // At 60° the V-fold of `box_v` crosses the box; slid left in 0.1 mm steps, the box gets
+        // clear. The detector and the grid witness agree on both sides of that position.
+        let at = |dx: f64| {
+            let mut f = box_v();
+            f[0] = FeatureSpec::Box { from: [38. - dx, 40.], to: [54. - dx, 113.] };
+            unchecked(&design(f))
+        };
+        let hits = |m: &Model| Prepared::new(m).collisions(&[60.0], false).into_iter().find(|c| c.newest() == Some(1));
+        assert!(hits(&at(0.0)).is_some(), "colliding at 60° to begin with");
+        let mut dx: f64 = 0.0;
+        while hits(&at(dx)).is_some() {
+            dx += 0.1;
+            assert!(dx < 30.0, "gets clear");
+        }
+        let pose_of = |m: &Model| kinematics::pose(m, 60.0);
+        let cross = |m: &Model| {
+            let pose = pose_of(m);
+            planes_of(m, 0).into_iter().flat_map(|q| planes_of(m, 1).into_iter().map(move |p| (q, p))).any(|(q, p)| witness(m, &pose, q, p, 0.05, 1e-3).is_some())
+        };
+        let (clear, close) = (at(dx), at(dx - 0.1));
+        assert!(!cross(&clear), "clear at {dx:.1} mm: no crossing on a 0.05 mm grid either");
+        assert!(cross(&close), "at {:.1} mm the grid finds the crossing the detector found", dx - 0.1);
     }
 
     #[test]
