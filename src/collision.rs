@@ -9,9 +9,12 @@
 //! faces legitimately coincide.
 //!
 //! - [`sweep_angles`]: every [`STEP`] = 2° from 2° to 178° (89 poses), what `foldlings check` runs.
-//!   2° is fine enough for the features the solver accepts: a feature's planes move by at most
-//!   their size × 2° ≈ 3.5 % of it between samples, so a crossing must last less than 2° of
-//!   opening, and reach less than that, to fall between two samples.
+//!   Between two samples the master fold turns by 2° (a point 100 mm from it moves 3.5 mm; a
+//!   V-fold's outer diagonals turn by about as much, faster when its two angles sum to nearly
+//!   180°). Only a crossing lasting less than 2° of opening can fall between two samples, and
+//!   a reported first or last angle is within 2° of the true one (test
+//!   `the_reported_angles_bracket_the_true_ones`). The collisions found in accepted designs
+//!   last tens of degrees: they start as the card closes.
 //! - [`display_angles`]: every 5° from 45° to 135° (19 poses), what [`crate::Model::solve`] runs to
 //!   refuse (see the policy below).
 //!
