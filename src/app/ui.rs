@@ -107,8 +107,8 @@ fn toolbar(
     mut gallery: ResMut<super::gallery::Gallery>,
     mut card_panel: ResMut<super::card::CardPanel>,
     units: Res<super::card::Units>,
-    // (styled yet, revision seen, features outside the safe area at it)
-    mut seen: Local<(bool, u64, usize)>,
+    // (styled yet, revision seen, features outside the safe area at it, collisions flagged at it)
+    mut seen: Local<(bool, u64, usize, Vec<String>)>,
     diagnostics: Res<bevy::diagnostic::DiagnosticsStore>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?.clone();
@@ -201,9 +201,15 @@ fn toolbar(
                 selection.0.map(|i| format!(" — selected feature {i}")).unwrap_or_default()
             ));
             if seen.1 != doc.revision {
-                (seen.1, seen.2) = (doc.revision, crate::fabrication::safe_area(&doc.model).len());
+                // Collisions the solver lets through (only near closed) are flagged, as `check` does.
+                let found = crate::collision::sweep(&doc.model);
+                (seen.1, seen.2, seen.3) = (doc.revision, crate::fabrication::safe_area(&doc.model).len(), crate::collision::report(&doc.model, &found));
             }
             let outside = seen.2;
+            if seen.3.iter().any(|l| l.starts_with("collision:")) {
+                ui.separator();
+                ui.colored_label(egui::Color32::from_rgb(230, 120, 30), "planes collide near closed").on_hover_text(seen.3.join("\n"));
+            }
             if outside > 0 {
                 ui.separator();
                 ui.colored_label(egui::Color32::from_rgb(217, 51, 191), format!("{outside} outside the safe area (sticks out of the closed card)"))
