@@ -196,6 +196,8 @@ pub enum Action {
     TogglePreview,
     /// Fit the card in the sketch view again (zoom 1, no pan).
     FitSketch,
+    /// Open or close the export folder chooser.
+    ChooseFolder,
     ExportSvg,
     ExportFold,
 }
@@ -525,9 +527,10 @@ pub fn slug(design: &Design) -> String {
 #[derive(Resource, Default, Debug, Clone)]
 pub struct LastExport(pub Option<PathBuf>);
 
-/// `$FOLDLINGS_EXPORT_DIR`, else `exports/` in the data folder.
+/// Where exports go: `$FOLDLINGS_EXPORT_DIR`, the folder the user picked, the documents
+/// folder, or `exports/` in the data folder (see [`super::folder`]).
 pub fn export_dir(data_dir: &Path) -> PathBuf {
-    std::env::var_os("FOLDLINGS_EXPORT_DIR").filter(|d| !d.is_empty()).map_or_else(|| data_dir.join("exports"), PathBuf::from)
+    super::folder::export_dir(data_dir)
 }
 
 /// Write the SVG or FOLD file of the design to the export folder; name it in the status bar.

@@ -24,6 +24,7 @@
 pub mod card;
 pub mod doc;
 pub mod entities;
+pub mod folder;
 pub mod gallery;
 pub mod input;
 pub mod opening;

@@ -25,7 +25,8 @@ pub fn plugin(app: &mut App) {
         .init_resource::<super::gallery::Gallery>()
         .init_resource::<super::card::CardPanel>()
         .init_resource::<super::card::Units>()
-        .add_systems(EguiPrimaryContextPass, (toolbar, card_screen, gallery_screen).chain());
+        .init_resource::<super::folder::FolderChooser>()
+        .add_systems(EguiPrimaryContextPass, (toolbar, card_screen, folder_screen, gallery_screen).chain());
 }
 
 fn setup(mut commands: Commands) {
@@ -175,6 +176,9 @@ fn toolbar(
             if ui.button("PNG").on_hover_text("Picture of the 3D card").clicked() {
                 png.write(PngRequest);
             }
+            if ui.button("Folder…").on_hover_text("where exports go").clicked() {
+                actions.write(Action::ChooseFolder);
+            }
             ui.separator();
             if ui.selectable_label(card_panel.open, "Card").on_hover_text("size, units, how it is made").clicked() {
                 card_panel.open = !card_panel.open;
@@ -263,6 +267,27 @@ fn card_screen(
     let ctx = contexts.ctx_mut()?.clone();
     for e in super::card::show(&ctx, &mut panel, &mut units, &doc) {
         edits.write(e);
+    }
+    Ok(())
+}
+
+fn folder_screen(
+    mut contexts: EguiContexts,
+    mut chooser: ResMut<super::folder::FolderChooser>,
+    mut actions: MessageReader<Action>,
+    dir: Res<DataDir>,
+    mut notice: ResMut<Notice>,
+    time: Res<Time>,
+) -> Result {
+    if actions.read().any(|a| *a == Action::ChooseFolder) {
+        chooser.open = !chooser.open;
+    }
+    if !chooser.open {
+        return Ok(());
+    }
+    let ctx = contexts.ctx_mut()?.clone();
+    if let Some(text) = super::folder::show(&ctx, &mut chooser, &dir.0) {
+        *notice = Notice { text, at: None, shape: vec![], until: time.elapsed_secs() + super::doc::NOTICE_SECS };
     }
     Ok(())
 }
