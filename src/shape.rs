@@ -530,6 +530,12 @@ impl Section {
 
     /// Parameter on the piece's segment where y equals `y` (within the piece's range).
     fn t_at(&self, pc: &Piece, y: f64) -> f64 {
+        self.t_near(pc, y, f64::NAN)
+    }
+
+    /// [`Section::t_at`] starting from parameter `guess` (a solution at a nearby height; NaN or
+    /// outside the piece: start where the piece's chord reaches `y`).
+    fn t_near(&self, pc: &Piece, y: f64, guess: f64) -> f64 {
         if y == pc.y0 {
             return pc.t0;
         }
@@ -546,33 +552,75 @@ impl Section {
             }
             return ((y - l.p0.y) / dy).clamp(0.0, 1.0);
         }
-        // Bisection on the monotone piece.
-        let (mut lo, mut hi) = (pc.t0, pc.t1);
-        let increasing = pc.p1.y >= pc.p0.y;
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            let below = seg.eval(mid).y < y;
-            if below == increasing {
-                lo = mid;
+        // Newton's method safeguarded by bisection on the monotone piece: y(t) is a polynomial
+        // of degree 2 or 3, so Newton converges in a few steps; a step that would leave the
+        // bracket (near a turning point at the piece's end, where dy/dt vanishes) bisects instead.
+        let ys = match *seg {
+            PathSeg::Quad(q) => [q.p0.y, q.p1.y, q.p1.y, q.p2.y],
+            PathSeg::Cubic(c) => [c.p0.y, c.p1.y, c.p2.y, c.p3.y],
+            PathSeg::Line(_) => return pc.t0,
+        };
+        let quad = matches!(seg, PathSeg::Quad(_));
+        // y(t) − y and dy/dt in Bernstein form (the same evaluation as kurbo's).
+        let f = |t: f64| {
+            let mt = 1.0 - t;
+            if quad {
+                let v = mt * mt * ys[0] + 2.0 * mt * t * ys[1] + t * t * ys[3];
+                (v - y, 2.0 * (mt * (ys[1] - ys[0]) + t * (ys[3] - ys[1])))
             } else {
-                hi = mid;
+                let v = mt * mt * mt * ys[0] + 3.0 * mt * t * (mt * ys[1] + t * ys[2]) + t * t * t * ys[3];
+                let d = 3.0 * (mt * mt * (ys[1] - ys[0]) + 2.0 * mt * t * (ys[2] - ys[1]) + t * t * (ys[3] - ys[2]));
+                (v - y, d)
             }
+        };
+        let increasing = pc.p1.y >= pc.p0.y;
+        let (mut lo, mut hi) = (pc.t0, pc.t1);
+        // Start where the chord of the piece reaches y.
+        let span = pc.p1.y - pc.p0.y;
+        let mut t = if guess > lo && guess < hi {
+            guess
+        } else if span.abs() > 0.0 {
+            pc.t0 + (pc.t1 - pc.t0) * ((y - pc.p0.y) / span).clamp(0.0, 1.0)
+        } else {
+            0.5 * (lo + hi)
+        };
+        for _ in 0..200 {
+            let (v, d) = f(t);
+            if v == 0.0 {
+                return t;
+            }
+            // Keep the root between lo and hi (y below the target on lo's side).
+            if (v < 0.0) == increasing {
+                lo = lo.max(t);
+            } else {
+                hi = hi.min(t);
+            }
+            let newton = t - v / d;
+            let next = if newton.is_finite() && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            if (next - t).abs() <= 1e-14 || next <= lo || next >= hi {
+                return next.clamp(lo, hi);
+            }
+            t = next;
         }
-        0.5 * (lo + hi)
+        t
     }
 
     fn point_at(&self, pc: &Piece, y: f64) -> Point {
-        let t = self.t_at(pc, y);
-        if t == pc.t0 {
+        self.point_near(pc, y, f64::NAN).0
+    }
+
+    /// [`Section::point_at`] starting from parameter `guess` (see [`Section::t_near`]), with the
+    /// parameter found.
+    fn point_near(&self, pc: &Piece, y: f64, guess: f64) -> (Point, f64) {
+        let t = self.t_near(pc, y, guess);
+        let p = if t == pc.t0 {
             pc.p0
         } else if t == pc.t1 {
             pc.p1
         } else {
             self.segs.get(pc.seg).map_or(pc.p0, |s| s.eval(t))
-        }
+        };
+        (p, t)
     }
 
     fn x_at(&self, pc: &Piece, y: f64) -> f64 {
@@ -673,7 +721,15 @@ impl Section {
             };
             let mid = 0.5 * (c + hi);
             let (left, right) = if self.x_at(a, mid) <= self.x_at(b, mid) { (*a, *b) } else { (*b, *a) };
-            let width = |y: f64| self.x_at(right, y) - self.x_at(left, y);
+            // Successive heights are close: start each solve from the last one's parameters.
+            let last = std::cell::Cell::new((f64::NAN, f64::NAN));
+            let width = |y: f64| {
+                let (tl, tr) = last.get();
+                let (pl, tl) = self.point_near(left, y, tl);
+                let (pr, tr) = self.point_near(right, y, tr);
+                last.set((tl, tr));
+                pr.x - pl.x
+            };
             let (wlo, whi) = (width(c), width(hi));
             note(whi);
             if wlo >= min_len {
@@ -687,29 +743,17 @@ impl Section {
                 (whi >= min_len).then(|| c + (min_len - wlo) / (whi - wlo) * (hi - c))
             } else {
                 let n = (((hi - c) / 0.02).ceil() as usize).clamp(64, 8192);
-                let mut prev = c;
+                let (mut prev, mut wprev) = (c, wlo);
                 let mut found = None;
                 for k in 1..=n {
                     let y = if k == n { hi } else { c + (hi - c) * k as f64 / n as f64 };
                     let w = width(y);
                     note(w);
                     if w >= min_len {
-                        let (mut lo, mut up) = (prev, y);
-                        for _ in 0..200 {
-                            if up - lo <= 1e-12 {
-                                break;
-                            }
-                            let m = 0.5 * (lo + up);
-                            if width(m) >= min_len {
-                                up = m;
-                            } else {
-                                lo = m;
-                            }
-                        }
-                        found = Some(up);
+                        found = Some(refine_crossing(|y| width(y) - min_len, (prev, wprev - min_len), (y, w - min_len), 1e-12));
                         break;
                     }
-                    prev = y;
+                    (prev, wprev) = (y, w);
                 }
                 found
             };
@@ -721,6 +765,44 @@ impl Section {
         }
         Err(ChordMiss { widest })
     }
+}
+
+/// The crossing of `f` from negative to non-negative between `lo` and `up` (`f(lo) < 0 ≤ f(up)`,
+/// values given), to within `tol`: the returned height has `f ≥ 0` and lies at most `tol` past a
+/// height where `f < 0`. Regula falsi with the Illinois modification (superlinear on smooth `f`, and
+/// both ends of the bracket move), falling back to bisection whenever two steps did not halve the
+/// bracket; 200 steps at most.
+fn refine_crossing(f: impl Fn(f64) -> f64, (mut lo, mut flo): (f64, f64), (mut up, mut fup): (f64, f64), tol: f64) -> f64 {
+    // Which end moved last (-1 lo, +1 up), and the bracket width two steps ago.
+    let mut side = 0;
+    let mut widths = [up - lo; 2];
+    for step in 0..200 {
+        if up - lo <= tol {
+            break;
+        }
+        let falsi = lo + (up - lo) * (flo / (flo - fup));
+        let bisect = step >= 2 && up - lo > 0.5 * widths[step % 2];
+        widths[step % 2] = up - lo;
+        let m = if !bisect && falsi > lo && falsi < up { falsi } else { 0.5 * (lo + up) };
+        if m <= lo || m >= up {
+            break;
+        }
+        let fm = f(m);
+        if fm >= 0.0 {
+            (up, fup) = (m, fm);
+            if side == 1 {
+                flo *= 0.5;
+            }
+            side = 1;
+        } else {
+            (lo, flo) = (m, fm);
+            if side == -1 {
+                fup *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    up
 }
 
 /// Why no chord was found: the widest single chord seen on the way (`None`: the outline never
