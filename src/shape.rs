@@ -268,9 +268,24 @@ pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
     // Crossings: (loop parameter a, loop parameter b, point).
     let mut hits: Vec<(f64, f64, Point)> = vec![];
     // Only pairs whose boxes overlap (an output-sensitive sweep, not all m² pairs).
-    let boxes: Vec<kurbo::Rect> =
-        atoms.iter().map(|a| ParamCurveExtrema::bounding_box(&a.sub).inflate(1e-6, 1e-6)).collect();
+    let exact: Vec<kurbo::Rect> = atoms.iter().map(|a| ParamCurveExtrema::bounding_box(&a.sub)).collect();
+    let boxes: Vec<kurbo::Rect> = exact.iter().map(|b| b.inflate(1e-6, 1e-6)).collect();
     for (i, j) in crate::pairs::overlapping(&boxes) {
+        // Neighbours that lie in opposite quadrants around their shared end S (the outline goes
+        // on through S in x and in y) are at least as far apart as either point is from S: every
+        // hit of theirs (closer than 2·EPS) lies within 2·EPS of S, and hits that close to the
+        // shared end are ignored below anyway. Skipping them saves the subdivision's deepest
+        // work (two curves meeting end to end, tangent to each other).
+        let (next, prev) = (j == i + 1, i == 0 && j == m - 1);
+        if next != prev {
+            let (first, second) = if next { (i, j) } else { (j, i) };
+            let s = atoms[first].sub.end();
+            let (f, g) = (exact[first], exact[second]);
+            let apart = |lo: f64, hi: f64, lo2: f64, hi2: f64, at: f64| (hi <= at && lo2 >= at) || (lo >= at && hi2 <= at);
+            if s == atoms[second].sub.start() && apart(f.x0, f.x1, g.x0, g.x1, s.x) && apart(f.y0, f.y1, g.y0, g.y1, s.y) {
+                continue;
+            }
+        }
         {
             let (a, b) = (&atoms[i].sub, &atoms[j].sub);
             let mut shared: Vec<Point> = vec![];
