@@ -6,7 +6,7 @@ use crate::folded::{self, Assign};
 use crate::geom::FLATTEN_TOL;
 use crate::model::{EdgeKind, Model};
 use crate::sketch::Sense;
-use kurbo::{ParamCurve, PathSeg};
+use kurbo::PathSeg;
 use serde_json::{Value, json};
 use std::fmt::Write;
 
@@ -17,20 +17,83 @@ pub const VALLEY_DASH: &str = "5,2,1,2";
 
 /// A coordinate in mm, rounded to 0.1 µm and written in its shortest form.
 fn num(v: f64) -> String {
-    let r = (v * 1e4).round() / 1e4;
-    if r == 0.0 { "0".into() } else { r.to_string() }
+    let mut out = String::new();
+    write_num(&mut out, v);
+    out
 }
 
-fn path_d(seg: &PathSeg) -> String {
-    let p0 = seg.start();
-    match seg {
-        PathSeg::Line(l) => format!("M{} {} L{} {}", num(p0.x), num(p0.y), num(l.p1.x), num(l.p1.y)),
-        PathSeg::Quad(q) => format!("M{} {} Q{} {} {} {}", num(p0.x), num(p0.y), num(q.p1.x), num(q.p1.y), num(q.p2.x), num(q.p2.y)),
-        PathSeg::Cubic(c) => format!(
-            "M{} {} C{} {} {} {} {} {}",
-            num(p0.x), num(p0.y), num(c.p1.x), num(c.p1.y), num(c.p2.x), num(c.p2.y), num(c.p3.x), num(c.p3.y)
-        ),
+/// [`num`] appended to `out`, without going through float formatting: `v` rounded to 0.1 µm is
+/// an integer number `k` of 0.1 µm, and below 10⁹ mm (where doubles are spaced far closer than
+/// 0.1 µm) the shortest decimal of `k / 10⁴` is `k` written with four decimals, trailing zeros
+/// dropped. Larger or non-finite values take the general path.
+fn write_num(out: &mut String, v: f64) {
+    let k = (v * 1e4).round();
+    if k == 0.0 {
+        out.push('0');
+        return;
     }
+    if !(k.abs() < 1e13) {
+        let _ = write!(out, "{}", k / 1e4);
+        return;
+    }
+    let k = k as i64;
+    if k < 0 {
+        out.push('-');
+    }
+    let m = k.unsigned_abs();
+    let (int, mut frac) = (m / 10_000, m % 10_000);
+    let mut buf = [0u8; 24];
+    let mut i = buf.len();
+    let mut n = int;
+    loop {
+        i -= 1;
+        buf[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    out.push_str(std::str::from_utf8(&buf[i..]).unwrap_or("0"));
+    if frac != 0 {
+        let mut digits = 4;
+        while frac % 10 == 0 {
+            frac /= 10;
+            digits -= 1;
+        }
+        out.push('.');
+        for d in (0..digits).rev() {
+            out.push((b'0' + (frac / 10u64.pow(d) % 10) as u8) as char);
+        }
+    }
+}
+
+/// An SVG path's `d` for one segment.
+fn path_d(seg: &PathSeg) -> String {
+    let mut out = String::with_capacity(64);
+    let pts: &[kurbo::Point] = &match seg {
+        PathSeg::Line(l) => [l.p0, l.p1, l.p1, l.p1],
+        PathSeg::Quad(q) => [q.p0, q.p1, q.p2, q.p2],
+        PathSeg::Cubic(c) => [c.p0, c.p1, c.p2, c.p3],
+    };
+    let (letter, n) = match seg {
+        PathSeg::Line(_) => ('L', 2),
+        PathSeg::Quad(_) => ('Q', 3),
+        PathSeg::Cubic(_) => ('C', 4),
+    };
+    for (i, p) in pts[..n].iter().enumerate() {
+        out.push(match i {
+            0 => 'M',
+            1 => letter,
+            _ => ' ',
+        });
+        write_num(&mut out, p.x);
+        out.push(' ');
+        write_num(&mut out, p.y);
+        if i == 0 {
+            out.push(' ');
+        }
+    }
+    out
 }
 
 /// The SVG root in real millimetres and its title: what every flavour starts with.
@@ -305,6 +368,34 @@ mod tests {
         let mut d = Design::new(148.0, 210.0);
         d.features.push(FeatureSpec::Box { from: [44., 80.], to: [104., 130.] });
         Model::solve(&d).unwrap()
+    }
+
+    /// The old definition of [`num`]: the shortest decimal of the value rounded to 0.1 µm.
+    fn num_by_formatting(v: f64) -> String {
+        let r = (v * 1e4).round() / 1e4;
+        if r == 0.0 { "0".into() } else { r.to_string() }
+    }
+
+    #[test]
+    fn numbers_are_written_as_float_formatting_would() {
+        let mut state = 12345u64;
+        let mut values = vec![0.0, -0.0, 0.00004, -0.00004, 0.00005, -0.00005, 1.0, -1.0, 0.1, 0.25, 105.0, 1e-4, 123.45678,
+            -7.00001, 9.99995, 99999.99999, 1e8 + 0.1234, 1e9 - 1e-4, 4e9, 1e12, 1e20, -3e15, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+        for _ in 0..20000 {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let scale = 10f64.powi((state % 12) as i32 - 3);
+            values.push((u - 0.3) * scale);
+            // Values on and next to the rounding boundaries.
+            let k = ((u - 0.5) * 4e6).round();
+            values.push((k + 0.5) / 1e4);
+            values.push(k / 1e4);
+        }
+        for v in values {
+            let mut s = String::new();
+            write_num(&mut s, v);
+            assert_eq!(s, num_by_formatting(v), "writing {v:e}");
+        }
     }
 
     #[test]
