@@ -200,45 +200,48 @@ impl<T> Default for SegIndex<T> {
     }
 }
 
-/// Axis-aligned segments on lines `c = const`, each spanning `[lo, hi]` along the line.
+/// Axis-aligned segments on lines `c = const`, each spanning `[lo, hi]` along the line: per
+/// line, the segments by far end, and the longest segment's length.
 #[derive(Clone, Debug)]
 struct Lines<T> {
-    map: std::collections::BTreeMap<(i64, i64, u64), (Rect, T)>,
-    longest: std::collections::HashMap<i64, f64>,
+    map: std::collections::BTreeMap<i64, Line<T>>,
+}
+
+#[derive(Clone, Debug)]
+struct Line<T> {
+    segs: std::collections::BTreeMap<(i64, u64), (Rect, T)>,
+    longest: f64,
 }
 
 impl<T> Default for Lines<T> {
     fn default() -> Self {
-        Lines { map: Default::default(), longest: Default::default() }
+        Lines { map: Default::default() }
     }
 }
 
 impl<T: Clone> Lines<T> {
     fn insert(&mut self, c: f64, lo: f64, hi: f64, id: u64, v: (Rect, T)) {
-        self.map.insert((key(c), key(hi), id), v);
-        let l = self.longest.entry(key(c)).or_insert(0.0);
-        *l = l.max(hi - lo);
+        let line = self.map.entry(key(c)).or_insert_with(|| Line { segs: Default::default(), longest: 0.0 });
+        line.segs.insert((key(hi), id), v);
+        line.longest = line.longest.max(hi - lo);
     }
 
     fn remove(&mut self, c: f64, hi: f64, id: u64) {
-        self.map.remove(&(key(c), key(hi), id));
+        if let Some(line) = self.map.get_mut(&key(c)) {
+            line.segs.remove(&(key(hi), id));
+        }
     }
 
     /// Segments on lines `c0 ≤ c ≤ c1` that overlap `[lo, hi]` along the line.
     fn query(&self, c0: f64, c1: f64, lo: f64, hi: f64, span: impl Fn(&Rect) -> (f64, f64), out: &mut Vec<T>) {
-        let mut from = (key(c0), i64::MIN, 0u64);
-        let end = key(c1);
-        loop {
-            let Some((&(c, _, _), _)) = self.map.range(from..).next() else { return };
-            if c > end {
-                return;
-            }
-            let reach = hi + self.longest.get(&c).copied().unwrap_or(0.0);
-            for (&(cc, h, _), (r, d)) in self.map.range((c, key(lo), 0)..) {
-                if cc != c {
-                    break;
-                }
-                if h > key(reach) {
+        let (c0, c1) = (key(c0), key(c1));
+        if c0 > c1 {
+            return;
+        }
+        for line in self.map.range(c0..=c1).map(|(_, l)| l) {
+            let reach = key(hi + line.longest);
+            for (&(h, _), (r, d)) in line.segs.range((key(lo), 0)..) {
+                if h > reach {
                     break;
                 }
                 let (a, b) = span(r);
@@ -246,10 +249,6 @@ impl<T: Clone> Lines<T> {
                     out.push(d.clone());
                 }
             }
-            if c == i64::MAX {
-                return;
-            }
-            from = (c + 1, i64::MIN, 0);
         }
     }
 }
