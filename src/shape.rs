@@ -706,6 +706,16 @@ impl Section {
     /// [`Section::first_chord`] starting at `y_from` instead of the shape's top: the smallest y
     /// in `[y_from, y_lim]` whose cross-section is a single interval at least `min_len` long.
     fn first_chord_from(&self, y_from: f64, y_lim: f64, min_len: f64) -> Result<f64, ChordMiss> {
+        // The quick search finds the same height; only a miss needs the full scan, for the
+        // widest chord on the way.
+        self.chord_search(y_from, y_lim, min_len, true).or_else(|_| self.chord_search(y_from, y_lim, min_len, false))
+    }
+
+    /// [`Section::first_chord_from`]; with `quick`, stretches between critical heights where the
+    /// two crossing curves cannot be `min_len` apart (by the x extents of their control points
+    /// over the stretch) are not scanned, which finds the same height but leaves the widest chord
+    /// of a miss unknown.
+    fn chord_search(&self, y_from: f64, y_lim: f64, min_len: f64, quick: bool) -> Result<f64, ChordMiss> {
         let mut widest: Option<f64> = None;
         let mut note = |w: f64| widest = Some(widest.map_or(w, |x: f64| x.max(w)));
         let start = self.snap(y_from).max(self.top());
@@ -756,6 +766,8 @@ impl Section {
             let found = if lines(left) && lines(right) {
                 // Both crossings move linearly with y, so does the width.
                 (whi >= min_len).then(|| c + (min_len - wlo) / (whi - wlo) * (hi - c))
+            } else if quick && self.at_most_apart(left, right, c, hi) < min_len - 1e-9 {
+                None
             } else {
                 let n = (((hi - c) / 0.02).ceil() as usize).clamp(64, 8192);
                 let (mut prev, mut wprev) = (c, wlo);
@@ -779,6 +791,28 @@ impl Section {
             }
         }
         Err(ChordMiss { widest })
+    }
+}
+
+impl Section {
+    /// An upper bound of the width between the `left` and `right` pieces over heights `[c, hi]`:
+    /// the x extents of the control points of the two pieces cut to that range.
+    fn at_most_apart(&self, left: &Piece, right: &Piece, c: f64, hi: f64) -> f64 {
+        let extent = |pc: &Piece| -> Option<(f64, f64)> {
+            let seg = self.segs.get(pc.seg)?;
+            let (ta, tb) = (self.t_at(pc, c), self.t_at(pc, hi));
+            let sub = seg.subsegment(ta.min(tb)..ta.max(tb));
+            let xs: &[f64] = &match sub {
+                PathSeg::Line(l) => [l.p0.x, l.p1.x, l.p1.x, l.p1.x],
+                PathSeg::Quad(q) => [q.p0.x, q.p1.x, q.p2.x, q.p2.x],
+                PathSeg::Cubic(k) => [k.p0.x, k.p1.x, k.p2.x, k.p3.x],
+            };
+            Some((xs.iter().copied().fold(f64::INFINITY, f64::min), xs.iter().copied().fold(f64::NEG_INFINITY, f64::max)))
+        };
+        match (extent(left), extent(right)) {
+            (Some((l0, _)), Some((_, r1))) => r1 - l0,
+            _ => f64::INFINITY,
+        }
     }
 }
 
@@ -1263,14 +1297,14 @@ impl MiddleRules<'_> {
                 return None;
             }
             let next = if !self.chord_ok(t) {
-                self.sec.first_chord_from(t, lim, self.min_len).ok()?
+                self.sec.chord_search(t, lim, self.min_len, true).ok()?
             } else {
                 match self.middle(t, b) {
                     Ok(m) => return Some((t, m)),
                     Err(MidFail::Ends) => return None,
                     Err(MidFail::Fold(_)) => (if t + d < fold { fold } else { fold + c }) - d,
                     Err(MidFail::Split | MidFail::Narrow(_)) => {
-                        self.sec.first_chord_from(t + d, b - c, self.min_len).ok()? - d
+                        self.sec.chord_search(t + d, b - c, self.min_len, true).ok()? - d
                     }
                     Err(MidFail::Corner { .. }) => {
                         let m = t + d;
