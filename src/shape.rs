@@ -1982,6 +1982,41 @@ mod tests {
     }
 
     #[test]
+    fn the_quick_chord_search_finds_what_the_full_scan_finds() {
+        // Random star splines, chords of several lengths from several starting heights: skipping
+        // the stretches where the sides cannot be min_len apart must not change the height found.
+        let mut seed = 11u64;
+        let (mut compared, mut found) = (0, 0);
+        for case in 0..40 {
+            let n = 5 + (lcg(&mut seed) * 12.0) as usize;
+            let pts: Vec<Point> = (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * (k as f64 + 0.8 * lcg(&mut seed)) / n as f64;
+                    let r = 10.0 + 30.0 * lcg(&mut seed);
+                    Point::new(70.0 + r * a.cos(), 100.0 + r * a.sin())
+                })
+                .collect();
+            let Some(shape) = catmull_rom_closed(&pts, 0.5).and_then(|s| largest_simple_loop(&s)) else { continue };
+            let sec = Section::new(segments(&shape));
+            for min_len in [0.5, 2.0, 6.0, 15.0] {
+                for from in [sec.top(), 0.5 * (sec.top() + 100.0), 100.0] {
+                    let lim = sec.bottom();
+                    let quick = sec.chord_search(from, lim, min_len, true).ok();
+                    let full = sec.chord_search(from, lim, min_len, false).ok();
+                    compared += 1;
+                    found += usize::from(full.is_some());
+                    match (quick, full) {
+                        (Some(q), Some(f)) => assert!((q - f).abs() <= 1e-12, "case {case}, min_len {min_len}: quick {q} vs full {f}"),
+                        (None, None) => {}
+                        _ => panic!("case {case}, min_len {min_len}, from {from}: quick {quick:?} vs full {full:?}"),
+                    }
+                }
+            }
+        }
+        assert!(compared > 300 && found > 200, "enough searches compared ({compared}) and found ({found})");
+    }
+
+    #[test]
     fn random_star_shapes_get_the_highest_and_lowest_valid_chords() {
         let mut seed = 7u64;
         let (fold, min_len, clearance) = (100.0, 3.0, 2.0);
