@@ -81,6 +81,27 @@ impl Stabber {
 
 /// Pairs `(i, j)`, `i < j`, of rectangles that overlap (touching counts), sorted.
 pub fn overlapping(rects: &[Rect]) -> Vec<(usize, usize)> {
+    // A few boxes (one outline's pieces): testing every pair is cheaper than setting up the sweep.
+    if rects.len() <= SMALL {
+        let mut out = vec![];
+        for (i, a) in rects.iter().enumerate() {
+            for (j, b) in rects.iter().enumerate().skip(i + 1) {
+                if a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1 {
+                    out.push((i, j));
+                }
+            }
+        }
+        return out;
+    }
+    sweep(rects)
+}
+
+/// Up to this many boxes, [`overlapping`] tests every pair.
+const SMALL: usize = 48;
+
+/// [`overlapping`] by a sweep over x with a sorted set and a segment tree over y:
+/// O((n + k) log n).
+fn sweep(rects: &[Rect]) -> Vec<(usize, usize)> {
     let n = rects.len();
     let mut ys: Vec<i64> = rects.iter().flat_map(|r| [key(r.y0), key(r.y1)]).collect();
     ys.sort_unstable();
@@ -161,7 +182,10 @@ mod tests {
                 rects.push(Rect::new(0.0, 50.0, 100.0, 50.0));
                 rects.push(Rect::new(50.0, 0.0, 50.0, 100.0));
             }
+            assert_eq!(sweep(&rects), brute(&rects), "round {round}");
             assert_eq!(overlapping(&rects), brute(&rects), "round {round}");
+            let few = &rects[..SMALL.min(rects.len()) - 3];
+            assert_eq!(overlapping(few), sweep(few), "round {round}, {} boxes", few.len());
         }
     }
 
