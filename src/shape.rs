@@ -268,9 +268,24 @@ pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
     // Crossings: (loop parameter a, loop parameter b, point).
     let mut hits: Vec<(f64, f64, Point)> = vec![];
     // Only pairs whose boxes overlap (an output-sensitive sweep, not all m² pairs).
-    let boxes: Vec<kurbo::Rect> =
-        atoms.iter().map(|a| ParamCurveExtrema::bounding_box(&a.sub).inflate(1e-6, 1e-6)).collect();
+    let exact: Vec<kurbo::Rect> = atoms.iter().map(|a| ParamCurveExtrema::bounding_box(&a.sub)).collect();
+    let boxes: Vec<kurbo::Rect> = exact.iter().map(|b| b.inflate(1e-6, 1e-6)).collect();
     for (i, j) in crate::pairs::overlapping(&boxes) {
+        // Neighbours that lie in opposite quadrants around their shared end S (the outline goes
+        // on through S in x and in y) are at least as far apart as either point is from S: every
+        // hit of theirs (closer than 2·EPS) lies within 2·EPS of S, and hits that close to the
+        // shared end are ignored below anyway. Skipping them saves the subdivision's deepest
+        // work (two curves meeting end to end, tangent to each other).
+        let (next, prev) = (j == i + 1, i == 0 && j == m - 1);
+        if next != prev {
+            let (first, second) = if next { (i, j) } else { (j, i) };
+            let s = atoms[first].sub.end();
+            let (f, g) = (exact[first], exact[second]);
+            let apart = |lo: f64, hi: f64, lo2: f64, hi2: f64, at: f64| (hi <= at && lo2 >= at) || (lo >= at && hi2 <= at);
+            if s == atoms[second].sub.start() && apart(f.x0, f.x1, g.x0, g.x1, s.x) && apart(f.y0, f.y1, g.y0, g.y1, s.y) {
+                continue;
+            }
+        }
         {
             let (a, b) = (&atoms[i].sub, &atoms[j].sub);
             let mut shared: Vec<Point> = vec![];
@@ -530,6 +545,12 @@ impl Section {
 
     /// Parameter on the piece's segment where y equals `y` (within the piece's range).
     fn t_at(&self, pc: &Piece, y: f64) -> f64 {
+        self.t_near(pc, y, f64::NAN)
+    }
+
+    /// [`Section::t_at`] starting from parameter `guess` (a solution at a nearby height; NaN or
+    /// outside the piece: start where the piece's chord reaches `y`).
+    fn t_near(&self, pc: &Piece, y: f64, guess: f64) -> f64 {
         if y == pc.y0 {
             return pc.t0;
         }
@@ -546,33 +567,75 @@ impl Section {
             }
             return ((y - l.p0.y) / dy).clamp(0.0, 1.0);
         }
-        // Bisection on the monotone piece.
-        let (mut lo, mut hi) = (pc.t0, pc.t1);
-        let increasing = pc.p1.y >= pc.p0.y;
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            let below = seg.eval(mid).y < y;
-            if below == increasing {
-                lo = mid;
+        // Newton's method safeguarded by bisection on the monotone piece: y(t) is a polynomial
+        // of degree 2 or 3, so Newton converges in a few steps; a step that would leave the
+        // bracket (near a turning point at the piece's end, where dy/dt vanishes) bisects instead.
+        let ys = match *seg {
+            PathSeg::Quad(q) => [q.p0.y, q.p1.y, q.p1.y, q.p2.y],
+            PathSeg::Cubic(c) => [c.p0.y, c.p1.y, c.p2.y, c.p3.y],
+            PathSeg::Line(_) => return pc.t0,
+        };
+        let quad = matches!(seg, PathSeg::Quad(_));
+        // y(t) − y and dy/dt in Bernstein form (the same evaluation as kurbo's).
+        let f = |t: f64| {
+            let mt = 1.0 - t;
+            if quad {
+                let v = mt * mt * ys[0] + 2.0 * mt * t * ys[1] + t * t * ys[3];
+                (v - y, 2.0 * (mt * (ys[1] - ys[0]) + t * (ys[3] - ys[1])))
             } else {
-                hi = mid;
+                let v = mt * mt * mt * ys[0] + 3.0 * mt * t * (mt * ys[1] + t * ys[2]) + t * t * t * ys[3];
+                let d = 3.0 * (mt * mt * (ys[1] - ys[0]) + 2.0 * mt * t * (ys[2] - ys[1]) + t * t * (ys[3] - ys[2]));
+                (v - y, d)
             }
+        };
+        let increasing = pc.p1.y >= pc.p0.y;
+        let (mut lo, mut hi) = (pc.t0, pc.t1);
+        // Start where the chord of the piece reaches y.
+        let span = pc.p1.y - pc.p0.y;
+        let mut t = if guess > lo && guess < hi {
+            guess
+        } else if span.abs() > 0.0 {
+            pc.t0 + (pc.t1 - pc.t0) * ((y - pc.p0.y) / span).clamp(0.0, 1.0)
+        } else {
+            0.5 * (lo + hi)
+        };
+        for _ in 0..200 {
+            let (v, d) = f(t);
+            if v == 0.0 {
+                return t;
+            }
+            // Keep the root between lo and hi (y below the target on lo's side).
+            if (v < 0.0) == increasing {
+                lo = lo.max(t);
+            } else {
+                hi = hi.min(t);
+            }
+            let newton = t - v / d;
+            let next = if newton.is_finite() && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
+            if (next - t).abs() <= 1e-14 || next <= lo || next >= hi {
+                return next.clamp(lo, hi);
+            }
+            t = next;
         }
-        0.5 * (lo + hi)
+        t
     }
 
     fn point_at(&self, pc: &Piece, y: f64) -> Point {
-        let t = self.t_at(pc, y);
-        if t == pc.t0 {
+        self.point_near(pc, y, f64::NAN).0
+    }
+
+    /// [`Section::point_at`] starting from parameter `guess` (see [`Section::t_near`]), with the
+    /// parameter found.
+    fn point_near(&self, pc: &Piece, y: f64, guess: f64) -> (Point, f64) {
+        let t = self.t_near(pc, y, guess);
+        let p = if t == pc.t0 {
             pc.p0
         } else if t == pc.t1 {
             pc.p1
         } else {
             self.segs.get(pc.seg).map_or(pc.p0, |s| s.eval(t))
-        }
+        };
+        (p, t)
     }
 
     fn x_at(&self, pc: &Piece, y: f64) -> f64 {
@@ -643,6 +706,16 @@ impl Section {
     /// [`Section::first_chord`] starting at `y_from` instead of the shape's top: the smallest y
     /// in `[y_from, y_lim]` whose cross-section is a single interval at least `min_len` long.
     fn first_chord_from(&self, y_from: f64, y_lim: f64, min_len: f64) -> Result<f64, ChordMiss> {
+        // The quick search finds the same height; only a miss needs the full scan, for the
+        // widest chord on the way.
+        self.chord_search(y_from, y_lim, min_len, true).or_else(|_| self.chord_search(y_from, y_lim, min_len, false))
+    }
+
+    /// [`Section::first_chord_from`]; with `quick`, stretches between critical heights where the
+    /// two crossing curves cannot be `min_len` apart (by the x extents of their control points
+    /// over the stretch) are not scanned, which finds the same height but leaves the widest chord
+    /// of a miss unknown.
+    fn chord_search(&self, y_from: f64, y_lim: f64, min_len: f64, quick: bool) -> Result<f64, ChordMiss> {
         let mut widest: Option<f64> = None;
         let mut note = |w: f64| widest = Some(widest.map_or(w, |x: f64| x.max(w)));
         let start = self.snap(y_from).max(self.top());
@@ -673,7 +746,15 @@ impl Section {
             };
             let mid = 0.5 * (c + hi);
             let (left, right) = if self.x_at(a, mid) <= self.x_at(b, mid) { (*a, *b) } else { (*b, *a) };
-            let width = |y: f64| self.x_at(right, y) - self.x_at(left, y);
+            // Successive heights are close: start each solve from the last one's parameters.
+            let last = std::cell::Cell::new((f64::NAN, f64::NAN));
+            let width = |y: f64| {
+                let (tl, tr) = last.get();
+                let (pl, tl) = self.point_near(left, y, tl);
+                let (pr, tr) = self.point_near(right, y, tr);
+                last.set((tl, tr));
+                pr.x - pl.x
+            };
             let (wlo, whi) = (width(c), width(hi));
             note(whi);
             if wlo >= min_len {
@@ -685,31 +766,21 @@ impl Section {
             let found = if lines(left) && lines(right) {
                 // Both crossings move linearly with y, so does the width.
                 (whi >= min_len).then(|| c + (min_len - wlo) / (whi - wlo) * (hi - c))
+            } else if quick && self.at_most_apart(left, right, c, hi) < min_len - 1e-9 {
+                None
             } else {
                 let n = (((hi - c) / 0.02).ceil() as usize).clamp(64, 8192);
-                let mut prev = c;
+                let (mut prev, mut wprev) = (c, wlo);
                 let mut found = None;
                 for k in 1..=n {
                     let y = if k == n { hi } else { c + (hi - c) * k as f64 / n as f64 };
                     let w = width(y);
                     note(w);
                     if w >= min_len {
-                        let (mut lo, mut up) = (prev, y);
-                        for _ in 0..200 {
-                            if up - lo <= 1e-12 {
-                                break;
-                            }
-                            let m = 0.5 * (lo + up);
-                            if width(m) >= min_len {
-                                up = m;
-                            } else {
-                                lo = m;
-                            }
-                        }
-                        found = Some(up);
+                        found = Some(refine_crossing(|y| width(y) - min_len, (prev, wprev - min_len), (y, w - min_len), 1e-12));
                         break;
                     }
-                    prev = y;
+                    (prev, wprev) = (y, w);
                 }
                 found
             };
@@ -721,6 +792,66 @@ impl Section {
         }
         Err(ChordMiss { widest })
     }
+}
+
+impl Section {
+    /// An upper bound of the width between the `left` and `right` pieces over heights `[c, hi]`:
+    /// the x extents of the control points of the two pieces cut to that range.
+    fn at_most_apart(&self, left: &Piece, right: &Piece, c: f64, hi: f64) -> f64 {
+        let extent = |pc: &Piece| -> Option<(f64, f64)> {
+            let seg = self.segs.get(pc.seg)?;
+            let (ta, tb) = (self.t_at(pc, c), self.t_at(pc, hi));
+            let sub = seg.subsegment(ta.min(tb)..ta.max(tb));
+            let xs: &[f64] = &match sub {
+                PathSeg::Line(l) => [l.p0.x, l.p1.x, l.p1.x, l.p1.x],
+                PathSeg::Quad(q) => [q.p0.x, q.p1.x, q.p2.x, q.p2.x],
+                PathSeg::Cubic(k) => [k.p0.x, k.p1.x, k.p2.x, k.p3.x],
+            };
+            Some((xs.iter().copied().fold(f64::INFINITY, f64::min), xs.iter().copied().fold(f64::NEG_INFINITY, f64::max)))
+        };
+        match (extent(left), extent(right)) {
+            (Some((l0, _)), Some((_, r1))) => r1 - l0,
+            _ => f64::INFINITY,
+        }
+    }
+}
+
+/// The crossing of `f` from negative to non-negative between `lo` and `up` (`f(lo) < 0 ≤ f(up)`,
+/// values given), to within `tol`: the returned height has `f ≥ 0` and lies at most `tol` past a
+/// height where `f < 0`. Regula falsi with the Illinois modification (superlinear on smooth `f`, and
+/// both ends of the bracket move), falling back to bisection whenever two steps did not halve the
+/// bracket; 200 steps at most.
+fn refine_crossing(f: impl Fn(f64) -> f64, (mut lo, mut flo): (f64, f64), (mut up, mut fup): (f64, f64), tol: f64) -> f64 {
+    // Which end moved last (-1 lo, +1 up), and the bracket width two steps ago.
+    let mut side = 0;
+    let mut widths = [up - lo; 2];
+    for step in 0..200 {
+        if up - lo <= tol {
+            break;
+        }
+        let falsi = lo + (up - lo) * (flo / (flo - fup));
+        let bisect = step >= 2 && up - lo > 0.5 * widths[step % 2];
+        widths[step % 2] = up - lo;
+        let m = if !bisect && falsi > lo && falsi < up { falsi } else { 0.5 * (lo + up) };
+        if m <= lo || m >= up {
+            break;
+        }
+        let fm = f(m);
+        if fm >= 0.0 {
+            (up, fup) = (m, fm);
+            if side == 1 {
+                flo *= 0.5;
+            }
+            side = 1;
+        } else {
+            (lo, flo) = (m, fm);
+            if side == -1 {
+                fup *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    up
 }
 
 /// Why no chord was found: the widest single chord seen on the way (`None`: the outline never
@@ -1166,14 +1297,14 @@ impl MiddleRules<'_> {
                 return None;
             }
             let next = if !self.chord_ok(t) {
-                self.sec.first_chord_from(t, lim, self.min_len).ok()?
+                self.sec.chord_search(t, lim, self.min_len, true).ok()?
             } else {
                 match self.middle(t, b) {
                     Ok(m) => return Some((t, m)),
                     Err(MidFail::Ends) => return None,
                     Err(MidFail::Fold(_)) => (if t + d < fold { fold } else { fold + c }) - d,
                     Err(MidFail::Split | MidFail::Narrow(_)) => {
-                        self.sec.first_chord_from(t + d, b - c, self.min_len).ok()? - d
+                        self.sec.chord_search(t + d, b - c, self.min_len, true).ok()? - d
                     }
                     Err(MidFail::Corner { .. }) => {
                         let m = t + d;
@@ -1848,6 +1979,41 @@ mod tests {
     fn lcg(state: &mut u64) -> f64 {
         *state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
         (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn the_quick_chord_search_finds_what_the_full_scan_finds() {
+        // Random star splines, chords of several lengths from several starting heights: skipping
+        // the stretches where the sides cannot be min_len apart must not change the height found.
+        let mut seed = 11u64;
+        let (mut compared, mut found) = (0, 0);
+        for case in 0..40 {
+            let n = 5 + (lcg(&mut seed) * 12.0) as usize;
+            let pts: Vec<Point> = (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * (k as f64 + 0.8 * lcg(&mut seed)) / n as f64;
+                    let r = 10.0 + 30.0 * lcg(&mut seed);
+                    Point::new(70.0 + r * a.cos(), 100.0 + r * a.sin())
+                })
+                .collect();
+            let Some(shape) = catmull_rom_closed(&pts, 0.5).and_then(|s| largest_simple_loop(&s)) else { continue };
+            let sec = Section::new(segments(&shape));
+            for min_len in [0.5, 2.0, 6.0, 15.0] {
+                for from in [sec.top(), 0.5 * (sec.top() + 100.0), 100.0] {
+                    let lim = sec.bottom();
+                    let quick = sec.chord_search(from, lim, min_len, true).ok();
+                    let full = sec.chord_search(from, lim, min_len, false).ok();
+                    compared += 1;
+                    found += usize::from(full.is_some());
+                    match (quick, full) {
+                        (Some(q), Some(f)) => assert!((q - f).abs() <= 1e-12, "case {case}, min_len {min_len}: quick {q} vs full {f}"),
+                        (None, None) => {}
+                        _ => panic!("case {case}, min_len {min_len}, from {from}: quick {quick:?} vs full {full:?}"),
+                    }
+                }
+            }
+        }
+        assert!(compared > 300 && found > 200, "enough searches compared ({compared}) and found ({found})");
     }
 
     #[test]
