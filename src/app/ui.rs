@@ -167,18 +167,25 @@ fn toolbar(
                 actions.write(Action::ToggleOpen);
             }
             ui.separator();
-            if ui.button("SVG").on_hover_text("Export for a cutter").clicked() {
-                actions.write(Action::ExportSvg);
-            }
-            if ui.button("FOLD").clicked() {
-                actions.write(Action::ExportFold);
-            }
-            if ui.button("PNG").on_hover_text("Picture of the 3D card").clicked() {
-                png.write(PngRequest);
-            }
-            if ui.button("Folder…").on_hover_text("where exports go").clicked() {
-                actions.write(Action::ChooseFolder);
-            }
+            ui.menu_button("Export", |ui| {
+                if ui.button("SVG for a cutter").clicked() {
+                    actions.write(Action::ExportSvg);
+                    ui.close();
+                }
+                if ui.button("FOLD (origami tools)").clicked() {
+                    actions.write(Action::ExportFold);
+                    ui.close();
+                }
+                if ui.button("PNG picture of the 3D card").clicked() {
+                    png.write(PngRequest);
+                    ui.close();
+                }
+                ui.separator();
+                if ui.button("Folder…").on_hover_text("where exports go").clicked() {
+                    actions.write(Action::ChooseFolder);
+                    ui.close();
+                }
+            });
             ui.separator();
             if ui.selectable_label(card_panel.open, "Card").on_hover_text("size, units, how it is made").clicked() {
                 card_panel.open = !card_panel.open;
