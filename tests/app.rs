@@ -561,6 +561,35 @@ fn choosing_a_profile_is_stored_and_an_unknown_one_is_refused() {
 }
 
 #[test]
+fn trackpad_pinch_and_zoom_buttons_zoom_the_preview_and_a_trackpad_pinch_zooms_the_sketch() {
+    use bevy::input::gestures::PinchGesture;
+    use foldlings::app::input::Orbit;
+    let (mut app, _dir) = app_with(empty());
+    let d0 = app.world().resource::<Orbit>().distance;
+    cursor(&mut app, Vec2::new(1000.0, 400.0));
+    app.update();
+    app.world_mut().write_message(PinchGesture(0.25));
+    app.update();
+    let d1 = app.world().resource::<Orbit>().distance;
+    assert!((d1 - d0 / 1.25).abs() < 1e-3, "a pinch out over the preview comes 1.25x closer: {d0} -> {d1}");
+    app.world_mut().write_message(Action::ZoomPreview(0.8));
+    app.update();
+    let d2 = app.world().resource::<Orbit>().distance;
+    assert!((d2 - d1 / 0.8).abs() < 1e-3, "the minus button steps back: {d1} -> {d2}");
+    app.world_mut().write_message(Action::ZoomPreview(f32::NAN));
+    app.update();
+    assert_eq!(app.world().resource::<Orbit>().distance, d2, "a bad factor changes nothing");
+    assert_eq!(app.world().resource::<Opening>().target, 90.0, "zooming leaves the opening angle");
+    let p = screen(&app, [40.0, 60.0]);
+    cursor(&mut app, p);
+    app.update();
+    app.world_mut().write_message(PinchGesture(0.5));
+    app.update();
+    let layout = *app.world().resource::<Layout>();
+    assert!((layout.zoom - 1.5).abs() < 1e-3, "over the sketch the pinch zooms the sketch: {}", layout.zoom);
+}
+
+#[test]
 fn wheel_over_the_sketch_zooms_about_the_cursor_and_wheel_over_the_preview_turns_the_card() {
     use bevy::input::mouse::{MouseScrollUnit, MouseWheel};
     let (mut app, _dir) = app_with(empty());

@@ -198,6 +198,8 @@ pub enum Action {
     FitSketch,
     /// Open or close the export folder chooser.
     ChooseFolder,
+    /// Zoom the 3D preview by this factor (> 1: closer).
+    ZoomPreview(f32),
     ExportSvg,
     ExportFold,
 }

@@ -5,7 +5,8 @@
 //! [`AppSet::Gestures`]: a pointer belongs to the view it went down in — the sketch (tool input
 //! in sheet mm) or the preview (orbit). Two fingers down anywhere are a pinch: the distance
 //! between the fingertips sets the opening angle ([`pinch_angle`]), and the tool's gesture is
-//! cancelled. The wheel over the preview turns the opening angle; with Ctrl it zooms.
+//! cancelled. The wheel over the preview turns the opening angle; with Ctrl it zooms, as do a trackpad pinch
+//! (macOS/iOS) and the preview's +/− buttons.
 
 use super::AppSet;
 use super::doc::{Action, Doc};
@@ -221,7 +222,44 @@ pub fn plugin(app: &mut App) {
         .init_resource::<Gestures>()
         .init_resource::<MouseState>()
         .add_systems(Update, (window_input, key_input).in_set(AppSet::Input))
-        .add_systems(Update, (pinch, route_pointers, wheel).chain().in_set(AppSet::Gestures));
+        .add_systems(Update, (pinch, route_pointers, wheel, trackpad_pinch, zoom_actions).chain().in_set(AppSet::Gestures));
+}
+
+/// Zoom the preview by `factor` (> 1: closer), within sensible distances.
+pub fn zoom_preview(orbit: &mut Orbit, factor: f32) {
+    if factor.is_finite() && factor > 0.0 {
+        orbit.distance = (orbit.distance / factor).clamp(50.0, 5000.0);
+    }
+}
+
+/// A trackpad pinch (Bevy reports it on macOS and iOS): over the preview it zooms the 3D view,
+/// over the sketch it zooms the sketch about the cursor. (A two-finger pinch on a touch screen
+/// opens the card instead; see [`pinch`].)
+fn trackpad_pinch(
+    mut pinches: MessageReader<bevy::input::gestures::PinchGesture>,
+    state: Res<MouseState>,
+    mut layout: ResMut<Layout>,
+    doc: Res<Doc>,
+    mut orbit: ResMut<Orbit>,
+) {
+    for p in pinches.read() {
+        let Some(pos) = state.pos else { continue };
+        let factor = (1.0 + p.0).clamp(0.5, 2.0);
+        if layout.sketch().is_some_and(|r| r.contains(pos)) {
+            zoom_sketch(&mut layout, &doc, pos, factor);
+        } else if layout.preview().is_some_and(|r| r.contains(pos)) {
+            zoom_preview(&mut orbit, factor);
+        }
+    }
+}
+
+/// The preview's zoom buttons.
+fn zoom_actions(mut actions: MessageReader<Action>, mut orbit: ResMut<Orbit>) {
+    for a in actions.read() {
+        if let Action::ZoomPreview(f) = *a {
+            zoom_preview(&mut orbit, f);
+        }
+    }
 }
 
 /// Mouse, wheel and touch in the order they happened (a slow frame can hold a move, a press
@@ -447,7 +485,7 @@ fn wheel(mut wheel: MessageReader<WheelMsg>, mut layout: ResMut<Layout>, doc: Re
             continue;
         }
         if w.ctrl {
-            orbit.distance = (orbit.distance * (1.0 - 0.1 * w.lines)).clamp(50.0, 5000.0);
+            zoom_preview(&mut orbit, 1.1f32.powf(w.lines));
         } else {
             let t = opening.target + w.lines * WHEEL_DEG;
             opening.set(t, false);

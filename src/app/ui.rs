@@ -246,6 +246,19 @@ fn toolbar(
             painter.hline(a.min.x..=a.max.x, a.max.y, stroke);
         }
     }
+    // Zoom buttons in the preview's corner (touch screens have no wheel; a pinch opens the card).
+    if let Some(r) = layout.preview() {
+        egui::Area::new(egui::Id::new("preview zoom")).fixed_pos(egui::pos2(r.max.x - 104.0, r.max.y - 48.0)).show(&ctx, |ui| {
+            ui.horizontal(|ui| {
+                if ui.add(egui::Button::new(egui::RichText::new(" + ").size(18.0))).on_hover_text("zoom in (Ctrl+wheel)").clicked() {
+                    actions.write(Action::ZoomPreview(1.25));
+                }
+                if ui.add(egui::Button::new(egui::RichText::new(" − ").size(18.0))).on_hover_text("zoom out").clicked() {
+                    actions.write(Action::ZoomPreview(0.8));
+                }
+            });
+        });
+    }
     if notice.visible(now)
         && let Some(at) = notice.at
         && let Some(view) = SketchView::of(&layout, &doc)
