@@ -618,4 +618,23 @@ mod sheet_tests {
         let e = svg_sheet(&[(&ma, None), (&ma, None)], (300.0, 230.0), Flavor::Print).unwrap_err();
         assert!(e.contains("design 2"), "{e}");
     }
+
+    #[test]
+    fn fold_export_has_no_zero_length_edges() {
+        for n in [10, 100] {
+            let m = Model::solve(&crate::testing::mixed(n)).expect("the mixed design folds");
+            let v = fold(&m, 90.0, None);
+            let coords = v["vertices_coords"].as_array().expect("vertices");
+            let edges = v["edges_vertices"].as_array().expect("edges");
+            let at = |i: &serde_json::Value| {
+                let c = &coords[i.as_u64().expect("index") as usize];
+                (c[0].as_f64().unwrap(), c[1].as_f64().unwrap())
+            };
+            for (k, e) in edges.iter().enumerate() {
+                let (a, b) = (at(&e[0]), at(&e[1]));
+                let len = (a.0 - b.0).hypot(a.1 - b.1);
+                assert!(len > 1e-7, "mixed({n}) edge {k} is {len} mm long: {a:?} {b:?}");
+            }
+        }
+    }
 }

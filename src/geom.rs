@@ -241,10 +241,23 @@ pub fn flatten(seg: &PathSeg, tol: f64) -> Vec<Point> {
                 kurbo::PathEl::MoveTo(p) | kurbo::PathEl::LineTo(p) => pts.push(p),
                 _ => {}
             });
-            pts
+            // kurbo may put a point within rounding of the previous one or of the end: such a
+            // point would become a zero-length edge (FOLD) or a degenerate piece. Ends stay exact.
+            let (start, end) = (seg.start(), seg.end());
+            let mut out = vec![start];
+            for p in pts.iter().skip(1) {
+                if p.distance(*out.last().unwrap_or(&start)) > FLATTEN_MERGE && p.distance(end) > FLATTEN_MERGE {
+                    out.push(*p);
+                }
+            }
+            out.push(end);
+            out
         }
     }
 }
+
+/// Flattened points closer than this (mm) to their neighbour are merged.
+pub const FLATTEN_MERGE: f64 = 1e-6;
 
 /// Distance between two points sets of segments given as polylines.
 fn polyline_distance(a: &[Point], b: &[Point]) -> f64 {
@@ -447,5 +460,31 @@ mod tests {
         let p = interior_point(&rings).expect("has an interior");
         assert!(inside_rings(p, &rings), "{p:?} inside the frame");
         assert!(!(p.x > 2. && p.x < 8. && p.y > 2. && p.y < 8.), "{p:?} not in the hole");
+    }
+
+    #[test]
+    fn flattening_never_leaves_points_closer_than_the_merge_distance() {
+        use kurbo::CubicBez;
+        let mut seed = 7u64;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 100.0
+        };
+        let mut checked = 0;
+        for k in 0..400 {
+            let p0 = Point::new(rnd(), rnd());
+            let p3 = Point::new(rnd(), rnd());
+            // Every fourth curve has a control point on an end (zero end tangent), where points bunch up.
+            let p1 = if k % 4 == 1 { p0 } else { Point::new(rnd(), rnd()) };
+            let p2 = if k % 4 == 2 { p3 } else { Point::new(rnd(), rnd()) };
+            let seg = PathSeg::Cubic(CubicBez::new(p0, p1, p2, p3));
+            let pts = flatten(&seg, FLATTEN_TOL);
+            assert_eq!((pts[0], *pts.last().unwrap()), (p0, p3), "the ends stay exact (curve {k})");
+            for w in pts.windows(2) {
+                assert!(w[0].distance(w[1]) > FLATTEN_MERGE, "curve {k}: points {:?} and {:?} closer than {FLATTEN_MERGE}", w[0], w[1]);
+            }
+            checked += pts.len();
+        }
+        assert!(checked > 2000, "the curves were flattened into many points: {checked}");
     }
 }
