@@ -1,4 +1,5 @@
-//! The command line: `foldlings check`, `foldlings export`, and (with the app) the app itself.
+//! The command line: `foldlings check`, `foldlings export`, `foldlings resize`, and (with the
+//! app) the app itself.
 //!
 //! Exit codes: 0 the design folds; 1 a feature is refused (the message names it and why);
 //! 2 the file is not a valid design, or the command line or an output file is wrong.
@@ -60,6 +61,19 @@ pub enum Command {
         #[arg(long = "scale-bar")]
         scale_bar: bool,
     },
+    /// Resize the card, keeping every feature where it is relative to the central fold and the
+    /// centre line; refused (exit 1) when a feature would leave the card or come within 1 mm
+    /// of its edge. Nothing is written on failure.
+    Resize {
+        file: PathBuf,
+        /// New open-card size in mm, WIDTHxHEIGHT (e.g. 160x240), or a preset (a6, a5, a4,
+        /// us-a2, 5x7, square-150).
+        #[arg(long, value_name = "WxH")]
+        size: String,
+        /// Where to write the resized design (default: print it).
+        #[arg(short = 'o', long = "out", value_name = "OUT.json")]
+        out: Option<PathBuf>,
+    },
 }
 
 /// The outcome of a command, with the text to print.
@@ -96,7 +110,8 @@ fn failure(path: &std::path::Path, f: Failure) -> Outcome {
     }
 }
 
-/// Human summary of a solved design.
+/// Human summary of a solved design, with the warnings and the collisions that are only
+/// flagged ([`crate::collision`]).
 pub fn summary(design: &Design, m: &Model) -> String {
     let feats = m.features();
     let holes = feats.iter().filter(|f| f.hole).count();
@@ -135,6 +150,18 @@ pub fn summary(design: &Design, m: &Model) -> String {
     s.push_str(&format!("warnings: {}\n", warnings.len()));
     for w in &warnings {
         s.push_str(&format!("warning: {w}\n"));
+    }
+    let collisions = crate::collision::report(m, &crate::collision::sweep(m));
+    s.push_str(&format!(
+        "collisions: {} (opening sampled every {}° from {}° to {}°)\n",
+        collisions.len(),
+        crate::collision::STEP,
+        crate::collision::STEP,
+        180.0 - crate::collision::STEP
+    ));
+    for c in &collisions {
+        s.push_str(c);
+        s.push('\n');
     }
     s.push_str("ok: the design folds\n");
     s
@@ -213,6 +240,46 @@ fn export_sheet(
     }
 }
 
+/// A card size: `WIDTHxHEIGHT` in mm, or a preset's name. Range checks are `edit::resize`'s.
+fn parse_size(text: &str) -> Option<(f64, f64)> {
+    if let Some(c) = fabrication::preset(text) {
+        return Some((c.width, c.height));
+    }
+    let (w, h) = text.split_once(['x', 'X', '×'])?;
+    Some((w.trim().parse().ok()?, h.trim().parse().ok()?))
+}
+
+/// `foldlings resize FILE --size WxH [-o OUT]`.
+fn resize(file: &std::path::Path, size: &str, out: Option<&PathBuf>) -> Outcome {
+    let Some((w, h)) = parse_size(size) else {
+        return Outcome::err(
+            2,
+            format!("resize: --size wants WIDTHxHEIGHT in mm, like 160x240, or a preset ({}), not {size:?}\n", preset_names()),
+        );
+    };
+    let design = match Design::load(file) {
+        Ok(d) => d,
+        Err(e) => return failure(file, Failure::Design(e)),
+    };
+    let resized = match crate::edit::resize(&design, w, h) {
+        Ok(d) => d,
+        Err(crate::edit::ResizeError::Invalid(m)) => return Outcome::err(2, format!("resize: {m}\n")),
+        Err(crate::edit::ResizeError::Refused(r)) => return failure(file, Failure::Refused(r)),
+    };
+    let text = resized.to_json() + "\n";
+    match out {
+        None => Outcome::ok(text),
+        Some(p) => match export::write_atomic(p, text.as_bytes()) {
+            Ok(()) => Outcome::ok(format!("wrote {} ({} × {} mm)\n", p.display(), w, h)),
+            Err(e) => Outcome::err(2, format!("cannot write {}: {e}\n", p.display())),
+        },
+    }
+}
+
+fn preset_names() -> String {
+    fabrication::PRESETS.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+}
+
 /// Run a command (`None`: the caller starts the app or prints help).
 pub fn run(cmd: &Command) -> Outcome {
     match cmd {
@@ -236,6 +303,7 @@ pub fn run(cmd: &Command) -> Outcome {
                 Err(f) => failure(file, f),
             }
         }
+        Command::Resize { file, size, out } => resize(file, size, out.as_ref()),
         Command::Export { files, sheet, svg, fold, pdf, paper, angle, svg_flavor, scale_bar } => {
             if sheet.is_some() || files.len() > 1 {
                 return export_sheet(files, sheet.as_deref(), svg.as_ref(), fold.is_some() || pdf.is_some(), svg_flavor, *scale_bar);

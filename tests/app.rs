@@ -184,7 +184,11 @@ fn a_refused_box_leaves_the_design_and_says_why() {
 
 #[test]
 fn undo_and_redo_keep_more_than_200_steps() {
-    let (mut app, _dir) = app_with(empty());
+    // Laser limits: the 0.05 mm steps pass through folds 1.95 mm apart, which the hand profile
+    // (2 mm) refuses.
+    let mut d = empty();
+    d.profile = "laser".into();
+    let (mut app, _dir) = app_with(d);
     let mut y = 80.0;
     app.world_mut().write_message(Edit::Add { specs: vec![FeatureSpec::Box { from: [40.0, y], to: [100.0, 130.0] }], at: [40.0, y], mirror: false });
     app.update();
@@ -471,6 +475,118 @@ fn dragging_a_selected_leaf_box_by_its_top_fold_moves_that_fold_in_one_undo_step
     assert!((from[1] - 69.5).abs() < 0.6, "the top fold moved up about 10 mm: {from:?}");
     assert!((to[1] - 130.0).abs() < 0.01, "the bottom stayed: {to:?}");
     assert_eq!(doc(&app).undo.len(), undo + 1, "one step for the drag");
+}
+
+#[test]
+fn dragging_a_polygons_bottom_fold_stores_it_and_the_solved_fold_follows() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Polygon { points: vec![[40., 60.], [100., 60.], [110., 150.], [30., 150.]] });
+    let (mut app, _dir) = app_with(d);
+    let bottom = |app: &App| {
+        let m = &doc(app).model;
+        let f = &m.features()[0];
+        f.folds.iter().map(|&k| &m.sketch.folds[k]).find(|fl| fl.role == foldlings::sketch::FoldRole::Bottom).map(|fl| fl.line.p0.y).expect("a bottom fold")
+    };
+    let before = bottom(&app);
+    tap_key(&mut app, KeyCode::KeyS);
+    click_mm(&mut app, [70.0, 110.0]);
+    assert_eq!(app.world().resource::<Selection>().0, Some(0), "the polygon is selected");
+    let undo = doc(&app).undo.len();
+    drag_mm(&mut app, [70.0, before - 0.5], [70.0, before - 10.5]);
+    let after = bottom(&app);
+    assert!((after - (before - 10.0)).abs() < 0.6, "the bottom fold moved up about 10 mm: {before} -> {after} ({:?})", app.world().resource::<LastRefusal>().0);
+    let o = doc(&app).design.options(0);
+    assert!(o.bottom_fold.is_some_and(|y| (y - after).abs() < 1e-6) && o.top_fold.is_none(), "stored in the design as bottom_fold: {o:?}");
+    assert!(matches!(&doc(&app).design.features[0], FeatureSpec::Polygon { points } if points[0] == [40., 60.]), "the outline stays");
+    assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step for the drag");
+}
+
+#[test]
+fn a_box_drawn_too_close_for_the_profile_is_nudged_and_says_so() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [20., 60.], to: [50., 150.] });
+    let (mut app, _dir) = app_with(d);
+    // 1.5 mm right of box 0: the solver would take it, the hand profile (2 mm) does not.
+    drag_mm(&mut app, [51.5, 70.0], [80.0, 140.0]);
+    let f = &doc(&app).design.features;
+    let Some(FeatureSpec::Box { from, .. }) = f.get(1) else { panic!("the box is kept, nudged: {f:?} {:?}", app.world().resource::<LastRefusal>().0) };
+    assert!(from[0] >= 52.0 - 0.05 && from[0] <= 53.0, "nudged right to about 2 mm from box 0: {from:?}");
+    let n = app.world().resource::<Notice>();
+    assert!(n.text.contains("moved") && n.text.contains("hand"), "the notice says it moved and why: {}", n.text);
+    // On a laser profile the same stroke stays where it was drawn.
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [20., 60.], to: [50., 150.] });
+    d.profile = "laser".into();
+    let (mut app, _dir) = app_with(d);
+    drag_mm(&mut app, [51.5, 70.0], [80.0, 140.0]);
+    let f = &doc(&app).design.features;
+    assert!(matches!(f.get(1), Some(FeatureSpec::Box { from, .. }) if (from[0] - 51.5).abs() < 0.2), "laser cuts 1.5 mm apart: {f:?}");
+}
+
+#[test]
+fn resizing_the_card_keeps_features_about_the_fold_and_a_refused_size_changes_nothing() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [44., 80.], to: [104., 130.] });
+    let (mut app, _dir) = app_with(d);
+    let undo = doc(&app).undo.len();
+    app.world_mut().write_message(Edit::Resize { width: 210.0, height: 297.0 });
+    app.update();
+    let d = &doc(&app).design;
+    assert_eq!((d.card.width, d.card.height), (210.0, 297.0), "resized: {:?}", app.world().resource::<LastRefusal>().0);
+    let Some(FeatureSpec::Box { from, to }) = d.features.first() else { panic!("{:?}", d.features) };
+    assert!((from[0] - 75.0).abs() < 1e-9 && (from[1] - 123.5).abs() < 1e-9 && (to[1] - 173.5).abs() < 1e-9, "moved by half the change: {from:?} {to:?}");
+    assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step");
+    let before = doc(&app).design.clone();
+    app.world_mut().write_message(Edit::Resize { width: 60.0, height: 297.0 });
+    app.update();
+    assert_eq!(doc(&app).design, before, "a card too narrow for the box is refused");
+    let why = app.world().resource::<LastRefusal>().0.clone().unwrap_or_default();
+    assert!(why.contains("cannot resize") && why.contains("feature 0"), "names the feature: {why}");
+    app.world_mut().write_message(Edit::Resize { width: f64::NAN, height: 297.0 });
+    app.update();
+    assert_eq!(doc(&app).design, before, "not a number: nothing changes");
+}
+
+#[test]
+fn choosing_a_profile_is_stored_and_an_unknown_one_is_refused() {
+    let (mut app, _dir) = app_with(empty());
+    app.world_mut().write_message(Edit::SetProfile("laser".into()));
+    app.update();
+    assert_eq!(doc(&app).design.profile, "laser", "stored in the design");
+    app.world_mut().write_message(Edit::SetProfile("waterjet".into()));
+    app.update();
+    assert_eq!(doc(&app).design.profile, "laser", "an unknown profile changes nothing");
+    let why = app.world().resource::<LastRefusal>().0.clone().unwrap_or_default();
+    assert!(why.contains("hand, laser, plotter"), "lists the profiles: {why}");
+}
+
+#[test]
+fn trackpad_pinch_and_zoom_buttons_zoom_the_preview_and_a_trackpad_pinch_zooms_the_sketch() {
+    use bevy::input::gestures::PinchGesture;
+    use foldlings::app::input::Orbit;
+    let (mut app, _dir) = app_with(empty());
+    let d0 = app.world().resource::<Orbit>().distance;
+    cursor(&mut app, Vec2::new(1000.0, 400.0));
+    app.update();
+    app.world_mut().write_message(PinchGesture(0.25));
+    app.update();
+    let d1 = app.world().resource::<Orbit>().distance;
+    assert!((d1 - d0 / 1.25).abs() < 1e-3, "a pinch out over the preview comes 1.25x closer: {d0} -> {d1}");
+    app.world_mut().write_message(Action::ZoomPreview(0.8));
+    app.update();
+    let d2 = app.world().resource::<Orbit>().distance;
+    assert!((d2 - d1 / 0.8).abs() < 1e-3, "the minus button steps back: {d1} -> {d2}");
+    app.world_mut().write_message(Action::ZoomPreview(f32::NAN));
+    app.update();
+    assert_eq!(app.world().resource::<Orbit>().distance, d2, "a bad factor changes nothing");
+    assert_eq!(app.world().resource::<Opening>().target, 90.0, "zooming leaves the opening angle");
+    let p = screen(&app, [40.0, 60.0]);
+    cursor(&mut app, p);
+    app.update();
+    app.world_mut().write_message(PinchGesture(0.5));
+    app.update();
+    let layout = *app.world().resource::<Layout>();
+    assert!((layout.zoom - 1.5).abs() < 1e-3, "over the sketch the pinch zooms the sketch: {}", layout.zoom);
 }
 
 #[test]

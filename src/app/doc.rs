@@ -163,6 +163,9 @@ pub enum Edit {
     Add { specs: Vec<FeatureSpec>, at: [f64; 2], mirror: bool },
     /// Move feature `index` to a new spec (dragging folds).
     Replace { index: usize, spec: FeatureSpec },
+    /// Move the top and/or bottom fold of a polygon or freeform feature (`None`: leave it);
+    /// the middle fold follows the parallelogram rule.
+    SetFolds { index: usize, top: Option<f64>, bottom: Option<f64> },
     /// Delete a feature with its descendants.
     Delete(usize),
     Undo,
@@ -171,6 +174,10 @@ pub enum Edit {
     Open { design: Design, file: Option<PathBuf> },
     /// Rename the design.
     Rename(String),
+    /// Resize the card (open sheet, mm); features keep their place about the central fold.
+    Resize { width: f64, height: f64 },
+    /// Choose the fabrication profile by name (`hand`, `laser`, `plotter`).
+    SetProfile(String),
 }
 
 /// A user command from the toolbar or the keyboard.
@@ -189,6 +196,10 @@ pub enum Action {
     TogglePreview,
     /// Fit the card in the sketch view again (zoom 1, no pan).
     FitSketch,
+    /// Open or close the export folder chooser.
+    ChooseFolder,
+    /// Zoom the 3D preview by this factor (> 1: closer).
+    ZoomPreview(f32),
     ExportSvg,
     ExportFold,
 }
@@ -312,8 +323,39 @@ pub fn apply_edits(
                     continue;
                 }
                 let n = d.features.len();
+                // Drawn within the design's fabrication profile: nudged out of a violation, or refused.
+                let profile = profile_of(&d);
+                let mut nudged = None;
+                let mut refused = None;
+                for k in n - specs.len()..n {
+                    match crate::snap::fit(&d, k, profile) {
+                        Ok(crate::snap::Fit::AsDrawn(x)) => d = x,
+                        Ok(crate::snap::Fit::Moved(x, off)) => {
+                            d = x;
+                            nudged = Some(off);
+                        }
+                        Err(e) => {
+                            refused = Some(e);
+                            break;
+                        }
+                    }
+                }
+                if let Some(e) = refused {
+                    refuse(e, Some(*at), specs.iter().flat_map(spec_points).collect());
+                    continue;
+                }
                 match doc.propose(d) {
-                    Ok(()) => selection.0 = Some(n - 1),
+                    Ok(()) => {
+                        selection.0 = Some(n - 1);
+                        if let Some([dx, dy]) = nudged {
+                            *notice = Notice {
+                                text: format!("moved {:.2} mm to keep within the {} profile's limits", dx.hypot(dy), profile.name),
+                                at: Some(*at),
+                                shape: vec![],
+                                until: now + NOTICE_SECS,
+                            };
+                        }
+                    }
                     Err(r) => refuse(r.to_string(), Some(*at), specs.iter().flat_map(spec_points).collect()),
                 }
             }
@@ -325,8 +367,32 @@ pub fn apply_edits(
                 let o = d.options(*index);
                 d.set_options(*index, FeatureOptions { top_fold: None, bottom_fold: None, ..o });
                 let at = spec_points(spec).first().copied().unwrap_or_default();
+                if let Some(e) = profile_refusal(&d, *index) {
+                    refuse(e, Some(at), spec_points(spec));
+                    continue;
+                }
                 if let Err(r) = doc.propose(d) {
                     refuse(r.to_string(), Some(at), spec_points(spec));
+                }
+            }
+            Edit::SetFolds { index, top, bottom } => {
+                if *index >= doc.design.features.len() {
+                    continue;
+                }
+                let mut d = doc.design.clone();
+                let o = d.options(*index);
+                d.set_options(*index, FeatureOptions { top_fold: top.or(o.top_fold), bottom_fold: bottom.or(o.bottom_fold), ..o });
+                let at = [spec_points(&d.features[*index]).first().map_or(0.0, |p| p[0]), top.or(*bottom).unwrap_or_default()];
+                if let Err(e) = d.validate() {
+                    refuse(e.to_string(), Some(at), vec![]);
+                    continue;
+                }
+                if let Some(e) = profile_refusal(&d, *index) {
+                    refuse(e, Some(at), vec![]);
+                    continue;
+                }
+                if let Err(r) = doc.propose(d) {
+                    refuse(r.to_string(), Some(at), vec![]);
                 }
             }
             Edit::Delete(i) => {
@@ -363,6 +429,31 @@ pub fn apply_edits(
                     Err(r) => refuse(format!("cannot open: {r}"), None, vec![]),
                 }
             }
+            Edit::Resize { width, height } => match crate::edit::resize(&doc.design, *width, *height) {
+                Ok(d) => {
+                    if let Err(r) = doc.propose(d) {
+                        refuse(format!("cannot resize: {r}"), None, vec![]);
+                    }
+                }
+                Err(e) => refuse(format!("cannot resize: {e}"), None, vec![]),
+            },
+            Edit::SetProfile(name) => {
+                let Some(p) = crate::fabrication::profile(name) else {
+                    refuse(format!("no profile called {name:?}; the profiles are {}", crate::fabrication::profile_names()), None, vec![]);
+                    continue;
+                };
+                let mut d = doc.design.clone();
+                d.profile = p.name.to_string();
+                if d != doc.design {
+                    // Choosing a profile never refuses: what the design already holds is
+                    // reported (as `foldlings check --profile` would), new drawing keeps to it.
+                    let m = Model::solve(&d).ok();
+                    let n = m.as_ref().map_or(0, |m| crate::fabrication::violations(m, p).len());
+                    if doc.propose(d).is_ok() && n > 0 {
+                        refuse(format!("{n} places in this design are finer than the {} profile makes (foldlings check --profile {} lists them)", p.name, p.name), None, vec![]);
+                    }
+                }
+            }
             Edit::Rename(name) => {
                 let mut d = doc.design.clone();
                 let name = name.trim();
@@ -373,6 +464,19 @@ pub fn apply_edits(
             }
         }
     }
+}
+
+/// The design's fabrication profile (an unknown name falls back to the default).
+pub fn profile_of(d: &Design) -> &'static crate::fabrication::Profile {
+    crate::fabrication::profile(&d.profile).unwrap_or(&crate::fabrication::PROFILES[0])
+}
+
+/// Why feature `index` of `d` breaks the design's profile (`None`: it does not, or the solver
+/// refuses it, which `propose` then reports).
+fn profile_refusal(d: &Design, index: usize) -> Option<String> {
+    let m = Model::solve(d).ok()?;
+    let p = profile_of(d);
+    crate::snap::blamed(&m, index, p).first().map(|v| v.line(p))
 }
 
 /// Write the design atomically whenever it changed.
@@ -425,9 +529,10 @@ pub fn slug(design: &Design) -> String {
 #[derive(Resource, Default, Debug, Clone)]
 pub struct LastExport(pub Option<PathBuf>);
 
-/// `$FOLDLINGS_EXPORT_DIR`, else `exports/` in the data folder.
+/// Where exports go: `$FOLDLINGS_EXPORT_DIR`, the folder the user picked, the documents
+/// folder, or `exports/` in the data folder (see [`super::folder`]).
 pub fn export_dir(data_dir: &Path) -> PathBuf {
-    std::env::var_os("FOLDLINGS_EXPORT_DIR").filter(|d| !d.is_empty()).map_or_else(|| data_dir.join("exports"), PathBuf::from)
+    super::folder::export_dir(data_dir)
 }
 
 /// Write the SVG or FOLD file of the design to the export folder; name it in the status bar.

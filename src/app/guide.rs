@@ -55,7 +55,7 @@ impl Step {
             (Step::OpenCard, false) => "Press Space or move the angle slider (or pinch with two fingers) and watch it fold.",
             (Step::Freeform, _) => "Pick Freeform and draw one shape in a single stroke, across the fold or on your box.",
             (Step::Export, true) => "Tap \"Make my card\": your card goes to the cutter under a ticket number.",
-            (Step::Export, false) => "Press SVG to write the file for a cutter (or print it and cut by hand).",
+            (Step::Export, false) => "Open Export and choose \"SVG for a cutter\" (or FOLD) to write the file.",
             (Step::Done, true) => "Your card is on its way to the cutter.",
             (Step::Done, false) => "You know the basics. The gallery has more examples to learn from.",
         }

@@ -21,8 +21,10 @@
 //! [`logic_plugin`] is everything except rendering and windows, so tests run it headless with
 //! `MinimalPlugins`.
 
+pub mod card;
 pub mod doc;
 pub mod entities;
+pub mod folder;
 pub mod gallery;
 pub mod guide;
 pub mod input;

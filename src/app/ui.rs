@@ -21,9 +21,13 @@ pub fn plugin(app: &mut App) {
         .insert_resource(EguiGlobalSettings { auto_create_primary_context: false, ..default() })
         .add_systems(Startup, setup)
         .add_systems(Update, (capture, png_export).in_set(AppSet::Input))
+        .add_systems(Update, one_window_write.in_set(AppSet::Visuals))
         .init_resource::<super::gallery::Gallery>()
+        .init_resource::<super::card::CardPanel>()
+        .init_resource::<super::card::Units>()
+        .init_resource::<super::folder::FolderChooser>()
         // The kiosk has its own screens (kiosk_ui).
-        .add_systems(EguiPrimaryContextPass, (toolbar, gallery_screen).chain().run_if(not(resource_exists::<super::kiosk::Kiosk>)));
+        .add_systems(EguiPrimaryContextPass, (toolbar, card_screen, folder_screen, gallery_screen).chain().run_if(not(resource_exists::<super::kiosk::Kiosk>)));
 }
 
 fn setup(mut commands: Commands) {
@@ -33,6 +37,15 @@ fn setup(mut commands: Commands) {
         PrimaryEguiContext,
         Name::new("ui camera"),
     ));
+}
+
+/// The cameras share one picture of the window; each would copy all of it to the screen (a
+/// full-window blit per camera, costly on a software renderer). Only the UI camera, drawn last,
+/// copies it: the sketch and preview cameras skip their output.
+fn one_window_write(mut cams: Query<&mut Camera, (Added<Camera>, Without<PrimaryEguiContext>)>) {
+    for mut c in &mut cams {
+        c.output_mode = bevy::camera::CameraOutputMode::Skip;
+    }
 }
 
 fn capture(wants: Res<EguiWantsInput>, mut cap: ResMut<UiCapture>) {
@@ -94,11 +107,14 @@ fn toolbar(
     mut actions: MessageWriter<Action>,
     mut png: MessageWriter<PngRequest>,
     mut gallery: ResMut<super::gallery::Gallery>,
-    mut styled: Local<bool>,
+    mut card_panel: ResMut<super::card::CardPanel>,
+    units: Res<super::card::Units>,
+    // (styled yet, revision seen, features outside the safe area at it, collisions flagged at it)
+    mut seen: Local<(bool, u64, usize, Vec<String>)>,
     diagnostics: Res<bevy::diagnostic::DiagnosticsStore>,
 ) -> Result {
     let ctx = contexts.ctx_mut()?.clone();
-    if !*styled {
+    if !seen.0 {
         // Finger-sized buttons.
         ctx.global_style_mut(|s| {
             s.spacing.button_padding = egui::vec2(8.0, 6.0);
@@ -106,7 +122,7 @@ fn toolbar(
             s.spacing.item_spacing = egui::vec2(5.0, 6.0);
             s.spacing.slider_width = 90.0;
         });
-        *styled = true;
+        seen.0 = true;
     }
     let mut root = egui::Ui::new(
         ctx.clone(),
@@ -152,16 +168,29 @@ fn toolbar(
                 actions.write(Action::ToggleOpen);
             }
             ui.separator();
-            if ui.button("SVG").on_hover_text("Export for a cutter").clicked() {
-                actions.write(Action::ExportSvg);
-            }
-            if ui.button("FOLD").clicked() {
-                actions.write(Action::ExportFold);
-            }
-            if ui.button("PNG").on_hover_text("Picture of the 3D card").clicked() {
-                png.write(PngRequest);
-            }
+            ui.menu_button("Export", |ui| {
+                if ui.button("SVG for a cutter").clicked() {
+                    actions.write(Action::ExportSvg);
+                    ui.close();
+                }
+                if ui.button("FOLD (origami tools)").clicked() {
+                    actions.write(Action::ExportFold);
+                    ui.close();
+                }
+                if ui.button("PNG picture of the 3D card").clicked() {
+                    png.write(PngRequest);
+                    ui.close();
+                }
+                ui.separator();
+                if ui.button("Folder…").on_hover_text("where exports go").clicked() {
+                    actions.write(Action::ChooseFolder);
+                    ui.close();
+                }
+            });
             ui.separator();
+            if ui.selectable_label(card_panel.open, "Card").on_hover_text("size, units, how it is made").clicked() {
+                card_panel.open = !card_panel.open;
+            }
             if ui.button("Gallery").clicked() {
                 gallery.open = true;
                 gallery.entries = None;
@@ -176,12 +205,28 @@ fn toolbar(
     egui::Panel::bottom("status").exact_size(STATUS_PX).show(&mut root, |ui| {
         ui.horizontal_centered(|ui| {
             ui.label(format!(
-                "{} — {} features — tool: {}{}",
+                "{} — {} — {} features — tool: {}{}",
                 doc.design.name.as_deref().unwrap_or("untitled"),
+                units.card(doc.design.card.width, doc.design.card.height),
                 doc.design.features.len(),
                 tool.kind().label(),
                 selection.0.map(|i| format!(" — selected feature {i}")).unwrap_or_default()
             ));
+            if seen.1 != doc.revision {
+                // Collisions the solver lets through (only near closed) are flagged, as `check` does.
+                let found = crate::collision::sweep(&doc.model);
+                (seen.1, seen.2, seen.3) = (doc.revision, crate::fabrication::safe_area(&doc.model).len(), crate::collision::report(&doc.model, &found));
+            }
+            let outside = seen.2;
+            if seen.3.iter().any(|l| l.starts_with("collision:")) {
+                ui.separator();
+                ui.colored_label(egui::Color32::from_rgb(230, 120, 30), "planes collide near closed").on_hover_text(seen.3.join("\n"));
+            }
+            if outside > 0 {
+                ui.separator();
+                ui.colored_label(egui::Color32::from_rgb(217, 51, 191), format!("{outside} outside the safe area (sticks out of the closed card)"))
+                    .on_hover_text("outlined in the sketch; the closed card would not fit its envelope");
+            }
             if let Some(ft) = diagnostics.get(&bevy::diagnostic::FrameTimeDiagnosticsPlugin::FRAME_TIME).and_then(|d| d.smoothed()) {
                 ui.separator();
                 ui.label(format!("{ft:.0} ms/frame"));
@@ -202,6 +247,19 @@ fn toolbar(
             painter.hline(a.min.x..=a.max.x, a.max.y, stroke);
         }
     }
+    // Zoom buttons in the preview's corner (touch screens have no wheel; a pinch opens the card).
+    if let Some(r) = layout.preview() {
+        egui::Area::new(egui::Id::new("preview zoom")).fixed_pos(egui::pos2(r.max.x - 104.0, r.max.y - 48.0)).show(&ctx, |ui| {
+            ui.horizontal(|ui| {
+                if ui.add(egui::Button::new(egui::RichText::new(" + ").size(18.0))).on_hover_text("zoom in (Ctrl+wheel)").clicked() {
+                    actions.write(Action::ZoomPreview(1.25));
+                }
+                if ui.add(egui::Button::new(egui::RichText::new(" − ").size(18.0))).on_hover_text("zoom out").clicked() {
+                    actions.write(Action::ZoomPreview(0.8));
+                }
+            });
+        });
+    }
     if notice.visible(now)
         && let Some(at) = notice.at
         && let Some(view) = SketchView::of(&layout, &doc)
@@ -213,6 +271,44 @@ fn toolbar(
                 ui.colored_label(egui::Color32::WHITE, &notice.text);
             });
         });
+    }
+    Ok(())
+}
+
+fn card_screen(
+    mut contexts: EguiContexts,
+    mut panel: ResMut<super::card::CardPanel>,
+    mut units: ResMut<super::card::Units>,
+    doc: Res<Doc>,
+    mut edits: MessageWriter<super::doc::Edit>,
+) -> Result {
+    if !panel.open {
+        return Ok(());
+    }
+    let ctx = contexts.ctx_mut()?.clone();
+    for e in super::card::show(&ctx, &mut panel, &mut units, &doc) {
+        edits.write(e);
+    }
+    Ok(())
+}
+
+fn folder_screen(
+    mut contexts: EguiContexts,
+    mut chooser: ResMut<super::folder::FolderChooser>,
+    mut actions: MessageReader<Action>,
+    dir: Res<DataDir>,
+    mut notice: ResMut<Notice>,
+    time: Res<Time>,
+) -> Result {
+    if actions.read().any(|a| *a == Action::ChooseFolder) {
+        chooser.open = !chooser.open;
+    }
+    if !chooser.open {
+        return Ok(());
+    }
+    let ctx = contexts.ctx_mut()?.clone();
+    if let Some(text) = super::folder::show(&ctx, &mut chooser, &dir.0) {
+        *notice = Notice { text, at: None, shape: vec![], until: time.elapsed_secs() + super::doc::NOTICE_SECS };
     }
     Ok(())
 }
