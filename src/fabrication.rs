@@ -44,6 +44,21 @@ pub fn safe_area(m: &Model) -> Vec<(usize, f64)> {
     worst.into_iter().enumerate().filter(|&(_, o)| o > 1e-6).collect()
 }
 
+/// The safe-area guide for a box drawn across the master fold (the sketch shows it while a box
+/// is dragged). Closed, a box whose top fold is `a` above the card's fold and whose bottom fold is
+/// `b` below it lies flat with its middle fold `a + b` from the spine, so it stays inside the
+/// closed card (half the sheet, `height / 2` tall) exactly when `a + b ≤ height / 2`. For a box
+/// from `y_top` to `y_bottom` (sheet mm, the fold at `height / 2`) this returns the lowest bottom
+/// its top allows and the highest top its bottom allows; `None` unless it spans the fold.
+pub fn box_safe_limits(height: f64, y_top: f64, y_bottom: f64) -> Option<(f64, f64)> {
+    let fold = height / 2.0;
+    if !(y_top < fold && fold < y_bottom) || !height.is_finite() {
+        return None;
+    }
+    let (a, b) = (fold - y_top, y_bottom - fold);
+    Some((fold + (height / 2.0 - a), fold - (height / 2.0 - b)))
+}
+
 // ---------------------------------------------------------------------------------------------
 // Profiles
 
@@ -451,6 +466,20 @@ pub fn preset(name: &str) -> Option<Card> {
 mod tests {
     use super::*;
     use crate::design::{Design, FeatureSpec};
+
+    #[test]
+    fn the_box_guide_is_where_the_safe_area_check_starts_to_warn() {
+        // The card's fold is at 105; a box from 60 (a = 45) may reach down to 105 + 60 = 165.
+        let (lowest_bottom, highest_top) = box_safe_limits(210.0, 60.0, 150.0).expect("spans the fold");
+        assert!((lowest_bottom - 165.0).abs() < 1e-9 && (highest_top - 45.0).abs() < 1e-9, "{lowest_bottom} {highest_top}");
+        for (bottom, sticks) in [(lowest_bottom - 0.5, false), (lowest_bottom + 0.5, true)] {
+            let mut d = Design::new(148.0, 210.0);
+            d.features.push(FeatureSpec::Box { from: [40., 60.], to: [80., bottom] });
+            let m = Model::solve(&d).expect("folds");
+            assert_eq!(!safe_area(&m).is_empty(), sticks, "bottom at {bottom}: the guide at {lowest_bottom} agrees with the check {:?}", safe_area(&m));
+        }
+        assert_eq!(box_safe_limits(210.0, 20.0, 60.0), None, "a box above the fold (a hole) has no guide");
+    }
 
     #[test]
     fn a_tall_box_sticks_out_and_a_small_one_does_not() {

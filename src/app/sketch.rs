@@ -58,6 +58,9 @@ struct RefusedShape;
 /// Dashed outlines of the features that stick out of the closed card (outside the safe area).
 #[derive(Component)]
 struct SafeAreaShape;
+/// The safe-area guide while a box is dragged across the card's fold.
+#[derive(Component)]
+struct GuideShape;
 
 /// Features that stick out of the closed card are outlined in this colour.
 pub const OUTSIDE_SAFE_AREA: Color = Color::srgb(0.85, 0.2, 0.75);
@@ -68,7 +71,7 @@ pub fn plugin(app: &mut App) {
         .add_systems(Startup, setup)
         .add_systems(
             Update,
-            (layout_from_window, sketch_camera, build_sketch, highlight, safe_area_marks, tool_preview, refused_shape)
+            (layout_from_window, sketch_camera, build_sketch, highlight, safe_area_marks, safe_area_guide, tool_preview, refused_shape)
                 .chain()
                 .in_set(AppSet::Visuals),
         );
@@ -84,6 +87,7 @@ fn setup(mut commands: Commands) {
     let hidden = Visibility::Hidden;
     commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 4.0), RenderLayers::layer(SKETCH_LAYER), Highlight));
     commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 4.5), RenderLayers::layer(SKETCH_LAYER), SafeAreaShape));
+    commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 4.6), RenderLayers::layer(SKETCH_LAYER), GuideShape));
     commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 5.0), RenderLayers::layer(SKETCH_LAYER), ToolShape));
     commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 6.0), RenderLayers::layer(SKETCH_LAYER), RefusedShape));
 }
@@ -303,6 +307,30 @@ fn safe_area_marks(doc: Res<Doc>, layout: Res<Layout>, mut shape: Single<(&mut S
     }
     show(&mut shape.1, drawable(&lines));
     *shape.0 = stroke_shape(&lines, OUTSIDE_SAFE_AREA, 3.0 * px);
+}
+
+/// While a box is dragged across the card's fold: dashed lines where its bottom (below) and top
+/// (above) may reach for it to stay inside the closed card (`fabrication::box_safe_limits`).
+fn safe_area_guide(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shape: Single<(&mut Shape, &mut Visibility), With<GuideShape>>) {
+    if !tool.is_changed() && !layout.is_changed() {
+        return;
+    }
+    let Some(view) = SketchView::of(&layout, &doc) else { return };
+    let card = doc.design.card;
+    let mut lines = vec![];
+    if let Tool::Box(super::tools::BoxTool::Dragging { from, to }) = &*tool
+        && let Some((bottom, top)) = crate::fabrication::box_safe_limits(card.height, from[1].min(to[1]), from[1].max(to[1]))
+    {
+        let (x0, x1) = (from[0].min(to[0]) - 4.0, from[0].max(to[0]) + 4.0);
+        for y in [bottom, top] {
+            if y > 0.0 && y < card.height {
+                let pts = [sheet_to_world2d(view.card, [x0, y]), sheet_to_world2d(view.card, [x1, y])];
+                lines.extend(dashes(&pts, &[3.0 * view.mm_per_px, 3.0 * view.mm_per_px]));
+            }
+        }
+    }
+    show(&mut shape.1, drawable(&lines));
+    *shape.0 = stroke_shape(&lines, OUTSIDE_SAFE_AREA, 2.0 * view.mm_per_px);
 }
 
 fn tool_preview(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shape: Single<(&mut Shape, &mut Visibility), With<ToolShape>>) {
