@@ -583,6 +583,36 @@ mod tests {
     }
 
     #[test]
+    fn every_profile_takes_a_design_at_its_limit_and_refuses_one_just_under_it() {
+        for p in &PROFILES {
+            // Two holes `gap` apart (cut to cut), and a hole whose bottom runs `gap` above the
+            // card's fold (cut to fold). Under the solver's own 1 mm the solver refuses first.
+            let cases: [(Check, f64, fn(f64) -> Vec<([f64; 2], [f64; 2])>); 2] = [
+                (Check::CutCut, p.cut_cut, |g| vec![([20., 20.], [40., 40.]), ([40. + g, 20.], [60., 40.])]),
+                (Check::CutFold, p.cut_fold, |g| vec![([20., 80.], [50., 105. - g])]),
+            ];
+            for (check, limit, design) in cases {
+                let at = Model::solve(&{
+                    let mut d = Design::new(148.0, 210.0);
+                    d.features.extend(design(limit).into_iter().map(|(from, to)| FeatureSpec::Box { from, to }));
+                    d
+                });
+                if let Ok(m) = &at {
+                    assert!(!violations(m, p).iter().any(|v| v.check == check), "{}: {check:?} exactly at {limit} mm passes: {:?}", p.name, violations(m, p));
+                } else {
+                    assert!(limit < crate::geom::MIN_EDGE, "{}: only a limit under the solver's 1 mm may be refused by the solver", p.name);
+                }
+                let mut d = Design::new(148.0, 210.0);
+                d.features.extend(design(limit - 0.05).into_iter().map(|(from, to)| FeatureSpec::Box { from, to }));
+                match Model::solve(&d) {
+                    Ok(m) => assert!(violations(&m, p).iter().any(|v| v.check == check && (v.measured - (limit - 0.05)).abs() < 1e-6), "{}: {check:?} 0.05 mm under {limit} mm is reported: {:?}", p.name, violations(&m, p)),
+                    Err(r) => assert!(limit - 0.05 < crate::geom::MIN_EDGE, "{}: refused by the solver only under 1 mm: {r}", p.name),
+                }
+            }
+        }
+    }
+
+    #[test]
     fn a_roomy_design_has_no_violations_in_any_profile() {
         let m = boxes(&[([44., 80.], [104., 130.])]);
         for p in &PROFILES {
