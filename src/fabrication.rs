@@ -44,6 +44,21 @@ pub fn safe_area(m: &Model) -> Vec<(usize, f64)> {
     worst.into_iter().enumerate().filter(|&(_, o)| o > 1e-6).collect()
 }
 
+/// The safe-area guide for a box drawn across the master fold (the sketch shows it while a box
+/// is dragged). Closed, a box whose top fold is `a` above the card's fold and whose bottom fold is
+/// `b` below it lies flat with its middle fold `a + b` from the spine, so it stays inside the
+/// closed card (half the sheet, `height / 2` tall) exactly when `a + b ≤ height / 2`. For a box
+/// from `y_top` to `y_bottom` (sheet mm, the fold at `height / 2`) this returns the lowest bottom
+/// its top allows and the highest top its bottom allows; `None` unless it spans the fold.
+pub fn box_safe_limits(height: f64, y_top: f64, y_bottom: f64) -> Option<(f64, f64)> {
+    let fold = height / 2.0;
+    if !(y_top < fold && fold < y_bottom) || !height.is_finite() {
+        return None;
+    }
+    let (a, b) = (fold - y_top, y_bottom - fold);
+    Some((fold + (height / 2.0 - a), fold - (height / 2.0 - b)))
+}
+
 // ---------------------------------------------------------------------------------------------
 // Profiles
 
@@ -453,6 +468,20 @@ mod tests {
     use crate::design::{Design, FeatureSpec};
 
     #[test]
+    fn the_box_guide_is_where_the_safe_area_check_starts_to_warn() {
+        // The card's fold is at 105; a box from 60 (a = 45) may reach down to 105 + 60 = 165.
+        let (lowest_bottom, highest_top) = box_safe_limits(210.0, 60.0, 150.0).expect("spans the fold");
+        assert!((lowest_bottom - 165.0).abs() < 1e-9 && (highest_top - 45.0).abs() < 1e-9, "{lowest_bottom} {highest_top}");
+        for (bottom, sticks) in [(lowest_bottom - 0.5, false), (lowest_bottom + 0.5, true)] {
+            let mut d = Design::new(148.0, 210.0);
+            d.features.push(FeatureSpec::Box { from: [40., 60.], to: [80., bottom] });
+            let m = Model::solve(&d).expect("folds");
+            assert_eq!(!safe_area(&m).is_empty(), sticks, "bottom at {bottom}: the guide at {lowest_bottom} agrees with the check {:?}", safe_area(&m));
+        }
+        assert_eq!(box_safe_limits(210.0, 20.0, 60.0), None, "a box above the fold (a hole) has no guide");
+    }
+
+    #[test]
     fn a_tall_box_sticks_out_and_a_small_one_does_not() {
         let mut d = Design::new(148.0, 210.0);
         d.features.push(FeatureSpec::Box { from: [10., 60.], to: [40., 150.] }); // a 45 + b 45 = 90 < 105
@@ -551,6 +580,36 @@ mod tests {
         assert_eq!(short[0].feature, Some(1), "blamed on the later box");
         let plotter = violations(&m, profile("plotter").unwrap());
         assert!(!plotter.iter().any(|v| v.check == Check::ShortEdge), "1.5 mm is exactly the plotter's limit: {plotter:?}");
+    }
+
+    #[test]
+    fn every_profile_takes_a_design_at_its_limit_and_refuses_one_just_under_it() {
+        for p in &PROFILES {
+            // Two holes `gap` apart (cut to cut), and a hole whose bottom runs `gap` above the
+            // card's fold (cut to fold). Under the solver's own 1 mm the solver refuses first.
+            let cases: [(Check, f64, fn(f64) -> Vec<([f64; 2], [f64; 2])>); 2] = [
+                (Check::CutCut, p.cut_cut, |g| vec![([20., 20.], [40., 40.]), ([40. + g, 20.], [60., 40.])]),
+                (Check::CutFold, p.cut_fold, |g| vec![([20., 80.], [50., 105. - g])]),
+            ];
+            for (check, limit, design) in cases {
+                let at = Model::solve(&{
+                    let mut d = Design::new(148.0, 210.0);
+                    d.features.extend(design(limit).into_iter().map(|(from, to)| FeatureSpec::Box { from, to }));
+                    d
+                });
+                if let Ok(m) = &at {
+                    assert!(!violations(m, p).iter().any(|v| v.check == check), "{}: {check:?} exactly at {limit} mm passes: {:?}", p.name, violations(m, p));
+                } else {
+                    assert!(limit < crate::geom::MIN_EDGE, "{}: only a limit under the solver's 1 mm may be refused by the solver", p.name);
+                }
+                let mut d = Design::new(148.0, 210.0);
+                d.features.extend(design(limit - 0.05).into_iter().map(|(from, to)| FeatureSpec::Box { from, to }));
+                match Model::solve(&d) {
+                    Ok(m) => assert!(violations(&m, p).iter().any(|v| v.check == check && (v.measured - (limit - 0.05)).abs() < 1e-6), "{}: {check:?} 0.05 mm under {limit} mm is reported: {:?}", p.name, violations(&m, p)),
+                    Err(r) => assert!(limit - 0.05 < crate::geom::MIN_EDGE, "{}: refused by the solver only under 1 mm: {r}", p.name),
+                }
+            }
+        }
     }
 
     #[test]
