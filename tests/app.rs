@@ -21,6 +21,10 @@ use std::time::Duration;
 
 const W: Entity = Entity::PLACEHOLDER;
 
+/// Kiosk mode and the first-run guide (in this binary: one link of Bevy fewer).
+#[path = "app/kiosk.rs"]
+mod kiosk;
+
 fn app_with(design: Design) -> (App, tempfile::TempDir) {
     let dir = tempfile::tempdir().expect("temp dir");
     let mut app = App::new();

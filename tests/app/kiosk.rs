@@ -1,6 +1,6 @@
 //! Headless tests of kiosk mode and the first-run guide: `MinimalPlugins` + the app's logic +
 //! the kiosk plugin, synthetic input as winit would send it, time stepped by hand.
-#![cfg(feature = "app")]
+
 
 use bevy::input::ButtonState;
 use bevy::input::keyboard::{Key, KeyboardInput};
