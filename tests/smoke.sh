@@ -44,8 +44,15 @@ xvfb-run -a -s "-screen 0 1280x800x24" "$BIN" render "$HERE/assets/examples/city
 size=$(convert "$OUT/render.png" -format %wx%h info:)
 [ "$size" = 900x500 ] || fail "render is $size, not 900x500"
 colours=$(convert "$OUT/render.png" -format %k info:)
-[ "$colours" -gt 100 ] || fail "render looks blank or lacks the 3D view ($colours colours)"
-echo "smoke: render wrote $OUT/render.png ($size, $colours colours)"
+[ "$colours" -gt 20 ] || fail "render looks blank ($colours colours)"
+# The 3D view (right half) draws the card: a good part of it is not the background colour,
+# and its planes are shaded in more than a few tones.
+bg=$(convert "$OUT/render.png" -format '%[pixel:p{895,5}]' info:)
+paper=$(convert "$OUT/render.png" -crop 450x500+450+0 +repage -fuzz 3% -fill black -opaque "$bg" -fill white +opaque black -format '%[fx:mean]' info:)
+tones=$(convert "$OUT/render.png" -crop 450x500+450+0 +repage -format %k info:)
+awk -v p="$paper" 'BEGIN { exit !(p > 0.08) }' || fail "the 3D view is (nearly) empty: $paper of it is not the background $bg"
+[ "$tones" -gt 12 ] || fail "the 3D view has only $tones colours: no shaded planes"
+echo "smoke: render wrote $OUT/render.png ($size, $colours colours; 3D view: $paper not background, $tones colours)"
 
 # Frame time with a 20-feature design animating (Space every 0.7 s for ~20 s).
 xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
