@@ -1,8 +1,20 @@
+#[cfg(not(target_arch = "wasm32"))]
 use clap::Parser;
+#[cfg(not(target_arch = "wasm32"))]
 use foldlings::cli;
 #[cfg(not(feature = "app"))]
 use foldlings::cli::Cli;
 
+/// In a browser there is no command line: the app opens on the autosaved design (local
+/// storage), else the city example. `scripts/web-build` builds this.
+#[cfg(all(target_arch = "wasm32", feature = "app"))]
+fn main() {
+    if let Err(e) = foldlings::app::run(foldlings::app::Options::default()) {
+        web_sys::console::error_1(&e.into());
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
 fn main() {
     #[cfg(feature = "app")]
     {
@@ -24,6 +36,7 @@ fn main() {
     }
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 fn finish(out: cli::Outcome) -> ! {
     print!("{}", out.stdout);
     eprint!("{}", out.stderr);
@@ -31,7 +44,7 @@ fn finish(out: cli::Outcome) -> ! {
 }
 
 /// The app's command line: the core's commands, `render`, and an optional design to open.
-#[cfg(feature = "app")]
+#[cfg(all(feature = "app", not(target_arch = "wasm32")))]
 mod app_cli {
     use clap::{Args, Parser, Subcommand};
     use foldlings::app::{self, render};
@@ -108,7 +121,7 @@ mod app_cli {
     }
 }
 
-#[cfg(feature = "app")]
+#[cfg(all(feature = "app", not(target_arch = "wasm32")))]
 fn start_app(design: Option<std::path::PathBuf>) {
     if let Err(e) = foldlings::app::run(foldlings::app::Options { design, render: None }) {
         eprintln!("{e}");
@@ -116,7 +129,7 @@ fn start_app(design: Option<std::path::PathBuf>) {
     }
 }
 
-#[cfg(not(feature = "app"))]
+#[cfg(all(not(feature = "app"), not(target_arch = "wasm32")))]
 fn start_app() {
     use clap::CommandFactory;
     let _ = Cli::command().print_help();

@@ -4,6 +4,7 @@
 //! when an edit arrives, and a refused edit never changes the design.
 
 use super::AppSet;
+use super::store;
 use crate::design::{Design, FeatureOptions, FeatureSpec};
 use crate::export;
 use crate::model::Model;
@@ -53,11 +54,11 @@ impl Doc {
         }
         let auto = autosave_path(data_dir);
         let mut notice = None;
-        if auto.exists() {
-            match Design::load(&auto).map_err(|e| e.to_string()).and_then(Doc::new) {
+        if store::exists(&auto) {
+            match store::load_design(&auto).map_err(|e| e.to_string()).and_then(Doc::new) {
                 Ok(mut d) => {
                     let link = auto.with_extension("file");
-                    d.file = std::fs::read_to_string(link).ok().map(|s| PathBuf::from(s.trim())).filter(|p| p.exists());
+                    d.file = store::read(&link).ok().map(|s| PathBuf::from(s.trim())).filter(|p| store::exists(p));
                     return Ok((d, None));
                 }
                 Err(e) => notice = Some(format!("could not reopen the autosaved design ({e}); opened the example")),
@@ -233,7 +234,11 @@ pub struct StartNotice(pub String);
 pub struct DataDir(pub PathBuf);
 
 /// `$FOLDLINGS_DATA_DIR`, else `$XDG_DATA_HOME/foldlings`, else `~/.local/share/foldlings`.
+/// In a browser: `foldlings`, the prefix of the app's keys in local storage.
 pub fn data_dir() -> PathBuf {
+    if cfg!(target_arch = "wasm32") {
+        return PathBuf::from("foldlings");
+    }
     if let Some(d) = std::env::var_os("FOLDLINGS_DATA_DIR").filter(|d| !d.is_empty()) {
         return PathBuf::from(d);
     }
@@ -388,9 +393,9 @@ fn autosave(doc: Res<Doc>, mut saved: ResMut<Saved>, dir: Option<Res<DataDir>>, 
     let mut result = save_to(&auto, &doc.design);
     let link = auto.with_extension("file");
     if let Some(f) = &doc.file {
-        result = result.and_then(|()| save_to(f, &doc.design)).and_then(|()| export::write_atomic(&link, f.to_string_lossy().as_bytes()));
-    } else if link.exists() {
-        let _ = std::fs::remove_file(&link);
+        result = result.and_then(|()| save_to(f, &doc.design)).and_then(|()| store::write(&link, f.to_string_lossy().as_bytes()));
+    } else if store::exists(&link) {
+        let _ = store::remove(&link);
     }
     if let Err(e) = result {
         *notice = Notice {
@@ -402,12 +407,9 @@ fn autosave(doc: Res<Doc>, mut saved: ResMut<Saved>, dir: Option<Res<DataDir>>, 
     }
 }
 
-/// Write a design atomically, creating its folder.
+/// Write a design atomically, creating its folder (in a browser: its storage key).
 pub fn save_to(path: &Path, design: &Design) -> std::io::Result<()> {
-    if let Some(d) = path.parent() {
-        std::fs::create_dir_all(d)?;
-    }
-    export::write_atomic(path, design.to_json().as_bytes())
+    store::save_design(path, design)
 }
 
 /// A file-name-safe version of the design's name.
@@ -440,23 +442,23 @@ fn export_actions(
     time: Res<Time>,
 ) {
     for a in actions.read() {
-        let (ext, bytes) = match a {
-            Action::ExportSvg => ("svg", export::svg(&doc.model, doc.design.name.as_deref()).into_bytes()),
+        let (ext, mime, bytes) = match a {
+            Action::ExportSvg => ("svg", "image/svg+xml", export::svg(&doc.model, doc.design.name.as_deref()).into_bytes()),
             Action::ExportFold => {
                 let v = export::fold(&doc.model, 90.0, doc.design.name.as_deref());
-                ("fold", serde_json::to_vec_pretty(&v).unwrap_or_default())
+                ("fold", "application/json", serde_json::to_vec_pretty(&v).unwrap_or_default())
             }
             _ => continue,
         };
         let Some(dir) = dir.as_ref() else { continue };
         let folder = export_dir(&dir.0);
         let path = folder.join(format!("{}.{ext}", slug(&doc.design)));
-        let text = match std::fs::create_dir_all(&folder).and_then(|()| export::write_atomic(&path, &bytes)) {
-            Ok(()) => {
+        let text = match store::deliver(&path, mime, &bytes) {
+            Ok(t) => {
                 last.0 = Some(path.clone());
-                format!("saved {}", path.display())
+                t
             }
-            Err(e) => format!("could not save {}: {e}", path.display()),
+            Err(t) => t,
         };
         *notice = Notice { text, at: None, shape: vec![], until: time.elapsed_secs() + NOTICE_SECS };
     }

@@ -3,6 +3,7 @@
 //! operations are plain functions (tested headless); the screen is egui.
 
 use super::doc::{self, DataDir, Doc, EXAMPLES, Edit};
+use super::store;
 use crate::design::Design;
 use crate::model::{Model, Orientation};
 use std::path::{Path, PathBuf};
@@ -40,15 +41,12 @@ fn entry(path: Option<PathBuf>, fallback: &str, design: Result<Design, String>) 
 
 /// The user's designs (sorted by file name), then the examples.
 pub fn list(data_dir: &Path) -> Vec<Entry> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(designs_dir(data_dir))
-        .map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == "json")).collect())
-        .unwrap_or_default();
-    files.sort();
+    let files = store::list(&designs_dir(data_dir), "json");
     let mut out: Vec<Entry> = files
         .into_iter()
         .map(|p| {
             let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-            let d = Design::load(&p).map_err(|e| e.to_string());
+            let d = store::load_design(&p).map_err(|e| e.to_string());
             entry(Some(p), &stem, d)
         })
         .collect();
@@ -63,7 +61,7 @@ fn free_path(data_dir: &Path, stem: &str) -> PathBuf {
     let dir = designs_dir(data_dir);
     let mut p = dir.join(format!("{stem}.json"));
     let mut n = 2;
-    while p.exists() {
+    while store::exists(&p) {
         p = dir.join(format!("{stem}-{n}.json"));
         n += 1;
     }
@@ -85,20 +83,20 @@ pub fn new_design(data_dir: &Path) -> std::io::Result<(PathBuf, Design)> {
 }
 
 pub fn duplicate(data_dir: &Path, path: &Path) -> Result<PathBuf, String> {
-    let mut d = Design::load(path).map_err(|e| e.to_string())?;
+    let mut d = store::load_design(path).map_err(|e| e.to_string())?;
     d.name = Some(format!("{} copy", d.name.as_deref().unwrap_or("card")));
     add(data_dir, &d).map_err(|e| e.to_string())
 }
 
 pub fn rename(path: &Path, name: &str) -> Result<(), String> {
-    let mut d = Design::load(path).map_err(|e| e.to_string())?;
+    let mut d = store::load_design(path).map_err(|e| e.to_string())?;
     let name = name.trim();
     d.name = (!name.is_empty()).then(|| name.to_string());
     doc::save_to(path, &d).map_err(|e| e.to_string())
 }
 
 pub fn delete(path: &Path) -> Result<(), String> {
-    std::fs::remove_file(path).map_err(|e| format!("cannot delete {}: {e}", path.display()))
+    store::remove(path).map_err(|e| format!("cannot delete {}: {e}", path.display()))
 }
 
 /// Gallery screen state (egui).

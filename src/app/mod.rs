@@ -31,6 +31,7 @@ pub mod tools;
 pub mod preview;
 pub mod render;
 pub mod sketch;
+pub mod store;
 pub mod ui;
 
 use bevy::prelude::*;
@@ -119,8 +120,10 @@ pub fn logic_plugin(app: &mut App) {
 pub fn run(options: Options) -> Result<(), String> {
     let data_dir = doc::data_dir();
     // First run (nothing autosaved, no file given): start on the gallery, over the example.
-    let first_run = options.design.is_none() && !doc::autosave_path(&data_dir).exists();
+    let first_run = options.design.is_none() && !store::exists(&doc::autosave_path(&data_dir));
     let (doc, notice) = doc::Doc::open(options.design.as_deref(), &data_dir)?;
+    // A browser without usable storage: say so (the design still works, unsaved).
+    let notice = notice.or_else(|| store::available().err());
     // FOLDLINGS_WINDOW_SIZE=WxH sets the window (tests of narrow, phone-like windows).
     let window = match std::env::var("FOLDLINGS_WINDOW_SIZE") {
         Ok(s) if !s.is_empty() => render::parse_size(&s).map_err(|e| format!("FOLDLINGS_WINDOW_SIZE: {e}"))?,
@@ -137,6 +140,9 @@ pub fn run(options: Options) -> Result<(), String> {
                 primary_window: Some(Window {
                     title: "Foldlings".into(),
                     resolution,
+                    // In a browser: draw into index.html's canvas, sized to the page.
+                    canvas: Some("#foldlings".into()),
+                    fit_canvas_to_parent: true,
                     ..default()
                 }),
                 ..default()

@@ -56,16 +56,14 @@ fn png_export(
         let logical = layout.preview().unwrap_or(layout.canvas());
         // The screenshot is in physical pixels.
         let rect = Rect::from_corners(logical.min * scale, logical.max * scale);
-        if let Some(d) = path.parent() {
-            let _ = std::fs::create_dir_all(d);
-        }
         commands.spawn(Screenshot::primary_window()).observe(move |shot: On<ScreenshotCaptured>, mut notice: ResMut<Notice>, time: Res<Time>| {
             let text = match shot.image.clone().try_into_dynamic() {
                 Ok(img) => {
                     let img = img.crop_imm(rect.min.x as u32, rect.min.y as u32, rect.width() as u32, rect.height() as u32);
-                    match img.to_rgb8().save(&path) {
-                        Ok(()) => format!("saved {}", path.display()),
-                        Err(e) => format!("could not save {}: {e}", path.display()),
+                    let mut png = std::io::Cursor::new(Vec::new());
+                    match img.to_rgb8().write_to(&mut png, image::ImageFormat::Png) {
+                        Ok(()) => super::store::deliver(&path, "image/png", png.get_ref()).unwrap_or_else(|e| e),
+                        Err(e) => format!("could not encode {}: {e}", path.display()),
                     }
                 }
                 Err(e) => format!("could not read the screenshot: {e:?}"),
