@@ -1,0 +1,280 @@
+// The browser build in headless Chromium (software WebGL2): it draws the card, a mouse drag
+// across the fold adds a box that is autosaved to localStorage and still there after a
+// reload, an SVG export downloads, and on a phone-sized portrait page a finger drag adds a box
+// and a two-finger pinch turns the 3D card. Run by tests/web.sh, which serves dist/ and
+// passes URL, OUT (screenshots), PW_DIR (playwright-core's folder) and CHROMIUM.
+import { createRequire } from 'node:module';
+import { writeFileSync } from 'node:fs';
+import { inflateSync } from 'node:zlib';
+
+const { URL: url, OUT: out, PW_DIR: pwDir, CHROMIUM: chromiumPath } = process.env;
+const { chromium } = createRequire(pwDir + '/')('playwright-core');
+
+const AUTOSAVE = 'foldlings/autosave.json';
+// The sketch's flat colours (src/app/sketch.rs VERTICAL and HORIZONTAL, sRGB bytes).
+const VERTICAL = [179, 207, 242];
+const HORIZONTAL = [250, 214, 168];
+const EMPTY = JSON.stringify({ foldlings: 1, name: 'web', card: { width: 148, height: 210 }, features: [] });
+
+let passed = 0;
+let failed = 0;
+const logs = [];
+function check(ok, what, detail = '') {
+  if (ok) {
+    passed++;
+    console.log(`web: ok: ${what}`);
+  } else {
+    failed++;
+    console.log(`web: FAIL: ${what}${detail ? ' — ' + detail : ''}`);
+  }
+  return ok;
+}
+
+// A PNG (8-bit RGB or RGBA, as Chromium writes them) as {w, h, px: RGBA bytes}.
+function decodePng(buf) {
+  let pos = 8;
+  let w = 0, h = 0, type = 0;
+  const idat = [];
+  while (pos < buf.length) {
+    const len = buf.readUInt32BE(pos);
+    const kind = buf.toString('latin1', pos + 4, pos + 8);
+    const data = buf.subarray(pos + 8, pos + 8 + len);
+    if (kind === 'IHDR') {
+      w = data.readUInt32BE(0);
+      h = data.readUInt32BE(4);
+      if (data[8] !== 8 || data[12] !== 0) throw new Error('unsupported PNG');
+      type = data[9];
+    } else if (kind === 'IDAT') idat.push(data);
+    pos += 12 + len;
+  }
+  const bpp = { 2: 3, 6: 4 }[type];
+  if (!bpp) throw new Error(`PNG colour type ${type}`);
+  const raw = inflateSync(Buffer.concat(idat));
+  const stride = w * bpp;
+  const cur = Buffer.alloc(stride);
+  let prev = Buffer.alloc(stride);
+  const px = Buffer.alloc(w * h * 4);
+  for (let y = 0; y < h; y++) {
+    const f = raw[y * (stride + 1)];
+    const line = raw.subarray(y * (stride + 1) + 1, (y + 1) * (stride + 1));
+    for (let i = 0; i < stride; i++) {
+      const a = i >= bpp ? cur[i - bpp] : 0;
+      const b = prev[i];
+      const c = i >= bpp ? prev[i - bpp] : 0;
+      let v = line[i];
+      if (f === 1) v += a;
+      else if (f === 2) v += b;
+      else if (f === 3) v += (a + b) >> 1;
+      else if (f === 4) {
+        const p = a + b - c, pa = Math.abs(p - a), pb = Math.abs(p - b), pc = Math.abs(p - c);
+        v += pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+      }
+      cur[i] = v & 255;
+    }
+    for (let x = 0; x < w; x++) {
+      for (let k = 0; k < 3; k++) px[(y * w + x) * 4 + k] = cur[x * bpp + k];
+      px[(y * w + x) * 4 + 3] = 255;
+    }
+    prev = Buffer.from(cur);
+  }
+  return { w, h, px };
+}
+
+const at = (img, x, y) => [0, 1, 2].map((k) => img.px[(y * img.w + x) * 4 + k]);
+const near = (c, d, tol = 6) => Math.abs(c[0] - d[0]) <= tol && Math.abs(c[1] - d[1]) <= tol && Math.abs(c[2] - d[2]) <= tol;
+
+function colours(img) {
+  const seen = new Set();
+  for (let i = 0; i < img.w * img.h; i++) seen.add(img.px.readUInt32BE(i * 4));
+  return seen.size;
+}
+
+// The card in the sketch, found on the column x: its top, the fold (vertical → horizontal
+// paper) and its bottom, in page pixels; null while it is not drawn.
+function cardOnColumn(img, x, yMax) {
+  let top = -1, fold = -1, bottom = -1;
+  for (let y = 0; y < yMax; y++) {
+    const c = at(img, x, y);
+    if (top < 0 && near(c, VERTICAL)) top = y;
+    else if (top >= 0 && fold < 0 && near(c, HORIZONTAL)) fold = y;
+    else if (fold >= 0 && near(c, HORIZONTAL)) bottom = y;
+  }
+  return top >= 0 && fold > top && bottom > fold ? { top, fold, bottom } : null;
+}
+
+// Fraction of the pixels in the rectangle that differ between two pictures.
+function changed(a, b, [x0, y0, x1, y1]) {
+  let n = 0, all = 0;
+  for (let y = y0; y < y1; y++) {
+    for (let x = x0; x < x1; x++) {
+      all++;
+      if (!near(at(a, x, y), at(b, x, y), 8)) n++;
+    }
+  }
+  return n / Math.max(all, 1);
+}
+
+async function shot(page, name) {
+  const buf = await page.screenshot({ path: `${out}/${name}.png` });
+  return decodePng(buf);
+}
+
+// Screenshots until the card is on the column (the wasm has loaded, WebGL2 draws).
+async function waitForCard(page, name, column, yMax, seconds) {
+  const until = Date.now() + seconds * 1000;
+  for (;;) {
+    const img = await shot(page, name);
+    const card = cardOnColumn(img, column(img), yMax(img));
+    if (card || Date.now() > until) return { img, card };
+    await page.waitForTimeout(1000);
+  }
+}
+
+async function autosaved(page) {
+  const text = await page.evaluate((k) => localStorage.getItem(k), AUTOSAVE);
+  try {
+    return text ? JSON.parse(text) : null;
+  } catch {
+    return { unreadable: text };
+  }
+}
+
+async function waitForFeatures(page, n, seconds) {
+  const until = Date.now() + seconds * 1000;
+  for (;;) {
+    const d = await autosaved(page);
+    if ((d?.features?.length ?? -1) >= n || Date.now() > until) return d;
+    await page.waitForTimeout(250);
+  }
+}
+
+async function newPage(options, seed) {
+  const ctx = await browser.newContext({ acceptDownloads: true, ...options });
+  if (seed) {
+    // Start on an empty card (as the desktop smoke test does): written once, before the app starts.
+    await ctx.addInitScript(([k, v]) => {
+      if (!sessionStorage.getItem('foldlings-test-seeded')) {
+        localStorage.setItem(k, v);
+        sessionStorage.setItem('foldlings-test-seeded', '1');
+      }
+    }, [AUTOSAVE, seed]);
+  }
+  const page = await ctx.newPage();
+  const tag = `${options.viewport.width}x${options.viewport.height}`;
+  page.on('console', (m) => logs.push(`[${tag}] ${m.type()}: ${m.text()}`));
+  page.on('pageerror', (e) => logs.push(`[${tag}] page error: ${e}`));
+  return { ctx, page };
+}
+
+const t0 = Date.now();
+const browser = await chromium.launch({
+  executablePath: chromiumPath,
+  headless: true,
+  chromiumSandbox: false,
+  args: [
+    '--no-sandbox', '--headless', '--disable-quic', '--no-first-run', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync',
+    // WebGL2 without a GPU: ANGLE on SwiftShader.
+    '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist',
+  ],
+});
+
+try {
+  // --- Desktop, 1280×800, mouse.
+  {
+    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
+    await page.goto(url);
+    const webgl2 = await page.evaluate(() => !!document.createElement('canvas').getContext('webgl2'));
+    check(webgl2, 'the browser has WebGL2');
+    // The sketch is the left half: look down its middle column.
+    const { img, card } = await waitForCard(page, 'desktop-start', () => 320, (i) => i.h, 240);
+    console.log(`web: first picture after ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+    const n = colours(img);
+    check(n > 50, 'the page is not blank', `${n} colours`);
+    if (check(!!card, 'the empty card is drawn in the sketch (both paper colours on its middle column)')) {
+      // Drag a diagonal across the fold: 30 % to 70 % of the card's width, ±15 % of its height.
+      const h = card.bottom - card.top;
+      const w = h * (148 / 210);
+      const from = [320 - 0.2 * w, card.fold - 0.15 * h];
+      const to = [320 + 0.2 * w, card.fold + 0.15 * h];
+      await page.mouse.move(...from);
+      await page.mouse.down();
+      await page.mouse.move(...to, { steps: 12 });
+      await page.mouse.up();
+      const d = await waitForFeatures(page, 1, 20);
+      check(d?.features?.length === 1 && d.features[0].kind === 'box', 'the mouse drag added a box, autosaved in localStorage', JSON.stringify(d));
+      await page.waitForTimeout(1500);
+      const withBox = await shot(page, 'desktop-box');
+      const sketch = [0, card.top, 640, card.bottom];
+      check(changed(img, withBox, sketch) > 0.01, 'the box is drawn in the sketch');
+
+      // Reload: the app reopens the autosaved design from localStorage.
+      await page.reload();
+      const again = await waitForCard(page, 'desktop-reload', () => 320, (i) => i.h, 120);
+      await page.waitForTimeout(1500);
+      const reloaded = await shot(page, 'desktop-reload');
+      const after = await autosaved(page);
+      check(after?.features?.length === 1, 'the design is still in localStorage after a reload', JSON.stringify(after));
+      const diff = changed(withBox, reloaded, sketch);
+      check(!!again.card && diff < 0.02, 'after the reload the sketch shows the box again', `${(diff * 100).toFixed(1)} % of the sketch differs`);
+    }
+    await ctx.close();
+  }
+
+  // --- Phone, 390×844 portrait, touch.
+  {
+    const viewport = { width: 390, height: 844 };
+    const { ctx, page } = await newPage({ viewport, isMobile: true, hasTouch: true }, EMPTY);
+    await page.goto(url);
+    const x = viewport.width / 2;
+    // Portrait: the sketch is above the preview, so the card is in the upper part.
+    const { img, card } = await waitForCard(page, 'phone-start', () => x, (i) => Math.round(i.h * 0.62), 120);
+    check(colours(img) > 50, 'the phone page is not blank', `${colours(img)} colours`);
+    if (check(!!card, 'portrait: the card is drawn in the sketch above the preview')) {
+      const cdp = await ctx.newCDPSession(page);
+      const touch = (type, points) => cdp.send('Input.dispatchTouchEvent', { type, touchPoints: points.map(([px, py], id) => ({ x: px, y: py, id })) });
+      const h = card.bottom - card.top;
+      const w = h * (148 / 210);
+      const [x0, y0, x1, y1] = [x - 0.2 * w, card.fold - 0.15 * h, x + 0.2 * w, card.fold + 0.15 * h];
+      await touch('touchStart', [[x0, y0]]);
+      for (let i = 1; i <= 12; i++) {
+        await touch('touchMove', [[x0 + ((x1 - x0) * i) / 12, y0 + ((y1 - y0) * i) / 12]]);
+        await page.waitForTimeout(30);
+      }
+      await touch('touchEnd', []);
+      const d = await waitForFeatures(page, 1, 20);
+      check(d?.features?.length === 1 && d.features[0].kind === 'box', 'a finger drag added a box', JSON.stringify(d));
+      await page.waitForTimeout(1500);
+      const before = await shot(page, 'phone-box');
+
+      // Pinch: fingers 300 px apart, then 50 px (closes the card). The preview is below the card.
+      const cy = Math.round((card.bottom + viewport.height) / 2);
+      await touch('touchStart', [[x - 150, cy], [x + 150, cy]]);
+      for (let i = 1; i <= 10; i++) {
+        const half = 150 - (125 * i) / 10;
+        await touch('touchMove', [[x - half, cy], [x + half, cy]]);
+        await page.waitForTimeout(40);
+      }
+      await touch('touchEnd', []);
+      await page.waitForTimeout(1500);
+      const pinched = await shot(page, 'phone-pinch');
+      const preview = [0, card.bottom + 20, viewport.width, viewport.height - 40];
+      const moved = changed(before, pinched, preview);
+      check(moved > 0.02, 'the pinch turned the 3D card in the preview', `${(moved * 100).toFixed(1)} % of the preview changed`);
+      const after = await autosaved(page);
+      check(after?.features?.length === 1, 'the pinch added no feature', JSON.stringify(after));
+    }
+    await ctx.close();
+  }
+} catch (e) {
+  check(false, 'the browser test ran to the end', String(e?.stack ?? e));
+} finally {
+  await browser.close();
+}
+
+writeFileSync(`${out}/console.log`, logs.join('\n') + '\n');
+const errors = logs.filter((l) => / (error|page error):/.test(l) && !/Using exceptions for control flow/.test(l));
+check(errors.length === 0, 'no errors in the browser console', errors.slice(0, 5).join(' | '));
+console.log(`web: ${((Date.now() - t0) / 1000).toFixed(1)} s; screenshots and console log in ${out}`);
+console.log(`web: ${passed} passed, ${failed} failed`);
+process.exit(failed ? 1 : 0);

@@ -1,0 +1,47 @@
+#!/bin/sh
+# The browser build in headless Chromium (tests/web.mjs): the page draws the card, a mouse drag
+# adds a box autosaved in localStorage (kept over a reload), and on a 390×844 portrait phone
+# page a finger drag adds a box and a pinch turns the 3D card.
+#   scripts/web-build && sh tests/web.sh [dist]
+# Installs Debian's chromium if it is missing and playwright-core from npm into
+# ~/.cache/foldlings/playwright (no browser download: it drives /usr/bin/chromium).
+# Screenshots and the console log stay in $OUT (default: a temporary folder).
+set -eu
+HERE=$(cd "$(dirname "$0")/.." && pwd)
+DIST=$(cd "${1:-$HERE/dist}" && pwd)
+OUT=${OUT:-$(mktemp -d)}
+PW_DIR=${PW_DIR:-$HOME/.cache/foldlings/playwright}
+PW_VERSION=1.66.0
+[ -f "$DIST/index.html" ] && [ -f "$DIST/foldlings_bg.wasm" ] || { echo "web: no build in $DIST: run scripts/web-build first" >&2; exit 2; }
+
+sudo=""
+[ "$(id -u)" = 0 ] || sudo=sudo
+need=""
+command -v chromium >/dev/null 2>&1 || need="$need chromium"
+command -v node >/dev/null 2>&1 || need="$need nodejs"
+command -v npm >/dev/null 2>&1 || need="$need npm"
+if [ -n "$need" ]; then
+    echo "web: installing:$need"
+    $sudo apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends $need >/dev/null
+fi
+if [ "$(cat "$PW_DIR/node_modules/playwright-core/package.json" 2>/dev/null | sed -n 's/^ *"version": "\(.*\)",/\1/p')" != "$PW_VERSION" ]; then
+    echo "web: installing playwright-core $PW_VERSION into $PW_DIR"
+    mkdir -p "$PW_DIR"
+    PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm install --silent --no-audit --no-fund --prefix "$PW_DIR" "playwright-core@$PW_VERSION" >/dev/null
+fi
+
+# A free port on the loopback, and a static server for dist/.
+PORT=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+python3 -m http.server --bind 127.0.0.1 --directory "$DIST" "$PORT" > "$OUT/server.log" 2>&1 &
+server=$!
+trap 'kill $server 2>/dev/null || true' EXIT INT TERM
+i=0
+until python3 -c "import urllib.request as u; u.urlopen('http://127.0.0.1:$PORT/index.html', timeout=2)" 2>/dev/null; do
+    i=$((i + 1))
+    [ $i -lt 50 ] || { echo "web: FAIL: the server did not start: $(cat "$OUT/server.log")" >&2; exit 1; }
+    sleep 0.2
+done
+
+echo "web: wasm $(($(wc -c < "$DIST/foldlings_bg.wasm") / 1024)) KiB, $(($(gzip -9 < "$DIST/foldlings_bg.wasm" | wc -c) / 1024)) KiB gzipped"
+URL="http://127.0.0.1:$PORT/" OUT="$OUT" PW_DIR="$PW_DIR" CHROMIUM="$(command -v chromium)" node "$HERE/tests/web.mjs"
