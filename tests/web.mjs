@@ -4,7 +4,7 @@
 // and a two-finger pinch turns the 3D card. Run by tests/web.sh, which serves dist/ and
 // passes URL, OUT (screenshots), PW_DIR (playwright-core's folder) and CHROMIUM.
 import { createRequire } from 'node:module';
-import { writeFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { inflateSync } from 'node:zlib';
 
 const { URL: url, OUT: out, PW_DIR: pwDir, CHROMIUM: chromiumPath } = process.env;
@@ -217,6 +217,15 @@ try {
       check(after?.features?.length === 1, 'the design is still in localStorage after a reload', JSON.stringify(after));
       const diff = changed(withBox, reloaded, sketch);
       check(!!again.card && diff < 0.02, 'after the reload the sketch shows the box again', `${(diff * 100).toFixed(1)} % of the sketch differs`);
+
+      // Export: the toolbar's SVG button (one toolbar row at this width) downloads web.svg.
+      const download = page.waitForEvent('download', { timeout: 20000 }).catch((e) => e);
+      await page.mouse.click(1012, 18);
+      const dl = await download;
+      const name = dl instanceof Error ? String(dl) : dl.suggestedFilename();
+      let svg = '';
+      if (!(dl instanceof Error)) svg = readFileSync(await dl.path(), 'utf8');
+      check(name === 'web.svg' && svg.includes('<svg') && svg.includes('210mm'), 'the SVG button downloads web.svg', `${name}: ${svg.slice(0, 80)}`);
     }
     await ctx.close();
   }
