@@ -226,6 +226,64 @@ try {
       let svg = '';
       if (!(dl instanceof Error)) svg = readFileSync(await dl.path(), 'utf8');
       check(name === 'web.svg' && svg.includes('<svg') && svg.includes('210mm'), 'the SVG button downloads web.svg', `${name}: ${svg.slice(0, 80)}`);
+
+      // The PNG button downloads a picture of the 3D view (the right half of the canvas).
+      const pngDownload = page.waitForEvent('download', { timeout: 30000 }).catch((e) => e);
+      await page.mouse.click(1111, 18);
+      const pdl = await pngDownload;
+      let pngInfo = String(pdl);
+      let pngOk = false;
+      if (!(pdl instanceof Error)) {
+        const bytes = readFileSync(await pdl.path());
+        try {
+          const pic = decodePng(bytes);
+          pngInfo = `${pdl.suggestedFilename()} ${pic.w}x${pic.h}, ${colours(pic)} colours`;
+          pngOk = pdl.suggestedFilename() === 'web.png' && pic.w > 500 && pic.w <= 640 && pic.h > 500 && colours(pic) > 20;
+        } catch (e) {
+          pngInfo = `${pdl.suggestedFilename()}: ${e}`;
+        }
+      }
+      check(pngOk, 'the PNG button downloads web.png of the 3D view', pngInfo);
+    }
+    await ctx.close();
+  }
+
+  // --- The browser's storage is full: the app says so and keeps the design open.
+  {
+    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
+    await page.goto(url);
+    const { img, card } = await waitForCard(page, 'full-start', () => 320, (i) => i.h, 120);
+    if (check(!!card, 'storage full: the card is drawn')) {
+      // Fill it to the last byte: ever smaller chunks until not even one character fits.
+      const filled = await page.evaluate(() => {
+        let i = 0, error = '';
+        for (let size = 256 * 1024; size >= 1; size = Math.floor(size / 4)) {
+          const chunk = 'x'.repeat(size);
+          for (let n = 0; n < 400; n++) {
+            try {
+              localStorage.setItem(`filler-${i++}`, chunk);
+            } catch (e) {
+              error = e.name;
+              break;
+            }
+          }
+        }
+        return error ? `full after ${i} items (${error})` : 'never full';
+      });
+      console.log(`web: storage ${filled}`);
+      const h = card.bottom - card.top;
+      const w = h * (148 / 210);
+      await page.mouse.move(320 - 0.2 * w, card.fold - 0.15 * h);
+      await page.mouse.down();
+      await page.mouse.move(320 + 0.2 * w, card.fold + 0.15 * h, { steps: 12 });
+      await page.mouse.up();
+      await page.waitForTimeout(2500);
+      const full = await shot(page, 'full-box');
+      const d = await autosaved(page);
+      check(filled.startsWith('full') && d?.features?.length === 0, 'storage full: the old autosave stays as it was', `${filled}; ${JSON.stringify(d)}`);
+      check(changed(img, full, [0, card.top, 640, card.bottom]) > 0.01, 'storage full: the box is still added and drawn in the open design');
+      // The status bar (bottom 28 px) shows the refusal: it differs from the picture before.
+      check(changed(img, full, [330, 772, 1280, 800]) > 0.02, 'storage full: the status bar shows a message');
     }
     await ctx.close();
   }

@@ -125,7 +125,12 @@ mod imp {
     pub fn write(path: &Path, bytes: &[u8]) -> io::Result<()> {
         let text = std::str::from_utf8(bytes).map_err(|_| io::Error::other("not text"))?;
         storage()?.set_item(&key(path), text).map_err(|e| {
-            io::Error::other(format!("the browser's storage is full or refused the design ({}); it is still open here", js_text(&e)))
+            let full = e.dyn_ref::<js_sys::Error>().is_some_and(|d| String::from(d.name()).contains("Quota"));
+            if full {
+                io::Error::other("the browser's storage is full: the design stays open here (export it, or delete designs in the gallery)")
+            } else {
+                io::Error::other(format!("the browser refused to store the design ({}); it stays open here", js_text(&e)))
+            }
         })
     }
 
