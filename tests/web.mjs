@@ -1,6 +1,7 @@
 // The browser build in headless Chromium (software WebGL2): it draws the card, a mouse drag
 // across the fold adds a box that is autosaved to localStorage and still there after a
-// reload, an SVG export downloads, and on a phone-sized portrait page a finger drag adds a box
+// reload, SVG and PNG exports download, the gallery stores a new card, a full storage is
+// reported without losing the open design, and on a phone-sized portrait page a finger drag adds a box
 // and a two-finger pinch turns the 3D card. Run by tests/web.sh, which serves dist/ and
 // passes URL, OUT (screenshots), PW_DIR (playwright-core's folder) and CHROMIUM.
 import { createRequire } from 'node:module';
@@ -244,6 +245,26 @@ try {
         }
       }
       check(pngOk, 'the PNG button downloads web.png of the 3D view', pngInfo);
+    }
+    await ctx.close();
+  }
+
+  // --- First visit (nothing stored): the gallery opens over the example; "+ New card" stores a
+  // new design in localStorage and opens it.
+  {
+    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, null);
+    await page.goto(url);
+    const { card } = await waitForCard(page, 'gallery-start', () => 320, (i) => i.h, 120);
+    await page.waitForTimeout(1500);
+    await shot(page, 'gallery-start');
+    if (check(!!card, 'first visit: the example card is drawn behind the gallery')) {
+      // "+ New card", top left of the centred gallery window at this size.
+      await page.mouse.click(315, 297);
+      await page.waitForTimeout(2000);
+      await shot(page, 'gallery-new');
+      const keys = await page.evaluate(() => Object.keys(localStorage).sort());
+      const link = await page.evaluate(() => localStorage.getItem('foldlings/autosave.file'));
+      check(keys.includes('foldlings/designs/untitled.json') && link === 'foldlings/designs/untitled.json', 'the gallery\'s New card is stored in localStorage and opened', JSON.stringify({ keys, link }));
     }
     await ctx.close();
   }
