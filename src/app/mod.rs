@@ -36,6 +36,7 @@ pub mod preview;
 pub mod kiosk_ui;
 pub mod render;
 pub mod sketch;
+pub mod store;
 pub mod ui;
 
 use bevy::prelude::*;
@@ -128,8 +129,10 @@ pub fn run(options: Options) -> Result<(), String> {
     // The kiosk keeps its autosave apart from the user's and starts every visitor on a blank card.
     let data_dir = if kiosk.is_some() { doc::data_dir().join("kiosk") } else { doc::data_dir() };
     // First run (nothing autosaved, no file given): start on the gallery, over the example.
-    let first_run = options.design.is_none() && !doc::autosave_path(&data_dir).exists();
+    let first_run = options.design.is_none() && !store::exists(&doc::autosave_path(&data_dir));
     let (doc, notice) = if kiosk.is_some() { (doc::Doc::new(kiosk::blank())?, None) } else { doc::Doc::open(options.design.as_deref(), &data_dir)? };
+    // A browser without usable storage: say so (the design still works, unsaved).
+    let notice = notice.or_else(|| store::available().err());
     // FOLDLINGS_WINDOW_SIZE=WxH sets the window (tests of narrow, phone-like windows).
     let window = match std::env::var("FOLDLINGS_WINDOW_SIZE") {
         Ok(s) if !s.is_empty() => render::parse_size(&s).map_err(|e| format!("FOLDLINGS_WINDOW_SIZE: {e}"))?,
@@ -139,7 +142,8 @@ pub fn run(options: Options) -> Result<(), String> {
     // Pictures are exactly --size pixels; the interactive window follows the screen's scale.
     let resolution = bevy::window::WindowResolution::new(size.x, size.y);
     let resolution = if options.render.is_some() { resolution.with_scale_factor_override(1.0) } else { resolution };
-    let mut window = Window { title: "Foldlings".into(), resolution, ..default() };
+    // In a browser: draw into index.html's canvas, sized to the page (no effect elsewhere).
+    let mut window = Window { title: "Foldlings".into(), resolution, canvas: Some("#foldlings".into()), fit_canvas_to_parent: true, ..default() };
     let mut window_plugin = WindowPlugin::default();
     if kiosk.is_some() {
         // Fullscreen (kiosk_ui::fill_monitor, once the monitor is known), and closing the
