@@ -153,9 +153,11 @@ async function newPage(options, seed) {
   const ctx = await browser.newContext({ acceptDownloads: true, ...options });
   if (seed) {
     // Start on an empty card (as the desktop smoke test does): written once, before the app starts.
+    // A returning user: the first-run guide was already seen (it would cover the phone's views).
     await ctx.addInitScript(([k, v]) => {
       if (!sessionStorage.getItem('foldlings-test-seeded')) {
         localStorage.setItem(k, v);
+        localStorage.setItem('foldlings/guide-seen', 'skipped');
         sessionStorage.setItem('foldlings-test-seeded', '1');
       }
     }, [AUTOSAVE, seed]);
@@ -219,18 +221,23 @@ try {
       const diff = changed(withBox, reloaded, sketch);
       check(!!again.card && diff < 0.02, 'after the reload the sketch shows the box again', `${(diff * 100).toFixed(1)} % of the sketch differs`);
 
-      // Export: the toolbar's SVG button (one toolbar row at this width) downloads web.svg.
+      // Export: the toolbar's Export menu (one toolbar row at this width), "SVG for a cutter",
+      // downloads web.svg.
       const download = page.waitForEvent('download', { timeout: 20000 }).catch((e) => e);
-      await page.mouse.click(1012, 18);
+      await page.mouse.click(1020, 18);
+      await page.waitForTimeout(800);
+      await page.mouse.click(1050, 57);
       const dl = await download;
       const name = dl instanceof Error ? String(dl) : dl.suggestedFilename();
       let svg = '';
       if (!(dl instanceof Error)) svg = readFileSync(await dl.path(), 'utf8');
-      check(name === 'web.svg' && svg.includes('<svg') && svg.includes('210mm'), 'the SVG button downloads web.svg', `${name}: ${svg.slice(0, 80)}`);
+      check(name === 'web.svg' && svg.includes('<svg') && svg.includes('210mm'), 'Export › SVG downloads web.svg', `${name}: ${svg.slice(0, 80)}`);
 
       // The PNG button downloads a picture of the 3D view (the right half of the canvas).
       const pngDownload = page.waitForEvent('download', { timeout: 30000 }).catch((e) => e);
-      await page.mouse.click(1111, 18);
+      await page.mouse.click(1020, 18);
+      await page.waitForTimeout(800);
+      await page.mouse.click(1050, 133);
       const pdl = await pngDownload;
       let pngInfo = String(pdl);
       let pngOk = false;
@@ -238,13 +245,18 @@ try {
         const bytes = readFileSync(await pdl.path());
         try {
           const pic = decodePng(bytes);
-          pngInfo = `${pdl.suggestedFilename()} ${pic.w}x${pic.h}, ${colours(pic)} colours`;
-          pngOk = pdl.suggestedFilename() === 'web.png' && pic.w > 500 && pic.w <= 640 && pic.h > 500 && colours(pic) > 20;
+          // The card's planes are flat-shaded: a few tones, but a good part of the picture.
+          const bg = pic.px.readUInt32BE(0);
+          let paper = 0;
+          for (let i = 0; i < pic.w * pic.h; i++) if (pic.px.readUInt32BE(i * 4) !== bg) paper++;
+          const share = paper / (pic.w * pic.h);
+          pngInfo = `${pdl.suggestedFilename()} ${pic.w}x${pic.h}, ${colours(pic)} colours, ${(share * 100).toFixed(1)} % not background`;
+          pngOk = pdl.suggestedFilename() === 'web.png' && pic.w > 500 && pic.w <= 640 && pic.h > 500 && colours(pic) > 6 && share > 0.1;
         } catch (e) {
           pngInfo = `${pdl.suggestedFilename()}: ${e}`;
         }
       }
-      check(pngOk, 'the PNG button downloads web.png of the 3D view', pngInfo);
+      check(pngOk, 'Export › PNG downloads web.png of the 3D view', pngInfo);
     }
     await ctx.close();
   }

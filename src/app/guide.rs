@@ -119,7 +119,7 @@ pub fn flag_path(data_dir: &Path) -> PathBuf {
 
 /// Whether the guide was done or skipped before.
 pub fn seen(data_dir: &Path) -> bool {
-    flag_path(data_dir).exists()
+    super::store::exists(&flag_path(data_dir))
 }
 
 impl Guide {
@@ -151,10 +151,8 @@ impl Guide {
     /// Never again (outside the kiosk). A flag that cannot be written is a message.
     fn remember(&self, how: &str) -> Result<(), String> {
         let Some(p) = &self.flag else { return Ok(()) };
-        if let Some(d) = p.parent() {
-            std::fs::create_dir_all(d).map_err(|e| format!("cannot remember the guide in {}: {e}", p.display()))?;
-        }
-        std::fs::write(p, how).map_err(|e| format!("cannot remember the guide in {}: {e}", p.display()))
+        // A file in the data folder (desktop), a local-storage key (browser).
+        super::store::write(p, how.as_bytes()).map_err(|e| format!("cannot remember the guide in {}: {e}", p.display()))
     }
 }
 
@@ -231,8 +229,12 @@ fn show(
         .id(egui::Id::new("guide"))
         .collapsible(false)
         .resizable(false)
-        // Top right, over the empty sky of the 3D view, clear of the sketch.
-        .anchor(egui::Align2::RIGHT_TOP, [-12.0, layout.top + 10.0])
+        // Top right, over the empty sky of the 3D view, clear of the sketch; on a narrow
+        // (portrait) screen, where the preview sits below the sketch, at the bottom over it.
+        .anchor(
+            if layout.canvas().width() < layout.canvas().height() { egui::Align2::RIGHT_BOTTOM } else { egui::Align2::RIGHT_TOP },
+            if layout.canvas().width() < layout.canvas().height() { [-8.0, -(super::input::STATUS_PX + 8.0)] } else { [-12.0, layout.top + 10.0] },
+        )
         .default_width(330.0 * big)
         .show(&ctx, |ui| {
             ui.set_max_width(330.0 * big);

@@ -179,10 +179,13 @@ fn toolbar(
                     png.write(PngRequest);
                     ui.close();
                 }
-                ui.separator();
-                if ui.button("Folder…").on_hover_text("where exports go").clicked() {
-                    actions.write(Action::ChooseFolder);
-                    ui.close();
+                // A browser downloads exports: there is no folder to choose.
+                if !cfg!(target_arch = "wasm32") {
+                    ui.separator();
+                    if ui.button("Folder…").on_hover_text("where exports go").clicked() {
+                        actions.write(Action::ChooseFolder);
+                        ui.close();
+                    }
                 }
             });
             ui.separator();
