@@ -17,7 +17,8 @@ use foldlings::design::{Design, FeatureSpec};
 use std::path::Path;
 use std::time::Duration;
 
-const W: Entity = Entity::PLACEHOLDER;
+// Input helpers shared with the app tests (this file is a module of tests/app.rs).
+use super::{button, cursor, drag_mm, key};
 /// Each frame is a quarter second (the most `Time<Virtual>` advances in one frame).
 const FRAME: Duration = Duration::from_millis(250);
 
@@ -55,27 +56,12 @@ fn seconds(app: &mut App, s: f32) {
     frames(app, (s / FRAME.as_secs_f32()).round() as usize);
 }
 
-fn cursor(app: &mut App, pos: Vec2) {
-    app.world_mut().write_message(WindowEvent::CursorMoved(CursorMoved { window: W, position: pos, delta: None }));
-}
-
-fn button(app: &mut App, state: ButtonState) {
-    let m = MouseButtonInput { button: MouseButton::Left, state, window: W };
-    app.world_mut().write_message(m);
-    app.world_mut().write_message(WindowEvent::MouseButtonInput(m));
-}
-
 fn tap(app: &mut App, pos: Vec2) {
     cursor(app, pos);
     button(app, ButtonState::Pressed);
     app.update();
     button(app, ButtonState::Released);
     app.update();
-}
-
-fn key(app: &mut App, code: KeyCode, state: ButtonState) {
-    let logical_key = Key::Character(format!("{code:?}").into());
-    app.world_mut().write_message(KeyboardInput { key_code: code, logical_key, state, text: None, repeat: false, window: W });
 }
 
 /// Hold `mods`, tap `code`, let go.
@@ -91,21 +77,6 @@ fn chord(app: &mut App, mods: &[KeyCode], code: KeyCode) {
         key(app, m, ButtonState::Released);
     }
     app.update();
-}
-
-fn drag_mm(app: &mut App, from: [f64; 2], to: [f64; 2]) {
-    let view = SketchView::of(app.world().resource::<Layout>(), app.world().resource::<Doc>()).expect("the sketch is shown");
-    let (a, b) = (view.to_screen(from), view.to_screen(to));
-    cursor(app, a);
-    app.update();
-    button(app, ButtonState::Pressed);
-    app.update();
-    for i in 1..=5 {
-        cursor(app, a.lerp(b, i as f32 / 5.0));
-        app.update();
-    }
-    button(app, ButtonState::Released);
-    frames(app, 2);
 }
 
 fn state(app: &App) -> &KioskState {
