@@ -1,16 +1,12 @@
 //! Headless tests of kiosk mode and the first-run guide: `MinimalPlugins` + the app's logic +
 //! the kiosk plugin, synthetic input as winit would send it, time stepped by hand.
 
-
 use bevy::input::ButtonState;
-use bevy::input::keyboard::{Key, KeyboardInput};
-use bevy::input::mouse::MouseButtonInput;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
-use bevy::window::{CursorMoved, WindowCloseRequested, WindowEvent};
+use bevy::window::WindowCloseRequested;
 use foldlings::app::doc::{Action, DataDir, Doc, Edit, LastRefusal};
 use foldlings::app::guide::{self, Guide, GuideCmd, Step};
-use foldlings::app::input::{Layout, SketchView};
 use foldlings::app::kiosk::{self, Idle, KioskCmd, KioskOptions, KioskPlugin, KioskState, Screen, Settings};
 use foldlings::app::opening::Opening;
 use foldlings::design::{Design, FeatureSpec};
@@ -18,7 +14,7 @@ use std::path::Path;
 use std::time::Duration;
 
 // Input helpers shared with the app tests (this file is a module of tests/app.rs).
-use super::{button, cursor, drag_mm, key};
+use super::{W, button, cursor, drag_mm, key};
 /// Each frame is a quarter second (the most `Time<Virtual>` advances in one frame).
 const FRAME: Duration = Duration::from_millis(250);
 
