@@ -34,9 +34,18 @@ pub fn blamed(m: &Model, index: usize, p: &Profile) -> Vec<Violation> {
 /// violations if a small move does it. `Err`: the solver's refusal of the design as drawn, or
 /// the profile's reason when no nudge helps.
 pub fn fit(design: &Design, index: usize, p: &Profile) -> Result<Fit, String> {
+    fit_solved(design, index, p).map(|(d, _, moved)| match moved {
+        None => Fit::AsDrawn(d),
+        Some(offset) => Fit::Moved(d, offset),
+    })
+}
+
+/// [`fit`], also returning the solved model of the design it settles on (so the caller need
+/// not solve it again) and the move, if any.
+pub fn fit_solved(design: &Design, index: usize, p: &Profile) -> Result<(Design, Model, Option<[f64; 2]>), String> {
     let m = Model::solve(design).map_err(|r| r.to_string())?;
     let first = blamed(&m, index, p);
-    let Some(reason) = first.first() else { return Ok(Fit::AsDrawn(design.clone())) };
+    let Some(reason) = first.first() else { return Ok((design.clone(), m, None)) };
     let reach = p.min_edge.max(p.cut_fold).max(p.cut_cut) * MAX_NUDGE_FACTOR;
     for offset in nudges(reach) {
         let Some(moved) = translated(design, index, offset) else { continue };
@@ -45,7 +54,7 @@ pub fn fit(design: &Design, index: usize, p: &Profile) -> Result<Fit, String> {
         }
         let Ok(m) = Model::solve(&moved) else { continue };
         if blamed(&m, index, p).is_empty() {
-            return Ok(Fit::Moved(moved, offset));
+            return Ok((moved, m, Some(offset)));
         }
     }
     Err(format!("{} (and no nudge of up to {:.1} mm fixes it)", reason.line(p), reach))

@@ -70,8 +70,14 @@ impl Doc {
 
     /// Try a new design: solved and accepted (undo step recorded), or refused (unchanged).
     pub fn propose(&mut self, design: Design) -> Result<(), crate::Refusal> {
-        self.solves += 1;
         let model = Model::solve(&design)?;
+        self.accept(design, model);
+        Ok(())
+    }
+
+    /// Take a new design already solved as `model` (one undo step).
+    pub fn accept(&mut self, design: Design, model: Model) {
+        self.solves += 1;
         let old = std::mem::replace(&mut self.design, design);
         self.undo.push(old);
         if self.undo.len() > UNDO_LIMIT {
@@ -80,7 +86,6 @@ impl Doc {
         self.redo.clear();
         self.model = model;
         self.revision += 1;
-        Ok(())
     }
 
     fn restore(&mut self, design: Design) -> bool {
@@ -329,15 +334,17 @@ pub fn apply_edits(
                 }
                 let n = d.features.len();
                 // Drawn within the design's fabrication profile: nudged out of a violation, or refused.
+                // Each check solves the design it settles on; the last one is what is accepted.
                 let profile = profile_of(&d);
                 let mut nudged = None;
+                let mut solved = None;
                 let mut refused = None;
                 for k in n - specs.len()..n {
-                    match crate::snap::fit(&d, k, profile) {
-                        Ok(crate::snap::Fit::AsDrawn(x)) => d = x,
-                        Ok(crate::snap::Fit::Moved(x, off)) => {
+                    match crate::snap::fit_solved(&d, k, profile) {
+                        Ok((x, m, off)) => {
                             d = x;
-                            nudged = Some(off);
+                            solved = Some(m);
+                            nudged = off.or(nudged);
                         }
                         Err(e) => {
                             refused = Some(e);
@@ -349,19 +356,16 @@ pub fn apply_edits(
                     refuse(e, Some(*at), specs.iter().flat_map(spec_points).collect());
                     continue;
                 }
-                match doc.propose(d) {
-                    Ok(()) => {
-                        selection.0 = Some(n - 1);
-                        if let Some([dx, dy]) = nudged {
-                            *notice = Notice {
-                                text: format!("moved {:.2} mm to keep within the {} profile's limits", dx.hypot(dy), profile.name),
-                                at: Some(*at),
-                                shape: vec![],
-                                until: now + NOTICE_SECS,
-                            };
-                        }
-                    }
-                    Err(r) => refuse(r.to_string(), Some(*at), specs.iter().flat_map(spec_points).collect()),
+                let Some(m) = solved else { continue };
+                doc.accept(d, m);
+                selection.0 = Some(n - 1);
+                if let Some([dx, dy]) = nudged {
+                    *notice = Notice {
+                        text: format!("moved {:.2} mm to keep within the {} profile's limits", dx.hypot(dy), profile.name),
+                        at: Some(*at),
+                        shape: vec![],
+                        until: now + NOTICE_SECS,
+                    };
                 }
             }
             Edit::Replace { index, spec } => {
@@ -372,12 +376,9 @@ pub fn apply_edits(
                 let o = d.options(*index);
                 d.set_options(*index, FeatureOptions { top_fold: None, bottom_fold: None, ..o });
                 let at = spec_points(spec).first().copied().unwrap_or_default();
-                if let Some(e) = profile_refusal(&d, *index) {
-                    refuse(e, Some(at), spec_points(spec));
-                    continue;
-                }
-                if let Err(r) = doc.propose(d) {
-                    refuse(r.to_string(), Some(at), spec_points(spec));
+                match solve_within_profile(&d, *index) {
+                    Ok(m) => doc.accept(d, m),
+                    Err(e) => refuse(e, Some(at), spec_points(spec)),
                 }
             }
             Edit::SetFolds { index, top, bottom } => {
@@ -392,12 +393,9 @@ pub fn apply_edits(
                     refuse(e.to_string(), Some(at), vec![]);
                     continue;
                 }
-                if let Some(e) = profile_refusal(&d, *index) {
-                    refuse(e, Some(at), vec![]);
-                    continue;
-                }
-                if let Err(r) = doc.propose(d) {
-                    refuse(r.to_string(), Some(at), vec![]);
+                match solve_within_profile(&d, *index) {
+                    Ok(m) => doc.accept(d, m),
+                    Err(e) => refuse(e, Some(at), vec![]),
                 }
             }
             Edit::Delete(i) => {
@@ -476,12 +474,15 @@ pub fn profile_of(d: &Design) -> &'static crate::fabrication::Profile {
     crate::fabrication::profile(&d.profile).unwrap_or(&crate::fabrication::PROFILES[0])
 }
 
-/// Why feature `index` of `d` breaks the design's profile (`None`: it does not, or the solver
-/// refuses it, which `propose` then reports).
-fn profile_refusal(d: &Design, index: usize) -> Option<String> {
-    let m = Model::solve(d).ok()?;
+/// `d` solved, if the solver takes it and feature `index` keeps to the design's profile; else
+/// the solver's or the profile's reason.
+fn solve_within_profile(d: &Design, index: usize) -> Result<Model, String> {
+    let m = Model::solve(d).map_err(|r| r.to_string())?;
     let p = profile_of(d);
-    crate::snap::blamed(&m, index, p).first().map(|v| v.line(p))
+    match crate::snap::blamed(&m, index, p).first() {
+        Some(v) => Err(v.line(p)),
+        None => Ok(m),
+    }
 }
 
 /// Write the design atomically whenever it changed.
