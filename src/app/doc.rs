@@ -232,6 +232,11 @@ pub struct Notice {
 }
 
 impl Notice {
+    /// A message for the status bar (not beside a shape), shown for [`NOTICE_SECS`] from `now`.
+    pub fn status(text: String, now: f32) -> Notice {
+        Notice { text, at: None, shape: vec![], until: now + NOTICE_SECS }
+    }
+
     pub fn visible(&self, now: f32) -> bool {
         !self.text.is_empty() && now < self.until
     }
@@ -503,12 +508,7 @@ fn autosave(doc: Res<Doc>, mut saved: ResMut<Saved>, dir: Option<Res<DataDir>>, 
         let _ = store::remove(&link);
     }
     if let Err(e) = result {
-        *notice = Notice {
-            text: format!("autosave failed: {e}"),
-            at: None,
-            shape: vec![],
-            until: time.elapsed_secs() + NOTICE_SECS,
-        };
+        *notice = Notice::status(format!("autosave failed: {e}"), time.elapsed_secs());
     }
 }
 
@@ -566,6 +566,6 @@ fn export_actions(
             }
             Err(t) => t,
         };
-        *notice = Notice { text, at: None, shape: vec![], until: time.elapsed_secs() + NOTICE_SECS };
+        *notice = Notice::status(text, time.elapsed_secs());
     }
 }

@@ -178,7 +178,7 @@ fn guide_cmds(mut cmds: MessageReader<GuideCmd>, mut guide: ResMut<Guide>, mut n
         };
         guide.hide();
         if let Err(e) = guide.remember(how) {
-            *notice = super::doc::Notice { text: e, at: None, shape: vec![], until: time.elapsed_secs() + super::doc::NOTICE_SECS };
+            *notice = super::doc::Notice::status(e, time.elapsed_secs());
         }
     }
 }

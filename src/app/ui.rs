@@ -82,7 +82,7 @@ fn png_export(
                 }
                 Err(e) => format!("could not read the screenshot: {e:?}"),
             };
-            *notice = Notice { text, at: None, shape: vec![], until: time.elapsed_secs() + super::doc::NOTICE_SECS };
+            *notice = Notice::status(text, time.elapsed_secs());
         });
     }
 }
@@ -309,7 +309,7 @@ fn folder_screen(
     }
     let ctx = contexts.ctx_mut()?.clone();
     if let Some(text) = super::folder::show(&ctx, &mut chooser, &dir.0) {
-        *notice = Notice { text, at: None, shape: vec![], until: time.elapsed_secs() + super::doc::NOTICE_SECS };
+        *notice = Notice::status(text, time.elapsed_secs());
     }
     Ok(())
 }
