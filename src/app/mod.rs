@@ -76,6 +76,11 @@ pub fn msaa() -> Msaa {
     }
 }
 
+/// Whether Bevy renders on the CPU (Mesa's llvmpipe, SwiftShader).
+pub fn software_renderer(info: Option<&bevy::render::renderer::RenderAdapterInfo>) -> bool {
+    info.is_some_and(|i| format!("{:?}", i.0.device_type) == "Cpu")
+}
+
 /// On a software renderer (llvmpipe) multisampling costs about half the frame: turn it off
 /// unless `FOLDLINGS_MSAA` asks for it.
 fn software_msaa(info: Option<Res<bevy::render::renderer::RenderAdapterInfo>>, mut cams: Query<&mut Msaa, With<Camera>>, mut done: Local<bool>) {
@@ -83,8 +88,7 @@ fn software_msaa(info: Option<Res<bevy::render::renderer::RenderAdapterInfo>>, m
         return;
     }
     *done = true;
-    let cpu = info.is_some_and(|i| format!("{:?}", i.0.device_type) == "Cpu");
-    if cpu && std::env::var_os("FOLDLINGS_MSAA").is_none() {
+    if software_renderer(info.as_deref()) && std::env::var_os("FOLDLINGS_MSAA").is_none() {
         info!("software renderer: multisampling off (FOLDLINGS_MSAA=4 turns it on)");
         for mut m in &mut cams {
             *m = Msaa::Off;

@@ -130,12 +130,18 @@ fn base_colour(f: Orientation) -> Color {
     }
 }
 
-fn setup(mut commands: Commands, mut materials: ResMut<Assets<PaperMaterial>>, doc: Res<Doc>, mut orbit: ResMut<Orbit>) {
+fn setup(
+    mut commands: Commands,
+    mut materials: ResMut<Assets<PaperMaterial>>,
+    doc: Res<Doc>,
+    mut orbit: ResMut<Orbit>,
+    adapter: Option<Res<bevy::render::renderer::RenderAdapterInfo>>,
+) {
     let c = doc.design.card;
     orbit.distance = 1.9 * c.width.max(c.height) as f32;
     let edge = paper(&mut materials, Color::srgb(0.25, 0.27, 0.32));
     commands.insert_resource(PlaneMaterials { edge });
-    commands.spawn((
+    let mut camera = commands.spawn((
         Camera3d::default(),
         super::msaa(),
         // Colours are final (see `shade`): no tonemapping or dithering pass.
@@ -147,7 +153,15 @@ fn setup(mut commands: Commands, mut materials: ResMut<Assets<PaperMaterial>>, d
         Transform::from_xyz(0.0, 200.0, 400.0).looking_at(Vec3::ZERO, Vec3::Y),
         PreviewCamera,
         Name::new("preview camera"),
+        // The paper is shaded on the CPU and the scene has no lights: one light cluster, not
+        // Bevy's default grid (its GPU clustering passes cost 1–2 ms a frame on llvmpipe).
+        bevy::light::cluster::ClusterConfig::Single,
     ));
+    // On a software renderer, draw the few hundred plane meshes directly: GPU-driven indirect
+    // drawing adds compute passes (mesh preprocessing, bin unpacking: 1–2 ms a frame there).
+    if super::software_renderer(adapter.as_deref()) {
+        camera.insert(bevy::render::view::NoIndirectDrawing);
+    }
 }
 
 /// Triangulate rings (outer first, then holes; even-odd) in the plane: vertices and indices.
