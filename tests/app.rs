@@ -238,6 +238,40 @@ fn keyboard_shortcuts_undo_redo_and_switch_tools() {
 }
 
 #[test]
+fn keyboard_shortcuts_for_preview_exports_and_gallery() {
+    let (mut app, dir) = app_with(city());
+    app.insert_resource(foldlings::app::gallery::Gallery::default());
+    let views = app.world().resource::<Layout>().views;
+    tap_key(&mut app, KeyCode::Tab);
+    let hidden = app.world().resource::<Layout>().views;
+    assert_ne!(hidden, views, "Tab hides the preview");
+    assert!(app.world().resource::<Layout>().preview().is_none(), "no preview after Tab: {hidden:?}");
+    tap_key(&mut app, KeyCode::Tab);
+    assert_eq!(app.world().resource::<Layout>().views, views, "a second Tab shows it again");
+
+    key(&mut app, KeyCode::ControlLeft, ButtonState::Pressed);
+    tap_key(&mut app, KeyCode::KeyE);
+    let svg = app.world().resource::<LastExport>().0.clone().expect("Ctrl+E exports");
+    assert_eq!(svg.extension().and_then(|e| e.to_str()), Some("svg"), "Ctrl+E writes the SVG: {svg:?}");
+    assert!(svg.starts_with(dir.path()), "into the export folder: {svg:?}");
+    assert!(std::fs::read_to_string(&svg).expect("the SVG is on disk").contains("<svg"), "{svg:?} is an SVG");
+    key(&mut app, KeyCode::ShiftLeft, ButtonState::Pressed);
+    tap_key(&mut app, KeyCode::KeyE);
+    let fold = app.world().resource::<LastExport>().0.clone().expect("Ctrl+Shift+E exports");
+    assert_eq!(fold.extension().and_then(|e| e.to_str()), Some("fold"), "Ctrl+Shift+E writes the FOLD file: {fold:?}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&fold).expect("the FOLD file is on disk")).expect("FOLD is JSON");
+    assert!(v["vertices_coords"].as_array().is_some_and(|a| a.len() > 10), "the FOLD file holds the card's vertices");
+    key(&mut app, KeyCode::ShiftLeft, ButtonState::Released);
+    key(&mut app, KeyCode::ControlLeft, ButtonState::Released);
+    app.update();
+
+    assert!(!app.world().resource::<foldlings::app::gallery::Gallery>().open, "the gallery starts closed here");
+    tap_key(&mut app, KeyCode::KeyG);
+    assert!(app.world().resource::<foldlings::app::gallery::Gallery>().open, "G opens the gallery");
+    assert_eq!(doc(&app).design.features.len(), city().features.len(), "no shortcut changed the design");
+}
+
+#[test]
 fn tap_selects_and_delete_removes_the_feature_with_its_descendants() {
     let (mut app, _dir) = app_with(city());
     app.world_mut().write_message(Action::Tool(ToolKind::Select));

@@ -208,6 +208,10 @@ pub enum Action {
     ZoomPreview(f32),
     ExportSvg,
     ExportFold,
+    /// A PNG picture of the 3D card (handled by the window's UI: it needs the renderer).
+    ExportPng,
+    /// Open the gallery (ignored where there is none: the kiosk).
+    OpenGallery,
 }
 
 /// The selected feature (index into the design's features).

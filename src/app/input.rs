@@ -320,7 +320,7 @@ fn window_input(
     }
 }
 
-fn key_input(keys: Res<ButtonInput<KeyCode>>, ui: Res<UiCapture>, mut out: MessageWriter<Action>, time: Res<Time>) {
+fn key_input(keys: Res<ButtonInput<KeyCode>>, ui: Res<UiCapture>, mut out: MessageWriter<Action>, time: Res<Time>, kiosk: Option<Res<super::kiosk::Kiosk>>) {
     if ui.keyboard {
         return;
     }
@@ -334,6 +334,21 @@ fn key_input(keys: Res<ButtonInput<KeyCode>>, ui: Res<UiCapture>, mut out: Messa
     }
     if keys.any_just_pressed([KeyCode::Delete, KeyCode::Backspace]) {
         out.write(Action::DeleteSelected);
+    }
+    if keys.just_pressed(KeyCode::Tab) {
+        out.write(Action::TogglePreview);
+    }
+    // Files: not in the kiosk, where "Make my card" is the only way a file is written.
+    if kiosk.is_none() {
+        if ctrl && keys.just_pressed(KeyCode::KeyE) {
+            out.write(if shift { Action::ExportFold } else { Action::ExportSvg });
+        }
+        if ctrl && keys.just_pressed(KeyCode::KeyI) {
+            out.write(Action::ExportPng);
+        }
+        if !ctrl && keys.just_pressed(KeyCode::KeyG) {
+            out.write(Action::OpenGallery);
+        }
     }
     if !ctrl {
         for (k, t) in [

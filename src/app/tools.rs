@@ -413,6 +413,7 @@ fn actions(
     selection: Res<Selection>,
     mut mirror: ResMut<Mirror>,
     mut layout: ResMut<super::input::Layout>,
+    mut gallery: Option<ResMut<super::gallery::Gallery>>,
 ) {
     for a in actions.read() {
         match *a {
@@ -440,6 +441,12 @@ fn actions(
             Action::TogglePreview => {
                 use super::input::Views;
                 layout.views = if layout.views == Views::Sketch { Views::Both } else { Views::Sketch };
+            }
+            Action::OpenGallery => {
+                if let Some(g) = gallery.as_mut() {
+                    g.open = true;
+                    g.entries = None;
+                }
             }
             _ => {}
         }

@@ -16,8 +16,7 @@ use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiContexts, EguiGlobalSettings, EguiPlugin, EguiPrimaryContextPass, PrimaryEguiContext, egui};
 
 pub fn plugin(app: &mut App) {
-    app.add_message::<PngRequest>()
-        .add_plugins(EguiPlugin::default())
+    app.add_plugins(EguiPlugin::default())
         .insert_resource(EguiGlobalSettings { auto_create_primary_context: false, ..default() })
         .add_systems(Startup, setup)
         .add_systems(Update, (capture, png_export).in_set(AppSet::Input))
@@ -57,14 +56,14 @@ fn capture(wants: Res<EguiWantsInput>, mut cap: ResMut<UiCapture>) {
 
 /// Export the window's preview view as a PNG (the 3D card).
 fn png_export(
-    mut actions: MessageReader<PngRequest>,
+    mut actions: MessageReader<Action>,
     mut commands: Commands,
     dir: Res<DataDir>,
     doc: Res<Doc>,
     layout: Res<Layout>,
     windows: Query<&Window, With<bevy::window::PrimaryWindow>>,
 ) {
-    for _ in actions.read() {
+    for _ in actions.read().filter(|a| matches!(a, Action::ExportPng)) {
         let path = super::doc::export_dir(&dir.0).join(format!("{}.png", slug(&doc.design)));
         let scale = windows.single().map_or(1.0, |w| w.scale_factor());
         let logical = layout.preview().unwrap_or(layout.canvas());
@@ -87,10 +86,6 @@ fn png_export(
     }
 }
 
-/// Asks for a PNG of the preview.
-#[derive(Message, Clone, Copy, Debug)]
-pub struct PngRequest;
-
 #[allow(clippy::too_many_arguments)]
 fn toolbar(
     mut contexts: EguiContexts,
@@ -103,8 +98,6 @@ fn toolbar(
     notice: Res<Notice>,
     time: Res<Time>,
     mut actions: MessageWriter<Action>,
-    mut png: MessageWriter<PngRequest>,
-    mut gallery: ResMut<super::gallery::Gallery>,
     mut card_panel: ResMut<super::card::CardPanel>,
     units: Res<super::card::Units>,
     // (styled yet, revision seen, features outside the safe area at it, collisions flagged at it)
@@ -153,7 +146,7 @@ fn toolbar(
             if ui.add_enabled(layout.zoom != 1.0, egui::Button::new("Fit")).on_hover_text("Home — the wheel over the sketch zooms").clicked() {
                 actions.write(Action::FitSketch);
             }
-            if ui.selectable_label(layout.views != Views::Sketch, "Preview").clicked() {
+            if ui.selectable_label(layout.views != Views::Sketch, "Preview").on_hover_text("Tab").clicked() {
                 actions.write(Action::TogglePreview);
             }
             ui.separator();
@@ -167,16 +160,16 @@ fn toolbar(
             }
             ui.separator();
             ui.menu_button("Export", |ui| {
-                if ui.button("SVG for a cutter").clicked() {
+                if ui.button("SVG for a cutter").on_hover_text("Ctrl+E").clicked() {
                     actions.write(Action::ExportSvg);
                     ui.close();
                 }
-                if ui.button("FOLD (origami tools)").clicked() {
+                if ui.button("FOLD (origami tools)").on_hover_text("Ctrl+Shift+E").clicked() {
                     actions.write(Action::ExportFold);
                     ui.close();
                 }
-                if ui.button("PNG picture of the 3D card").clicked() {
-                    png.write(PngRequest);
+                if ui.button("PNG picture of the 3D card").on_hover_text("Ctrl+I").clicked() {
+                    actions.write(Action::ExportPng);
                     ui.close();
                 }
                 // A browser downloads exports: there is no folder to choose.
@@ -192,9 +185,8 @@ fn toolbar(
             if ui.selectable_label(card_panel.open, "Card").on_hover_text("size, units, how it is made").clicked() {
                 card_panel.open = !card_panel.open;
             }
-            if ui.button("Gallery").clicked() {
-                gallery.open = true;
-                gallery.entries = None;
+            if ui.button("Gallery").on_hover_text("G").clicked() {
+                actions.write(Action::OpenGallery);
             }
         });
     });
