@@ -40,15 +40,6 @@ pub fn orientation_color(o: Orientation) -> Color {
 #[derive(Component)]
 pub struct SketchCamera;
 
-/// The 2D fill of a plane (the plane entity itself lives in the 3D hierarchy).
-#[derive(Component, Debug, Clone, Copy)]
-#[relationship(relationship_target = SketchFill)]
-pub struct FillOf(pub Entity);
-
-#[derive(Component, Debug)]
-#[relationship_target(relationship = FillOf, linked_spawn)]
-pub struct SketchFill(Entity);
-
 #[derive(Component)]
 struct Highlight;
 #[derive(Component)]
@@ -196,56 +187,89 @@ fn stroke_shape(lines: &[Vec<Vec2>], color: Color, width: f32) -> Shape {
     b.stroke(s).build()
 }
 
-/// Shapes for new plane and edge entities (and again when the zoom changes line widths).
+/// One mesh of the sketch: the fills of one colour, or the strokes of one kind of edge. The plane
+/// and edge entities hold the structure; the sketch draws them in a handful of meshes because a
+/// mesh per plane and per edge costs a draw call each (on llvmpipe, 6–7 CPU-ms a frame for the
+/// 20-feature example's 42 planes and their edges).
+#[derive(Component)]
+pub struct SketchPaint;
+
+/// The sketch's meshes for the current planes and edges (and again when the zoom changes line
+/// widths).
 fn build_sketch(
     mut commands: Commands,
     doc: Res<Doc>,
     layout: Res<Layout>,
-    planes: Query<(Entity, &PlaneNode, &Facing, Option<&SketchFill>)>,
+    planes: Query<(&PlaneNode, &Facing)>,
     new_facing: Query<(), Changed<Facing>>,
-    edges: Query<(Entity, &EdgeNode)>,
+    edges: Query<&EdgeNode>,
     new_edges: Query<(), Added<EdgeNode>>,
+    old: Query<Entity, With<SketchPaint>>,
 ) {
     if new_edges.is_empty() && new_facing.is_empty() && !layout.is_changed() {
         return;
     }
     let Some(view) = SketchView::of(&layout, &doc) else { return };
+    for e in &old {
+        commands.entity(e).try_despawn();
+    }
     let px = view.mm_per_px;
     let m = &doc.model;
     let card = view.card;
     let w2 = |p: kurbo::Point| sheet_to_world2d(card, [p.x, p.y]);
-    for (e, plane, facing, fill) in &planes {
-        if let Some(f) = fill {
-            commands.entity(f.0).try_despawn();
+    let paint = |commands: &mut Commands, shape: Shape, z: f32| {
+        commands.spawn((shape, Transform::from_xyz(0.0, 0.0, z), RenderLayers::layer(SKETCH_LAYER), SketchPaint, Spawned));
+    };
+    // Fills by colour (`None`: holes, painted in the background colour above the paper). Planes
+    // are faces of one planar graph and never overlap, so the even-odd rule over all the rings
+    // of one colour fills exactly those planes.
+    let mut fills: Vec<(Option<Orientation>, Vec<Vec<Vec2>>)> = vec![];
+    for (plane, facing) in &planes {
+        let key = (!plane.hole).then_some(facing.0);
+        let rings = m.graph.face_rings(plane.index, geom::FLATTEN_TOL).into_iter().map(|r| r.into_iter().map(w2).collect());
+        match fills.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, all)) => all.extend(rings),
+            None => fills.push((key, rings.collect())),
         }
-        let rings = m.graph.face_rings(plane.index, geom::FLATTEN_TOL);
+    }
+    for (key, rings) in fills {
+        let (color, z) = match key {
+            Some(o) => (orientation_color(o), 1.0),
+            None => (BACKGROUND, 1.5),
+        };
         let mut b = ShapeBuilder::new();
         for r in &rings {
-            b = b.add(&poly(r.iter().map(|&p| w2(p)), true));
+            b = b.add(&poly(r.iter().copied(), true));
         }
-        let color = if plane.hole { BACKGROUND } else { orientation_color(facing.0) };
-        let fill = Fill { options: FillOptions::even_odd(), color };
-        let z = if plane.hole { 1.5 } else { 1.0 };
-        commands.spawn((b.fill(fill).build(), Transform::from_xyz(0.0, 0.0, z), RenderLayers::layer(SKETCH_LAYER), FillOf(e), Spawned));
+        paint(&mut commands, b.fill(Fill { options: FillOptions::even_odd(), color }).build(), z);
     }
-    for (e, edge) in &edges {
+    // Strokes by kind: borders, cuts, mountain and valley folds (dashed).
+    let (mut borders, mut cuts, mut mountains, mut valleys) = (vec![], vec![], vec![], vec![]);
+    for edge in &edges {
         let seg = m.graph.edges[edge.index].seg;
         let pts: Vec<Vec2> = geom::flatten(&seg, geom::FLATTEN_TOL).into_iter().map(w2).collect();
-        let (shape, z) = match edge.kind {
-            EdgeKind::Border => (stroke_shape(&[pts], CUT, 1.5 * px), 2.0),
-            EdgeKind::Cut => (stroke_shape(&[pts], CUT, 2.0 * px), 3.0),
+        match edge.kind {
+            EdgeKind::Border => borders.push(pts),
+            EdgeKind::Cut => cuts.push(pts),
             EdgeKind::Fold(f) => {
-                let (pattern, color) = match m.sketch.folds[f].sense {
-                    Sense::Mountain => (vec![4.0 * px, 4.0 * px], MOUNTAIN),
-                    Sense::Valley => (vec![10.0 * px, 4.0 * px, 2.0 * px, 4.0 * px], VALLEY),
+                let (pattern, out) = match m.sketch.folds[f].sense {
+                    Sense::Mountain => (vec![4.0 * px, 4.0 * px], &mut mountains),
+                    Sense::Valley => (vec![10.0 * px, 4.0 * px, 2.0 * px, 4.0 * px], &mut valleys),
                 };
                 let d = dashes(&pts, &pattern);
                 // A piece shorter than one dash is drawn whole.
-                let d = if drawable(&d) { d } else { vec![pts] };
-                (stroke_shape(&d, color, 1.6 * px), 2.5)
+                if drawable(&d) {
+                    out.extend(d);
+                } else {
+                    out.push(pts);
+                }
             }
-        };
-        commands.entity(e).insert((shape, Transform::from_xyz(0.0, 0.0, z), Visibility::default(), RenderLayers::layer(SKETCH_LAYER)));
+        }
+    }
+    for (lines, color, width, z) in [(borders, CUT, 1.5, 2.0), (valleys, VALLEY, 1.6, 2.5), (mountains, MOUNTAIN, 1.6, 2.5), (cuts, CUT, 2.0, 3.0)] {
+        if drawable(&lines) {
+            paint(&mut commands, stroke_shape(&lines, color, width * px), z);
+        }
     }
 }
 
