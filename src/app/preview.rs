@@ -3,11 +3,12 @@
 //! folds, so the transform hierarchy folds the card. Shaded by orientation, soft light; the
 //! camera orbits the card ([`Orbit`]).
 //!
-//! The light is computed here, once per plane and frame ([`shade`]: ambient plus two soft
-//! directional lights on the side of the paper the camera sees), and drawn with unlit materials
-//! and no tonemapping pass. A paper plane is flat, so per-pixel PBR lighting would only repeat
-//! the same sum over every pixel: on a software renderer (llvmpipe) it and the tonemapping pass
-//! were most of the frame.
+//! The light is a small sum ([`shade`]: ambient plus two soft directional lights on the side of
+//! the paper the camera sees), computed by `paper.wgsl` from the plane's normal, with no
+//! tonemapping pass. Bevy's PBR lighting and its tonemapping pass were most of the frame on a
+//! software renderer (llvmpipe). The light lives in the shader, not in per-plane colours set
+//! each frame: every plane of one orientation shares one material, so an opening card changes
+//! no asset (42 materials changed a frame cost more than the drawing).
 
 use super::AppSet;
 use super::doc::Doc;
@@ -30,14 +31,49 @@ pub struct PreviewCamera;
 #[derive(Resource)]
 struct PlaneMaterials {
     edge: Handle<PaperMaterial>,
+    vertical: Handle<PaperMaterial>,
+    horizontal: Handle<PaperMaterial>,
 }
 
-/// A flat colour on both faces, nothing else: the whole fragment shader returns `color`
+impl PlaneMaterials {
+    fn of(&self, f: Orientation) -> Handle<PaperMaterial> {
+        match f {
+            Orientation::Vertical => self.vertical.clone(),
+            Orientation::Horizontal => self.horizontal.clone(),
+        }
+    }
+}
+
+/// Paper lit as [`shade`] says (or, `lit` off, a colour as it is), on both faces, nothing else
 /// (`paper.wgsl`). Bevy's `StandardMaterial`, even unlit, cost about 250 ns a pixel on llvmpipe.
 #[derive(Asset, TypePath, bevy::render::render_resource::AsBindGroup, Debug, Clone)]
 pub struct PaperMaterial {
     #[uniform(0)]
-    pub color: LinearRgba,
+    pub paper: PaperUniform,
+}
+
+/// `paper.wgsl`'s `Paper`.
+#[derive(bevy::render::render_resource::ShaderType, Debug, Clone, Copy)]
+pub struct PaperUniform {
+    pub color: Vec4,
+    pub key: Vec4,
+    pub fill: Vec4,
+    pub ambient: Vec4,
+}
+
+impl PaperMaterial {
+    pub fn new(color: Color, lit: bool) -> PaperMaterial {
+        let c = color.to_linear();
+        let light = |(d, k): (Vec3, f32)| d.normalize().extend(k);
+        PaperMaterial {
+            paper: PaperUniform {
+                color: Vec4::new(c.red, c.green, c.blue, c.alpha),
+                key: light(KEY),
+                fill: light(FILL),
+                ambient: Vec4::new(AMBIENT, if lit { 1.0 } else { 0.0 }, 0.0, 0.0),
+            },
+        }
+    }
 }
 
 impl Material for PaperMaterial {
@@ -72,6 +108,7 @@ pub const FILL: (Vec3, f32) = (Vec3::new(0.6, 0.3, -1.0), 0.12);
 
 /// The colour of paper of colour `base` whose surface normal is `normal`, seen from direction
 /// `to_eye` (both world space): the side the eye sees is lit, so both faces of the card look alike.
+/// `paper.wgsl` computes this per pixel; this is its reference (tests).
 pub fn shade(base: Color, normal: Vec3, to_eye: Vec3) -> Color {
     let n = normal.normalize_or_zero();
     let n = if n.dot(to_eye) < 0.0 { -n } else { n };
@@ -116,12 +153,9 @@ pub fn plugin(app: &mut App) {
     app.add_plugins(MaterialPlugin::<PaperMaterial>::default())
         .add_systems(Startup, setup)
         .add_systems(Update, (plane_meshes, preview_camera).in_set(AppSet::Visuals))
-        .add_systems(PostUpdate, plane_shading.after(bevy::transform::TransformSystems::Propagate));
+        .add_systems(Update, plane_colours.in_set(AppSet::Visuals));
 }
 
-fn paper(materials: &mut Assets<PaperMaterial>, c: Color) -> Handle<PaperMaterial> {
-    materials.add(PaperMaterial { color: c.to_linear() })
-}
 
 fn base_colour(f: Orientation) -> Color {
     match f {
@@ -139,8 +173,11 @@ fn setup(
 ) {
     let c = doc.design.card;
     orbit.distance = 1.9 * c.width.max(c.height) as f32;
-    let edge = paper(&mut materials, Color::srgb(0.25, 0.27, 0.32));
-    commands.insert_resource(PlaneMaterials { edge });
+    commands.insert_resource(PlaneMaterials {
+        edge: materials.add(PaperMaterial::new(Color::srgb(0.25, 0.27, 0.32), false)),
+        vertical: materials.add(PaperMaterial::new(base_colour(Orientation::Vertical), true)),
+        horizontal: materials.add(PaperMaterial::new(base_colour(Orientation::Horizontal), true)),
+    });
     let mut camera = commands.spawn((
         Camera3d::default(),
         super::msaa(),
@@ -221,37 +258,23 @@ fn plane_meshes(
     doc: Res<Doc>,
     planes: Query<(Entity, &PlaneNode, &Facing), Added<PlaneNode>>,
     mut meshes: ResMut<Assets<Mesh>>,
-    mut materials: ResMut<Assets<PaperMaterial>>,
     mats: Res<PlaneMaterials>,
 ) {
     for (e, plane, facing) in &planes {
         let Some(mesh) = plane_mesh(&doc.model, plane.index) else { continue };
-        // Each plane has its own material: its light depends on how it is turned.
-        let mat = paper(&mut materials, base_colour(facing.0));
-        commands.entity(e).insert((Mesh3d(meshes.add(mesh)), MeshMaterial3d(mat)));
+        commands.entity(e).insert((Mesh3d(meshes.add(mesh)), MeshMaterial3d(mats.of(facing.0))));
         if let Some(lines) = outline_mesh(&doc.model, plane.index) {
             commands.spawn((Mesh3d(meshes.add(lines)), MeshMaterial3d(mats.edge.clone()), Transform::IDENTITY, PlaneOutline, ChildOf(e)));
         }
     }
 }
 
-/// Light each plane for where it is now (after the joints turned it) and where the camera is.
-fn plane_shading(
-    mut materials: ResMut<Assets<PaperMaterial>>,
-    planes: Query<(&Facing, &GlobalTransform, &MeshMaterial3d<PaperMaterial>), With<PlaneNode>>,
-    cam: Single<&GlobalTransform, With<PreviewCamera>>,
-) {
-    let eye = cam.translation();
-    for (f, tf, m) in &planes {
-        let normal = tf.affine().transform_vector3(Vec3::Y);
-        let c = shade(base_colour(f.0), normal, eye - tf.translation());
-        // Only touch materials whose colour changed visibly (a changed asset is uploaded again).
-        let same = materials.get(&m.0).is_some_and(|mat| {
-            let (a, b) = (mat.color, c.to_linear());
-            (a.red - b.red).abs() + (a.green - b.green).abs() + (a.blue - b.blue).abs() < 1.0 / 512.0
-        });
-        if !same && let Some(mut mat) = materials.get_mut(&m.0) {
-            mat.color = c.to_linear();
+/// A plane whose orientation changed takes that orientation's material.
+fn plane_colours(mut planes: Query<(&Facing, &mut MeshMaterial3d<PaperMaterial>), (With<PlaneNode>, Changed<Facing>)>, mats: Res<PlaneMaterials>) {
+    for (f, mut m) in &mut planes {
+        let want = mats.of(f.0);
+        if m.0 != want {
+            m.0 = want;
         }
     }
 }
