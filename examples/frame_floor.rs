@@ -3,10 +3,11 @@
 //!
 //! ```text
 //! xvfb-run -a -s "-screen 0 1280x800x24" cargo run --example frame_floor            # the app's three cameras
+//! xvfb-run -a -s "-screen 0 1280x800x24" cargo run --example frame_floor -- two     # sketch and preview only
 //! xvfb-run -a -s "-screen 0 1280x800x24" cargo run --example frame_floor -- bare    # one 2D camera
 //! ```
 //!
-//! It opens a 1280×800 window and logs Bevy's frame time every 3 s; it exits after 20 s. The
+//! It opens a 1280×800 window and logs Bevy's frame time every second; it exits after 20 s. The
 //! cameras are built as the app builds them: a 2D sketch camera that clears, a 3D preview camera
 //! (one light cluster, no GPU-driven drawing, no tonemapping) and a 2D UI camera, the only one
 //! that copies the picture to the window; multisampling off.
@@ -15,13 +16,15 @@ use std::time::Duration;
 
 fn main() {
     let bare = std::env::args().any(|a| a == "bare");
+    // Without the UI camera: the preview camera is the last and copies the picture.
+    let two = std::env::args().any(|a| a == "two");
     let mut app = App::new();
     let window = Window { resolution: bevy::window::WindowResolution::new(1280, 800), title: "frame floor".into(), ..default() };
     app.add_plugins(DefaultPlugins.set(WindowPlugin { primary_window: Some(window), ..default() }));
     app.add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default());
     app.add_plugins(bevy::diagnostic::LogDiagnosticsPlugin {
-        wait_duration: Duration::from_secs(3),
-        filter: Some([bevy::diagnostic::FrameTimeDiagnosticsPlugin::FRAME_TIME].into_iter().collect()),
+        wait_duration: Duration::from_secs(1),
+        filter: Some([bevy::diagnostic::FrameTimeDiagnosticsPlugin::FRAME_TIME, bevy::diagnostic::FrameTimeDiagnosticsPlugin::FRAME_COUNT].into_iter().collect()),
         ..default()
     });
     app.add_systems(Startup, move |mut commands: Commands| {
@@ -35,11 +38,13 @@ fn main() {
         commands.spawn((
             Camera3d::default(),
             flat,
-            Camera { order: 1, clear_color: ClearColorConfig::None, output_mode: skip, ..default() },
+            Camera { order: 1, clear_color: ClearColorConfig::None, output_mode: if two { default() } else { skip }, ..default() },
             bevy::light::cluster::ClusterConfig::Single,
             bevy::render::view::NoIndirectDrawing,
         ));
-        commands.spawn((Camera2d, flat, Camera { order: 10, clear_color: ClearColorConfig::None, ..default() }));
+        if !two {
+            commands.spawn((Camera2d, flat, Camera { order: 10, clear_color: ClearColorConfig::None, ..default() }));
+        }
     });
     app.add_systems(Update, |time: Res<Time>, mut exit: MessageWriter<AppExit>| {
         if time.elapsed_secs() > 20.0 {
