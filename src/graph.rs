@@ -56,6 +56,11 @@ pub struct Graph<T> {
     pub faces: Vec<Face>,
     /// Outgoing half-edges of each vertex in counter-clockwise order.
     pub around: Vec<Vec<usize>>,
+    /// Every half-edge flattened within [`geom::FLATTEN_TOL`] (ends included), computed once:
+    /// half-edge `h` is `flat[flat_at[h]..flat_at[h + 1]]`. The planes, the collision check and
+    /// the exports all flatten at this tolerance, most of them many times over.
+    flat: Vec<Point>,
+    flat_at: Vec<usize>,
 }
 
 /// Pairs of input indices whose bounding boxes, grown by `pad`, overlap (each pair once, i < j).
@@ -252,9 +257,10 @@ impl<T: Clone> Graph<T> {
                 faces.push(Face { outer: start, holes: vec![], area });
             }
         }
-        let mut g = Graph { vertices, edges, halves: vec![], faces, around };
+        let mut g = Graph { vertices, edges, halves: vec![], faces, around, flat: vec![], flat_at: vec![] };
+        g.flatten_halves();
         // Place each component's outer ring in the smallest face of another component that holds it.
-        let rings: Vec<Vec<Point>> = g.faces.iter().map(|f| g_ring(&g.edges, &halves, f.outer)).collect();
+        let rings: Vec<Vec<Point>> = g.faces.iter().map(|f| g.ring_points_by(&halves, f.outer)).collect();
         let boxes: Vec<Rect> = rings.iter().map(|r| ring_bbox(r)).collect();
         for (c, &(start, area)) in cycles.iter().enumerate() {
             if face_of_cycle[c] != usize::MAX || area > EPS * EPS {
@@ -305,12 +311,65 @@ impl<T: Clone> Graph<T> {
         out
     }
 
+    /// Fill the cache of every half-edge flattened within [`geom::FLATTEN_TOL`].
+    fn flatten_halves(&mut self) {
+        let mut flat = Vec::with_capacity(self.edges.len() * 4);
+        let mut flat_at = Vec::with_capacity(self.edges.len() * 2 + 1);
+        flat_at.push(0);
+        for h in 0..self.edges.len() * 2 {
+            match self.half_seg(h) {
+                PathSeg::Line(l) => flat.extend_from_slice(&[l.p0, l.p1]),
+                s => flat.extend_from_slice(&geom::flatten(&s, geom::FLATTEN_TOL)),
+            }
+            flat_at.push(flat.len());
+        }
+        self.flat = flat;
+        self.flat_at = flat_at;
+    }
+
+    /// Half-edge `h` flattened within [`geom::FLATTEN_TOL`], both ends included: the same
+    /// points as `geom::flatten(&self.half_seg(h), geom::FLATTEN_TOL)`, computed once.
+    pub fn half_points(&self, h: usize) -> &[Point] {
+        &self.flat[self.flat_at[h]..self.flat_at[h + 1]]
+    }
+
+    /// Half-edge `h` flattened within `tol` (both ends included), from the cache when `tol` is
+    /// [`geom::FLATTEN_TOL`].
+    pub fn half_flattened(&self, h: usize, tol: f64) -> std::borrow::Cow<'_, [Point]> {
+        if tol == geom::FLATTEN_TOL {
+            std::borrow::Cow::Borrowed(self.half_points(h))
+        } else {
+            std::borrow::Cow::Owned(geom::flatten(&self.half_seg(h), tol))
+        }
+    }
+
     /// The ring starting at `h` as points, curves flattened within `tol`.
     pub fn ring_points(&self, start: usize, tol: f64) -> Vec<Point> {
         let mut pts = vec![];
-        for h in self.ring(start) {
-            let f = geom::flatten(&self.half_seg(h), tol);
+        let mut h = start;
+        loop {
+            let f = self.half_flattened(h, tol);
             pts.extend_from_slice(&f[..f.len() - 1]);
+            h = self.halves[h].next;
+            if h == start {
+                break;
+            }
+        }
+        pts
+    }
+
+    /// [`Graph::ring_points`] at [`geom::FLATTEN_TOL`] with the `next` links given (while the
+    /// graph is being built).
+    fn ring_points_by(&self, halves: &[Half], start: usize) -> Vec<Point> {
+        let mut pts = vec![];
+        let mut h = start;
+        loop {
+            let f = self.half_points(h);
+            pts.extend_from_slice(&f[..f.len() - 1]);
+            h = halves[h].next;
+            if h == start {
+                break;
+            }
         }
         pts
     }
@@ -320,21 +379,6 @@ impl<T: Clone> Graph<T> {
         let face = &self.faces[f];
         std::iter::once(face.outer).chain(face.holes.iter().copied()).map(|h| self.ring_points(h, tol)).collect()
     }
-}
-
-fn g_ring<T>(edges: &[Edge<T>], halves: &[Half], start: usize) -> Vec<Point> {
-    let mut pts = vec![];
-    let mut h = start;
-    loop {
-        let s = if h % 2 == 0 { edges[h / 2].seg } else { edges[h / 2].seg.reverse() };
-        let f = geom::flatten(&s, geom::FLATTEN_TOL);
-        pts.extend_from_slice(&f[..f.len() - 1]);
-        h = halves[h].next;
-        if h == start {
-            break;
-        }
-    }
-    pts
 }
 
 fn ring_bbox(r: &[Point]) -> Rect {
@@ -361,6 +405,23 @@ mod tests {
             l((x1, y1), (x0, y1), tag),
             l((x0, y1), (x0, y0), tag),
         ]
+    }
+
+    #[test]
+    fn cached_flattening_is_the_flattening_of_each_half_edge() {
+        // A square with a curved side split by a curve crossing it: curves both ways along.
+        let mut inp = rect(0., 0., 10., 10., 0);
+        inp[1] = Input { seg: PathSeg::Cubic(kurbo::CubicBez::new((10., 0.), (14., 3.), (6., 7.), (10., 10.))), tag: 0 };
+        inp.push(Input { seg: PathSeg::Cubic(kurbo::CubicBez::new((-1., 2.), (4., 9.), (8., -3.), (13., 6.))), tag: 1 });
+        let g = Graph::build(&inp);
+        assert!(g.edges.iter().any(|e| matches!(e.seg, PathSeg::Cubic(_))), "curved edges are in the graph");
+        for h in 0..g.halves.len() {
+            let want = geom::flatten(&g.half_seg(h), geom::FLATTEN_TOL);
+            assert_eq!(g.half_points(h), &want[..], "half-edge {h}: the cache holds its flattening");
+            assert_eq!(&g.half_flattened(h, 0.01)[..], &geom::flatten(&g.half_seg(h), 0.01)[..], "half-edge {h} at another tolerance");
+        }
+        let most = (0..g.halves.len()).map(|h| g.half_points(h).len()).max().unwrap_or(0);
+        assert!(most > 4, "the curves were flattened into several points each: at most {most}");
     }
 
     #[test]
