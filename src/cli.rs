@@ -338,8 +338,8 @@ pub fn run(cmd: &Command) -> Outcome {
                 }
             }
             if let Some(p) = fold {
-                let v = export::fold(&m, *angle, d.name.as_deref());
-                outputs.push((p, serde_json::to_vec_pretty(&v).expect("json values serialise")));
+                let v = export::fold_file(&m, *angle, d.name.as_deref());
+                outputs.push((p, serde_json::to_vec_pretty(&v).expect("FOLD files serialise")));
             }
             if let Some(p) = pdf {
                 match crate::pdf::printable(&m, d.name.as_deref(), paper) {

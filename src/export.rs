@@ -7,7 +7,7 @@ use crate::geom::FLATTEN_TOL;
 use crate::model::{EdgeKind, Model};
 use crate::sketch::Sense;
 use kurbo::PathSeg;
-use serde_json::{Value, json};
+use serde_json::Value;
 use std::fmt::Write;
 
 /// Dash patterns (mm): mountain dotted, valley dot-dash, as the seed prescribes. No dash is
@@ -300,44 +300,80 @@ pub fn svg_flavored(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: b
 /// FOLD 1.2: the crease pattern as the top-level frame and the folded form at `theta` degrees
 /// as `file_frames[0]`.
 pub fn fold(m: &Model, theta: f64, title: Option<&str>) -> Value {
+    serde_json::to_value(fold_file(m, theta, title)).expect("FOLD files serialise")
+}
+
+/// The FOLD file of [`fold`] as a value that serialises straight to text, without building a
+/// [`Value`] tree first: `serde_json::to_string(&fold_file(..))` (or `to_vec_pretty`) writes
+/// the same bytes as [`fold`]'s value does. The fields are declared in the order a `Value`'s
+/// map writes them (sorted by key).
+pub fn fold_file<'a>(m: &Model, theta: f64, title: Option<&'a str>) -> FoldFile<'a> {
     let mesh = folded::mesh(m, theta, FLATTEN_TOL);
     let r = |v: f64| (v * 1e6).round() / 1e6;
-    let v2: Vec<Value> = mesh.v2.iter().map(|p| json!([r(p.x), r(p.y)])).collect();
-    let v3: Vec<Value> = mesh.v3.iter().map(|p| json!([r(p.x), r(p.y), r(p.z)])).collect();
-    let ev: Vec<Value> = mesh.edges.iter().map(|e| json!([e.a, e.b])).collect();
-    let ea: Vec<&str> = mesh.edges.iter().map(|e| e.assign.letter()).collect();
-    let fa: Vec<Value> = mesh.edges.iter().map(|e| json!(r(e.angle))).collect();
-    let faces: Vec<Value> = mesh.faces.iter().map(|f| json!(f)).collect();
     let cuts = mesh.edges.iter().any(|e| e.assign == Assign::Cut);
     let mut attrs = vec!["2D"];
     if cuts {
         attrs.push("cuts");
     }
-    json!({
-        "file_spec": 1.2,
-        "file_creator": concat!("Foldlings ", env!("CARGO_PKG_VERSION")),
-        "file_title": title.unwrap_or("Foldlings pop-up card"),
-        "file_classes": ["singleModel"],
-        "frame_title": "crease pattern",
-        "frame_classes": ["creasePattern"],
-        "frame_attributes": attrs,
-        "frame_unit": "mm",
-        "vertices_coords": v2,
-        "edges_vertices": ev,
-        "edges_assignment": ea,
-        "edges_foldAngle": fa,
-        "faces_vertices": faces,
-        "foldlings:openingAngle": theta,
-        "file_frames": [{
-            "frame_title": format!("folded form at {theta}°"),
-            "frame_classes": ["foldedForm"],
-            "frame_attributes": ["3D"],
-            "frame_parent": 0,
-            "frame_inherit": true,
-            "frame_unit": "mm",
-            "vertices_coords": v3,
+    FoldFile {
+        edges_assignment: mesh.edges.iter().map(|e| e.assign.letter()).collect(),
+        edges_fold_angle: mesh.edges.iter().map(|e| r(e.angle)).collect(),
+        edges_vertices: mesh.edges.iter().map(|e| [e.a, e.b]).collect(),
+        faces_vertices: mesh.faces,
+        file_classes: ["singleModel"],
+        file_creator: concat!("Foldlings ", env!("CARGO_PKG_VERSION")),
+        file_frames: [FoldFrame {
+            frame_attributes: ["3D"],
+            frame_classes: ["foldedForm"],
+            frame_inherit: true,
+            frame_parent: 0,
+            frame_title: format!("folded form at {theta}°"),
+            frame_unit: "mm",
+            vertices_coords: mesh.v3.iter().map(|p| [r(p.x), r(p.y), r(p.z)]).collect(),
         }],
-    })
+        file_spec: 1.2,
+        file_title: title.unwrap_or("Foldlings pop-up card"),
+        opening_angle: theta,
+        frame_attributes: attrs,
+        frame_classes: ["creasePattern"],
+        frame_title: "crease pattern",
+        frame_unit: "mm",
+        vertices_coords: mesh.v2.iter().map(|p| [r(p.x), r(p.y)]).collect(),
+    }
+}
+
+/// A FOLD 1.2 file ([`fold_file`]): the crease pattern as the top-level frame, the folded form
+/// as `file_frames[0]`.
+#[derive(serde::Serialize)]
+pub struct FoldFile<'a> {
+    edges_assignment: Vec<&'static str>,
+    #[serde(rename = "edges_foldAngle")]
+    edges_fold_angle: Vec<f64>,
+    edges_vertices: Vec<[usize; 2]>,
+    faces_vertices: Vec<Vec<usize>>,
+    file_classes: [&'static str; 1],
+    file_creator: &'static str,
+    file_frames: [FoldFrame; 1],
+    file_spec: f64,
+    file_title: &'a str,
+    #[serde(rename = "foldlings:openingAngle")]
+    opening_angle: f64,
+    frame_attributes: Vec<&'static str>,
+    frame_classes: [&'static str; 1],
+    frame_title: &'static str,
+    frame_unit: &'static str,
+    vertices_coords: Vec<[f64; 2]>,
+}
+
+#[derive(serde::Serialize)]
+struct FoldFrame {
+    frame_attributes: [&'static str; 1],
+    frame_classes: [&'static str; 1],
+    frame_inherit: bool,
+    frame_parent: u32,
+    frame_title: String,
+    frame_unit: &'static str,
+    vertices_coords: Vec<[f64; 3]>,
 }
 
 /// Write `contents` to `path` atomically: a temporary file beside it, then a rename, so a
@@ -362,6 +398,7 @@ pub fn write_atomic(path: &std::path::Path, contents: &[u8]) -> std::io::Result<
 #[cfg(test)]
 mod tests {
     use super::*;
+    use serde_json::json;
     use crate::design::{Design, FeatureSpec};
 
     fn model() -> Model {
@@ -469,6 +506,70 @@ mod tests {
         }
         assert_eq!(Flavor::parse("Laser"), Some(Flavor::Laser));
         assert_eq!(Flavor::parse("pdf"), None);
+    }
+
+
+    /// The FOLD file as [`fold`] built it before [`fold_file`]: a `Value` tree put together
+    /// field by field.
+    fn fold_by_value(m: &Model, theta: f64, title: Option<&str>) -> Value {
+
+    let mesh = folded::mesh(m, theta, FLATTEN_TOL);
+    let r = |v: f64| (v * 1e6).round() / 1e6;
+    let v2: Vec<Value> = mesh.v2.iter().map(|p| json!([r(p.x), r(p.y)])).collect();
+    let v3: Vec<Value> = mesh.v3.iter().map(|p| json!([r(p.x), r(p.y), r(p.z)])).collect();
+    let ev: Vec<Value> = mesh.edges.iter().map(|e| json!([e.a, e.b])).collect();
+    let ea: Vec<&str> = mesh.edges.iter().map(|e| e.assign.letter()).collect();
+    let fa: Vec<Value> = mesh.edges.iter().map(|e| json!(r(e.angle))).collect();
+    let faces: Vec<Value> = mesh.faces.iter().map(|f| json!(f)).collect();
+    let cuts = mesh.edges.iter().any(|e| e.assign == Assign::Cut);
+    let mut attrs = vec!["2D"];
+    if cuts {
+        attrs.push("cuts");
+    }
+    json!({
+        "file_spec": 1.2,
+        "file_creator": concat!("Foldlings ", env!("CARGO_PKG_VERSION")),
+        "file_title": title.unwrap_or("Foldlings pop-up card"),
+        "file_classes": ["singleModel"],
+        "frame_title": "crease pattern",
+        "frame_classes": ["creasePattern"],
+        "frame_attributes": attrs,
+        "frame_unit": "mm",
+        "vertices_coords": v2,
+        "edges_vertices": ev,
+        "edges_assignment": ea,
+        "edges_foldAngle": fa,
+        "faces_vertices": faces,
+        "foldlings:openingAngle": theta,
+        "file_frames": [{
+            "frame_title": format!("folded form at {theta}°"),
+            "frame_classes": ["foldedForm"],
+            "frame_attributes": ["3D"],
+            "frame_parent": 0,
+            "frame_inherit": true,
+            "frame_unit": "mm",
+            "vertices_coords": v3,
+        }],
+    })
+}
+
+    #[test]
+    fn fold_text_is_the_text_of_the_value_built_field_by_field() {
+        let designs = [crate::testing::mixed(12), crate::testing::nested(5), crate::testing::side_by_side(3)];
+        for (k, d) in designs.iter().enumerate() {
+            let m = Model::solve(d).expect("the generated design folds");
+            for (theta, title) in [(90.0, None), (0.0, Some("A \"title\" ✓")), (37.5, None), (180.0, Some("x"))] {
+                let want = fold_by_value(&m, theta, title);
+                let file = fold_file(&m, theta, title);
+                assert_eq!(serde_json::to_string(&file).unwrap(), want.to_string(), "design {k} at {theta}°: compact text");
+                assert_eq!(
+                    serde_json::to_vec_pretty(&file).unwrap(),
+                    serde_json::to_vec_pretty(&want).unwrap(),
+                    "design {k} at {theta}°: pretty text"
+                );
+                assert_eq!(fold(&m, theta, title), want, "design {k} at {theta}°: the value");
+            }
+        }
     }
 
     #[test]
