@@ -215,6 +215,9 @@ pub struct Prepared<'m> {
     shear: Vec<bool>,
     /// Per plane index: placed at 90° (paper planes only).
     at90: Vec<Option<Placed>>,
+    /// Per plane index: the box of `at90` (computed once: the shear planes' boxes at every
+    /// sampled angle are shears of it).
+    box90: Vec<Option<Aabb>>,
 }
 
 type Aabb = (DVec3, DVec3);
@@ -283,12 +286,13 @@ impl<'m> Prepared<'m> {
                 shear[p] = shear[parent] && fold.is_horizontal() && fold.joint == Joint::Parallel;
             }
         }
-        let mut prepared = Prepared { m, paper, rings, shear, at90: vec![] };
+        let mut prepared = Prepared { m, paper, rings, shear, at90: vec![], box90: vec![] };
         let pose = kinematics::pose(m, 90.0);
         let mut at90 = vec![None; m.planes.len()];
         for &p in &prepared.paper {
             at90[p] = Some(prepared.place(&pose, p));
         }
+        prepared.box90 = at90.iter().map(|pl| pl.as_ref().map(aabb)).collect();
         prepared.at90 = at90;
         prepared
     }
@@ -307,7 +311,7 @@ impl<'m> Prepared<'m> {
 
     /// Pairs of shear planes that pass through each other at 90° (hence at every open angle).
     fn shear_pairs(&self) -> Vec<(usize, usize, f64)> {
-        let boxes = self.paper.iter().filter(|&&p| self.shear[p]).filter_map(|&p| Some((p, aabb(self.at90[p].as_ref()?)))).collect();
+        let boxes = self.paper.iter().filter(|&&p| self.shear[p]).filter_map(|&p| Some((p, self.box90[p]?))).collect();
         overlapping(boxes, |_, _| true)
             .into_iter()
             .filter_map(|(a, b)| Some((a, b, test(self.at90[a].as_ref()?, self.at90[b].as_ref()?)?)))
@@ -323,8 +327,8 @@ impl<'m> Prepared<'m> {
         let mut boxes = vec![];
         for &p in &self.paper {
             if self.shear[p] {
-                if let Some(pl) = &self.at90[p] {
-                    boxes.push((p, sheared(aabb(pl), theta)));
+                if let Some(b) = self.box90[p] {
+                    boxes.push((p, sheared(b, theta)));
                 }
             } else {
                 let pl = self.place(&pose, p);
