@@ -16,6 +16,7 @@ pub mod design;
 pub mod edit;
 pub mod export;
 pub mod fabrication;
+pub mod fit;
 pub mod folded;
 pub mod geom;
 pub mod graph;

@@ -845,8 +845,9 @@ pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     let spline = shape::catmull_rom_closed(&pts, 0.5).ok_or("the stroke could not be smoothed")?;
     // One cubic per sample is far more than the shape needs: refit it with as few cubics as
     // keep within SIMPLIFY_TOL of the spline (kurbo's simplifier), which makes every later step
-    // (repair, truncation, the planar graph, export) several times cheaper.
-    let simple = kurbo::simplify::simplify_bezpath(spline.elements().iter().copied(), SIMPLIFY_TOL, &Default::default());
+    // (repair, truncation, the planar graph, export) several times cheaper. `fit` gives kurbo's
+    // result bit for bit, with less work.
+    let simple = crate::fit::simplify_bezpath(spline.elements().iter().copied(), SIMPLIFY_TOL);
     let spline = if simple.segments().count() >= 3 { simple } else { spline };
     let repaired = shape::largest_simple_loop(&spline).ok_or_else(|| {
         // A stroke back and forth along a line has nothing to repair: it encloses nothing.
