@@ -60,8 +60,9 @@ pub fn mesh(m: &Model, theta: f64, tol: f64) -> Mesh {
 pub fn mesh_with_pose(m: &Model, pose: &Pose, tol: f64) -> Mesh {
     let g = &m.graph;
     let paper = |f: Option<usize>| f.is_some_and(|f| !m.planes[f].hole);
-    let mut v2: Vec<Point> = vec![];
-    let mut v3: Vec<DVec3> = vec![];
+    // Capacities: about one corner per half-edge, and as many points again along curves.
+    let mut v2: Vec<Point> = Vec::with_capacity(2 * g.halves.len());
+    let mut v3: Vec<DVec3> = Vec::with_capacity(2 * g.halves.len());
     // Corner vertex of the face left of each half-edge, at its origin.
     let mut corner = vec![usize::MAX; g.halves.len()];
     for (v, list) in g.around.iter().enumerate() {
@@ -97,7 +98,7 @@ pub fn mesh_with_pose(m: &Model, pose: &Pose, tol: f64) -> Mesh {
 
     // Chains of mesh vertices along each half-edge (left side), shared for folds.
     let mut chain: Vec<Vec<usize>> = vec![vec![]; g.halves.len()];
-    let mut edges: Vec<MeshEdge> = vec![];
+    let mut edges: Vec<MeshEdge> = Vec::with_capacity(2 * g.halves.len());
     for (e, edge) in g.edges.iter().enumerate() {
         let (h0, h1) = (2 * e, 2 * e + 1);
         let (l0, l1) = (paper(g.halves[h0].face), paper(g.halves[h1].face));

@@ -133,7 +133,11 @@ impl<T: Clone> Graph<T> {
         let segs: Vec<PathSeg> = inputs.iter().map(|i| i.seg).collect();
         // Split parameters and the canonical point at each.
         let mut splits: Vec<Vec<(f64, Point)>> =
-            segs.iter().map(|s| vec![(0.0, s.start()), (1.0, s.end())]).collect();
+            segs.iter().map(|s| {
+                let mut v = Vec::with_capacity(4);
+                v.extend([(0.0, s.start()), (1.0, s.end())]);
+                v
+            }).collect();
         for (i, j) in candidate_pairs(&segs, 2.0 * EPS) {
             for (ti, tj) in geom::intersections(&segs[i], &segs[j]) {
                 let p = segs[i].eval(ti);
@@ -142,7 +146,7 @@ impl<T: Clone> Graph<T> {
             }
         }
         let mut vmap = VertexMap::new();
-        let mut pieces: Vec<Edge<T>> = vec![];
+        let mut pieces: Vec<Edge<T>> = Vec::with_capacity(2 * segs.len());
         let mut seen: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
         for (src, mut sp) in splits.into_iter().enumerate() {
             sp.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -179,7 +183,12 @@ impl<T: Clone> Graph<T> {
 
     fn from_pieces(vertices: Vec<Point>, edges: Vec<Edge<T>>) -> Graph<T> {
         let nv = vertices.len();
-        let mut around: Vec<Vec<usize>> = vec![vec![]; nv];
+        let mut degree = vec![0usize; nv];
+        for edge in &edges {
+            degree[edge.u] += 1;
+            degree[edge.v] += 1;
+        }
+        let mut around: Vec<Vec<usize>> = degree.iter().map(|&d| Vec::with_capacity(d)).collect();
         let mut keys: Vec<(f64, f64)> = Vec::with_capacity(edges.len() * 2);
         for (e, edge) in edges.iter().enumerate() {
             for (h, seg, origin) in [(2 * e, edge.seg, edge.u), (2 * e + 1, edge.seg.reverse(), edge.v)] {
@@ -302,7 +311,8 @@ impl<T: Clone> Graph<T> {
 
     /// Half-edges of the ring that starts at `h`.
     pub fn ring(&self, start: usize) -> Vec<usize> {
-        let mut out = vec![start];
+        let mut out = Vec::with_capacity(8);
+        out.push(start);
         let mut h = self.halves[start].next;
         while h != start {
             out.push(h);

@@ -83,7 +83,7 @@ impl Stabber {
 pub fn overlapping(rects: &[Rect]) -> Vec<(usize, usize)> {
     // A few boxes (one outline's pieces): testing every pair is cheaper than setting up the sweep.
     if rects.len() <= SMALL {
-        let mut out = vec![];
+        let mut out = Vec::with_capacity(2 * rects.len());
         for (i, a) in rects.iter().enumerate() {
             for (j, b) in rects.iter().enumerate().skip(i + 1) {
                 if a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1 {
@@ -116,7 +116,7 @@ fn sweep(rects: &[Rect]) -> Vec<(usize, usize)> {
     events.sort_unstable();
     let mut starts: BTreeSet<(i64, u32)> = BTreeSet::new();
     let mut stab = Stabber::new(ys.len(), n);
-    let mut out = vec![];
+    let mut out = Vec::with_capacity(2 * n);
     for (_, kind, id) in events {
         let r = rects[id as usize];
         if kind == 1 {

@@ -485,7 +485,7 @@ fn y_turns(seg: &PathSeg) -> Vec<f64> {
 
 impl Section {
     fn new(segs: Vec<PathSeg>) -> Section {
-        let mut pieces = vec![];
+        let mut pieces = Vec::with_capacity(2 * segs.len());
         for (i, seg) in segs.iter().enumerate() {
             let mut ts = vec![0.0];
             ts.extend(y_turns(seg));
@@ -498,7 +498,7 @@ impl Section {
             }
         }
         // Snap nearly equal heights to one critical height (the smallest of its cluster).
-        let mut raw: Vec<(f64, usize, bool)> = vec![];
+        let mut raw: Vec<(f64, usize, bool)> = Vec::with_capacity(2 * pieces.len());
         for (k, p) in pieces.iter().enumerate() {
             raw.push((p.y0, k, false));
             raw.push((p.y1, k, true));
