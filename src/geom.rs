@@ -116,7 +116,7 @@ fn line_line(a: &Line, b: &Line) -> Vec<(f64, f64)> {
 /// bounding boxes, finished by Newton steps on the true curves.
 fn curve_curve(a: &PathSeg, b: &PathSeg) -> Vec<(f64, f64)> {
     let mut out = vec![];
-    subdivide(a, b, (0.0, 1.0), (0.0, 1.0), 0, &mut out);
+    subdivide(a, b, &Part::new(a, (0.0, 1.0)), &Part::new(b, (0.0, 1.0)), 0, &mut out);
     out.extend(endpoint_touches(a, b));
     let mut out = dedupe_params(out);
     // Merge hits that land on the same point (subdivision reports neighbours of one crossing).
@@ -152,25 +152,36 @@ fn flat(seg: &PathSeg, tol: f64) -> Option<Line> {
     ok.then_some(chord)
 }
 
-fn subdivide(
-    a: &PathSeg,
-    b: &PathSeg,
-    ra: (f64, f64),
-    rb: (f64, f64),
-    depth: u32,
-    out: &mut Vec<(f64, f64)>,
-) {
-    let sa = a.subsegment(ra.0..ra.1);
-    let sb = b.subsegment(rb.0..rb.1);
-    let ba = hull(&sa).inflate(1e-9, 1e-9);
-    let bb = hull(&sb).inflate(1e-9, 1e-9);
+/// A parameter range of a segment being subdivided, with what [`subdivide`] needs of its piece
+/// (computed once per range, however many pairs the range takes part in).
+struct Part {
+    r: (f64, f64),
+    hull: Rect,
+    flat: Option<Line>,
+}
+
+impl Part {
+    fn new(seg: &PathSeg, r: (f64, f64)) -> Part {
+        let sub = seg.subsegment(r.0..r.1);
+        Part { r, hull: hull(&sub).inflate(1e-9, 1e-9), flat: flat(&sub, 1e-4) }
+    }
+
+    fn halves(&self, seg: &PathSeg) -> [Part; 2] {
+        let m = (self.r.0 + self.r.1) / 2.0;
+        [Part::new(seg, (self.r.0, m)), Part::new(seg, (m, self.r.1))]
+    }
+}
+
+fn subdivide(a: &PathSeg, b: &PathSeg, pa: &Part, pb: &Part, depth: u32, out: &mut Vec<(f64, f64)>) {
+    let (ra, rb) = (pa.r, pb.r);
+    let (ba, bb) = (pa.hull, pb.hull);
     if ba.x1 < bb.x0 || bb.x1 < ba.x0 || ba.y1 < bb.y0 || bb.y1 < ba.y0 {
         return;
     }
     // Once both pieces are flat, their chords stand in for them; Newton steps on the true
     // curves finish the job. Flatness improves fourfold per split, so this ends quickly even
     // for neighbours that meet at a shared end, tangent to each other.
-    let chords = (flat(&sa, 1e-4), flat(&sb, 1e-4));
+    let chords = (pa.flat, pb.flat);
     if let (Some(la), Some(lb)) = chords {
         for (u, v) in line_line(&la, &lb) {
             let (mut ta, mut tb) = (ra.0 + u * (ra.1 - ra.0), rb.0 + v * (rb.1 - rb.0));
@@ -200,23 +211,22 @@ fn subdivide(
     if depth > 40 {
         return;
     }
-    let ma = (ra.0 + ra.1) / 2.0;
-    let mb = (rb.0 + rb.1) / 2.0;
     match chords {
         // Split only what is still curved.
         (Some(_), None) => {
-            for y in [(rb.0, mb), (mb, rb.1)] {
-                subdivide(a, b, ra, y, depth + 1, out);
+            for y in &pb.halves(b) {
+                subdivide(a, b, pa, y, depth + 1, out);
             }
         }
         (None, Some(_)) => {
-            for x in [(ra.0, ma), (ma, ra.1)] {
-                subdivide(a, b, x, rb, depth + 1, out);
+            for x in &pa.halves(a) {
+                subdivide(a, b, x, pb, depth + 1, out);
             }
         }
         _ => {
-            for x in [(ra.0, ma), (ma, ra.1)] {
-                for y in [(rb.0, mb), (mb, rb.1)] {
+            let ys = pb.halves(b);
+            for x in &pa.halves(a) {
+                for y in &ys {
                     subdivide(a, b, x, y, depth + 1, out);
                 }
             }
