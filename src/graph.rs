@@ -89,6 +89,9 @@ impl std::hash::Hasher for CellHasher {
     fn write_i64(&mut self, v: i64) {
         self.write_u64(v as u64);
     }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
 }
 
 type Cells = HashMap<(i64, i64), Vec<usize>, std::hash::BuildHasherDefault<CellHasher>>;
@@ -147,7 +150,9 @@ impl<T: Clone> Graph<T> {
         }
         let mut vmap = VertexMap::new();
         let mut pieces: Vec<Edge<T>> = Vec::with_capacity(2 * segs.len());
-        let mut seen: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
+        // Pieces by their end vertices (looked up, never iterated: the hasher does not matter).
+        let mut seen: HashMap<(usize, usize), Vec<usize>, std::hash::BuildHasherDefault<CellHasher>> =
+            HashMap::with_capacity_and_hasher(2 * segs.len(), Default::default());
         for (src, mut sp) in splits.into_iter().enumerate() {
             sp.sort_by(|a, b| a.0.total_cmp(&b.0));
             let mut last: Option<(f64, usize)> = None;
