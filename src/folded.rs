@@ -121,7 +121,8 @@ pub fn mesh_with_pose(m: &Model, pose: &Pose, tol: f64) -> Mesh {
                     let face = g.halves[h].face.unwrap();
                     let (a, b) = end0(h);
                     let pts = g.half_flattened(h, tol);
-                    let mut ids = vec![a];
+                    let mut ids = Vec::with_capacity(pts.len());
+                    ids.push(a);
                     for p in &pts[1..pts.len() - 1] {
                         ids.push(v2.len());
                         v2.push(*p);

@@ -239,7 +239,7 @@ pub fn flatten(seg: &PathSeg, tol: f64) -> Vec<Point> {
     match seg {
         PathSeg::Line(l) => vec![l.p0, l.p1],
         _ => {
-            let mut pts = vec![];
+            let mut pts = Vec::with_capacity(16);
             let mut path = BezPath::new();
             path.move_to(seg.start());
             match seg {
@@ -254,7 +254,8 @@ pub fn flatten(seg: &PathSeg, tol: f64) -> Vec<Point> {
             // kurbo may put a point within rounding of the previous one or of the end: such a
             // point would become a zero-length edge (FOLD) or a degenerate piece. Ends stay exact.
             let (start, end) = (seg.start(), seg.end());
-            let mut out = vec![start];
+            let mut out = Vec::with_capacity(pts.len() + 1);
+            out.push(start);
             for p in pts.iter().skip(1) {
                 if p.distance(*out.last().unwrap_or(&start)) > FLATTEN_MERGE && p.distance(end) > FLATTEN_MERGE {
                     out.push(*p);

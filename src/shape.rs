@@ -143,11 +143,11 @@ fn closed_segments(path: &BezPath) -> Result<Vec<PathSeg>, String> {
         let Some(seg) = seg else {
             return Err("the outline does not start with a point".into());
         };
-        if !control_points(&seg).iter().all(|p| finite(*p)) {
+        if !control_points(&seg).all(finite) {
             return Err("the outline has a point at an invalid position".into());
         }
         last = Some(seg.end());
-        if control_points(&seg).iter().any(|p| (*p - seg.start()).hypot() >= EPS) {
+        if control_points(&seg).any(|p| (p - seg.start()).hypot() >= EPS) {
             segs.push(seg);
         }
     }
@@ -169,12 +169,13 @@ fn closed_segments(path: &BezPath) -> Result<Vec<PathSeg>, String> {
     Ok(segs)
 }
 
-fn control_points(seg: &PathSeg) -> Vec<Point> {
-    match *seg {
-        PathSeg::Line(l) => vec![l.p0, l.p1],
-        PathSeg::Quad(q) => vec![q.p0, q.p1, q.p2],
-        PathSeg::Cubic(c) => vec![c.p0, c.p1, c.p2, c.p3],
-    }
+fn control_points(seg: &PathSeg) -> impl Iterator<Item = Point> {
+    let (pts, n) = match *seg {
+        PathSeg::Line(l) => ([l.p0, l.p1, l.p1, l.p1], 2),
+        PathSeg::Quad(q) => ([q.p0, q.p1, q.p2, q.p2], 3),
+        PathSeg::Cubic(c) => ([c.p0, c.p1, c.p2, c.p3], 4),
+    };
+    pts.into_iter().take(n)
 }
 
 /// A closed path from consecutive segments (the first start is the move-to).
