@@ -222,6 +222,13 @@ pub struct Prepared<'m> {
 
 type Aabb = (DVec3, DVec3);
 
+/// Buffers of [`Prepared::moving_pairs`], kept from one sampled angle to the next.
+#[derive(Default)]
+struct Scratch {
+    placed: Vec<Placed>,
+    valid: Vec<bool>,
+}
+
 fn aabb(pl: &Placed) -> Aabb {
     let mut lo = DVec3::splat(f64::INFINITY);
     let mut hi = DVec3::splat(f64::NEG_INFINITY);
@@ -309,6 +316,20 @@ impl<'m> Prepared<'m> {
         Placed { normal, origin, rings }
     }
 
+    /// [`Prepared::place`] into `out`, reusing its buffers.
+    fn place_into(&self, pose: &Pose, p: usize, out: &mut Placed) {
+        let (normal, origin) = kinematics::plane_frame(pose, p);
+        out.normal = normal;
+        out.origin = origin;
+        let rings = &self.rings[p];
+        out.rings.truncate(rings.len());
+        out.rings.resize_with(rings.len(), Vec::new);
+        for (dst, r) in out.rings.iter_mut().zip(rings) {
+            dst.clear();
+            dst.extend(r.iter().map(|&q| pose.world(p, q)));
+        }
+    }
+
     /// Pairs of shear planes that pass through each other at 90° (hence at every open angle).
     fn shear_pairs(&self) -> Vec<(usize, usize, f64)> {
         let boxes = self.paper.iter().filter(|&&p| self.shear[p]).filter_map(|&p| Some((p, self.box90[p]?))).collect();
@@ -321,31 +342,35 @@ impl<'m> Prepared<'m> {
     /// Pairs with at least one plane that is not a shear, passing through each other at
     /// `theta`. Shear planes are boxed by the shear of their 90° box and placed only when a
     /// pair needs them.
-    fn moving_pairs(&self, theta: f64) -> Vec<(usize, usize, f64)> {
+    fn moving_pairs(&self, theta: f64, scratch: &mut Scratch) -> Vec<(usize, usize, f64)> {
         let pose = kinematics::pose(self.m, theta);
-        let mut placed: Vec<Option<Placed>> = vec![None; self.m.planes.len()];
-        let mut boxes = vec![];
+        // The planes placed at this angle, in buffers kept from angle to angle.
+        let n = self.m.planes.len();
+        scratch.placed.resize_with(n, || Placed { normal: DVec3::ZERO, origin: DVec3::ZERO, rings: vec![] });
+        scratch.valid.clear();
+        scratch.valid.resize(n, false);
+        let (placed, valid) = (&mut scratch.placed, &mut scratch.valid);
+        let mut boxes = Vec::with_capacity(self.paper.len());
         for &p in &self.paper {
             if self.shear[p] {
                 if let Some(b) = self.box90[p] {
                     boxes.push((p, sheared(b, theta)));
                 }
             } else {
-                let pl = self.place(&pose, p);
-                boxes.push((p, aabb(&pl)));
-                placed[p] = Some(pl);
+                self.place_into(&pose, p, &mut placed[p]);
+                valid[p] = true;
+                boxes.push((p, aabb(&placed[p])));
             }
         }
         let mut out = vec![];
         for (a, b) in overlapping(boxes, |p, q| !(self.shear[p] && self.shear[q])) {
             for p in [a, b] {
-                if placed[p].is_none() {
-                    placed[p] = Some(self.place(&pose, p));
+                if !valid[p] {
+                    self.place_into(&pose, p, &mut placed[p]);
+                    valid[p] = true;
                 }
             }
-            if let (Some(pa), Some(pb)) = (&placed[a], &placed[b])
-                && let Some(len) = test(pa, pb)
-            {
+            if let Some(len) = test(&placed[a], &placed[b]) {
                 out.push((a, b, len));
             }
         }
@@ -366,8 +391,9 @@ impl<'m> Prepared<'m> {
         if (first && !found.is_empty()) || self.paper.iter().all(|&p| self.shear[p]) {
             return found;
         }
+        let mut scratch = Scratch::default();
         for &theta in angles {
-            for (a, b, len) in self.moving_pairs(theta) {
+            for (a, b, len) in self.moving_pairs(theta, &mut scratch) {
                 match found.iter_mut().find(|c| c.planes == (a, b)) {
                     Some(c) => {
                         c.last = c.last.max(theta);
