@@ -23,7 +23,7 @@ fn bench(c: &mut Criterion) {
         for &n in sizes {
             let m = Model::solve(&make(n)).expect("folds");
             g.bench_with_input(BenchmarkId::from_parameter(n), &m, |b, m| {
-                b.iter(|| (export::svg(black_box(m), None), serde_json::to_string(&export::fold_file(black_box(m), 90.0, None))))
+                b.iter(|| (export::svg(black_box(m), None), export::fold_text(black_box(m), 90.0, None)))
             });
         }
         g.finish();

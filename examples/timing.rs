@@ -30,7 +30,7 @@ fn main() {
                 svg = foldlings::export::svg(&solved, None);
                 svg_ms = svg_ms.min(ms(t));
                 let t = Instant::now();
-                fold = serde_json::to_string(&foldlings::export::fold_file(&solved, 90.0, None)).expect("FOLD files serialise");
+                fold = foldlings::export::fold_text(&solved, 90.0, None);
                 fold_ms = fold_ms.min(ms(t));
                 m = Some(solved);
             }

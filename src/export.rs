@@ -342,6 +342,11 @@ pub fn fold_file<'a>(m: &Model, theta: f64, title: Option<&'a str>) -> FoldFile<
     }
 }
 
+/// The FOLD file of [`fold`] as compact JSON text (the same text as `fold(..).to_string()`).
+pub fn fold_text(m: &Model, theta: f64, title: Option<&str>) -> String {
+    serde_json::to_string(&fold_file(m, theta, title)).expect("FOLD files serialise")
+}
+
 /// A FOLD 1.2 file ([`fold_file`]): the crease pattern as the top-level frame, the folded form
 /// as `file_frames[0]`.
 #[derive(serde::Serialize)]
@@ -562,6 +567,7 @@ mod tests {
                 let want = fold_by_value(&m, theta, title);
                 let file = fold_file(&m, theta, title);
                 assert_eq!(serde_json::to_string(&file).unwrap(), want.to_string(), "design {k} at {theta}°: compact text");
+                assert_eq!(fold_text(&m, theta, title), want.to_string(), "design {k} at {theta}°: fold_text");
                 assert_eq!(
                     serde_json::to_vec_pretty(&file).unwrap(),
                     serde_json::to_vec_pretty(&want).unwrap(),
