@@ -215,9 +215,19 @@ pub struct Prepared<'m> {
     shear: Vec<bool>,
     /// Per plane index: placed at 90° (paper planes only).
     at90: Vec<Option<Placed>>,
+    /// Per plane index: the box of `at90` (computed once: the shear planes' boxes at every
+    /// sampled angle are shears of it).
+    box90: Vec<Option<Aabb>>,
 }
 
 type Aabb = (DVec3, DVec3);
+
+/// Buffers of [`Prepared::moving_pairs`], kept from one sampled angle to the next.
+#[derive(Default)]
+struct Scratch {
+    placed: Vec<Placed>,
+    valid: Vec<bool>,
+}
 
 fn aabb(pl: &Placed) -> Aabb {
     let mut lo = DVec3::splat(f64::INFINITY);
@@ -283,12 +293,13 @@ impl<'m> Prepared<'m> {
                 shear[p] = shear[parent] && fold.is_horizontal() && fold.joint == Joint::Parallel;
             }
         }
-        let mut prepared = Prepared { m, paper, rings, shear, at90: vec![] };
+        let mut prepared = Prepared { m, paper, rings, shear, at90: vec![], box90: vec![] };
         let pose = kinematics::pose(m, 90.0);
         let mut at90 = vec![None; m.planes.len()];
         for &p in &prepared.paper {
             at90[p] = Some(prepared.place(&pose, p));
         }
+        prepared.box90 = at90.iter().map(|pl| pl.as_ref().map(aabb)).collect();
         prepared.at90 = at90;
         prepared
     }
@@ -305,9 +316,23 @@ impl<'m> Prepared<'m> {
         Placed { normal, origin, rings }
     }
 
+    /// [`Prepared::place`] into `out`, reusing its buffers.
+    fn place_into(&self, pose: &Pose, p: usize, out: &mut Placed) {
+        let (normal, origin) = kinematics::plane_frame(pose, p);
+        out.normal = normal;
+        out.origin = origin;
+        let rings = &self.rings[p];
+        out.rings.truncate(rings.len());
+        out.rings.resize_with(rings.len(), Vec::new);
+        for (dst, r) in out.rings.iter_mut().zip(rings) {
+            dst.clear();
+            dst.extend(r.iter().map(|&q| pose.world(p, q)));
+        }
+    }
+
     /// Pairs of shear planes that pass through each other at 90° (hence at every open angle).
     fn shear_pairs(&self) -> Vec<(usize, usize, f64)> {
-        let boxes = self.paper.iter().filter(|&&p| self.shear[p]).filter_map(|&p| Some((p, aabb(self.at90[p].as_ref()?)))).collect();
+        let boxes = self.paper.iter().filter(|&&p| self.shear[p]).filter_map(|&p| Some((p, self.box90[p]?))).collect();
         overlapping(boxes, |_, _| true)
             .into_iter()
             .filter_map(|(a, b)| Some((a, b, test(self.at90[a].as_ref()?, self.at90[b].as_ref()?)?)))
@@ -317,31 +342,35 @@ impl<'m> Prepared<'m> {
     /// Pairs with at least one plane that is not a shear, passing through each other at
     /// `theta`. Shear planes are boxed by the shear of their 90° box and placed only when a
     /// pair needs them.
-    fn moving_pairs(&self, theta: f64) -> Vec<(usize, usize, f64)> {
+    fn moving_pairs(&self, theta: f64, scratch: &mut Scratch) -> Vec<(usize, usize, f64)> {
         let pose = kinematics::pose(self.m, theta);
-        let mut placed: Vec<Option<Placed>> = vec![None; self.m.planes.len()];
-        let mut boxes = vec![];
+        // The planes placed at this angle, in buffers kept from angle to angle.
+        let n = self.m.planes.len();
+        scratch.placed.resize_with(n, || Placed { normal: DVec3::ZERO, origin: DVec3::ZERO, rings: vec![] });
+        scratch.valid.clear();
+        scratch.valid.resize(n, false);
+        let (placed, valid) = (&mut scratch.placed, &mut scratch.valid);
+        let mut boxes = Vec::with_capacity(self.paper.len());
         for &p in &self.paper {
             if self.shear[p] {
-                if let Some(pl) = &self.at90[p] {
-                    boxes.push((p, sheared(aabb(pl), theta)));
+                if let Some(b) = self.box90[p] {
+                    boxes.push((p, sheared(b, theta)));
                 }
             } else {
-                let pl = self.place(&pose, p);
-                boxes.push((p, aabb(&pl)));
-                placed[p] = Some(pl);
+                self.place_into(&pose, p, &mut placed[p]);
+                valid[p] = true;
+                boxes.push((p, aabb(&placed[p])));
             }
         }
         let mut out = vec![];
         for (a, b) in overlapping(boxes, |p, q| !(self.shear[p] && self.shear[q])) {
             for p in [a, b] {
-                if placed[p].is_none() {
-                    placed[p] = Some(self.place(&pose, p));
+                if !valid[p] {
+                    self.place_into(&pose, p, &mut placed[p]);
+                    valid[p] = true;
                 }
             }
-            if let (Some(pa), Some(pb)) = (&placed[a], &placed[b])
-                && let Some(len) = test(pa, pb)
-            {
+            if let Some(len) = test(&placed[a], &placed[b]) {
                 out.push((a, b, len));
             }
         }
@@ -362,8 +391,9 @@ impl<'m> Prepared<'m> {
         if (first && !found.is_empty()) || self.paper.iter().all(|&p| self.shear[p]) {
             return found;
         }
+        let mut scratch = Scratch::default();
         for &theta in angles {
-            for (a, b, len) in self.moving_pairs(theta) {
+            for (a, b, len) in self.moving_pairs(theta, &mut scratch) {
                 match found.iter_mut().find(|c| c.planes == (a, b)) {
                     Some(c) => {
                         c.last = c.last.max(theta);
