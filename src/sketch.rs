@@ -234,9 +234,12 @@ impl Sketch {
     /// see [`crate::model::Model::solve`]).
     pub fn from_design(design: &Design) -> Result<Sketch, Refusal> {
         let mut s = Sketch::new(design.card);
-        for (i, f) in design.features.iter().enumerate() {
-            s.add_with(f, design.options(i))?;
-        }
+        Outlines::of(design, |outlines| {
+            for (i, f) in design.features.iter().enumerate() {
+                s.add_prepared(f, design.options(i), outlines.get(i))?;
+            }
+            Ok(())
+        })?;
         s.check_fold_drags(design)?;
         Ok(s)
     }
@@ -273,6 +276,12 @@ impl Sketch {
 
     /// Solve one more feature with its options (dragged folds). On refusal the sketch is unchanged.
     pub fn add_with(&mut self, spec: &FeatureSpec, options: FeatureOptions) -> Result<(), Refusal> {
+        self.add_prepared(spec, options, None)
+    }
+
+    /// [`Sketch::add_with`], given the freeform's outline if it was computed already
+    /// ([`freeform_path`] of its points).
+    fn add_prepared(&mut self, spec: &FeatureSpec, options: FeatureOptions, outline: Option<Result<BezPath, String>>) -> Result<(), Refusal> {
         let index = self.features.len();
         let refuse = |reason: String| Refusal { feature: index, kind: spec.kind_name(), reason };
         let dragged = options.top_fold.is_some() || options.bottom_fold.is_some();
@@ -301,7 +310,7 @@ impl Sketch {
                 self.add_shape(index, Kind::Polygon, shape, options).map_err(refuse)
             }
             FeatureSpec::Freeform { points } => {
-                let shape = freeform_path(points).map_err(refuse)?;
+                let shape = outline.unwrap_or_else(|| freeform_path(points)).map_err(refuse)?;
                 self.add_shape(index, Kind::Freeform, shape, options).map_err(refuse)
             }
             FeatureSpec::Vfold { cut, point } => self.add_vfold(index, cut, *point).map_err(refuse),
@@ -834,6 +843,87 @@ pub fn polygon_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     Ok(shape::orient_ccw(&repaired))
 }
 
+/// The outlines of a design's freeform features ([`freeform_path`]), fitted ahead on the
+/// machine's other cores while the features are solved in order on this one. A stroke's outline
+/// depends on its own samples only; smoothing and refitting 200-sample strokes is about a third
+/// of solving a design of many freeforms. Each stroke is fitted once, by whichever thread claims
+/// it first: the solver fits a stroke itself when it gets there before the others. In a browser
+/// (no threads) the solver fits every stroke itself.
+struct Outlines<'a> {
+    strokes: Vec<(usize, &'a [[f64; 2]])>,
+    /// Stroke `k` of `strokes` is taken by some thread.
+    claimed: Vec<std::sync::atomic::AtomicBool>,
+    done: Vec<std::sync::OnceLock<Result<BezPath, String>>>,
+    /// Set when solving stops (a refusal): the others fit nothing more.
+    stop: std::sync::atomic::AtomicBool,
+}
+
+impl<'a> Outlines<'a> {
+    /// Run `solve` with the outlines of `design`'s strokes being fitted beside it.
+    fn of<R>(design: &'a Design, solve: impl FnOnce(&Outlines<'a>) -> R) -> R {
+        let strokes: Vec<(usize, &[[f64; 2]])> = design
+            .features
+            .iter()
+            .enumerate()
+            .filter_map(|(i, f)| match f {
+                FeatureSpec::Freeform { points } => Some((i, points.as_slice())),
+                _ => None,
+            })
+            .collect();
+        let n = strokes.len();
+        let o = Outlines {
+            strokes,
+            claimed: (0..n).map(|_| Default::default()).collect(),
+            done: (0..n).map(|_| Default::default()).collect(),
+            stop: Default::default(),
+        };
+        let cores = if cfg!(target_arch = "wasm32") { 1 } else { std::thread::available_parallelism().map_or(1, |c| c.get()) };
+        // A thread costs more than fitting one or two strokes.
+        let helpers = (cores - 1).min(n / 2);
+        if helpers == 0 {
+            return solve(&o);
+        }
+        std::thread::scope(|s| {
+            for _ in 0..helpers {
+                // A thread that cannot start leaves its strokes to the solver.
+                let _ = std::thread::Builder::new().spawn_scoped(s, || o.fit_ahead());
+            }
+            let r = solve(&o);
+            o.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            r
+        })
+    }
+
+    fn claim(&self, k: usize) -> bool {
+        !self.claimed[k].swap(true, std::sync::atomic::Ordering::AcqRel)
+    }
+
+    fn fit(&self, k: usize) {
+        let _ = self.done[k].set(freeform_path(self.strokes[k].1));
+    }
+
+    fn fit_ahead(&self) {
+        for k in 0..self.strokes.len() {
+            if self.stop.load(std::sync::atomic::Ordering::Relaxed) {
+                return;
+            }
+            if self.claim(k) {
+                self.fit(k);
+            }
+        }
+    }
+
+    /// Feature `i`'s outline, if it is a freeform: fitted here if no other thread took it, else
+    /// waited for.
+    fn get(&self, i: usize) -> Option<Result<BezPath, String>> {
+        let k = self.strokes.binary_search_by_key(&i, |s| s.0).ok()?;
+        if self.claim(k) {
+            self.fit(k);
+        }
+        Some(self.done[k].wait().clone())
+    }
+}
+
 /// A closed freeform stroke: thinned, smoothed by a centripetal Catmull-Rom spline, and trimmed
 /// at its self-intersections to the largest loop.
 pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
@@ -873,6 +963,38 @@ fn rect_side(r: Rect, k: usize) -> PathSeg {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn freeform_outlines_fitted_ahead_are_those_fitted_one_by_one() {
+        let d = crate::testing::mixed(100);
+        let strokes = d.features.iter().filter(|f| matches!(f, FeatureSpec::Freeform { .. })).count();
+        assert!(strokes >= 20, "mixed(100) has many strokes ({strokes}): other threads fit some");
+        let got: Vec<Option<Result<BezPath, String>>> = Outlines::of(&d, |o| (0..d.features.len()).map(|i| o.get(i)).collect());
+        for (i, f) in d.features.iter().enumerate() {
+            match f {
+                FeatureSpec::Freeform { points } => {
+                    let one = freeform_path(points).expect("the benchmark strokes fit");
+                    let g = got[i].as_ref().expect("a freeform has its outline").as_ref().expect("and it fitted");
+                    assert_eq!(g.elements(), one.elements(), "feature {i}: the same outline, element for element");
+                }
+                _ => assert!(got[i].is_none(), "feature {i} is no freeform: no outline"),
+            }
+        }
+        // Solving that stops early (a refusal) ends the threads; a refused stroke keeps its reason.
+        let mut bad = Design::new(148.0, 210.0);
+        bad.features = vec![FeatureSpec::Freeform { points: vec![[10.0, 10.0], [10.5, 10.0]] }; 6];
+        let first = Outlines::of(&bad, |o| o.get(0));
+        assert!(first.as_ref().is_some_and(|r| r.as_ref().is_err_and(|e| e.contains("too short"))), "{first:?}");
+        // And the whole sketch is the same as one solved feature by feature.
+        let whole = Sketch::from_design(&d).expect("mixed(100) folds");
+        let mut one = Sketch::new(d.card);
+        for (i, f) in d.features.iter().enumerate() {
+            one.add_with(f, d.options(i)).expect("each feature folds");
+        }
+        assert_eq!(whole.features.len(), one.features.len(), "as many features");
+        assert_eq!(format!("{:?}", whole.folds), format!("{:?}", one.folds), "the same folds");
+        assert_eq!(format!("{:?}", whole.features), format!("{:?}", one.features), "the same features, cuts and all");
+    }
 
     fn card() -> Card {
         Card { width: 148.0, height: 210.0 }
