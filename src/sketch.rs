@@ -844,11 +844,11 @@ pub fn polygon_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
 }
 
 /// The outlines of a design's freeform features ([`freeform_path`]), fitted ahead on the
-/// machine's other cores while the features are solved in order on this one. A stroke's outline
+/// machine's other cores (rayon's pool) while the features are solved in order. A stroke's outline
 /// depends on its own samples only; smoothing and refitting 200-sample strokes is about a third
 /// of solving a design of many freeforms. Each stroke is fitted once, by whichever thread claims
-/// it first: the solver fits a stroke itself when it gets there before the others. In a browser
-/// (no threads) the solver fits every stroke itself.
+/// it first: the solver fits a stroke itself when it gets there before the other thread. In a
+/// browser (no threads) the solver fits every stroke itself.
 struct Outlines<'a> {
     strokes: Vec<(usize, &'a [[f64; 2]])>,
     /// Stroke `k` of `strokes` is taken by some thread.
@@ -860,7 +860,7 @@ struct Outlines<'a> {
 
 impl<'a> Outlines<'a> {
     /// Run `solve` with the outlines of `design`'s strokes being fitted beside it.
-    fn of<R>(design: &'a Design, solve: impl FnOnce(&Outlines<'a>) -> R) -> R {
+    fn of<R: Send>(design: &'a Design, solve: impl FnOnce(&Outlines<'a>) -> R + Send) -> R {
         let strokes: Vec<(usize, &[[f64; 2]])> = design
             .features
             .iter()
@@ -877,21 +877,23 @@ impl<'a> Outlines<'a> {
             done: (0..n).map(|_| Default::default()).collect(),
             stop: Default::default(),
         };
-        let cores = if cfg!(target_arch = "wasm32") { 1 } else { std::thread::available_parallelism().map_or(1, |c| c.get()) };
-        // A thread costs more than fitting one or two strokes.
-        let helpers = (cores - 1).min(n / 2);
-        if helpers == 0 {
+        // Waking another thread costs about as much as fitting one or two strokes: fit ahead only
+        // when there are several (200-sample strokes take about 0.1 ms each).
+        let samples: usize = o.strokes.iter().map(|s| s.1.len()).sum();
+        if n < 2 || samples < 800 {
             return solve(&o);
         }
-        std::thread::scope(|s| {
-            for _ in 0..helpers {
-                // A thread that cannot start leaves its strokes to the solver.
-                let _ = std::thread::Builder::new().spawn_scoped(s, || o.fit_ahead());
-            }
-            let r = solve(&o);
-            o.stop.store(true, std::sync::atomic::Ordering::Relaxed);
-            r
-        })
+        // Rayon's pool keeps its threads (starting one costs a few hundred µs here); with no
+        // threads (a browser) `join` runs the solver, which fits every stroke, then a no-op.
+        rayon::join(
+            || {
+                let r = solve(&o);
+                o.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                r
+            },
+            || o.fit_ahead(),
+        )
+        .0
     }
 
     fn claim(&self, k: usize) -> bool {
