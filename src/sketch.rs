@@ -982,11 +982,17 @@ mod tests {
                 _ => assert!(got[i].is_none(), "feature {i} is no freeform: no outline"),
             }
         }
-        // Solving that stops early (a refusal) ends the threads; a refused stroke keeps its reason.
-        let mut bad = Design::new(148.0, 210.0);
-        bad.features = vec![FeatureSpec::Freeform { points: vec![[10.0, 10.0], [10.5, 10.0]] }; 6];
-        let first = Outlines::of(&bad, |o| o.get(0));
+        // A refused stroke keeps its reason.
+        let mut short = Design::new(148.0, 210.0);
+        short.features = vec![FeatureSpec::Freeform { points: vec![[10.0, 10.0], [10.5, 10.0]] }; 6];
+        let first = Outlines::of(&short, |o| o.get(0));
         assert!(first.as_ref().is_some_and(|r| r.as_ref().is_err_and(|e| e.contains("too short"))), "{first:?}");
+        // Solving that stops at once (the first feature refused) returns with the others still
+        // to fit: the fitting thread stops.
+        let mut bad = d.clone();
+        bad.features[0] = FeatureSpec::Box { from: [40.0, 80.0], to: [40.0, 80.0] };
+        let refused = Sketch::from_design(&bad).expect_err("a degenerate box is refused");
+        assert_eq!(refused.feature, 0, "the first feature is the one refused: {refused:?}");
         // And the whole sketch is the same as one solved feature by feature.
         let whole = Sketch::from_design(&d).expect("mixed(100) folds");
         let mut one = Sketch::new(d.card);
