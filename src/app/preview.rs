@@ -190,8 +190,9 @@ fn setup(
         Transform::from_xyz(0.0, 200.0, 400.0).looking_at(Vec3::ZERO, Vec3::Y),
         PreviewCamera,
         Name::new("preview camera"),
-        // The paper is shaded on the CPU and the scene has no lights: one light cluster, not
-        // Bevy's default grid (its GPU clustering passes cost 1–2 ms a frame on llvmpipe).
+        // The paper's light is paper.wgsl's own sum and the scene has no Bevy lights: one light
+        // cluster, not Bevy's default grid (its GPU clustering passes cost 1–2 ms a frame on
+        // llvmpipe).
         bevy::light::cluster::ClusterConfig::Single,
     ));
     // On a software renderer, draw the few hundred plane meshes directly: GPU-driven indirect
