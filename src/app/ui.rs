@@ -198,10 +198,13 @@ fn toolbar(
     egui::Panel::bottom("status").exact_size(STATUS_PX).show(&mut root, |ui| {
         ui.horizontal_centered(|ui| {
             ui.label(format!(
-                "{} — {} — {} features — tool: {}{}",
+                "{} — {} — {} — tool: {}{}",
                 doc.design.name.as_deref().unwrap_or("untitled"),
                 units.card(doc.design.card.width, doc.design.card.height),
-                doc.design.features.len(),
+                match doc.design.features.len() {
+                    1 => "1 feature".to_string(),
+                    n => format!("{n} features"),
+                },
                 tool.kind().label(),
                 selection.0.map(|i| format!(" — selected feature {i}")).unwrap_or_default()
             ));
