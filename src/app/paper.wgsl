@@ -1,5 +1,5 @@
 // Paper in the 3D preview: a flat colour lit by ambient light plus two soft directional lights on
-// the side of the paper the camera sees (the same sum as preview.rs `shade`), or, for outlines,
+// the side of the paper the camera sees (the same sum as preview.rs `PaperUniform::shade`), or, for outlines,
 // the colour as it is. A plane is flat, so its light is the same all over it.
 #import bevy_pbr::forward_io::VertexOutput
 #import bevy_pbr::mesh_view_bindings::view

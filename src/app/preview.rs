@@ -3,7 +3,7 @@
 //! folds, so the transform hierarchy folds the card. Shaded by orientation, soft light; the
 //! camera orbits the card ([`Orbit`]).
 //!
-//! The light is a small sum ([`shade`]: ambient plus two soft directional lights on the side of
+//! The light is a small sum ([`PaperUniform::shade`]: ambient plus two soft directional lights on the side of
 //! the paper the camera sees), computed by `paper.wgsl` from the plane's normal, with no
 //! tonemapping pass. Bevy's PBR lighting and its tonemapping pass were most of the frame on a
 //! software renderer (llvmpipe). The light lives in the shader, not in per-plane colours set
@@ -44,7 +44,7 @@ impl PlaneMaterials {
     }
 }
 
-/// Paper lit as [`shade`] says (or, `lit` off, a colour as it is), on both faces, nothing else
+/// Paper lit as [`PaperUniform::shade`] says (or, `lit` off, a colour as it is), on both faces, nothing else
 /// (`paper.wgsl`). Bevy's `StandardMaterial`, even unlit, cost about 250 ns a pixel on llvmpipe.
 #[derive(Asset, TypePath, bevy::render::render_resource::AsBindGroup, Debug, Clone)]
 pub struct PaperMaterial {
@@ -106,15 +106,20 @@ pub const AMBIENT: f32 = 0.58;
 pub const KEY: (Vec3, f32) = (Vec3::new(-0.4, 1.0, 0.8), 0.42);
 pub const FILL: (Vec3, f32) = (Vec3::new(0.6, 0.3, -1.0), 0.12);
 
-/// The colour of paper of colour `base` whose surface normal is `normal`, seen from direction
-/// `to_eye` (both world space): the side the eye sees is lit, so both faces of the card look alike.
-/// `paper.wgsl` computes this per pixel; this is its reference (tests).
-pub fn shade(base: Color, normal: Vec3, to_eye: Vec3) -> Color {
-    let n = normal.normalize_or_zero();
-    let n = if n.dot(to_eye) < 0.0 { -n } else { n };
-    let k = AMBIENT + KEY.1 * n.dot(KEY.0.normalize()).max(0.0) + FILL.1 * n.dot(FILL.0.normalize()).max(0.0);
-    let c = base.to_linear();
-    Color::linear_rgb((c.red * k).min(1.0), (c.green * k).min(1.0), (c.blue * k).min(1.0))
+impl PaperUniform {
+    /// The linear colour `paper.wgsl` draws with this uniform where the surface normal is
+    /// `normal`, seen from direction `to_eye` (both world space): the side the eye sees is lit, so
+    /// both faces of the card look alike. The shader's twin, for tests.
+    pub fn shade(&self, normal: Vec3, to_eye: Vec3) -> Vec3 {
+        let c = self.color.truncate();
+        if self.ambient.y == 0.0 {
+            return c;
+        }
+        let n = normal.normalize_or_zero();
+        let n = if n.dot(to_eye) < 0.0 { -n } else { n };
+        let k = self.ambient.x + self.key.w * n.dot(self.key.truncate()).max(0.0) + self.fill.w * n.dot(self.fill.truncate()).max(0.0);
+        (c * k).min(Vec3::ONE)
+    }
 }
 
 /// The outline of a plane in 3D (child of the plane entity).
@@ -181,7 +186,7 @@ fn setup(
     let mut camera = commands.spawn((
         Camera3d::default(),
         super::msaa(),
-        // Colours are final (see `shade`): no tonemapping or dithering pass.
+        // Colours are final (see `PaperUniform::shade`): no tonemapping or dithering pass.
         bevy::core_pipeline::tonemapping::Tonemapping::None,
         bevy::core_pipeline::tonemapping::DebandDither::Disabled,
         // A clear wipes the whole shared window texture, not just the viewport: the preview only
@@ -332,24 +337,23 @@ fn preview_camera(
 mod tests {
     use super::*;
 
-    fn lin(c: Color) -> Vec3 {
-        let c = c.to_linear();
-        Vec3::new(c.red, c.green, c.blue)
-    }
-
     #[test]
     fn both_faces_of_a_plane_are_lit_alike_and_the_key_light_brightens() {
         let base = Color::linear_rgb(0.5, 0.4, 0.3);
+        let paper = PaperMaterial::new(base, true).paper;
+        let shade = |n: Vec3, to_eye: Vec3| paper.shade(n, to_eye);
         let up = Vec3::Y;
-        let front = lin(shade(base, up, Vec3::new(0.0, 1.0, 0.2)));
-        let back = lin(shade(base, -up, Vec3::new(0.0, 1.0, 0.2)));
+        let front = shade(up, Vec3::new(0.0, 1.0, 0.2));
+        let back = shade(-up, Vec3::new(0.0, 1.0, 0.2));
         assert!((front - back).length() < 1e-6, "the side the eye sees is lit whichever way the normal points: {front} {back}");
-        let toward_key = lin(shade(base, KEY.0, KEY.0));
-        let away = lin(shade(base, Vec3::new(0.4, -1.0, -0.8).cross(Vec3::X).normalize(), Vec3::Z));
+        let toward_key = shade(KEY.0, KEY.0);
+        let away = shade(Vec3::new(0.4, -1.0, -0.8).cross(Vec3::X).normalize(), Vec3::Z);
         assert!(toward_key.x > front.x && toward_key.x > away.x, "facing the key light is brightest: {toward_key} {front} {away}");
-        let dark = lin(shade(base, Vec3::new(1.0, -0.3, 0.2), Vec3::new(1.0, 0.0, 0.0)));
+        let dark = shade(Vec3::new(1.0, -0.3, 0.2), Vec3::new(1.0, 0.0, 0.0));
         assert!(dark.x >= 0.5 * AMBIENT - 1e-6, "never darker than the ambient light: {dark}");
-        let white = lin(shade(Color::WHITE, KEY.0, KEY.0));
+        let white = PaperMaterial::new(Color::WHITE, true).paper.shade(KEY.0, KEY.0);
         assert!(white.max_element() <= 1.0 + 1e-6, "clamped to white: {white}");
+        let edge = PaperMaterial::new(base, false).paper.shade(KEY.0, KEY.0);
+        assert!((edge - Vec3::new(0.5, 0.4, 0.3)).length() < 1e-6, "an unlit material is its colour as it is: {edge}");
     }
 }
