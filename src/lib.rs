@@ -7,6 +7,14 @@
 //! mesh), [`check`] (invariants), [`export`] (SVG and FOLD) and [`cli`]. The interactive app
 //! lives in `app`, behind the default `app` feature.
 
+/// The allocator of every program built on this crate (the command line, the app, tests and
+/// benchmarks): solving a design allocates tens of thousands of small vectors, and mimalloc
+/// serves them in about a third of the system allocator's instructions. Browsers keep Rust's
+/// own allocator.
+#[cfg(not(target_arch = "wasm32"))]
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[cfg(feature = "app")]
 pub mod app;
 pub mod check;
