@@ -344,7 +344,176 @@ pub fn fold_file<'a>(m: &Model, theta: f64, title: Option<&'a str>) -> FoldFile<
 
 /// The FOLD file of [`fold`] as compact JSON text (the same text as `fold(..).to_string()`).
 pub fn fold_text(m: &Model, theta: f64, title: Option<&str>) -> String {
-    serde_json::to_string(&fold_file(m, theta, title)).expect("FOLD files serialise")
+    fold_file(m, theta, title).to_json()
+}
+
+/// `n` in decimal at the end of `buf`; returns where it starts.
+fn digits(buf: &mut [u8], mut n: u64) -> usize {
+    const PAIRS: &[u8; 200] = b"00010203040506070809101112131415161718192021222324252627282930313233343536373839404142434445464748495051525354555657585960616263646566676869707172737475767778798081828384858687888990919293949596979899";
+    let pairs = &PAIRS[..];
+    let mut i = buf.len();
+    while n >= 100 {
+        let r = (n % 100) as usize * 2;
+        n /= 100;
+        i -= 2;
+        buf[i..i + 2].copy_from_slice(&pairs[r..r + 2]);
+    }
+    if n >= 10 {
+        let r = n as usize * 2;
+        i -= 2;
+        buf[i..i + 2].copy_from_slice(&pairs[r..r + 2]);
+    } else {
+        i -= 1;
+        buf[i] = b'0' + n as u8;
+    }
+    i
+}
+
+/// Compact JSON, written by hand: the same text as `serde_json::to_string` of the derived
+/// `Serialize` (fields in declaration order), in less time for the numbers, which are most of
+/// a FOLD file (tested against serde_json). Bytes, made a string once at the end: everything
+/// written is UTF-8.
+struct Json(Vec<u8>);
+
+impl Json {
+    fn push(&mut self, s: &str) {
+        self.0.extend_from_slice(s.as_bytes());
+    }
+
+    fn key(&mut self, k: &str) {
+        if self.0.last() != Some(&b'{') {
+            self.0.push(b',');
+        }
+        self.str(k);
+        self.0.push(b':');
+    }
+
+    /// serde_json writes a string as it is, but for `"`, `\\` and control characters.
+    fn str(&mut self, s: &str) {
+        if s.bytes().all(|b| b >= 0x20 && b != b'"' && b != b'\\') {
+            self.0.push(b'"');
+            self.push(s);
+            self.0.push(b'"');
+        } else {
+            self.push(&serde_json::to_string(s).expect("a string serialises"));
+        }
+    }
+
+    fn uint(&mut self, n: usize) {
+        let mut buf = [0u8; 20];
+        let i = digits(&mut buf, n as u64);
+        self.0.extend_from_slice(&buf[i..]);
+    }
+
+    /// serde_json's shortest form of `v`. For a number rounded to 10⁻⁶ (`k / 10⁶` for an
+    /// integer `k`) between 10⁻⁵ and 10⁹ that is `k` with six decimals, trailing zeros
+    /// dropped but one ("90.0"); anything else is left to serde_json.
+    fn float(&mut self, v: f64) {
+        let k = (v * 1e6).round();
+        if v == 0.0 {
+            self.push(if v.is_sign_negative() { "-0.0" } else { "0.0" });
+            return;
+        }
+        if !(v.abs() >= 1e-5 && v.abs() < 1e9 && k / 1e6 == v) {
+            self.push(&serde_json::to_string(&v).expect("a number serialises"));
+            return;
+        }
+        let m = k.abs() as u64;
+        let (int, frac) = (m / 1_000_000, m % 1_000_000);
+        // The six decimals at the end, then the point and the whole part before them.
+        let mut buf = [0u8; 32];
+        let n = buf.len();
+        let start = digits(&mut buf, frac + 1_000_000) + 1;
+        debug_assert_eq!(start, n - 6);
+        let mut end = n;
+        while end > start + 1 && buf[end - 1] == b'0' {
+            end -= 1;
+        }
+        buf[start - 1] = b'.';
+        let mut i = digits(&mut buf[..start - 1], int);
+        if v < 0.0 {
+            i -= 1;
+            buf[i] = b'-';
+        }
+        self.0.extend_from_slice(&buf[i..end]);
+    }
+
+    fn list<T>(&mut self, items: &[T], mut each: impl FnMut(&mut Self, &T)) {
+        self.0.push(b'[');
+        for (i, x) in items.iter().enumerate() {
+            if i > 0 {
+                self.0.push(b',');
+            }
+            each(self, x);
+        }
+        self.0.push(b']');
+    }
+
+    fn strs(&mut self, items: &[&str]) {
+        self.list(items, |j, s| j.str(s));
+    }
+
+    fn floats(&mut self, items: &[f64]) {
+        self.list(items, |j, &v| j.float(v));
+    }
+}
+
+impl FoldFile<'_> {
+    /// `serde_json::to_string(self)`, faster ([`Json`]).
+    pub fn to_json(&self) -> String {
+        let coords = 8 * (2 * self.vertices_coords.len() + 3 * self.file_frames[0].vertices_coords.len());
+        let mut j = Json(Vec::with_capacity(coords + 16 * self.edges_vertices.len() + 1024));
+        j.0.push(b'{');
+        j.key("edges_assignment");
+        j.strs(&self.edges_assignment);
+        j.key("edges_foldAngle");
+        j.floats(&self.edges_fold_angle);
+        j.key("edges_vertices");
+        j.list(&self.edges_vertices, |j, e| j.list(e, |j, &v| j.uint(v)));
+        j.key("faces_vertices");
+        j.list(&self.faces_vertices, |j, f| j.list(f, |j, &v| j.uint(v)));
+        j.key("file_classes");
+        j.strs(&self.file_classes);
+        j.key("file_creator");
+        j.str(self.file_creator);
+        j.key("file_frames");
+        j.list(&self.file_frames, |j, f| {
+            j.0.push(b'{');
+            j.key("frame_attributes");
+            j.strs(&f.frame_attributes);
+            j.key("frame_classes");
+            j.strs(&f.frame_classes);
+            j.key("frame_inherit");
+            j.push(if f.frame_inherit { "true" } else { "false" });
+            j.key("frame_parent");
+            j.uint(f.frame_parent as usize);
+            j.key("frame_title");
+            j.str(&f.frame_title);
+            j.key("frame_unit");
+            j.str(f.frame_unit);
+            j.key("vertices_coords");
+            j.list(&f.vertices_coords, |j, v| j.floats(v));
+            j.0.push(b'}');
+        });
+        j.key("file_spec");
+        j.float(self.file_spec);
+        j.key("file_title");
+        j.str(self.file_title);
+        j.key("foldlings:openingAngle");
+        j.float(self.opening_angle);
+        j.key("frame_attributes");
+        j.strs(&self.frame_attributes);
+        j.key("frame_classes");
+        j.strs(&self.frame_classes);
+        j.key("frame_title");
+        j.str(self.frame_title);
+        j.key("frame_unit");
+        j.str(self.frame_unit);
+        j.key("vertices_coords");
+        j.list(&self.vertices_coords, |j, v| j.floats(v));
+        j.0.push(b'}');
+        String::from_utf8(j.0).expect("only UTF-8 is written")
+    }
 }
 
 /// A FOLD 1.2 file ([`fold_file`]): the crease pattern as the top-level frame, the folded form
@@ -575,6 +744,41 @@ mod tests {
                 );
                 assert_eq!(fold(&m, theta, title), want, "design {k} at {theta}°: the value");
             }
+        }
+    }
+
+    #[test]
+    fn json_numbers_and_strings_are_serde_jsons() {
+        let mut rng = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            rng
+        };
+        let mut values = vec![0.0, -0.0, 1.0, -1.0, 1.2, 90.0, 37.5, 1e-5, -1e-5, 9.99e-6, 1e-6, 1e-7, 123456.789012, 999_999_999.999_999, 1e9, 1e15, 1e16, 1e300, 5e-324];
+        for _ in 0..200_000 {
+            let r = next();
+            // Rounded to 10⁻⁶ as the FOLD fields are, at every scale, and raw doubles.
+            let scale = 10f64.powi((r % 13) as i32 - 6);
+            let v = (((r >> 8) % 2_000_000_000) as f64 - 1e9) * scale / 1e3;
+            values.push((v * 1e6).round() / 1e6);
+            values.push(f64::from_bits(next()));
+        }
+        for v in values.into_iter().filter(|v| v.is_finite()) {
+            let mut j = Json(vec![]);
+            j.float(v);
+            assert_eq!(String::from_utf8(j.0).unwrap(), serde_json::to_string(&v).unwrap(), "the number {v:e} ({:#x})", v.to_bits());
+        }
+        for s in ["", "plain", "A \"title\" ✓", "back\\slash", "tab\there", "line\nbreak", "\u{1}", "°é漢"] {
+            let mut j = Json(vec![]);
+            j.str(s);
+            assert_eq!(String::from_utf8(j.0).unwrap(), serde_json::to_string(s).unwrap(), "the string {s:?}");
+        }
+        for n in [0usize, 7, 10, 99, 1_000_000, usize::MAX] {
+            let mut j = Json(vec![]);
+            j.uint(n);
+            assert_eq!(String::from_utf8(j.0).unwrap(), n.to_string(), "the count {n}");
         }
     }
 
