@@ -11,6 +11,16 @@ use crate::geom::{self, EPS};
 use kurbo::{ParamCurve, ParamCurveArea, PathSeg, Point, Rect};
 use std::collections::HashMap;
 
+/// `f` of each item, in order; on rayon's threads when there are enough items to pay for
+/// handing work to another thread (each here takes a microsecond or more).
+pub fn par_map<A: Sync, B: Send>(items: &[A], f: impl Fn(&A) -> B + Sync + Send) -> Vec<B> {
+    if items.len() < 256 {
+        return items.iter().map(f).collect();
+    }
+    use rayon::prelude::*;
+    items.par_iter().with_min_len(64).map(f).collect()
+}
+
 /// An input segment with the caller's tag.
 #[derive(Clone, Debug)]
 pub struct Input<T> {
@@ -94,38 +104,65 @@ impl std::hash::Hasher for CellHasher {
     }
 }
 
-type Cells = HashMap<(i64, i64), Vec<usize>, std::hash::BuildHasherDefault<CellHasher>>;
+/// Per cell: the last vertex put in it (earlier ones are chained by `VertexMap::next`).
+type Cells = HashMap<(i64, i64), usize, std::hash::BuildHasherDefault<CellHasher>>;
 
 /// Merges points closer than [`EPS`] into one vertex.
 struct VertexMap {
     cells: Cells,
     points: Vec<Point>,
+    /// Per vertex: the vertex put in its cell before it, if any.
+    next: Vec<Option<usize>>,
 }
 
 impl VertexMap {
     const CELL: f64 = 1e-4;
-    fn new() -> Self {
-        VertexMap { cells: Cells::default(), points: vec![] }
+    fn new(capacity: usize) -> Self {
+        VertexMap {
+            cells: Cells::with_capacity_and_hasher(capacity, Default::default()),
+            points: Vec::with_capacity(capacity),
+            next: Vec::with_capacity(capacity),
+        }
     }
     fn key(p: Point) -> (i64, i64) {
         ((p.x / Self::CELL).floor() as i64, (p.y / Self::CELL).floor() as i64)
     }
+    /// The vertex within [`EPS`] of `p`, searching its cell and the eight around it in order
+    /// (each cell's vertices in the order they came); a new vertex if there is none. A
+    /// neighbouring cell is looked in only when `p` lies within 2·EPS of it (a cell is 100 EPS
+    /// wide): no vertex farther away can match.
     fn id(&mut self, p: Point) -> usize {
         let (kx, ky) = Self::key(p);
+        let near = |v: f64, k: i64| {
+            let lo = v - k as f64 * Self::CELL;
+            [lo < 2.0 * EPS, true, Self::CELL - lo < 2.0 * EPS]
+        };
+        let (nx, ny) = (near(p.x, kx), near(p.y, ky));
         for dx in -1..=1 {
+            if !nx[(dx + 1) as usize] {
+                continue;
+            }
             for dy in -1..=1 {
-                if let Some(list) = self.cells.get(&(kx + dx, ky + dy)) {
-                    for &v in list {
-                        if (self.points[v] - p).hypot() < EPS {
-                            return v;
-                        }
+                if !ny[(dy + 1) as usize] {
+                    continue;
+                }
+                let mut first = None;
+                let mut at = self.cells.get(&(kx + dx, ky + dy)).copied();
+                // The chain runs from the newest vertex back: find the oldest match.
+                while let Some(v) = at {
+                    if (self.points[v] - p).hypot() < EPS {
+                        first = Some(v);
                     }
+                    at = self.next[v];
+                }
+                if let Some(v) = first {
+                    return v;
                 }
             }
         }
         let v = self.points.len();
         self.points.push(p);
-        self.cells.entry((kx, ky)).or_default().push(v);
+        self.next.push(self.cells.insert((kx, ky), v));
         v
     }
 }
@@ -141,14 +178,15 @@ impl<T: Clone> Graph<T> {
                 v.extend([(0.0, s.start()), (1.0, s.end())]);
                 v
             }).collect();
-        for (i, j) in candidate_pairs(&segs, 2.0 * EPS) {
-            for (ti, tj) in geom::intersections(&segs[i], &segs[j]) {
+        let pairs = candidate_pairs(&segs, 2.0 * EPS);
+        for ((i, j), hits) in pairs.iter().copied().zip(par_map(&pairs, |&(i, j)| geom::intersections(&segs[i], &segs[j]))) {
+            for (ti, tj) in hits {
                 let p = segs[i].eval(ti);
                 splits[i].push((ti, p));
                 splits[j].push((tj, p));
             }
         }
-        let mut vmap = VertexMap::new();
+        let mut vmap = VertexMap::new(2 * segs.len());
         let mut pieces: Vec<Edge<T>> = Vec::with_capacity(2 * segs.len());
         // Pieces by their end vertices (looked up, never iterated: the hasher does not matter).
         let mut seen: HashMap<(usize, usize), Vec<usize>, std::hash::BuildHasherDefault<CellHasher>> =
@@ -331,10 +369,12 @@ impl<T: Clone> Graph<T> {
         let mut flat = Vec::with_capacity(self.edges.len() * 4);
         let mut flat_at = Vec::with_capacity(self.edges.len() * 2 + 1);
         flat_at.push(0);
+        let curves: Vec<PathSeg> = (0..self.edges.len() * 2).map(|h| self.half_seg(h)).filter(|s| !matches!(s, PathSeg::Line(_))).collect();
+        let mut curve_points = par_map(&curves, |s| geom::flatten(s, geom::FLATTEN_TOL)).into_iter();
         for h in 0..self.edges.len() * 2 {
             match self.half_seg(h) {
                 PathSeg::Line(l) => flat.extend_from_slice(&[l.p0, l.p1]),
-                s => flat.extend_from_slice(&geom::flatten(&s, geom::FLATTEN_TOL)),
+                _ => flat.extend(curve_points.next().expect("one flattening per curved half-edge")),
             }
             flat_at.push(flat.len());
         }
