@@ -377,10 +377,55 @@ impl<'m> Prepared<'m> {
         out
     }
 
+    /// [`Prepared::moving_pairs`] at each of `angles`, on rayon's threads when there are
+    /// enough moving planes to pay for it. With `first`, angles after one with a collision may be
+    /// left out (empty): only the first colliding angle is wanted.
+    fn moving_pairs_at(&self, angles: &[f64], first: bool, parallel: bool) -> Vec<Vec<(usize, usize, f64)>> {
+        if !parallel || angles.len() < 2 {
+            let mut scratch = Scratch::default();
+            let mut out = Vec::with_capacity(angles.len());
+            for &theta in angles {
+                let pairs = self.moving_pairs(theta, &mut scratch);
+                let hit = !pairs.is_empty();
+                out.push(pairs);
+                if first && hit {
+                    break;
+                }
+            }
+            return out;
+        }
+        use rayon::prelude::*;
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        // The first angle found to collide so far: later ones need not be measured.
+        let stop = AtomicUsize::new(usize::MAX);
+        angles
+            .par_iter()
+            .enumerate()
+            .map_init(Scratch::default, |scratch, (i, &theta)| {
+                if first && i > stop.load(Ordering::Relaxed) {
+                    return vec![];
+                }
+                let pairs = self.moving_pairs(theta, scratch);
+                if first && !pairs.is_empty() {
+                    stop.fetch_min(i, Ordering::Relaxed);
+                }
+                pairs
+            })
+            .collect()
+    }
+
     /// Every pair of planes that passes through each other at one of `angles` (each strictly
     /// between 0° and 180°, ascending), with its first and last colliding angle. With `first`,
     /// stop at the first angle with a collision. Sorted by first angle, then by planes.
     pub fn collisions(&self, angles: &[f64], first: bool) -> Vec<Collision> {
+        // Placing and testing 30 moving planes at an angle takes some 20 µs, about what handing
+        // work to another thread costs.
+        let moving = self.paper.iter().filter(|&&p| !self.shear[p]).count();
+        self.collisions_in(angles, first, moving >= 30)
+    }
+
+    /// [`Prepared::collisions`], the angles measured side by side on rayon's threads or not.
+    fn collisions_in(&self, angles: &[f64], first: bool, parallel: bool) -> Vec<Collision> {
         let mut found: Vec<Collision> = vec![];
         let (Some(&lo), Some(&hi)) = (angles.first(), angles.last()) else { return found };
         let feature = |p: usize| self.m.planes[p].feature;
@@ -391,9 +436,9 @@ impl<'m> Prepared<'m> {
         if (first && !found.is_empty()) || self.paper.iter().all(|&p| self.shear[p]) {
             return found;
         }
-        let mut scratch = Scratch::default();
-        for &theta in angles {
-            for (a, b, len) in self.moving_pairs(theta, &mut scratch) {
+        let per_angle = self.moving_pairs_at(angles, first, parallel);
+        for (&theta, pairs) in angles.iter().zip(per_angle) {
+            for (a, b, len) in pairs {
                 match found.iter_mut().find(|c| c.planes == (a, b)) {
                     Some(c) => {
                         c.last = c.last.max(theta);
@@ -760,6 +805,31 @@ mod tests {
         assert!(just.iter().any(|x| x.planes == c.planes), "collides 0.1° before the end ({:.2}°)", lo - 0.1);
         let after = Prepared::new(&m).collisions(&[hi + 0.1], false);
         assert!(!after.iter().any(|x| x.planes == c.planes), "not 0.1° after it ({:.2}°)", hi + 0.1);
+    }
+
+    #[test]
+    fn angles_measured_side_by_side_find_what_one_thread_finds() {
+        // The box and V-fold that collide, beside mixed(60) (15 V-folds: many moving planes).
+        let mut d = crate::testing::mixed(60);
+        d.card.width += 160.0;
+        for i in 0..d.features.len() {
+            d = crate::snap::translated(&d, i, [160.0, 0.0]).expect("a feature to move");
+        }
+        d.features.splice(0..0, box_v());
+        let m = unchecked(&d);
+        let prepared = Prepared::new(&m);
+        let moving = prepared.paper.iter().filter(|&&p| !prepared.shear[p]).count();
+        assert!(moving >= 30, "enough moving planes for the parallel path: {moving}");
+        for (angles, first) in [(display_angles(), true), (sweep_angles(), false), (display_angles(), false)] {
+            let one = prepared.collisions_in(&angles, first, false);
+            let many = prepared.collisions_in(&angles, first, true);
+            assert!(!one.is_empty(), "the box and the V-fold collide");
+            assert_eq!(format!("{many:?}"), format!("{one:?}"), "the same collisions, first = {first}");
+        }
+        assert_eq!(format!("{:?}", prepared.collisions(&display_angles(), true)), format!("{:?}", prepared.collisions_in(&display_angles(), true, false)));
+        let refused = Model::solve(&d).expect_err("the collision is refused");
+        assert_eq!(refused.feature, 1, "the V-fold is refused: {refused:?}");
+        assert!(refused.reason.contains("at an opening of 45°"), "{}", refused.reason);
     }
 
     #[test]
