@@ -105,20 +105,54 @@ impl Model {
     }
 
     pub fn from_sketch(sketch: Sketch) -> Result<Model, Refusal> {
-        let m = Model::without_collision_check(sketch)?;
-        m.check_collisions()?;
-        Ok(m)
+        Model::checked(sketch, true)
     }
 
     /// Every check but the collisions (tests look at refused collisions with it).
+    #[cfg(test)]
     pub(crate) fn without_collision_check(sketch: Sketch) -> Result<Model, Refusal> {
+        Model::checked(sketch, false)
+    }
+
+    /// The graph, the planes and their tree, and the checks, refused by the first that fails
+    /// in this order: clearance, planes, tree, folds, collisions. The clearance, fold and
+    /// collision checks only read the model, so once the tree is built they run side by side
+    /// (on rayon's threads, when the design is big enough to pay for it); the refusal is still
+    /// the first one in that order.
+    fn checked(sketch: Sketch, collisions: bool) -> Result<Model, Refusal> {
+        // Below some 400 edges the checks take well under 0.1 ms: not worth another thread.
+        let parallel = sketch.features.len() >= 40;
+        Model::checked_in(sketch, collisions, parallel)
+    }
+
+    /// [`Model::checked`], the last checks side by side or one after the other.
+    fn checked_in(sketch: Sketch, collisions: bool, parallel: bool) -> Result<Model, Refusal> {
         let graph = build_graph(&sketch);
-        check_clearance(&sketch, &graph)?;
+        if !parallel {
+            check_clearance(&sketch, &graph)?;
+        }
         let origin = (0..sketch.features.len()).map(|i| (i, false)).collect();
         let mut m = Model { sketch, graph, planes: vec![], backdrop: 0, base: 0, order: vec![], origin };
-        m.classify_planes()?;
-        m.build_tree()?;
-        m.check_folds()?;
+        let planes = m.classify_planes().and_then(|()| m.build_tree());
+        if !parallel {
+            planes?;
+            m.check_folds()?;
+            if collisions {
+                m.check_collisions()?;
+            }
+            return Ok(m);
+        }
+        if let Err(r) = planes {
+            check_clearance(&m.sketch, &m.graph)?;
+            return Err(r);
+        }
+        let (clearance, (folds, collided)) = rayon::join(
+            || check_clearance(&m.sketch, &m.graph),
+            || rayon::join(|| m.check_folds(), || if collisions { m.check_collisions() } else { Ok(()) }),
+        );
+        clearance?;
+        folds?;
+        collided?;
         Ok(m)
     }
 
@@ -750,6 +784,40 @@ mod tests {
         let e = Model::solve(&d).unwrap_err();
         assert_eq!(e.feature, 1, "{e}");
         assert!(e.reason.contains("drawn over feature 0"), "{e}");
+    }
+
+    #[test]
+    fn checks_side_by_side_refuse_as_one_after_the_other_does() {
+        // Each defect beside mixed(60), moved right: the parallel path's refusal is the one of
+        // the checks run in order, also when several checks fail.
+        let too_close = vec![FeatureSpec::Box { from: [20., 80.], to: [50., 130.] }, FeatureSpec::Box { from: [50.5, 80.], to: [80., 130.] }];
+        let collide = vec![
+            FeatureSpec::Box { from: [38., 40.], to: [54., 113.] },
+            FeatureSpec::Vfold { cut: vec![[70., 40.], [137., 163.]], point: [58., 105.] },
+        ];
+        let both: Vec<FeatureSpec> = collide.iter().cloned().chain(too_close.iter().map(|f| match f {
+            FeatureSpec::Box { from, to } => FeatureSpec::Box { from: [from[0], from[1] + 60.0], to: [to[0], to[1] + 40.0] },
+            other => other.clone(),
+        })).collect();
+        for (name, defect, clean) in [("clearance", too_close, false), ("collision", collide, false), ("both", both, false), ("none", vec![], true)] {
+            let mut d = crate::testing::mixed(60);
+            d.card.width += 160.0;
+            for i in 0..d.features.len() {
+                d = crate::snap::translated(&d, i, [160.0, 0.0]).expect("a feature to move");
+            }
+            let n = defect.len();
+            d.features.splice(0..0, defect);
+            let Ok(sketch) = Sketch::from_design(&d) else { panic!("{name}: the features solve") };
+            let one = Model::checked_in(sketch.clone(), true, false).map(|m| m.planes.len());
+            let many = Model::checked_in(sketch, true, true).map(|m| m.planes.len());
+            assert_eq!(format!("{many:?}"), format!("{one:?}"), "{name}: the same outcome side by side");
+            assert_eq!(one.is_ok(), clean, "{name}: refused when there is a defect: {one:?}");
+            if let Err(r) = one {
+                assert!(r.feature < n, "{name}: a defect's feature is refused: {r:?}");
+                let want = if name == "collision" { "would pass through" } else { "mm paper needs" };
+                assert!(r.reason.contains(want), "{name}: the {} refusal comes first: {r:?}", if name == "collision" { "collision" } else { "clearance" });
+            }
+        }
     }
 
     #[test]
