@@ -916,11 +916,24 @@ impl<'a> Outlines<'a> {
     }
 
     /// Feature `i`'s outline, if it is a freeform: fitted here if no other thread took it, else
-    /// waited for.
+    /// waited for. While it is being fitted elsewhere, this thread fits strokes nobody has taken
+    /// yet, from the last one back (the other thread takes them from the first on), rather than
+    /// sit idle: it needs them later.
     fn get(&self, i: usize) -> Option<Result<BezPath, String>> {
         let k = self.strokes.binary_search_by_key(&i, |s| s.0).ok()?;
         if self.claim(k) {
             self.fit(k);
+        }
+        while self.done[k].get().is_none() {
+            let free = (k + 1..self.strokes.len()).rev().find(|&j| !self.claimed[j].load(std::sync::atomic::Ordering::Acquire));
+            match free {
+                Some(j) => {
+                    if self.claim(j) {
+                        self.fit(j);
+                    }
+                }
+                None => break,
+            }
         }
         Some(self.done[k].wait().clone())
     }
