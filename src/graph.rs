@@ -82,7 +82,7 @@ pub fn candidate_pairs(segs: &[PathSeg], pad: f64) -> Vec<(usize, usize)> {
 /// A small fast hasher for grid cells (the default SipHash is built to resist attacks on keys
 /// from outside; these keys are our own grid coordinates).
 #[derive(Default)]
-struct CellHasher(u64);
+pub(crate) struct CellHasher(u64);
 
 impl std::hash::Hasher for CellHasher {
     fn finish(&self) -> u64 {

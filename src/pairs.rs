@@ -213,14 +213,110 @@ mod tests {
 pub struct SegIndex<T> {
     rows: Lines<T>,
     cols: Lines<T>,
-    /// Curves and slanted lines: small boxes, which an R-tree handles well.
-    other: rstar::RTree<rstar::primitives::GeomWithData<rstar::primitives::Rectangle<[f64; 2]>, (u64, T)>>,
+    /// Curves and slanted lines: small boxes, in a grid.
+    other: Grid<T>,
     next: u64,
 }
 
 impl<T> Default for SegIndex<T> {
     fn default() -> Self {
-        SegIndex { rows: Lines::default(), cols: Lines::default(), other: rstar::RTree::new(), next: 0 }
+        SegIndex { rows: Lines::default(), cols: Lines::default(), other: Grid::default(), next: 0 }
+    }
+}
+
+/// Boxes in a uniform grid of [`Grid::CELL`] mm cells, each box in every cell it touches (a box
+/// over more than [`Grid::MAX_CELLS`] cells in a list of its own). Inserting costs a few cells,
+/// where an R*-tree reinserts and splits nodes; a query looks in the cells it touches and
+/// reports a box from one of them only: the cell of the lower corner of box ∩ query.
+#[derive(Clone, Debug)]
+struct Grid<T> {
+    cells: std::collections::HashMap<(i64, i64), Vec<(u64, Rect, T)>, std::hash::BuildHasherDefault<crate::graph::CellHasher>>,
+    big: Vec<(u64, Rect, T)>,
+}
+
+impl<T> Default for Grid<T> {
+    fn default() -> Self {
+        Grid { cells: Default::default(), big: vec![] }
+    }
+}
+
+fn touch(a: &Rect, b: &Rect) -> bool {
+    a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1
+}
+
+impl<T: Clone> Grid<T> {
+    const CELL: f64 = 8.0;
+    const MAX_CELLS: i64 = 64;
+
+    fn cell(v: f64) -> i64 {
+        (v / Self::CELL).floor() as i64
+    }
+
+    /// The cells `r` touches, or `None` when they are too many (or `r` is not finite).
+    fn span(r: &Rect) -> Option<(i64, i64, i64, i64)> {
+        let (x0, y0, x1, y1) = (Self::cell(r.x0), Self::cell(r.y0), Self::cell(r.x1), Self::cell(r.y1));
+        let finite = r.x0.is_finite() && r.y0.is_finite() && r.x1.is_finite() && r.y1.is_finite();
+        let n = (x1 - x0 + 1).saturating_mul(y1 - y0 + 1);
+        (finite && n <= Self::MAX_CELLS).then_some((x0, y0, x1, y1))
+    }
+
+    fn insert(&mut self, id: u64, r: Rect, data: T) {
+        match Self::span(&r) {
+            Some((x0, y0, x1, y1)) => {
+                for x in x0..=x1 {
+                    for y in y0..=y1 {
+                        self.cells.entry((x, y)).or_default().push((id, r, data.clone()));
+                    }
+                }
+            }
+            None => self.big.push((id, r, data)),
+        }
+    }
+
+    fn remove(&mut self, r: Rect, id: u64) {
+        match Self::span(&r) {
+            Some((x0, y0, x1, y1)) => {
+                for x in x0..=x1 {
+                    for y in y0..=y1 {
+                        if let Some(list) = self.cells.get_mut(&(x, y)) {
+                            list.retain(|e| e.0 != id);
+                        }
+                    }
+                }
+            }
+            None => self.big.retain(|e| e.0 != id),
+        }
+    }
+
+    fn query(&self, q: Rect, out: &mut Vec<T>) {
+        for e in &self.big {
+            if touch(&e.1, &q) {
+                out.push(e.2.clone());
+            }
+        }
+        let (x0, y0, x1, y1) = (Self::cell(q.x0), Self::cell(q.y0), Self::cell(q.x1), Self::cell(q.y1));
+        if !(q.x0.is_finite() && q.y0.is_finite() && q.x1.is_finite() && q.y1.is_finite()) || (x1 - x0 + 1).saturating_mul(y1 - y0 + 1) > 4 * Self::MAX_CELLS {
+            // A huge query: walk the boxes instead of the cells.
+            let mut seen = std::collections::HashSet::new();
+            for list in self.cells.values() {
+                for e in list {
+                    if touch(&e.1, &q) && seen.insert(e.0) {
+                        out.push(e.2.clone());
+                    }
+                }
+            }
+            return;
+        }
+        for x in x0..=x1 {
+            for y in y0..=y1 {
+                let Some(list) = self.cells.get(&(x, y)) else { continue };
+                for e in list {
+                    if touch(&e.1, &q) && Self::cell(e.1.x0.max(q.x0)) == x && Self::cell(e.1.y0.max(q.y0)) == y {
+                        out.push(e.2.clone());
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -277,10 +373,6 @@ impl<T: Clone> Lines<T> {
     }
 }
 
-fn other_entry<T>(r: Rect, id: u64, data: T) -> rstar::primitives::GeomWithData<rstar::primitives::Rectangle<[f64; 2]>, (u64, T)> {
-    rstar::primitives::GeomWithData::new(rstar::primitives::Rectangle::from_corners([r.x0, r.y0], [r.x1, r.y1]), (id, data))
-}
-
 impl<T: Clone> SegIndex<T> {
     /// Store a box; returns the handle to remove it with.
     pub fn insert(&mut self, r: Rect, data: T) -> u64 {
@@ -291,7 +383,7 @@ impl<T: Clone> SegIndex<T> {
         } else if r.width() == 0.0 {
             self.cols.insert(r.x0, r.y0, r.y1, id, (r, data));
         } else {
-            self.other.insert(other_entry(r, id, data));
+            self.other.insert(id, r, data);
         }
         id
     }
@@ -305,11 +397,7 @@ impl<T: Clone> SegIndex<T> {
         } else if r.width() == 0.0 {
             self.cols.remove(r.x0, r.y1, id);
         } else {
-            let env = rstar::AABB::from_corners([r.x0, r.y0], [r.x1, r.y1]);
-            let found = self.other.locate_in_envelope(env).find(|e| e.data.0 == id).map(|e| e.data.clone());
-            if let Some((i, d)) = found {
-                self.other.remove(&other_entry(r, i, d));
-            }
+            self.other.remove(r, id);
         }
     }
 
@@ -318,10 +406,7 @@ impl<T: Clone> SegIndex<T> {
         let mut out = vec![];
         self.rows.query(q.y0, q.y1, q.x0, q.x1, |r| (r.x0, r.x1), &mut out);
         self.cols.query(q.x0, q.x1, q.y0, q.y1, |r| (r.y0, r.y1), &mut out);
-        let env = rstar::AABB::from_corners([q.x0, q.y0], [q.x1, q.y1]);
-        for e in self.other.locate_in_envelope_intersecting(env) {
-            out.push(e.data.1.clone());
-        }
+        self.other.query(q, &mut out);
         out
     }
 }
@@ -355,5 +440,44 @@ mod index_tests {
         let mut got = ix.query(Rect::new(30.5, 6.0, 36.2, 8.0));
         got.sort();
         assert_eq!(got, vec![10, 11, 12, 1000], "pieces at 30, 33, 36 and the long one");
+    }
+
+    #[test]
+    fn slanted_boxes_are_found_once_each_as_by_testing_them_all() {
+        // Boxes of every size (a few over more than the grid's cell limit), on and off cell
+        // lines, some removed; queries small, large and huge: the grid answers as a brute force.
+        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = |m: f64| {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng % 1_000_000) as f64 / 1e6 * m
+        };
+        let mut ix = SegIndex::default();
+        let mut live: Vec<(Rect, u64, usize)> = vec![];
+        for k in 0..600 {
+            let (x, y) = (next(400.0) - 100.0, next(300.0) - 50.0);
+            let size = if k % 50 == 0 { 150.0 } else { 12.0 };
+            // On a cell line now and then: corners at multiples of 8 mm.
+            let (x, y) = if k % 7 == 0 { ((x / 8.0).round() * 8.0, (y / 8.0).round() * 8.0) } else { (x, y) };
+            let r = Rect::new(x, y, x + 0.1 + next(size), y + 0.1 + next(size));
+            let id = ix.insert(r, k);
+            live.push((r, id, k));
+        }
+        for k in (0..600).step_by(5) {
+            let (r, id, _) = live[k];
+            ix.remove(r, id);
+        }
+        let live: Vec<(Rect, u64, usize)> = live.into_iter().enumerate().filter(|(i, _)| i % 5 != 0).map(|(_, e)| e).collect();
+        for q in 0..300 {
+            let size = [0.0, 5.0, 40.0, 2000.0][q % 4];
+            let (x, y) = (next(400.0) - 100.0, next(300.0) - 50.0);
+            let qr = Rect::new(x, y, x + size, y + size * 0.7);
+            let mut got = ix.query(qr);
+            got.sort();
+            let mut want: Vec<usize> = live.iter().filter(|(r, _, _)| touch(r, &qr)).map(|e| e.2).collect();
+            want.sort();
+            assert_eq!(got, want, "query {q} ({qr:?}): each box touching it, once");
+        }
     }
 }
