@@ -73,14 +73,22 @@ pub fn catmull_rom_closed(points: &[Point], alpha: f64) -> Option<BezPath> {
     let second = *pts.iter().find(|p| (**p - first).hypot() >= EPS)?;
     pts.iter().find(|p| (**p - first).hypot() >= EPS && (**p - second).hypot() >= EPS)?;
     let n = pts.len();
-    let mut path = BezPath::new();
+    // The knot interval of each chord `pts[i] → pts[i + 1]`, |chord|^alpha, once per chord (each
+    // enters three spans); a square root for the centripetal spline, the same number.
+    let knots: Vec<f64> = (0..n)
+        .map(|i| {
+            let d = (pts[(i + 1) % n] - pts[i]).hypot().max(EPS);
+            if alpha == 0.5 { d.sqrt() } else { d.powf(alpha) }
+        })
+        .collect();
+    let mut path = BezPath::with_capacity(n + 2);
     path.move_to(first);
     for i in 0..n {
         let p0 = pts[(i + n - 1) % n];
         let p1 = pts[i];
         let p2 = pts[(i + 1) % n];
         let p3 = pts[(i + 2) % n];
-        let (b1, b2) = catmull_rom_controls(p0, p1, p2, p3, alpha);
+        let (b1, b2) = catmull_rom_controls([p0, p1, p2, p3], [knots[(i + n - 1) % n], knots[i], knots[(i + 1) % n]]);
         path.curve_to(b1, b2, p2);
     }
     path.close_path();
@@ -88,12 +96,9 @@ pub fn catmull_rom_closed(points: &[Point], alpha: f64) -> Option<BezPath> {
 }
 
 /// Inner control points of the Catmull-Rom span `p1 → p2` (Yuksel, Schaefer and Keyser's
-/// Bézier form of the parametrised Catmull-Rom spline).
-fn catmull_rom_controls(p0: Point, p1: Point, p2: Point, p3: Point, alpha: f64) -> (Point, Point) {
-    let d1 = (p1 - p0).hypot().max(EPS);
-    let d2 = (p2 - p1).hypot().max(EPS);
-    let d3 = (p3 - p2).hypot().max(EPS);
-    let (a1, a2, a3) = (d1.powf(alpha), d2.powf(alpha), d3.powf(alpha));
+/// Bézier form of the parametrised Catmull-Rom spline), given the knot intervals of the chords
+/// `p0 → p1`, `p1 → p2` and `p2 → p3`.
+fn catmull_rom_controls([p0, p1, p2, p3]: [Point; 4], [a1, a2, a3]: [f64; 3]) -> (Point, Point) {
     let (s1, s2, s3) = (a1 * a1, a2 * a2, a3 * a3);
     let (v0, v1, v2, v3) = (p0.to_vec2(), p1.to_vec2(), p2.to_vec2(), p3.to_vec2());
     let b1 = (v2 * s1 - v0 * s2 + v1 * (2.0 * s1 + 3.0 * a1 * a2 + s2)) / (3.0 * a1 * (a1 + a2));
