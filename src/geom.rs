@@ -55,19 +55,38 @@ fn dedupe_params(mut v: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 /// T-junctions at the end of its parameter range).
 fn endpoint_touches(a: &PathSeg, b: &PathSeg) -> Vec<(f64, f64)> {
     let mut out = vec![];
+    // A segment lies in the box of its control points: a point farther than EPS from that box
+    // is farther than EPS from the segment, and its (costly, for a curve) nearest point is not
+    // needed.
+    let (ha, hb) = (hull_box(a).inflate(EPS, EPS), hull_box(b).inflate(EPS, EPS));
     for (t, p) in [(0.0, a.start()), (1.0, a.end())] {
+        if !hb.contains(p) {
+            continue;
+        }
         let n = b.nearest(p, 1e-12);
         if n.distance_sq < EPS * EPS {
             out.push((t, n.t));
         }
     }
     for (t, p) in [(0.0, b.start()), (1.0, b.end())] {
+        if !ha.contains(p) {
+            continue;
+        }
         let n = a.nearest(p, 1e-12);
         if n.distance_sq < EPS * EPS {
             out.push((n.t, t));
         }
     }
     out
+}
+
+/// The box of a segment's control points (which holds the segment).
+fn hull_box(s: &PathSeg) -> Rect {
+    match *s {
+        PathSeg::Line(l) => Rect::from_points(l.p0, l.p1),
+        PathSeg::Quad(q) => Rect::from_points(q.p0, q.p1).union_pt(q.p2),
+        PathSeg::Cubic(c) => Rect::from_points(c.p0, c.p1).union_pt(c.p2).union_pt(c.p3),
+    }
 }
 
 fn line_line(a: &Line, b: &Line) -> Vec<(f64, f64)> {
