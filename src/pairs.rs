@@ -93,11 +93,48 @@ pub fn overlapping(rects: &[Rect]) -> Vec<(usize, usize)> {
         }
         return out;
     }
-    sweep(rects)
+    // Most designs: a plain sweep over x, each box tested against the boxes still open. Where
+    // long, nested boxes keep many open, it gives up and the segment-tree sweep answers.
+    sweep_open(rects, OPEN_BUDGET * rects.len()).unwrap_or_else(|| sweep(rects))
 }
 
 /// Up to this many boxes, [`overlapping`] tests every pair.
 const SMALL: usize = 48;
+
+/// [`sweep_open`] gives up past this many tests per box on average.
+const OPEN_BUDGET: usize = 32;
+
+/// [`overlapping`] by a sweep over x keeping the boxes open at the current x in a list: every
+/// new box is tested against each of them. `None` once that comes to more than `budget` tests
+/// (nested designs, where it would grow with the square of the boxes), or for a box that is
+/// not finite.
+fn sweep_open(rects: &[Rect], budget: usize) -> Option<Vec<(usize, usize)>> {
+    if !rects.iter().all(|r| r.x0.is_finite() && r.x1.is_finite() && r.y0.is_finite() && r.y1.is_finite()) {
+        return None;
+    }
+    let mut order: Vec<u32> = (0..rects.len() as u32).collect();
+    order.sort_unstable_by(|&a, &b| rects[a as usize].x0.total_cmp(&rects[b as usize].x0));
+    let mut open: Vec<u32> = Vec::with_capacity(64);
+    let mut out = Vec::with_capacity(2 * rects.len());
+    let mut tests = 0usize;
+    for &i in &order {
+        let r = rects[i as usize];
+        open.retain(|&j| rects[j as usize].x1 >= r.x0);
+        tests += open.len();
+        if tests > budget {
+            return None;
+        }
+        for &j in &open {
+            let q = rects[j as usize];
+            if q.y0 <= r.y1 && r.y0 <= q.y1 {
+                out.push(pair(i, j));
+            }
+        }
+        open.push(i);
+    }
+    out.sort_unstable();
+    Some(out)
+}
 
 /// [`overlapping`] by a sweep over x with a sorted set and a segment tree over y:
 /// O((n + k) log n).
@@ -183,6 +220,8 @@ mod tests {
                 rects.push(Rect::new(50.0, 0.0, 50.0, 100.0));
             }
             assert_eq!(sweep(&rects), brute(&rects), "round {round}");
+            assert_eq!(sweep_open(&rects, usize::MAX), Some(brute(&rects)), "round {round}: the open-list sweep");
+            assert_eq!(sweep_open(&rects, 0), None, "round {round}: over its budget it gives up");
             assert_eq!(overlapping(&rects), brute(&rects), "round {round}");
             let few = &rects[..SMALL.min(rects.len()) - 3];
             assert_eq!(overlapping(few), sweep(few), "round {round}, {} boxes", few.len());
@@ -198,6 +237,7 @@ mod tests {
             let b = 1000.0 - k as f64;
             rects.extend([Rect::new(a, a, b, a), Rect::new(a, b, b, b), Rect::new(a, a, a, b), Rect::new(b, a, b, b)]);
         }
+        assert_eq!(sweep_open(&rects, OPEN_BUDGET * rects.len()), None, "nested frames keep too many boxes open: the segment tree answers");
         let p = overlapping(&rects);
         assert_eq!(p.len(), 4 * 200, "each frame's four corners: {}", p.len());
         assert_eq!(p, brute(&rects));
