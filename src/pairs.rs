@@ -369,8 +369,68 @@ struct Lines<T> {
 
 #[derive(Clone, Debug)]
 struct Line<T> {
-    segs: std::collections::BTreeMap<(i64, u64), (Rect, T)>,
+    segs: Segs<T>,
     longest: f64,
+}
+
+/// A line's segments by (far end, id): a sorted vector while they are few (most lines hold a
+/// handful, where walking a vector beats a tree), a B-tree once there are many.
+#[derive(Clone, Debug)]
+enum Segs<T> {
+    Few(Vec<((i64, u64), (Rect, T))>),
+    Many(std::collections::BTreeMap<(i64, u64), (Rect, T)>),
+}
+
+impl<T> Segs<T> {
+    const FEW: usize = 16;
+
+    fn insert(&mut self, k: (i64, u64), v: (Rect, T)) {
+        match self {
+            Segs::Few(list) => {
+                let at = list.partition_point(|e| e.0 < k);
+                list.insert(at, (k, v));
+                if list.len() > Self::FEW {
+                    *self = Segs::Many(std::mem::take(list).into_iter().collect());
+                }
+            }
+            Segs::Many(map) => {
+                map.insert(k, v);
+            }
+        }
+    }
+
+    fn remove(&mut self, k: (i64, u64)) {
+        match self {
+            Segs::Few(list) => {
+                if let Ok(at) = list.binary_search_by(|e| e.0.cmp(&k)) {
+                    list.remove(at);
+                }
+            }
+            Segs::Many(map) => {
+                map.remove(&k);
+            }
+        }
+    }
+
+    /// The segments from far end `from` on, in order, until `stop` says so.
+    fn walk_from(&self, from: (i64, u64), mut each: impl FnMut(i64, &(Rect, T)) -> bool) {
+        match self {
+            Segs::Few(list) => {
+                for (k, v) in &list[list.partition_point(|e| e.0 < from)..] {
+                    if !each(k.0, v) {
+                        return;
+                    }
+                }
+            }
+            Segs::Many(map) => {
+                for (k, v) in map.range(from..) {
+                    if !each(k.0, v) {
+                        return;
+                    }
+                }
+            }
+        }
+    }
 }
 
 impl<T> Default for Lines<T> {
@@ -381,14 +441,14 @@ impl<T> Default for Lines<T> {
 
 impl<T: Clone> Lines<T> {
     fn insert(&mut self, c: f64, lo: f64, hi: f64, id: u64, v: (Rect, T)) {
-        let line = self.map.entry(key(c)).or_insert_with(|| Line { segs: Default::default(), longest: 0.0 });
+        let line = self.map.entry(key(c)).or_insert_with(|| Line { segs: Segs::Few(vec![]), longest: 0.0 });
         line.segs.insert((key(hi), id), v);
         line.longest = line.longest.max(hi - lo);
     }
 
     fn remove(&mut self, c: f64, hi: f64, id: u64) {
         if let Some(line) = self.map.get_mut(&key(c)) {
-            line.segs.remove(&(key(hi), id));
+            line.segs.remove((key(hi), id));
         }
     }
 
@@ -400,15 +460,16 @@ impl<T: Clone> Lines<T> {
         }
         for line in self.map.range(c0..=c1).map(|(_, l)| l) {
             let reach = key(hi + line.longest);
-            for (&(h, _), (r, d)) in line.segs.range((key(lo), 0)..) {
+            line.segs.walk_from((key(lo), 0), |h, (r, d)| {
                 if h > reach {
-                    break;
+                    return false;
                 }
                 let (a, b) = span(r);
                 if a <= hi && b >= lo {
                     out.push(d.clone());
                 }
-            }
+                true
+            });
         }
     }
 }
