@@ -8,6 +8,8 @@ use foldlings::{Model, export};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
+    // As the command line does.
+    foldlings::model::solve_on_this_thread();
     let kinds: [(&str, fn(usize) -> foldlings::Design, &[usize]); 3] =
         [("side_by_side", side_by_side, &[1, 10, 100, 1000]), ("nested", nested, &[1, 10, 100, 1000]), ("mixed", mixed, &[10, 100])];
     for (name, make, sizes) in kinds {

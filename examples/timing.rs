@@ -8,6 +8,8 @@ fn ms(t: Instant) -> f64 {
 }
 
 fn main() {
+    // As the command line does.
+    foldlings::model::solve_on_this_thread();
     // Optional filter: `timing nested 1000`.
     let args: Vec<String> = std::env::args().skip(1).collect();
     for (name, make) in [("side_by_side", side_by_side as fn(usize) -> foldlings::Design), ("nested", nested), ("mixed", mixed)] {

@@ -22,7 +22,10 @@ fn main() {
         match args.command {
             None => start_app(args.design, args.kiosk.then(|| app_cli::kiosk_options(args.export_dir, args.idle_minutes))),
             Some(app_cli::AppCommand::Render(r)) => std::process::exit(app_cli::render(r)),
-            Some(app_cli::AppCommand::Core(cmd)) => finish(cli::run(&cmd)),
+            Some(app_cli::AppCommand::Core(cmd)) => {
+                foldlings::model::solve_on_this_thread();
+                finish(cli::run(&cmd))
+            }
         }
     }
     #[cfg(not(feature = "app"))]
@@ -32,6 +35,7 @@ fn main() {
             start_app();
             return;
         };
+        foldlings::model::solve_on_this_thread();
         finish(cli::run(&cmd));
     }
 }

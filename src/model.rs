@@ -77,6 +77,18 @@ pub struct Model {
     pub origin: Vec<(usize, bool)>,
 }
 
+/// Make the calling thread one of the threads that solve designs (rayon's global pool), for a
+/// program that solves on one thread of its own, like the command line. Solving hands some of
+/// its work (fitting strokes, intersections, checks) to another thread; from a thread outside
+/// the pool, each hand-over wakes pool threads while the caller waits, and on a busy machine a
+/// wake-up can take milliseconds. From a thread in the pool, the work is shared with the other
+/// thread when it is free and done here when it is not. Call it once, before anything else uses
+/// rayon; when the pool is already running it does nothing, and solving works either way.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn solve_on_this_thread() {
+    let _ = rayon::ThreadPoolBuilder::new().use_current_thread().build_global();
+}
+
 /// Angles at which a design is checked for folding before it is accepted (degrees).
 pub const CHECK_ANGLES: [f64; 5] = [0.0, 45.0, 90.0, 135.0, 180.0];
 

@@ -1,0 +1,40 @@
+//! A digest of every export of the benchmark designs and the bundled examples, to show that a
+//! change meant only to make solving faster changes no output: run it before and after, and
+//! compare. `cargo run --release --no-default-features --example digest`. "files" covers the
+//! SVG, the FOLD at 0, 45, 90, 135 and 180°, and the collision sweep (or the refusal); "edges"
+//! the planar graph's edges written in full precision.
+use std::hash::{Hash, Hasher};
+
+fn main() {
+    let mut designs: Vec<(String, foldlings::Design)> = vec![];
+    for n in [1, 10, 100, 1000] {
+        designs.push((format!("side_by_side {n}"), foldlings::testing::side_by_side(n)));
+        designs.push((format!("nested {n}"), foldlings::testing::nested(n)));
+        designs.push((format!("mixed {n}"), foldlings::testing::mixed(n)));
+    }
+    for f in ["city", "garden", "towers"] {
+        let path = format!("{}/assets/examples/{f}.json", env!("CARGO_MANIFEST_DIR"));
+        match std::fs::read_to_string(&path).map_err(|e| e.to_string()).and_then(|t| foldlings::Design::from_json(&t).map_err(|e| e.to_string())) {
+            Ok(d) => designs.push((f.into(), d)),
+            Err(e) => eprintln!("{path}: {e}"),
+        }
+    }
+    for (name, d) in designs {
+        let mut files = std::collections::hash_map::DefaultHasher::new();
+        let mut edges = std::collections::hash_map::DefaultHasher::new();
+        match foldlings::Model::solve(&d) {
+            Ok(m) => {
+                foldlings::export::svg(&m, None).hash(&mut files);
+                for a in [0.0, 45.0, 90.0, 135.0, 180.0] {
+                    foldlings::export::fold_text(&m, a, None).hash(&mut files);
+                }
+                format!("{:?}", foldlings::collision::sweep(&m)).hash(&mut files);
+                for e in &m.graph.edges {
+                    format!("{:?}", e.seg).hash(&mut edges);
+                }
+            }
+            Err(e) => format!("{e:?}").hash(&mut files),
+        }
+        println!("{name:>18} files {:016x} edges {:016x}", files.finish(), edges.finish());
+    }
+}
