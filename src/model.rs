@@ -132,7 +132,7 @@ impl Model {
     /// (on rayon's threads, when the design is big enough to pay for it); the refusal is still
     /// the first one in that order.
     fn checked(sketch: Sketch, collisions: bool) -> Result<Model, Refusal> {
-        // Below some 400 edges the checks take well under 0.1 ms: not worth another thread.
+        // Below some 40 features the checks take well under 0.1 ms: not worth another thread.
         let parallel = sketch.features.len() >= 40;
         Model::checked_in(sketch, collisions, parallel)
     }
