@@ -880,7 +880,10 @@ impl<'a> Outlines<'a> {
         // Waking another thread costs about as much as fitting one or two strokes: fit ahead only
         // when there are several (200-sample strokes take about 0.1 ms each).
         let samples: usize = o.strokes.iter().map(|s| s.1.len()).sum();
-        if n < 2 || samples < 800 {
+        // From a thread of the pool, offering the work costs a few µs (and it comes back here if
+        // the other thread is busy); from outside, the pool's threads have to be woken first.
+        let min_samples = if rayon::current_thread_index().is_some() { 300 } else { 800 };
+        if n < 2 || samples < min_samples {
             return solve(&o);
         }
         // Rayon's pool keeps its threads (starting one costs a few hundred µs here); with no
