@@ -74,7 +74,8 @@ pub fn catmull_rom_closed(points: &[Point], alpha: f64) -> Option<BezPath> {
     pts.iter().find(|p| (**p - first).hypot() >= EPS && (**p - second).hypot() >= EPS)?;
     let n = pts.len();
     // The knot interval of each chord `pts[i] → pts[i + 1]`, |chord|^alpha, once per chord (each
-    // enters three spans); a square root for the centripetal spline, the same number.
+    // enters three spans); for the centripetal spline the exact square root (`powf(0.5)` is
+    // within about half an ulp of it).
     let knots: Vec<f64> = (0..n)
         .map(|i| {
             let d = (pts[(i + 1) % n] - pts[i]).hypot().max(EPS);
