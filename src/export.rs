@@ -40,31 +40,28 @@ fn write_num(out: &mut String, v: f64) {
     if k < 0 {
         out.push('-');
     }
-    let m = k.unsigned_abs();
-    let (int, mut frac) = (m / 10_000, m % 10_000);
-    let mut buf = [0u8; 24];
-    let mut i = buf.len();
-    let mut n = int;
-    loop {
-        i -= 1;
-        buf[i] = b'0' + (n % 10) as u8;
-        n /= 10;
-        if n == 0 {
-            break;
+    let mut buf = [0u8; 32];
+    out.push_str(std::str::from_utf8(decimal(&mut buf, k.unsigned_abs(), 4, false)).unwrap_or("0"));
+}
+
+/// `m / 10^places` in decimal, at the end of `buf`: the whole part, then a point and the
+/// decimals without their trailing zeros. With no decimals left that is the whole part alone,
+/// or with `point_zero` the whole part and ".0" (as serde_json writes a whole number).
+fn decimal(buf: &mut [u8; 32], m: u64, places: u32, point_zero: bool) -> &[u8] {
+    let scale = 10u64.pow(places);
+    let (int, frac) = (m / scale, m % scale);
+    let (mut point, mut end) = (buf.len(), buf.len());
+    if frac != 0 || point_zero {
+        // The decimals with their leading zeros: those of `frac + scale` but its leading 1.
+        let first = digits(buf, frac + scale) + 1;
+        while end > first + 1 && buf[end - 1] == b'0' {
+            end -= 1;
         }
+        point = first - 1;
+        buf[point] = b'.';
     }
-    out.push_str(std::str::from_utf8(&buf[i..]).unwrap_or("0"));
-    if frac != 0 {
-        let mut digits = 4;
-        while frac % 10 == 0 {
-            frac /= 10;
-            digits -= 1;
-        }
-        out.push('.');
-        for d in (0..digits).rev() {
-            out.push((b'0' + (frac / 10u64.pow(d) % 10) as u8) as char);
-        }
-    }
+    let start = digits(&mut buf[..point], int);
+    &buf[start..end]
 }
 
 /// An SVG path's `d` for one segment.
@@ -418,24 +415,11 @@ impl Json {
             self.push(&serde_json::to_string(&v).expect("a number serialises"));
             return;
         }
-        let m = k.abs() as u64;
-        let (int, frac) = (m / 1_000_000, m % 1_000_000);
-        // The six decimals at the end, then the point and the whole part before them.
-        let mut buf = [0u8; 32];
-        let n = buf.len();
-        let start = digits(&mut buf, frac + 1_000_000) + 1;
-        debug_assert_eq!(start, n - 6);
-        let mut end = n;
-        while end > start + 1 && buf[end - 1] == b'0' {
-            end -= 1;
-        }
-        buf[start - 1] = b'.';
-        let mut i = digits(&mut buf[..start - 1], int);
         if v < 0.0 {
-            i -= 1;
-            buf[i] = b'-';
+            self.0.push(b'-');
         }
-        self.0.extend_from_slice(&buf[i..end]);
+        let mut buf = [0u8; 32];
+        self.0.extend_from_slice(decimal(&mut buf, k.abs() as u64, 6, true));
     }
 
     fn list<T>(&mut self, items: &[T], mut each: impl FnMut(&mut Self, &T)) {
