@@ -294,10 +294,17 @@ impl<T: Clone> Grid<T> {
 
     /// The cells `r` touches, or `None` when they are too many (or `r` is not finite).
     fn span(r: &Rect) -> Option<(i64, i64, i64, i64)> {
-        let (x0, y0, x1, y1) = (Self::cell(r.x0), Self::cell(r.y0), Self::cell(r.x1), Self::cell(r.y1));
-        let finite = r.x0.is_finite() && r.y0.is_finite() && r.x1.is_finite() && r.y1.is_finite();
-        let n = (x1 - x0 + 1).saturating_mul(y1 - y0 + 1);
-        (finite && n <= Self::MAX_CELLS).then_some((x0, y0, x1, y1))
+        (Self::cells_over(r) <= Self::MAX_CELLS as f64).then(|| (Self::cell(r.x0), Self::cell(r.y0), Self::cell(r.x1), Self::cell(r.y1)))
+    }
+
+    /// How many cells `r` touches, at least (counted in floating point, so that a box as wide as
+    /// the numbers go overflows nothing); infinite, or NaN, for a box that is not finite.
+    fn cells_over(r: &Rect) -> f64 {
+        if !(r.x0.is_finite() && r.y0.is_finite() && r.x1.is_finite() && r.y1.is_finite()) {
+            return f64::INFINITY;
+        }
+        let along = |lo: f64, hi: f64| (hi / Self::CELL).floor() - (lo / Self::CELL).floor() + 1.0;
+        along(r.x0, r.x1) * along(r.y0, r.y1)
     }
 
     fn insert(&mut self, id: u64, r: Rect, data: T) {
@@ -335,7 +342,7 @@ impl<T: Clone> Grid<T> {
             }
         }
         let (x0, y0, x1, y1) = (Self::cell(q.x0), Self::cell(q.y0), Self::cell(q.x1), Self::cell(q.y1));
-        if !(q.x0.is_finite() && q.y0.is_finite() && q.x1.is_finite() && q.y1.is_finite()) || (x1 - x0 + 1).saturating_mul(y1 - y0 + 1) > 4 * Self::MAX_CELLS {
+        if !(Self::cells_over(&q) <= 4.0 * Self::MAX_CELLS as f64) {
             // A huge query: walk the boxes instead of the cells.
             let mut seen = std::collections::HashSet::new();
             for list in self.cells.values() {
@@ -570,6 +577,15 @@ mod index_tests {
             ix.remove(r, id);
         }
         let live: Vec<(Rect, u64, usize)> = live.into_iter().enumerate().filter(|(i, _)| i % 5 != 0).map(|(_, e)| e).collect();
+        // Boxes and queries as wide as the numbers go, or not finite: no overflow, nothing lost.
+        let wide = Rect::new(-1e300, 10.0, 1e300, 11.0);
+        let wide_id = ix.insert(wide, 9999);
+        let mut got = ix.query(Rect::new(-1e308, -1e308, 1e308, 1e308));
+        got.sort();
+        assert!(got.contains(&9999) && got.len() == live.len() + 1, "a query over everything finds everything: {}", got.len());
+        assert_eq!(ix.query(Rect::new(0.0, 10.5, 1.0, 10.6)), vec![9999], "the wide box, from a small query");
+        ix.remove(wide, wide_id);
+        assert!(ix.query(Rect::new(f64::NAN, 0.0, 1.0, 1.0)).iter().all(|&k| k != 9999), "a NaN query does not panic");
         for q in 0..300 {
             let size = [0.0, 5.0, 40.0, 2000.0][q % 4];
             let (x, y) = (next(400.0) - 100.0, next(300.0) - 50.0);
