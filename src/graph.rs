@@ -13,7 +13,7 @@ use std::collections::HashMap;
 
 /// `f` of each item, in order; on rayon's threads when there are enough items to pay for
 /// handing work to another thread (each here takes a microsecond or more).
-pub fn par_map<A: Sync, B: Send>(items: &[A], f: impl Fn(&A) -> B + Sync + Send) -> Vec<B> {
+fn par_map<A: Sync, B: Send>(items: &[A], f: impl Fn(&A) -> B + Sync + Send) -> Vec<B> {
     if items.len() < 256 {
         return items.iter().map(f).collect();
     }

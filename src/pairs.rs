@@ -86,7 +86,7 @@ pub fn overlapping(rects: &[Rect]) -> Vec<(usize, usize)> {
         let mut out = Vec::with_capacity(2 * rects.len());
         for (i, a) in rects.iter().enumerate() {
             for (j, b) in rects.iter().enumerate().skip(i + 1) {
-                if a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1 {
+                if touch(a, b) {
                     out.push((i, j));
                 }
             }
@@ -280,6 +280,7 @@ impl<T> Default for Grid<T> {
     }
 }
 
+/// Whether two closed boxes overlap (touching counts).
 fn touch(a: &Rect, b: &Rect) -> bool {
     a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1
 }
