@@ -60,6 +60,10 @@ pub enum Command {
         /// Add a 50 mm scale bar to a print SVG (it is not a cut or fold line).
         #[arg(long = "scale-bar")]
         scale_bar: bool,
+        /// How the FOLD file writes cuts: border (each side a `B` edge, the default: Origami
+        /// Simulator opens it) or cut (each side a FOLD 1.2 `C` edge).
+        #[arg(long = "fold-cuts", value_name = "KIND", default_value = "border")]
+        fold_cuts: String,
     },
     /// Resize the card, keeping every feature where it is relative to the central fold and the
     /// centre line; refused (exit 1) when a feature would leave the card or come within 1 mm
@@ -304,7 +308,7 @@ pub fn run(cmd: &Command) -> Outcome {
             }
         }
         Command::Resize { file, size, out } => resize(file, size, out.as_ref()),
-        Command::Export { files, sheet, svg, fold, pdf, paper, angle, svg_flavor, scale_bar } => {
+        Command::Export { files, sheet, svg, fold, pdf, paper, angle, svg_flavor, scale_bar, fold_cuts } => {
             if sheet.is_some() || files.len() > 1 {
                 return export_sheet(files, sheet.as_deref(), svg.as_ref(), fold.is_some() || pdf.is_some(), svg_flavor, *scale_bar);
             }
@@ -315,6 +319,10 @@ pub fn run(cmd: &Command) -> Outcome {
             let Some(flavor) = export::Flavor::parse(svg_flavor) else {
                 let known: Vec<&str> = export::Flavor::ALL.iter().map(|f| f.name()).collect();
                 return Outcome::err(2, format!("export: unknown --svg-flavor {svg_flavor:?}; known flavours: {}\n", known.join(", ")));
+            };
+            let Some(fold_cuts) = export::FoldCuts::parse(fold_cuts) else {
+                let known: Vec<&str> = export::FoldCuts::ALL.iter().map(|c| c.name()).collect();
+                return Outcome::err(2, format!("export: unknown --fold-cuts {fold_cuts:?}; known: {}\n", known.join(", ")));
             };
             if svg.is_none() && (*scale_bar || flavor != export::Flavor::Print) {
                 return Outcome::err(2, "export: --svg-flavor and --scale-bar shape the SVG; give --svg OUT.svg\n".into());
@@ -338,7 +346,7 @@ pub fn run(cmd: &Command) -> Outcome {
                 }
             }
             if let Some(p) = fold {
-                let v = export::fold_file(&m, *angle, d.name.as_deref());
+                let v = export::fold_file_with(&m, *angle, d.name.as_deref(), fold_cuts);
                 outputs.push((p, serde_json::to_vec_pretty(&v).expect("FOLD files serialise")));
             }
             if let Some(p) = pdf {

@@ -294,8 +294,37 @@ pub fn svg_flavored(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: b
     Ok(out)
 }
 
+/// How a FOLD file writes the two sides of a cut. Either way each side has its own vertices
+/// (the folded form moves them apart).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum FoldCuts {
+    /// Each side of a cut is a boundary edge (`B`), as a cut is once made: what Origami
+    /// Simulator's File › Import opens (its importer splits `C` edges itself and throws on
+    /// already split ones) and what any FOLD reader that knows only B/M/V takes.
+    #[default]
+    Border,
+    /// Each side of a cut is a `C` edge (FOLD 1.2), the frame marked `"cuts"`: for tools that
+    /// tell cuts from the sheet's outline.
+    Cut,
+}
+
+impl FoldCuts {
+    pub const ALL: [FoldCuts; 2] = [FoldCuts::Border, FoldCuts::Cut];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            FoldCuts::Border => "border",
+            FoldCuts::Cut => "cut",
+        }
+    }
+
+    pub fn parse(name: &str) -> Option<FoldCuts> {
+        FoldCuts::ALL.into_iter().find(|c| c.name().eq_ignore_ascii_case(name.trim()))
+    }
+}
+
 /// FOLD 1.2: the crease pattern as the top-level frame and the folded form at `theta` degrees
-/// as `file_frames[0]`.
+/// as `file_frames[0]`, cuts as borders ([`FoldCuts::Border`]).
 pub fn fold(m: &Model, theta: f64, title: Option<&str>) -> Value {
     serde_json::to_value(fold_file(m, theta, title)).expect("FOLD files serialise")
 }
@@ -305,18 +334,43 @@ pub fn fold(m: &Model, theta: f64, title: Option<&str>) -> Value {
 /// the same bytes as [`fold`]'s value does. The fields are declared in the order a `Value`'s
 /// map writes them (sorted by key).
 pub fn fold_file<'a>(m: &Model, theta: f64, title: Option<&'a str>) -> FoldFile<'a> {
+    fold_file_with(m, theta, title, FoldCuts::Border)
+}
+
+/// The FOLD file with cuts written as `cuts` says.
+///
+/// Handedness (FOLD's convention: a right-handed frame, a face's top side is the one its
+/// `faces_vertices` run counter-clockwise around, a valley turns top sides together): the
+/// crease pattern is written **y up**, `(x, H − y)` for the design's `(x, y)` (y down), so FOLD
+/// viewers, which draw y up, show it upright, and faces run counter-clockwise in those
+/// coordinates with the design side on top. The folded form is the app's world frame (X along
+/// the spine, Y up, Z toward the viewer; right-handed), in which each face is a rigid motion,
+/// not a reflection, of its crease-pattern face, and mountain and valley are as seen from the
+/// design side.
+pub fn fold_file_with<'a>(m: &Model, theta: f64, title: Option<&'a str>, cuts: FoldCuts) -> FoldFile<'a> {
     let mesh = folded::mesh(m, theta, FLATTEN_TOL);
     let r = |v: f64| (v * 1e6).round() / 1e6;
-    let cuts = mesh.edges.iter().any(|e| e.assign == Assign::Cut);
+    let h = m.sketch.card.height;
+    let has_cuts = cuts == FoldCuts::Cut && mesh.edges.iter().any(|e| e.assign == Assign::Cut);
     let mut attrs = vec!["2D"];
-    if cuts {
+    if has_cuts {
         attrs.push("cuts");
     }
+    let letter = |a: Assign| match (a, cuts) {
+        (Assign::Cut, FoldCuts::Border) => Assign::Border.letter(),
+        (a, _) => a.letter(),
+    };
+    // The mesh's rings run counter-clockwise in y-down coordinates: reversed, they run
+    // counter-clockwise in the y-up ones written here.
+    let faces = mesh.faces.into_iter().map(|mut f| {
+        f.reverse();
+        f
+    });
     FoldFile {
-        edges_assignment: mesh.edges.iter().map(|e| e.assign.letter()).collect(),
+        edges_assignment: mesh.edges.iter().map(|e| letter(e.assign)).collect(),
         edges_fold_angle: mesh.edges.iter().map(|e| r(e.angle)).collect(),
         edges_vertices: mesh.edges.iter().map(|e| [e.a, e.b]).collect(),
-        faces_vertices: mesh.faces,
+        faces_vertices: faces.collect(),
         file_classes: ["singleModel"],
         file_creator: concat!("Foldlings ", env!("CARGO_PKG_VERSION")),
         file_frames: [FoldFrame {
@@ -335,7 +389,7 @@ pub fn fold_file<'a>(m: &Model, theta: f64, title: Option<&'a str>) -> FoldFile<
         frame_classes: ["creasePattern"],
         frame_title: "crease pattern",
         frame_unit: "mm",
-        vertices_coords: mesh.v2.iter().map(|p| [r(p.x), r(p.y)]).collect(),
+        vertices_coords: mesh.v2.iter().map(|p| [r(p.x), r(h - p.y)]).collect(),
     }
 }
 
@@ -558,6 +612,7 @@ mod tests {
     use super::*;
     use serde_json::json;
     use crate::design::{Design, FeatureSpec};
+    use glam::DVec3;
 
     fn model() -> Model {
         let mut d = Design::new(148.0, 210.0);
@@ -673,17 +728,14 @@ mod tests {
 
     let mesh = folded::mesh(m, theta, FLATTEN_TOL);
     let r = |v: f64| (v * 1e6).round() / 1e6;
-    let v2: Vec<Value> = mesh.v2.iter().map(|p| json!([r(p.x), r(p.y)])).collect();
+    let h = m.sketch.card.height;
+    let v2: Vec<Value> = mesh.v2.iter().map(|p| json!([r(p.x), r(h - p.y)])).collect();
     let v3: Vec<Value> = mesh.v3.iter().map(|p| json!([r(p.x), r(p.y), r(p.z)])).collect();
     let ev: Vec<Value> = mesh.edges.iter().map(|e| json!([e.a, e.b])).collect();
-    let ea: Vec<&str> = mesh.edges.iter().map(|e| e.assign.letter()).collect();
+    let ea: Vec<&str> = mesh.edges.iter().map(|e| if e.assign == Assign::Cut { "B" } else { e.assign.letter() }).collect();
     let fa: Vec<Value> = mesh.edges.iter().map(|e| json!(r(e.angle))).collect();
-    let faces: Vec<Value> = mesh.faces.iter().map(|f| json!(f)).collect();
-    let cuts = mesh.edges.iter().any(|e| e.assign == Assign::Cut);
-    let mut attrs = vec!["2D"];
-    if cuts {
-        attrs.push("cuts");
-    }
+    let faces: Vec<Value> = mesh.faces.iter().map(|f| json!(f.iter().rev().collect::<Vec<_>>())).collect();
+    let attrs = vec!["2D"];
     json!({
         "file_spec": 1.2,
         "file_creator": concat!("Foldlings ", env!("CARGO_PKG_VERSION")),
@@ -778,6 +830,66 @@ mod tests {
         assert_eq!(f["file_frames"][0]["vertices_coords"].as_array().unwrap().len(), n, "3D per vertex");
         assert_eq!(f["edges_vertices"].as_array().unwrap().len(), f["edges_assignment"].as_array().unwrap().len());
         assert_eq!(f["faces_vertices"].as_array().unwrap().len(), 4);
+    }
+
+    /// Newell's normal of a ring of 3D points (its length is twice the area).
+    fn newell(ring: &[[f64; 3]]) -> DVec3 {
+        let mut n = DVec3::ZERO;
+        for (i, a) in ring.iter().enumerate() {
+            let b = ring[(i + 1) % ring.len()];
+            n += DVec3::new((a[1] - b[1]) * (a[2] + b[2]), (a[2] - b[2]) * (a[0] + b[0]), (a[0] - b[0]) * (a[1] + b[1]));
+        }
+        n
+    }
+
+    #[test]
+    fn fold_is_upright_and_right_handed_by_folds_convention() {
+        let d = crate::design::Design::new(148.0, 210.0);
+        let m = Model::solve(&d).expect("an empty card folds");
+        for cuts in FoldCuts::ALL {
+            let f = serde_json::to_value(fold_file_with(&m, 90.0, None, cuts)).unwrap();
+            let v2: Vec<[f64; 2]> = serde_json::from_value(f["vertices_coords"].clone()).unwrap();
+            let v3: Vec<[f64; 3]> = serde_json::from_value(f["file_frames"][0]["vertices_coords"].clone()).unwrap();
+            let faces: Vec<Vec<usize>> = serde_json::from_value(f["faces_vertices"].clone()).unwrap();
+            assert_eq!(faces.len(), 2, "{cuts:?}: backdrop and base");
+            // y up: the backdrop (the design's top half, y < 105 there) is above the base here.
+            let top_left = v2.iter().position(|p| p[0] == 0.0 && p[1] == 210.0);
+            assert!(top_left.is_some(), "{cuts:?}: the sheet's top-left corner is at (0, 210), y up: {v2:?}");
+            for ring in &faces {
+                let area: f64 = (0..ring.len()).map(|i| {
+                    let (a, b) = (v2[ring[i]], v2[ring[(i + 1) % ring.len()]]);
+                    a[0] * b[1] - b[0] * a[1]
+                }).sum::<f64>() / 2.0;
+                assert!(area > 0.0, "{cuts:?}: face {ring:?} runs counter-clockwise in the file's x, y (area {area})");
+                // The face's top side (counter-clockwise) in 3D at 90°: the base's is up (+Y),
+                // the backdrop's toward the viewer (+Z), the design side of both.
+                let n = newell(&ring.iter().map(|&i| v3[i]).collect::<Vec<_>>()).normalize();
+                let backdrop = ring.iter().all(|&i| v2[i][1] >= 105.0 - 1e-9);
+                let want = if backdrop { DVec3::Z } else { DVec3::Y };
+                assert!((n - want).length() < 1e-9, "{cuts:?}: {} top side {n}, want {want}", if backdrop { "backdrop" } else { "base" });
+            }
+            // Those sides turn toward each other: the master fold is a valley, +90° at 90°.
+            let a: Vec<String> = serde_json::from_value(f["edges_assignment"].clone()).unwrap();
+            let angles: Vec<f64> = serde_json::from_value(f["edges_foldAngle"].clone()).unwrap();
+            let master: Vec<usize> = (0..a.len()).filter(|&e| a[e] == "V" || a[e] == "M").collect();
+            assert_eq!(master.len(), 1, "{cuts:?}: one fold");
+            assert_eq!((a[master[0]].as_str(), angles[master[0]]), ("V", 90.0), "{cuts:?}: the master fold is a valley of +90°");
+        }
+    }
+
+    #[test]
+    fn cuts_are_borders_by_default_and_c_edges_on_request() {
+        let m = model();
+        let count = |f: &FoldFile, l: &str| f.edges_assignment.iter().filter(|&&a| a == l).count();
+        let (b, c) = (fold_file(&m, 90.0, None), fold_file_with(&m, 90.0, None, FoldCuts::Cut));
+        assert_eq!(count(&b, "C"), 0, "no C edge by default");
+        assert!(count(&c, "C") > 0, "the test design has cuts");
+        assert_eq!(count(&b, "B"), count(&c, "B") + count(&c, "C"), "each side of a cut is a B edge instead");
+        assert_eq!(c.frame_attributes, vec!["2D", "cuts"], "the C file says it has cuts");
+        assert_eq!(b.frame_attributes, vec!["2D"], "the B file has none");
+        assert_eq!(b.vertices_coords, c.vertices_coords, "the same vertices either way");
+        assert_eq!(FoldCuts::parse(" Cut "), Some(FoldCuts::Cut));
+        assert_eq!(FoldCuts::parse("slit"), None);
     }
 
     #[test]

@@ -55,9 +55,12 @@ fn export_and_check(dir: &Path, name: &str, d: &Design, angle: f64) {
     let design = write(dir, &format!("{name}.json"), &d.to_json());
     let svg = dir.join(format!("{name}.svg"));
     let fold = dir.join(format!("{name}.fold"));
+    let fold_c = dir.join(format!("{name}.c.fold"));
     let a = angle.to_string();
     let o = run(&["export", design.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--angle", &a]);
     assert!(o.status.success(), "{name}: export failed: {}", text(&o));
+    let o = run(&["export", design.to_str().unwrap(), "--fold", fold_c.to_str().unwrap(), "--angle", &a, "--fold-cuts", "cut"]);
+    assert!(o.status.success(), "{name}: export with C cuts failed: {}", text(&o));
     let Some(tools) = tools() else {
         eprintln!("../shared/tools not found: skipping the independent checkers");
         return;
@@ -67,15 +70,15 @@ fn export_and_check(dir: &Path, name: &str, d: &Design, angle: f64) {
     if parallel {
         args.push("--parallel".into());
     }
-    let fc = Command::new("python3")
-        .arg(tools.join("foldcheck.py"))
-        .args(&args)
-        .output()
-        .expect("python3 runs");
-    assert!(fc.status.success(), "{name} at {angle}°: foldcheck: {}", text(&fc));
+    for f in [&fold, &fold_c] {
+        args[0] = f.to_str().unwrap().to_string();
+        let fc = Command::new("python3").arg(tools.join("foldcheck.py")).args(&args).output().expect("python3 runs");
+        assert!(fc.status.success(), "{name} at {angle}° ({}): foldcheck: {}", f.display(), text(&fc));
+    }
+    // svgcheck compares the SVG's cut length with the FOLD's C edges: the file that has them.
     let sc = Command::new("python3")
         .arg(tools.join("svgcheck.py"))
-        .args([svg.to_str().unwrap(), &d.card.width.to_string(), &d.card.height.to_string(), fold.to_str().unwrap()])
+        .args([svg.to_str().unwrap(), &d.card.width.to_string(), &d.card.height.to_string(), fold_c.to_str().unwrap()])
         .output()
         .expect("python3 runs");
     assert!(sc.status.success(), "{name}: svgcheck: {}", text(&sc));
@@ -408,9 +411,13 @@ fn export_arguments_are_checked() {
     assert!(o.status.success(), "{}", text(&o));
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&f).unwrap()).unwrap();
     assert_eq!(v["foldlings:openingAngle"], 90.0);
-    let top_left = v["vertices_coords"].as_array().unwrap().iter().position(|p| p[0] == 0.0 && p[1] == 0.0).expect("corner vertex");
+    // The crease pattern is written y up: the sheet's top-left corner is at (0, 210).
+    let top_left = v["vertices_coords"].as_array().unwrap().iter().position(|p| p[0] == 0.0 && p[1] == 210.0).expect("corner vertex at (0, 210)");
     let y = v["file_frames"][0]["vertices_coords"][top_left][1].as_f64().unwrap();
     assert!((y - 105.0).abs() < 1e-6, "backdrop corner is 105 mm up at 90°: {y}");
+    let o = run(&["export", p.to_str().unwrap(), "--fold", f.to_str().unwrap(), "--fold-cuts", "slit"]);
+    assert_eq!(o.status.code(), Some(2), "unknown --fold-cuts: {}", text(&o));
+    assert!(text(&o).contains("border, cut"), "the known kinds are named: {}", text(&o));
 }
 
 #[test]
@@ -526,8 +533,9 @@ fn every_svg_flavour_of_every_design_passes_svgcheck() {
     let mut checked = 0;
     for (name, d) in designs() {
         let design = write(dir.path(), &format!("{name}.json"), &d.to_json());
+        // With cuts as C edges: svgcheck counts the FOLD's cut length from them.
         let fold = dir.path().join(format!("{name}.fold"));
-        let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap()]);
+        let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--fold-cuts", "cut"]);
         assert!(o.status.success(), "{name}: {}", text(&o));
         let plain = dir.path().join(format!("{name}.svg"));
         let o = run(&["export", design.to_str().unwrap(), "--svg", plain.to_str().unwrap()]);
@@ -751,4 +759,116 @@ fn several_designs_go_on_one_cutter_sheet() {
     }
     let o = run(&["export", &files[0], &files[1], "--svg", out.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "several designs need --sheet: {}", text(&o));
+}
+
+/// The real Origami Simulator, headless (`../shared/tools/origami-sim`, which drives
+/// `../shared/peers/origami-simulator` in Chromium through playwright-core): its folder and the
+/// folder where playwright-core is installed (`PW_DIR`, default
+/// `~/.cache/foldlings/playwright`, where `scripts/test` installs it). `None` when either is
+/// missing, unless `FOLDLINGS_REQUIRE_ORIGAMI_SIM` is set (as `scripts/test` does), when a
+/// missing piece fails the test instead of skipping it.
+fn origami_sim() -> Option<(PathBuf, String)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/origami-sim");
+    let pw = std::env::var("PW_DIR").unwrap_or_else(|_| format!("{}/.cache/foldlings/playwright", std::env::var("HOME").unwrap_or_default()));
+    let ok = dir.join("simulate.mjs").exists()
+        && Path::new(&pw).join("node_modules/playwright-core").exists()
+        && Command::new("node").arg("--version").output().is_ok_and(|o| o.status.success());
+    if !ok {
+        assert!(
+            std::env::var_os("FOLDLINGS_REQUIRE_ORIGAMI_SIM").is_none(),
+            "FOLDLINGS_REQUIRE_ORIGAMI_SIM is set but Origami Simulator's harness ({}), node or playwright-core ({pw}) is missing",
+            dir.display()
+        );
+        eprintln!("Origami Simulator's harness, node or playwright-core not found: skipping");
+        return None;
+    }
+    Some((dir, pw))
+}
+
+/// The other angle, besides 90°, at which Origami Simulator must fold each file to its folded
+/// form: half open, where every fold is mid-turn (a mirror image or a wrong sign shows most).
+const SIM_OTHER_ANGLE: f64 = 45.0;
+
+/// Origami Simulator's solver with creases and panels stiffer than its defaults (0.7 each):
+/// on curved cuts (freeforms, the garden) the defaults are still creeping after 50 000 steps
+/// (0.3–2.8 mm from any shape, the script's verdict INCONCLUSIVE), while these settle in 20–90
+/// thousand. They change how fast it gets there, not where: the verdict compares the shape it
+/// settles in with the file's folded form (≤ 0.1 mm RMS) and fits the mirror image too.
+const SIM_SOLVER: [&str; 6] = ["--crease", "2", "--panel", "2", "--steps", "150000"];
+
+/// What Origami Simulator made of one design: the RMS (mm) between its physics and the file's
+/// folded form at 90° and at [`SIM_OTHER_ANGLE`].
+fn origami_sim_check(sim: &(PathBuf, String), dir: &Path, name: &str, d: &Design) -> [f64; 2] {
+    let (tools, pw) = sim;
+    let design = write(dir, &format!("{name}.json"), &d.to_json());
+    let mut rms = [f64::NAN; 2];
+    for (k, angle) in [90.0, SIM_OTHER_ANGLE].into_iter().enumerate() {
+        let fold = dir.join(format!("{name}_{angle}.fold"));
+        let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--angle", &angle.to_string()]);
+        assert!(o.status.success(), "{name}: export at {angle}°: {}", text(&o));
+        if k == 0 {
+            // File › Import, as a person opens it.
+            let o = Command::new("node").arg(tools.join("ui_import_check.mjs")).arg(&fold).env("PW_DIR", pw).output().expect("node runs");
+            let out = text(&o);
+            assert!(o.status.success() && out.contains("\"opened\":true"), "{name}: Origami Simulator's File › Import did not open it: {out}");
+        }
+        let json = dir.join(format!("{name}_{angle}.sim.json"));
+        let o = Command::new("node")
+            .arg(tools.join("simulate.mjs"))
+            .arg(&fold)
+            .args(["--json", json.to_str().unwrap()])
+            .args(SIM_SOLVER)
+            .env("PW_DIR", pw)
+            .output()
+            .expect("node runs");
+        assert!(o.status.success(), "{name} at {angle}°: simulate.mjs failed: {}", text(&o));
+        let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).expect("simulate.mjs wrote its JSON")).expect("its JSON parses");
+        let r = v["rmsMm"].as_f64().unwrap_or(f64::NAN);
+        assert!(
+            v["verdict"] == "AGREES" && r <= 0.1,
+            "{name} at {angle}°: Origami Simulator folds the crease pattern {r} mm RMS from the file's folded form (mirror image {} mm), verdict {}",
+            v["mirrorRmsMm"],
+            v["verdict"]
+        );
+        rms[k] = r;
+    }
+    rms
+}
+
+/// Runs the check on `names` two at a time (each is a browser) and prints each RMS.
+fn origami_sim_on(names: &[&str]) {
+    let Some(sim) = origami_sim() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let mut all = designs();
+    all.push(("towers", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/towers.json")).expect("example loads")));
+    let chosen: Vec<(&str, Design)> = all.into_iter().filter(|(n, _)| names.is_empty() || names.contains(n)).collect();
+    assert!(names.is_empty() || chosen.len() == names.len(), "every named design exists");
+    let (a, b) = chosen.split_at(chosen.len() / 2);
+    std::thread::scope(|s| {
+        for half in [a, b] {
+            let (sim, dir) = (&sim, dir.path());
+            s.spawn(move || {
+                for (name, d) in half {
+                    let [r90, r] = origami_sim_check(sim, dir, name, d);
+                    eprintln!("origami simulator: {name}: RMS {r90:.4} mm at 90°, {r:.4} mm at {SIM_OTHER_ANGLE}°");
+                }
+            });
+        }
+    });
+}
+
+/// The three built-in examples and one design of each other kind (freeform, V-folds, and a
+/// design with holes, polygons and V-folds together) open in Origami Simulator and fold to
+/// their own folded form. All of them: `origami_simulator_folds_every_test_design`.
+#[test]
+fn origami_simulator_opens_and_folds_the_examples() {
+    origami_sim_on(&["city", "garden", "towers", "freeform", "vfold_asym", "mixed"]);
+}
+
+/// Every test design and example in Origami Simulator (about 3 minutes):
+/// `cargo test --test cli -- --ignored origami_simulator_folds_every_test_design`.
+#[test]
+#[ignore = "slow: about 3 minutes of headless Origami Simulator"]
+fn origami_simulator_folds_every_test_design() {
+    origami_sim_on(&[]);
 }

@@ -11,25 +11,9 @@ HERE=$(cd "$(dirname "$0")/.." && pwd)
 DIST=$(cd "${1:-$HERE/dist}" && pwd)
 OUT=${OUT:-$(mktemp -d)}
 PW_DIR=${PW_DIR:-$HOME/.cache/foldlings/playwright}
-PW_VERSION=1.66.0
 [ -f "$DIST/index.html" ] && [ -f "$DIST/foldlings_bg.wasm" ] || { echo "web: no build in $DIST: run scripts/web-build first" >&2; exit 2; }
 
-sudo=""
-[ "$(id -u)" = 0 ] || sudo=sudo
-need=""
-command -v chromium >/dev/null 2>&1 || need="$need chromium"
-command -v node >/dev/null 2>&1 || need="$need nodejs"
-command -v npm >/dev/null 2>&1 || need="$need npm"
-if [ -n "$need" ]; then
-    echo "web: installing:$need"
-    $sudo apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends $need >/dev/null
-fi
-if [ "$(cat "$PW_DIR/node_modules/playwright-core/package.json" 2>/dev/null | sed -n 's/^ *"version": "\(.*\)",/\1/p')" != "$PW_VERSION" ]; then
-    echo "web: installing playwright-core $PW_VERSION into $PW_DIR"
-    mkdir -p "$PW_DIR"
-    PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm install --silent --no-audit --no-fund --prefix "$PW_DIR" "playwright-core@$PW_VERSION" >/dev/null
-fi
+PW_DIR="$PW_DIR" sh "$HERE/scripts/browser-setup"
 
 # A free port on the loopback, and a static server for dist/.
 PORT=$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
