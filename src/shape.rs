@@ -45,6 +45,119 @@ pub fn thin_samples(samples: &[Point], min_spacing: f64) -> Vec<Point> {
     kept
 }
 
+/// Where a closed stroke closes: a hand ends a closed stroke a little short of its start (a gap)
+/// or a little past it (an overshoot, running back along its start). Among the samples of the
+/// stroke's first and last stretches (a fifth of its length each, at most `window` mm), the
+/// closest pair of a first-stretch sample and a last-stretch sample no more than `reach` mm
+/// apart is where it closes: the samples before the first one and after the last one are
+/// dropped (an overshoot's doubled stretch goes; a gap is left for the spline to close). A stroke
+/// whose ends never come within `reach` comes back as it is, as does one of fewer than 8 samples.
+pub fn close_stroke(points: &[Point], window: f64, reach: f64) -> Vec<Point> {
+    let n = points.len();
+    if n < 8 || !(window > 0.0 && reach > 0.0) {
+        return points.to_vec();
+    }
+    let mut along = vec![0.0; n];
+    for i in 1..n {
+        along[i] = along[i - 1] + (points[i] - points[i - 1]).hypot();
+    }
+    let total = along[n - 1];
+    let stretch = (0.2 * total).min(window);
+    let head = along.partition_point(|s| *s <= stretch).clamp(1, n / 3);
+    let tail = along.partition_point(|s| *s < total - stretch).clamp(n - n / 3, n - 1);
+    let mut best: Option<(f64, usize, usize)> = None;
+    for i in 0..head {
+        for j in tail..n {
+            let d = (points[i] - points[j]).hypot();
+            if d <= reach && best.is_none_or(|b| d < b.0) {
+                best = Some((d, i, j));
+            }
+        }
+    }
+    match best {
+        Some((_, i, j)) if j > i + 2 => points[i..=j].to_vec(),
+        _ => points.to_vec(),
+    }
+}
+
+/// The tremor of a closed stroke's samples (mm): a robust estimate of the standard deviation of
+/// the samples across the stroke about a smooth curve. Each sample is predicted from its two
+/// neighbours on either side (the cubic through them, in chord length), which follows the
+/// stroke's own curvature, and the part of the miss across the stroke is taken; the median of
+/// those, divided by 0.94 (the median of |N(0, 1.394²)|: the prediction's own noise included),
+/// estimates the deviation of white noise. Slow wobbles (several samples long) count as shape,
+/// not tremor. Zero for fewer than 8 samples.
+pub fn stroke_tremor(points: &[Point]) -> f64 {
+    let n = points.len();
+    if n < 8 {
+        return 0.0;
+    }
+    let mut misses: Vec<f64> = (0..n)
+        .filter_map(|i| {
+            let p = |k: isize| points[(i as isize + k).rem_euclid(n as isize) as usize];
+            let (a, b, c, d, e) = (p(-2), p(-1), p(0), p(1), p(2));
+            // Chord-length positions of the neighbours relative to the sample.
+            let (sb, sa) = (-(c - b).hypot(), -(c - b).hypot() - (b - a).hypot());
+            let (sd, se) = ((d - c).hypot(), (d - c).hypot() + (e - d).hypot());
+            let knots = [sa, sb, sd, se];
+            let pts = [a, b, d, e];
+            let mut pred = kurbo::Vec2::ZERO;
+            for k in 0..4 {
+                let mut w = 1.0;
+                for m in 0..4 {
+                    if m != k {
+                        w *= (0.0 - knots[m]) / (knots[k] - knots[m]);
+                    }
+                }
+                pred += pts[k].to_vec2() * w;
+            }
+            let tangent = d - b;
+            let len = tangent.hypot();
+            let miss = c.to_vec2() - pred;
+            (len > 1e-9 && pred.x.is_finite() && pred.y.is_finite()).then(|| (miss.cross(tangent) / len).abs())
+        })
+        .collect();
+    if misses.is_empty() {
+        return 0.0;
+    }
+    let mid = misses.len() / 2;
+    let (_, median, _) = misses.select_nth_unstable_by(mid, f64::total_cmp);
+    *median / 0.94
+}
+
+/// Smooths a closed stroke's samples across the stroke: Taubin's λ|μ smoothing (λ = 0.5,
+/// μ = −0.53, `rounds` pairs of steps, which takes out wobbles a few samples long without
+/// shrinking the shape), each step moving a sample only along the stroke's normal there, and no
+/// sample ever further than `limit` mm from where it was drawn.
+pub fn smooth_stroke(points: &[Point], rounds: usize, limit: f64) -> Vec<Point> {
+    let n = points.len();
+    if n < 5 || !(limit > 0.0) {
+        return points.to_vec();
+    }
+    let mut cur = points.to_vec();
+    let mut next = cur.clone();
+    for step in 0..2 * rounds {
+        let factor = if step % 2 == 0 { 0.5 } else { -0.53 };
+        for i in 0..n {
+            let (b, c, d) = (cur[(i + n - 1) % n], cur[i], cur[(i + 1) % n]);
+            let tangent = d - b;
+            let len = tangent.hypot();
+            if len < 1e-9 {
+                next[i] = c;
+                continue;
+            }
+            let normal = kurbo::Vec2::new(-tangent.y, tangent.x) / len;
+            let lap = (b.midpoint(d) - c).dot(normal);
+            let moved = c + normal * (factor * lap);
+            let off = moved - points[i];
+            let off_len = off.hypot();
+            next[i] = if off_len > limit { points[i] + off * (limit / off_len) } else { moved };
+        }
+        std::mem::swap(&mut cur, &mut next);
+    }
+    cur
+}
+
 /// Closed Catmull-Rom spline through `points` as cubic Béziers, one per span `P_i → P_{i+1}`
 /// (the last span returns to the first point). `alpha` is the knot exponent: 0 uniform, 0.5
 /// centripetal (no cusps or self-intersections within a span), 1 chordal; it must lie in
@@ -977,6 +1090,107 @@ pub fn truncate_at(
     min_len: f64,
     clearance: f64,
 ) -> Result<Truncation, String> {
+    truncate_rule(shape, fold_y, top, bottom, [min_len; 2], min_len, clearance)
+}
+
+/// The shortest top or bottom fold [`truncate_hinged`] aims for (mm): a hinge of card stock
+/// narrower than this tears the first time the card is folded.
+pub const MIN_HINGE: f64 = 5.0;
+
+/// The share of the shape's widest chord [`truncate_hinged`] aims for in a top or bottom fold: a
+/// little more than the third a hinge needs at least, so that a fold the corner rule moves
+/// still has it.
+pub const HINGE_SHARE: f64 = 0.4;
+
+/// The hinge length [`truncate_hinged`] aims for: `max(MIN_HINGE, HINGE_SHARE · W)`, with `W` the
+/// shape's widest horizontal chord (the longest interval of any horizontal cross-section, sampled
+/// at every critical height and at 256 heights between top and bottom). `None` for an outline
+/// that is not a single closed shape.
+pub fn hinge_target(shape: &BezPath) -> Option<f64> {
+    let sec = Section::new(closed_segments(shape).ok()?);
+    Some(MIN_HINGE.max(HINGE_SHARE * widest_interval(&sec)))
+}
+
+/// The longest interval of the cross-sections at the critical heights and at 256 heights
+/// evenly between the shape's top and bottom (mm).
+fn widest_interval(sec: &Section) -> f64 {
+    let (top, bottom) = (sec.top(), sec.bottom());
+    let n = 256;
+    let evenly = (1..n).map(|k| top + (bottom - top) * k as f64 / n as f64);
+    sec.levels
+        .iter()
+        .copied()
+        .chain(evenly)
+        .filter_map(|y| sec.section(y))
+        .flat_map(|ivs| ivs.into_iter().map(|(a, b)| b - a))
+        .fold(0.0, f64::max)
+}
+
+/// The truncation for pop-ups that hold ([`truncate_at`]'s rules, with hinges a card survives
+/// instead of the shortest fold paper allows). A top or bottom fold that is not dragged is the
+/// highest (lowest) chord at least [`hinge_target`] long, `max(5 mm, a third of the shape's
+/// widest chord)`; where the shape gives no chord that long on that side of the fold (a thin
+/// spike), it is the highest (lowest) of the widest chords that side has. When those folds fail
+/// a middle fold rule that no move of [`truncate_at`] repairs, hinges of a half and a quarter of
+/// that length are tried, then [`truncate_at`]'s own rule (chords `min_len` long), whose refusal
+/// is the answer when every try fails. So every shape [`truncate_at`] accepts is accepted, with
+/// hinges at least as long as its. Dragged folds (`top`, `bottom`) need only `min_len`, as in
+/// [`truncate_at`]: a dragged fold shorter than [`MIN_HINGE`] is a warning for the caller to give
+/// (see [`crate::fabrication::warnings`]), not a refusal.
+pub fn truncate_hinged(
+    shape: &BezPath,
+    fold_y: f64,
+    top: Option<f64>,
+    bottom: Option<f64>,
+    min_len: f64,
+    clearance: f64,
+) -> Result<Truncation, String> {
+    let floor = || truncate_rule(shape, fold_y, top, bottom, [min_len; 2], min_len, clearance);
+    let Ok(segs) = closed_segments(shape) else { return floor() };
+    if !(fold_y.is_finite() && min_len.is_finite() && clearance.is_finite()) || (top.is_some() && bottom.is_some()) {
+        return floor();
+    }
+    let sec = Section::new(segs.iter().copied().collect());
+    let flipped = Section::new(segs.iter().map(|s| Affine::FLIP_Y * *s).collect());
+    let target = MIN_HINGE.max(HINGE_SHARE * widest_interval(&sec)).max(min_len);
+    // The longest hinge each side gives, up to the target.
+    let side = |sec: &Section, y_lim: f64| -> f64 {
+        if sec.chord_search(sec.top(), y_lim, target, true).is_ok() {
+            return target;
+        }
+        match sec.chord_search(sec.top(), y_lim, target, false) {
+            Ok(_) => target,
+            // Just under the widest chord seen, so that the search finds where it was seen.
+            Err(ChordMiss { widest: Some(w) }) => (w - 1e-7).max(min_len),
+            Err(ChordMiss { widest: None }) => min_len,
+        }
+    };
+    let hinge = [side(&sec, fold_y - clearance), side(&flipped, -(fold_y + clearance))];
+    for share in [1.0, 0.5, 0.25] {
+        let h = hinge.map(|h| (h * share).max(min_len));
+        if share < 1.0 && h.iter().all(|h| *h <= min_len) {
+            break;
+        }
+        if let Ok(t) = truncate_rule(shape, fold_y, top, bottom, h, min_len, clearance) {
+            return Ok(t);
+        }
+    }
+    floor()
+}
+
+/// [`truncate_at`] with the shortest top and bottom folds it may choose (`hinge`, top and bottom;
+/// each raised to `min_len`): a fold that is not dragged is the highest (lowest) chord at least
+/// that long, and when the corner rule or the driving fold moves it, it moves to chords at least
+/// that long. Dragged folds need `min_len` only, and the middle and driving folds too.
+fn truncate_rule(
+    shape: &BezPath,
+    fold_y: f64,
+    top: Option<f64>,
+    bottom: Option<f64>,
+    hinge: [f64; 2],
+    min_len: f64,
+    clearance: f64,
+) -> Result<Truncation, String> {
     if !fold_y.is_finite() || !min_len.is_finite() || !clearance.is_finite() || min_len < 0.0 || clearance < 0.0 {
         return Err("the fold position, the shortest fold length and the clearance must be valid numbers ≥ 0".into());
     }
@@ -986,6 +1200,7 @@ pub fn truncate_at(
         }
     }
     let min_len = min_len.max(EPS);
+    let hinge = hinge.map(|h| if h.is_finite() { h.max(min_len) } else { min_len });
     let segs = closed_segments(shape)?;
     if !spans(shape, fold_y) {
         return Err("the shape does not span the fold: it must reach both above and below it".into());
@@ -1012,11 +1227,11 @@ pub fn truncate_at(
     };
     let top_y = match top {
         Some(y) => override_fold(&sec, true, y, fold_y, min_len, clearance)?,
-        None => sec.first_chord(fold_y - clearance, min_len).map_err(|m| miss(m, "above the fold"))?,
+        None => sec.first_chord(fold_y - clearance, hinge[0]).map_err(|m| miss(m, "above the fold"))?,
     };
     let bottom_y = match bottom {
         Some(y) => override_fold(&sec, false, y, fold_y, min_len, clearance)?,
-        None => -flipped.first_chord(-(fold_y + clearance), min_len).map_err(|m| miss(m, "below the fold"))?,
+        None => -flipped.first_chord(-(fold_y + clearance), hinge[1]).map_err(|m| miss(m, "below the fold"))?,
     };
     let (dx0, dx1) = sec.chord(fold_y).ok_or_else(|| {
         "the shape is split in two at the fold: the driving fold must cross it in one piece".to_string()
@@ -1028,7 +1243,7 @@ pub fn truncate_at(
         ));
     }
     let corners = corner_heights(&sec, &segs);
-    let rules = MiddleRules { sec: &sec, fold: fold_y, min_len, clearance, corners: corners.clone() };
+    let rules = MiddleRules { sec: &sec, fold: fold_y, min_len, hinge: hinge[0], clearance, corners: corners.clone() };
     let overridden = top.is_some() || bottom.is_some();
     let (top_y, bottom_y, mid_y) = match rules.middle(top_y, bottom_y) {
         Ok(m) => (top_y, bottom_y, m),
@@ -1037,6 +1252,7 @@ pub fn truncate_at(
                 sec: &flipped,
                 fold: -fold_y,
                 min_len,
+                hinge: hinge[1],
                 clearance,
                 corners: corners.iter().rev().map(|h| -h).collect(),
             };
@@ -1060,8 +1276,8 @@ pub fn truncate_at(
             let level = [(top_y, 2.0 * fold_y - top_y), (2.0 * fold_y - bottom_y, bottom_y)]
                 .into_iter()
                 .find_map(|(t, b)| {
-                    let t = override_fold(&sec, true, t, fold_y, min_len, clearance).ok()?;
-                    let b = override_fold(&sec, false, b, fold_y, min_len, clearance).ok()?;
+                    let t = override_fold(&sec, true, t, fold_y, hinge[0], clearance).ok()?;
+                    let b = override_fold(&sec, false, b, fold_y, hinge[1], clearance).ok()?;
                     rules.middle(t, b).ok().map(|m| (t, b, m))
                 });
             match level {
@@ -1220,6 +1436,8 @@ struct MiddleRules<'a> {
     sec: &'a Section,
     fold: f64,
     min_len: f64,
+    /// The shortest top fold (in this orientation) the rules accept: at least `min_len`.
+    hinge: f64,
     clearance: f64,
     /// Heights of the outline's corners ([`corner_heights`]), sorted.
     corners: Vec<f64>,
@@ -1234,9 +1452,9 @@ impl MiddleRules<'_> {
         self.corners.iter().copied().filter(move |h| *h > t + Y_TOL && *h < b - Y_TOL)
     }
 
-    /// Whether the chord at `y` is a single interval at least `min_len` long.
+    /// Whether the chord at `y` is a single interval at least `hinge` long (a valid top fold).
     fn chord_ok(&self, y: f64) -> bool {
-        self.sec.chord(y).is_some_and(|(x0, x1)| x1 - x0 >= self.min_len - SLACK)
+        self.sec.chord(y).is_some_and(|(x0, x1)| x1 - x0 >= self.hinge - SLACK)
     }
 
     /// The middle fold for the top fold at `t` and the bottom fold at `b`, or why it is refused
@@ -1304,7 +1522,7 @@ impl MiddleRules<'_> {
                 return None;
             }
             let next = if !self.chord_ok(t) {
-                self.sec.chord_search(t, lim, self.min_len, true).ok()?
+                self.sec.chord_search(t, lim, self.hinge, true).ok()?
             } else {
                 match self.middle(t, b) {
                     Ok(m) => return Some((t, m)),

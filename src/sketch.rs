@@ -661,7 +661,7 @@ impl Sketch {
         };
         let d = &self.folds[driving];
         let yd = d.line.p0.y;
-        let t = shape::truncate_at(&shape, yd, options.top_fold, options.bottom_fold, MIN_EDGE, MIN_EDGE)?;
+        let t = shape::truncate_hinged(&shape, yd, options.top_fold, options.bottom_fold, MIN_EDGE, MIN_EDGE)?;
         let (t0, t1) = (d.t_of_x(t.driving.0), d.t_of_x(t.driving.1));
         let (t0, t1) = (t0.min(t1), t0.max(t1));
         if d.visible_within(t0, t1).is_empty() {
@@ -819,9 +819,38 @@ fn inside_intervals(seg: &PathSeg, outline: &BezPath) -> Vec<(f64, f64)> {
 /// up spaced by drawing speed.
 pub const SAMPLE_SPACING: f64 = 0.5;
 
-/// How far the refitted outline of a freeform stroke may stray from its spline (mm): a tenth of
-/// the closest a cutter puts two edges, invisible on paper.
+/// How far the refitted outline of a freeform stroke may stray from its spline (mm) when the
+/// stroke has no tremor: a tenth of the closest a cutter puts two edges, invisible on paper. The
+/// smallest fit tolerance ([`fit_tolerance`]).
 pub const SIMPLIFY_TOL: f64 = 0.02;
+
+/// The drawing tolerance (mm): how far from the samples a freeform's outline may end up. A
+/// mouse or a finger on a card drawn at its real size lands within about 2 px, half a
+/// millimetre (the sample spacing, [`SAMPLE_SPACING`], is the same), and a trembling hand
+/// strays about as far.
+pub const DRAW_TOL: f64 = 0.5;
+
+/// The largest fit tolerance (mm): half the drawing tolerance, since the tremor filter moves a
+/// sample at most this far and the refit strays at most this far from the smoothed spline.
+pub const MAX_FIT_TOL: f64 = 0.5 * DRAW_TOL;
+
+/// A stroke's ends closer than this (mm) are where it closes ([`shape::close_stroke`]), looked
+/// for within its first and last [`CLOSE_WINDOW`] mm.
+pub const CLOSE_REACH: f64 = 3.0;
+/// See [`CLOSE_REACH`].
+pub const CLOSE_WINDOW: f64 = 15.0;
+
+/// The fit tolerance of a stroke's (thinned) samples (mm), following its tremor: 2.5 times the
+/// deviation [`shape::stroke_tremor`] estimates (so that nearly every sample's tremor lies
+/// within it), at least [`SIMPLIFY_TOL`], at most [`MAX_FIT_TOL`] and at most 2% of the
+/// stroke's smaller side (a 10 mm shape keeps its shape to 0.2 mm).
+pub fn fit_tolerance(points: &[Point]) -> f64 {
+    let Some(&first) = points.first() else { return SIMPLIFY_TOL };
+    let r = points.iter().fold(Rect::from_points(first, first), |r, p| r.union_pt(*p));
+    let most = MAX_FIT_TOL.min(0.02 * r.width().min(r.height())).max(SIMPLIFY_TOL);
+    let tol = 2.5 * shape::stroke_tremor(points);
+    if tol.is_finite() { tol.clamp(SIMPLIFY_TOL, most) } else { SIMPLIFY_TOL }
+}
 
 /// A closed polygon through tapped points.
 pub fn polygon_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
@@ -942,20 +971,29 @@ impl<'a> Outlines<'a> {
     }
 }
 
-/// A closed freeform stroke: thinned, smoothed by a centripetal Catmull-Rom spline, and trimmed
-/// at its self-intersections to the largest loop.
+/// A closed freeform stroke as a hand draws it, to an outline: thinned (samples closer than
+/// [`SAMPLE_SPACING`] go), closed where its ends meet ([`shape::close_stroke`]: an overshoot's
+/// doubled stretch goes), its tremor filtered (samples moved across the stroke by Taubin
+/// smoothing, [`shape::smooth_stroke`], each by at most the fit tolerance, [`fit_tolerance`], which
+/// follows the stroke's own tremor and is at most [`MAX_FIT_TOL`]; a stroke without tremor is not
+/// moved), smoothed by a centripetal Catmull-Rom spline, refitted within the fit tolerance, and
+/// trimmed at its self-intersections to the largest loop. The outline stays within twice the fit
+/// tolerance, at most [`DRAW_TOL`], of the samples kept.
 pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     let pts: Vec<Point> = points.iter().map(|p| Point::new(p[0], p[1])).collect();
     let pts = shape::thin_samples(&pts, SAMPLE_SPACING);
+    let pts = shape::close_stroke(&pts, CLOSE_WINDOW, CLOSE_REACH);
     if pts.len() < 3 {
         return Err(format!("the stroke is too short: {} usable samples, at least 3 are needed", pts.len()));
     }
+    let tol = fit_tolerance(&pts);
+    let pts = if tol > SIMPLIFY_TOL { shape::smooth_stroke(&pts, 3, tol) } else { pts };
     let spline = shape::catmull_rom_closed(&pts, 0.5).ok_or("the stroke could not be smoothed")?;
     // One cubic per sample is far more than the shape needs: refit it with as few cubics as
-    // keep within SIMPLIFY_TOL of the spline (kurbo's simplifier), which makes every later step
-    // (repair, truncation, the planar graph, export) several times cheaper. `fit` gives kurbo's
-    // result bit for bit, with less work.
-    let simple = crate::fit::simplify_bezpath(spline.elements().iter().copied(), SIMPLIFY_TOL);
+    // keep within the fit tolerance of the spline (kurbo's simplifier), which makes every later
+    // step (repair, truncation, the planar graph, export) several times cheaper. `fit` gives
+    // kurbo's result bit for bit, with less work.
+    let simple = crate::fit::simplify_bezpath(spline.elements().iter().copied(), tol);
     let spline = if simple.segments().count() >= 3 { simple } else { spline };
     let repaired = shape::largest_simple_loop(&spline).ok_or_else(|| {
         // A stroke back and forth along a line has nothing to repair: it encloses nothing.
