@@ -585,6 +585,7 @@ fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
         let d = geom::distance(&segs[a], &segs[b]);
         if d < MIN_EDGE - EPS
             && !linked(g, a, b, MIN_EDGE, &lengths)
+            && !wedge(g, a, b, MIN_EDGE, &lengths)
             && worst.is_none_or(|w| later(ea, eb) > later(&g.edges[w.1], &g.edges[w.2]) || d < w.0)
         {
             worst = Some((d, a, b));
@@ -657,6 +658,109 @@ pub(crate) fn linked(g: &Graph<EdgeTag>, a: usize, b: usize, reach: f64, lengths
         }
     }
     false
+}
+
+/// The narrowest wedge of paper between two edges that meet that the clearance check lets by
+/// without the edges' own ends meeting within the clearance (degrees): [`wedge`].
+pub const WEDGE_ANGLE: f64 = 30.0;
+
+/// Whether edges `a` and `b` come closer than `reach` only where they close in on a junction
+/// they both lead to, as the two sides of a wedge of paper at least [`WEDGE_ANGLE`] wide do: for
+/// every point of `a` closer than `reach` to `b` (flattened within 0.01 mm), the way from it
+/// along `a` to a junction and on through the graph and along `b` to the nearest point of `b`
+/// is at most `cot(WEDGE_ANGLE / 2)` times their distance (what it is for straight sides meeting
+/// at that angle). Two sides that meet at a shallow angle come within the clearance of each other
+/// some way from the junction whichever way the outline happens to be split into edges;
+/// [`linked`] alone, which measures from the edges' ends, let such a pair by or refused it by
+/// where an edge happened to end. A neck, a hairpin or a fold passing a cut's bulge is no wedge:
+/// the way round is long for how close they come.
+pub(crate) fn wedge(g: &Graph<EdgeTag>, a: usize, b: usize, reach: f64, lengths: &[f64]) -> bool {
+    let ratio = 1.0 / (0.5 * WEDGE_ANGLE.to_radians()).tan();
+    let (ea, eb) = (&g.edges[a], &g.edges[b]);
+    // Points with their distance along the edge from its start (u) end.
+    let walk = |seg: &PathSeg| -> Vec<(Point, f64)> {
+        let pts = geom::flatten(seg, 0.01);
+        let mut out = Vec::with_capacity(pts.len());
+        let mut s = 0.0;
+        for (i, p) in pts.iter().enumerate() {
+            if i > 0 {
+                s += (*p - pts[i - 1]).hypot();
+            }
+            out.push((*p, s));
+        }
+        out
+    };
+    let (pa, pb) = (walk(&ea.seg), walk(&eb.seg));
+    let (la, lb) = (pa.last().map_or(0.0, |p| p.1), pb.last().map_or(0.0, |p| p.1));
+    // Shortest ways through the graph (not along a or b) from a's ends to b's ends, up to the
+    // longest way that could count.
+    let limit = ratio * reach + la + lb;
+    let through = |from: usize| -> [f64; 2] {
+        let mut dist: Vec<(usize, f64)> = vec![(from, 0.0)];
+        let mut frontier = vec![(from, 0.0)];
+        while let Some((v, d)) = frontier.pop() {
+            if dist.iter().any(|(x, e)| *x == v && *e < d) {
+                continue;
+            }
+            for &h in &g.around[v] {
+                let e = h / 2;
+                if e == a || e == b {
+                    continue;
+                }
+                let nd = d + lengths[e];
+                if nd > limit {
+                    continue;
+                }
+                let w = if g.edges[e].u == v { g.edges[e].v } else { g.edges[e].u };
+                match dist.iter_mut().find(|(x, _)| *x == w) {
+                    Some(entry) if entry.1 <= nd => {}
+                    Some(entry) => {
+                        entry.1 = nd;
+                        frontier.push((w, nd));
+                    }
+                    None => {
+                        dist.push((w, nd));
+                        frontier.push((w, nd));
+                    }
+                }
+            }
+        }
+        let at = |v: usize| dist.iter().find(|(x, _)| *x == v).map_or(f64::INFINITY, |e| e.1);
+        [at(eb.u), at(eb.v)]
+    };
+    let (from_u, from_v) = (through(ea.u), through(ea.v));
+    if from_u.iter().chain(from_v.iter()).all(|d| d.is_infinite()) {
+        return false;
+    }
+    for &(p, s) in &pa {
+        // The nearest point of b, with its distance along b.
+        let mut best = (f64::INFINITY, 0.0);
+        for w in pb.windows(2) {
+            let (q0, q1) = (w[0].0, w[1].0);
+            let dq = q1 - q0;
+            let t = if dq.hypot2() > 0.0 { ((p - q0).dot(dq) / dq.hypot2()).clamp(0.0, 1.0) } else { 0.0 };
+            let d = (p - (q0 + dq * t)).hypot();
+            if d < best.0 {
+                best = (d, w[0].1 + t * (w[1].1 - w[0].1));
+            }
+        }
+        let (d, sb) = best;
+        if d >= reach - EPS {
+            continue;
+        }
+        let way = [
+            s + from_u[0] + sb,
+            s + from_u[1] + (lb - sb),
+            (la - s) + from_v[0] + sb,
+            (la - s) + from_v[1] + (lb - sb),
+        ]
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+        if way > ratio * d {
+            return false;
+        }
+    }
+    true
 }
 
 fn later(a: &graph::Edge<EdgeTag>, b: &graph::Edge<EdgeTag>) -> i64 {

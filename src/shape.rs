@@ -50,7 +50,9 @@ pub fn thin_samples(samples: &[Point], min_spacing: f64) -> Vec<Point> {
 /// stroke's first and last stretches (a fifth of its length each, at most `window` mm), the
 /// closest pair of a first-stretch sample and a last-stretch sample no more than `reach` mm
 /// apart is where it closes: the samples before the first one and after the last one are
-/// dropped (an overshoot's doubled stretch goes; a gap is left for the spline to close). A stroke
+/// dropped (an overshoot's doubled stretch goes; a gap is left for the spline to close), and the
+/// first sample kept is the first one past the last (so that the closing step never runs back).
+/// A stroke
 /// whose ends never come within `reach` comes back as it is, as does one of fewer than 8 samples.
 pub fn close_stroke(points: &[Point], window: f64, reach: f64) -> Vec<Point> {
     let n = points.len();
@@ -74,10 +76,14 @@ pub fn close_stroke(points: &[Point], window: f64, reach: f64) -> Vec<Point> {
             }
         }
     }
-    match best {
-        Some((_, i, j)) if j > i + 2 => points[i..=j].to_vec(),
-        _ => points.to_vec(),
+    let Some((_, mut i, j)) = best else { return points.to_vec() };
+    // The closing step runs from the last sample kept to the first: start where the stroke is
+    // past the last sample, so that it does not step back (a hook the spline would tie into a
+    // loop).
+    while i + 3 < j && (points[i] - points[j]).dot(points[i + 1] - points[i]) <= 0.0 {
+        i += 1;
     }
+    if j > i + 2 { points[i..=j].to_vec() } else { points.to_vec() }
 }
 
 /// The tremor of a closed stroke's samples (mm): a robust estimate of the standard deviation of
@@ -156,6 +162,77 @@ pub fn smooth_stroke(points: &[Point], rounds: usize, limit: f64) -> Vec<Point> 
         std::mem::swap(&mut cur, &mut next);
     }
     cur
+}
+
+/// Widens where a closed stroke comes within `clearance` of itself (a narrow neck, a cusp, two
+/// wobbles that nearly touch): every pair of samples closer than `clearance` whose way round the
+/// stroke between them is more than `ratio` times their distance (so not neighbours, nor the two
+/// sides of a point or notch wider than a wedge of `2·atan(1/ratio)`) is pushed apart, each by
+/// half of what they lack of `min(clearance, way / ratio)`, the pushes spread over the
+/// neighbouring samples (weights ½, 1, ½) so that the outline stays smooth; up to 8 rounds, until
+/// no pair is too close. Returns the samples and whether any moved. Quadratic in the number of
+/// samples (a thinned stroke has a few hundred).
+pub fn widen_pinches(points: &[Point], clearance: f64, ratio: f64) -> (Vec<Point>, bool) {
+    let n = points.len();
+    let mut pts = points.to_vec();
+    if n < 6 || !(clearance > 0.0 && ratio > 0.0) {
+        return (pts, false);
+    }
+    let mut moved = false;
+    for _ in 0..8 {
+        let mut along = vec![0.0; n];
+        for i in 1..n {
+            along[i] = along[i - 1] + (pts[i] - pts[i - 1]).hypot();
+        }
+        let total = along[n - 1] + (pts[0] - pts[n - 1]).hypot();
+        // The largest push each sample needs.
+        let mut push = vec![kurbo::Vec2::ZERO; n];
+        let mut any = false;
+        for i in 0..n {
+            for j in i + 1..n {
+                let gap = pts[i] - pts[j];
+                let d = gap.hypot();
+                if d >= clearance {
+                    continue;
+                }
+                let way = (along[j] - along[i]).min(total - (along[j] - along[i]));
+                if way <= ratio * d {
+                    continue;
+                }
+                let want = clearance.min(way / ratio);
+                let dir = if d > 1e-9 {
+                    gap / d
+                } else {
+                    let t = pts[(i + 1) % n] - pts[(i + n - 1) % n];
+                    let l = t.hypot().max(1e-12);
+                    kurbo::Vec2::new(-t.y, t.x) / l
+                };
+                let half = 0.5 * (want - d) * 1.05;
+                any = true;
+                if half > push[i].hypot() {
+                    push[i] = dir * half;
+                }
+                if half > push[j].hypot() {
+                    push[j] = -dir * half;
+                }
+            }
+        }
+        if !any {
+            break;
+        }
+        moved = true;
+        let spread: Vec<kurbo::Vec2> = (0..n)
+            .map(|i| {
+                let (a, b, c) = (push[(i + n - 1) % n], push[i], push[(i + 1) % n]);
+                let s = (a + c) * 0.5;
+                if s.hypot() > b.hypot() { s } else { b }
+            })
+            .collect();
+        for i in 0..n {
+            pts[i] += spread[i];
+        }
+    }
+    (pts, moved)
 }
 
 /// Closed Catmull-Rom spline through `points` as cubic Béziers, one per span `P_i → P_{i+1}`

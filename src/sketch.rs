@@ -840,6 +840,11 @@ pub const CLOSE_REACH: f64 = 3.0;
 /// See [`CLOSE_REACH`].
 pub const CLOSE_WINDOW: f64 = 15.0;
 
+/// How wide a freeform's narrow places are made (mm): where the stroke comes closer than this to
+/// itself (a neck, a cusp, wobbles that nearly touch), it is widened to this
+/// ([`shape::widen_pinches`]), a fifth more than the clearance paper needs ([`MIN_EDGE`]).
+pub const PINCH_WIDTH: f64 = 1.2 * MIN_EDGE;
+
 /// The fit tolerance of a stroke's (thinned) samples (mm), following its tremor: 2.5 times the
 /// deviation [`shape::stroke_tremor`] estimates (so that nearly every sample's tremor lies
 /// within it), at least [`SIMPLIFY_TOL`], at most [`MAX_FIT_TOL`] and at most 2% of the
@@ -976,9 +981,10 @@ impl<'a> Outlines<'a> {
 /// doubled stretch goes), its tremor filtered (samples moved across the stroke by Taubin
 /// smoothing, [`shape::smooth_stroke`], each by at most the fit tolerance, [`fit_tolerance`], which
 /// follows the stroke's own tremor and is at most [`MAX_FIT_TOL`]; a stroke without tremor is not
-/// moved), smoothed by a centripetal Catmull-Rom spline, refitted within the fit tolerance, and
-/// trimmed at its self-intersections to the largest loop. The outline stays within twice the fit
-/// tolerance, at most [`DRAW_TOL`], of the samples kept.
+/// moved), widened where it comes within the clearance of itself ([`PINCH_WIDTH`]), smoothed by a
+/// centripetal Catmull-Rom spline, refitted within the fit tolerance, and trimmed at its
+/// self-intersections to the largest loop. Away from the places widened, the outline stays
+/// within twice the fit tolerance, at most [`DRAW_TOL`], of the samples kept.
 pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     let pts: Vec<Point> = points.iter().map(|p| Point::new(p[0], p[1])).collect();
     let pts = shape::thin_samples(&pts, SAMPLE_SPACING);
@@ -988,6 +994,11 @@ pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     }
     let tol = fit_tolerance(&pts);
     let pts = if tol > SIMPLIFY_TOL { shape::smooth_stroke(&pts, 3, tol) } else { pts };
+    // Where the stroke comes within the clearance of itself, widen it (to 1.2 times the
+    // clearance, and a point or notch to 1.5 times the narrowest wedge the clearance check lets
+    // by, so that the spline through the samples keeps it).
+    let wedge = 1.0 / (0.75 * crate::model::WEDGE_ANGLE.to_radians()).tan();
+    let (pts, _) = shape::widen_pinches(&pts, PINCH_WIDTH, wedge);
     let spline = shape::catmull_rom_closed(&pts, 0.5).ok_or("the stroke could not be smoothed")?;
     // One cubic per sample is far more than the shape needs: refit it with as few cubics as
     // keep within the fit tolerance of the spline (kurbo's simplifier), which makes every later
