@@ -32,7 +32,8 @@ pub enum Command {
         #[arg(long)]
         strict: bool,
     },
-    /// Export a design as SVG (for cutters and printers) and/or FOLD (for origami tools).
+    /// Export a design as SVG (for cutters and printers), DXF (for cutter software), FOLD (for
+    /// origami tools) and/or PDF (a printable template).
     Export {
         /// One design, or several with `--sheet` to lay them out on one cutter sheet.
         #[arg(required = true, num_args = 1.., value_name = "FILE")]
@@ -44,6 +45,10 @@ pub enum Command {
         svg: Option<PathBuf>,
         #[arg(long, value_name = "OUT.fold")]
         fold: Option<PathBuf>,
+        /// DXF R12 in mm for cutter software: layers CUT, MOUNTAIN and VALLEY; folds solid or
+        /// perforated as --svg-flavor says.
+        #[arg(long, value_name = "OUT.dxf")]
+        dxf: Option<PathBuf>,
         /// A printable PDF at 1:1 (pattern, scale bar, legend, folding guide).
         #[arg(long, value_name = "OUT.pdf")]
         pdf: Option<PathBuf>,
@@ -53,8 +58,8 @@ pub enum Command {
         /// Opening angle of the folded form, degrees (0 closed, 90 standard, 180 flat).
         #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
         angle: f64,
-        /// Kind of SVG: print (printed template, the default), laser (laser cutter) or
-        /// plotter (Cricut, Silhouette).
+        /// Kind of SVG and DXF: print (printed template, folds whole; the default), laser
+        /// (laser cutter) or plotter (Cricut, Silhouette), folds perforated for the profile.
         #[arg(long = "svg-flavor", value_name = "FLAVOR", default_value = "print")]
         svg_flavor: String,
         /// Add a 50 mm scale bar to a print SVG (it is not a cut or fold line).
@@ -217,7 +222,7 @@ fn export_sheet(
         return Outcome::err(2, format!("export: --sheet wants WIDTHxHEIGHT in mm, like 600x400, not {sheet:?}\n"));
     };
     if fold || scale_bar {
-        return Outcome::err(2, "export: a sheet is an SVG for a cutter: --fold, --pdf and --scale-bar take one design\n".into());
+        return Outcome::err(2, "export: a sheet is an SVG for a cutter: --fold, --dxf, --pdf and --scale-bar take one design\n".into());
     }
     let Some(out) = svg else {
         return Outcome::err(2, "export: give --svg OUT.svg for the sheet\n".into());
@@ -308,9 +313,10 @@ pub fn run(cmd: &Command) -> Outcome {
             }
         }
         Command::Resize { file, size, out } => resize(file, size, out.as_ref()),
-        Command::Export { files, sheet, svg, fold, pdf, paper, angle, svg_flavor, scale_bar, fold_cuts } => {
+        Command::Export { files, sheet, svg, fold, dxf, pdf, paper, angle, svg_flavor, scale_bar, fold_cuts } => {
             if sheet.is_some() || files.len() > 1 {
-                return export_sheet(files, sheet.as_deref(), svg.as_ref(), fold.is_some() || pdf.is_some(), svg_flavor, *scale_bar);
+                let single = fold.is_some() || pdf.is_some() || dxf.is_some();
+                return export_sheet(files, sheet.as_deref(), svg.as_ref(), single, svg_flavor, *scale_bar);
             }
             let Some(paper) = crate::pdf::Paper::parse(paper) else {
                 return Outcome::err(2, format!("export: unknown --paper {paper:?}; known: a4, letter\n"));
@@ -324,11 +330,17 @@ pub fn run(cmd: &Command) -> Outcome {
                 let known: Vec<&str> = export::FoldCuts::ALL.iter().map(|c| c.name()).collect();
                 return Outcome::err(2, format!("export: unknown --fold-cuts {fold_cuts:?}; known: {}\n", known.join(", ")));
             };
-            if svg.is_none() && (*scale_bar || flavor != export::Flavor::Print) {
-                return Outcome::err(2, "export: --svg-flavor and --scale-bar shape the SVG; give --svg OUT.svg\n".into());
+            if svg.is_none() && *scale_bar {
+                return Outcome::err(2, "export: --scale-bar is drawn on the SVG; give --svg OUT.svg\n".into());
             }
-            if svg.is_none() && fold.is_none() && pdf.is_none() {
-                return Outcome::err(2, "export: nothing to write; give --svg OUT.svg, --fold OUT.fold and/or --pdf OUT.pdf\n".into());
+            if svg.is_none() && dxf.is_none() && flavor != export::Flavor::Print {
+                return Outcome::err(2, "export: --svg-flavor shapes the SVG and the DXF; give --svg OUT.svg or --dxf OUT.dxf\n".into());
+            }
+            if svg.is_none() && fold.is_none() && pdf.is_none() && dxf.is_none() {
+                return Outcome::err(
+                    2,
+                    "export: nothing to write; give --svg OUT.svg, --dxf OUT.dxf, --fold OUT.fold and/or --pdf OUT.pdf\n".into(),
+                );
             }
             if !angle.is_finite() || !(0.0..=180.0).contains(angle) {
                 return Outcome::err(2, format!("export: --angle must be between 0 and 180 degrees, got {angle}\n"));
@@ -345,6 +357,9 @@ pub fn run(cmd: &Command) -> Outcome {
                     Err(e) => return Outcome::err(2, format!("export: {e}\n")),
                 }
             }
+            if let Some(p) = dxf {
+                outputs.push((p, crate::dxf::dxf(&m, flavor).into_bytes()));
+            }
             if let Some(p) = fold {
                 let v = export::fold_file_with(&m, *angle, d.name.as_deref(), fold_cuts);
                 outputs.push((p, serde_json::to_vec_pretty(&v).expect("FOLD files serialise")));
@@ -353,6 +368,13 @@ pub fn run(cmd: &Command) -> Outcome {
                 match crate::pdf::printable(&m, d.name.as_deref(), paper) {
                     Ok(bytes) => outputs.push((p, bytes)),
                     Err(e) => return Outcome::err(2, format!("export: {e}\n")),
+                }
+            }
+            // An output whose folder is missing fails before anything is written.
+            for (p, _) in &outputs {
+                let dir = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+                if !dir.is_dir() {
+                    return Outcome::err(2, format!("cannot write {}: no folder {}\n", p.display(), dir.display()));
                 }
             }
             let mut said = String::new();

@@ -16,7 +16,7 @@ pub const MOUNTAIN_DASH: &str = "1,2";
 pub const VALLEY_DASH: &str = "5,2,1,2";
 
 /// A coordinate in mm, rounded to 0.1 µm and written in its shortest form.
-fn num(v: f64) -> String {
+pub(crate) fn num(v: f64) -> String {
     let mut out = String::new();
     write_num(&mut out, v);
     out
@@ -26,7 +26,7 @@ fn num(v: f64) -> String {
 /// an integer number `k` of 0.1 µm, and below 10⁹ mm (where doubles are spaced far closer than
 /// 0.1 µm) the shortest decimal of `k / 10⁴` is `k` written with four decimals, trailing zeros
 /// dropped. Larger or non-finite values take the general path.
-fn write_num(out: &mut String, v: f64) {
+pub(crate) fn write_num(out: &mut String, v: f64) {
     let k = (v * 1e4).round();
     if k == 0.0 {
         out.push('0');
@@ -263,13 +263,7 @@ pub fn svg_flavored(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: b
             Line::Valley => (2, Sense::Valley),
         };
         let seg = fabrication::fold_piece(m, e, p);
-        let len = fabrication::length(&seg);
-        // A piece shorter than the profile's shortest dash is one dash (`check --profile`
-        // reports it), in the pattern's shape so mountains and valleys stay told apart.
-        let dash = fabrication::fold_dashes(len, p, sense).unwrap_or_else(|| {
-            let g = fabrication::min_gap(p);
-            if sense == Sense::Mountain { vec![len, g] } else { vec![len, g, p.min_edge, g] }
-        });
+        let dash = fabrication::fold_dash_array(fabrication::length(&seg), p, sense);
         let dash: Vec<String> = dash.iter().map(|&v| num(v)).collect();
         let _ = writeln!(bodies[g], "    <path d=\"{}\" stroke-dasharray=\"{}\"/>", path_d(&seg), dash.join(","));
     }

@@ -413,6 +413,34 @@ pub fn fold_piece(m: &Model, e: usize, p: &Profile) -> PathSeg {
     shorten(&seg, s, t, p.cut_fold, p.min_edge).unwrap_or(seg)
 }
 
+/// The dash array (mm) a cutter export draws fold piece `len` long with: [`fold_dashes`], or
+/// for a piece shorter than the profile's shortest dash, one dash in the pattern's shape
+/// (`check --profile` reports such a piece), so mountains and valleys stay told apart.
+pub fn fold_dash_array(len: f64, p: &Profile, sense: Sense) -> Vec<f64> {
+    fold_dashes(len, p, sense).unwrap_or_else(|| {
+        let g = min_gap(p);
+        if sense == Sense::Mountain { vec![len, g] } else { vec![len, g, p.min_edge, g] }
+    })
+}
+
+/// The perforation a cutter makes of fold edge `e` with profile `p`: the dashes that
+/// [`fold_dash_array`] draws along its [`fold_piece`] (as an SVG renderer draws the cutter
+/// SVG's `stroke-dasharray`), each as its own piece of the fold, in order along it.
+pub fn perforation(m: &Model, e: usize, p: &Profile, sense: Sense) -> Vec<PathSeg> {
+    let seg = fold_piece(m, e, p);
+    let len = length(&seg);
+    let (dashes, gaps) = drawn(&fold_dash_array(len, p, sense), len);
+    let mut out = Vec::with_capacity(dashes.len());
+    let mut at = 0.0;
+    for (i, d) in dashes.iter().enumerate() {
+        let t0 = if at <= 0.0 { 0.0 } else { seg.inv_arclen(at, 1e-9) };
+        let t1 = if at + d >= len - 1e-9 { 1.0 } else { seg.inv_arclen(at + d, 1e-9) };
+        out.push(seg.subsegment(t0..t1));
+        at += d + gaps.get(i).copied().unwrap_or(0.0);
+    }
+    out
+}
+
 /// The path length of a segment (for callers that pattern it).
 pub fn length(seg: &PathSeg) -> f64 {
     seg.arclen(1e-6)

@@ -4,8 +4,8 @@
 //! [`sketch`] (features to cuts and folds, with the constraints), [`graph`] (the planar graph),
 //! [`model`] (planes, plane tree, refusals), [`kinematics`] (3D pose), [`collision`] (planes passing
 //! through each other while the card opens), [`folded`] (the folded
-//! mesh), [`check`] (invariants), [`export`] (SVG and FOLD) and [`cli`]. The interactive app
-//! lives in `app`, behind the default `app` feature.
+//! mesh), [`check`] (invariants), [`export`] (SVG and FOLD), [`dxf`] (DXF for cutter software)
+//! and [`cli`]. The interactive app lives in `app`, behind the default `app` feature.
 
 /// The allocator of every program built on this crate (the command line, the app, tests and
 /// benchmarks): solving a design allocates tens of thousands of small vectors, and mimalloc
@@ -21,6 +21,7 @@ pub mod check;
 pub mod collision;
 pub mod cli;
 pub mod design;
+pub mod dxf;
 pub mod edit;
 pub mod export;
 pub mod fabrication;

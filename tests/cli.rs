@@ -761,6 +761,252 @@ fn several_designs_go_on_one_cutter_sheet() {
     assert_eq!(o.status.code(), Some(2), "several designs need --sheet: {}", text(&o));
 }
 
+/// Whether tests/dxfcheck.py can run: python3 with ezdxf (PyPI), the independent DXF reader.
+/// Without it the DXF read-back is skipped, unless `FOLDLINGS_REQUIRE_EZDXF` is set (as
+/// `scripts/test` does, after installing ezdxf), when a missing ezdxf fails the test.
+fn ezdxf() -> bool {
+    let ok = Command::new("python3").args(["-c", "import ezdxf"]).output().is_ok_and(|o| o.status.success());
+    if !ok {
+        assert!(std::env::var_os("FOLDLINGS_REQUIRE_EZDXF").is_none(), "FOLDLINGS_REQUIRE_EZDXF is set but python3 cannot import ezdxf (pip install ezdxf)");
+        eprintln!("python3 with ezdxf not found: skipping the DXF read-back");
+    }
+    ok
+}
+
+/// tests/dxfcheck.py's JSON for a DXF file: what ezdxf reads in it.
+fn dxfcheck(dxf: &Path) -> serde_json::Value {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/dxfcheck.py");
+    let o = Command::new("python3").arg(script).arg(dxf).output().expect("python3 runs");
+    assert!(o.status.success(), "dxfcheck.py on {}: {}", dxf.display(), text(&o));
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("dxfcheck.py prints JSON ({e}): {}", text(&o)))
+}
+
+type Seg2 = ([f64; 2], [f64; 2]);
+
+/// The FOLD crease pattern's lines (y up, as the DXF): the cut lines (B edges, and one side of
+/// each cut's two C edges), mountains and valleys, their lengths, and the closed cut loops
+/// (connected pieces of the cut lines, joined where they meet, in which every point joins
+/// exactly two lines).
+struct FoldLines {
+    segs: [Vec<Seg2>; 3],
+    length: [f64; 3],
+    loops: usize,
+}
+
+fn fold_lines(fold: &Path) -> FoldLines {
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(fold).unwrap()).unwrap();
+    let xy: Vec<[f64; 2]> = serde_json::from_value(v["vertices_coords"].clone()).expect("2D vertices");
+    let ev: Vec<[usize; 2]> = serde_json::from_value(v["edges_vertices"].clone()).expect("edges");
+    let ea: Vec<String> = serde_json::from_value(v["edges_assignment"].clone()).expect("assignments");
+    let key = |p: [f64; 2]| ((p[0] * 1e3).round() as i64, (p[1] * 1e3).round() as i64);
+    let mut out = FoldLines { segs: Default::default(), length: [0.0; 3], loops: 0 };
+    let mut cut_edges = std::collections::BTreeSet::new();
+    for (e, a) in ev.iter().zip(&ea) {
+        let (p, q) = (xy[e[0]], xy[e[1]]);
+        let k = match a.as_str() {
+            "B" | "C" => 0,
+            "M" => 1,
+            "V" => 2,
+            other => panic!("{}: unexpected assignment {other}", fold.display()),
+        };
+        let len = (p[0] - q[0]).hypot(p[1] - q[1]);
+        // Each side of a cut is a C edge: the cut is half their length.
+        out.length[k] += if a == "C" { len / 2.0 } else { len };
+        out.segs[k].push((p, q));
+        if k == 0 {
+            let (a, b) = (key(p), key(q));
+            cut_edges.insert((a.min(b), a.max(b)));
+        }
+    }
+    let mut adj: std::collections::BTreeMap<(i64, i64), Vec<(i64, i64)>> = Default::default();
+    for &(a, b) in &cut_edges {
+        adj.entry(a).or_default().push(b);
+        adj.entry(b).or_default().push(a);
+    }
+    let mut seen = std::collections::BTreeSet::new();
+    for &start in adj.keys() {
+        if !seen.insert(start) {
+            continue;
+        }
+        let (mut stack, mut simple) = (vec![start], true);
+        while let Some(p) = stack.pop() {
+            simple &= adj[&p].len() == 2;
+            for &q in &adj[&p] {
+                if seen.insert(q) {
+                    stack.push(q);
+                }
+            }
+        }
+        out.loops += usize::from(simple);
+    }
+    out
+}
+
+/// Distance from `p` to the nearest of `segs`.
+fn distance_to(p: [f64; 2], segs: &[Seg2]) -> f64 {
+    segs.iter()
+        .map(|(a, b)| {
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let l2 = dx * dx + dy * dy;
+            let t = if l2 > 0.0 { (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0) } else { 0.0 };
+            (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The dashes an SVG renderer draws of the straight fold paths of group `id` (their
+/// `stroke-dasharray` repeated from each path's start), each dash's length.
+fn svg_dashes(svg: &str, id: &str) -> Vec<f64> {
+    let body = svg.split(&format!("<g id=\"{id}\"")).nth(1).expect("the group").split("</g>").next().unwrap();
+    let mut out = vec![];
+    for path in body.split("<path d=\"M").skip(1) {
+        let d = path.split('"').next().unwrap();
+        let n: Vec<f64> = d.replace('L', " ").split_whitespace().map(|v| v.parse().expect("a straight fold")).collect();
+        let len = (n[2] - n[0]).hypot(n[3] - n[1]);
+        let dash: Vec<f64> = path.split("stroke-dasharray=\"").nth(1).expect("dashed").split('"').next().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+        let (mut at, mut i) = (0.0, 0);
+        while at < len - 1e-9 {
+            let step = dash[i % dash.len()].min(len - at);
+            if i % 2 == 0 {
+                out.push(step);
+            }
+            at += step;
+            i += 1;
+        }
+    }
+    out
+}
+
+/// Every test design as DXF in every flavour, read back by ezdxf (tests/dxfcheck.py) and
+/// compared with the FOLD file of the same design (cuts as C edges): layers and colours,
+/// millimetres, every line where the FOLD file has it (y up), the cut length and its closed
+/// loops (each one closed polyline), and the folds — whole in print, for laser and plotter the
+/// dashes the cutter SVG of the same flavour draws, one entity each.
+#[test]
+fn every_dxf_reads_back_in_ezdxf_as_the_fold_file_has_it() {
+    if !ezdxf() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let mut checked = 0;
+    for (name, d) in designs() {
+        let design = write(dir.path(), &format!("{name}.json"), &d.to_json());
+        let fold = dir.path().join(format!("{name}.fold"));
+        let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--fold-cuts", "cut"]);
+        assert!(o.status.success(), "{name}: {}", text(&o));
+        let f = fold_lines(&fold);
+        for (flavor, ids) in [("print", ["mountain", "valley"]), ("laser", ["mountain", "valley"]), ("plotter", ["score-mountain", "score-valley"])] {
+            let (dxf, svg) = (dir.path().join(format!("{name}-{flavor}.dxf")), dir.path().join(format!("{name}-{flavor}.svg")));
+            let o = run(&["export", design.to_str().unwrap(), "--dxf", dxf.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--svg-flavor", flavor]);
+            assert!(o.status.success() && text(&o).contains(&format!("wrote {}", dxf.display())), "{name} {flavor}: {}", text(&o));
+            let r = dxfcheck(&dxf);
+            let what = format!("{name} {flavor}");
+            assert_eq!(r["version"], "AC1009", "{what}: DXF R12");
+            assert_eq!(r["insunits"], 4, "{what}: $INSUNITS 4, millimetres");
+            assert_eq!(r["audit"], serde_json::json!([]), "{what}: ezdxf's audit finds nothing");
+            assert_eq!(r["other"], serde_json::json!([]), "{what}: only lines and polylines");
+            for (layer, colour) in [("CUT", 1), ("MOUNTAIN", 5), ("VALLEY", 4)] {
+                assert_eq!(r["layers"][layer]["color"], colour, "{what}: layer {layer}'s colour");
+            }
+            let layers: Vec<&String> = r["entities"].as_object().unwrap().keys().collect();
+            assert!(layers.iter().all(|l| ["CUT", "MOUNTAIN", "VALLEY"].contains(&l.as_str())), "{what}: entities on the three layers only: {layers:?}");
+            let layer = |k: usize| &r["entities"][["CUT", "MOUNTAIN", "VALLEY"][k]];
+            let num = |v: &serde_json::Value| v.as_f64().unwrap_or(0.0);
+            let points = |k: usize| -> Vec<[f64; 2]> { serde_json::from_value(layer(k)["points"].clone()).unwrap_or_default() };
+            // Cuts: every point on the FOLD file's cut lines (a missing y flip puts them tens of
+            // mm off), the same length (both flattened within 0.05 mm), the same closed loops.
+            let cut = layer(0);
+            assert_eq!(cut["colors"], serde_json::json!([1]), "{what}: cut entities red");
+            for p in points(0) {
+                let off = distance_to(p, &f.segs[0]);
+                assert!(off < 1e-3, "{what}: cut point {p:?} is {off} mm from the FOLD file's cut lines");
+            }
+            let (got, want) = (num(&cut["length"]), f.length[0]);
+            assert!((got - want).abs() < 1e-3 + 1e-6 * want, "{what}: {got:.4} mm of cut lines, the FOLD file has {want:.4}");
+            assert!(f.loops >= 1, "{what}: the FOLD file's sheet outline is a closed loop");
+            assert_eq!(cut["loops"], f.loops, "{what}: closed cut loops (the FOLD file has {})", f.loops);
+            assert_eq!(cut["closed"], f.loops, "{what}: each closed loop is one closed polyline");
+            for k in 1..3 {
+                let l = layer(k);
+                let kind = ["", "mountain", "valley"][k];
+                let colour = [0, 5, 4][k];
+                if f.length[k] == 0.0 {
+                    assert!(l.is_null(), "{what}: no {kind} in the FOLD file, none in the DXF");
+                    continue;
+                }
+                assert_eq!(l["colors"], serde_json::json!([colour]), "{what}: {kind} colour");
+                for p in points(k) {
+                    let off = distance_to(p, &f.segs[k]);
+                    assert!(off < 1e-3, "{what}: {kind} point {p:?} is {off} mm from the FOLD file's {kind} folds");
+                }
+                let got = num(&l["length"]);
+                if flavor == "print" {
+                    assert!((got - f.length[k]).abs() < 1e-3, "{what}: {got:.4} mm of {kind}, the FOLD file has {:.4}", f.length[k]);
+                } else {
+                    // The dashes the SVG of this flavour draws, one to one; the SVG's folds are
+                    // the FOLD file's less the stop short of the cuts (assert_fold_lengths).
+                    let mut want = svg_dashes(&std::fs::read_to_string(&svg).unwrap(), ids[k - 1]);
+                    want.sort_by(f64::total_cmp);
+                    let pieces: Vec<f64> = serde_json::from_value(l["pieces"].clone()).unwrap();
+                    assert_eq!(pieces.len(), want.len(), "{what}: one entity per dash of the {flavor} SVG's {kind} folds");
+                    let worst = pieces.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+                    // The SVG writes its dash array to 0.1 µm; repeated tens of times along a
+                    // fold, the rounding piles up on the fold's last dash (a few µm).
+                    assert!(worst < 5e-3, "{what}: {kind} dashes differ from the SVG's by up to {worst} mm");
+                    assert!(got < f.length[k] - 1e-3, "{what}: {got:.4} mm of {kind} dashes is less than the {:.4} mm of folds", f.length[k]);
+                }
+            }
+            if flavor != "print" {
+                assert_fold_lengths(name, flavor, &std::fs::read_to_string(&svg).unwrap(), &fold, &d, ids);
+            }
+            eprintln!(
+                "dxf: {what}: cut {:.3} mm (FOLD {:.3}) in {} entities, {} closed loops; mountain {:.3} mm in {}, valley {:.3} mm in {} (FOLD {:.3}, {:.3})",
+                num(&cut["length"]), f.length[0], cut["count"], f.loops,
+                num(&layer(1)["length"]), layer(1)["count"], num(&layer(2)["length"]), layer(2)["count"], f.length[1], f.length[2]
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 3 * designs().len(), "every flavour of every design was read back");
+}
+
+#[test]
+fn dxf_arguments_are_checked_and_nothing_is_written_on_failure() {
+    let dir = tempfile::tempdir().unwrap();
+    let (_, d) = designs().into_iter().find(|(n, _)| *n == "single").unwrap();
+    let p = write(dir.path(), "d.json", &d.to_json());
+    let (dxf, fold, svg) = (dir.path().join("x.dxf"), dir.path().join("x.fold"), dir.path().join("x.svg"));
+    let missing = dir.path().join("no/such/dir/x.dxf");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["--dxf", missing.to_str().unwrap()], "cannot write"),
+        (vec!["--svg", svg.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--dxf", missing.to_str().unwrap()], "cannot write"),
+        (vec!["--dxf", dxf.to_str().unwrap(), "--svg-flavor", "waterjet"], "known flavours: print, laser, plotter"),
+        (vec!["--dxf", dxf.to_str().unwrap(), "--scale-bar"], "--scale-bar"),
+        (vec!["--dxf", dxf.to_str().unwrap(), "--angle", "200"], "--angle"),
+        (vec!["--dxf", dxf.to_str().unwrap(), "--sheet", "600x400"], "--dxf, --pdf and --scale-bar take one design"),
+    ];
+    for (args, want) in cases {
+        let mut a = vec!["export", p.to_str().unwrap()];
+        a.extend(&args);
+        let o = run(&a);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: exit 2: {t}");
+        assert!(t.contains(want) && !t.contains("panicked"), "{args:?}: want {want:?} in {t}");
+        for out in [&dxf, &fold, &svg, &missing] {
+            assert!(!out.exists(), "{args:?}: {} not written", out.display());
+        }
+    }
+    // A refused design writes no DXF either (exit 1).
+    let refused = write(dir.path(), "r.json", &boxes((148.0, 210.0), &[([44., 80.], [44.5, 130.])]).to_json());
+    let o = run(&["export", refused.to_str().unwrap(), "--dxf", dxf.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert!(!dxf.exists(), "nothing written for a refused design");
+    // The flavour alone is enough with --dxf (no --svg needed).
+    let o = run(&["export", p.to_str().unwrap(), "--dxf", dxf.to_str().unwrap(), "--svg-flavor", "laser"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(std::fs::read_to_string(&dxf).unwrap().contains("AC1009"), "an R12 DXF was written");
+}
+
 /// The real Origami Simulator, headless (`../shared/tools/origami-sim`, which drives
 /// `../shared/peers/origami-simulator` in Chromium through playwright-core): its folder and the
 /// folder where playwright-core is installed (`PW_DIR`, default
