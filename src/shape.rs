@@ -1167,7 +1167,7 @@ pub fn truncate_at(
     min_len: f64,
     clearance: f64,
 ) -> Result<Truncation, String> {
-    truncate_rule(shape, fold_y, top, bottom, [min_len; 2], min_len, clearance)
+    truncate_rule(shape, fold_y, top, bottom, [min_len; 2], min_len, clearance, false)
 }
 
 /// The shortest top or bottom fold [`truncate_hinged`] aims for (mm): a hinge of card stock
@@ -1222,7 +1222,7 @@ pub fn truncate_hinged(
     min_len: f64,
     clearance: f64,
 ) -> Result<Truncation, String> {
-    let floor = || truncate_rule(shape, fold_y, top, bottom, [min_len; 2], min_len, clearance);
+    let floor = || truncate_rule(shape, fold_y, top, bottom, [min_len; 2], min_len, clearance, false);
     let Ok(segs) = closed_segments(shape) else { return floor() };
     if !(fold_y.is_finite() && min_len.is_finite() && clearance.is_finite()) || (top.is_some() && bottom.is_some()) {
         return floor();
@@ -1248,7 +1248,7 @@ pub fn truncate_hinged(
         if share < 1.0 && h.iter().all(|h| *h <= min_len) {
             break;
         }
-        if let Ok(t) = truncate_rule(shape, fold_y, top, bottom, h, min_len, clearance) {
+        if let Ok(t) = truncate_rule(shape, fold_y, top, bottom, h, min_len, clearance, true) {
             return Ok(t);
         }
     }
@@ -1258,7 +1258,11 @@ pub fn truncate_hinged(
 /// [`truncate_at`] with the shortest top and bottom folds it may choose (`hinge`, top and bottom;
 /// each raised to `min_len`): a fold that is not dragged is the highest (lowest) chord at least
 /// that long, and when the corner rule or the driving fold moves it, it moves to chords at least
-/// that long. Dragged folds need `min_len` only, and the middle and driving folds too.
+/// that long. Dragged folds need `min_len` only, and the middle and driving folds too. With
+/// `search`, a middle fold that would cross the shape in two pieces, too narrowly or too near the
+/// driving fold (beyond the hair [`truncate_at`] levels) moves the top fold down or the bottom
+/// fold up as the corner rule does, instead of refusing.
+#[allow(clippy::too_many_arguments)]
 fn truncate_rule(
     shape: &BezPath,
     fold_y: f64,
@@ -1267,6 +1271,7 @@ fn truncate_rule(
     hinge: [f64; 2],
     min_len: f64,
     clearance: f64,
+    search: bool,
 ) -> Result<Truncation, String> {
     if !fold_y.is_finite() || !min_len.is_finite() || !clearance.is_finite() || min_len < 0.0 || clearance < 0.0 {
         return Err("the fold position, the shortest fold length and the clearance must be valid numbers ≥ 0".into());
@@ -1320,19 +1325,31 @@ fn truncate_rule(
         ));
     }
     let corners = corner_heights(&sec, &segs);
-    let rules = MiddleRules { sec: &sec, fold: fold_y, min_len, hinge: hinge[0], clearance, corners: corners.clone() };
+    let split_margin = if search { clearance } else { 0.0 };
+    let rules = MiddleRules { sec: &sec, fold: fold_y, min_len, hinge: hinge[0], clearance, split_margin, corners: corners.clone() };
     let overridden = top.is_some() || bottom.is_some();
+    let flipped_rules = || MiddleRules {
+        sec: &flipped,
+        fold: -fold_y,
+        min_len,
+        hinge: hinge[1],
+        clearance,
+        split_margin,
+        corners: corners.iter().rev().map(|h| -h).collect(),
+    };
+    // The search of the corner rule, for any rule (when `search`): a lower top fold, else a
+    // higher bottom fold, that passes every rule.
+    let moved = |top_y: f64, bottom_y: f64| {
+        rules
+            .lower_top(top_y, bottom_y)
+            .map(|(t, m)| (t, bottom_y, m))
+            .or_else(|| flipped_rules().lower_top(-bottom_y, -top_y).map(|(b, m)| (top_y, -b, -m)))
+    };
     let (top_y, bottom_y, mid_y) = match rules.middle(top_y, bottom_y) {
         Ok(m) => (top_y, bottom_y, m),
+        Err(MidFail::Split | MidFail::Narrow(_)) if !overridden && search && let Some(found) = moved(top_y, bottom_y) => found,
         Err(MidFail::Corner { mid, corner, dist }) if !overridden => {
-            let flipped_rules = MiddleRules {
-                sec: &flipped,
-                fold: -fold_y,
-                min_len,
-                hinge: hinge[1],
-                clearance,
-                corners: corners.iter().rev().map(|h| -h).collect(),
-            };
+            let flipped_rules = flipped_rules();
             if let Some((t, m)) = rules.lower_top(top_y, bottom_y) {
                 (t, bottom_y, m)
             } else if let Some((b, m)) = flipped_rules.lower_top(-bottom_y, -top_y) {
@@ -1357,7 +1374,7 @@ fn truncate_rule(
                     let b = override_fold(&sec, false, b, fold_y, hinge[1], clearance).ok()?;
                     rules.middle(t, b).ok().map(|m| (t, b, m))
                 });
-            match level {
+            match level.or_else(|| if search { moved(top_y, bottom_y) } else { None }) {
                 Some(found) => found,
                 None => return Err(MidFail::Fold((top_y + bottom_y - 2.0 * fold_y).abs()).message(clearance, min_len, false)),
             }
@@ -1516,6 +1533,10 @@ struct MiddleRules<'a> {
     /// The shortest top fold (in this orientation) the rules accept: at least `min_len`.
     hinge: f64,
     clearance: f64,
+    /// How far past the end of a stretch where the cross-section is split the search puts the
+    /// middle fold (0: right at it, where the outline touches the fold's line; the clearance for
+    /// [`truncate_hinged`], so that the middle fold clears the cusp or dip that ends it).
+    split_margin: f64,
     /// Heights of the outline's corners ([`corner_heights`]), sorted.
     corners: Vec<f64>,
 }
@@ -1606,7 +1627,7 @@ impl MiddleRules<'_> {
                     Err(MidFail::Ends) => return None,
                     Err(MidFail::Fold(_)) => (if t + d < fold { fold } else { fold + c }) - d,
                     Err(MidFail::Split | MidFail::Narrow(_)) => {
-                        self.sec.chord_search(t + d, b - c, self.min_len, true).ok()? - d
+                        self.sec.chord_search(t + d, b - c, self.min_len, true).ok()? - d + self.split_margin
                     }
                     Err(MidFail::Corner { .. }) => {
                         let m = t + d;

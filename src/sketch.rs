@@ -857,6 +857,13 @@ pub fn fit_tolerance(points: &[Point]) -> f64 {
     if tol.is_finite() { tol.clamp(SIMPLIFY_TOL, most) } else { SIMPLIFY_TOL }
 }
 
+/// The way-round-to-distance ratio below which [`shape::widen_pinches`] leaves two samples be:
+/// the sides of a point or notch 1.5 times as wide as the narrowest wedge the clearance check
+/// lets by ([`crate::model::WEDGE_ANGLE`]), so that the spline through them keeps it.
+fn pinch_wedge() -> f64 {
+    1.0 / (0.75 * crate::model::WEDGE_ANGLE.to_radians()).tan()
+}
+
 /// A closed polygon through tapped points.
 pub fn polygon_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     let pts: Vec<Point> = points.iter().map(|p| Point::new(p[0], p[1])).collect();
@@ -864,6 +871,9 @@ pub fn polygon_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     if pts.len() < 3 {
         return Err(format!("a polygon needs at least 3 distinct points, this one has {}", pts.len()));
     }
+    // Corners tapped within the clearance of each other across a neck are pushed apart, as a
+    // freeform's samples are ([`PINCH_WIDTH`]).
+    let (pts, _) = shape::widen_pinches(&pts, PINCH_WIDTH, pinch_wedge());
     let mut path = BezPath::new();
     path.move_to(pts[0]);
     for p in &pts[1..] {
@@ -997,8 +1007,7 @@ pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     // Where the stroke comes within the clearance of itself, widen it (to 1.2 times the
     // clearance, and a point or notch to 1.5 times the narrowest wedge the clearance check lets
     // by, so that the spline through the samples keeps it).
-    let wedge = 1.0 / (0.75 * crate::model::WEDGE_ANGLE.to_radians()).tan();
-    let (pts, _) = shape::widen_pinches(&pts, PINCH_WIDTH, wedge);
+    let (pts, _) = shape::widen_pinches(&pts, PINCH_WIDTH, pinch_wedge());
     let spline = shape::catmull_rom_closed(&pts, 0.5).ok_or("the stroke could not be smoothed")?;
     // One cubic per sample is far more than the shape needs: refit it with as few cubics as
     // keep within the fit tolerance of the spline (kurbo's simplifier), which makes every later
