@@ -1054,19 +1054,27 @@ fn origami_sim_check(sim: &(PathBuf, String), dir: &Path, name: &str, d: &Design
         assert!(o.status.success(), "{name}: export at {angle}°: {}", text(&o));
         if k == 0 {
             // File › Import, as a person opens it.
-            let o = Command::new("node").arg(tools.join("ui_import_check.mjs")).arg(&fold).env("PW_DIR", pw).output().expect("node runs");
+            let o = sim_run(|| Command::new("node").arg(tools.join("ui_import_check.mjs")).arg(&fold).env("PW_DIR", pw).output().expect("node runs"), |o| {
+                text(o).contains("\"opened\":")
+            });
             let out = text(&o);
             assert!(o.status.success() && out.contains("\"opened\":true"), "{name}: Origami Simulator's File › Import did not open it: {out}");
         }
         let json = dir.join(format!("{name}_{angle}.sim.json"));
-        let o = Command::new("node")
-            .arg(tools.join("simulate.mjs"))
-            .arg(&fold)
-            .args(["--json", json.to_str().unwrap()])
-            .args(SIM_SOLVER)
-            .env("PW_DIR", pw)
-            .output()
-            .expect("node runs");
+        let o = sim_run(
+            || {
+                let _ = std::fs::remove_file(&json);
+                Command::new("node")
+                    .arg(tools.join("simulate.mjs"))
+                    .arg(&fold)
+                    .args(["--json", json.to_str().unwrap()])
+                    .args(SIM_SOLVER)
+                    .env("PW_DIR", pw)
+                    .output()
+                    .expect("node runs")
+            },
+            |_| json.exists(),
+        );
         assert!(o.status.success(), "{name} at {angle}°: simulate.mjs failed: {}", text(&o));
         let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).expect("simulate.mjs wrote its JSON")).expect("its JSON parses");
         let r = v["rmsMm"].as_f64().unwrap_or(f64::NAN);
@@ -1079,6 +1087,21 @@ fn origami_sim_check(sim: &(PathBuf, String), dir: &Path, name: &str, d: &Design
         rms[k] = r;
     }
     rms
+}
+
+/// Runs a harness script up to three times while `answered` says it gave no answer at all (the
+/// browser or its local page server did not come up: "net::ERR_CONNECTION_REFUSED" was seen
+/// once in 40 runs on a loaded machine). An answer, whatever it says, is final.
+fn sim_run(run: impl Fn() -> Output, answered: impl Fn(&Output) -> bool) -> Output {
+    let mut o = run();
+    for _ in 0..2 {
+        if answered(&o) {
+            break;
+        }
+        eprintln!("origami simulator's harness gave no answer, trying again: {}", text(&o).lines().take(4).collect::<Vec<_>>().join(" / "));
+        o = run();
+    }
+    o
 }
 
 /// Runs the check on `names` two at a time (each is a browser) and prints each RMS.
@@ -1117,4 +1140,37 @@ fn origami_simulator_opens_and_folds_the_examples() {
 #[ignore = "slow: about 3 minutes of headless Origami Simulator"]
 fn origami_simulator_folds_every_test_design() {
     origami_sim_on(&[]);
+}
+
+/// Rabbit Ear (`tests/rabbitear.mjs`, rabbit-ear from npm in `RABBIT_EAR_DIR`, default
+/// `~/.cache/foldlings/rabbit-ear`, installed by `scripts/browser-setup`) reads the FOLD export
+/// of every test design and example, with cuts either way, at 90° and 45°: it keeps the file's
+/// faces, finds them all counter-clockwise and its edge and face adjacency consistent.
+#[test]
+fn rabbit_ear_reads_every_fold_export_with_the_same_faces() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let re = std::env::var("RABBIT_EAR_DIR").unwrap_or_else(|_| format!("{}/.cache/foldlings/rabbit-ear", std::env::var("HOME").unwrap_or_default()));
+    if !Path::new(&re).join("node_modules/rabbit-ear").exists() || Command::new("node").arg("--version").output().is_err() {
+        assert!(std::env::var_os("FOLDLINGS_REQUIRE_ORIGAMI_SIM").is_none(), "FOLDLINGS_REQUIRE_ORIGAMI_SIM is set but rabbit-ear ({re}) or node is missing");
+        eprintln!("rabbit-ear or node not found: skipping");
+        return;
+    }
+    let tmp = tempfile::tempdir().unwrap();
+    let mut all = designs();
+    all.push(("towers", Design::load(&dir.join("assets/examples/towers.json")).expect("example loads")));
+    for (name, d) in all {
+        let design = write(tmp.path(), &format!("{name}.json"), &d.to_json());
+        for angle in ["90", "45"] {
+            for cuts in ["border", "cut"] {
+                let fold = tmp.path().join(format!("{name}_{angle}_{cuts}.fold"));
+                let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--angle", angle, "--fold-cuts", cuts]);
+                assert!(o.status.success(), "{name}: export: {}", text(&o));
+                let o = Command::new("node").arg(dir.join("tests/rabbitear.mjs")).arg(&fold).env("RABBIT_EAR_DIR", &re).output().expect("node runs");
+                let out = text(&o);
+                assert!(o.status.success() && out.contains("\"agrees\":true"), "{name} at {angle}° (cuts as {cuts}): Rabbit Ear: {out}");
+                let faces = serde_json::from_slice::<serde_json::Value>(&std::fs::read(&fold).unwrap()).unwrap()["faces_vertices"].as_array().unwrap().len();
+                assert!(out.contains(&format!("\"faces\":{faces},")), "{name}: Rabbit Ear finds the file's {faces} faces: {out}");
+            }
+        }
+    }
 }
