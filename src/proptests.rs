@@ -4,6 +4,7 @@
 use crate::check;
 use crate::design::{Design, FeatureSpec};
 use crate::model::{CHECK_ANGLES, Model};
+use crate::testing::{HandPolygon, HandShape, Rng, hand_polygon, hand_stroke};
 use proptest::prelude::*;
 
 fn corner() -> impl Strategy<Value = [f64; 2]> {
@@ -107,6 +108,53 @@ proptest! {
         for theta in CHECK_ANGLES {
             let v = check::invariants(&m, theta);
             prop_assert!(v.is_empty(), "at {}°: {:?}", theta, v);
+        }
+    }
+
+    #[test]
+    fn accepted_hand_drawn_strokes_fold_and_refusals_name_them(seed in any::<u64>(), kind in 0usize..6, tremor in 0.0f64..0.5) {
+        let mut rng = Rng::new(seed);
+        let points = hand_stroke(&mut rng, HandShape::ALL[kind], 148.0, 210.0, tremor);
+        let mut d = Design::new(148.0, 210.0);
+        d.features.push(FeatureSpec::Freeform { points });
+        match Model::solve(&d) {
+            Ok(m) => {
+                for theta in CHECK_ANGLES {
+                    let v = check::invariants(&m, theta);
+                    prop_assert!(v.is_empty(), "at {}°: {:?}\n{}", theta, v, d.to_json());
+                }
+                let f = &m.features()[0];
+                prop_assert!(!f.hole && f.folds.len() == 3, "a stroke across the fold is a pop-up\n{}", d.to_json());
+            }
+            Err(e) => prop_assert!(e.feature == 0 && !e.reason.is_empty(), "a refusal names the stroke: {}", e),
+        }
+    }
+
+    #[test]
+    fn accepted_tapped_polygons_fold(seed in any::<u64>(), kind in 0usize..3, jitter in 0.0f64..0.5) {
+        let mut rng = Rng::new(seed);
+        let points = hand_polygon(&mut rng, HandPolygon::ALL[kind], 148.0, 210.0, jitter);
+        let mut d = Design::new(148.0, 210.0);
+        d.features.push(FeatureSpec::Polygon { points });
+        if let Ok(m) = Model::solve(&d) {
+            for theta in CHECK_ANGLES {
+                let v = check::invariants(&m, theta);
+                prop_assert!(v.is_empty(), "at {}°: {:?}\n{}", theta, v, d.to_json());
+            }
+        }
+    }
+
+    #[test]
+    fn hand_drawn_strokes_among_other_features_fold(seeds in prop::collection::vec((any::<u64>(), 0usize..6), 1..5), list in prop::collection::vec(feature(), 0..4)) {
+        // Strokes drawn one after another (over each other, beside boxes and V-folds).
+        let strokes = seeds.into_iter().map(|(seed, kind)| {
+            let mut rng = Rng::new(seed);
+            FeatureSpec::Freeform { points: hand_stroke(&mut rng, HandShape::ALL[kind], 148.0, 210.0, 0.3) }
+        });
+        let (d, m) = build(list.into_iter().chain(strokes));
+        for theta in CHECK_ANGLES {
+            let v = check::invariants(&m, theta);
+            prop_assert!(v.is_empty(), "{} features at {}°: {:?}\n{}", d.features.len(), theta, v, d.to_json());
         }
     }
 }

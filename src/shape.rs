@@ -1210,8 +1210,8 @@ fn widest_interval(sec: &Section) -> f64 {
 /// spike), it is the highest (lowest) of the widest chords that side has. When those folds fail
 /// a middle fold rule that no move of [`truncate_at`] repairs, hinges of a half and a quarter of
 /// that length are tried, then [`truncate_at`]'s own rule (chords `min_len` long), whose refusal
-/// is the answer when every try fails. So every shape [`truncate_at`] accepts is accepted, with
-/// hinges at least as long as its. Dragged folds (`top`, `bottom`) need only `min_len`, as in
+/// is the answer when every try fails. So every shape [`truncate_at`] accepts is accepted (and
+/// in the random shapes the tests try, the shorter of its hinges is never shorter). Dragged folds (`top`, `bottom`) need only `min_len`, as in
 /// [`truncate_at`]: a dragged fold shorter than [`MIN_HINGE`] is a warning for the caller to give
 /// (see [`crate::fabrication::warnings`]), not a refusal.
 pub fn truncate_hinged(
@@ -2497,5 +2497,182 @@ mod tests {
         let pinch = poly(&[(10., 60.), (50., 60.), (30.5, 100.), (50., 140.), (10., 140.), (29.5, 100.)]);
         let e = truncate(&pinch, 100., 4., 2.).expect_err("pinched at the fold");
         assert!(e.contains("too narrow at the fold"), "{e}");
+    }
+
+    // --- hand-drawn strokes: closing, tremor, pinches; hinges that hold ---
+
+    fn ring(cx: f64, cy: f64, rx: f64, ry: f64, n: usize, turns: f64) -> Vec<Point> {
+        (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * turns * k as f64 / n as f64;
+                Point::new(cx + rx * a.cos(), cy + ry * a.sin())
+            })
+            .collect()
+    }
+
+    #[test]
+    fn an_overshooting_stroke_is_closed_where_it_passes_its_start() {
+        // 1.1 turns: the last tenth runs back along the start, 0.2 mm outside it.
+        let mut pts = ring(50.0, 50.0, 10.0, 10.0, 110, 1.1);
+        for p in pts.iter_mut().skip(100) {
+            *p = Point::new(50.0 + (p.x - 50.0) * 1.02, 50.0 + (p.y - 50.0) * 1.02);
+        }
+        let closed = close_stroke(&pts, 15.0, 3.0);
+        assert!(closed.len() < pts.len() && closed.len() >= 95, "about one turn is kept: {} of {}", closed.len(), pts.len());
+        let (first, last) = (closed[0], closed[closed.len() - 1]);
+        assert!((first - last).hypot() < 1.0, "it closes where its ends meet: {first:?} {last:?}");
+        // The first sample kept lies past the last one along the stroke: no step back.
+        let ahead = (first - last).dot(closed[1] - first);
+        assert!(ahead > 0.0, "the closing step runs forward ({ahead})");
+        // A stroke with a 2 mm gap is left as it is.
+        let gap = ring(50.0, 50.0, 10.0, 10.0, 100, 0.97);
+        assert_eq!(close_stroke(&gap, 15.0, 3.0).len(), gap.len(), "a gap is left for the spline to close");
+        // Too few samples or bad limits: unchanged, no panic.
+        assert_eq!(close_stroke(&gap[..5], 15.0, 3.0).len(), 5, "short strokes are left alone");
+        assert_eq!(close_stroke(&gap, f64::NAN, 3.0).len(), gap.len(), "a NaN window leaves it alone");
+    }
+
+    #[test]
+    fn the_tremor_estimate_follows_the_jitter_and_not_the_curvature() {
+        let clean = ring(60.0, 60.0, 20.0, 12.0, 120, 1.0);
+        let t0 = stroke_tremor(&clean);
+        assert!(t0 < 0.005, "a clean ellipse has no tremor: {t0}");
+        // Sparse samples of a tight curve are still no tremor (the prediction follows curvature).
+        let sparse = ring(60.0, 60.0, 8.0, 8.0, 30, 1.0);
+        assert!(stroke_tremor(&sparse) < 0.02, "sparse samples of a circle: {}", stroke_tremor(&sparse));
+        let mut rng = crate::testing::Rng::new(7);
+        for sigma in [0.05, 0.15, 0.3] {
+            let noisy: Vec<Point> = clean
+                .iter()
+                .map(|p| {
+                    // Roughly normal: the sum of four uniforms, scaled to deviation sigma.
+                    let mut g = || (0..4).map(|_| rng.range(-1.0, 1.0)).sum::<f64>() * (0.75f64).sqrt() * sigma;
+                    Point::new(p.x + g(), p.y + g())
+                })
+                .collect();
+            let t = stroke_tremor(&noisy);
+            assert!(t > 0.6 * sigma && t < 1.5 * sigma, "jitter of deviation {sigma}: estimated {t}");
+        }
+        assert_eq!(stroke_tremor(&clean[..5]), 0.0, "too few samples: none");
+    }
+
+    #[test]
+    fn smoothing_takes_the_jitter_out_and_moves_no_sample_past_its_limit() {
+        let clean = ring(60.0, 60.0, 20.0, 12.0, 150, 1.0);
+        let mut rng = crate::testing::Rng::new(3);
+        let noisy: Vec<Point> = clean.iter().map(|p| Point::new(p.x + rng.range(-0.3, 0.3), p.y + rng.range(-0.3, 0.3))).collect();
+        let smooth = smooth_stroke(&noisy, 3, 0.25);
+        let moved = smooth.iter().zip(&noisy).map(|(a, b)| (*a - *b).hypot()).fold(0.0, f64::max);
+        assert!(moved <= 0.25 + 1e-12, "no sample moves more than the limit: {moved}");
+        let (before, after) = (stroke_tremor(&noisy), stroke_tremor(&smooth));
+        assert!(after < 0.5 * before, "the tremor is at least halved: {before} -> {after}");
+        // The shape does not shrink: the area stays within 1%.
+        let area = |pts: &[Point]| geom::ring_area(pts).abs();
+        let (a0, a1) = (area(&clean), area(&smooth));
+        assert!((a1 - a0).abs() < 0.01 * a0, "area {a0} -> {a1}");
+    }
+
+    #[test]
+    fn a_narrow_neck_is_widened_and_a_round_stroke_is_left_alone() {
+        // An hourglass of samples whose waist is 0.4 mm wide.
+        let mut pts = vec![];
+        for k in 0..=40 {
+            let y = 40.0 + k as f64;
+            let half = 0.2 + 0.02 * (y - 60.0).powi(2);
+            pts.push(Point::new(50.0 + half, y));
+        }
+        for k in (0..=40).rev() {
+            let y = 40.0 + k as f64;
+            let half = 0.2 + 0.02 * (y - 60.0).powi(2);
+            pts.push(Point::new(50.0 - half, y));
+        }
+        let (wide, moved) = widen_pinches(&pts, 1.2, 2.41);
+        assert!(moved, "the neck is widened");
+        let waist = wide
+            .iter()
+            .take(41)
+            .map(|p| wide.iter().skip(41).map(|q| (*p - *q).hypot()).fold(f64::INFINITY, f64::min))
+            .fold(f64::INFINITY, f64::min);
+        assert!(waist >= 1.0, "the two sides end up at least the clearance apart: {waist}");
+        let far = wide.iter().zip(&pts).map(|(a, b)| (*a - *b).hypot()).fold(0.0, f64::max);
+        assert!(far < 0.8, "no sample moves much more than the neck lacked: {far}");
+        let round = ring(60.0, 60.0, 10.0, 10.0, 100, 1.0);
+        let (same, moved) = widen_pinches(&round, 1.2, 2.41);
+        assert!(!moved && same == round, "a round stroke has nothing to widen");
+    }
+
+    fn hinges(t: &Truncation) -> (f64, f64) {
+        (t.top.2 - t.top.1, t.bottom.2 - t.bottom.1)
+    }
+
+    #[test]
+    fn hinges_are_a_good_share_of_the_width_where_the_shape_allows() {
+        // A 20 × 30 mm ellipse across the fold: the old rule's hinges are 1 mm.
+        let e = circle_spline(0.0, 0.0, 1.0, 48);
+        let e = Affine::new([10.0, 0.0, 0.0, 15.0, 74.0, 105.0]) * e;
+        let old = truncate(&e, 105.0, 1.0, 1.0).expect("the old rule cuts it");
+        assert!(close(hinges(&old).0, 1.0, 1e-6), "the old rule: 1 mm hinges {:?}", hinges(&old));
+        let t = truncate_hinged(&e, 105.0, None, None, 1.0, 1.0).expect("it folds");
+        let w = 2.0 * 10.0;
+        let target = hinge_target(&e).expect("a closed shape");
+        assert!(close(target, HINGE_SHARE * w, 0.05), "the target is {HINGE_SHARE} of the width: {target}");
+        let (top, bottom) = hinges(&t);
+        assert!(close(top, target, 1e-6) && close(bottom, target, 1e-6), "both hinges {top} {bottom} are the target {target}");
+        assert!(top >= (w / 3.0).max(MIN_HINGE), "at least a third of the width and 5 mm: {top}");
+        // The middle fold follows the parallelogram rule.
+        assert!(close(t.middle.0, t.top.0 + (t.bottom.0 - 105.0), 1e-9), "parallelogram rule");
+        // A small shape: 5 mm hinges where 0.4 of it would be less.
+        let small = Affine::new([4.0, 0.0, 0.0, 6.0, 74.0, 105.0]) * circle_spline(0.0, 0.0, 1.0, 48);
+        let t = truncate_hinged(&small, 105.0, None, None, 1.0, 1.0).expect("a small ellipse folds");
+        assert!(hinges(&t).0 >= MIN_HINGE - 1e-6 && hinges(&t).1 >= MIN_HINGE - 1e-6, "5 mm hinges: {:?}", hinges(&t));
+    }
+
+    #[test]
+    fn a_thin_spike_gets_the_widest_hinge_it_has() {
+        // A 40 mm body below the fold with a 3 mm chimney rising above it: above the fold the
+        // widest chord is the chimney's 3 mm.
+        let shape = poly(&[(40.0, 130.0), (80.0, 130.0), (80.0, 106.0), (61.5, 106.0), (61.5, 80.0), (58.5, 80.0), (58.5, 106.0), (40.0, 106.0)]);
+        let t = truncate_hinged(&shape, 105.0, None, None, 1.0, 1.0).expect("it folds");
+        let (top, bottom) = hinges(&t);
+        assert!(close(top, 3.0, 1e-6), "the top hinge is the chimney's whole width: {top}");
+        assert!(close(t.top.0, 80.0, 1e-6), "as high as it has that width: {}", t.top.0);
+        assert!(bottom >= HINGE_SHARE * 40.0 - 1e-6, "the bottom hinge is the target: {bottom}");
+    }
+
+    #[test]
+    fn every_shape_the_old_rule_accepts_is_accepted_with_a_shorter_hinge_no_shorter() {
+        let mut rng = crate::testing::Rng::new(11);
+        let mut both = 0;
+        for _ in 0..200 {
+            let n = 5 + rng.below(8);
+            let pts: Vec<(f64, f64)> = (0..n)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / n as f64;
+                    let r = rng.range(5.0, 30.0);
+                    (74.0 + r * a.cos(), 100.0 + rng.range(-3.0, 10.0) + r * a.sin())
+                })
+                .collect();
+            let shape = poly(&pts);
+            let Ok(old) = truncate(&shape, 105.0, 1.0, 1.0) else { continue };
+            let new = truncate_hinged(&shape, 105.0, None, None, 1.0, 1.0);
+            let new = new.unwrap_or_else(|e| panic!("the old rule accepts {pts:?}, the new refuses: {e}"));
+            let (a, b) = (hinges(&old), hinges(&new));
+            assert!(b.0.min(b.1) >= a.0.min(a.1) - 1e-9, "the shorter hinge is no shorter: {a:?} -> {b:?} for {pts:?}");
+            both += 1;
+        }
+        assert!(both > 50, "enough random shapes were tried: {both}");
+    }
+
+    #[test]
+    fn dragged_folds_override_the_hinge_rule() {
+        let e = Affine::new([10.0, 0.0, 0.0, 15.0, 74.0, 105.0]) * circle_spline(0.0, 0.0, 1.0, 48);
+        // A top fold dragged near the top, where the chord is about 3 mm (the free bottom fold
+        // puts the middle fold 1.05 mm above the driving fold): accepted as dragged.
+        let t = truncate_hinged(&e, 105.0, Some(90.2), None, 1.0, 1.0).expect("a short dragged fold is no refusal");
+        assert!(close(t.top.0, 90.2, 1e-9), "the dragged top fold stays where it was dragged: {}", t.top.0);
+        assert!(hinges(&t).0 < MIN_HINGE, "and is short: {}", hinges(&t).0);
+        // Where the chord is under 1 mm it is still refused.
+        let e2 = truncate_hinged(&e, 105.0, Some(90.0 + 1e-4), None, 1.0, 1.0);
+        assert!(e2.is_err_and(|e| e.contains("top fold")), "a dragged fold shorter than paper allows is refused");
     }
 }

@@ -186,6 +186,43 @@ impl fmt::Display for Refusal {
 
 impl std::error::Error for Refusal {}
 
+/// A top or bottom fold shorter than [`shape::MIN_HINGE`] ([`Sketch::short_hinges`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShortHinge {
+    /// The feature (index into [`Sketch::features`]).
+    pub feature: usize,
+    /// [`FoldRole::Top`] or [`FoldRole::Bottom`].
+    pub role: FoldRole,
+    /// Its height and length (mm).
+    pub y: f64,
+    pub length: f64,
+}
+
+/// Warnings, in words, for the short hinges of a sketch ([`Sketch::short_hinges`]), e.g.
+/// "feature 0 (freeform): its top fold at y = 92.0 is 3.0 mm long; a hinge shorter than 5 mm may
+/// tear when the card is folded: move it where the shape is wider". Features are numbered as in
+/// the sketch (a model's mirror twins have numbers of their own).
+pub fn hinge_warnings(s: &Sketch) -> Vec<String> {
+    s.short_hinges()
+        .into_iter()
+        .map(|h| {
+            let kind = match s.features[h.feature].kind {
+                Kind::Polygon => "polygon",
+                _ => "freeform",
+            };
+            let which = if h.role == FoldRole::Top { "top" } else { "bottom" };
+            format!(
+                "feature {} ({kind}): its {which} fold at y = {:.1} is {:.1} mm long; a hinge shorter than {} mm may tear \
+                 when the card is folded: move it where the shape is wider",
+                h.feature,
+                h.y,
+                h.length,
+                shape::MIN_HINGE
+            )
+        })
+        .collect()
+}
+
 /// The card's features and fold lines, in drawing order.
 #[derive(Clone, Debug)]
 pub struct Sketch {
@@ -263,6 +300,26 @@ impl Sketch {
             }
         }
         Ok(())
+    }
+
+    /// The top and bottom folds of polygons and freeforms shorter than [`shape::MIN_HINGE`]
+    /// (a dragged fold, or the widest a thin shape gives), in feature order: hinges a card may
+    /// tear at, for a warning rather than a refusal. See [`hinge_warnings`].
+    pub fn short_hinges(&self) -> Vec<ShortHinge> {
+        let mut out = vec![];
+        for f in &self.features {
+            if f.hole || !matches!(f.kind, Kind::Polygon | Kind::Freeform) {
+                continue;
+            }
+            for &k in &f.folds {
+                let fold = &self.folds[k];
+                let length = fold.line.length();
+                if matches!(fold.role, FoldRole::Top | FoldRole::Bottom) && length < shape::MIN_HINGE - 1e-9 {
+                    out.push(ShortHinge { feature: f.index, role: fold.role, y: fold.line.p0.y, length });
+                }
+            }
+        }
+        out
     }
 
     pub fn sheet(&self) -> Rect {
@@ -1170,5 +1227,102 @@ mod tests {
         let vis: Vec<(f64, f64)> = mid.pieces().map(|l| (l.p0.x, l.p1.x)).collect();
         assert_eq!(vis, vec![(30.0, 60.0)], "middle fold of box 0 under box 1 is occluded");
         assert_eq!(s.folds[s.features[1].folds[1]].line.p0.y, 100.0, "box 1's middle fold lines up with box 0's");
+    }
+
+    /// Top and bottom fold lengths of feature `i`.
+    fn hinge_lengths(m: &crate::model::Model, i: usize) -> (f64, f64) {
+        let f = &m.features()[i];
+        (m.sketch.folds[f.folds[0]].line.length(), m.sketch.folds[f.folds[2]].line.length())
+    }
+
+    #[test]
+    fn a_trembling_ellipse_across_the_fold_is_accepted_with_hinges_that_hold() {
+        // The issue's ellipse: about 20 × 30 mm across the fold, the pointer trembling by 0.3 mm,
+        // drawn with 40 to 150 samples. Before: refused (a cut 0.82 mm from a cut), or 1 mm hinges.
+        let mut rng = crate::testing::Rng::new(14);
+        for k in 0..20 {
+            let n = 40 + rng.below(111);
+            let points: Vec<[f64; 2]> = (0..n)
+                .map(|i| {
+                    let a = std::f64::consts::TAU * i as f64 / n as f64;
+                    [74.0 + 10.0 * a.cos() + rng.range(-0.3, 0.3), 105.0 + 15.0 * a.sin() + rng.range(-0.3, 0.3)]
+                })
+                .collect();
+            let mut d = Design::new(148.0, 210.0);
+            d.features.push(FeatureSpec::Freeform { points });
+            let m = crate::model::Model::solve(&d).unwrap_or_else(|e| panic!("ellipse {k} ({n} samples) refused: {e}"));
+            let (top, bottom) = hinge_lengths(&m, 0);
+            assert!(top >= 20.0 / 3.0 && bottom >= 20.0 / 3.0, "ellipse {k}: hinges {top:.2} and {bottom:.2} mm, at least a third of 20 mm");
+            assert!(top < 12.0 && bottom < 12.0, "ellipse {k}: hinges {top:.2}, {bottom:.2} near 0.4 of the width, not the middle");
+            for theta in crate::model::CHECK_ANGLES {
+                let v = crate::check::invariants(&m, theta);
+                assert!(v.is_empty(), "ellipse {k} at {theta}°: {v:?}");
+            }
+            assert!(hinge_warnings(&m.sketch).is_empty(), "ellipse {k}: hinges that hold draw no warning");
+        }
+    }
+
+    #[test]
+    fn the_fit_tolerance_follows_the_tremor_within_its_limits() {
+        let clean: Vec<Point> = (0..120)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / 120.0;
+                Point::new(74.0 + 20.0 * a.cos(), 105.0 + 12.0 * a.sin())
+            })
+            .collect();
+        assert_eq!(fit_tolerance(&clean), SIMPLIFY_TOL, "a clean stroke keeps the smallest tolerance");
+        let mut rng = crate::testing::Rng::new(5);
+        let mut last = 0.0;
+        for amp in [0.05, 0.15, 0.3, 2.0] {
+            let noisy: Vec<Point> = clean.iter().map(|p| Point::new(p.x + rng.range(-amp, amp), p.y + rng.range(-amp, amp))).collect();
+            let tol = fit_tolerance(&noisy);
+            assert!(tol >= last && tol <= MAX_FIT_TOL, "tremor {amp}: tolerance {tol} grows with it and stays within {MAX_FIT_TOL}");
+            last = tol;
+        }
+        assert_eq!(last, MAX_FIT_TOL, "2 mm of jitter: the largest tolerance");
+        // A 10 mm stroke: at most 2% of it.
+        let small: Vec<Point> = clean.iter().map(|p| Point::new(74.0 + (p.x - 74.0) / 4.0 + rng.range(-0.5, 0.5), 105.0 + (p.y - 105.0) / 2.4 + rng.range(-0.5, 0.5))).collect();
+        let r = small.iter().fold(Rect::from_points(small[0], small[0]), |r, p| r.union_pt(*p));
+        let side = r.width().min(r.height());
+        assert!(side < 12.0 && fit_tolerance(&small) <= 0.02 * side + 1e-12, "a {side:.1} mm stroke: {}", fit_tolerance(&small));
+        assert_eq!(fit_tolerance(&[]), SIMPLIFY_TOL, "no samples: the smallest tolerance, no panic");
+    }
+
+    #[test]
+    fn a_freeform_outline_stays_within_the_drawing_tolerance_of_its_samples() {
+        use kurbo::ParamCurveNearest;
+        let mut rng = crate::testing::Rng::new(21);
+        for (k, kind) in crate::testing::HandShape::ALL.iter().enumerate() {
+            let points = crate::testing::hand_stroke(&mut rng, *kind, 148.0, 210.0, 0.4);
+            let path = freeform_path(&points).unwrap_or_else(|e| panic!("{kind:?}: {e}"));
+            let pts: Vec<Point> = points.iter().map(|p| Point::new(p[0], p[1])).collect();
+            let kept = shape::close_stroke(&shape::thin_samples(&pts, SAMPLE_SPACING), CLOSE_WINDOW, CLOSE_REACH);
+            // Away from the places widened (none in these): every sample kept is near the outline.
+            let far = kept
+                .iter()
+                .map(|p| path.segments().map(|s| s.nearest(*p, 1e-6).distance_sq.sqrt()).fold(f64::INFINITY, f64::min))
+                .fold(0.0, f64::max);
+            assert!(far <= DRAW_TOL + PINCH_WIDTH / 2.0, "stroke {k} ({kind:?}): a sample {far:.3} mm from the outline");
+        }
+    }
+
+    #[test]
+    fn a_dragged_fold_shorter_than_a_hinge_is_a_warning_not_a_refusal() {
+        // The house; its top fold dragged to where the roof is 4.8 mm wide.
+        let house = FeatureSpec::Polygon { points: vec![[44., 130.], [104., 130.], [104., 85.], [74., 60.], [44., 85.]] };
+        let mut d = Design::new(148.0, 210.0);
+        d.features.push(house);
+        let m = crate::model::Model::solve(&d).expect("the house folds");
+        assert!(hinge_warnings(&m.sketch).is_empty(), "its own hinges hold: {:?}", hinge_warnings(&m.sketch));
+        let y = 60.0 + 25.0 * 4.8 / 60.0;
+        d.set_options(0, crate::design::FeatureOptions { top_fold: Some(y), ..Default::default() });
+        let m = crate::model::Model::solve(&d).expect("a dragged 4.8 mm fold is no refusal");
+        let (top, _) = hinge_lengths(&m, 0);
+        assert!((top - 4.8).abs() < 1e-6, "the fold stays where it was dragged: {top}");
+        let short = m.sketch.short_hinges();
+        assert_eq!(short.len(), 1, "one short hinge: {short:?}");
+        assert_eq!((short[0].feature, short[0].role), (0, FoldRole::Top), "the house's top fold");
+        let w = hinge_warnings(&m.sketch);
+        assert!(w[0].contains("feature 0 (polygon)") && w[0].contains("top fold") && w[0].contains("4.8 mm"), "{w:?}");
     }
 }
