@@ -185,11 +185,19 @@ pub fn widen_pinches(points: &[Point], clearance: f64, ratio: f64) -> (Vec<Point
             along[i] = along[i - 1] + (pts[i] - pts[i - 1]).hypot();
         }
         let total = along[n - 1] + (pts[0] - pts[n - 1]).hypot();
-        // The largest push each sample needs.
+        // The largest push each sample needs. Pairs closer than the clearance, found by a sweep
+        // over x (samples in order of x; each against the next ones less than the clearance
+        // further right).
         let mut push = vec![kurbo::Vec2::ZERO; n];
         let mut any = false;
-        for i in 0..n {
-            for j in i + 1..n {
+        let mut by_x: Vec<usize> = (0..n).collect();
+        by_x.sort_by(|a, b| pts[*a].x.total_cmp(&pts[*b].x));
+        for (k, &a) in by_x.iter().enumerate() {
+            for &b in &by_x[k + 1..] {
+                if pts[b].x - pts[a].x >= clearance {
+                    break;
+                }
+                let (i, j) = (a.min(b), a.max(b));
                 let gap = pts[i] - pts[j];
                 let d = gap.hypot();
                 if d >= clearance {
@@ -1180,27 +1188,44 @@ pub const MIN_HINGE: f64 = 5.0;
 pub const HINGE_SHARE: f64 = 0.4;
 
 /// The hinge length [`truncate_hinged`] aims for: `max(MIN_HINGE, HINGE_SHARE · W)`, with `W` the
-/// shape's widest horizontal chord (the longest interval of any horizontal cross-section, sampled
-/// at every critical height and at 256 heights between top and bottom). `None` for an outline
+/// shape's widest horizontal chord (the longest interval of any horizontal cross-section: sampled
+/// at 48 heights between top and bottom and refined near the widest). `None` for an outline
 /// that is not a single closed shape.
 pub fn hinge_target(shape: &BezPath) -> Option<f64> {
     let sec = Section::new(closed_segments(shape).ok()?);
     Some(MIN_HINGE.max(HINGE_SHARE * widest_interval(&sec)))
 }
 
-/// The longest interval of the cross-sections at the critical heights and at 256 heights
-/// evenly between the shape's top and bottom (mm).
+/// The longest interval of the shape's horizontal cross-sections (mm): the longest at 48 heights
+/// evenly between the shape's top and bottom, then refined by a golden-section search within a
+/// forty-eighth of the height on either side of the best (to the critical height of a corner, or
+/// the widest height of a curve, when that is where the width peaks).
 fn widest_interval(sec: &Section) -> f64 {
     let (top, bottom) = (sec.top(), sec.bottom());
-    let n = 256;
-    let evenly = (1..n).map(|k| top + (bottom - top) * k as f64 / n as f64);
-    sec.levels
-        .iter()
-        .copied()
-        .chain(evenly)
-        .filter_map(|y| sec.section(y))
-        .flat_map(|ivs| ivs.into_iter().map(|(a, b)| b - a))
-        .fold(0.0, f64::max)
+    let widest_at = |y: f64| sec.section(y).map_or(0.0, |ivs| ivs.iter().map(|(a, b)| b - a).fold(0.0, f64::max));
+    let n = 48;
+    let step = (bottom - top) / n as f64;
+    let (mut best_y, mut best) = (top, 0.0);
+    for y in (1..n).map(|k| top + step * k as f64) {
+        let w = widest_at(y);
+        if w > best {
+            (best_y, best) = (y, w);
+        }
+    }
+    // The width is smooth between critical heights: a golden-section search near the best.
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut lo, mut hi) = ((best_y - step).max(top), (best_y + step).min(bottom));
+    for _ in 0..24 {
+        let (a, b) = (hi - g * (hi - lo), lo + g * (hi - lo));
+        let (wa, wb) = (widest_at(a), widest_at(b));
+        best = best.max(wa).max(wb);
+        if wa >= wb {
+            hi = b;
+        } else {
+            lo = a;
+        }
+    }
+    best
 }
 
 /// The truncation for pop-ups that hold ([`truncate_at`]'s rules, with hinges a card survives

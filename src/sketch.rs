@@ -1060,7 +1060,14 @@ pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
         return Err(format!("the stroke is too short: {} usable samples, at least 3 are needed", pts.len()));
     }
     let tol = fit_tolerance(&pts);
-    let pts = if tol > SIMPLIFY_TOL { shape::smooth_stroke(&pts, 3, tol) } else { pts };
+    // A trembling stroke, once smoothed, needs no sample closer than a millimetre to the last
+    // (twice the spacing a stroke is first thinned to): the spline through them strays from the
+    // one through every sample by far less than the tolerance, and the refit of the spline,
+    // which costs most, has half as many pieces to fit. A stroke without tremor is left as it is.
+    let pts = if tol > SIMPLIFY_TOL { shape::thin_samples(&shape::smooth_stroke(&pts, 3, tol), 2.0 * SAMPLE_SPACING) } else { pts };
+    if pts.len() < 3 {
+        return Err(format!("the stroke is too short: {} usable samples, at least 3 are needed", pts.len()));
+    }
     // Where the stroke comes within the clearance of itself, widen it (to 1.2 times the
     // clearance, and a point or notch to 1.5 times the narrowest wedge the clearance check lets
     // by, so that the spline through the samples keeps it).
