@@ -4,6 +4,27 @@
 //!
 //! Sheet coordinates in millimetres, origin top-left, x right, y DOWN. "Above" means smaller y.
 //!
+//! Strokes as hands draw them ([`crate::sketch::freeform_path`] puts these together). A closed
+//! stroke ends short of its start or past it: [`close_stroke`] cuts it where its ends meet. A hand
+//! trembles and a pointer jitters: [`stroke_tremor`] estimates the deviation of the samples about
+//! a smooth curve (each sample against the cubic through its two neighbours on either side, so
+//! curvature is not counted), and the **fit tolerance** follows it: 2.5 times that deviation, at
+//! least 0.02 mm (`sketch::SIMPLIFY_TOL`, a stroke without tremor is fitted as before), at most
+//! 0.25 mm (`sketch::MAX_FIT_TOL`) and at most 2% of the stroke's smaller side.
+//! [`smooth_stroke`] then moves the samples across the stroke (Taubin smoothing, no shrinking),
+//! none further than the fit tolerance, and the spline through them is refitted within the fit
+//! tolerance: the outline stays within twice the fit tolerance, at most the **drawing
+//! tolerance** of 0.5 mm (`sketch::DRAW_TOL`: a mouse or a finger on a card at its real size lands
+//! within about 2 px, half a millimetre), of what was drawn. Where the stroke comes within the
+//! clearance of itself (a narrow neck, a cusp, two wobbles that nearly touch) [`widen_pinches`]
+//! pushes it apart to 1.2 mm instead of the design being refused; that repair may move a sample
+//! further (by half of what the neck lacks).
+//!
+//! Hinges that hold: [`truncate_hinged`] chooses top and bottom folds at least
+//! `max(5 mm, 0.4 × the shape's widest chord)` long where the shape allows ([`MIN_HINGE`],
+//! [`HINGE_SHARE`]), else the widest the shape gives, instead of the shortest paper allows
+//! ([`truncate`]'s 1 mm).
+//!
 //! Orientation convention: a path is *positively oriented* when its signed area
 //! ([`kurbo::Shape::area`], the same sign as [`geom::ring_area`]'s shoelace sum) is positive. In
 //! these y-down coordinates that is the mathematical counter-clockwise of the formula, which looks
@@ -667,6 +688,10 @@ struct Section {
     segs: Vec<PathSeg>,
     pieces: Vec<Piece>,
     levels: Vec<f64>,
+    /// The last quick chord search that found a height: (from, limit, length, height). The
+    /// hinge rule asks the same question twice (how long a hinge a side gives, then where it
+    /// is).
+    last_found: std::cell::Cell<Option<[f64; 4]>>,
 }
 
 /// Parameters in (0, 1) where dy/dt = 0 (exact roots of the derivative's y component).
@@ -725,7 +750,7 @@ impl Section {
                 }
             }
         }
-        Section { segs, pieces, levels }
+        Section { segs, pieces, levels, last_found: std::cell::Cell::new(None) }
     }
 
     fn top(&self) -> f64 {
@@ -921,6 +946,21 @@ impl Section {
     /// over the stretch) are not scanned, which finds the same height but leaves the widest chord
     /// of a miss unknown.
     fn chord_search(&self, y_from: f64, y_lim: f64, min_len: f64, quick: bool) -> Result<f64, ChordMiss> {
+        if quick
+            && let Some([a, b, c, y]) = self.last_found.get()
+            && (a, b, c) == (y_from, y_lim, min_len)
+        {
+            return Ok(y);
+        }
+        let found = self.chord_search_in(y_from, y_lim, min_len, quick);
+        if quick && let Ok(y) = found {
+            self.last_found.set(Some([y_from, y_lim, min_len, y]));
+        }
+        found
+    }
+
+    /// [`Section::chord_search`] without its memory.
+    fn chord_search_in(&self, y_from: f64, y_lim: f64, min_len: f64, quick: bool) -> Result<f64, ChordMiss> {
         let mut widest: Option<f64> = None;
         let mut note = |w: f64| widest = Some(widest.map_or(w, |x: f64| x.max(w)));
         let start = self.snap(y_from).max(self.top());
@@ -1189,21 +1229,21 @@ pub const HINGE_SHARE: f64 = 0.4;
 
 /// The hinge length [`truncate_hinged`] aims for: `max(MIN_HINGE, HINGE_SHARE · W)`, with `W` the
 /// shape's widest horizontal chord (the longest interval of any horizontal cross-section: sampled
-/// at 48 heights between top and bottom and refined near the widest). `None` for an outline
+/// at 24 heights between top and bottom and refined near the widest). `None` for an outline
 /// that is not a single closed shape.
 pub fn hinge_target(shape: &BezPath) -> Option<f64> {
     let sec = Section::new(closed_segments(shape).ok()?);
     Some(MIN_HINGE.max(HINGE_SHARE * widest_interval(&sec)))
 }
 
-/// The longest interval of the shape's horizontal cross-sections (mm): the longest at 48 heights
-/// evenly between the shape's top and bottom, then refined by a golden-section search within a
-/// forty-eighth of the height on either side of the best (to the critical height of a corner, or
+/// The longest interval of the shape's horizontal cross-sections (mm): the longest at 24 heights
+/// evenly between the shape's top and bottom, then refined by a golden-section search (16 steps)
+/// within a twenty-fourth of the height on either side of the best (to the critical height of a corner, or
 /// the widest height of a curve, when that is where the width peaks).
 fn widest_interval(sec: &Section) -> f64 {
     let (top, bottom) = (sec.top(), sec.bottom());
     let widest_at = |y: f64| sec.section(y).map_or(0.0, |ivs| ivs.iter().map(|(a, b)| b - a).fold(0.0, f64::max));
-    let n = 48;
+    let n = 24;
     let step = (bottom - top) / n as f64;
     let (mut best_y, mut best) = (top, 0.0);
     for y in (1..n).map(|k| top + step * k as f64) {
@@ -1215,17 +1255,21 @@ fn widest_interval(sec: &Section) -> f64 {
     // The width is smooth between critical heights: a golden-section search near the best.
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut lo, mut hi) = ((best_y - step).max(top), (best_y + step).min(bottom));
-    for _ in 0..24 {
-        let (a, b) = (hi - g * (hi - lo), lo + g * (hi - lo));
-        let (wa, wb) = (widest_at(a), widest_at(b));
+    let (mut a, mut b) = (hi - g * (hi - lo), lo + g * (hi - lo));
+    let (mut wa, mut wb) = (widest_at(a), widest_at(b));
+    for _ in 0..16 {
         best = best.max(wa).max(wb);
         if wa >= wb {
-            hi = b;
+            (hi, b, wb) = (b, a, wa);
+            a = hi - g * (hi - lo);
+            wa = widest_at(a);
         } else {
-            lo = a;
+            (lo, a, wa) = (a, b, wb);
+            b = lo + g * (hi - lo);
+            wb = widest_at(b);
         }
     }
-    best
+    best.max(wa).max(wb)
 }
 
 /// The truncation for pop-ups that hold ([`truncate_at`]'s rules, with hinges a card survives
@@ -1249,10 +1293,12 @@ pub fn truncate_hinged(
 ) -> Result<Truncation, String> {
     let floor = || truncate_rule(shape, fold_y, top, bottom, [min_len; 2], min_len, clearance, false);
     let Ok(segs) = closed_segments(shape) else { return floor() };
-    if !(fold_y.is_finite() && min_len.is_finite() && clearance.is_finite()) || (top.is_some() && bottom.is_some()) {
+    let numbers = fold_y.is_finite() && min_len.is_finite() && clearance.is_finite() && min_len >= 0.0 && clearance >= 0.0;
+    let dragged = top.into_iter().chain(bottom).count();
+    if !numbers || dragged == 2 || top.is_some_and(|y| !y.is_finite()) || bottom.is_some_and(|y| !y.is_finite()) || !spans(shape, fold_y) {
         return floor();
     }
-    let sec = Section::new(segs.iter().copied().collect());
+    let sec = Section::new(segs.clone());
     let flipped = Section::new(segs.iter().map(|s| Affine::FLIP_Y * *s).collect());
     let target = MIN_HINGE.max(HINGE_SHARE * widest_interval(&sec)).max(min_len);
     // The longest hinge each side gives, up to the target.
@@ -1273,7 +1319,7 @@ pub fn truncate_hinged(
         if share < 1.0 && h.iter().all(|h| *h <= min_len) {
             break;
         }
-        if let Ok(t) = truncate_rule(shape, fold_y, top, bottom, h, min_len, clearance, true) {
+        if let Ok(t) = truncate_in(&segs, &sec, &flipped, fold_y, top, bottom, h, min_len, clearance, true) {
             return Ok(t);
         }
     }
@@ -1306,14 +1352,32 @@ fn truncate_rule(
             return Err(format!("the {name} fold's position must be a valid number"));
         }
     }
-    let min_len = min_len.max(EPS);
-    let hinge = hinge.map(|h| if h.is_finite() { h.max(min_len) } else { min_len });
     let segs = closed_segments(shape)?;
     if !spans(shape, fold_y) {
         return Err("the shape does not span the fold: it must reach both above and below it".into());
     }
     let sec = Section::new(segs.clone());
     let flipped = Section::new(segs.iter().map(|s| Affine::FLIP_Y * *s).collect());
+    truncate_in(&segs, &sec, &flipped, fold_y, top, bottom, hinge, min_len, clearance, search)
+}
+
+/// [`truncate_rule`] on the outline's segments and its sections as they are and flipped
+/// (y → −y), for numbers already checked and a shape that spans the fold.
+#[allow(clippy::too_many_arguments)]
+fn truncate_in(
+    segs: &[PathSeg],
+    sec: &Section,
+    flipped: &Section,
+    fold_y: f64,
+    top: Option<f64>,
+    bottom: Option<f64>,
+    hinge: [f64; 2],
+    min_len: f64,
+    clearance: f64,
+    search: bool,
+) -> Result<Truncation, String> {
+    let min_len = min_len.max(EPS);
+    let hinge = hinge.map(|h| if h.is_finite() { h.max(min_len) } else { min_len });
     let (shape_top, shape_bottom) = (sec.top(), sec.bottom());
     if shape_top.is_nan()
         || shape_bottom.is_nan()
