@@ -945,4 +945,41 @@ mod tests {
         assert!(e.reason.contains("0.50 mm"), "middle fold 0.5 mm from the driving fold: {e}");
         Model::solve(&design(&[([20., 90.], [50., 120.])])).expect("a symmetric box folds (middle on the driving fold)");
     }
+
+    #[test]
+    fn a_side_meeting_a_fold_at_45_degrees_passes_wherever_its_edges_end() {
+        // The left side crosses the master fold at (60, 105) at 45°, with a corner-free vertex on
+        // it 1.2 mm past the crossing: the edge beyond that vertex comes 0.85 mm from the master
+        // fold without sharing an end with it, and its end is 1.2 mm from the fold's along the
+        // cut, so `linked` alone refused it.
+        let v = 60.0 - 1.2 / 2f64.sqrt();
+        let mut d = Design::new(148.0, 210.0);
+        d.features.push(FeatureSpec::Polygon { points: vec![[40., 85.], [100., 85.], [100., 125.], [80., 125.], [v, 45.0 + v]] });
+        let m = Model::solve(&d).unwrap_or_else(|e| panic!("a 45° crossing folds: {e}"));
+        let g = &m.graph;
+        let lengths: Vec<f64> = g.edges.iter().map(|e| e.seg.arclen(1e-4)).collect();
+        let at = |p: Point, q: Point| (p - q).hypot() < 1e-6;
+        // The side's edge from the extra vertex up (to the middle fold's crossing).
+        let vp = Point::new(v, 45.0 + v);
+        let side = (0..g.edges.len())
+            .find(|&e| matches!(g.edges[e].tag.kind, EdgeKind::Cut) && {
+                let s = g.edges[e].seg;
+                (at(s.start(), vp) && s.end().y < vp.y - 0.5) || (at(s.end(), vp) && s.start().y < vp.y - 0.5)
+            })
+            .expect("the side's edge above the extra vertex");
+        let fold = (0..g.edges.len())
+            .find(|&e| g.edges[e].tag.kind == EdgeKind::Fold(crate::sketch::MASTER_FOLD) && g.edges[e].seg.bounding_box().x1 <= 60.0 + 1e-6)
+            .expect("the master fold left of the shape");
+        let dist = geom::distance(&g.edges[side].seg, &g.edges[fold].seg);
+        assert!(dist < MIN_EDGE - 0.1, "the side comes {dist:.2} mm from the fold");
+        assert!(!linked(g, side, fold, MIN_EDGE, &lengths), "their ends are more than the clearance apart");
+        assert!(wedge(g, side, fold, MIN_EDGE, &lengths), "but they close in on their junction at 45°");
+        for theta in CHECK_ANGLES {
+            let found = crate::check::invariants(&m, theta);
+            assert!(found.is_empty(), "at {theta}°: {found:?}");
+        }
+        // Two boxes' sides 0.5 mm apart are no wedge: still refused.
+        let e = Model::solve(&design(&[([20., 80.], [50., 130.]), ([50.5, 80.], [80., 130.])])).unwrap_err();
+        assert!(e.reason.contains("0.50 mm"), "{e}");
+    }
 }

@@ -185,18 +185,23 @@ pub fn smooth_stroke(points: &[Point], rounds: usize, limit: f64) -> Vec<Point> 
     cur
 }
 
+/// The most samples [`widen_pinches`] looks at (a thinned stroke drawn round a whole card has a
+/// few thousand).
+pub const MAX_PINCH_SAMPLES: usize = 8192;
+
 /// Widens where a closed stroke comes within `clearance` of itself (a narrow neck, a cusp, two
 /// wobbles that nearly touch): every pair of samples closer than `clearance` whose way round the
 /// stroke between them is more than `ratio` times their distance (so not neighbours, nor the two
 /// sides of a point or notch wider than a wedge of `2·atan(1/ratio)`) is pushed apart, each by
 /// half of what they lack of `min(clearance, way / ratio)`, the pushes spread over the
 /// neighbouring samples (weights ½, 1, ½) so that the outline stays smooth; up to 8 rounds, until
-/// no pair is too close. Returns the samples and whether any moved. Quadratic in the number of
-/// samples (a thinned stroke has a few hundred).
+/// no pair is too close. Returns the samples and whether any moved. The pairs are found by a
+/// sweep over x, so the work grows with the number of samples close together; a stroke of more
+/// than [`MAX_PINCH_SAMPLES`] samples (a scribble, once thinned) is left as it is.
 pub fn widen_pinches(points: &[Point], clearance: f64, ratio: f64) -> (Vec<Point>, bool) {
     let n = points.len();
     let mut pts = points.to_vec();
-    if n < 6 || !(clearance > 0.0 && ratio > 0.0) {
+    if !(6..=MAX_PINCH_SAMPLES).contains(&n) || !(clearance > 0.0 && ratio > 0.0) {
         return (pts, false);
     }
     let mut moved = false;
