@@ -14,7 +14,9 @@ use crate::model::{kind_name, latest_owner_at_ends, linked, short_between_juncti
 use crate::sketch::Sense;
 use kurbo::{ParamCurve, ParamCurveArclen, PathSeg};
 
-/// Warnings for a solved design: features that stick out of the closed card (safe area).
+/// Warnings for a solved design: features that stick out of the closed card (safe area), and
+/// top or bottom folds of polygons and freeforms shorter than a hinge that holds
+/// ([`crate::sketch::hinge_warnings`]: a dragged fold, or the widest a thin shape gives).
 pub fn warnings(m: &Model) -> Vec<String> {
     let mut out = vec![];
     for (feature, over) in safe_area(m) {
@@ -25,6 +27,7 @@ pub fn warnings(m: &Model) -> Vec<String> {
             kind_name(f)
         ));
     }
+    out.extend(crate::sketch::hinge_warnings(&m.sketch));
     out
 }
 
@@ -494,6 +497,21 @@ pub fn preset(name: &str) -> Option<Card> {
 mod tests {
     use super::*;
     use crate::design::{Design, FeatureSpec};
+
+    #[test]
+    fn a_dragged_fold_shorter_than_a_hinge_is_among_the_warnings() {
+        let house = FeatureSpec::Polygon { points: vec![[44., 130.], [104., 130.], [104., 85.], [74., 60.], [44., 85.]] };
+        let mut d = Design::new(148.0, 210.0);
+        d.features.push(house);
+        let m = crate::Model::solve(&d).expect("the house folds");
+        assert!(warnings(&m).is_empty(), "its own hinges hold: {:?}", warnings(&m));
+        // The top fold dragged to where the roof is 4.8 mm wide.
+        d.set_options(0, crate::design::FeatureOptions { top_fold: Some(62.0), ..Default::default() });
+        let m = crate::Model::solve(&d).expect("a short dragged fold is no refusal");
+        let w = warnings(&m);
+        assert_eq!(w.len(), 1, "one warning: {w:?}");
+        assert!(w[0].contains("feature 0 (polygon)") && w[0].contains("top fold") && w[0].contains("4.8 mm"), "{w:?}");
+    }
 
     #[test]
     fn the_box_guide_is_where_the_safe_area_check_starts_to_warn() {

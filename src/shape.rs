@@ -225,10 +225,10 @@ pub fn widen_pinches(points: &[Point], clearance: f64, ratio: f64) -> (Vec<Point
                 }
                 let (i, j) = (a.min(b), a.max(b));
                 let gap = pts[i] - pts[j];
-                let d = gap.hypot();
-                if d >= clearance {
+                if gap.hypot2() >= clearance * clearance {
                     continue;
                 }
+                let d = gap.hypot();
                 let way = (along[j] - along[i]).min(total - (along[j] - along[i]));
                 if way <= ratio * d {
                     continue;
@@ -1223,6 +1223,11 @@ pub fn truncate_at(
     truncate_rule(shape, fold_y, top, bottom, [min_len; 2], min_len, clearance, false)
 }
 
+/// How far (mm) the side cuts of a truncation [`truncate_hinged`] searches for keep from the top
+/// and bottom folds' lines away from the chord ends: more than the 0.05 mm within which curves
+/// are drawn as polylines.
+const FOLD_LINE_MARGIN: f64 = 0.1;
+
 /// The shortest top or bottom fold [`truncate_hinged`] aims for (mm): a hinge of card stock
 /// narrower than this tears the first time the card is folded.
 pub const MIN_HINGE: f64 = 5.0;
@@ -1282,10 +1287,11 @@ fn widest_interval(sec: &Section) -> f64 {
 /// highest (lowest) chord at least [`hinge_target`] long, `max(5 mm, a third of the shape's
 /// widest chord)`; where the shape gives no chord that long on that side of the fold (a thin
 /// spike), it is the highest (lowest) of the widest chords that side has. When those folds fail
-/// a middle fold rule that no move of [`truncate_at`] repairs, hinges of a half and a quarter of
-/// that length are tried, then [`truncate_at`]'s own rule (chords `min_len` long), whose refusal
-/// is the answer when every try fails. So every shape [`truncate_at`] accepts is accepted (and
-/// in the random shapes the tests try, the shorter of its hinges is never shorter). Dragged folds (`top`, `bottom`) need only `min_len`, as in
+/// a middle fold rule that no move of [`truncate_at`] repairs, hinges of 0.9, 0.75, a half and a
+/// quarter of that length are tried, then [`truncate_at`]'s own rule (chords `min_len` long),
+/// whose refusal is the answer when every try fails. So every shape [`truncate_at`] accepts is
+/// accepted (and in the random shapes the tests try, the shorter of its hinges is never
+/// shorter). Dragged folds (`top`, `bottom`) need only `min_len`, as in
 /// [`truncate_at`]: a dragged fold shorter than [`MIN_HINGE`] is a warning for the caller to give
 /// (see [`crate::fabrication::warnings`]), not a refusal.
 pub fn truncate_hinged(
@@ -1319,7 +1325,7 @@ pub fn truncate_hinged(
         }
     };
     let hinge = [side(&sec, fold_y - clearance), side(&flipped, -(fold_y + clearance))];
-    for share in [1.0, 0.5, 0.25] {
+    for share in [1.0, 0.9, 0.75, 0.5, 0.25] {
         let h = hinge.map(|h| (h * share).max(min_len));
         if share < 1.0 && h.iter().all(|h| *h <= min_len) {
             break;
@@ -1480,6 +1486,33 @@ fn truncate_in(
     let (bx0, bx1) = sec.chord(bottom_y).ok_or_else(|| internal("bottom fold"))?;
     let (mx0, mx1) = sec.chord(mid_y).ok_or_else(|| internal("middle fold"))?;
     let (left, right) = side_cuts(&sec, top_y, bottom_y, [tx0, tx1, bx0, bx1])?;
+    // The side cuts stay between the top and bottom folds (a cut rising past the top fold would
+    // put paper behind the backdrop): a bump that reaches past a fold's line beside the fold's
+    // chord, by less than the cross-section's tolerances tell, is caught here.
+    let past = left.iter().chain(&right).map(ParamCurveExtrema::bounding_box).fold(0.0f64, |worst, b| {
+        worst.max(top_y - b.y0).max(b.y1 - bottom_y)
+    });
+    if past > EPS {
+        return Err(format!(
+            "the outline reaches {past:.3} mm past the top or bottom fold beside it: a fold must cross the shape in one piece"
+        ));
+    }
+    // A search must not stop at a height where the curved side cuts come back to the top or
+    // bottom fold's line beside the fold (a bump touching it from below: drawn as a polyline, its
+    // tip would pass behind the backdrop): a curved piece of side cut (running from the top chord
+    // to the bottom chord) turns back toward the top fold's line only further than
+    // [`FOLD_LINE_MARGIN`] from it, and toward the bottom fold's line likewise. Straight pieces
+    // are drawn exactly: the check above holds them.
+    if search {
+        for seg in left.iter().chain(&right).filter(|s| !matches!(s, PathSeg::Line(_))) {
+            let b = ParamCurveExtrema::bounding_box(seg);
+            let up = b.y0 < seg.start().y - 1e-9 && b.y0 < top_y + FOLD_LINE_MARGIN;
+            let down = b.y1 > seg.end().y + 1e-9 && b.y1 > bottom_y - FOLD_LINE_MARGIN;
+            if up || down {
+                return Err("a side cut comes back to the top or bottom fold's line beside the fold".into());
+            }
+        }
+    }
     let a = Point::new(tx0, top_y);
     let b = Point::new(tx1, top_y);
     let c = Point::new(bx0, bottom_y);
@@ -2768,5 +2801,28 @@ mod tests {
         // Where the chord is under 1 mm it is still refused.
         let e2 = truncate_hinged(&e, 105.0, Some(90.0 + 1e-4), None, 1.0, 1.0);
         assert!(e2.is_err_and(|e| e.contains("top fold")), "a dragged fold shorter than paper allows is refused");
+    }
+
+    #[test]
+    fn a_bump_touching_the_top_folds_line_beside_a_spike_moves_the_fold() {
+        // Found by the property test: a wobbly star whose part above the fold is a thin spike and
+        // a bump; the spike's widest chord was level with the bump's tip, which then touched the
+        // top fold's line from below (drawn as a polyline, 1.7 µm behind the backdrop at 90°).
+        let points: Vec<[f64; 2]> = vec![[142.5549310931878, 112.58897360266619], [142.31627829831953, 114.55445619926823], [141.6141895466849, 116.4057120915943], [140.4894676845401, 118.0351530162238], [139.00747745831538, 119.34808178939404], [137.2543467531436, 120.26819576311027], [135.33196115323855, 120.74202125769831], [133.35204272207935, 120.74202125769831], [131.4296571221743, 120.26819576311027], [129.67652641700252, 119.34808178939404], [128.1945361907778, 118.0351530162238], [127.069814328633, 116.40571209159431], [126.36772557699835, 114.55445619926823], [122.33434557710825, 112.58897360266619], [126.36772557699835, 110.62349100606416], [127.069814328633, 108.77223511373808], [128.1945361907778, 107.14279418910857], [129.67652641700252, 105.82986541593833], [131.4296571221743, 104.9097514422221], [132.95877659142178, 101.19708796936047], [135.33196115323855, 104.43592594763406], [137.46079335600552, 104.36539648836622], [140.56396394829952, 103.5749054380317], [141.119194124699, 106.5849052449845], [141.6141895466849, 108.77223511373808], [142.31627829831953, 110.62349100606414]];
+        let path = crate::sketch::freeform_path(&points).expect("the stroke fits");
+        let t = truncate_hinged(&path, 105.0, None, None, 1.0, 1.0).expect("it is truncated");
+        for seg in t.left.iter().chain(&t.right) {
+            let b = ParamCurveExtrema::bounding_box(seg);
+            let turns_up = b.y0 < seg.start().y - 1e-9;
+            assert!(!turns_up || b.y0 >= t.top.0 + FOLD_LINE_MARGIN - 1e-9, "a side cut comes back to the top fold's line: {b:?}, top {}", t.top.0);
+        }
+        let mut d = crate::design::Design::new(148.0, 210.0);
+        d.features.push(crate::design::FeatureSpec::Freeform { points });
+        if let Ok(m) = crate::model::Model::solve(&d) {
+            for theta in crate::model::CHECK_ANGLES {
+                let v = crate::check::invariants(&m, theta);
+                assert!(v.is_empty(), "at {theta}°: {v:?}");
+            }
+        }
     }
 }
