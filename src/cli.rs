@@ -115,8 +115,18 @@ fn load(path: &std::path::Path) -> Result<(Design, Model), Failure> {
 fn failure(path: &std::path::Path, f: Failure) -> Outcome {
     match f {
         Failure::Design(e) => Outcome::err(2, format!("{}: {e}\n", path.display())),
-        Failure::Refused(r) => Outcome::err(1, format!("{}: {r}\n", path.display())),
+        Failure::Refused(r) => Outcome::err(1, format!("{}: {r}\n{}", path.display(), places(&r))),
     }
+}
+
+/// The line after a refusal that says where it is, in design millimetres: `at (74.00, 103.20)
+/// mm and (74.00, 104.02) mm` (nothing when the refusal has no place).
+pub fn places(r: &Refusal) -> String {
+    if r.at.is_empty() {
+        return String::new();
+    }
+    let each: Vec<String> = r.at.iter().map(|p| format!("({:.2}, {:.2}) mm", p.x, p.y)).collect();
+    format!("at {}\n", each.join(" and "))
 }
 
 /// Human summary of a solved design, with the warnings and the collisions that are only

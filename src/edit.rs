@@ -19,6 +19,8 @@ pub fn delete(design: &Design, index: usize) -> Result<(Design, Vec<usize>), Ref
             feature: index,
             kind: "feature",
             reason: format!("there is no feature {index} (the design has {})", design.features.len()),
+            at: vec![],
+            plain: None,
         });
     }
     let m = Model::solve(design)?;
@@ -164,6 +166,8 @@ pub fn resize(design: &Design, width: f64, height: f64) -> Result<Design, Resize
                     fits.0.max(MIN_CARD_SIDE),
                     fits.1.max(MIN_CARD_SIDE)
                 ),
+                at: vec![],
+                plain: None,
             }));
         }
     }

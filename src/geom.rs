@@ -322,6 +322,49 @@ pub fn distance(a: &PathSeg, b: &PathSeg) -> f64 {
     }
 }
 
+/// The closest points of two line segments (on `a`, on `b`); their distance is
+/// [`segment_distance`]. Segments that cross give the crossing twice.
+pub fn segment_closest(a: Line, b: Line) -> (Point, Point) {
+    if let Some(&(t, _)) = line_line(&a, &b).first() {
+        let p = a.eval(t);
+        return (p, p);
+    }
+    let foot = |p: Point, l: Line| -> Point {
+        let d = l.p1 - l.p0;
+        let len2 = d.hypot2();
+        let t = if len2 > 0.0 { ((p - l.p0).dot(d) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        l.p0 + d * t
+    };
+    [(a.p0, foot(a.p0, b)), (a.p1, foot(a.p1, b)), (foot(b.p0, a), b.p0), (foot(b.p1, a), b.p1)]
+        .into_iter()
+        .min_by(|x, y| (x.0 - x.1).hypot2().total_cmp(&(y.0 - y.1).hypot2()))
+        .unwrap_or((a.p0, b.p0))
+}
+
+/// The closest points of two segments (on `a`, on `b`), curves flattened as [`distance`]
+/// flattens them, so the two points are [`distance`] apart.
+pub fn closest_points(a: &PathSeg, b: &PathSeg) -> (Point, Point) {
+    let lines = |s: &PathSeg| -> Vec<Line> {
+        match s {
+            PathSeg::Line(l) => vec![*l],
+            _ => flatten(s, FLATTEN_TOL / 5.0).windows(2).map(|w| Line::new(w[0], w[1])).collect(),
+        }
+    };
+    let (la, lb) = (lines(a), lines(b));
+    let mut best = (a.start(), b.start());
+    let mut best_d = f64::INFINITY;
+    for x in &la {
+        for y in &lb {
+            let d = segment_distance(*x, *y);
+            if d < best_d {
+                best_d = d;
+                best = segment_closest(*x, *y);
+            }
+        }
+    }
+    best
+}
+
 /// Derivative of a segment with respect to its parameter.
 pub fn deriv_at(seg: &PathSeg, t: f64) -> Vec2 {
     match seg {

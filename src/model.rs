@@ -212,7 +212,7 @@ impl Model {
                 list.join(", ")
             ));
         }
-        Refusal { feature, kind, reason }
+        Refusal::new(feature, kind, reason)
     }
 
     fn classify_planes(&mut self) -> Result<(), Refusal> {
@@ -550,6 +550,17 @@ fn describe(tag: &EdgeTag) -> String {
     }
 }
 
+/// An edge's name in plain words, without feature numbers (one, many, and whether there is
+/// only the one: "the"): "cut", "fold", "card's middle fold" (the master card's), "sheet's edge".
+fn plain_name(tag: &EdgeTag) -> (&'static str, &'static str, bool) {
+    match (tag.kind, tag.owner) {
+        (EdgeKind::Border, _) => ("sheet's edge", "sheet's edges", true),
+        (EdgeKind::Cut, _) => ("cut", "cuts", false),
+        (EdgeKind::Fold(_), None) => ("card's middle fold", "card's folds", true),
+        (EdgeKind::Fold(_), Some(_)) => ("fold", "folds", false),
+    }
+}
+
 /// Two edges that do not meet must stay at least [`MIN_EDGE`] apart, or the paper between them
 /// tears or burns away.
 fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
@@ -571,6 +582,11 @@ fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
                 describe(&edge.tag),
                 lengths[e]
             ),
+            at: vec![kurbo::ParamCurve::start(&edge.seg), kurbo::ParamCurve::end(&edge.seg)],
+            plain: Some(match plain_name(&edge.tag) {
+                (name, _, true) => format!("this piece of the {name} is only {:.2} mm long; paper needs {MIN_EDGE} mm", lengths[e]),
+                (name, _, false) => format!("this piece of {name} is only {:.2} mm long; paper needs {MIN_EDGE} mm", lengths[e]),
+            }),
         });
     }
     let mut worst: Option<(f64, usize, usize)> = None;
@@ -596,6 +612,13 @@ fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
         let (mine, other) = if ea.tag.owner.map_or(-1, |o| o as i64) >= eb.tag.owner.map_or(-1, |o| o as i64) { (ea, eb) } else { (eb, ea) };
         let f = mine.tag.owner.unwrap_or(0);
         let kind = s.features.get(f).map_or("card", kind_name);
+        let (p, q) = geom::closest_points(&mine.seg, &other.seg);
+        let ((m1, ms, _), (o1, _, the)) = (plain_name(&mine.tag), plain_name(&other.tag));
+        let plain = if m1 == o1 {
+            format!("these two {ms} are {d:.2} mm apart; paper needs {MIN_EDGE} mm")
+        } else {
+            format!("this {m1} is {d:.2} mm from {} {o1}; paper needs {MIN_EDGE} mm", if the { "the" } else { "a" })
+        };
         return Err(Refusal {
             feature: f,
             kind,
@@ -604,6 +627,8 @@ fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
                 describe(&mine.tag),
                 describe(&other.tag)
             ),
+            at: vec![p, q],
+            plain: Some(plain),
         });
     }
     Ok(())
@@ -981,5 +1006,82 @@ mod tests {
         // Two boxes' sides 0.5 mm apart are no wedge: still refused.
         let e = Model::solve(&design(&[([20., 80.], [50., 130.]), ([50.5, 80.], [80., 130.])])).unwrap_err();
         assert!(e.reason.contains("0.50 mm"), "{e}");
+    }
+
+    #[test]
+    fn a_clearance_refusal_gives_the_two_closest_points_and_plain_words() {
+        // Two holes in the backdrop, side by side 0.8 mm apart: hole 1's left cut (x = 40.8)
+        // comes 0.8 mm from hole 0's right cut (x = 40), along y 20..40.
+        let d = design(&[([20., 20.], [40., 40.]), ([40.8, 25.], [60., 40.])]);
+        let e = Model::solve(&d).unwrap_err();
+        assert!(e.reason.contains("comes 0.80 mm from"), "a clearance refusal: {e}");
+        assert_eq!(e.at.len(), 2, "both places: {e:?}");
+        let (p, q) = (e.at[0], e.at[1]);
+        assert!(((p - q).hypot() - 0.8).abs() < 1e-6, "the places are the gap apart: {p:?} {q:?}");
+        assert!((p.x - 40.8).abs() < 1e-9 && (q.x - 40.0).abs() < 1e-9, "on the newer hole's cut, then the older's: {p:?} {q:?}");
+        assert!((25.0 - 1e-9..=40.0 + 1e-9).contains(&p.y) && (p.y - q.y).abs() < 1e-9, "across the gap where both cuts run: {p:?} {q:?}");
+        assert_eq!(e.plain.as_deref(), Some("these two cuts are 0.80 mm apart; paper needs 1 mm"), "{e:?}");
+        assert!(!e.plain_words().contains("feature"), "no internal numbers: {}", e.plain_words());
+        // A curve: the places are still the closest points, the reported gap apart.
+        let mut d = design(&[([20., 20.], [40., 40.])]);
+        let circle: Vec<[f64; 2]> = (0..48)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / 48.0;
+                [48.7 + 8.0 * a.cos(), 30.0 + 8.0 * a.sin()]
+            })
+            .collect();
+        d.features.push(FeatureSpec::Freeform { points: circle });
+        let e = Model::solve(&d).unwrap_err();
+        let gap: f64 = e.reason.split("comes ").nth(1).and_then(|t| t.split(" mm").next()).and_then(|t| t.parse().ok()).unwrap_or(f64::NAN);
+        assert!(gap > 0.0 && gap < 1.0, "a clearance refusal of the round hole: {e}");
+        assert_eq!(e.at.len(), 2, "{e:?}");
+        let apart = (e.at[0] - e.at[1]).hypot();
+        assert!((apart - gap).abs() <= 0.005 + 1e-9, "the places are {apart:.4} mm apart, the refusal says {gap} mm: {e:?}");
+        // The gap the check measured, unrounded: the least distance between the circle's cuts and the box's.
+        let g = build_graph(&Sketch::from_design(&d).expect("both features solve"));
+        let cuts = |f: usize| g.edges.iter().filter(move |x| x.tag == EdgeTag { kind: EdgeKind::Cut, owner: Some(f) }).map(|x| x.seg);
+        let least = cuts(1).flat_map(|a| cuts(0).map(move |b| geom::distance(&a, &b))).fold(f64::INFINITY, f64::min);
+        assert!((apart - least).abs() < 1e-6, "the places are {apart} mm apart, the check's gap is {least} mm");
+        assert!((e.at[1].x - 40.0).abs() < 1e-9 && e.at[0].x > 40.0 && e.at[0].x < 41.0, "on the circle, then on the box's cut: {:?}", e.at);
+        // Computed the way the check measures: exactly the distance it compares.
+        let (a, b) = (PathSeg::Line(Line::new((40.5, 0.0), (40.5, 10.0))), PathSeg::Line(Line::new((41.0, 12.0), (45.0, 10.5))));
+        let (p, q) = geom::closest_points(&a, &b);
+        assert!(((p - q).hypot() - geom::distance(&a, &b)).abs() < 1e-9, "{p:?} {q:?}");
+    }
+
+    #[test]
+    fn a_short_piece_refusal_gives_the_pieces_ends() {
+        // Boxes 0.5 mm apart across the master fold: the fold's piece between them is 0.5 mm.
+        let e = Model::solve(&design(&[([20., 80.], [50., 130.]), ([50.5, 80.], [80., 130.])])).unwrap_err();
+        assert!(e.reason.contains("a piece of a fold of the master card only 0.50 mm long"), "a short piece: {e}");
+        let mut ends = e.at.clone();
+        ends.sort_by(|a, b| a.x.total_cmp(&b.x));
+        assert_eq!(ends.len(), 2, "both ends: {e:?}");
+        for (got, want) in ends.iter().zip([Point::new(50.0, 105.0), Point::new(50.5, 105.0)]) {
+            assert!((*got - want).hypot() < 1e-9, "the piece's ends are {ends:?}, want (50, 105) and (50.5, 105)");
+        }
+        assert_eq!(e.plain.as_deref(), Some("this piece of the card's middle fold is only 0.50 mm long; paper needs 1 mm"), "{e:?}");
+    }
+
+    #[test]
+    fn a_mirror_twins_refusal_keeps_its_places() {
+        // Hole 0 (x 70..73.6) and its twin (x 74.4..78) are 0.8 mm apart across the centre line.
+        let mut d = design(&[([70., 20.], [73.6, 40.])]);
+        d.set_options(0, crate::design::FeatureOptions { mirror: true, ..Default::default() });
+        let e = Model::solve(&d).unwrap_err();
+        assert!(e.reason.starts_with("its mirror twin") && e.reason.contains("0.80 mm"), "the twin is refused: {e}");
+        assert_eq!(e.feature, 0, "named by the design's number: {e}");
+        assert_eq!(e.at.len(), 2, "{e:?}");
+        let xs = [e.at[0].x, e.at[1].x];
+        assert!((xs[0] - 74.4).abs() < 1e-9 && (xs[1] - 73.6).abs() < 1e-9, "the twin's cut, then the hole's, in design mm: {xs:?}");
+        assert!(e.plain.as_deref().is_some_and(|p| p.starts_with("these two cuts are 0.80 mm apart")), "{e:?}");
+    }
+
+    #[test]
+    fn refusals_without_a_known_place_have_none() {
+        // Box 1 overlaps box 0 at other heights (a plane check, no single spot).
+        let e = Model::solve(&design(&[([20., 80.], [50., 130.]), ([40., 90.], [80., 120.])])).unwrap_err();
+        assert!(e.at.is_empty() && e.plain.is_none(), "no place: {e:?}");
+        assert_eq!(e.plain_words(), e.reason, "the reason is the words shown");
     }
 }

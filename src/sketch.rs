@@ -176,6 +176,24 @@ pub struct Refusal {
     pub feature: usize,
     pub kind: &'static str,
     pub reason: String,
+    /// Where on the sheet (design mm), where the check knows it: the two closest points of
+    /// edges too close together, the two ends of a piece too short; empty otherwise.
+    pub at: Vec<Point>,
+    /// The reason in plain words, without the internal feature numbers ("these two cuts are
+    /// 0.82 mm apart; paper needs 1 mm"), where the check that refused words it so.
+    pub plain: Option<String>,
+}
+
+impl Refusal {
+    /// A refusal without a place or plain words.
+    pub fn new(feature: usize, kind: &'static str, reason: String) -> Refusal {
+        Refusal { feature, kind, reason, at: vec![], plain: None }
+    }
+
+    /// What the app shows: the plain words, else the reason.
+    pub fn plain_words(&self) -> String {
+        self.plain.clone().unwrap_or_else(|| self.reason.clone())
+    }
 }
 
 impl fmt::Display for Refusal {
@@ -296,6 +314,8 @@ impl Sketch {
                         "its folds were dragged, but feature {} is drawn on it; only features with nothing on them can have their folds moved",
                         child.index
                     ),
+                    at: vec![],
+                    plain: None,
                 });
             }
         }
@@ -340,7 +360,7 @@ impl Sketch {
     /// ([`freeform_path`] of its points).
     fn add_prepared(&mut self, spec: &FeatureSpec, options: FeatureOptions, outline: Option<Result<BezPath, String>>) -> Result<(), Refusal> {
         let index = self.features.len();
-        let refuse = |reason: String| Refusal { feature: index, kind: spec.kind_name(), reason };
+        let refuse = |reason: String| Refusal::new(index, spec.kind_name(), reason);
         let dragged = options.top_fold.is_some() || options.bottom_fold.is_some();
         match spec {
             FeatureSpec::Box { from, to } => {

@@ -1174,3 +1174,36 @@ fn rabbit_ear_reads_every_fold_export_with_the_same_faces() {
         }
     }
 }
+
+#[test]
+fn check_prints_where_a_refusal_is_in_millimetres() {
+    let dir = tempfile::tempdir().unwrap();
+    // Two holes 0.8 mm apart: hole 1's left cut (x = 40.8) and hole 0's right cut (x = 40).
+    let close = boxes((148.0, 210.0), &[([20., 20.], [40., 40.]), ([40.8, 25.], [60., 40.])]);
+    let p = write(dir.path(), "close.json", &close.to_json());
+    let o = run(&["check", p.to_str().unwrap()]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "refused: {t}");
+    let lines: Vec<&str> = t.lines().collect();
+    let i = lines.iter().position(|l| l.contains("feature 1 (box) refused: a cut of feature 1 comes 0.80 mm from a cut of feature 0")).unwrap_or_else(|| panic!("the refusal as before: {t}"));
+    let at = lines.get(i + 1).copied().unwrap_or_default();
+    let nums: Vec<f64> = at
+        .strip_prefix("at ")
+        .unwrap_or_else(|| panic!("the next line says where: {t}"))
+        .split(" mm")
+        .filter_map(|s| s.trim().trim_start_matches("and").trim().strip_prefix('(')?.strip_suffix(')').map(str::to_string))
+        .flat_map(|s| s.split(", ").map(|n| n.parse::<f64>().unwrap_or(f64::NAN)).collect::<Vec<_>>())
+        .collect();
+    assert_eq!(nums.len(), 4, "two points, x and y in mm: {at:?}");
+    let (p, q) = ((nums[0], nums[1]), (nums[2], nums[3]));
+    assert!((p.0 - 40.8).abs() < 0.006 && (q.0 - 40.0).abs() < 0.006, "on hole 1's cut, then on hole 0's: {at:?}");
+    assert!((p.1 - q.1).abs() < 0.006 && (25.0 - 0.006..=40.006).contains(&p.1), "straight across the gap, where both cuts run: {at:?}");
+    assert!(at.contains(" mm and (") && at.ends_with(" mm"), "millimetres, two places: {at:?}");
+    // A refusal with no single place prints no location line.
+    let over = boxes((148.0, 210.0), &[([20., 80.], [50., 130.]), ([40., 90.], [80., 120.])]);
+    let p = write(dir.path(), "over.json", &over.to_json());
+    let o = run(&["check", p.to_str().unwrap()]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(1), "refused: {t}");
+    assert!(t.contains("refused:") && !t.lines().any(|l| l.starts_with("at (")), "no place to give: {t}");
+}
