@@ -1224,9 +1224,10 @@ pub fn truncate_at(
 }
 
 /// How far (mm) the side cuts of a truncation [`truncate_hinged`] searches for keep from the top
-/// and bottom folds' lines away from the chord ends: more than the 0.05 mm within which curves
-/// are drawn as polylines.
-const FOLD_LINE_MARGIN: f64 = 0.1;
+/// and bottom folds' lines away from the chord ends: a fifth more than the 0.05 mm within which
+/// curves are drawn as polylines ([`geom::FLATTEN_TOL`]), so that no point of the polyline
+/// reaches the line.
+const FOLD_LINE_MARGIN: f64 = 1.2 * geom::FLATTEN_TOL;
 
 /// The shortest top or bottom fold [`truncate_hinged`] aims for (mm): a hinge of card stock
 /// narrower than this tears the first time the card is folded.
@@ -1287,8 +1288,8 @@ fn widest_interval(sec: &Section) -> f64 {
 /// highest (lowest) chord at least [`hinge_target`] long, `max(5 mm, a third of the shape's
 /// widest chord)`; where the shape gives no chord that long on that side of the fold (a thin
 /// spike), it is the highest (lowest) of the widest chords that side has. When those folds fail
-/// a middle fold rule that no move of [`truncate_at`] repairs, hinges of 0.9, 0.75, a half and a
-/// quarter of that length are tried, then [`truncate_at`]'s own rule (chords `min_len` long),
+/// a middle fold rule that no move of [`truncate_at`] repairs, hinges of 0.95, 0.9, 0.85, 0.8,
+/// 0.75, 0.7, 0.6, a half and a quarter of that length are tried, then [`truncate_at`]'s own rule (chords `min_len` long),
 /// whose refusal is the answer when every try fails. So every shape [`truncate_at`] accepts is
 /// accepted (and in the random shapes the tests try, the shorter of its hinges is never
 /// shorter). Dragged folds (`top`, `bottom`) need only `min_len`, as in
@@ -1325,7 +1326,7 @@ pub fn truncate_hinged(
         }
     };
     let hinge = [side(&sec, fold_y - clearance), side(&flipped, -(fold_y + clearance))];
-    for share in [1.0, 0.9, 0.75, 0.5, 0.25] {
+    for share in [1.0, 0.95, 0.9, 0.85, 0.8, 0.75, 0.7, 0.6, 0.5, 0.25] {
         let h = hinge.map(|h| (h * share).max(min_len));
         if share < 1.0 && h.iter().all(|h| *h <= min_len) {
             break;
