@@ -208,6 +208,9 @@ pub enum Action {
     ZoomPreview(f32),
     ExportSvg,
     ExportFold,
+    /// DXF for cutter software, folds as the design's profile makes them (laser, plotter:
+    /// perforated; hand: whole).
+    ExportDxf,
     /// A PNG picture of the 3D card (handled by the window's UI: it needs the renderer).
     ExportPng,
     /// Open the gallery (ignored where there is none: the kiosk).
@@ -542,7 +545,7 @@ pub fn export_dir(data_dir: &Path) -> PathBuf {
     super::folder::export_dir(data_dir)
 }
 
-/// Write the SVG or FOLD file of the design to the export folder; name it in the status bar.
+/// Write the SVG, FOLD or DXF file of the design to the export folder; name it in the status bar.
 fn export_actions(
     mut actions: MessageReader<Action>,
     doc: Res<Doc>,
@@ -557,6 +560,10 @@ fn export_actions(
             Action::ExportFold => {
                 let v = export::fold(&doc.model, 90.0, doc.design.name.as_deref());
                 ("fold", "application/json", serde_json::to_vec_pretty(&v).unwrap_or_default())
+            }
+            Action::ExportDxf => {
+                let flavor = export::Flavor::parse(&doc.design.profile).unwrap_or(export::Flavor::Print);
+                ("dxf", "image/vnd.dxf", crate::dxf::dxf(&doc.model, flavor).into_bytes())
             }
             _ => continue,
         };
