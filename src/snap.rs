@@ -12,6 +12,8 @@
 use crate::design::{Design, FeatureOptions, FeatureSpec};
 use crate::fabrication::{self, Profile, Violation};
 use crate::model::Model;
+use crate::sketch::Refusal;
+use std::fmt;
 
 /// The largest nudge, as a multiple of the profile's largest limit.
 pub const MAX_NUDGE_FACTOR: f64 = 1.5;
@@ -25,6 +27,24 @@ pub enum Fit {
     Moved(Design, [f64; 2]),
 }
 
+/// Why [`fit_solved`] does not take a new feature.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NotFitted {
+    /// The solver refuses the design as drawn (with the refusal's places and plain words).
+    Refused(Refusal),
+    /// The profile's reason, when no nudge helps.
+    Profile(String),
+}
+
+impl fmt::Display for NotFitted {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            NotFitted::Refused(r) => r.fmt(f),
+            NotFitted::Profile(s) => f.write_str(s),
+        }
+    }
+}
+
 /// The profile violations design feature `index` is blamed for.
 pub fn blamed(m: &Model, index: usize, p: &Profile) -> Vec<Violation> {
     fabrication::violations(m, p).into_iter().filter(|v| v.feature == Some(index)).collect()
@@ -34,16 +54,18 @@ pub fn blamed(m: &Model, index: usize, p: &Profile) -> Vec<Violation> {
 /// violations if a small move does it. `Err`: the solver's refusal of the design as drawn, or
 /// the profile's reason when no nudge helps.
 pub fn fit(design: &Design, index: usize, p: &Profile) -> Result<Fit, String> {
-    fit_solved(design, index, p).map(|(d, _, moved)| match moved {
-        None => Fit::AsDrawn(d),
-        Some(offset) => Fit::Moved(d, offset),
-    })
+    fit_solved(design, index, p)
+        .map(|(d, _, moved)| match moved {
+            None => Fit::AsDrawn(d),
+            Some(offset) => Fit::Moved(d, offset),
+        })
+        .map_err(|e| e.to_string())
 }
 
 /// [`fit`], also returning the solved model of the design it settles on (so the caller need
 /// not solve it again) and the move, if any.
-pub fn fit_solved(design: &Design, index: usize, p: &Profile) -> Result<(Design, Model, Option<[f64; 2]>), String> {
-    let m = Model::solve(design).map_err(|r| r.to_string())?;
+pub fn fit_solved(design: &Design, index: usize, p: &Profile) -> Result<(Design, Model, Option<[f64; 2]>), NotFitted> {
+    let m = Model::solve(design).map_err(NotFitted::Refused)?;
     let first = blamed(&m, index, p);
     let Some(reason) = first.first() else { return Ok((design.clone(), m, None)) };
     let reach = p.min_edge.max(p.cut_fold).max(p.cut_cut) * MAX_NUDGE_FACTOR;
@@ -57,7 +79,7 @@ pub fn fit_solved(design: &Design, index: usize, p: &Profile) -> Result<(Design,
             return Ok((moved, m, Some(offset)));
         }
     }
-    Err(format!("{} (and no nudge of up to {:.1} mm fixes it)", reason.line(p), reach))
+    Err(NotFitted::Profile(format!("{} (and no nudge of up to {:.1} mm fixes it)", reason.line(p), reach)))
 }
 
 /// Candidate moves, shortest first: steps of a quarter millimetre up to `reach`, in the four

@@ -234,14 +234,48 @@ pub struct Notice {
     pub at: Option<[f64; 2]>,
     /// The refused shape's points, drawn in red.
     pub shape: Vec<[f64; 2]>,
+    /// Where the refusal is (sheet mm: both places of edges too close together, the ends of a
+    /// piece too short), ringed on the sketch; empty when the solver knows no place.
+    pub places: Vec<[f64; 2]>,
     /// Seconds of `Time::elapsed` when it disappears.
     pub until: f32,
+}
+
+/// What a refused edit shows: the words beside the shape (plain, without the internal feature
+/// numbers, where the solver words it so), the places to mark, and the refusal in full for
+/// [`LastRefusal`] (as `foldlings check` says it).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Why {
+    pub text: String,
+    pub places: Vec<[f64; 2]>,
+    pub full: String,
+}
+
+impl From<String> for Why {
+    fn from(text: String) -> Why {
+        Why { full: text.clone(), text, places: vec![] }
+    }
+}
+
+impl From<&crate::Refusal> for Why {
+    fn from(r: &crate::Refusal) -> Why {
+        Why { text: r.plain_words(), places: r.at.iter().map(|p| [p.x, p.y]).collect(), full: r.to_string() }
+    }
+}
+
+impl From<crate::snap::NotFitted> for Why {
+    fn from(e: crate::snap::NotFitted) -> Why {
+        match e {
+            crate::snap::NotFitted::Refused(r) => Why::from(&r),
+            crate::snap::NotFitted::Profile(s) => Why::from(s),
+        }
+    }
 }
 
 impl Notice {
     /// A message for the status bar (not beside a shape), shown for [`NOTICE_SECS`] from `now`.
     pub fn status(text: String, now: f32) -> Notice {
-        Notice { text, at: None, shape: vec![], until: now + NOTICE_SECS }
+        Notice { text, at: None, shape: vec![], places: vec![], until: now + NOTICE_SECS }
     }
 
     pub fn visible(&self, now: f32) -> bool {
@@ -303,7 +337,7 @@ fn start_notice(start: Option<Res<StartNotice>>, mut notice: ResMut<Notice>, tim
     // The design as opened is on disk already (or is an example): no autosave until it changes.
     saved.0 = doc.revision;
     if let Some(s) = start {
-        *notice = Notice { text: s.0.clone(), at: None, shape: vec![], until: time.elapsed_secs() + 2.0 * NOTICE_SECS };
+        *notice = Notice { text: s.0.clone(), at: None, shape: vec![], places: vec![], until: time.elapsed_secs() + 2.0 * NOTICE_SECS };
     }
 }
 
@@ -326,9 +360,11 @@ pub fn apply_edits(
 ) {
     for edit in edits.read() {
         let now = time.elapsed_secs();
-        let mut refuse = |text: String, at: Option<[f64; 2]>, shape: Vec<[f64; 2]>| {
-            last.0 = Some(text.clone());
-            *notice = Notice { text, at, shape, until: now + NOTICE_SECS };
+        // A refusal shown before this edit, and the design it was about.
+        let (shown, revision) = (notice.until, doc.revision);
+        let mut refuse = |why: Why, at: Option<[f64; 2]>, shape: Vec<[f64; 2]>| {
+            last.0 = Some(why.full);
+            *notice = Notice { text: why.text, at, shape, places: why.places, until: now + NOTICE_SECS };
         };
         match edit {
             Edit::Add { specs, at, mirror } => {
@@ -341,7 +377,7 @@ pub fn apply_edits(
                     }
                 }
                 if let Err(e) = d.validate() {
-                    refuse(e.to_string(), Some(*at), specs.iter().flat_map(spec_points).collect());
+                    refuse(e.to_string().into(), Some(*at), specs.iter().flat_map(spec_points).collect());
                     continue;
                 }
                 let n = d.features.len();
@@ -365,7 +401,7 @@ pub fn apply_edits(
                     }
                 }
                 if let Some(e) = refused {
-                    refuse(e, Some(*at), specs.iter().flat_map(spec_points).collect());
+                    refuse(e.into(), Some(*at), specs.iter().flat_map(spec_points).collect());
                     continue;
                 }
                 let Some(m) = solved else { continue };
@@ -376,6 +412,7 @@ pub fn apply_edits(
                         text: format!("moved {:.2} mm to keep within the {} profile's limits", dx.hypot(dy), profile.name),
                         at: Some(*at),
                         shape: vec![],
+                        places: vec![],
                         until: now + NOTICE_SECS,
                     };
                 }
@@ -390,7 +427,7 @@ pub fn apply_edits(
                 let at = spec_points(spec).first().copied().unwrap_or_default();
                 match solve_within_profile(&d, *index) {
                     Ok(m) => doc.accept(d, m),
-                    Err(e) => refuse(e, Some(at), spec_points(spec)),
+                    Err(e) => refuse(e.into(), Some(at), spec_points(spec)),
                 }
             }
             Edit::SetFolds { index, top, bottom } => {
@@ -402,12 +439,12 @@ pub fn apply_edits(
                 d.set_options(*index, FeatureOptions { top_fold: top.or(o.top_fold), bottom_fold: bottom.or(o.bottom_fold), ..o });
                 let at = [spec_points(&d.features[*index]).first().map_or(0.0, |p| p[0]), top.or(*bottom).unwrap_or_default()];
                 if let Err(e) = d.validate() {
-                    refuse(e.to_string(), Some(at), vec![]);
+                    refuse(e.to_string().into(), Some(at), vec![]);
                     continue;
                 }
                 match solve_within_profile(&d, *index) {
                     Ok(m) => doc.accept(d, m),
-                    Err(e) => refuse(e, Some(at), vec![]),
+                    Err(e) => refuse(e.into(), Some(at), vec![]),
                 }
             }
             Edit::Delete(i) => {
@@ -419,7 +456,7 @@ pub fn apply_edits(
                 let outcome = crate::edit::delete(&doc.design, *i).and_then(|(d, _)| doc.propose(d));
                 match outcome {
                     Ok(()) => selection.0 = None,
-                    Err(r) => refuse(format!("cannot delete: {r}"), None, vec![]),
+                    Err(r) => refuse(format!("cannot delete: {r}").into(), None, vec![]),
                 }
             }
             Edit::Undo => {
@@ -441,20 +478,20 @@ pub fn apply_edits(
                         // A different design: its history starts here.
                         doc.undo.clear();
                     }
-                    Err(r) => refuse(format!("cannot open: {r}"), None, vec![]),
+                    Err(r) => refuse(format!("cannot open: {r}").into(), None, vec![]),
                 }
             }
             Edit::Resize { width, height } => match crate::edit::resize(&doc.design, *width, *height) {
                 Ok(d) => {
                     if let Err(r) = doc.propose(d) {
-                        refuse(format!("cannot resize: {r}"), None, vec![]);
+                        refuse(format!("cannot resize: {r}").into(), None, vec![]);
                     }
                 }
-                Err(e) => refuse(format!("cannot resize: {e}"), None, vec![]),
+                Err(e) => refuse(format!("cannot resize: {e}").into(), None, vec![]),
             },
             Edit::SetProfile(name) => {
                 let Some(p) = crate::fabrication::profile(name) else {
-                    refuse(format!("no profile called {name:?}; the profiles are {}", crate::fabrication::profile_names()), None, vec![]);
+                    refuse(format!("no profile called {name:?}; the profiles are {}", crate::fabrication::profile_names()).into(), None, vec![]);
                     continue;
                 };
                 let mut d = doc.design.clone();
@@ -465,7 +502,7 @@ pub fn apply_edits(
                     let m = Model::solve(&d).ok();
                     let n = m.as_ref().map_or(0, |m| crate::fabrication::violations(m, p).len());
                     if doc.propose(d).is_ok() && n > 0 {
-                        refuse(format!("{n} places in this design are finer than the {} profile makes (foldlings check --profile {} lists them)", p.name, p.name), None, vec![]);
+                        refuse(format!("{n} places in this design are finer than the {} profile makes (foldlings check --profile {} lists them)", p.name, p.name).into(), None, vec![]);
                     }
                 }
             }
@@ -478,6 +515,10 @@ pub fn apply_edits(
                 }
             }
         }
+        // The design changed: an earlier refusal no longer applies (its words, shape and rings go).
+        if doc.revision != revision && notice.until == shown && (!notice.places.is_empty() || !notice.shape.is_empty()) {
+            *notice = Notice::default();
+        }
     }
 }
 
@@ -488,11 +529,11 @@ pub fn profile_of(d: &Design) -> &'static crate::fabrication::Profile {
 
 /// `d` solved, if the solver takes it and feature `index` keeps to the design's profile; else
 /// the solver's or the profile's reason.
-fn solve_within_profile(d: &Design, index: usize) -> Result<Model, String> {
-    let m = Model::solve(d).map_err(|r| r.to_string())?;
+fn solve_within_profile(d: &Design, index: usize) -> Result<Model, crate::snap::NotFitted> {
+    let m = Model::solve(d).map_err(crate::snap::NotFitted::Refused)?;
     let p = profile_of(d);
     match crate::snap::blamed(&m, index, p).first() {
-        Some(v) => Err(v.line(p)),
+        Some(v) => Err(crate::snap::NotFitted::Profile(v.line(p))),
         None => Ok(m),
     }
 }

@@ -46,6 +46,9 @@ struct Highlight;
 struct ToolShape;
 #[derive(Component)]
 struct RefusedShape;
+/// Rings at the places of the refusal shown ([`Notice::places`]).
+#[derive(Component)]
+struct RefusalMarks;
 /// Dashed outlines of the features that stick out of the closed card (outside the safe area).
 #[derive(Component)]
 struct SafeAreaShape;
@@ -62,7 +65,7 @@ pub fn plugin(app: &mut App) {
         .add_systems(Startup, setup)
         .add_systems(
             Update,
-            (layout_from_window, sketch_camera, build_sketch, highlight, safe_area_marks, safe_area_guide, tool_preview, refused_shape)
+            (layout_from_window, sketch_camera, build_sketch, highlight, safe_area_marks, safe_area_guide, tool_preview, refused_shape, refusal_marks)
                 .chain()
                 .in_set(AppSet::Visuals),
         );
@@ -81,6 +84,7 @@ fn setup(mut commands: Commands) {
     commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 4.6), RenderLayers::layer(SKETCH_LAYER), GuideShape));
     commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 5.0), RenderLayers::layer(SKETCH_LAYER), ToolShape));
     commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 6.0), RenderLayers::layer(SKETCH_LAYER), RefusedShape));
+    commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 6.5), RenderLayers::layer(SKETCH_LAYER), RefusalMarks));
 }
 
 /// Keep [`Layout`] in step with the window size.
@@ -416,4 +420,37 @@ fn refused_shape(
         pts.push(first);
     }
     **shape = stroke_shape(&[pts], REFUSED, 3.0 * view.mm_per_px);
+}
+
+/// The rings that mark a refusal's places on the sketch: (centre in the sketch's world mm,
+/// radius in mm), one per place, as wide as a tap ([`TAP_PX`]) at any zoom.
+pub fn refusal_rings(places: &[[f64; 2]], view: &SketchView) -> Vec<(Vec2, f32)> {
+    places.iter().map(|p| (sheet_to_world2d(view.card, *p), 0.5 * TAP_PX * view.mm_per_px)).collect()
+}
+
+/// Ring the places of the refusal shown, for as long as it is shown.
+fn refusal_marks(
+    doc: Res<Doc>,
+    layout: Res<Layout>,
+    notice: Res<Notice>,
+    time: Res<Time>,
+    mut shape: Single<(&mut Shape, &mut Visibility), With<RefusalMarks>>,
+) {
+    let visible = notice.visible(time.elapsed_secs()) && !notice.places.is_empty();
+    let (shape, vis) = &mut *shape;
+    show(vis, visible);
+    if !notice.is_changed() && !layout.is_changed() {
+        return;
+    }
+    let Some(view) = SketchView::of(&layout, &doc) else { return };
+    let rings = refusal_rings(&notice.places, &view);
+    if rings.is_empty() {
+        **shape = speck();
+        return;
+    }
+    let mut b = ShapeBuilder::new();
+    for (center, radius) in rings {
+        b = b.add(&shapes::Circle { radius, center });
+    }
+    **shape = b.stroke(Stroke::new(REFUSED, 3.0 * view.mm_per_px)).build();
 }
