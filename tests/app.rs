@@ -655,3 +655,111 @@ fn wheel_over_the_sketch_zooms_about_the_cursor_and_wheel_over_the_preview_turns
     wheel(&mut app, -2.0);
     assert_eq!(app.world().resource::<Opening>().target, 80.0);
 }
+
+/// A freehand stroke through the pointer: down at the first sample, one frame per move, up at
+/// the last.
+fn stroke_mm(app: &mut App, points: &[[f64; 2]]) {
+    let Some((first, rest)) = points.split_first() else { return };
+    let p = screen(app, *first);
+    cursor(app, p);
+    app.update();
+    button(app, ButtonState::Pressed);
+    app.update();
+    for q in rest {
+        let p = screen(app, *q);
+        cursor(app, p);
+        app.update();
+    }
+    button(app, ButtonState::Released);
+    app.update();
+    app.update();
+}
+
+/// The ellipse: 20 × 30 mm across the card's fold at (74, 105), `n` samples, each off the
+/// outline by up to `tremor` mm in a random direction.
+fn trembling_ellipse(rng: &mut foldlings::testing::Rng, n: usize, tremor: f64) -> Vec<[f64; 2]> {
+    (0..n)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / n as f64;
+            let (r, turn) = (tremor * rng.unit(), rng.range(0.0, std::f64::consts::TAU));
+            [74.0 + 10.0 * a.cos() + r * turn.cos(), 105.0 + 15.0 * a.sin() + r * turn.sin()]
+        })
+        .collect()
+}
+
+#[test]
+fn a_trembling_ellipse_drawn_with_the_freeform_tool_is_accepted_with_hinges_that_hold() {
+    use foldlings::sketch::FoldRole;
+    let mut rng = foldlings::testing::Rng::new(14);
+    for n in [60, 85, 110, 130, 150] {
+        let (mut app, _dir) = app_with(empty());
+        app.world_mut().write_message(Action::Tool(ToolKind::Freeform));
+        app.update();
+        let points = trembling_ellipse(&mut rng, n, 0.3);
+        stroke_mm(&mut app, &points);
+        let why = app.world().resource::<LastRefusal>().0.clone();
+        assert!(why.is_none(), "{n} samples: accepted, not refused: {why:?}");
+        let d = doc(&app);
+        assert!(matches!(d.design.features.as_slice(), [FeatureSpec::Freeform { .. }]), "{n} samples: one freeform feature from the stroke: {:?}", d.design.features.len());
+        let f = &d.model.features()[0];
+        let folds = &d.model.sketch.folds;
+        let length = |role: FoldRole| f.folds.iter().map(|&k| &folds[k]).find(|x| x.role == role).map(|x| x.line.length());
+        let (top, bottom) = (length(FoldRole::Top), length(FoldRole::Bottom));
+        assert!(top.is_some_and(|l| l >= 5.0), "{n} samples: the top fold is at least 5 mm long: {top:?}");
+        assert!(bottom.is_some_and(|l| l >= 5.0), "{n} samples: the bottom fold is at least 5 mm long: {bottom:?}");
+    }
+}
+
+#[test]
+fn a_refused_stroke_rings_the_places_of_the_refusal_on_the_sketch_in_plain_words() {
+    // A hole in the backdrop (x 20..40, y 20..40); a round stroke whose left side comes about
+    // 0.7 mm from the hole's right cut.
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [20.0, 20.0], to: [40.0, 40.0] });
+    let (mut app, _dir) = app_with(d.clone());
+    app.world_mut().write_message(Action::Tool(ToolKind::Freeform));
+    app.update();
+    let circle: Vec<[f64; 2]> = (0..=60)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / 60.0;
+            [48.7 - 8.0 * a.cos(), 30.0 + 8.0 * a.sin()]
+        })
+        .collect();
+    stroke_mm(&mut app, &circle);
+    assert_eq!(doc(&app).design, d, "refused: the design is unchanged");
+    let full = app.world().resource::<LastRefusal>().0.clone().unwrap_or_default();
+    assert!(full.contains("feature 1 (freeform) refused: a cut of feature 1 comes"), "the refusal in full: {full}");
+    let notice = app.world().resource::<Notice>().clone();
+    assert!(notice.visible(app.world().resource::<Time>().elapsed_secs()), "shown now: {notice:?}");
+    assert!(notice.text.starts_with("these two cuts are 0.") && notice.text.ends_with("mm apart; paper needs 1 mm"), "plain words: {:?}", notice.text);
+    assert!(!notice.text.contains("feature"), "no internal numbers: {:?}", notice.text);
+    // The places are the solver's: the refused design solved again gives the same spots.
+    let mut refused = d.clone();
+    refused.features.push(FeatureSpec::Freeform { points: notice.shape.clone() });
+    let r = foldlings::Model::solve(&refused).expect_err("the refused shape is refused");
+    let want: Vec<[f64; 2]> = r.at.iter().map(|p| [p.x, p.y]).collect();
+    assert_eq!(notice.places, want, "the notice's places are the refusal's");
+    assert_eq!(notice.places.len(), 2, "both places of the clearance refusal: {:?}", notice.places);
+    let [p, q] = [notice.places[0], notice.places[1]];
+    assert!((q[0] - 40.0).abs() < 1e-6 && (20.0..=40.0).contains(&q[1]), "one on the hole's right cut: {q:?}");
+    let gap = (p[0] - q[0]).hypot(p[1] - q[1]);
+    assert!(gap > 0.3 && gap < 1.0 && p[0] > 40.0, "the other on the stroke, the gap away: {p:?} ({gap:.3} mm)");
+    // Marked on the sketch: a ring a tap wide round each place.
+    let view = SketchView::of(app.world().resource::<Layout>(), doc(&app)).expect("sketch is shown");
+    let rings = foldlings::app::sketch::refusal_rings(&notice.places, &view);
+    assert_eq!(rings.len(), 2, "one ring a place: {rings:?}");
+    for ((centre, radius), place) in rings.iter().zip(&notice.places) {
+        // The sketch's world is sheet mm, y up, the card's centre at the origin.
+        let at = [f64::from(centre.x + view.card.x / 2.0), f64::from(view.card.y / 2.0 - centre.y)];
+        assert!((at[0] - place[0]).abs() < 1e-3 && (at[1] - place[1]).abs() < 1e-3, "the ring is centred on the place: {at:?} {place:?}");
+        let px = radius / view.mm_per_px;
+        assert!((px - foldlings::app::input::TAP_PX / 2.0).abs() < 1e-3, "as wide as a tap on screen: {px} px");
+    }
+    // Cleared with the refusal: an accepted edit takes the rings away.
+    app.world_mut().write_message(Action::Tool(ToolKind::Box));
+    app.update();
+    drag_mm(&mut app, [44.0, 80.0], [104.0, 130.0]);
+    assert_eq!(doc(&app).design.features.len(), 2, "the box is accepted: {:?}", app.world().resource::<LastRefusal>().0);
+    let notice = app.world().resource::<Notice>();
+    assert!(notice.places.is_empty() && notice.shape.is_empty(), "no rings once the design changed: {notice:?}");
+}
