@@ -436,6 +436,24 @@ fn mirror_adds_both_halves_in_one_undo_step_and_exports_name_the_file() {
 }
 
 #[test]
+fn export_dxf_writes_the_cutter_file_with_folds_as_the_designs_profile_makes_them() {
+    use foldlings::export::Flavor;
+    for (profile, flavor) in [("hand", Flavor::Print), ("laser", Flavor::Laser), ("plotter", Flavor::Plotter)] {
+        let mut d = city();
+        d.profile = profile.into();
+        let (mut app, dir) = app_with(d);
+        app.world_mut().write_message(Action::ExportDxf);
+        app.update();
+        let p = app.world().resource::<LastExport>().0.clone().expect("exported");
+        assert!(p.starts_with(dir.path()) && p.extension().is_some_and(|e| e == "dxf"), "{profile}: {}", p.display());
+        let text = std::fs::read_to_string(&p).unwrap();
+        let want = foldlings::dxf::dxf(&app.world().resource::<Doc>().model, flavor);
+        assert!(text == want && text.contains("AC1009"), "{profile}: the R12 DXF `export --dxf --svg-flavor {}` writes", flavor.name());
+        assert!(app.world().resource::<Notice>().text.contains(".dxf"), "{profile}: file name shown");
+    }
+}
+
+#[test]
 fn gallery_new_open_rename_duplicate_delete_and_autosave_to_the_gallery_file() {
     use foldlings::app::gallery;
     let (mut app, dir) = app_with(city());
