@@ -1,6 +1,7 @@
 #!/bin/sh
 # Xvfb smoke test of the real app: it starts on an empty card, a box is dragged with xdotool,
-# the screenshot is not blank, and the autosaved design on disk holds the box. Then the
+# the screenshot is not blank, and the autosaved design on disk holds the box; a trembling ellipse
+# drawn with the Freeform tool is accepted with hinges that hold (`foldlings check` warns of none). Then the
 # 20-feature example is opened and animated (Space pressed repeatedly) and the frame time that
 # FrameTimeDiagnosticsPlugin measured is printed.
 #
@@ -30,6 +31,20 @@ xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
   xdotool mousemove 410 470; sleep 0.2; xdotool mouseup 1
   sleep 2
   import -window root "$1/smoke.png"
+  # The Freeform tool (F): a trembling ellipse about 20 x 30 mm across the fold, right of the box
+  # (centre near (120, 105) mm; the card is about 3.2 px a mm here), one pixel (0.3 mm) of tremor.
+  xdotool key f; sleep 0.5
+  awk "BEGIN { srand(14); for (i = 0; i <= 90; i++) { a = 6.283185 * i / 90;
+    printf \"%d %d\\n\", 467 + 32 * cos(a) + int(rand() * 3) - 1, 410 + 48 * sin(a) + int(rand() * 3) - 1 } }" > "$1/ellipse.txt"
+  first=1
+  while read x y; do
+    xdotool mousemove "$x" "$y"
+    if [ $first = 1 ]; then sleep 0.1; xdotool mousedown 1; first=0; fi
+    sleep 0.02
+  done < "$1/ellipse.txt"
+  sleep 0.1; xdotool mouseup 1
+  sleep 4
+  import -window root "$1/smoke-freeform.png"
   kill $app; wait $app || true
 ' "$BIN" "$OUT"
 
@@ -37,6 +52,10 @@ grep -q '"box"' "$DATA/autosave.json" || fail "the autosave has no box: $(cat "$
 colours=$(convert "$OUT/smoke.png" -format %k info:)
 [ "$colours" -gt 50 ] || fail "screenshot looks blank ($colours colours)"
 echo "smoke: box autosaved in $DATA/autosave.json; screenshot $OUT/smoke.png ($colours colours)"
+grep -q '"freeform"' "$DATA/autosave.json" || fail "the trembling ellipse was not accepted: $(cat "$DATA/autosave.json")"
+"$BIN" check "$DATA/autosave.json" > "$OUT/check.txt" 2>&1 || fail "the autosave does not fold: $(cat "$OUT/check.txt")"
+if grep -q "may tear" "$OUT/check.txt"; then fail "the ellipse's hinges are short: $(grep "may tear" "$OUT/check.txt")"; fi
+echo "smoke: a trembling freeform ellipse drawn with xdotool is accepted, its hinges 5 mm or more"
 
 # `foldlings render` draws one frame with the real renderer and saves it.
 xvfb-run -a -s "-screen 0 1280x800x24" "$BIN" render "$HERE/assets/examples/city.json" --png "$OUT/render.png" --angle 70 --size 900x500 > "$OUT/render.log" 2>&1 \
