@@ -648,6 +648,44 @@ pub(crate) fn latest_owner_at_ends(g: &Graph<EdgeTag>, e: usize) -> Option<usize
     [edge.u, edge.v].iter().flat_map(|&v| g.around[v].iter().filter_map(|&h| g.edges[h / 2].tag.owner)).max()
 }
 
+/// One step of a shortest-way search through the graph from vertex `v`, reached `d` mm along
+/// (what [`linked`] and [`wedge`] share): each edge at `v` but those in `skip` leads to its far
+/// vertex `d + length` along; where `within` takes that distance and it is shorter than the
+/// vertex's best so far in `dist`, it is recorded there and pushed on `frontier`.
+fn relax(
+    g: &Graph<EdgeTag>,
+    v: usize,
+    d: f64,
+    skip: &[usize],
+    lengths: &[f64],
+    within: impl Fn(f64) -> bool,
+    dist: &mut Vec<(usize, f64)>,
+    frontier: &mut Vec<(usize, f64)>,
+) {
+    for &h in &g.around[v] {
+        let e = h / 2;
+        if skip.contains(&e) {
+            continue;
+        }
+        let nd = d + lengths[e];
+        if !within(nd) {
+            continue;
+        }
+        let w = if g.edges[e].u == v { g.edges[e].v } else { g.edges[e].u };
+        match dist.iter_mut().find(|(x, _)| *x == w) {
+            Some(entry) if entry.1 <= nd => {}
+            Some(entry) => {
+                entry.1 = nd;
+                frontier.push((w, nd));
+            }
+            None => {
+                dist.push((w, nd));
+                frontier.push((w, nd));
+            }
+        }
+    }
+}
+
 /// Whether edges `a` and `b` are joined within `reach` of paper edges (graph distance between
 /// their ends): then they meet, they are not two edges too close together. Short pieces between
 /// junctions, which such a path might pass through, are refused on their own.
@@ -659,28 +697,7 @@ pub(crate) fn linked(g: &Graph<EdgeTag>, a: usize, b: usize, reach: f64, lengths
         if targets.contains(&v) {
             return true;
         }
-        for &h in &g.around[v] {
-            let e = h / 2;
-            if e == a {
-                continue;
-            }
-            let nd = d + lengths[e];
-            if nd >= reach {
-                continue;
-            }
-            let w = if g.edges[e].u == v { g.edges[e].v } else { g.edges[e].u };
-            match dist.iter_mut().find(|(x, _)| *x == w) {
-                Some(entry) if entry.1 <= nd => {}
-                Some(entry) => {
-                    entry.1 = nd;
-                    frontier.push((w, nd));
-                }
-                None => {
-                    dist.push((w, nd));
-                    frontier.push((w, nd));
-                }
-            }
-        }
+        relax(g, v, d, &[a], lengths, |nd| nd < reach, &mut dist, &mut frontier);
     }
     false
 }
@@ -727,28 +744,7 @@ pub(crate) fn wedge(g: &Graph<EdgeTag>, a: usize, b: usize, reach: f64, lengths:
             if dist.iter().any(|(x, e)| *x == v && *e < d) {
                 continue;
             }
-            for &h in &g.around[v] {
-                let e = h / 2;
-                if e == a || e == b {
-                    continue;
-                }
-                let nd = d + lengths[e];
-                if nd > limit {
-                    continue;
-                }
-                let w = if g.edges[e].u == v { g.edges[e].v } else { g.edges[e].u };
-                match dist.iter_mut().find(|(x, _)| *x == w) {
-                    Some(entry) if entry.1 <= nd => {}
-                    Some(entry) => {
-                        entry.1 = nd;
-                        frontier.push((w, nd));
-                    }
-                    None => {
-                        dist.push((w, nd));
-                        frontier.push((w, nd));
-                    }
-                }
-            }
+            relax(g, v, d, &[a, b], lengths, |nd| nd <= limit, &mut dist, &mut frontier);
         }
         let at = |v: usize| dist.iter().find(|(x, _)| *x == v).map_or(f64::INFINITY, |e| e.1);
         [at(eb.u), at(eb.v)]
