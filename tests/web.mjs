@@ -257,6 +257,18 @@ try {
         }
       }
       check(pngOk, 'Export › PNG downloads web.png of the 3D view', pngInfo);
+
+      // The DXF button, below PNG, downloads an R12 DXF in millimetres with the cut layer.
+      const dxfDownload = page.waitForEvent('download', { timeout: 20000 }).catch((e) => e);
+      await page.mouse.click(1020, 18);
+      await page.waitForTimeout(800);
+      await page.mouse.click(1050, 171);
+      const ddl = await dxfDownload;
+      const dxfName = ddl instanceof Error ? String(ddl) : ddl.suggestedFilename();
+      let dxf = '';
+      if (!(ddl instanceof Error)) dxf = readFileSync(await ddl.path(), 'utf8');
+      check(dxfName === 'web.dxf' && dxf.includes('AC1009') && /\$INSUNITS\s+70\s+4\b/.test(dxf) && dxf.includes('CUT'),
+        'Export › DXF downloads web.dxf (R12, mm, a CUT layer)', `${dxfName}: ${dxf.length} bytes`);
     }
     await ctx.close();
   }

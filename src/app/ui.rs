@@ -168,12 +168,12 @@ fn toolbar(
                     actions.write(Action::ExportFold);
                     ui.close();
                 }
-                if ui.button("DXF (cutter software)").on_hover_text("laser and plotter profiles: folds perforated").clicked() {
-                    actions.write(Action::ExportDxf);
-                    ui.close();
-                }
                 if ui.button("PNG picture of the 3D card").on_hover_text("Ctrl+I").clicked() {
                     actions.write(Action::ExportPng);
+                    ui.close();
+                }
+                if ui.button("DXF (cutter software)").on_hover_text("laser and plotter profiles: folds perforated").clicked() {
+                    actions.write(Action::ExportDxf);
                     ui.close();
                 }
                 // A browser downloads exports: there is no folder to choose.
