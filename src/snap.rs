@@ -7,7 +7,9 @@
 //! largest limit; the smallest nudge wins, straight moves before diagonal ones. Only the
 //! violations the new feature is blamed for count (an old design's own violations are not the
 //! new shape's fault). A feature that no such nudge fixes is refused, with the first violation
-//! in the profile's words.
+//! in the profile's words. A box the solver itself refuses (a cut or fold closer than the paper
+//! allows, a piece too short, its top a hair from a fold) gets the same nudges before the
+//! refusal stands.
 
 use crate::design::{Design, FeatureOptions, FeatureSpec};
 use crate::fabrication::{self, Profile, Violation};
@@ -65,10 +67,13 @@ pub fn fit(design: &Design, index: usize, p: &Profile) -> Result<Fit, String> {
 /// [`fit`], also returning the solved model of the design it settles on (so the caller need
 /// not solve it again) and the move, if any.
 pub fn fit_solved(design: &Design, index: usize, p: &Profile) -> Result<(Design, Model, Option<[f64; 2]>), NotFitted> {
-    let m = Model::solve(design).map_err(NotFitted::Refused)?;
+    let reach = p.min_edge.max(p.cut_fold).max(p.cut_cut) * MAX_NUDGE_FACTOR;
+    let m = match Model::solve(design) {
+        Ok(m) => m,
+        Err(r) => return nudged_out_of(design, index, p, reach, r),
+    };
     let first = blamed(&m, index, p);
     let Some(reason) = first.first() else { return Ok((design.clone(), m, None)) };
-    let reach = p.min_edge.max(p.cut_fold).max(p.cut_cut) * MAX_NUDGE_FACTOR;
     for offset in nudges(reach) {
         let Some(moved) = translated(design, index, offset) else { continue };
         if moved.validate().is_err() {
@@ -80,6 +85,30 @@ pub fn fit_solved(design: &Design, index: usize, p: &Profile) -> Result<(Design,
         }
     }
     Err(NotFitted::Profile(format!("{} (and no nudge of up to {:.1} mm fixes it)", reason.line(p), reach)))
+}
+
+/// A feature the solver refuses for where it was drawn, sloppily (a corner a fraction of a
+/// millimetre off a neighbour's cut, a top a hair from a fold), moved by the smallest of the
+/// same nudges that makes the design fold and keep within the profile. Tried for boxes (a
+/// freehand stroke's own repair already widens and moves what it can, and a stroke or polygon
+/// still refused is shown where, for the person to change). Any other refusal, or one no nudge
+/// fixes, stands as it was; that costs up to 8 solves a quarter millimetre of reach.
+fn nudged_out_of(design: &Design, index: usize, p: &Profile, reach: f64, refusal: Refusal) -> Result<(Design, Model, Option<[f64; 2]>), NotFitted> {
+    let boxed = matches!(design.features.get(index), Some(FeatureSpec::Box { .. }));
+    if refusal.feature != index || !boxed {
+        return Err(NotFitted::Refused(refusal));
+    }
+    for offset in nudges(reach) {
+        let Some(moved) = translated(design, index, offset) else { continue };
+        if moved.validate().is_err() {
+            continue;
+        }
+        let Ok(m) = Model::solve(&moved) else { continue };
+        if blamed(&m, index, p).is_empty() {
+            return Ok((moved, m, Some(offset)));
+        }
+    }
+    Err(NotFitted::Refused(refusal))
 }
 
 /// Candidate moves, shortest first: steps of a quarter millimetre up to `reach`, in the four
@@ -175,6 +204,45 @@ mod tests {
         let bad = card_with(&[([140., 60.], [160., 150.])]);
         let e = fit(&bad, 0, hand).expect_err("past the sheet's edge");
         assert!(!e.contains("profile"), "the solver's own reason, not the profile's: {e}");
+    }
+
+    #[test]
+    fn sloppy_boxes_the_solver_refuses_are_nudged_into_a_place_that_folds() {
+        let hand = profile("hand").unwrap();
+        // A box drawn 0.5 mm off its neighbour's cut: the solver refuses it (closer than 1 mm).
+        let d = card_with(&[([20., 60.], [50., 150.]), ([50.5, 70.], [80., 140.])]);
+        let r = Model::solve(&d).expect_err("0.5 mm between cuts is refused");
+        assert_eq!((r.feature, r.at.len()), (1, 2), "the new box is blamed, at two places: {r:?}");
+        let (moved, m, off) = fit_solved(&d, 1, hand).expect("a nudge fixes it");
+        let [dx, dy] = off.expect("it was moved");
+        // The smallest move: half a millimetre left, onto the neighbour's cut (they join).
+        assert!((dx + 0.5).abs() < 1e-9 && dy.abs() < 1e-9, "moved 0.5 mm onto the neighbour's cut: {dx} {dy}");
+        assert!(blamed(&m, 1, hand).is_empty(), "within the profile: {:?}", blamed(&m, 1, hand));
+        assert_eq!(moved.features[0], d.features[0], "the old box stays");
+        for theta in crate::model::CHECK_ANGLES {
+            let v = crate::check::invariants(&m, theta);
+            assert!(v.is_empty(), "the nudged design folds at {theta}°: {v:?}");
+        }
+        // A box whose top is 0.3 mm from the fold it stands beside (box 0's top fold at y = 50).
+        let d = card_with(&[([20., 50.], [128., 150.]), ([40., 50.3], [100., 120.])]);
+        let r = Model::solve(&d).expect_err("a top 0.3 mm from a fold is refused");
+        assert!(r.feature == 1 && r.reason.contains("0.30 mm from a fold"), "the new box is refused for its top: {r:?}");
+        let (_, m, off) = fit_solved(&d, 1, hand).expect("a nudge fixes it");
+        let [dx, dy] = off.expect("it was moved");
+        let reach = hand.min_edge.max(hand.cut_fold).max(hand.cut_cut) * MAX_NUDGE_FACTOR;
+        assert!(dx.hypot(dy) <= reach + 1e-9, "by at most the nudge reach {reach}: {dx} {dy}");
+        assert!(blamed(&m, 1, hand).is_empty(), "within the profile after the move");
+        // A box 0.5 mm past the sheet's edge is moved back onto it.
+        let past = card_with(&[([20., 60.], [148.5, 150.])]);
+        let (_, _, off) = fit_solved(&past, 0, hand).expect("moved back onto the sheet");
+        assert!(off.is_some_and(|[dx, _]| dx < -0.5), "moved left, onto the sheet: {off:?}");
+        // A refusal no nudge fixes stands, with the solver's words: a box across a V-fold's
+        // slanted folds, 10 mm and more from any way out.
+        let mut vf = Design::new(148.0, 210.0);
+        vf.features.push(FeatureSpec::Vfold { cut: vec![[50., 70.], [50., 140.]], point: [80., 105.] });
+        vf.features.push(FeatureSpec::Box { from: [55., 95.], to: [75., 115.] });
+        let e = fit_solved(&vf, 1, hand).expect_err("no nudge takes it off the slanted folds");
+        assert!(matches!(&e, NotFitted::Refused(r) if r.reason.contains("slanted")), "the solver's refusal stands: {e}");
     }
 
     #[test]
