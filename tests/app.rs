@@ -558,6 +558,20 @@ fn dragging_a_polygons_bottom_fold_stores_it_and_the_solved_fold_follows() {
 }
 
 #[test]
+fn a_box_drawn_sloppily_where_the_solver_refuses_it_is_nudged_into_place() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [20., 60.], to: [50., 150.] });
+    let (mut app, _dir) = app_with(d);
+    // 0.5 mm right of box 0's cut: the solver refuses that as drawn (closer than 1 mm).
+    drag_mm(&mut app, [50.5, 70.0], [80.0, 140.0]);
+    let f = &doc(&app).design.features;
+    let Some(FeatureSpec::Box { from, .. }) = f.get(1) else { panic!("the box is kept, nudged: {f:?} {:?}", app.world().resource::<LastRefusal>().0) };
+    assert!((from[0] - 50.0).abs() < 1e-6, "moved 0.5 mm left, onto box 0's cut: {from:?}");
+    let n = app.world().resource::<Notice>();
+    assert!(n.text.contains("moved 0.50 mm"), "the notice says how far it moved: {}", n.text);
+}
+
+#[test]
 fn a_box_drawn_too_close_for_the_profile_is_nudged_and_says_so() {
     let mut d = empty();
     d.features.push(FeatureSpec::Box { from: [20., 60.], to: [50., 150.] });

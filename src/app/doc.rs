@@ -409,7 +409,7 @@ pub fn apply_edits(
                 selection.0 = Some(n - 1);
                 if let Some([dx, dy]) = nudged {
                     *notice = Notice {
-                        text: format!("moved {:.2} mm to keep within the {} profile's limits", dx.hypot(dy), profile.name),
+                        text: format!("moved {:.2} mm so that it folds within the {} profile's limits", dx.hypot(dy), profile.name),
                         at: Some(*at),
                         shape: vec![],
                         places: vec![],
