@@ -66,49 +66,39 @@ pub fn fit(design: &Design, index: usize, p: &Profile) -> Result<Fit, String> {
 
 /// [`fit`], also returning the solved model of the design it settles on (so the caller need
 /// not solve it again) and the move, if any.
+///
+/// A box the solver refuses where it was drawn, sloppily (a corner a fraction of a millimetre
+/// off a neighbour's cut, a top a hair from a fold), gets the same nudges: the smallest that
+/// makes the design fold and keep within the profile wins. Only boxes: a freehand stroke's own
+/// repair already widens and moves what it can, and a stroke or polygon still refused is shown
+/// where, for the person to change. Any other refusal, or one no nudge fixes, stands as it was;
+/// trying costs up to 8 solves a quarter millimetre of reach.
 pub fn fit_solved(design: &Design, index: usize, p: &Profile) -> Result<(Design, Model, Option<[f64; 2]>), NotFitted> {
     let reach = p.min_edge.max(p.cut_fold).max(p.cut_cut) * MAX_NUDGE_FACTOR;
     let m = match Model::solve(design) {
         Ok(m) => m,
-        Err(r) => return nudged_out_of(design, index, p, reach, r),
+        Err(r) => {
+            let boxed = matches!(design.features.get(index), Some(FeatureSpec::Box { .. }));
+            if r.feature != index || !boxed {
+                return Err(NotFitted::Refused(r));
+            }
+            return nudged(design, index, p, reach).ok_or(NotFitted::Refused(r));
+        }
     };
     let first = blamed(&m, index, p);
     let Some(reason) = first.first() else { return Ok((design.clone(), m, None)) };
-    for offset in nudges(reach) {
-        let Some(moved) = translated(design, index, offset) else { continue };
-        if moved.validate().is_err() {
-            continue;
-        }
-        let Ok(m) = Model::solve(&moved) else { continue };
-        if blamed(&m, index, p).is_empty() {
-            return Ok((moved, m, Some(offset)));
-        }
-    }
-    Err(NotFitted::Profile(format!("{} (and no nudge of up to {:.1} mm fixes it)", reason.line(p), reach)))
+    nudged(design, index, p, reach)
+        .ok_or_else(|| NotFitted::Profile(format!("{} (and no nudge of up to {:.1} mm fixes it)", reason.line(p), reach)))
 }
 
-/// A feature the solver refuses for where it was drawn, sloppily (a corner a fraction of a
-/// millimetre off a neighbour's cut, a top a hair from a fold), moved by the smallest of the
-/// same nudges that makes the design fold and keep within the profile. Tried for boxes (a
-/// freehand stroke's own repair already widens and moves what it can, and a stroke or polygon
-/// still refused is shown where, for the person to change). Any other refusal, or one no nudge
-/// fixes, stands as it was; that costs up to 8 solves a quarter millimetre of reach.
-fn nudged_out_of(design: &Design, index: usize, p: &Profile, reach: f64, refusal: Refusal) -> Result<(Design, Model, Option<[f64; 2]>), NotFitted> {
-    let boxed = matches!(design.features.get(index), Some(FeatureSpec::Box { .. }));
-    if refusal.feature != index || !boxed {
-        return Err(NotFitted::Refused(refusal));
-    }
-    for offset in nudges(reach) {
-        let Some(moved) = translated(design, index, offset) else { continue };
-        if moved.validate().is_err() {
-            continue;
-        }
-        let Ok(m) = Model::solve(&moved) else { continue };
-        if blamed(&m, index, p).is_empty() {
-            return Ok((moved, m, Some(offset)));
-        }
-    }
-    Err(NotFitted::Refused(refusal))
+/// The design with feature `index` moved by the smallest of [`nudges`] up to `reach` after
+/// which it folds and nothing of profile `p` is blamed on it, its model and the move.
+fn nudged(design: &Design, index: usize, p: &Profile, reach: f64) -> Option<(Design, Model, Option<[f64; 2]>)> {
+    nudges(reach).into_iter().find_map(|offset| {
+        let moved = translated(design, index, offset).filter(|d| d.validate().is_ok())?;
+        let m = Model::solve(&moved).ok()?;
+        blamed(&m, index, p).is_empty().then(|| (moved, m, Some(offset)))
+    })
 }
 
 /// Candidate moves, shortest first: steps of a quarter millimetre up to `reach`, in the four
