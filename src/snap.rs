@@ -91,6 +91,14 @@ pub fn fit_solved(design: &Design, index: usize, p: &Profile) -> Result<(Design,
         .ok_or_else(|| NotFitted::Profile(format!("{} (and no nudge of up to {:.1} mm fixes it)", reason.line(p), reach)))
 }
 
+/// The smallest move of feature `index` (of any kind), within the nudges' reach, after which
+/// `design` folds and keeps within profile `p`: the fix the app offers in one tap beside a
+/// refusal. Up to 8 solves a quarter millimetre of reach.
+pub fn suggest_move(design: &Design, index: usize, p: &Profile) -> Option<[f64; 2]> {
+    let reach = p.min_edge.max(p.cut_fold).max(p.cut_cut) * MAX_NUDGE_FACTOR;
+    nudged(design, index, p, reach).and_then(|(_, _, off)| off)
+}
+
 /// The design with feature `index` moved by the smallest of [`nudges`] up to `reach` after
 /// which it folds and nothing of profile `p` is blamed on it, its model and the move.
 fn nudged(design: &Design, index: usize, p: &Profile, reach: f64) -> Option<(Design, Model, Option<[f64; 2]>)> {

@@ -795,3 +795,40 @@ fn a_refused_stroke_rings_the_places_of_the_refusal_on_the_sketch_in_plain_words
     let notice = app.world().resource::<Notice>();
     assert!(notice.places.is_empty() && notice.shape.is_empty(), "no rings once the design changed: {notice:?}");
 }
+
+#[test]
+fn a_stroke_refused_for_a_spot_offers_the_smallest_move_that_folds_in_one_tap() {
+    // The refused stroke of the test above: a circle about 0.7 mm from a hole's right cut.
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [20.0, 20.0], to: [40.0, 40.0] });
+    let (mut app, _dir) = app_with(d.clone());
+    app.world_mut().write_message(Action::Tool(ToolKind::Freeform));
+    app.update();
+    let circle: Vec<[f64; 2]> = (0..=60)
+        .map(|i| {
+            let a = std::f64::consts::TAU * i as f64 / 60.0;
+            [48.7 - 8.0 * a.cos(), 30.0 + 8.0 * a.sin()]
+        })
+        .collect();
+    stroke_mm(&mut app, &circle);
+    assert_eq!(doc(&app).design, d, "refused: the design is unchanged");
+    let notice = app.world().resource::<Notice>().clone();
+    let fix = notice.fix.clone().expect("a fix is offered beside the refusal");
+    assert!(fix.label.starts_with("move it ") && fix.label.ends_with(" mm"), "the fix in words: {}", fix.label);
+    let Edit::Add { specs, .. } = &fix.edit else { panic!("the fix adds the moved shape: {:?}", fix.edit) };
+    let FeatureSpec::Freeform { points } = &specs[0] else { panic!("the moved stroke: {specs:?}") };
+    let dx = points[0][0] - notice.shape[0][0];
+    // Clear of the hole by the hand profile's 2 mm between cuts: about 1.3 mm right.
+    assert!(dx > 1.0 && dx <= 3.0 + 1e-9, "moved right, away from the hole, within the nudges' reach: {dx}");
+    // The tap: the fix's edit is accepted as one undo step.
+    let undo = doc(&app).undo.len();
+    app.world_mut().write_message(fix.edit.clone());
+    app.update();
+    assert_eq!(doc(&app).design.features.len(), 2, "the moved stroke is accepted: {:?}", app.world().resource::<LastRefusal>().0);
+    assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step");
+    let m = foldlings::Model::solve(&doc(&app).design).expect("the fixed design folds");
+    for theta in foldlings::model::CHECK_ANGLES {
+        let v = foldlings::check::invariants(&m, theta);
+        assert!(v.is_empty(), "the fixed design passes the invariants at {theta}°: {v:?}");
+    }
+}

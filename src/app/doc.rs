@@ -237,8 +237,18 @@ pub struct Notice {
     /// Where the refusal is (sheet mm: both places of edges too close together, the ends of a
     /// piece too short), ringed on the sketch; empty when the solver knows no place.
     pub places: Vec<[f64; 2]>,
+    /// A fix offered in one tap beside the words, where the solver knows one.
+    pub fix: Option<Fix>,
     /// Seconds of `Time::elapsed` when it disappears.
     pub until: f32,
+}
+
+/// A fix the app offers in one tap beside a refusal: its words ("move it 0.75 mm right") and
+/// the edit that makes it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Fix {
+    pub label: String,
+    pub edit: Edit,
 }
 
 /// What a refused edit shows: the words beside the shape (plain, without the internal feature
@@ -249,17 +259,18 @@ pub struct Why {
     pub text: String,
     pub places: Vec<[f64; 2]>,
     pub full: String,
+    pub fix: Option<Fix>,
 }
 
 impl From<String> for Why {
     fn from(text: String) -> Why {
-        Why { full: text.clone(), text, places: vec![] }
+        Why { full: text.clone(), text, places: vec![], fix: None }
     }
 }
 
 impl From<&crate::Refusal> for Why {
     fn from(r: &crate::Refusal) -> Why {
-        Why { text: r.plain_words(), places: r.at.iter().map(|p| [p.x, p.y]).collect(), full: r.to_string() }
+        Why { text: r.plain_words(), places: r.at.iter().map(|p| [p.x, p.y]).collect(), full: r.to_string(), fix: None }
     }
 }
 
@@ -275,7 +286,7 @@ impl From<crate::snap::NotFitted> for Why {
 impl Notice {
     /// A message for the status bar (not beside a shape), shown for [`NOTICE_SECS`] from `now`.
     pub fn status(text: String, now: f32) -> Notice {
-        Notice { text, at: None, shape: vec![], places: vec![], until: now + NOTICE_SECS }
+        Notice { text, at: None, shape: vec![], places: vec![], fix: None, until: now + NOTICE_SECS }
     }
 
     pub fn visible(&self, now: f32) -> bool {
@@ -337,7 +348,7 @@ fn start_notice(start: Option<Res<StartNotice>>, mut notice: ResMut<Notice>, tim
     // The design as opened is on disk already (or is an example): no autosave until it changes.
     saved.0 = doc.revision;
     if let Some(s) = start {
-        *notice = Notice { text: s.0.clone(), at: None, shape: vec![], places: vec![], until: time.elapsed_secs() + 2.0 * NOTICE_SECS };
+        *notice = Notice { text: s.0.clone(), at: None, shape: vec![], places: vec![], fix: None, until: time.elapsed_secs() + 2.0 * NOTICE_SECS };
     }
 }
 
@@ -364,7 +375,7 @@ pub fn apply_edits(
         let (shown, revision) = (notice.until, doc.revision);
         let mut refuse = |why: Why, at: Option<[f64; 2]>, shape: Vec<[f64; 2]>| {
             last.0 = Some(why.full);
-            *notice = Notice { text: why.text, at, shape, places: why.places, until: now + NOTICE_SECS };
+            *notice = Notice { text: why.text, at, shape, places: why.places, fix: why.fix, until: now + NOTICE_SECS };
         };
         match edit {
             Edit::Add { specs, at, mirror } => {
@@ -395,13 +406,25 @@ pub fn apply_edits(
                             nudged = off.or(nudged);
                         }
                         Err(e) => {
-                            refused = Some(e);
+                            refused = Some((k, e));
                             break;
                         }
                     }
                 }
-                if let Some(e) = refused {
-                    refuse(e.into(), Some(*at), specs.iter().flat_map(spec_points).collect());
+                if let Some((k, e)) = refused {
+                    // One shape refused for a spot: offer the smallest move that folds.
+                    let located = matches!(&e, crate::snap::NotFitted::Refused(r) if !r.at.is_empty());
+                    let fix = (located && specs.len() == 1 && !*mirror)
+                        .then(|| crate::snap::suggest_move(&d, k, profile))
+                        .flatten()
+                        .and_then(|[dx, dy]| {
+                            let moved = crate::snap::translated(&d, k, [dx, dy])?;
+                            let spec = moved.features.get(k)?.clone();
+                            Some(Fix { label: format!("move it {:.2} mm", dx.hypot(dy)), edit: Edit::Add { specs: vec![spec], at: [at[0] + dx, at[1] + dy], mirror: false } })
+                        });
+                    let mut why: Why = e.into();
+                    why.fix = fix;
+                    refuse(why, Some(*at), specs.iter().flat_map(spec_points).collect());
                     continue;
                 }
                 let Some(m) = solved else { continue };
@@ -413,6 +436,7 @@ pub fn apply_edits(
                         at: Some(*at),
                         shape: vec![],
                         places: vec![],
+                        fix: None,
                         until: now + NOTICE_SECS,
                     };
                 }

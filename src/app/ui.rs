@@ -98,6 +98,7 @@ fn toolbar(
     notice: Res<Notice>,
     time: Res<Time>,
     mut actions: MessageWriter<Action>,
+    mut edits: MessageWriter<super::doc::Edit>,
     mut card_panel: ResMut<super::card::CardPanel>,
     units: Res<super::card::Units>,
     // (styled yet, revision seen, features outside the safe area at it, collisions flagged at it)
@@ -269,6 +270,11 @@ fn toolbar(
             egui::Frame::popup(ui.style()).fill(egui::Color32::from_rgb(120, 20, 20)).show(ui, |ui| {
                 ui.set_max_width(320.0);
                 ui.colored_label(egui::Color32::WHITE, &notice.text);
+                if let Some(fix) = &notice.fix
+                    && ui.button(&fix.label).on_hover_text("the smallest move after which it folds").clicked()
+                {
+                    edits.write(fix.edit.clone());
+                }
             });
         });
     }
