@@ -1207,3 +1207,44 @@ fn check_prints_where_a_refusal_is_in_millimetres() {
     assert_eq!(o.status.code(), Some(1), "refused: {t}");
     assert!(t.contains("refused:") && !t.lines().any(|l| l.starts_with("at (")), "no place to give: {t}");
 }
+
+/// Hand-drawn input through the real binary and the independent FOLD checker: 24 trembling
+/// strokes (four of each kind, up to 0.5 mm of tremor, fixed seeds) and 9 tapped polygons, each
+/// on its own card; every one accepted exports a FOLD file that foldcheck passes at five angles.
+#[test]
+fn hand_drawn_strokes_and_polygons_that_are_accepted_pass_foldcheck_at_five_angles() {
+    use foldlings::testing::{HandPolygon, HandShape, Rng, hand_polygon, hand_stroke};
+    let Some(tools) = tools() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let mut rng = Rng::new(14);
+    let mut shapes: Vec<(String, FeatureSpec)> = vec![];
+    for k in 0..4 {
+        for kind in HandShape::ALL {
+            let tremor = 0.5 * k as f64 / 3.0;
+            shapes.push((format!("{}_{k}", kind.name()), FeatureSpec::Freeform { points: hand_stroke(&mut rng, kind, 148.0, 210.0, tremor) }));
+        }
+    }
+    for k in 0..3 {
+        for kind in HandPolygon::ALL {
+            shapes.push((format!("{}_{k}", kind.name()), FeatureSpec::Polygon { points: hand_polygon(&mut rng, kind, 148.0, 210.0, 0.4) }));
+        }
+    }
+    let mut accepted = 0;
+    for (name, spec) in &shapes {
+        let mut d = Design::new(148.0, 210.0);
+        d.features.push(spec.clone());
+        if Model::solve(&d).is_err() {
+            continue;
+        }
+        accepted += 1;
+        let design = write(dir.path(), &format!("{name}.json"), &d.to_json());
+        for angle in CHECK_ANGLES {
+            let fold = dir.path().join(format!("{name}_{angle}.fold"));
+            let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--angle", &angle.to_string()]);
+            assert!(o.status.success(), "{name} at {angle}°: export: {}", text(&o));
+            let fc = Command::new("python3").arg(tools.join("foldcheck.py")).arg(&fold).args(["--angle", &angle.to_string()]).output().expect("python3 runs");
+            assert!(fc.status.success(), "{name} at {angle}°: foldcheck: {}", text(&fc));
+        }
+    }
+    assert!(accepted * 100 >= shapes.len() * 90, "most hand-drawn shapes are accepted: {accepted} of {}", shapes.len());
+}
