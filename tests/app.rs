@@ -742,13 +742,13 @@ fn a_trembling_ellipse_drawn_with_the_freeform_tool_is_accepted_with_hinges_that
     }
 }
 
-#[test]
-fn a_refused_stroke_rings_the_places_of_the_refusal_on_the_sketch_in_plain_words() {
-    // A hole in the backdrop (x 20..40, y 20..40); a round stroke whose left side comes about
-    // 0.7 mm from the hole's right cut.
+/// A hole in the backdrop (x 20..40, y 20..40) and, drawn with the Freeform tool, a round
+/// stroke whose left side comes about 0.7 mm from the hole's right cut: refused. Returns the
+/// app, its data folder and the design (the hole alone, unchanged by the refusal).
+fn stroke_refused_beside_a_hole() -> (App, tempfile::TempDir, Design) {
     let mut d = empty();
     d.features.push(FeatureSpec::Box { from: [20.0, 20.0], to: [40.0, 40.0] });
-    let (mut app, _dir) = app_with(d.clone());
+    let (mut app, dir) = app_with(d.clone());
     app.world_mut().write_message(Action::Tool(ToolKind::Freeform));
     app.update();
     let circle: Vec<[f64; 2]> = (0..=60)
@@ -759,6 +759,12 @@ fn a_refused_stroke_rings_the_places_of_the_refusal_on_the_sketch_in_plain_words
         .collect();
     stroke_mm(&mut app, &circle);
     assert_eq!(doc(&app).design, d, "refused: the design is unchanged");
+    (app, dir, d)
+}
+
+#[test]
+fn a_refused_stroke_rings_the_places_of_the_refusal_on_the_sketch_in_plain_words() {
+    let (mut app, _dir, d) = stroke_refused_beside_a_hole();
     let full = app.world().resource::<LastRefusal>().0.clone().unwrap_or_default();
     assert!(full.contains("feature 1 (freeform) refused: a cut of feature 1 comes"), "the refusal in full: {full}");
     let notice = app.world().resource::<Notice>().clone();
@@ -798,20 +804,7 @@ fn a_refused_stroke_rings_the_places_of_the_refusal_on_the_sketch_in_plain_words
 
 #[test]
 fn a_stroke_refused_for_a_spot_offers_the_smallest_move_that_folds_in_one_tap() {
-    // The refused stroke of the test above: a circle about 0.7 mm from a hole's right cut.
-    let mut d = empty();
-    d.features.push(FeatureSpec::Box { from: [20.0, 20.0], to: [40.0, 40.0] });
-    let (mut app, _dir) = app_with(d.clone());
-    app.world_mut().write_message(Action::Tool(ToolKind::Freeform));
-    app.update();
-    let circle: Vec<[f64; 2]> = (0..=60)
-        .map(|i| {
-            let a = std::f64::consts::TAU * i as f64 / 60.0;
-            [48.7 - 8.0 * a.cos(), 30.0 + 8.0 * a.sin()]
-        })
-        .collect();
-    stroke_mm(&mut app, &circle);
-    assert_eq!(doc(&app).design, d, "refused: the design is unchanged");
+    let (mut app, _dir, _) = stroke_refused_beside_a_hole();
     let notice = app.world().resource::<Notice>().clone();
     let fix = notice.fix.clone().expect("a fix is offered beside the refusal");
     assert!(fix.label.starts_with("move it ") && fix.label.ends_with(" mm"), "the fix in words: {}", fix.label);
