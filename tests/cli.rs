@@ -527,16 +527,23 @@ fn assert_fold_lengths(name: &str, flavor: &str, svg: &str, fold: &Path, d: &Des
     }
 }
 
+/// The design written to `dir` and its FOLD file exported with cuts as C edges (what svgcheck
+/// and the DXF read-back compare lengths with): their paths.
+fn design_and_c_fold(dir: &Path, name: &str, d: &Design) -> (PathBuf, PathBuf) {
+    let design = write(dir, &format!("{name}.json"), &d.to_json());
+    let fold = dir.join(format!("{name}.fold"));
+    let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--fold-cuts", "cut"]);
+    assert!(o.status.success(), "{name}: {}", text(&o));
+    (design, fold)
+}
+
 #[test]
 fn every_svg_flavour_of_every_design_passes_svgcheck() {
     let dir = tempfile::tempdir().unwrap();
     let mut checked = 0;
     for (name, d) in designs() {
-        let design = write(dir.path(), &format!("{name}.json"), &d.to_json());
         // With cuts as C edges: svgcheck counts the FOLD's cut length from them.
-        let fold = dir.path().join(format!("{name}.fold"));
-        let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--fold-cuts", "cut"]);
-        assert!(o.status.success(), "{name}: {}", text(&o));
+        let (design, fold) = design_and_c_fold(dir.path(), name, &d);
         let plain = dir.path().join(format!("{name}.svg"));
         let o = run(&["export", design.to_str().unwrap(), "--svg", plain.to_str().unwrap()]);
         assert!(o.status.success(), "{name}: {}", text(&o));
@@ -890,10 +897,7 @@ fn every_dxf_reads_back_in_ezdxf_as_the_fold_file_has_it() {
     let dir = tempfile::tempdir().unwrap();
     let mut checked = 0;
     for (name, d) in designs() {
-        let design = write(dir.path(), &format!("{name}.json"), &d.to_json());
-        let fold = dir.path().join(format!("{name}.fold"));
-        let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--fold-cuts", "cut"]);
-        assert!(o.status.success(), "{name}: {}", text(&o));
+        let (design, fold) = design_and_c_fold(dir.path(), name, &d);
         let f = fold_lines(&fold);
         for (flavor, ids) in [("print", ["mountain", "valley"]), ("laser", ["mountain", "valley"]), ("plotter", ["score-mountain", "score-valley"])] {
             let (dxf, svg) = (dir.path().join(format!("{name}-{flavor}.dxf")), dir.path().join(format!("{name}-{flavor}.svg")));
