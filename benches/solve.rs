@@ -3,14 +3,19 @@
 //! Run: `cargo bench --no-default-features --bench solve`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use foldlings::testing::{mixed, nested, side_by_side};
-use foldlings::{Model, export};
+use foldlings_core::testing::{mixed, nested, side_by_side};
+use foldlings_core::Model;
+use foldlings_export as export;
 use std::hint::black_box;
+
+/// The program's allocator (as in src/main.rs), so the numbers are the program's.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn bench(c: &mut Criterion) {
     // As the command line does.
-    foldlings::model::solve_on_this_thread();
-    let kinds: [(&str, fn(usize) -> foldlings::Design, &[usize]); 3] =
+    foldlings_core::model::solve_on_this_thread();
+    let kinds: [(&str, fn(usize) -> foldlings_core::Design, &[usize]); 3] =
         [("side_by_side", side_by_side, &[1, 10, 100, 1000]), ("nested", nested, &[1, 10, 100, 1000]), ("mixed", mixed, &[10, 100])];
     for (name, make, sizes) in kinds {
         let mut g = c.benchmark_group(format!("solve_{name}"));

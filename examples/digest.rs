@@ -6,15 +6,15 @@
 use std::hash::{Hash, Hasher};
 
 fn main() {
-    let mut designs: Vec<(String, foldlings::Design)> = vec![];
+    let mut designs: Vec<(String, foldlings_core::Design)> = vec![];
     for n in [1, 10, 100, 1000] {
-        designs.push((format!("side_by_side {n}"), foldlings::testing::side_by_side(n)));
-        designs.push((format!("nested {n}"), foldlings::testing::nested(n)));
-        designs.push((format!("mixed {n}"), foldlings::testing::mixed(n)));
+        designs.push((format!("side_by_side {n}"), foldlings_core::testing::side_by_side(n)));
+        designs.push((format!("nested {n}"), foldlings_core::testing::nested(n)));
+        designs.push((format!("mixed {n}"), foldlings_core::testing::mixed(n)));
     }
     for f in ["city", "garden", "towers"] {
         let path = format!("{}/assets/examples/{f}.json", env!("CARGO_MANIFEST_DIR"));
-        match std::fs::read_to_string(&path).map_err(|e| e.to_string()).and_then(|t| foldlings::Design::from_json(&t).map_err(|e| e.to_string())) {
+        match std::fs::read_to_string(&path).map_err(|e| e.to_string()).and_then(|t| foldlings_core::Design::from_json(&t).map_err(|e| e.to_string())) {
             Ok(d) => designs.push((f.into(), d)),
             Err(e) => eprintln!("{path}: {e}"),
         }
@@ -22,13 +22,13 @@ fn main() {
     for (name, d) in designs {
         let mut files = std::collections::hash_map::DefaultHasher::new();
         let mut edges = std::collections::hash_map::DefaultHasher::new();
-        match foldlings::Model::solve(&d) {
+        match foldlings_core::Model::solve(&d) {
             Ok(m) => {
-                foldlings::export::svg(&m, None).hash(&mut files);
+                foldlings_export::svg(&m, None).hash(&mut files);
                 for a in [0.0, 45.0, 90.0, 135.0, 180.0] {
-                    foldlings::export::fold_text(&m, a, None).hash(&mut files);
+                    foldlings_export::fold_text(&m, a, None).hash(&mut files);
                 }
-                format!("{:?}", foldlings::collision::sweep(&m)).hash(&mut files);
+                format!("{:?}", foldlings_core::collision::sweep(&m)).hash(&mut files);
                 for e in &m.graph.edges {
                     format!("{:?}", e.seg).hash(&mut edges);
                 }

@@ -2,7 +2,7 @@
 //! strokes (ellipses, blobs, hearts, clouds, leaves, rounded stars; 10 to 80 mm, up to 0.5 mm of
 //! tremor, 30 to 300 samples, a gap or an overshoot where the stroke closes) and tapped polygons
 //! (houses with a pointed roof, bottles with a narrow neck, kites), from fixed seeds
-//! ([`foldlings::testing::hand_stroke`], [`foldlings::testing::hand_polygon`]).
+//! ([`foldlings_core::testing::hand_stroke`], [`foldlings_core::testing::hand_polygon`]).
 //!
 //! `cargo run --release --no-default-features --example handdrawn [STROKES] [POLYGONS]`
 //!
@@ -11,11 +11,15 @@
 //! the solve time per stroke, and the solve + export (SVG and FOLD) time of 300-sample strokes.
 //! `FOLDLINGS_REFUSED=1` prints every refused input as a design file.
 
-use foldlings::design::{Design, FeatureSpec};
-use foldlings::testing::{HandPolygon, HandShape, Rng, hand_polygon, hand_stroke};
-use foldlings::Model;
+use foldlings_core::design::{Design, FeatureSpec};
+use foldlings_core::testing::{HandPolygon, HandShape, Rng, hand_polygon, hand_stroke};
+use foldlings_core::Model;
 use std::collections::BTreeMap;
 use std::time::Instant;
+
+/// The program's allocator (as in src/main.rs), so the numbers are the program's.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 struct Stats {
     name: &'static str,
@@ -83,8 +87,8 @@ fn run(spec: FeatureSpec, seed: u64, st: &mut Stats) {
 fn widest_chord(spec: &FeatureSpec) -> f64 {
     use kurbo::Shape;
     let path = match spec {
-        FeatureSpec::Freeform { points } => foldlings::sketch::freeform_path(points),
-        FeatureSpec::Polygon { points } => foldlings::sketch::polygon_path(points),
+        FeatureSpec::Freeform { points } => foldlings_core::sketch::freeform_path(points),
+        FeatureSpec::Polygon { points } => foldlings_core::sketch::polygon_path(points),
         _ => return f64::NAN,
     };
     let Ok(path) = path else { return f64::NAN };
@@ -134,7 +138,7 @@ fn report(st: &Stats) {
 }
 
 fn main() {
-    foldlings::model::solve_on_this_thread();
+    foldlings_core::model::solve_on_this_thread();
     let args: Vec<usize> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
     let strokes = args.first().copied().unwrap_or(600) as u64;
     let polygons = args.get(1).copied().unwrap_or(300) as u64;
@@ -180,8 +184,8 @@ fn main() {
         for _ in 0..5 {
             let t = Instant::now();
             if let Ok(m) = Model::solve(&d) {
-                let svg = foldlings::export::svg(&m, None);
-                let fold = foldlings::export::fold_text(&m, 90.0, None);
+                let svg = foldlings_export::svg(&m, None);
+                let fold = foldlings_export::fold_text(&m, 90.0, None);
                 std::hint::black_box((svg, fold));
             }
             best = best.min(t.elapsed().as_secs_f64() * 1e3);

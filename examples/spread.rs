@@ -5,20 +5,25 @@
 //! the median and the 90th percentile in ms, and the 10th percentiles of each step. On a
 //! shared machine the median and above move with the neighbours' load; compare builds by
 //! running them in turn, several times.
+
+/// The program's allocator (as in src/main.rs), so the numbers are the program's.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() {
     // As the command line does.
-    foldlings::model::solve_on_this_thread();
+    foldlings_core::model::solve_on_this_thread();
     let n: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(100);
     let reps: usize = std::env::args().nth(2).and_then(|a| a.parse().ok()).unwrap_or(200).max(10);
-    let d = foldlings::testing::mixed(n);
+    let d = foldlings_core::testing::mixed(n);
     let mut t: Vec<[f64; 4]> = Vec::with_capacity(reps);
     for _ in 0..reps {
         let s0 = std::time::Instant::now();
-        let m = foldlings::Model::solve(&d).expect("the benchmark design folds");
+        let m = foldlings_core::Model::solve(&d).expect("the benchmark design folds");
         let s1 = std::time::Instant::now();
-        let svg = foldlings::export::svg(&m, None);
+        let svg = foldlings_export::svg(&m, None);
         let s2 = std::time::Instant::now();
-        let fold = foldlings::export::fold_text(&m, 90.0, None);
+        let fold = foldlings_export::fold_text(&m, 90.0, None);
         let s3 = std::time::Instant::now();
         std::hint::black_box((svg, fold));
         let ms = |a: std::time::Instant, b: std::time::Instant| (b - a).as_secs_f64() * 1e3;

@@ -1,7 +1,11 @@
 //! Quick timing of the benchmark designs without criterion:
 //! `cargo run --release --no-default-features --example timing`.
-use foldlings::testing::{mixed, nested, side_by_side};
+use foldlings_core::testing::{mixed, nested, side_by_side};
 use std::time::Instant;
+
+/// The program's allocator (as in src/main.rs), so the numbers are the program's.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
@@ -9,10 +13,10 @@ fn ms(t: Instant) -> f64 {
 
 fn main() {
     // As the command line does.
-    foldlings::model::solve_on_this_thread();
+    foldlings_core::model::solve_on_this_thread();
     // Optional filter: `timing nested 1000`.
     let args: Vec<String> = std::env::args().skip(1).collect();
-    for (name, make) in [("side_by_side", side_by_side as fn(usize) -> foldlings::Design), ("nested", nested), ("mixed", mixed)] {
+    for (name, make) in [("side_by_side", side_by_side as fn(usize) -> foldlings_core::Design), ("nested", nested), ("mixed", mixed)] {
         for n in [1usize, 10, 100, 1000] {
             if args.first().is_some_and(|a| a != name) || args.get(1).is_some_and(|a| a.parse() != Ok(n)) {
                 continue;
@@ -23,16 +27,16 @@ fn main() {
             let (mut m, mut svg, mut fold) = (None, String::new(), String::new());
             for _ in 0..5 {
                 let t = Instant::now();
-                let s = foldlings::sketch::Sketch::from_design(&d).expect("sketch");
+                let s = foldlings_core::sketch::Sketch::from_design(&d).expect("sketch");
                 sketch = sketch.min(ms(t));
                 let t = Instant::now();
-                let solved = foldlings::Model::from_sketch(s).expect("folds");
+                let solved = foldlings_core::Model::from_sketch(s).expect("folds");
                 model = model.min(ms(t));
                 let t = Instant::now();
-                svg = foldlings::export::svg(&solved, None);
+                svg = foldlings_export::svg(&solved, None);
                 svg_ms = svg_ms.min(ms(t));
                 let t = Instant::now();
-                fold = foldlings::export::fold_text(&solved, 90.0, None);
+                fold = foldlings_export::fold_text(&solved, 90.0, None);
                 fold_ms = fold_ms.min(ms(t));
                 m = Some(solved);
             }
@@ -42,10 +46,10 @@ fn main() {
             let (mut display, mut sweep) = (f64::MAX, f64::MAX);
             for _ in 0..5 {
                 let t = Instant::now();
-                assert!(foldlings::collision::display_collision(&m).is_none(), "benchmark designs are collision-free");
+                assert!(foldlings_core::collision::display_collision(&m).is_none(), "benchmark designs are collision-free");
                 display = display.min(ms(t));
                 let t = Instant::now();
-                assert!(foldlings::collision::sweep(&m).is_empty(), "benchmark designs are collision-free");
+                assert!(foldlings_core::collision::sweep(&m).is_empty(), "benchmark designs are collision-free");
                 sweep = sweep.min(ms(t));
             }
             println!("{name:>12} {n:>5}: collision check in solve {display:>8.3} ms, full sweep (check) {sweep:>8.3} ms");
@@ -58,7 +62,7 @@ fn main() {
 }
 
 #[allow(dead_code)]
-fn pairs(m: &foldlings::Model) -> usize {
+fn pairs(m: &foldlings_core::Model) -> usize {
     let segs: Vec<kurbo::PathSeg> = m.graph.edges.iter().map(|e| e.seg).collect();
-    foldlings::graph::candidate_pairs(&segs, 1e-6).len()
+    foldlings_core::graph::candidate_pairs(&segs, 1e-6).len()
 }

@@ -4,11 +4,11 @@
 //! Exit codes: 0 the design folds; 1 a feature is refused (the message names it and why);
 //! 2 the file is not a valid design, or the command line or an output file is wrong.
 
-use crate::design::{Design, DesignError};
-use crate::export;
-use crate::fabrication;
-use crate::model::Model;
-use crate::sketch::Refusal;
+use foldlings_core::design::{Design, DesignError};
+use foldlings_export as export;
+use foldlings_core::fabrication;
+use foldlings_core::model::Model;
+use foldlings_core::sketch::Refusal;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -130,7 +130,7 @@ pub fn places(r: &Refusal) -> String {
 }
 
 /// Human summary of a solved design, with the warnings and the collisions that are only
-/// flagged ([`crate::collision`]).
+/// flagged ([`foldlings_core::collision`]).
 pub fn summary(design: &Design, m: &Model) -> String {
     let feats = m.features();
     let holes = feats.iter().filter(|f| f.hole).count();
@@ -143,11 +143,11 @@ pub fn summary(design: &Design, m: &Model) -> String {
             continue;
         }
         match f.sense {
-            crate::sketch::Sense::Mountain => mountains += 1,
-            crate::sketch::Sense::Valley => valleys += 1,
+            foldlings_core::sketch::Sense::Mountain => mountains += 1,
+            foldlings_core::sketch::Sense::Valley => valleys += 1,
         }
     }
-    let warnings = crate::fabrication::warnings(m);
+    let warnings = foldlings_core::fabrication::warnings(m);
     let mut s = String::new();
     s.push_str(&format!(
         "design: {} ({} × {} mm)\n",
@@ -170,13 +170,13 @@ pub fn summary(design: &Design, m: &Model) -> String {
     for w in &warnings {
         s.push_str(&format!("warning: {w}\n"));
     }
-    let collisions = crate::collision::report(m, &crate::collision::sweep(m));
+    let collisions = foldlings_core::collision::report(m, &foldlings_core::collision::sweep(m));
     s.push_str(&format!(
         "collisions: {} (opening sampled every {}° from {}° to {}°)\n",
         collisions.len(),
-        crate::collision::STEP,
-        crate::collision::STEP,
-        180.0 - crate::collision::STEP
+        foldlings_core::collision::STEP,
+        foldlings_core::collision::STEP,
+        180.0 - foldlings_core::collision::STEP
     ));
     for c in &collisions {
         s.push_str(c);
@@ -280,10 +280,10 @@ fn resize(file: &std::path::Path, size: &str, out: Option<&PathBuf>) -> Outcome 
         Ok(d) => d,
         Err(e) => return failure(file, Failure::Design(e)),
     };
-    let resized = match crate::edit::resize(&design, w, h) {
+    let resized = match foldlings_core::edit::resize(&design, w, h) {
         Ok(d) => d,
-        Err(crate::edit::ResizeError::Invalid(m)) => return Outcome::err(2, format!("resize: {m}\n")),
-        Err(crate::edit::ResizeError::Refused(r)) => return failure(file, Failure::Refused(r)),
+        Err(foldlings_core::edit::ResizeError::Invalid(m)) => return Outcome::err(2, format!("resize: {m}\n")),
+        Err(foldlings_core::edit::ResizeError::Refused(r)) => return failure(file, Failure::Refused(r)),
     };
     let text = resized.to_json() + "\n";
     match out {
@@ -328,7 +328,7 @@ pub fn run(cmd: &Command) -> Outcome {
                 let single = fold.is_some() || pdf.is_some() || dxf.is_some();
                 return export_sheet(files, sheet.as_deref(), svg.as_ref(), single, svg_flavor, *scale_bar);
             }
-            let Some(paper) = crate::pdf::Paper::parse(paper) else {
+            let Some(paper) = foldlings_export::pdf::Paper::parse(paper) else {
                 return Outcome::err(2, format!("export: unknown --paper {paper:?}; known: a4, letter\n"));
             };
             let file = &files[0];
@@ -368,14 +368,14 @@ pub fn run(cmd: &Command) -> Outcome {
                 }
             }
             if let Some(p) = dxf {
-                outputs.push((p, crate::dxf::dxf(&m, flavor).into_bytes()));
+                outputs.push((p, foldlings_export::dxf::dxf(&m, flavor).into_bytes()));
             }
             if let Some(p) = fold {
                 let v = export::fold_file_with(&m, *angle, d.name.as_deref(), fold_cuts);
                 outputs.push((p, serde_json::to_vec_pretty(&v).expect("FOLD files serialise")));
             }
             if let Some(p) = pdf {
-                match crate::pdf::printable(&m, d.name.as_deref(), paper) {
+                match foldlings_export::pdf::printable(&m, d.name.as_deref(), paper) {
                     Ok(bytes) => outputs.push((p, bytes)),
                     Err(e) => return Outcome::err(2, format!("export: {e}\n")),
                 }

@@ -1,15 +1,23 @@
 #[cfg(not(target_arch = "wasm32"))]
-use clap::Parser;
+mod cli;
+
+/// The allocator of the program (the command line and the app): solving a design allocates tens
+/// of thousands of small vectors, and mimalloc serves them in about a third of the system
+/// allocator's instructions. Browsers keep Rust's own allocator.
 #[cfg(not(target_arch = "wasm32"))]
-use foldlings::cli;
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+#[cfg(not(target_arch = "wasm32"))]
+use clap::Parser;
 #[cfg(not(feature = "app"))]
-use foldlings::cli::Cli;
+use crate::cli::Cli;
 
 /// In a browser there is no command line: the app opens on the autosaved design (local
 /// storage), else the city example. `scripts/web-build` builds this.
 #[cfg(all(target_arch = "wasm32", feature = "app"))]
 fn main() {
-    if let Err(e) = foldlings::app::run(foldlings::app::Options::default()) {
+    if let Err(e) = foldlings_app::run(foldlings_app::Options::default()) {
         web_sys::console::error_1(&e.into());
     }
 }
@@ -23,7 +31,7 @@ fn main() {
             None => start_app(args.design, args.kiosk.then(|| app_cli::kiosk_options(args.export_dir, args.idle_minutes))),
             Some(app_cli::AppCommand::Render(r)) => std::process::exit(app_cli::render(r)),
             Some(app_cli::AppCommand::Core(cmd)) => {
-                foldlings::model::solve_on_this_thread();
+                foldlings_core::model::solve_on_this_thread();
                 finish(cli::run(&cmd))
             }
         }
@@ -35,7 +43,7 @@ fn main() {
             start_app();
             return;
         };
-        foldlings::model::solve_on_this_thread();
+        foldlings_core::model::solve_on_this_thread();
         finish(cli::run(&cmd));
     }
 }
@@ -51,7 +59,7 @@ fn finish(out: cli::Outcome) -> ! {
 #[cfg(all(feature = "app", not(target_arch = "wasm32")))]
 mod app_cli {
     use clap::{Args, Parser, Subcommand};
-    use foldlings::app::{self, render};
+    use foldlings_app::{self as app, render};
     use std::path::PathBuf;
 
     #[derive(Parser, Debug)]
@@ -93,7 +101,7 @@ mod app_cli {
         /// Draw a design with the app's renderer and save a PNG.
         Render(RenderArgs),
         #[command(flatten)]
-        Core(foldlings::cli::Command),
+        Core(crate::cli::Command),
     }
 
     #[derive(Args, Debug)]
@@ -145,8 +153,8 @@ mod app_cli {
 }
 
 #[cfg(all(feature = "app", not(target_arch = "wasm32")))]
-fn start_app(design: Option<std::path::PathBuf>, kiosk: Option<foldlings::app::kiosk::KioskOptions>) {
-    if let Err(e) = foldlings::app::run(foldlings::app::Options { design, render: None, kiosk }) {
+fn start_app(design: Option<std::path::PathBuf>, kiosk: Option<foldlings_app::kiosk::KioskOptions>) {
+    if let Err(e) = foldlings_app::run(foldlings_app::Options { design, render: None, kiosk }) {
         eprintln!("{e}");
         std::process::exit(2);
     }

@@ -2,9 +2,9 @@
 //! independent FOLD and SVG checkers (../shared/tools), and the core's invariant check on every
 //! design built here.
 
-use foldlings::check;
-use foldlings::design::{Design, FeatureSpec};
-use foldlings::model::{CHECK_ANGLES, Model};
+use foldlings_core::check;
+use foldlings_core::design::{Design, FeatureSpec};
+use foldlings_core::model::{CHECK_ANGLES, Model};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -164,13 +164,13 @@ fn nested_boxes_alternate_in_and_out() {
     assert_eq!(depths, vec![1, 2, 3], "three levels");
     // Middle folds alternate: mountain, valley, mountain.
     let middles: Vec<_> = m.features().iter().map(|f| m.sketch.folds[f.folds[1]].sense).collect();
-    use foldlings::sketch::Sense::*;
+    use foldlings_core::sketch::Sense::*;
     assert_eq!(middles, vec![Mountain, Valley, Mountain]);
     // In 3D at 90°, the innermost box's roof is horizontal and sits inside the card wedge.
-    let pose = foldlings::kinematics::pose(&m, 90.0);
+    let pose = foldlings_core::kinematics::pose(&m, 90.0);
     for p in m.paper() {
         let n = pose.planes[p].rot * glam::DVec3::Y;
-        let expect_h = m.planes[p].orientation == foldlings::model::Orientation::Horizontal;
+        let expect_h = m.planes[p].orientation == foldlings_core::model::Orientation::Horizontal;
         assert!((n.y.abs() - if expect_h { 1.0 } else { 0.0 }).abs() < 1e-9, "plane {p}: orientation matches the normal {n}");
     }
 }
@@ -246,8 +246,8 @@ fn every_test_design_and_example_is_collision_free() {
     all.push(("towers", towers));
     for (name, d) in all {
         let m = assert_folds(name, &d);
-        let found = foldlings::collision::sweep(&m);
-        assert!(found.is_empty(), "{name}: {:?}", foldlings::collision::report(&m, &found));
+        let found = foldlings_core::collision::sweep(&m);
+        assert!(found.is_empty(), "{name}: {:?}", foldlings_core::collision::report(&m, &found));
         let p = write(dir.path(), &format!("{name}.json"), &d.to_json());
         let o = run(&["check", p.to_str().unwrap()]);
         let t = text(&o);
@@ -494,7 +494,7 @@ fn fold_total(svg: &str, id: &str) -> f64 {
 /// Mountain and valley lengths of a cutter SVG are the FOLD file's less the profile's
 /// cut-to-fold distance at every fold end on a cut (counted on the solved model).
 fn assert_fold_lengths(name: &str, flavor: &str, svg: &str, fold: &Path, d: &Design, ids: [&str; 2]) {
-    use foldlings::fabrication::{self, Line};
+    use foldlings_core::fabrication::{self, Line};
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(fold).unwrap()).unwrap();
     let xy = v["vertices_coords"].as_array().unwrap();
     let mut want = [0.0, 0.0];
@@ -1217,7 +1217,7 @@ fn check_prints_where_a_refusal_is_in_millimetres() {
 /// on its own card; every one accepted exports a FOLD file that foldcheck passes at five angles.
 #[test]
 fn hand_drawn_strokes_and_polygons_that_are_accepted_pass_foldcheck_at_five_angles() {
-    use foldlings::testing::{HandPolygon, HandShape, Rng, hand_polygon, hand_stroke};
+    use foldlings_core::testing::{HandPolygon, HandShape, Rng, hand_polygon, hand_stroke};
     let Some(tools) = tools() else { return };
     let dir = tempfile::tempdir().unwrap();
     let mut rng = Rng::new(14);
@@ -1251,4 +1251,24 @@ fn hand_drawn_strokes_and_polygons_that_are_accepted_pass_foldcheck_at_five_angl
         }
     }
     assert!(accepted * 100 >= shapes.len() * 90, "most hand-drawn shapes are accepted: {accepted} of {}", shapes.len());
+}
+
+/// The kiosk's flags (the app's command line) are checked before any window opens.
+#[cfg(feature = "app")]
+#[test]
+fn kiosk_flags_are_checked_before_any_window_opens() {
+    let bin = env!("CARGO_BIN_EXE_foldlings");
+    let cases: [(&[&str], &str); 5] = [
+        (&["--kiosk", "--idle-minutes", "0"], "--idle-minutes must be between 1 and 1440, got 0"),
+        (&["--kiosk", "--idle-minutes", "soon"], "whole number of minutes above 0"),
+        (&["--kiosk", "--idle-minutes", "-3"], "whole number of minutes above 0"),
+        (&["--export-dir", "/tmp/somewhere"], "--kiosk"),
+        (&["--idle-minutes", "5"], "--kiosk"),
+    ];
+    for (args, want) in cases {
+        let out = std::process::Command::new(bin).args(args).env("FOLDLINGS_DATA_DIR", std::env::temp_dir()).output().expect("runs");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?} exits 2: {err}");
+        assert!(err.contains(want), "{args:?} says {want:?}: {err}");
+    }
 }

@@ -71,7 +71,7 @@ fn every_svg_flavour_of_the_examples_renders_with_cuts_where_the_fold_file_says(
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples");
     for name in ["city", "garden", "towers"] {
         let design = examples.join(format!("{name}.json"));
-        let d = foldlings::design::Design::load(&design).expect("the example loads");
+        let d = foldlings_core::design::Design::load(&design).expect("the example loads");
         let (w_mm, h_mm) = (d.card.width, d.card.height);
         let fold = dir.path().join(format!("{name}.fold"));
         export(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--fold-cuts", "cut"]);

@@ -9,7 +9,7 @@
 //! Errors are `io::Error`s with a message a person can read: a full or blocked browser storage
 //! says so, and the design in memory is kept.
 
-use crate::design::{Design, DesignError};
+use foldlings_core::design::{Design, DesignError};
 use std::io;
 use std::path::{Path, PathBuf};
 
@@ -50,7 +50,7 @@ mod imp {
         if let Some(d) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
             std::fs::create_dir_all(d)?;
         }
-        crate::export::write_atomic(path, bytes)
+        foldlings_export::write_atomic(path, bytes)
     }
 
     pub fn exists(path: &Path) -> bool {

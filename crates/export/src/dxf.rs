@@ -14,17 +14,17 @@
 //! - **Lines**: cuts (with the sheet's outline) are chained into polylines through the points
 //!   where exactly two cuts meet, so every closed cut (a hole, the outline) is one closed
 //!   POLYLINE, cut in one pass; straight open pieces are LINEs. Curves are flattened within
-//!   [`crate::geom::FLATTEN_TOL`] (0.05 mm, the FOLD file's points), finer than every profile's
+//!   [`foldlings_core::geom::FLATTEN_TOL`] (0.05 mm, the FOLD file's points), finer than every profile's
 //!   kerf. Folds are solid for [`Flavor::Print`]; for the laser and plotter flavours each fold is
 //!   perforated as the cutter SVG draws it ([`fabrication::perforation`]: the profile's dashes,
 //!   stopped short of the cuts), every dash its own LINE, since cutter software does not
 //!   perforate by DXF linetypes.
 
-use crate::export::{write_num, Flavor};
-use crate::fabrication::{self, Line};
-use crate::geom::FLATTEN_TOL;
-use crate::model::Model;
-use crate::sketch::Sense;
+use crate::{write_num, Flavor};
+use foldlings_core::fabrication::{self, Line};
+use foldlings_core::geom::FLATTEN_TOL;
+use foldlings_core::model::Model;
+use foldlings_core::sketch::Sense;
 use kurbo::{PathSeg, Point};
 
 /// The layers: name and AutoCAD colour index (ACI).
@@ -161,7 +161,7 @@ pub fn dxf(m: &Model, flavor: Flavor) -> String {
 }
 
 fn flat(seg: &PathSeg) -> Vec<Point> {
-    crate::geom::flatten(seg, FLATTEN_TOL)
+    foldlings_core::geom::flatten(seg, FLATTEN_TOL)
 }
 
 /// The cut lines (edges made as [`Line::Cut`], the sheet's outline included) joined into
@@ -228,7 +228,7 @@ fn cut_chains(m: &Model) -> Vec<(Vec<Point>, bool)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::{Design, FeatureSpec};
+    use foldlings_core::design::{Design, FeatureSpec};
 
     fn model(boxes: &[([f64; 2], [f64; 2])]) -> Model {
         let mut d = Design::new(148.0, 210.0);

@@ -145,7 +145,7 @@ pub enum Line {
 }
 
 /// How graph edge `e` is made, `None` inside a hole (nothing left to cut). The same rule as
-/// [`crate::export::svg`].
+/// `foldlings_export::svg`.
 pub fn line_of(m: &Model, e: usize) -> Option<Line> {
     let (a, b) = m.sides(e);
     if a.is_none() && b.is_none() {

@@ -70,7 +70,7 @@ pub fn choose(data_dir: &Path, dir: &Path) -> Result<PathBuf, String> {
     std::fs::write(&probe, b"").map_err(|e| format!("cannot write in {}: {e}", dir.display()))?;
     let _ = std::fs::remove_file(&probe);
     std::fs::create_dir_all(data_dir).map_err(|e| e.to_string())?;
-    crate::export::write_atomic(&data_dir.join(PICK_FILE), dir.to_string_lossy().as_bytes()).map_err(|e| format!("cannot remember the folder: {e}"))?;
+    foldlings_export::write_atomic(&data_dir.join(PICK_FILE), dir.to_string_lossy().as_bytes()).map_err(|e| format!("cannot remember the folder: {e}"))?;
     Ok(dir.to_path_buf())
 }
 

@@ -215,8 +215,8 @@ fn toolbar(
             ));
             if seen.1 != doc.revision {
                 // Collisions the solver lets through (only near closed) are flagged, as `check` does.
-                let found = crate::collision::sweep(&doc.model);
-                (seen.1, seen.2, seen.3) = (doc.revision, crate::fabrication::safe_area(&doc.model).len(), crate::collision::report(&doc.model, &found));
+                let found = foldlings_core::collision::sweep(&doc.model);
+                (seen.1, seen.2, seen.3) = (doc.revision, foldlings_core::fabrication::safe_area(&doc.model).len(), foldlings_core::collision::report(&doc.model, &found));
             }
             let outside = seen.2;
             if seen.3.iter().any(|l| l.starts_with("collision:")) {

@@ -5,9 +5,9 @@
 
 use super::AppSet;
 use super::store;
-use crate::design::{Design, FeatureOptions, FeatureSpec};
-use crate::export;
-use crate::model::Model;
+use foldlings_core::design::{Design, FeatureOptions, FeatureSpec};
+use foldlings_export as export;
+use foldlings_core::model::Model;
 use bevy::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -18,9 +18,9 @@ pub const NOTICE_SECS: f32 = 4.0;
 
 /// The built-in example designs (name, JSON).
 pub const EXAMPLES: &[(&str, &str)] = &[
-    ("city", include_str!("../../assets/examples/city.json")),
-    ("towers", include_str!("../../assets/examples/towers.json")),
-    ("garden", include_str!("../../assets/examples/garden.json")),
+    ("city", include_str!("../../../assets/examples/city.json")),
+    ("towers", include_str!("../../../assets/examples/towers.json")),
+    ("garden", include_str!("../../../assets/examples/garden.json")),
 ];
 
 #[derive(Resource)]
@@ -69,7 +69,7 @@ impl Doc {
     }
 
     /// Try a new design: solved and accepted (undo step recorded), or refused (unchanged).
-    pub fn propose(&mut self, design: Design) -> Result<(), crate::Refusal> {
+    pub fn propose(&mut self, design: Design) -> Result<(), foldlings_core::Refusal> {
         let model = Model::solve(&design)?;
         self.accept(design, model);
         Ok(())
@@ -268,17 +268,17 @@ impl From<String> for Why {
     }
 }
 
-impl From<&crate::Refusal> for Why {
-    fn from(r: &crate::Refusal) -> Why {
+impl From<&foldlings_core::Refusal> for Why {
+    fn from(r: &foldlings_core::Refusal) -> Why {
         Why { text: r.plain_words(), places: r.at.iter().map(|p| [p.x, p.y]).collect(), full: r.to_string(), fix: None }
     }
 }
 
-impl From<crate::snap::NotFitted> for Why {
-    fn from(e: crate::snap::NotFitted) -> Why {
+impl From<foldlings_core::snap::NotFitted> for Why {
+    fn from(e: foldlings_core::snap::NotFitted) -> Why {
         match e {
-            crate::snap::NotFitted::Refused(r) => Why::from(&r),
-            crate::snap::NotFitted::Profile(s) => Why::from(s),
+            foldlings_core::snap::NotFitted::Refused(r) => Why::from(&r),
+            foldlings_core::snap::NotFitted::Profile(s) => Why::from(s),
         }
     }
 }
@@ -399,7 +399,7 @@ pub fn apply_edits(
                 let mut solved = None;
                 let mut refused = None;
                 for k in n - specs.len()..n {
-                    match crate::snap::fit_solved(&d, k, profile) {
+                    match foldlings_core::snap::fit_solved(&d, k, profile) {
                         Ok((x, m, off)) => {
                             d = x;
                             solved = Some(m);
@@ -413,12 +413,12 @@ pub fn apply_edits(
                 }
                 if let Some((k, e)) = refused {
                     // One shape refused for a spot: offer the smallest move that folds.
-                    let located = matches!(&e, crate::snap::NotFitted::Refused(r) if !r.at.is_empty());
+                    let located = matches!(&e, foldlings_core::snap::NotFitted::Refused(r) if !r.at.is_empty());
                     let fix = (located && specs.len() == 1 && !*mirror)
-                        .then(|| crate::snap::suggest_move(&d, k, profile))
+                        .then(|| foldlings_core::snap::suggest_move(&d, k, profile))
                         .flatten()
                         .and_then(|[dx, dy]| {
-                            let moved = crate::snap::translated(&d, k, [dx, dy])?;
+                            let moved = foldlings_core::snap::translated(&d, k, [dx, dy])?;
                             let spec = moved.features.get(k)?.clone();
                             Some(Fix { label: format!("move it {:.2} mm", dx.hypot(dy)), edit: Edit::Add { specs: vec![spec], at: [at[0] + dx, at[1] + dy], mirror: false } })
                         });
@@ -477,7 +477,7 @@ pub fn apply_edits(
                 }
                 // The core removes the feature with everything drawn on it (and keeps the
                 // per-feature options in step).
-                let outcome = crate::edit::delete(&doc.design, *i).and_then(|(d, _)| doc.propose(d));
+                let outcome = foldlings_core::edit::delete(&doc.design, *i).and_then(|(d, _)| doc.propose(d));
                 match outcome {
                     Ok(()) => selection.0 = None,
                     Err(r) => refuse(format!("cannot delete: {r}").into(), None, vec![]),
@@ -505,7 +505,7 @@ pub fn apply_edits(
                     Err(r) => refuse(format!("cannot open: {r}").into(), None, vec![]),
                 }
             }
-            Edit::Resize { width, height } => match crate::edit::resize(&doc.design, *width, *height) {
+            Edit::Resize { width, height } => match foldlings_core::edit::resize(&doc.design, *width, *height) {
                 Ok(d) => {
                     if let Err(r) = doc.propose(d) {
                         refuse(format!("cannot resize: {r}").into(), None, vec![]);
@@ -514,8 +514,8 @@ pub fn apply_edits(
                 Err(e) => refuse(format!("cannot resize: {e}").into(), None, vec![]),
             },
             Edit::SetProfile(name) => {
-                let Some(p) = crate::fabrication::profile(name) else {
-                    refuse(format!("no profile called {name:?}; the profiles are {}", crate::fabrication::profile_names()).into(), None, vec![]);
+                let Some(p) = foldlings_core::fabrication::profile(name) else {
+                    refuse(format!("no profile called {name:?}; the profiles are {}", foldlings_core::fabrication::profile_names()).into(), None, vec![]);
                     continue;
                 };
                 let mut d = doc.design.clone();
@@ -524,7 +524,7 @@ pub fn apply_edits(
                     // Choosing a profile never refuses: what the design already holds is
                     // reported (as `foldlings check --profile` would), new drawing keeps to it.
                     let m = Model::solve(&d).ok();
-                    let n = m.as_ref().map_or(0, |m| crate::fabrication::violations(m, p).len());
+                    let n = m.as_ref().map_or(0, |m| foldlings_core::fabrication::violations(m, p).len());
                     if doc.propose(d).is_ok() && n > 0 {
                         refuse(format!("{n} places in this design are finer than the {} profile makes (foldlings check --profile {} lists them)", p.name, p.name).into(), None, vec![]);
                     }
@@ -547,17 +547,17 @@ pub fn apply_edits(
 }
 
 /// The design's fabrication profile (an unknown name falls back to the default).
-pub fn profile_of(d: &Design) -> &'static crate::fabrication::Profile {
-    crate::fabrication::profile(&d.profile).unwrap_or(&crate::fabrication::PROFILES[0])
+pub fn profile_of(d: &Design) -> &'static foldlings_core::fabrication::Profile {
+    foldlings_core::fabrication::profile(&d.profile).unwrap_or(&foldlings_core::fabrication::PROFILES[0])
 }
 
 /// `d` solved, if the solver takes it and feature `index` keeps to the design's profile; else
 /// the solver's or the profile's reason.
-fn solve_within_profile(d: &Design, index: usize) -> Result<Model, crate::snap::NotFitted> {
-    let m = Model::solve(d).map_err(crate::snap::NotFitted::Refused)?;
+fn solve_within_profile(d: &Design, index: usize) -> Result<Model, foldlings_core::snap::NotFitted> {
+    let m = Model::solve(d).map_err(foldlings_core::snap::NotFitted::Refused)?;
     let p = profile_of(d);
-    match crate::snap::blamed(&m, index, p).first() {
-        Some(v) => Err(crate::snap::NotFitted::Profile(v.line(p))),
+    match foldlings_core::snap::blamed(&m, index, p).first() {
+        Some(v) => Err(foldlings_core::snap::NotFitted::Profile(v.line(p))),
         None => Ok(m),
     }
 }
@@ -628,7 +628,7 @@ fn export_actions(
             }
             Action::ExportDxf => {
                 let flavor = export::Flavor::parse(&doc.design.profile).unwrap_or(export::Flavor::Print);
-                ("dxf", "image/vnd.dxf", crate::dxf::dxf(&doc.model, flavor).into_bytes())
+                ("dxf", "image/vnd.dxf", foldlings_export::dxf::dxf(&doc.model, flavor).into_bytes())
             }
             _ => continue,
         };

@@ -5,11 +5,11 @@ use bevy::input::ButtonState;
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use bevy::window::WindowCloseRequested;
-use foldlings::app::doc::{Action, DataDir, Doc, Edit, LastRefusal};
-use foldlings::app::guide::{self, Guide, GuideCmd, Step};
-use foldlings::app::kiosk::{self, Idle, KioskCmd, KioskOptions, KioskPlugin, KioskState, Screen, Settings};
-use foldlings::app::opening::Opening;
-use foldlings::design::{Design, FeatureSpec};
+use foldlings_app::doc::{Action, DataDir, Doc, Edit, LastRefusal};
+use foldlings_app::guide::{self, Guide, GuideCmd, Step};
+use foldlings_app::kiosk::{self, Idle, KioskCmd, KioskOptions, KioskPlugin, KioskState, Screen, Settings};
+use foldlings_app::opening::Opening;
+use foldlings_core::design::{Design, FeatureSpec};
 use std::path::Path;
 use std::time::Duration;
 
@@ -29,7 +29,7 @@ fn base_app(data: &Path, design: Design) -> App {
     app.insert_resource(TimeUpdateStrategy::ManualDuration(FRAME));
     app.insert_resource(Doc::new(design).expect("test design folds"));
     app.insert_resource(DataDir(data.to_path_buf()));
-    app.add_plugins(foldlings::app::logic_plugin);
+    app.add_plugins(foldlings_app::logic_plugin);
     app
 }
 
@@ -177,7 +177,7 @@ fn make_my_card_writes_a_ticket_with_the_operators_flavour_and_never_overwrites(
     assert_eq!(t.number, 2, "ticket 1 has a file already");
     assert_eq!(std::fs::read_to_string(out.path().join("001-card.json")).unwrap(), "someone else's", "not overwritten");
     let svg = std::fs::read_to_string(t.cutter.as_ref().expect("a cutter file")).unwrap();
-    assert!(svg.contains(foldlings::export::LASER_CUT), "the operator's laser flavour");
+    assert!(svg.contains(foldlings_export::LASER_CUT), "the operator's laser flavour");
     assert_eq!(Design::load(&t.design).unwrap().profile, "laser", "the design file names the operator's profile");
     // Back to the card, change it, make it again: a new ticket.
     app.world_mut().write_message(KioskCmd::BackToCard);
@@ -363,20 +363,3 @@ fn a_skipped_guide_stays_away_but_every_kiosk_visitor_gets_it() {
     assert_eq!(std::fs::read_to_string(guide::flag_path(_data.path())).unwrap(), "skipped", "the kiosk does not touch the flag");
 }
 
-#[test]
-fn kiosk_flags_are_checked_before_any_window_opens() {
-    let bin = env!("CARGO_BIN_EXE_foldlings");
-    let cases: [(&[&str], &str); 5] = [
-        (&["--kiosk", "--idle-minutes", "0"], "--idle-minutes must be between 1 and 1440, got 0"),
-        (&["--kiosk", "--idle-minutes", "soon"], "whole number of minutes above 0"),
-        (&["--kiosk", "--idle-minutes", "-3"], "whole number of minutes above 0"),
-        (&["--export-dir", "/tmp/somewhere"], "--kiosk"),
-        (&["--idle-minutes", "5"], "--kiosk"),
-    ];
-    for (args, want) in cases {
-        let out = std::process::Command::new(bin).args(args).env("FOLDLINGS_DATA_DIR", std::env::temp_dir()).output().expect("runs");
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(2), "{args:?} exits 2: {err}");
-        assert!(err.contains(want), "{args:?} says {want:?}: {err}");
-    }
-}

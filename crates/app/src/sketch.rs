@@ -11,9 +11,9 @@ use super::doc::{Doc, Notice, Selection};
 use super::entities::{EdgeNode, Facing, PlaneNode, Spawned};
 use super::input::{Layout, SketchView, TAP_PX, sheet_to_world2d};
 use super::tools::Tool;
-use crate::geom;
-use crate::model::{EdgeKind, Orientation};
-use crate::sketch::Sense;
+use foldlings_core::geom;
+use foldlings_core::model::{EdgeKind, Orientation};
+use foldlings_core::sketch::Sense;
 use bevy::camera::visibility::RenderLayers;
 use bevy::camera::{ClearColorConfig, Viewport};
 use bevy::prelude::*;
@@ -323,7 +323,7 @@ fn safe_area_marks(doc: Res<Doc>, layout: Res<Layout>, mut shape: Single<(&mut S
     let Some(view) = SketchView::of(&layout, &doc) else { return };
     let px = view.mm_per_px;
     let mut lines = vec![];
-    for (i, _) in crate::fabrication::safe_area(&doc.model) {
+    for (i, _) in foldlings_core::fabrication::safe_area(&doc.model) {
         let Some(f) = doc.model.features().get(i) else { continue };
         for ring in bez_points(&f.outline) {
             let mut pts: Vec<Vec2> = ring.into_iter().map(|p| sheet_to_world2d(view.card, [p.x, p.y])).collect();
@@ -347,7 +347,7 @@ fn safe_area_guide(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shap
     let card = doc.design.card;
     let mut lines = vec![];
     if let Tool::Box(super::tools::BoxTool::Dragging { from, to }) = &*tool
-        && let Some((bottom, top)) = crate::fabrication::box_safe_limits(card.height, from[1].min(to[1]), from[1].max(to[1]))
+        && let Some((bottom, top)) = foldlings_core::fabrication::box_safe_limits(card.height, from[1].min(to[1]), from[1].max(to[1]))
     {
         let (x0, x1) = (from[0].min(to[0]) - 4.0, from[0].max(to[0]) + 4.0);
         for y in [bottom, top] {

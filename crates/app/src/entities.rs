@@ -14,9 +14,9 @@
 use super::AppSet;
 use super::doc::Doc;
 use super::opening::Opening;
-use crate::kinematics;
-use crate::model::{EdgeKind, Orientation};
-use crate::sketch::FoldLine;
+use foldlings_core::kinematics;
+use foldlings_core::model::{EdgeKind, Orientation};
+use foldlings_core::sketch::FoldLine;
 use bevy::prelude::*;
 
 /// The master card (root of the plane hierarchy).
@@ -173,7 +173,7 @@ pub fn sync_entities(
             continue;
         }
         let (fold_index, parent) = if p == m.backdrop {
-            (crate::sketch::MASTER_FOLD, root)
+            (foldlings_core::sketch::MASTER_FOLD, root)
         } else {
             let (Some(parent), Some(edge)) = (pl.parent, pl.parent_edge) else {
                 commands.entity(e).insert(ChildOf(root));

@@ -5,8 +5,8 @@
 
 use super::AppSet;
 use super::doc::{Action, Doc, Edit, Mirror, Selection};
-use crate::design::FeatureSpec;
-use crate::sketch::FoldRole;
+use foldlings_core::design::FeatureSpec;
+use foldlings_core::sketch::FoldRole;
 use bevy::prelude::*;
 use kurbo::Shape as _;
 
@@ -619,7 +619,7 @@ mod tests {
 
     #[test]
     fn vfold_point_is_previewed_on_the_fold_with_its_diagonals() {
-        let doc = Doc::new(crate::design::Design::new(148.0, 210.0)).expect("a blank card solves");
+        let doc = Doc::new(foldlings_core::design::Design::new(148.0, 210.0)).expect("a blank card solves");
         let cut = vec![[50., 70.], [50., 140.]];
         let t = Tool::Vfold(VfoldTool::Point(cut.clone(), None));
         assert_eq!(t.preview().apex, None, "no marker before the pointer is seen");
@@ -637,7 +637,7 @@ mod tests {
 
     #[test]
     fn dragging_a_polygon_fold_moves_that_fold_only() {
-        let mut d = crate::design::Design::new(148.0, 210.0);
+        let mut d = foldlings_core::design::Design::new(148.0, 210.0);
         d.features.push(FeatureSpec::Polygon { points: vec![[40., 60.], [100., 60.], [110., 150.], [30., 150.]] });
         let doc = Doc::new(d).expect("the trapezoid folds");
         let s = doc.solved_of(0)[0];

@@ -1,7 +1,6 @@
 //! Headless tests of the app's ECS logic: `MinimalPlugins` + input + transforms + the app's
 //! logic plugin, no window or renderer. Input is synthetic: cursor, mouse button, key and touch
 //! messages, as winit would send them.
-#![cfg(feature = "app")]
 
 use bevy::input::ButtonState;
 use bevy::input::keyboard::{Key, KeyboardInput};
@@ -10,13 +9,13 @@ use bevy::input::touch::{TouchInput, TouchPhase};
 use bevy::prelude::*;
 use bevy::time::TimeUpdateStrategy;
 use bevy::window::{CursorMoved, WindowEvent};
-use foldlings::app::doc::{self, Action, DataDir, Doc, Edit, LastExport, LastRefusal, Notice, Selection};
-use foldlings::app::entities::{CardRoot, DrawnOn, EdgeNode, Facing, FeatureNode, Joint, Parts, PlaneNode};
-use foldlings::app::input::{Layout, SketchView, pinch_angle};
-use foldlings::app::opening::Opening;
-use foldlings::app::tools::{Tool, ToolKind};
-use foldlings::design::{Design, FeatureSpec};
-use foldlings::kinematics;
+use foldlings_app::doc::{self, Action, DataDir, Doc, Edit, LastExport, LastRefusal, Notice, Selection};
+use foldlings_app::entities::{CardRoot, DrawnOn, EdgeNode, Facing, FeatureNode, Joint, Parts, PlaneNode};
+use foldlings_app::input::{Layout, SketchView, pinch_angle};
+use foldlings_app::opening::Opening;
+use foldlings_app::tools::{Tool, ToolKind};
+use foldlings_core::design::{Design, FeatureSpec};
+use foldlings_core::kinematics;
 use std::time::Duration;
 
 const W: Entity = Entity::PLACEHOLDER;
@@ -32,7 +31,7 @@ fn app_with(design: Design) -> (App, tempfile::TempDir) {
     app.insert_resource(TimeUpdateStrategy::ManualDuration(Duration::from_millis(16)));
     app.insert_resource(Doc::new(design).expect("test design folds"));
     app.insert_resource(DataDir(dir.path().to_path_buf()));
-    app.add_plugins(foldlings::app::logic_plugin);
+    app.add_plugins(foldlings_app::logic_plugin);
     app.update();
     (app, dir)
 }
@@ -240,7 +239,7 @@ fn keyboard_shortcuts_undo_redo_and_switch_tools() {
 #[test]
 fn keyboard_shortcuts_for_preview_exports_and_gallery() {
     let (mut app, dir) = app_with(city());
-    app.insert_resource(foldlings::app::gallery::Gallery::default());
+    app.insert_resource(foldlings_app::gallery::Gallery::default());
     let views = app.world().resource::<Layout>().views;
     tap_key(&mut app, KeyCode::Tab);
     let hidden = app.world().resource::<Layout>().views;
@@ -265,9 +264,9 @@ fn keyboard_shortcuts_for_preview_exports_and_gallery() {
     key(&mut app, KeyCode::ControlLeft, ButtonState::Released);
     app.update();
 
-    assert!(!app.world().resource::<foldlings::app::gallery::Gallery>().open, "the gallery starts closed here");
+    assert!(!app.world().resource::<foldlings_app::gallery::Gallery>().open, "the gallery starts closed here");
     tap_key(&mut app, KeyCode::KeyG);
-    assert!(app.world().resource::<foldlings::app::gallery::Gallery>().open, "G opens the gallery");
+    assert!(app.world().resource::<foldlings_app::gallery::Gallery>().open, "G opens the gallery");
     assert_eq!(doc(&app).design.features.len(), city().features.len(), "no shortcut changed the design");
 }
 
@@ -437,7 +436,7 @@ fn mirror_adds_both_halves_in_one_undo_step_and_exports_name_the_file() {
 
 #[test]
 fn export_dxf_writes_the_cutter_file_with_folds_as_the_designs_profile_makes_them() {
-    use foldlings::export::Flavor;
+    use foldlings_export::Flavor;
     for (profile, flavor) in [("hand", Flavor::Print), ("laser", Flavor::Laser), ("plotter", Flavor::Plotter)] {
         let mut d = city();
         d.profile = profile.into();
@@ -447,7 +446,7 @@ fn export_dxf_writes_the_cutter_file_with_folds_as_the_designs_profile_makes_the
         let p = app.world().resource::<LastExport>().0.clone().expect("exported");
         assert!(p.starts_with(dir.path()) && p.extension().is_some_and(|e| e == "dxf"), "{profile}: {}", p.display());
         let text = std::fs::read_to_string(&p).unwrap();
-        let want = foldlings::dxf::dxf(&app.world().resource::<Doc>().model, flavor);
+        let want = foldlings_export::dxf::dxf(&app.world().resource::<Doc>().model, flavor);
         assert!(text == want && text.contains("AC1009"), "{profile}: the R12 DXF `export --dxf --svg-flavor {}` writes", flavor.name());
         assert!(app.world().resource::<Notice>().text.contains(".dxf"), "{profile}: file name shown");
     }
@@ -455,7 +454,7 @@ fn export_dxf_writes_the_cutter_file_with_folds_as_the_designs_profile_makes_the
 
 #[test]
 fn gallery_new_open_rename_duplicate_delete_and_autosave_to_the_gallery_file() {
-    use foldlings::app::gallery;
+    use foldlings_app::gallery;
     let (mut app, dir) = app_with(city());
     let entries = gallery::list(dir.path());
     assert!(entries.iter().any(|e| e.path.is_none() && e.name == "Little city"), "built-in examples listed");
@@ -541,7 +540,7 @@ fn dragging_a_polygons_bottom_fold_stores_it_and_the_solved_fold_follows() {
     let bottom = |app: &App| {
         let m = &doc(app).model;
         let f = &m.features()[0];
-        f.folds.iter().map(|&k| &m.sketch.folds[k]).find(|fl| fl.role == foldlings::sketch::FoldRole::Bottom).map(|fl| fl.line.p0.y).expect("a bottom fold")
+        f.folds.iter().map(|&k| &m.sketch.folds[k]).find(|fl| fl.role == foldlings_core::sketch::FoldRole::Bottom).map(|fl| fl.line.p0.y).expect("a bottom fold")
     };
     let before = bottom(&app);
     tap_key(&mut app, KeyCode::KeyS);
@@ -633,7 +632,7 @@ fn choosing_a_profile_is_stored_and_an_unknown_one_is_refused() {
 #[test]
 fn trackpad_pinch_and_zoom_buttons_zoom_the_preview_and_a_trackpad_pinch_zooms_the_sketch() {
     use bevy::input::gestures::PinchGesture;
-    use foldlings::app::input::Orbit;
+    use foldlings_app::input::Orbit;
     let (mut app, _dir) = app_with(empty());
     let d0 = app.world().resource::<Orbit>().distance;
     cursor(&mut app, Vec2::new(1000.0, 400.0));
@@ -709,7 +708,7 @@ fn stroke_mm(app: &mut App, points: &[[f64; 2]]) {
 
 /// The ellipse: 20 × 30 mm across the card's fold at (74, 105), `n` samples, each off the
 /// outline by up to `tremor` mm in a random direction.
-fn trembling_ellipse(rng: &mut foldlings::testing::Rng, n: usize, tremor: f64) -> Vec<[f64; 2]> {
+fn trembling_ellipse(rng: &mut foldlings_core::testing::Rng, n: usize, tremor: f64) -> Vec<[f64; 2]> {
     (0..n)
         .map(|i| {
             let a = std::f64::consts::TAU * i as f64 / n as f64;
@@ -721,8 +720,8 @@ fn trembling_ellipse(rng: &mut foldlings::testing::Rng, n: usize, tremor: f64) -
 
 #[test]
 fn a_trembling_ellipse_drawn_with_the_freeform_tool_is_accepted_with_hinges_that_hold() {
-    use foldlings::sketch::FoldRole;
-    let mut rng = foldlings::testing::Rng::new(14);
+    use foldlings_core::sketch::FoldRole;
+    let mut rng = foldlings_core::testing::Rng::new(14);
     for n in [60, 85, 110, 130, 150] {
         let (mut app, _dir) = app_with(empty());
         app.world_mut().write_message(Action::Tool(ToolKind::Freeform));
@@ -774,7 +773,7 @@ fn a_refused_stroke_rings_the_places_of_the_refusal_on_the_sketch_in_plain_words
     // The places are the solver's: the refused design solved again gives the same spots.
     let mut refused = d.clone();
     refused.features.push(FeatureSpec::Freeform { points: notice.shape.clone() });
-    let r = foldlings::Model::solve(&refused).expect_err("the refused shape is refused");
+    let r = foldlings_core::Model::solve(&refused).expect_err("the refused shape is refused");
     let want: Vec<[f64; 2]> = r.at.iter().map(|p| [p.x, p.y]).collect();
     assert_eq!(notice.places, want, "the notice's places are the refusal's");
     assert_eq!(notice.places.len(), 2, "both places of the clearance refusal: {:?}", notice.places);
@@ -784,14 +783,14 @@ fn a_refused_stroke_rings_the_places_of_the_refusal_on_the_sketch_in_plain_words
     assert!(gap > 0.3 && gap < 1.0 && p[0] > 40.0, "the other on the stroke, the gap away: {p:?} ({gap:.3} mm)");
     // Marked on the sketch: a ring a tap wide round each place.
     let view = SketchView::of(app.world().resource::<Layout>(), doc(&app)).expect("sketch is shown");
-    let rings = foldlings::app::sketch::refusal_rings(&notice.places, &view);
+    let rings = foldlings_app::sketch::refusal_rings(&notice.places, &view);
     assert_eq!(rings.len(), 2, "one ring a place: {rings:?}");
     for ((centre, radius), place) in rings.iter().zip(&notice.places) {
         // The sketch's world is sheet mm, y up, the card's centre at the origin.
         let at = [f64::from(centre.x + view.card.x / 2.0), f64::from(view.card.y / 2.0 - centre.y)];
         assert!((at[0] - place[0]).abs() < 1e-3 && (at[1] - place[1]).abs() < 1e-3, "the ring is centred on the place: {at:?} {place:?}");
         let px = radius / view.mm_per_px;
-        assert!((px - foldlings::app::input::TAP_PX / 2.0).abs() < 1e-3, "as wide as a tap on screen: {px} px");
+        assert!((px - foldlings_app::input::TAP_PX / 2.0).abs() < 1e-3, "as wide as a tap on screen: {px} px");
     }
     // Cleared with the refusal: an accepted edit takes the rings away.
     app.world_mut().write_message(Action::Tool(ToolKind::Box));
@@ -819,9 +818,9 @@ fn a_stroke_refused_for_a_spot_offers_the_smallest_move_that_folds_in_one_tap() 
     app.update();
     assert_eq!(doc(&app).design.features.len(), 2, "the moved stroke is accepted: {:?}", app.world().resource::<LastRefusal>().0);
     assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step");
-    let m = foldlings::Model::solve(&doc(&app).design).expect("the fixed design folds");
-    for theta in foldlings::model::CHECK_ANGLES {
-        let v = foldlings::check::invariants(&m, theta);
+    let m = foldlings_core::Model::solve(&doc(&app).design).expect("the fixed design folds");
+    for theta in foldlings_core::model::CHECK_ANGLES {
+        let v = foldlings_core::check::invariants(&m, theta);
         assert!(v.is_empty(), "the fixed design passes the invariants at {theta}°: {v:?}");
     }
 }

@@ -4,8 +4,8 @@
 
 use super::doc::{self, DataDir, Doc, EXAMPLES, Edit};
 use super::store;
-use crate::design::Design;
-use crate::model::{Model, Orientation};
+use foldlings_core::design::Design;
+use foldlings_core::model::{Model, Orientation};
 use std::path::{Path, PathBuf};
 
 pub fn designs_dir(data_dir: &Path) -> PathBuf {

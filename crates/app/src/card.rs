@@ -6,7 +6,7 @@
 //! every edit it is one undo step.
 
 use super::doc::{Doc, Edit};
-use crate::fabrication::{MM_PER_INCH, PRESETS, PROFILES};
+use foldlings_core::fabrication::{MM_PER_INCH, PRESETS, PROFILES};
 use bevy::prelude::*;
 use bevy_egui::egui;
 

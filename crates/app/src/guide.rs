@@ -7,7 +7,7 @@
 use super::AppSet;
 use super::doc::{Doc, LastExport};
 use super::opening::Opening;
-use crate::design::{Design, FeatureSpec};
+use foldlings_core::design::{Design, FeatureSpec};
 use bevy::prelude::*;
 use std::path::{Path, PathBuf};
 

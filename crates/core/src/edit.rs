@@ -245,7 +245,7 @@ mod tests {
 
     #[test]
     fn growing_keeps_features_in_place_relative_to_the_fold_and_centre_line() {
-        let city = Design::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/examples/city.json"))).expect("example loads");
+        let city = Design::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/examples/city.json"))).expect("example loads");
         let big = resize(&city, 200.0, 300.0).expect("growing always fits");
         assert_eq!((big.card.width, big.card.height), (200.0, 300.0), "new size");
         assert_eq!(big.features.len(), city.features.len(), "every feature kept");

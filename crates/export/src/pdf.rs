@@ -2,10 +2,10 @@
 //! scale bar and a legend of the line patterns, then a folding guide: a 3D picture of the card
 //! open at 90° and the order of folds. Vector only (pdf-writer), Helvetica from the base fonts.
 
-use crate::export::{MOUNTAIN_DASH, VALLEY_DASH};
-use crate::folded;
-use crate::model::{EdgeKind, Model, kind_name};
-use crate::sketch::Sense;
+use crate::{MOUNTAIN_DASH, VALLEY_DASH};
+use foldlings_core::folded;
+use foldlings_core::model::{EdgeKind, Model, kind_name};
+use foldlings_core::sketch::Sense;
 use kurbo::{ParamCurve, PathSeg};
 use pdf_writer::{Content, Finish, Name, Pdf, Rect, Ref, Str};
 
@@ -148,7 +148,7 @@ pub fn printable(m: &Model, title: Option<&str>, paper: Paper) -> Result<Vec<u8>
     // Page 2: folding guide.
     let mut c = Content::new();
     text(&mut c, ph, MARGIN, MARGIN + 4.0, 12.0, "Folding guide");
-    let mesh = folded::mesh(m, 90.0, crate::geom::FLATTEN_TOL);
+    let mesh = folded::mesh(m, 90.0, foldlings_core::geom::FLATTEN_TOL);
     // Oblique view from the front, above and to the right: nearer points lower and to the left.
     let proj = |v: glam::DVec3| (v.x - 0.45 * v.z, -(v.y - 0.3 * v.z));
     let pts: Vec<(f64, f64)> = mesh.v3.iter().map(|&v| proj(v)).collect();
@@ -249,7 +249,7 @@ pub fn printable(m: &Model, title: Option<&str>, paper: Paper) -> Result<Vec<u8>
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::{Design, FeatureSpec};
+    use foldlings_core::design::{Design, FeatureSpec};
 
     fn model() -> Model {
         let mut d = Design::new(148.0, 210.0);

@@ -1,11 +1,16 @@
 //! Exporters: SVG for cutters and printers (real millimetres, cut / mountain / valley groups),
-//! FOLD 1.2 for origami tools (crease pattern plus the folded form at an opening angle).
+//! FOLD 1.2 for origami tools (crease pattern plus the folded form at an opening angle), and in
+//! [`pdf`] printable sheets and in [`dxf`] DXF for cutter software. Everything here reads a
+//! solved `foldlings_core::model::Model`; nothing here solves.
 
-use crate::fabrication::{self, Line, Profile};
-use crate::folded::{self, Assign};
-use crate::geom::FLATTEN_TOL;
-use crate::model::{EdgeKind, Model};
-use crate::sketch::Sense;
+pub mod dxf;
+pub mod pdf;
+
+use foldlings_core::fabrication::{self, Line, Profile};
+use foldlings_core::folded::{self, Assign};
+use foldlings_core::geom::FLATTEN_TOL;
+use foldlings_core::model::{EdgeKind, Model};
+use foldlings_core::sketch::Sense;
 use kurbo::PathSeg;
 use serde_json::Value;
 use std::fmt::Write;
@@ -605,7 +610,7 @@ pub fn write_atomic(path: &std::path::Path, contents: &[u8]) -> std::io::Result<
 mod tests {
     use super::*;
     use serde_json::json;
-    use crate::design::{Design, FeatureSpec};
+    use foldlings_core::design::{Design, FeatureSpec};
     use glam::DVec3;
 
     fn model() -> Model {
@@ -759,7 +764,7 @@ mod tests {
 
     #[test]
     fn fold_text_is_the_text_of_the_value_built_field_by_field() {
-        let designs = [crate::testing::mixed(12), crate::testing::nested(5), crate::testing::side_by_side(3)];
+        let designs = [foldlings_core::testing::mixed(12), foldlings_core::testing::nested(5), foldlings_core::testing::side_by_side(3)];
         for (k, d) in designs.iter().enumerate() {
             let m = Model::solve(d).expect("the generated design folds");
             for (theta, title) in [(90.0, None), (0.0, Some("A \"title\" ✓")), (37.5, None), (180.0, Some("x"))] {
@@ -838,7 +843,7 @@ mod tests {
 
     #[test]
     fn fold_is_upright_and_right_handed_by_folds_convention() {
-        let d = crate::design::Design::new(148.0, 210.0);
+        let d = foldlings_core::design::Design::new(148.0, 210.0);
         let m = Model::solve(&d).expect("an empty card folds");
         for cuts in FoldCuts::ALL {
             let f = serde_json::to_value(fold_file_with(&m, 90.0, None, cuts)).unwrap();
@@ -986,7 +991,7 @@ fn top_groups(svg: &str) -> Vec<(String, String, String)> {
 #[cfg(test)]
 mod sheet_tests {
     use super::*;
-    use crate::design::{Design, FeatureSpec};
+    use foldlings_core::design::{Design, FeatureSpec};
 
     #[test]
     fn shelf_layout_fills_rows_and_names_what_does_not_fit() {
@@ -1023,7 +1028,7 @@ mod sheet_tests {
     #[test]
     fn fold_export_has_no_zero_length_edges() {
         for n in [10, 100] {
-            let m = Model::solve(&crate::testing::mixed(n)).expect("the mixed design folds");
+            let m = Model::solve(&foldlings_core::testing::mixed(n)).expect("the mixed design folds");
             let v = fold(&m, 90.0, None);
             let coords = v["vertices_coords"].as_array().expect("vertices");
             let edges = v["edges_vertices"].as_array().expect("edges");
