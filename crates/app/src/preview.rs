@@ -78,7 +78,7 @@ impl PaperMaterial {
 
 impl Material for PaperMaterial {
     fn fragment_shader() -> bevy::shader::ShaderRef {
-        "embedded://foldlings/app/paper.wgsl".into()
+        "embedded://foldlings_app/paper.wgsl".into()
     }
 
     fn enable_prepass() -> bool {
