@@ -1,10 +1,12 @@
 //! Exporters: SVG for cutters and printers (real millimetres, cut / mountain / valley groups),
 //! FOLD 1.2 for origami tools (crease pattern plus the folded form at an opening angle), and in
-//! [`pdf`] printable sheets and in [`dxf`] DXF for cutter software. Everything here reads a
+//! [`pdf`] printable sheets, in [`dxf`] DXF for cutter software, and in [`tickets`] the kiosk's
+//! export folder (tickets, safe names, the queue, the operator's settings). Everything here reads a
 //! solved `foldlings_core::model::Model`; nothing here solves.
 
 pub mod dxf;
 pub mod pdf;
+pub mod tickets;
 
 use foldlings_core::fabrication::{self, Line, Profile};
 use foldlings_core::folded::{self, Assign};
