@@ -99,10 +99,9 @@ pub fn delete(path: &Path) -> Result<(), String> {
     store::remove(path).map_err(|e| format!("cannot delete {}: {e}", path.display()))
 }
 
-/// Gallery screen state (egui).
+/// The gallery's contents (egui); it is on screen in [`crate::mode::Screen::Gallery`].
 #[derive(bevy::prelude::Resource, Default)]
 pub struct Gallery {
-    pub open: bool,
     pub entries: Option<Vec<Entry>>,
     /// Entry being renamed and the text so far.
     pub renaming: Option<(PathBuf, String)>,
@@ -115,14 +114,16 @@ impl Gallery {
     }
 }
 
-/// Draw the gallery; returns edits to apply.
-pub fn show(ctx: &bevy_egui::egui::Context, g: &mut Gallery, dir: &DataDir, doc: &Doc) -> Vec<Edit> {
+/// Draw the gallery; returns the edits to apply and whether it stays open (false: closed, or a
+/// design was opened).
+pub fn show(ctx: &bevy_egui::egui::Context, g: &mut Gallery, dir: &DataDir, doc: &Doc) -> (Vec<Edit>, bool) {
     use bevy_egui::egui;
     let mut edits = vec![];
     if g.entries.is_none() {
         g.refresh(&dir.0);
     }
-    let mut open = g.open;
+    let mut open = true;
+    let mut stay = true;
     let mut refresh = false;
     egui::Window::new("Gallery").open(&mut open).collapsible(false).resizable(true).default_size([760.0, 560.0]).anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0]).show(ctx, |ui| {
         ui.horizontal(|ui| {
@@ -130,7 +131,7 @@ pub fn show(ctx: &bevy_egui::egui::Context, g: &mut Gallery, dir: &DataDir, doc:
                 match new_design(&dir.0) {
                     Ok((p, d)) => {
                         edits.push(Edit::Open { design: d, file: Some(p) });
-                        g.open = false;
+                        stay = false;
                     }
                     Err(e) => g.message = Some(format!("cannot create a design: {e}")),
                 }
@@ -200,7 +201,7 @@ pub fn show(ctx: &bevy_egui::egui::Context, g: &mut Gallery, dir: &DataDir, doc:
                                     (Err(m), _) => g.message = Some(m.clone()),
                                 }
                                 if !edits.is_empty() {
-                                    g.open = false;
+                                    stay = false;
                                     refresh = true;
                                 }
                             }
@@ -210,13 +211,10 @@ pub fn show(ctx: &bevy_egui::egui::Context, g: &mut Gallery, dir: &DataDir, doc:
             });
         });
     });
-    if !open {
-        g.open = false;
-    }
     if refresh {
         g.refresh(&dir.0);
     }
-    edits
+    (edits, open && stay)
 }
 
 pub fn paint_thumb(ui: &bevy_egui::egui::Ui, rect: bevy_egui::egui::Rect, e: &Entry) {

@@ -207,22 +207,18 @@ fn advance(mut guide: ResMut<Guide>, doc: Res<Doc>, opening: Res<Opening>, last:
 
 /// The guide's window (top right, below the toolbar).
 pub fn ui_plugin(app: &mut App) {
-    app.add_systems(bevy_egui::EguiPrimaryContextPass, show);
+    // Not over the gallery, the kiosk's attract and ticket screens or the operator's screen.
+    app.add_systems(bevy_egui::EguiPrimaryContextPass, show.run_if(super::mode::designing));
 }
 
 fn show(
     mut contexts: bevy_egui::EguiContexts,
     guide: Res<Guide>,
-    gallery: Option<Res<super::gallery::Gallery>>,
-    kiosk: Option<Res<super::kiosk::KioskState>>,
     layout: Res<super::input::Layout>,
     mut cmds: MessageWriter<GuideCmd>,
 ) -> Result {
     use bevy_egui::egui;
     let Some(step) = guide.step else { return Ok(()) };
-    if gallery.is_some_and(|g| g.open) || kiosk.is_some_and(|k| k.operator || k.screen != super::kiosk::Screen::Design) {
-        return Ok(());
-    }
     let ctx = contexts.ctx_mut()?.clone();
     let big = if guide.kiosk { 1.4 } else { 1.0 };
     egui::Window::new("Getting started")

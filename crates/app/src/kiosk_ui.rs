@@ -6,7 +6,8 @@
 use super::doc::{Action, Doc, Notice, Selection};
 use super::gallery;
 use super::input::{Layout, SketchView};
-use super::kiosk::{self, CHORD, Kiosk, KioskCmd, KioskState, QueueEntry, Screen, Settings};
+use super::kiosk::{self, CHORD, Kiosk, KioskCmd, KioskState, QueueEntry, Settings};
+use super::mode::{Operator, Screen};
 use super::opening::Opening;
 use super::tools::{Tool, ToolKind};
 use foldlings_export::Flavor;
@@ -68,6 +69,8 @@ fn style(ctx: &egui::Context) {
 fn screens(
     mut contexts: EguiContexts,
     state: Res<KioskState>,
+    on: Res<State<Screen>>,
+    operator_screen: Res<State<Operator>>,
     kiosk: Res<Kiosk>,
     doc: Res<Doc>,
     tool: Res<Tool>,
@@ -87,7 +90,7 @@ fn screens(
         *styled = true;
     }
     let screen = ctx.viewport_rect();
-    if let Screen::Attract { .. } = state.screen {
+    if *on.get() == Screen::Attract {
         if layout.top != 0.0 || layout.bottom != 0.0 {
             layout.top = 0.0;
             layout.bottom = 0.0;
@@ -96,7 +99,9 @@ fn screens(
     } else {
         design_frame(&ctx, &state, &doc, &tool, &selection, &opening, &notice, time.elapsed_secs(), &mut layout, &mut actions, &mut cmds);
     }
-    if let Screen::Ticket(t) = &state.screen {
+    if *on.get() == Screen::Ticket
+        && let Some(t) = &state.ticket
+    {
         egui::Modal::new(egui::Id::new("ticket")).show(&ctx, |ui| {
             ui.set_width(560.0);
             ui.vertical_centered(|ui| {
@@ -117,14 +122,15 @@ fn screens(
             });
         });
     }
-    if state.operator {
+    let operating = *operator_screen.get() == Operator::Open;
+    if operating {
         if !view.was_open {
             view.entries = None;
             view.confirm_delete = None;
         }
         operator(&ctx, screen, &state, &kiosk, &mut view, &mut cmds);
     }
-    view.was_open = state.operator;
+    view.was_open = operating;
     Ok(())
 }
 

@@ -29,6 +29,7 @@ pub mod gallery;
 pub mod guide;
 pub mod input;
 pub mod kiosk;
+pub mod mode;
 pub mod opening;
 pub mod tools;
 
@@ -124,7 +125,7 @@ pub fn logic_plugin(app: &mut App) {
         )
             .chain(),
     );
-    app.add_plugins((doc::plugin, input::plugin, tools::plugin, entities::plugin, opening::plugin, guide::plugin));
+    app.add_plugins((mode::plugin, doc::plugin, input::plugin, tools::plugin, entities::plugin, opening::plugin, guide::plugin));
 }
 
 /// Start the window app (blocks until it exits). Errors are clear messages for the terminal.
@@ -182,7 +183,10 @@ pub fn run(options: Options) -> Result<(), String> {
                 app.add_plugins((kiosk::KioskPlugin(k), kiosk_ui::plugin));
             }
             None => {
-                app.insert_resource(gallery::Gallery { open: first_run, ..Default::default() });
+                app.init_resource::<gallery::Gallery>();
+                if first_run {
+                    app.world_mut().resource_mut::<NextState<mode::Screen>>().set(mode::Screen::Gallery);
+                }
             }
         }
     }

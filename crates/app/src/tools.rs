@@ -5,6 +5,7 @@
 
 use super::AppSet;
 use super::doc::{Action, Doc, Edit, Mirror, Selection};
+use super::mode::Screen;
 use foldlings_core::design::FeatureSpec;
 use foldlings_core::sketch::FoldRole;
 use bevy::prelude::*;
@@ -414,6 +415,8 @@ fn actions(
     mut mirror: ResMut<Mirror>,
     mut layout: ResMut<super::input::Layout>,
     mut gallery: Option<ResMut<super::gallery::Gallery>>,
+    screen: Res<State<Screen>>,
+    mut next_screen: ResMut<NextState<Screen>>,
 ) {
     for a in actions.read() {
         match *a {
@@ -443,9 +446,12 @@ fn actions(
                 layout.views = if layout.views == Views::Sketch { Views::Both } else { Views::Sketch };
             }
             Action::OpenGallery => {
-                if let Some(g) = gallery.as_mut() {
-                    g.open = true;
+                // Only where there is a gallery (not the kiosk), from the design screen.
+                if let Some(g) = gallery.as_mut()
+                    && *screen.get() == Screen::Design
+                {
                     g.entries = None;
+                    next_screen.set(Screen::Gallery);
                 }
             }
             _ => {}

@@ -12,6 +12,7 @@ use bevy::camera::ClearColorConfig;
 use bevy::camera::visibility::RenderLayers;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
+use super::mode::Screen;
 use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiContexts, EguiGlobalSettings, EguiPlugin, EguiPrimaryContextPass, PrimaryEguiContext, egui};
 
@@ -21,12 +22,16 @@ pub fn plugin(app: &mut App) {
         .add_systems(Startup, setup)
         .add_systems(Update, (capture, png_export).in_set(AppSet::Input))
         .add_systems(Update, one_window_write.in_set(AppSet::Visuals))
-        .init_resource::<super::gallery::Gallery>()
         .init_resource::<super::card::CardPanel>()
         .init_resource::<super::card::Units>()
         .init_resource::<super::folder::FolderChooser>()
         // The kiosk has its own screens (kiosk_ui).
-        .add_systems(EguiPrimaryContextPass, (toolbar, card_screen, folder_screen, gallery_screen).chain().run_if(not(resource_exists::<super::kiosk::Kiosk>)));
+        .add_systems(
+            EguiPrimaryContextPass,
+            (toolbar, card_screen, folder_screen, gallery_screen.run_if(in_state(Screen::Gallery).and_then(resource_exists::<super::gallery::Gallery>)))
+                .chain()
+                .run_if(not(resource_exists::<super::kiosk::Kiosk>)),
+        );
 }
 
 fn setup(mut commands: Commands) {
@@ -325,13 +330,15 @@ fn gallery_screen(
     dir: Res<DataDir>,
     doc: Res<Doc>,
     mut edits: MessageWriter<super::doc::Edit>,
+    mut screen: ResMut<NextState<Screen>>,
 ) -> Result {
-    if !gallery.open {
-        return Ok(());
-    }
     let ctx = contexts.ctx_mut()?.clone();
-    for e in super::gallery::show(&ctx, &mut gallery, &dir, &doc) {
+    let (opened, stay) = super::gallery::show(&ctx, &mut gallery, &dir, &doc);
+    for e in opened {
         edits.write(e);
+    }
+    if !stay {
+        screen.set(Screen::Design);
     }
     Ok(())
 }

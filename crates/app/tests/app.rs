@@ -264,9 +264,11 @@ fn keyboard_shortcuts_for_preview_exports_and_gallery() {
     key(&mut app, KeyCode::ControlLeft, ButtonState::Released);
     app.update();
 
-    assert!(!app.world().resource::<foldlings_app::gallery::Gallery>().open, "the gallery starts closed here");
+    use foldlings_app::mode::Screen;
+    let screen = |app: &App| *app.world().resource::<State<Screen>>().get();
+    assert_eq!(screen(&app), Screen::Design, "the gallery starts closed here");
     tap_key(&mut app, KeyCode::KeyG);
-    assert!(app.world().resource::<foldlings_app::gallery::Gallery>().open, "G opens the gallery");
+    assert_eq!(screen(&app), Screen::Gallery, "G opens the gallery");
     assert_eq!(doc(&app).design.features.len(), city().features.len(), "no shortcut changed the design");
 }
 

@@ -7,7 +7,7 @@ use bevy::time::TimeUpdateStrategy;
 use bevy::window::WindowCloseRequested;
 use foldlings_app::doc::{Action, DataDir, Doc, Edit, LastRefusal};
 use foldlings_app::guide::{self, Guide, GuideCmd, Step};
-use foldlings_app::kiosk::{self, Idle, KioskCmd, KioskOptions, KioskPlugin, KioskState, Screen, Settings};
+use foldlings_app::kiosk::{self, Idle, KioskCmd, KioskOptions, KioskPlugin, KioskState, Operator, Screen, Settings};
 use foldlings_app::opening::Opening;
 use foldlings_core::design::{Design, FeatureSpec};
 use std::path::Path;
@@ -75,6 +75,14 @@ fn chord(app: &mut App, mods: &[KeyCode], code: KeyCode) {
     app.update();
 }
 
+fn screen(app: &App) -> Screen {
+    *app.world().resource::<State<Screen>>().get()
+}
+
+fn operator(app: &App) -> Operator {
+    *app.world().resource::<State<Operator>>().get()
+}
+
 fn state(app: &App) -> &KioskState {
     app.world().resource::<KioskState>()
 }
@@ -104,9 +112,9 @@ fn blob() -> FeatureSpec {
 }
 
 fn start_visitor(app: &mut App) {
-    assert!(matches!(state(app).screen, Screen::Attract { .. }), "waiting on the attract screen: {:?}", state(app).screen);
+    assert_eq!(screen(app), Screen::Attract, "waiting on the attract screen");
     tap(app, Vec2::new(640.0, 400.0));
-    assert_eq!(state(app).screen, Screen::Design, "a tap starts a card");
+    assert_eq!(screen(app), Screen::Design, "a tap starts a card");
     assert!(design(app).features.is_empty(), "a fresh blank card: {:?}", design(app).name);
 }
 
@@ -115,7 +123,7 @@ fn the_kiosk_starts_on_the_attract_screen_cycling_the_examples() {
     let out = tempfile::tempdir().unwrap();
     let Kiosk { mut app, .. } = kiosk_app(out.path(), 3);
     frames(&mut app, 2);
-    assert!(matches!(state(&app).screen, Screen::Attract { .. }));
+    assert_eq!(screen(&app), Screen::Attract, "on the attract screen");
     let first = design(&app).name.clone();
     assert!(first.is_some() && !design(&app).features.is_empty(), "an example is shown: {first:?}");
     let mut angles = vec![];
@@ -144,10 +152,10 @@ fn idle_timeout_queues_the_design_clears_the_card_and_a_tap_starts_afresh() {
     cursor(&mut app, Vec2::new(300.0, 300.0));
     app.update();
     seconds(&mut app, 50.0);
-    assert_eq!(state(&app).screen, Screen::Design, "still designing: input came 50 s ago");
+    assert_eq!(screen(&app), Screen::Design, "still designing: input came 50 s ago");
     assert!(kiosk::queue(out.path()).is_empty(), "nothing queued yet");
     seconds(&mut app, 15.0);
-    assert!(matches!(state(&app).screen, Screen::Attract { .. }), "a minute without input: the attract screen");
+    assert_eq!(screen(&app), Screen::Attract, "a minute without input: the attract screen");
     let q = kiosk::queue(out.path());
     assert_eq!(q.len(), 1, "the design is in the queue: {q:?}");
     let saved = q[0].design.as_ref().expect("the queued design loads");
@@ -159,7 +167,7 @@ fn idle_timeout_queues_the_design_clears_the_card_and_a_tap_starts_afresh() {
     assert!(app.world().resource::<Doc>().undo.is_empty(), "no way back to the last visitor's design by undo");
     // An untouched card is not queued.
     seconds(&mut app, 61.0);
-    assert!(matches!(state(&app).screen, Screen::Attract { .. }));
+    assert_eq!(screen(&app), Screen::Attract, "on the attract screen");
     assert_eq!(kiosk::queue(out.path()).len(), 1, "an empty card is not queued");
 }
 
@@ -173,7 +181,8 @@ fn make_my_card_writes_a_ticket_with_the_operators_flavour_and_never_overwrites(
     add(&mut app, across_fold());
     app.world_mut().write_message(KioskCmd::MakeCard);
     app.update();
-    let Screen::Ticket(t) = state(&app).screen.clone() else { panic!("the ticket is shown: {:?} {:?}", state(&app).screen, state(&app).problem) };
+    assert_eq!(screen(&app), Screen::Ticket, "the ticket is shown: {:?}", state(&app).problem);
+    let t = state(&app).ticket.clone().expect("the ticket is kept for its screen");
     assert_eq!(t.number, 2, "ticket 1 has a file already");
     assert_eq!(std::fs::read_to_string(out.path().join("001-card.json")).unwrap(), "someone else's", "not overwritten");
     let svg = std::fs::read_to_string(t.cutter.as_ref().expect("a cutter file")).unwrap();
@@ -185,11 +194,12 @@ fn make_my_card_writes_a_ticket_with_the_operators_flavour_and_never_overwrites(
     add(&mut app, FeatureSpec::Box { from: [90.0, 90.0], to: [120.0, 125.0] });
     app.world_mut().write_message(KioskCmd::MakeCard);
     app.update();
-    let Screen::Ticket(t2) = state(&app).screen.clone() else { panic!("second ticket") };
+    assert_eq!(screen(&app), Screen::Ticket, "second ticket");
+    let t2 = state(&app).ticket.clone().expect("second ticket");
     assert_eq!(t2.number, 3);
     // The visitor leaves: the design already has its ticket, so it is not queued a second time.
     seconds(&mut app, 181.0);
-    assert!(matches!(state(&app).screen, Screen::Attract { .. }));
+    assert_eq!(screen(&app), Screen::Attract, "on the attract screen");
     assert_eq!(kiosk::queue(out.path()).len(), 3, "two tickets plus the foreign file, no duplicate");
 }
 
@@ -203,12 +213,12 @@ fn an_unwritable_export_folder_is_a_message_and_the_design_stays() {
     add(&mut app, across_fold());
     app.world_mut().write_message(KioskCmd::MakeCard);
     app.update();
-    assert_eq!(state(&app).screen, Screen::Design, "no ticket");
+    assert_eq!(screen(&app), Screen::Design, "no ticket");
     let p = state(&app).problem.clone().expect("a message for the visitor");
     assert!(p.contains("could not be saved") && p.contains("still here"), "{p}");
     assert_eq!(design(&app).features.len(), 1, "the design is kept");
     seconds(&mut app, 61.0);
-    assert_eq!(state(&app).screen, Screen::Design, "the idle reset does not throw away what it cannot save");
+    assert_eq!(screen(&app), Screen::Design, "the idle reset does not throw away what it cannot save");
     assert_eq!(design(&app).features.len(), 1, "the design is kept");
     assert!(state(&app).problem.is_some());
 }
@@ -241,7 +251,7 @@ fn only_the_key_chord_opens_the_operator_screen_and_lets_the_kiosk_quit() {
     for (name, mods, k) in tries {
         chord(&mut app, mods, k);
         assert_eq!(app.should_exit(), None, "{name} does not quit the kiosk");
-        assert!(!state(&app).operator, "{name} does not open the operator screen");
+        assert_eq!(operator(&app), Operator::Closed, "{name} does not open the operator screen");
     }
     app.world_mut().write_message(WindowCloseRequested { window: W });
     app.update();
@@ -250,9 +260,9 @@ fn only_the_key_chord_opens_the_operator_screen_and_lets_the_kiosk_quit() {
     app.update();
     assert_eq!(app.should_exit(), None, "Quit needs the operator screen");
     chord(&mut app, &[ControlLeft, AltLeft, ShiftLeft], KeyO);
-    assert!(state(&app).operator, "the chord opens the operator screen");
+    assert_eq!(operator(&app), Operator::Open, "the chord opens the operator screen");
     chord(&mut app, &[ControlRight, AltRight, ShiftRight], KeyO);
-    assert!(!state(&app).operator, "and closes it (either side's modifiers)");
+    assert_eq!(operator(&app), Operator::Closed, "and closes it (either side's modifiers)");
     chord(&mut app, &[ControlLeft, AltLeft, ShiftLeft], KeyO);
     app.world_mut().write_message(KioskCmd::Quit);
     app.update();
@@ -287,7 +297,7 @@ fn the_operator_screen_changes_the_profile_re_exports_and_deletes() {
     assert!(kiosk::queue(out.path()).is_empty(), "deleted: {:?}", state(&app).operator_message);
     // The idle timer waits while the operator works.
     seconds(&mut app, 200.0);
-    assert!(matches!(state(&app).screen, Screen::Ticket(_)), "no reset under the operator's hands");
+    assert_eq!(screen(&app), Screen::Ticket, "no reset under the operator's hands");
     let idle = *app.world().resource::<Idle>();
     assert!(idle.last_input > 0.0);
 }
