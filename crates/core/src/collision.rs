@@ -290,7 +290,7 @@ impl<'m> Prepared<'m> {
             let (Some(parent), Some(e)) = (plane.parent, plane.parent_edge) else { continue };
             if let EdgeKind::Fold(f) = m.graph.edges[e].tag.kind {
                 let fold = &m.sketch.folds[f];
-                shear[p] = shear[parent] && fold.is_horizontal() && fold.joint == Joint::Parallel;
+                shear[p] = shear[parent] && fold.is_horizontal() && fold.joint == Joint::Parallel && fold.drive.is_empty();
             }
         }
         let mut prepared = Prepared { m, paper, rings, shear, at90: vec![], box90: vec![] };

@@ -5,6 +5,13 @@
 //! `(x, 0, y − H/2)`. The opening angle θ is 180° flat, 90° standard, 0° closed. Each plane's
 //! placement is its parent's placement composed with a rotation about the fold that joins them;
 //! a valley fold turns the child toward the parent's design side.
+//!
+//! How far each fold turns: the master fold by `180° − θ`; every fold parallel to its driving
+//! fold (a box's or shape's three folds, a V-fold's middle diagonal) by as much as that driving
+//! fold; a V-fold's outer diagonals by the single-slit formula ([`v_turn`]) of their driving
+//! fold's turn. A feature standing on a V-fold's diagonal (a nested V-fold, or a box or shape
+//! drawn in the diagonal's frame) is driven by that diagonal's turn, so its fold angles follow
+//! the chain of V-diagonals down from the master fold ([`FoldLine::drive`]).
 
 use crate::model::{EdgeKind, Model};
 use crate::sketch::{FoldLine, Joint, Sense};
@@ -58,17 +65,33 @@ impl Pose {
     }
 }
 
+/// How far the outer diagonals of a V-fold turn (degrees, positive) when its driving fold turns
+/// by `rho_d` degrees (clamped to 0–180), for diagonal angles `phi` and `theta_b` (radians):
+/// Glassner's single slit, `tan(ρ/2) = tan(ρ_D/2)·cos((φ−θ_b)/2)/cos((φ+θ_b)/2)`, computed with
+/// `atan2` so that a driving fold turned by 180° gives 180° exactly. The formula is local to the
+/// V-fold's vertex: it holds for any driving fold, the master fold or a fold that itself turns
+/// by a V-fold's angle (nested V-folds).
+pub fn v_turn(rho_d: f64, phi: f64, theta_b: f64) -> f64 {
+    let h = (rho_d.clamp(0.0, 180.0) / 2.0).to_radians();
+    (2.0 * (h.sin() * ((phi - theta_b) / 2.0).cos()).atan2(h.cos() * ((phi + theta_b) / 2.0).cos())).to_degrees()
+}
+
+/// How far the driving fold of `fold`'s feature turns at opening angle `theta` (degrees, positive):
+/// the master fold's `180° − θ`, passed through the single-slit formula of every outer V-diagonal
+/// in [`FoldLine::drive`], outermost first.
+pub fn driving_turn(fold: &FoldLine, theta: f64) -> f64 {
+    let rho_master = 180.0 - theta.clamp(0.0, 180.0);
+    fold.drive.iter().fold(rho_master, |rho, &(phi, theta_b)| v_turn(rho, phi, theta_b))
+}
+
 /// How far a fold turns at opening angle `theta` (degrees), as a positive angle in degrees.
 pub fn fold_turn(fold: &FoldLine, theta: f64) -> f64 {
-    let rho_d = 180.0 - theta.clamp(0.0, 180.0);
+    let rho_d = driving_turn(fold, theta);
     match fold.joint {
-        // Parallel folds (and a V-fold's middle diagonal) turn by as much as the master fold.
+        // Parallel folds (and a V-fold's middle diagonal) turn by as much as their driving fold.
         Joint::Parallel => rho_d,
-        // Glassner's single slit: tan(ρ/2) = tan(ρ_D/2)·cos((φ−θ_b)/2)/cos((φ+θ_b)/2).
-        Joint::VDiagonal { phi, theta_b } => {
-            let h = (rho_d / 2.0).to_radians();
-            (2.0 * (h.sin() * ((phi - theta_b) / 2.0).cos()).atan2(h.cos() * ((phi + theta_b) / 2.0).cos())).to_degrees()
-        }
+        // Glassner's single slit, applied to the driving fold's turn.
+        Joint::VDiagonal { phi, theta_b } => v_turn(rho_d, phi, theta_b),
     }
 }
 

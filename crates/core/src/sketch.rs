@@ -6,7 +6,7 @@ use crate::design::{Card, Design, FeatureOptions, FeatureSpec};
 use crate::geom::{self, EPS, MIN_EDGE};
 use crate::shape;
 use crate::vfold::{self, Diagonal, VFoldGeom};
-use kurbo::{BezPath, Line, ParamCurve, PathSeg, Point, Rect, Shape};
+use kurbo::{Affine, BezPath, Line, ParamCurve, PathSeg, Point, Rect, Shape};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{AABB, RTree};
 use crate::pairs::SegIndex;
@@ -65,13 +65,19 @@ pub struct FoldLine {
     pub owner: Option<usize>,
     pub role: FoldRole,
     pub joint: Joint,
+    /// The outer V-diagonals `(φ, θ_b)` (radians) between the master fold and the fold this
+    /// fold's feature stands on, outermost first: that driving fold turns by the master fold's
+    /// `180° − θ` passed through each one's single-slit formula in turn
+    /// ([`crate::kinematics::driving_turn`]). Empty for features standing (through any number of
+    /// parallel folds) on the master fold.
+    pub drive: Vec<(f64, f64)>,
     /// Visible parameter intervals along `line`, sorted and disjoint.
     pub visible: Vec<(f64, f64)>,
 }
 
 impl FoldLine {
     fn new(line: Line, sense: Sense, owner: Option<usize>, role: FoldRole) -> FoldLine {
-        FoldLine { line, sense, owner, role, joint: Joint::Parallel, visible: vec![(0.0, 1.0)] }
+        FoldLine { line, sense, owner, role, joint: Joint::Parallel, drive: vec![], visible: vec![(0.0, 1.0)] }
     }
 
     pub fn is_horizontal(&self) -> bool {
@@ -364,6 +370,13 @@ impl Sketch {
         let dragged = options.top_fold.is_some() || options.bottom_fold.is_some();
         match spec {
             FeatureSpec::Box { from, to } => {
+                let (a, b) = (Point::new(from[0], from[1]), Point::new(to[0], to[1]));
+                if let Some(k) = self.slanted_fold_under(a, b).map_err(refuse)? {
+                    if dragged {
+                        return Err(refuse(SLANTED_DRAG.into()));
+                    }
+                    return self.add_slanted(index, Kind::Box, k, Slanted::Box(a, b)).map_err(refuse);
+                }
                 let mut r = Rect::from_points((from[0], from[1]), (to[0], to[1]));
                 if let Some(y) = options.top_fold {
                     r.y0 = y;
@@ -420,7 +433,9 @@ impl Sketch {
             if !f.is_horizontal() {
                 let seg = PathSeg::Line(p);
                 if (0..4).any(|k| !geom::intersections(&seg, &rect_side(r, k)).is_empty()) || r.contains(p.p0) {
-                    return Err("it meets a V-fold's slanted fold: a box can only span a horizontal fold (there is no exact 3D solution for boxes on slanted folds here)".into());
+                    return Err("it meets a slanted fold without standing on it: a box on a slanted fold is drawn square to \
+                                that fold, by dragging across it (from one side of the fold to the other) and across no other fold"
+                        .into());
                 }
                 continue;
             }
@@ -497,8 +512,10 @@ impl Sketch {
         let depth = parent.map_or(0, |p| self.features[p].depth) + 1;
         self.occlude_under(&outline, r);
         let mut folds = vec![];
+        let drive = self.drive_through(driving);
         for (y, role, s) in [(r.y0, FoldRole::Top, sense), (ym, FoldRole::Middle, sense.opposite()), (r.y1, FoldRole::Bottom, sense)] {
-            folds.push(self.add_fold(FoldLine::new(Line::new((r.x0, y), (r.x1, y)), s, Some(index), role)));
+            let f = FoldLine { drive: drive.clone(), ..FoldLine::new(Line::new((r.x0, y), (r.x1, y)), s, Some(index), role) };
+            folds.push(self.add_fold(f));
         }
         self.push_feature(Feature {
             index,
@@ -688,6 +705,7 @@ impl Sketch {
         self.check_on_sheet(r, what)?;
         let segs: Vec<PathSeg> = shape.segments().collect();
         let mut spans: Vec<usize> = vec![];
+        let (mut meeting, mut slanted): (Vec<usize>, Vec<usize>) = (vec![], vec![]);
         for (i, piece) in self.pieces_near(r, 0.0) {
             let seg = PathSeg::Line(piece);
             let meets = segs.iter().any(|s| !geom::intersections(s, &seg).is_empty())
@@ -695,14 +713,31 @@ impl Sketch {
             if !meets {
                 continue;
             }
+            if !meeting.contains(&i) {
+                meeting.push(i);
+            }
             if !self.folds[i].is_horizontal() {
-                return Err(format!(
-                    "it meets a V-fold's slanted fold: a {what} can only span a horizontal fold (there is no exact 3D solution for it on slanted folds here)"
-                ));
+                if !slanted.contains(&i) {
+                    slanted.push(i);
+                }
+                continue;
             }
             if shape::spans(&shape, self.folds[i].line.p0.y) && !spans.contains(&i) {
                 spans.push(i);
             }
+        }
+        if let Some(&k) = slanted.first() {
+            if meeting.len() > 1 {
+                return Err(format!(
+                    "it meets a slanted fold and {} other fold{}: a {what} on a slanted fold stands square to that fold, so it must lie across it and no other fold",
+                    meeting.len() - 1,
+                    if meeting.len() > 2 { "s" } else { "" }
+                ));
+            }
+            if options.top_fold.is_some() || options.bottom_fold.is_some() {
+                return Err(SLANTED_DRAG.into());
+            }
+            return self.add_slanted(index, kind, k, Slanted::Shape(shape));
         }
         spans.sort_unstable();
         let spans = self.driving_choice(spans).map_err(|ys| {
@@ -757,7 +792,8 @@ impl Sketch {
             (t.middle, FoldRole::Middle, sense.opposite()),
             (t.bottom, FoldRole::Bottom, sense),
         ] {
-            folds.push(self.add_fold(FoldLine::new(Line::new((x0, y), (x1, y)), s, Some(index), role)));
+            let f = FoldLine { drive: self.drive_through(driving), ..FoldLine::new(Line::new((x0, y), (x1, y)), s, Some(index), role) };
+            folds.push(self.add_fold(f));
         }
         let mut cuts = t.left.clone();
         cuts.extend(t.right.iter().copied());
@@ -809,12 +845,21 @@ impl Sketch {
             }
         };
         let d = &self.folds[driving];
-        if d.joint != Joint::Parallel || matches!(d.role, FoldRole::Diagonal(_)) {
-            return Err("V-folds on the diagonal fold of another V-fold are not supported: there is no exact \
-                        3D solution for them here"
-                .into());
-        }
         let g = vfold::solve(d.line, d.sense, &segs, Point::new(point[0], point[1]), MIN_EDGE)?;
+        // On another V-fold's diagonal (a nested V-fold), the point and the crossing keep clear
+        // of that V-fold's point, where its folds meet.
+        if let FoldRole::Diagonal(_) = d.role {
+            let apex = d.line.p0;
+            for (what, x) in [("point", g.p), ("cut", g.q)] {
+                let gap = (x - apex).hypot();
+                if gap < MIN_EDGE {
+                    return Err(format!(
+                        "the V-fold's {what} is {gap:.2} mm from the point of the V-fold it stands on, where that V-fold's folds meet; \
+                         move it at least {MIN_EDGE} mm along the slanted fold"
+                    ));
+                }
+            }
+        }
         let (tp, tq) = (d.t_of(g.p), d.t_of(g.q));
         let (t0, t1) = (tp.min(tq), tp.max(tq));
         if !d.visible_within(t0, t1).iter().any(|&(a, b)| a <= t0 + 1e-12 && b >= t1 - 1e-12) {
@@ -838,8 +883,9 @@ impl Sketch {
         let depth = parent.map_or(0, |p| self.features[p].depth) + 1;
         self.occlude_under(&outline, br);
         let mut folds = vec![];
+        let drive = self.drive_through(driving);
         for (line, sense, diag) in [(g.a, sense_a, Diagonal::A), (g.b, sense_b, Diagonal::B), (g.m, sense_m, Diagonal::M)] {
-            let mut f = FoldLine::new(line, sense, Some(index), FoldRole::Diagonal(diag));
+            let mut f = FoldLine { drive: drive.clone(), ..FoldLine::new(line, sense, Some(index), FoldRole::Diagonal(diag)) };
             if diag != Diagonal::M {
                 f.joint = Joint::VDiagonal { phi: g.phi, theta_b: g.theta_b };
             }
@@ -862,6 +908,154 @@ impl Sketch {
         Ok(())
     }
 
+    /// The slanted fold a box dragged from `a` to `b` stands on: the one visible fold piece its
+    /// diagonal crosses, when that one is slanted (`None` when it crosses only horizontal folds,
+    /// or none). Refused when the diagonal crosses a slanted fold and another fold.
+    fn slanted_fold_under(&self, a: Point, b: Point) -> Result<Option<usize>, String> {
+        let diag = PathSeg::Line(Line::new(a, b));
+        let mut crossed: Vec<usize> = vec![];
+        for (i, piece) in self.pieces_near(Rect::from_points(a, b), 0.0) {
+            if !geom::intersections(&diag, &PathSeg::Line(piece)).is_empty() && !crossed.contains(&i) {
+                crossed.push(i);
+            }
+        }
+        let slanted = crossed.iter().filter(|&&i| !self.folds[i].is_horizontal()).count();
+        match (crossed.as_slice(), slanted) {
+            (_, 0) => Ok(None),
+            ([one], 1) => Ok(Some(*one)),
+            (many, _) => Err(format!(
+                "it is dragged across {} folds, at least one of them slanted: a box on a slanted fold stands square to \
+                 that fold, so drag it across that fold only",
+                many.len()
+            )),
+        }
+    }
+
+    /// A box or shape standing on the slanted fold `k` (a V-fold's diagonal, or a fold of a
+    /// feature standing on one), worked out in the fold's frame: turned so that the fold is
+    /// horizontal (its start at the origin, its direction along +x, +y to its right as on the
+    /// sheet), the box is the rectangle with the dragged diagonal and the shape is truncated as on
+    /// a horizontal fold; the outline, folds and cuts are turned back onto the sheet. Every fold
+    /// is parallel to `k`, so the three of them and `k` form a parallelogram in cross-section and
+    /// each turns by as much as `k` does ([`FoldLine::drive`]).
+    fn add_slanted(&mut self, index: usize, kind: Kind, k: usize, what: Slanted) -> Result<(), String> {
+        let d = self.folds[k].clone();
+        let len = d.line.length();
+        let u = (d.line.p1 - d.line.p0) / len;
+        let from_frame = Affine::translate(d.line.p0.to_vec2()) * Affine::rotate(u.y.atan2(u.x));
+        let to_frame = from_frame.inverse();
+        let name = match kind {
+            Kind::Box => "box",
+            Kind::Polygon => "polygon",
+            _ => "shape",
+        };
+        // In the frame: outline, (y, x0, x1) of the top, middle and bottom folds, side cuts, and
+        // the driving fold's chord [x0, x1].
+        let (outline_f, chords, cuts_f, chord) = match what {
+            Slanted::Box(a, b) => {
+                let (a, b) = (to_frame * a, to_frame * b);
+                let r = Rect::from_points(a, b);
+                if r.width() < MIN_EDGE || r.height() < MIN_EDGE {
+                    return Err(format!(
+                        "the box is {:.2} × {:.2} mm along and across its slanted fold, smaller than the shortest cuttable edge ({MIN_EDGE} mm)",
+                        r.width(),
+                        r.height()
+                    ));
+                }
+                let near = (-r.y0).min(r.y1);
+                if near < MIN_EDGE {
+                    return Err(format!(
+                        "its {} edge is {near:.2} mm from the slanted fold it stands on; keep at least {MIN_EDGE} mm away",
+                        if -r.y0 < r.y1 { "top" } else { "bottom" }
+                    ));
+                }
+                let side = |x: f64| PathSeg::Line(Line::new((x, r.y0), (x, r.y1)));
+                let chords = [(r.y0, r.x0, r.x1), (r.y0 + r.y1, r.x0, r.x1), (r.y1, r.x0, r.x1)];
+                (r.to_path(0.1), chords, vec![side(r.x0), side(r.x1)], (r.x0, r.x1))
+            }
+            Slanted::Shape(shape) => {
+                let shape_f = to_frame * shape;
+                if !shape::spans(&shape_f, 0.0) {
+                    return Err(format!(
+                        "it touches a slanted fold without crossing it: draw the {name} across the fold (a part on each side), or clear of it"
+                    ));
+                }
+                let t = shape::truncate_hinged(&shape_f, 0.0, None, None, MIN_EDGE, MIN_EDGE)?;
+                let mut cuts = t.left.clone();
+                cuts.extend(t.right.iter().copied());
+                (t.outline.clone(), [t.top, t.middle, t.bottom], cuts, t.driving)
+            }
+        };
+        let outline = from_frame * outline_f;
+        let bbox = Shape::bounding_box(&outline);
+        self.check_on_sheet(bbox, name)?;
+        // It stands on one stretch of the fold, clear of its ends.
+        let slack = MIN_EDGE / len;
+        let (t0, t1) = (chord.0.min(chord.1) / len, chord.0.max(chord.1) / len);
+        if !d.visible_within(t0, t1).iter().any(|&(a, b)| a + slack <= t0 + 1e-12 && t1 - 1e-12 <= b - slack) {
+            return Err(format!(
+                "it reaches past the end of the slanted fold it stands on (from ({:.1}, {:.1}) to ({:.1}, {:.1})): keep the {name} \
+                 at least {MIN_EDGE} mm inside that fold's ends",
+                d.line.p0.x, d.line.p0.y, d.line.p1.x, d.line.p1.y
+            ));
+        }
+        // And across no other fold.
+        let segs: Vec<PathSeg> = outline.segments().collect();
+        for (i, piece) in self.pieces_near(bbox, 0.0) {
+            if i == k {
+                continue;
+            }
+            let seg = PathSeg::Line(piece);
+            if segs.iter().any(|s| !geom::intersections(s, &seg).is_empty()) || outline.winding(piece.eval(0.5)) != 0 {
+                return Err(format!(
+                    "standing square to its slanted fold, the {name} also meets another fold (from ({:.1}, {:.1}) to ({:.1}, {:.1})); \
+                     move it along the slanted fold or make it smaller",
+                    piece.p0.x, piece.p0.y, piece.p1.x, piece.p1.y
+                ));
+            }
+        }
+        let over = self.check_overlaps(&outline, bbox)?;
+        let sense = d.sense;
+        let parent = d.owner;
+        let depth = parent.map_or(0, |p| self.features[p].depth) + 1;
+        self.occlude_under(&outline, bbox);
+        let drive = self.drive_through(k);
+        let mut folds = vec![];
+        for ((y, x0, x1), role, s) in
+            [(chords[0], FoldRole::Top, sense), (chords[1], FoldRole::Middle, sense.opposite()), (chords[2], FoldRole::Bottom, sense)]
+        {
+            let line = Line::new(from_frame * Point::new(x0, y), from_frame * Point::new(x1, y));
+            let f = FoldLine { drive: drive.clone(), ..FoldLine::new(line, s, Some(index), role) };
+            folds.push(self.add_fold(f));
+        }
+        self.push_feature(Feature {
+            index,
+            kind,
+            outline,
+            bbox,
+            hole: false,
+            parent,
+            driving: Some(k),
+            folds,
+            cuts: cuts_f.into_iter().map(|c| from_frame * c).collect(),
+            depth,
+            vfold: None,
+            over,
+        });
+        Ok(())
+    }
+
+    /// The [`FoldLine::drive`] of the folds of a feature standing on fold `driving`: the
+    /// driving fold's own chain, and the driving fold itself when it is a V-fold's outer diagonal.
+    fn drive_through(&self, driving: usize) -> Vec<(f64, f64)> {
+        let d = &self.folds[driving];
+        let mut drive = d.drive.clone();
+        if let Joint::VDiagonal { phi, theta_b } = d.joint {
+            drive.push((phi, theta_b));
+        }
+        drive
+    }
+
     /// The innermost non-hole feature whose outline holds `r` (`None`: the master card).
     fn innermost_container(&self, r: Rect) -> Option<usize> {
         let c = r.center();
@@ -872,6 +1066,17 @@ impl Sketch {
             .map(|f| f.index)
     }
 }
+
+/// What stands on a slanted fold ([`Sketch::add_slanted`]): a box dragged between two points,
+/// or a polygon's or freeform's closed outline.
+enum Slanted {
+    Box(Point, Point),
+    Shape(BezPath),
+}
+
+/// Why a feature on a slanted fold cannot have its folds dragged.
+const SLANTED_DRAG: &str = "its folds were dragged to heights on the sheet, but it stands on a slanted fold, whose folds are \
+                            not level: draw it again across the slanted fold instead";
 
 /// Inside a closed outline and not on its boundary.
 fn strictly_inside(p: Point, outline: &BezPath) -> bool {

@@ -408,14 +408,57 @@ pub fn solve(
 }
 
 /// Turns of `A`, `B`, `M` in degrees (positive magnitudes) at card opening `theta_deg`
-/// (clamped to 0–180): `ρ_D = 180 − θ`, `ρ_M = ρ_D`,
+/// (clamped to 0–180), for a V-fold on the master fold (or on any fold parallel to it):
+/// `ρ_D = 180 − θ`, `ρ_M = ρ_D`,
 /// `tan(ρ_A/2) = tan(ρ_B/2) = tan(ρ_D/2)·cos((φ−θ_b)/2)/cos((φ+θ_b)/2)`.
 pub fn fold_turns(g: &VFoldGeom, theta_deg: f64) -> (f64, f64, f64) {
-    let rho_d = 180.0 - theta_deg.clamp(0.0, 180.0);
-    let h = (rho_d / 2.0).to_radians();
-    let rho_ab = 2.0 * (h.sin() * ((g.phi - g.theta_b) / 2.0).cos()).atan2(h.cos() * ((g.phi + g.theta_b) / 2.0).cos());
-    let rho_ab = rho_ab.to_degrees();
+    fold_turns_from(g, 180.0 - theta_deg.clamp(0.0, 180.0))
+}
+
+/// Turns of `A`, `B`, `M` in degrees when the driving fold turns by `rho_d` degrees (clamped
+/// to 0–180): the same formula as [`fold_turns`], for a V-fold whose driving fold is itself a
+/// diagonal of another V-fold (nested V-folds: `rho_d` is that diagonal's turn). The vertex at
+/// `p` only sees the dihedral angle of its driving fold, so the rule is the same at every level.
+pub fn fold_turns_from(g: &VFoldGeom, rho_d: f64) -> (f64, f64, f64) {
+    let rho_d = rho_d.clamp(0.0, 180.0);
+    let rho_ab = crate::kinematics::v_turn(rho_d, g.phi, g.theta_b);
     (rho_ab, rho_ab, rho_d)
+}
+
+/// The notes' closed form for the middle fold in 3D, applied in the frame of the driving fold's
+/// two sides wherever they are (the master card's base and backdrop, or the planes on either side
+/// of another V-fold's diagonal): the unit world direction of `M` from `p`, trilaterated from the
+/// directions of `A` (which lies in side A's plane, placed by `side_a`) and `B` (in side B's,
+/// placed by `side_b`), at angle `θ_b` from `A` and `φ` from `B`. Of the two roots it takes the
+/// one on the driving fold's valley side of both side planes (their design sides for a valley,
+/// their backs for a mountain), the one inside the open wedge; when the sides lie flat the two
+/// roots coincide. Placements map flat-frame points `(x, 0, y − half_height)` to the world.
+/// `Err` when the sides have folded onto each other so that `A` and `B` point the same way
+/// (the trilateration has no unique answer there).
+pub fn middle_fold_direction(
+    g: &VFoldGeom,
+    side_a: &crate::kinematics::Rigid,
+    side_b: &crate::kinematics::Rigid,
+) -> Result<glam::DVec3, String> {
+    use glam::DVec3;
+    let dir = |v: Vec2| DVec3::new(v.x, 0.0, v.y).normalize();
+    let a3 = side_a.rot * dir(g.a_end - g.p);
+    let b3 = side_b.rot * dir(g.b_end - g.p);
+    let cg = a3.dot(b3).clamp(-1.0, 1.0);
+    let sg2 = 1.0 - cg * cg;
+    if sg2 < 1e-12 {
+        return Err("the V-fold's diagonals A and B point the same way, so its middle fold has no unique place".into());
+    }
+    let (beta_a, beta_b) = (g.theta_b, g.phi);
+    let pc = (beta_a.cos() - cg * beta_b.cos()) / sg2;
+    let qc = (beta_b.cos() - cg * beta_a.cos()) / sg2;
+    let rc = (1.0 - pc * pc - qc * qc - 2.0 * pc * qc * cg).max(0.0).sqrt();
+    let nrm = a3.cross(b3) / sg2.sqrt();
+    let s = g.driving_sense.sign();
+    let (na, nb) = (side_a.rot * DVec3::Y, side_b.rot * DVec3::Y);
+    let inside = |m: DVec3| (s * m.dot(na)).min(s * m.dot(nb));
+    let (plus, minus) = (pc * a3 + qc * b3 + rc * nrm, pc * a3 + qc * b3 - rc * nrm);
+    Ok(if inside(plus) >= inside(minus) { plus } else { minus })
 }
 
 /// The three diagonals with their lines, senses and turns at card opening `theta_deg`.
@@ -623,6 +666,126 @@ mod tests {
         let p2 = p1.then(&joint(g.m, in_p2, senses.2, rm, HH));
         let p2_via_b = side_b.then(&joint(g.b, in_p2, senses.1, rb, HH));
         Fk { side_a, side_b, p1, p2, p2_via_b }
+    }
+
+    /// Independent forward kinematics of a V-fold whose driving fold's two sides are placed by
+    /// `side_a` and `side_b` (wherever they are) and turn against each other by `rho_d`.
+    fn fk_on(g: &VFoldGeom, senses: (Sense, Sense, Sense), side_a: Rigid, side_b: Rigid, rho_d: f64) -> Fk {
+        let (ra, rb, rm) = fold_turns_from(g, rho_d);
+        let c = |u: Point, v: Point, w: Point| pt((u.x + v.x + w.x) / 3.0, (u.y + v.y + w.y) / 3.0);
+        let in_p1 = c(g.p, g.a_end, g.m.p1);
+        let in_p2 = c(g.p, g.m.p1, g.b_end);
+        let p1 = side_a.then(&joint(g.a, in_p1, senses.0, ra, HH));
+        let p2 = p1.then(&joint(g.m, in_p2, senses.2, rm, HH));
+        let p2_via_b = side_b.then(&joint(g.b, in_p2, senses.1, rb, HH));
+        Fk { side_a, side_b, p1, p2, p2_via_b }
+    }
+
+    /// The placement of the plane holding sheet point `x` beside the outer diagonal `A` of the
+    /// posed V-fold `g`: its plane `AM` when `x` lies on `AM`'s side of `A`, else its side A.
+    fn beside_a(g: &VFoldGeom, f: &Fk, x: Point) -> Rigid {
+        let inner = g.interior(VPlane::AM);
+        if signed_distance(g.a, x).signum() == signed_distance(g.a, inner).signum() { f.p1 } else { f.side_a }
+    }
+
+    /// The worst disagreement (mm) between the two placements of plane `MB` (through `A`, `M`
+    /// and through `B`) and between side B and `MB` along `B`: zero when the loop closes.
+    fn loop_gap(g: &VFoldGeom, f: &Fk) -> f64 {
+        let mut worst: f64 = 0.0;
+        for x in [g.m.p1, g.q, g.b_end, g.interior(VPlane::MB)] {
+            worst = worst.max((f.p2.apply(lift(x)) - f.p2_via_b.apply(lift(x))).length());
+        }
+        for end in [g.p, g.b_end] {
+            worst = worst.max((f.p2.apply(lift(end)) - f.side_b.apply(lift(end))).length());
+        }
+        worst
+    }
+
+    /// A V-fold on the master card, one on its diagonal `A`, and one on that one's diagonal `A`
+    /// (asymmetric at every level: φ ≠ θ_b).
+    fn three_levels() -> [VFoldGeom; 3] {
+        let g0 = solve_polyline(master(), Sense::Valley, &[pt(100., 30.), pt(100., 190.)], pt(20., 105.), 1.0).unwrap();
+        let g1 = solve_polyline(g0.a, g0.senses.0, &[pt(54.3, 45.4), pt(76.2, 68.75)], pt(40., 86.25), 1.0)
+            .unwrap_or_else(|e| panic!("level 2: {e}"));
+        let g2 = solve_polyline(g1.a, g1.senses.0, &[pt(42.46, 55.0), pt(55.66, 59.6)], pt(44.3, 74.0), 1.0)
+            .unwrap_or_else(|e| panic!("level 3: {e}"));
+        [g0, g1, g2]
+    }
+
+    const NESTED_THETAS: [f64; 7] = [0.0, 1.0, 30.0, 90.0, 150.0, 179.0, 180.0];
+
+    /// Nested V-folds: each level's driving fold is the level above's diagonal `A`, whose two
+    /// sides are placed by the level above's kinematics and turn by its `ρ_A`. With the same
+    /// single-slit rule applied to that turn, every level's loop closes, at every opening.
+    #[test]
+    fn nested_v_folds_close_the_loop_at_two_and_three_levels() {
+        let [g0, g1, g2] = three_levels();
+        for (i, g) in [&g0, &g1, &g2].into_iter().enumerate() {
+            assert!((g.phi - g.theta_b).abs() > 0.05, "level {}: asymmetric, φ {} θ_b {}", i + 1, deg(g.phi), deg(g.theta_b));
+        }
+        let root = pt(74., 200.);
+        for theta in NESTED_THETAS {
+            let f0 = fk(&g0, theta, g0.senses, root);
+            assert!(loop_gap(&g0, &f0) < 1e-9, "θ {theta}: level 1 closes");
+            let (ra0, _, _) = fold_turns(&g0, theta);
+            let f1 = fk_on(&g1, g1.senses, beside_a(&g0, &f0, g1.a_end), beside_a(&g0, &f0, g1.b_end), ra0);
+            // The two sides really are the two sides of level 1's A: they agree along it.
+            for x in [g1.p, g1.q] {
+                let gap = (f1.side_a.apply(lift(x)) - f1.side_b.apply(lift(x))).length();
+                assert!(gap < 1e-9, "θ {theta}: level 2's driving fold is shared by its sides ({gap} mm at {x:?})");
+            }
+            let gap = loop_gap(&g1, &f1);
+            assert!(gap < 1e-9, "θ {theta}: the V-fold on a V-fold's diagonal closes its loop, off by {gap} mm");
+            let (ra1, _, _) = fold_turns_from(&g1, ra0);
+            let f2 = fk_on(&g2, g2.senses, beside_a(&g1, &f1, g2.a_end), beside_a(&g1, &f1, g2.b_end), ra1);
+            let gap = loop_gap(&g2, &f2);
+            assert!(gap < 1e-9, "θ {theta}: the third level closes its loop, off by {gap} mm");
+            // Level 2 moves unless the card is flat: a test that sees the turns.
+            if theta < 180.0 {
+                let moved = (f2.p2.apply(lift(g2.q)) - lift(g2.q)).length();
+                assert!(moved > 1e-3, "θ {theta}: the third level has left the sheet's plane ({moved} mm)");
+            }
+        }
+    }
+
+    /// The kinematics are not closed by any turn: the master card's turn `180° − θ` used for a
+    /// nested V-fold (instead of its driving diagonal's), or flipped senses, leave a gap.
+    #[test]
+    fn nested_v_folds_need_their_driving_folds_turn_and_senses() {
+        let [g0, g1, _] = three_levels();
+        let f0 = fk(&g0, 90.0, g0.senses, pt(74., 200.));
+        let (ra0, _, _) = fold_turns(&g0, 90.0);
+        let (sa, sb) = (beside_a(&g0, &f0, g1.a_end), beside_a(&g0, &f0, g1.b_end));
+        let wrong_turn = fk_on(&g1, g1.senses, sa, sb, 90.0);
+        assert!((ra0 - 90.0).abs() > 5.0, "ρ_A {ra0} differs from the master's 90°");
+        assert!(loop_gap(&g1, &wrong_turn) > 0.5, "the master's turn does not close a nested V-fold");
+        let (a, b, m) = g1.senses;
+        let flipped = fk_on(&g1, (a, b, m.opposite()), sa, sb, ra0);
+        assert!(loop_gap(&g1, &flipped) > 0.5, "flipped senses do not close it");
+    }
+
+    /// The notes' closed form for `M`, applied in the frame of the nested V-fold's driving
+    /// diagonal (its two sides as the level above places them), gives the middle fold the
+    /// forward kinematics gives, at every level and opening.
+    #[test]
+    fn nested_middle_folds_match_the_closed_form_in_the_parents_frame() {
+        let [g0, g1, g2] = three_levels();
+        for theta in NESTED_THETAS {
+            let f0 = fk(&g0, theta, g0.senses, pt(74., 200.));
+            let (ra0, _, _) = fold_turns(&g0, theta);
+            let f1 = fk_on(&g1, g1.senses, beside_a(&g0, &f0, g1.a_end), beside_a(&g0, &f0, g1.b_end), ra0);
+            let (ra1, _, _) = fold_turns_from(&g1, ra0);
+            let f2 = fk_on(&g2, g2.senses, beside_a(&g1, &f1, g2.a_end), beside_a(&g1, &f1, g2.b_end), ra1);
+            for (level, g, f) in [(1, &g0, &f0), (2, &g1, &f1), (3, &g2, &f2)] {
+                let m = f.p1.rot * (lift(g.m.p1) - lift(g.p));
+                let m = m / m.length();
+                let c = middle_fold_direction(g, &f.side_a, &f.side_b).unwrap_or_else(|e| panic!("level {level} θ {theta}: {e}"));
+                // Closed or flat, the two roots meet (r = 0) and the square root turns rounding
+                // of 1e-15 in r² into about 1e-7.
+                let tol = if theta == 0.0 || theta == 180.0 { 1e-6 } else { 1e-9 };
+                assert!((m - c).length() < tol, "level {level} θ {theta}: FK M {m} vs the closed form {c}");
+            }
+        }
     }
 
     /// Sheet vertices of a V-fold plane: its fold ends and the flattened cut between them.
