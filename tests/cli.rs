@@ -139,7 +139,49 @@ fn designs() -> Vec<(&'static str, Design)> {
         ("overlap_hole", design_json(r#"[{"kind":"box","from":[30,70],"to":[110,140]},{"kind":"polygon","points":[[100,75],[120,75],[120,95],[100,95]]}]"#)),
         ("city", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/city.json")).expect("example loads")),
         ("garden", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/garden.json")).expect("example loads")),
+        // Nested V-folds (each on the one before's diagonal A) and a box standing square to a diagonal.
+        (
+            "vfold_nested2",
+            design_json(
+                r#"[{"kind":"vfold","cut":[[100,30],[100,190]],"point":[20,105]},
+                   {"kind":"vfold","cut":[[54.3,45.4],[76.2,68.75]],"point":[40,86.25]}]"#,
+            ),
+        ),
+        (
+            "vfold_nested3",
+            design_json(
+                r#"[{"kind":"vfold","cut":[[100,30],[100,190]],"point":[20,105]},
+                   {"kind":"vfold","cut":[[54.3,45.4],[76.2,68.75]],"point":[40,86.25]},
+                   {"kind":"vfold","cut":[[42.46,55.0],[55.66,59.6]],"point":[44.3,74.0]}]"#,
+            ),
+        ),
+        (
+            "slanted_box",
+            design_json(
+                r#"[{"kind":"vfold","cut":[[100,30],[100,190]],"point":[20,105]},
+                   {"kind":"box","from":[40.974,68.888],"to":[77.907,64.419]}]"#,
+            ),
+        ),
+        ("butterfly", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/butterfly.json")).expect("example loads")),
     ]
+}
+
+/// The butterfly example: wings of V-folds with nested V-folds three deep, leaves standing square
+/// to the wings' diagonals; `foldlings check` accepts it with nothing to warn about.
+#[test]
+fn the_butterfly_example_stands_on_nested_v_folds() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/butterfly.json");
+    let d = Design::load(&path).expect("example loads");
+    let m = assert_folds("butterfly", &d);
+    let deepest = m.features().iter().filter(|f| f.kind == foldlings_core::sketch::Kind::VFold).map(|f| f.depth).max();
+    assert_eq!(deepest, Some(3), "V-folds on V-folds on V-folds");
+    let slanted = m.features().iter().filter(|f| f.kind == foldlings_core::sketch::Kind::Box && f.depth == 2).count();
+    assert_eq!(slanted, 2, "a leaf on each wing's diagonal, mirrored");
+    let o = run(&["check", path.to_str().unwrap()]);
+    let t = text(&o);
+    assert_eq!(o.status.code(), Some(0), "{t}");
+    assert!(t.contains("deepest nesting 3") && t.contains("warnings: 0") && t.contains("collisions: 0 ("), "{t}");
+    assert!(t.contains("ok: the design folds") && !t.contains("collision: "), "{t}");
 }
 
 #[test]

@@ -1,6 +1,13 @@
 //! Feature-level solving: turns each feature the user drew into cuts and fold lines, in drawing
 //! order, finding its driving fold and parent and applying the constraints (parallelogram rule
 //! for box-like features). Produces the input of the planar graph.
+//!
+//! A box or shape standing on a slanted fold (a V-fold's diagonal) is worked out in that fold's
+//! frame, so its folds are parallel to it: a box is the rectangle square to the fold with the
+//! dragged diagonal, a shape is truncated as on a level fold (`Sketch::add_slanted`). One that
+//! meets a slanted fold and another fold, only touches it, reaches past its ends or has dragged
+//! folds is refused in words. V-folds stand on any straight fold, a V-fold's diagonal included
+//! (nested V-folds, [`crate::vfold`]).
 
 use crate::design::{Card, Design, FeatureOptions, FeatureSpec};
 use crate::geom::{self, EPS, MIN_EDGE};

@@ -52,6 +52,18 @@
 //! so that the closed card gives 180° exactly). The notes' formula is confirmed by the
 //! forward-kinematics tests below to 1e-9 mm; no correction was needed.
 //!
+//! # Nested V-folds
+//!
+//! The driving fold may itself be a diagonal of another V-fold (or a fold of a feature standing
+//! on one). The vertex at `p` only sees the dihedral angle of its driving fold, so the same rule
+//! holds with `ρ_D` that fold's turn instead of the master card's `180° − θ`
+//! ([`fold_turns_from`]; the kinematics follow the chain, [`crate::sketch::FoldLine::drive`]),
+//! and the notes' closed form for `M` holds in the frame of the driving fold's two sides
+//! wherever they are ([`middle_fold_direction`]). Tests close the loop independently at two and
+//! three levels, at 0, 1, 30, 90, 150, 179 and 180°, and show that the master card's turn in
+//! place of the driving diagonal's does not close it. A nested V-fold's point and crossing keep
+//! at least [`crate::geom::MIN_EDGE`] from the point of the V-fold it stands on.
+//!
 //! # Plane tree
 //!
 //! [`VFoldGeom::plane_tree`] hangs `AM` from the driving-fold side its `A` diagonal lies on
