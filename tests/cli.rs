@@ -424,7 +424,7 @@ fn every_kind_is_refused_with_a_reason_when_it_cannot_fold() {
         (r#"[{"kind":"freeform","points":[[10,100],[20,100],[30,100],[40,100],[50,100]]}]"#, "encloses no paper"),
         (r#"[{"kind":"polygon","points":[[40,104.6],[100,104.6],[70,180]]}]"#, "feature 0 (polygon)"),
         (r#"[{"kind":"box","from":[30,60],"to":[118,150]},{"kind":"polygon","points":[[20,100],[60,100],[40,120]]}]"#, "feature 1 (polygon)"),
-        (r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]},{"kind":"box","from":[55,80],"to":[70,95]}]"#, "no exact 3D solution"),
+        (r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]},{"kind":"box","from":[55,80],"to":[70,95]}]"#, "meets a slanted fold without standing on it"),
         (r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]},{"kind":"vfold","cut":[[60,85],[70,90]],"point":[65,92]}]"#, "feature 1 (vfold)"),
     ];
     for (features, want) in cases {
