@@ -1,9 +1,20 @@
-//! Edits of a design that need the solved structure.
+//! Edits of a design that need the solved structure, in sheet millimetres (origin at the open
+//! sheet's top-left corner, y down).
+//!
+//! Policy: every edit takes a design and gives a new one that solves, or an [`EditError`] saying
+//! why; the design given is never changed, so a refused edit leaves it as it was. [`apply`] is
+//! the one entry point the app calls (one call per undo step, or per pointer move of a live
+//! drag, always from the design as it was when the drag began): adding (fitted to the design's
+//! fabrication profile), mirroring, replacing, moving a feature with everything drawn on it,
+//! moving a fold (what stands on it follows), a polygon's corners, a V-fold's point and the
+//! ends of its cut, deleting and resizing.
 
-use crate::design::{Card, Design, FeatureSpec, MAX_CARD_SIDE};
+use crate::design::{Card, Design, FeatureOptions, FeatureSpec, MAX_CARD_SIDE};
+use crate::fabrication::{self, Profile};
 use crate::geom::{EPS, MIN_EDGE};
 use crate::model::Model;
-use crate::sketch::{self, Refusal};
+use crate::sketch::{self, FoldRole, Refusal};
+use crate::snap;
 use kurbo::{Rect, Shape};
 use std::fmt;
 
@@ -193,6 +204,461 @@ pub fn resize(design: &Design, width: f64, height: f64) -> Result<Design, Resize
     Ok(out)
 }
 
+/// A point on the sheet (mm).
+pub type P = [f64; 2];
+
+/// A feature's top or bottom fold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    Top,
+    Bottom,
+}
+
+/// One end of a V-fold's cut.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum End {
+    First,
+    Last,
+}
+
+/// An edit of a design (sheet mm). Indices are the design's feature indices.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Edit {
+    /// Add features in order, each with a mirror twin if `mirror`; each is fitted to the
+    /// design's profile (nudged out of a violation, see [`snap::fit_solved`]).
+    Add { specs: Vec<FeatureSpec>, mirror: bool },
+    /// Feature `index` becomes `spec`; the spec says where its folds are (dragged fold heights
+    /// are dropped).
+    Replace { index: usize, spec: FeatureSpec },
+    /// Store dragged top and/or bottom fold heights of a polygon or freeform feature (`None`:
+    /// leave it); the middle fold follows the parallelogram rule.
+    SetFolds { index: usize, top: Option<f64>, bottom: Option<f64> },
+    /// Move feature `index` by `by` with everything drawn on it (what stands on its mirror
+    /// twin moves mirrored). Where it lands decides the fold that drives it, as drawing it
+    /// there would.
+    Move { index: usize, by: P },
+    /// Move the top or bottom fold of a box, polygon or freeform feature to height `y`. What is
+    /// drawn on the feature moves with the fold it stands on (by as much as that fold moved).
+    MoveFold { index: usize, side: Side, y: f64 },
+    /// Move corner `corner` of a polygon to `to`.
+    MoveCorner { index: usize, corner: usize, to: P },
+    /// Insert a corner into a polygon after corner `after`.
+    AddCorner { index: usize, after: usize, at: P },
+    /// Remove a polygon's corner (three must stay).
+    RemoveCorner { index: usize, corner: usize },
+    /// Move a V-fold's point along the fold it stands on: to the foot of `to` on that fold.
+    MovePoint { index: usize, to: P },
+    /// Move one end of a V-fold's cut to `to`.
+    MoveCutEnd { index: usize, end: End, to: P },
+    /// Delete a feature with everything drawn on it.
+    Delete(usize),
+    /// Resize the card (see [`resize`]).
+    Resize { width: f64, height: f64 },
+}
+
+/// The smallest move of a refused new shape that folds: by how much, and the moved shape.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Suggestion {
+    pub by: P,
+    pub spec: FeatureSpec,
+}
+
+/// Why an edit is not made.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EditError {
+    /// Not an edit of this design: no such feature or corner, a coordinate that is not a
+    /// number, a size out of range (bad input).
+    Invalid(String),
+    /// The edited design does not fold: the solver's refusal (with its places), and for one new
+    /// shape the smallest move that would fold, where one is near.
+    Refused { refusal: Refusal, fix: Option<Suggestion> },
+    /// It folds, but the design's fabrication profile cannot make the edited feature.
+    Profile(String),
+}
+
+impl fmt::Display for EditError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EditError::Invalid(m) | EditError::Profile(m) => f.write_str(m),
+            EditError::Refused { refusal, .. } => write!(f, "{refusal}"),
+        }
+    }
+}
+
+impl std::error::Error for EditError {}
+
+impl From<Refusal> for EditError {
+    fn from(refusal: Refusal) -> EditError {
+        EditError::Refused { refusal, fix: None }
+    }
+}
+
+/// An edit made: the new design, solved, and what else happened.
+#[derive(Clone, Debug)]
+pub struct Applied {
+    pub design: Design,
+    pub model: Model,
+    /// The last added feature was moved by this much to keep within the profile.
+    pub nudged: Option<P>,
+    /// Features deleted (indices in the design before the edit).
+    pub removed: Vec<usize>,
+}
+
+/// The design's fabrication profile (an unknown name falls back to the default).
+pub fn profile_of(d: &Design) -> &'static Profile {
+    fabrication::profile(&d.profile).unwrap_or(&fabrication::PROFILES[0])
+}
+
+/// Apply `edit` to `design`: the new design, which solves. See [`apply_solved`].
+pub fn apply(design: &Design, edit: &Edit) -> Result<Design, EditError> {
+    apply_solved(design, None, edit).map(|a| a.design)
+}
+
+/// Apply `edit` to `design` whose solved model is `model` (solved here when `None`; edits that
+/// need the structure, such as moving a feature with what is drawn on it, read it). The result
+/// solves, and the edited feature keeps to the design's profile; else the reason.
+pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Result<Applied, EditError> {
+    let mut solved = None;
+    match edit {
+        Edit::Add { specs, mirror } => add(design, specs, *mirror),
+        Edit::Replace { index, spec } => {
+            let i = feature(design, *index)?;
+            let mut d = design.clone();
+            d.features[i] = spec.clone();
+            let o = d.options(i);
+            d.set_options(i, FeatureOptions { top_fold: None, bottom_fold: None, ..o });
+            finish(d, Some(i))
+        }
+        Edit::SetFolds { index, top, bottom } => {
+            let i = feature(design, *index)?;
+            finite(&[top.unwrap_or(0.0), bottom.unwrap_or(0.0)])?;
+            let mut d = design.clone();
+            let o = d.options(i);
+            d.set_options(i, FeatureOptions { top_fold: top.or(o.top_fold), bottom_fold: bottom.or(o.bottom_fold), ..o });
+            finish(d, Some(i))
+        }
+        Edit::Move { index, by } => {
+            let i = feature(design, *index)?;
+            finite(by)?;
+            let m = structure(design, model, &mut solved)?;
+            let mut d = snap::translated(design, i, *by).ok_or_else(|| no_feature(design, i))?;
+            for (k, on_twin) in drawn_on(m, i) {
+                let by = if on_twin { [-by[0], by[1]] } else { *by };
+                d = snap::translated(&d, k, by).ok_or_else(|| no_feature(design, k))?;
+            }
+            finish(d, Some(i))
+        }
+        Edit::MoveFold { index, side, y } => {
+            let i = feature(design, *index)?;
+            finite(&[*y])?;
+            let m = structure(design, model, &mut solved)?;
+            move_fold(design, m, i, *side, *y)
+        }
+        Edit::MoveCorner { index, corner, to } => {
+            finite(to)?;
+            corners(design, *index, |pts| {
+                let n = pts.len();
+                let c = pts.get_mut(*corner).ok_or_else(|| format!("the polygon has no corner {corner} (it has {n})"))?;
+                *c = *to;
+                Ok(())
+            })
+        }
+        Edit::AddCorner { index, after, at } => {
+            finite(at)?;
+            corners(design, *index, |pts| {
+                if *after >= pts.len() {
+                    return Err(format!("the polygon has no corner {after} to add a corner after"));
+                }
+                pts.insert(after + 1, *at);
+                Ok(())
+            })
+        }
+        Edit::RemoveCorner { index, corner } => corners(design, *index, |pts| {
+            if *corner >= pts.len() {
+                return Err(format!("the polygon has no corner {corner}"));
+            }
+            if pts.len() <= 3 {
+                return Err("a polygon needs at least three corners; this one has three".into());
+            }
+            pts.remove(*corner);
+            Ok(())
+        }),
+        Edit::MovePoint { index, to } => {
+            let i = feature(design, *index)?;
+            finite(to)?;
+            let FeatureSpec::Vfold { cut, .. } = &design.features[i] else {
+                return Err(EditError::Invalid(format!("feature {i} is a {}, not a V-fold: it has no point to move", design.features[i].kind_name())));
+            };
+            let m = structure(design, model, &mut solved)?;
+            let s = solved_of(m, i, false).ok_or_else(|| no_feature(design, i))?;
+            let fold = m.features()[s].driving.map(|k| m.sketch.folds[k].line).ok_or_else(|| EditError::Invalid("this V-fold stands on no fold".into()))?;
+            // The foot of `to` on the fold's line (the solver refuses a point off the paper).
+            let (a, b) = (fold.p0, fold.p1);
+            let (ux, uy) = (b.x - a.x, b.y - a.y);
+            let t = ((to[0] - a.x) * ux + (to[1] - a.y) * uy) / (ux * ux + uy * uy).max(EPS);
+            let point = [a.x + t * ux, a.y + t * uy];
+            let mut d = design.clone();
+            d.features[i] = FeatureSpec::Vfold { cut: cut.clone(), point };
+            finish(d, Some(i))
+        }
+        Edit::MoveCutEnd { index, end, to } => {
+            let i = feature(design, *index)?;
+            finite(to)?;
+            let FeatureSpec::Vfold { cut, point } = &design.features[i] else {
+                return Err(EditError::Invalid(format!("feature {i} is a {}, not a V-fold: it has no cut ends to move", design.features[i].kind_name())));
+            };
+            let mut cut = cut.clone();
+            let k = match end {
+                End::First => 0,
+                End::Last => cut.len().saturating_sub(1),
+            };
+            let Some(c) = cut.get_mut(k) else { return Err(EditError::Invalid("the V-fold has no cut".into())) };
+            *c = *to;
+            let mut d = design.clone();
+            d.features[i] = FeatureSpec::Vfold { cut, point: *point };
+            finish(d, Some(i))
+        }
+        Edit::Delete(index) => {
+            let i = feature(design, *index)?;
+            let (d, removed) = delete(design, i).map_err(|mut r| {
+                r.reason = format!("cannot delete: {}", r.reason);
+                EditError::from(r)
+            })?;
+            let mut a = finish(d, None)?;
+            a.removed = removed;
+            Ok(a)
+        }
+        Edit::Resize { width, height } => match resize(design, *width, *height) {
+            Ok(d) => finish(d, None),
+            Err(ResizeError::Invalid(m)) => Err(EditError::Invalid(m)),
+            Err(ResizeError::Refused(r)) => Err(r.into()),
+        },
+    }
+}
+
+/// `model`, or `design` solved into `slot` (refused: the design does not fold as it is).
+fn structure<'a>(design: &Design, model: Option<&'a Model>, slot: &'a mut Option<Model>) -> Result<&'a Model, EditError> {
+    if let Some(m) = model {
+        return Ok(m);
+    }
+    let m = Model::solve(design).map_err(|mut r| {
+        r.reason = format!("the design does not fold as it is, so it is not edited: {}", r.reason);
+        EditError::from(r)
+    })?;
+    Ok(slot.insert(m))
+}
+
+fn no_feature(design: &Design, i: usize) -> EditError {
+    EditError::Invalid(format!("there is no feature {i} (the design has {})", design.features.len()))
+}
+
+fn feature(design: &Design, i: usize) -> Result<usize, EditError> {
+    if i < design.features.len() { Ok(i) } else { Err(no_feature(design, i)) }
+}
+
+fn finite(v: &[f64]) -> Result<(), EditError> {
+    match v.iter().find(|x| !x.is_finite()) {
+        Some(x) => Err(EditError::Invalid(format!("a position must be a number of millimetres, not {x}"))),
+        None => Ok(()),
+    }
+}
+
+/// `d` validated and solved, feature `index` (if any) within the profile.
+fn finish(d: Design, index: Option<usize>) -> Result<Applied, EditError> {
+    d.validate().map_err(|e| EditError::Invalid(e.to_string()))?;
+    let model = Model::solve(&d)?;
+    if let Some(i) = index {
+        let p = profile_of(&d);
+        if let Some(v) = snap::blamed(&model, i, p).first() {
+            return Err(EditError::Profile(v.line(p)));
+        }
+    }
+    Ok(Applied { design: d, model, nudged: None, removed: vec![] })
+}
+
+fn add(design: &Design, specs: &[FeatureSpec], mirror: bool) -> Result<Applied, EditError> {
+    let mut d = design.clone();
+    for s in specs {
+        d.features.push(s.clone());
+        if mirror {
+            let k = d.features.len() - 1;
+            d.set_options(k, FeatureOptions { mirror: true, ..FeatureOptions::default() });
+        }
+    }
+    d.validate().map_err(|e| EditError::Invalid(e.to_string()))?;
+    let n = d.features.len();
+    let p = profile_of(&d);
+    let (mut model, mut nudged) = (None, None);
+    // Each check solves the design it settles on; the last one is what is kept.
+    for k in n - specs.len()..n {
+        match snap::fit_solved(&d, k, p) {
+            Ok((x, m, off)) => {
+                d = x;
+                model = Some(m);
+                nudged = off.or(nudged);
+            }
+            Err(snap::NotFitted::Profile(s)) => return Err(EditError::Profile(s)),
+            Err(snap::NotFitted::Refused(refusal)) => {
+                // One shape refused for a spot: the smallest move that folds.
+                let fix = (!refusal.at.is_empty() && specs.len() == 1 && !mirror)
+                    .then(|| snap::suggest_move(&d, k, p))
+                    .flatten()
+                    .and_then(|by| Some(Suggestion { by, spec: snap::translated(&d, k, by)?.features.get(k)?.clone() }));
+                return Err(EditError::Refused { refusal, fix });
+            }
+        }
+    }
+    let model = match model {
+        Some(m) => m,
+        None => Model::solve(&d)?,
+    };
+    Ok(Applied { design: d, model, nudged, removed: vec![] })
+}
+
+/// The polygon `index`'s corners changed by `change`; dragged fold heights are kept where the
+/// result still folds with them, else chosen afresh.
+fn corners(design: &Design, index: usize, change: impl FnOnce(&mut Vec<P>) -> Result<(), String>) -> Result<Applied, EditError> {
+    let i = feature(design, index)?;
+    let FeatureSpec::Polygon { points } = &design.features[i] else {
+        return Err(EditError::Invalid(format!("feature {i} is a {}, not a polygon: it has no corners to edit", design.features[i].kind_name())));
+    };
+    let mut points = points.clone();
+    change(&mut points).map_err(EditError::Invalid)?;
+    let mut d = design.clone();
+    d.features[i] = FeatureSpec::Polygon { points };
+    let o = d.options(i);
+    let kept = finish(d.clone(), Some(i));
+    if kept.is_ok() || (o.top_fold.is_none() && o.bottom_fold.is_none()) {
+        return kept;
+    }
+    d.set_options(i, FeatureOptions { top_fold: None, bottom_fold: None, ..o });
+    finish(d, Some(i))
+}
+
+/// The solved feature design feature `i` became (its twin if `twin`).
+fn solved_of(m: &Model, i: usize, twin: bool) -> Option<usize> {
+    m.origin.iter().position(|&o| o == (i, twin))
+}
+
+/// Design features drawn on design feature `i` (directly or further down), each once, with
+/// whether it stands on `i`'s mirror twin; ascending. Their own twins follow them.
+pub fn drawn_on(m: &Model, i: usize) -> Vec<(usize, bool)> {
+    let feats = m.features();
+    let origin = |s: usize| m.origin.get(s).copied().unwrap_or((s, false));
+    let mut out = vec![];
+    for (e, _) in feats.iter().enumerate() {
+        let (k, twin) = origin(e);
+        if k == i || twin {
+            continue;
+        }
+        let mut cur = feats[e].parent;
+        while let Some(q) = cur {
+            let (o, t) = origin(q);
+            if o == i {
+                out.push((k, t));
+                break;
+            }
+            cur = feats[q].parent;
+        }
+    }
+    out.sort_unstable();
+    out.dedup_by_key(|x| x.0);
+    out
+}
+
+/// The heights of solved feature `s`'s top, middle and bottom folds.
+fn fold_heights(m: &Model, s: usize) -> [Option<f64>; 3] {
+    let f = &m.features()[s];
+    let y = |role: FoldRole| f.folds.iter().map(|&k| &m.sketch.folds[k]).find(|fl| fl.role == role).map(|fl| fl.line.p0.y);
+    [y(FoldRole::Top), y(FoldRole::Middle), y(FoldRole::Bottom)]
+}
+
+fn move_fold(design: &Design, m: &Model, i: usize, side: Side, y: f64) -> Result<Applied, EditError> {
+    let mut d = design.clone();
+    let o = d.options(i);
+    match &design.features[i] {
+        FeatureSpec::Box { from, to } => {
+            let (mut y0, mut y1) = (from[1].min(to[1]), from[1].max(to[1]));
+            match side {
+                Side::Top => y0 = y,
+                Side::Bottom => y1 = y,
+            }
+            if y0 >= y1 {
+                return Err(EditError::Invalid(format!("the top fold would come below the bottom fold ({y0:.2} mm ≥ {y1:.2} mm)")));
+            }
+            let (x0, x1) = (from[0].min(to[0]), from[0].max(to[0]));
+            d.features[i] = FeatureSpec::Box { from: [x0, y0], to: [x1, y1] };
+            d.set_options(i, FeatureOptions { top_fold: None, bottom_fold: None, ..o });
+        }
+        FeatureSpec::Polygon { .. } | FeatureSpec::Freeform { .. } => {
+            let o = match side {
+                Side::Top => FeatureOptions { top_fold: Some(y), ..o },
+                Side::Bottom => FeatureOptions { bottom_fold: Some(y), ..o },
+            };
+            d.set_options(i, o);
+        }
+        FeatureSpec::Vfold { .. } => {
+            return Err(EditError::Invalid("a V-fold has no top or bottom fold: drag its point along its fold, or the ends of its cut".into()));
+        }
+    }
+    let children = drawn_on(m, i);
+    if children.is_empty() {
+        return finish(d, Some(i));
+    }
+    // Where the feature's folds go without what stands on it, and so how far each moves.
+    let gone: Vec<usize> = children.iter().map(|c| c.0).collect();
+    let mut alone = Design { features: vec![], options: vec![], ..d.clone() };
+    for (k, f) in d.features.iter().enumerate() {
+        if !gone.contains(&k) {
+            alone.features.push(f.clone());
+            alone.set_options(alone.features.len() - 1, d.options(k));
+        }
+    }
+    let j = i - gone.iter().filter(|&&k| k < i).count();
+    let ma = finish(alone, Some(j))?.model;
+    let s = solved_of(m, i, false).ok_or_else(|| no_feature(design, i))?;
+    let before = fold_heights(m, s);
+    let after = fold_heights(&ma, solved_of(&ma, j, false).ok_or_else(|| no_feature(design, i))?);
+    let shift = |r: usize| match (before[r], after[r]) {
+        (Some(a), Some(b)) => b - a,
+        _ => 0.0,
+    };
+    let feats = m.features();
+    for &(k, _) in &children {
+        let Some(e) = solved_of(m, k, false) else { continue };
+        // The chain member standing directly on feature i, and the fold it stands on.
+        let (mut prev, mut cur) = (e, feats[e].parent);
+        while let Some(q) = cur {
+            if m.origin[q].0 == i {
+                break;
+            }
+            prev = q;
+            cur = feats[q].parent;
+        }
+        let c = &feats[prev];
+        let role = match c.driving.map(|f| m.sketch.folds[f].role) {
+            Some(FoldRole::Top) => 0,
+            Some(FoldRole::Middle) => 1,
+            Some(FoldRole::Bottom) => 2,
+            // A hole, or on a slanted fold: with the fold nearest its middle.
+            _ => {
+                let cy = (c.bbox.y0 + c.bbox.y1) / 2.0;
+                (0..3).filter(|&r| before[r].is_some()).min_by(|&a, &b| (before[a].unwrap_or(0.0) - cy).abs().total_cmp(&(before[b].unwrap_or(0.0) - cy).abs())).unwrap_or(1)
+            }
+        };
+        d = snap::translated(&d, k, [0.0, shift(role)]).ok_or_else(|| no_feature(design, k))?;
+    }
+    finish(d, Some(i)).map_err(|e| match e {
+        EditError::Refused { mut refusal, fix } if refusal.feature != i => {
+            let lead = "what is drawn on it cannot follow the fold there";
+            refusal.reason = format!("{lead}: {}", refusal.reason);
+            refusal.plain = refusal.plain.map(|p| format!("{lead}: {p}"));
+            EditError::Refused { refusal, fix }
+        }
+        e => e,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -322,5 +788,198 @@ mod tests {
         let bad = boxes((148.0, 210.0), &[([20., 80.], [50., 130.]), ([40., 90.], [80., 120.])]);
         let e = resize(&bad, 200.0, 300.0).expect_err("does not fold");
         assert!(matches!(&e, ResizeError::Refused(r) if r.feature == 1 && r.reason.contains("as it is")), "{e}");
+    }
+    /// `check::invariants` at every check angle, and no collisions.
+    fn folds_cleanly(m: &Model, what: &str) {
+        for theta in crate::model::CHECK_ANGLES {
+            let v = crate::check::invariants(m, theta);
+            assert!(v.is_empty(), "{what} at {theta}°: {v:?}");
+        }
+        assert!(crate::collision::sweep(m).is_empty(), "{what}: no collisions");
+    }
+
+    fn bx(d: &Design, i: usize) -> ([f64; 2], [f64; 2]) {
+        match d.features[i] {
+            FeatureSpec::Box { from, to } => (from, to),
+            ref f => panic!("feature {i} is a box: {f:?}"),
+        }
+    }
+
+    fn near(a: [f64; 2], b: [f64; 2], what: &str) {
+        assert!((a[0] - b[0]).abs() < 1e-9 && (a[1] - b[1]).abs() < 1e-9, "{what}: {a:?} vs {b:?}");
+    }
+
+    /// Box 0 on the card's fold, box 1 on box 0's middle fold, box 2 on box 1.
+    fn tower() -> Design {
+        boxes((148.0, 210.0), &[([20., 50.], [128., 150.]), ([35., 70.], [113., 110.]), ([50., 80.], [98., 96.])])
+    }
+
+    #[test]
+    fn moving_a_feature_moves_what_is_drawn_on_it_and_a_refused_move_changes_nothing() {
+        let d = tower();
+        let m = Model::solve(&d).expect("the tower folds");
+        assert_eq!(drawn_on(&m, 0), vec![(1, false), (2, false)], "boxes 1 and 2 stand on box 0");
+        let a = apply_solved(&d, Some(&m), &Edit::Move { index: 0, by: [4.0, 3.0] }).expect("moving the tower folds");
+        for i in 0..3 {
+            let ((f0, t0), (f1, t1)) = (bx(&d, i), bx(&a.design, i));
+            near(f1, [f0[0] + 4.0, f0[1] + 3.0], &format!("box {i} moved with box 0 (from)"));
+            near(t1, [t0[0] + 4.0, t0[1] + 3.0], &format!("box {i} moved with box 0 (to)"));
+        }
+        folds_cleanly(&a.model, "the moved tower");
+        assert_eq!(apply(&d, &Edit::Move { index: 0, by: [4.0, 3.0] }).expect("the same without a model"), a.design, "solving the structure here gives the same");
+        // Only box 2 moves when it is the one dragged.
+        let a = apply(&d, &Edit::Move { index: 2, by: [-2.0, 0.0] }).expect("box 2 moves left");
+        assert_eq!((bx(&a, 0), bx(&a, 1)), (bx(&d, 0), bx(&d, 1)), "what box 2 stands on stays");
+        // Off the card: refused with the solver's reason; the design given is untouched.
+        let before = d.clone();
+        let e = apply(&d, &Edit::Move { index: 0, by: [40.0, 0.0] }).expect_err("past the card's edge");
+        assert!(matches!(&e, EditError::Refused { refusal, .. } if !refusal.reason.is_empty()), "{e}");
+        assert_eq!(d, before, "a refused edit changes nothing");
+        for bad in [Edit::Move { index: 9, by: [1.0, 0.0] }, Edit::Move { index: 0, by: [f64::NAN, 0.0] }] {
+            assert!(matches!(apply(&d, &bad), Err(EditError::Invalid(_))), "{bad:?} is bad input");
+        }
+    }
+
+    #[test]
+    fn a_feature_moved_onto_another_fold_is_driven_by_that_fold() {
+        // Box 1 on the card's fold beside box 0; moved onto box 0's middle fold (y = 95).
+        let d = boxes((148.0, 210.0), &[([20., 50.], [128., 150.]), ([5., 95.], [15., 115.])]);
+        let m = Model::solve(&d).expect("folds");
+        assert_eq!(m.features()[1].parent, None, "box 1 stands on the card's fold");
+        let a = apply(&d, &Edit::Move { index: 1, by: [35.0, -10.0] }).expect("box 1 moved onto box 0");
+        let m = Model::solve(&a).expect("folds");
+        assert_eq!(m.features()[1].parent, Some(0), "box 1 now stands on box 0");
+        let drive = m.features()[1].driving.map(|k| m.sketch.folds[k].role);
+        assert_eq!(drive, Some(FoldRole::Middle), "driven by box 0's middle fold");
+        folds_cleanly(&m, "box 1 on box 0");
+    }
+
+    #[test]
+    fn moving_a_fold_of_a_feature_with_children_moves_them_with_it_or_says_why() {
+        let d = boxes((148.0, 210.0), &[([20., 50.], [128., 150.]), ([40., 85.], [60., 105.])]);
+        let m = Model::solve(&d).expect("folds");
+        assert_eq!(fold_heights(&m, 0), [Some(50.0), Some(95.0), Some(150.0)], "box 0's folds (parallelogram: 50 + 150 − 105)");
+        // Bottom fold up 10 mm: the middle fold goes up 10 mm (50 + 140 − 105), box 1 with it.
+        let a = apply_solved(&d, Some(&m), &Edit::MoveFold { index: 0, side: Side::Bottom, y: 140.0 }).expect("folds");
+        assert_eq!(bx(&a.design, 0), ([20., 50.], [128., 140.]), "box 0's bottom edge moved");
+        let (f, t) = bx(&a.design, 1);
+        near(f, [40., 75.], "box 1 followed the middle fold (from)");
+        near(t, [60., 95.], "box 1 followed the middle fold (to)");
+        let h = fold_heights(&a.model, 0);
+        assert!(h[1].is_some_and(|y| (y - 85.0).abs() < 1e-9), "middle fold now at 85: {h:?}");
+        assert_eq!(a.model.features()[1].parent, Some(0), "box 1 still stands on box 0");
+        folds_cleanly(&a.model, "after the fold drag");
+        // The top fold 30 mm lower: the middle fold goes to 125 and box 1 would reach past box
+        // 0's bottom... it either folds there or is refused naming what cannot follow.
+        match apply(&d, &Edit::MoveFold { index: 0, side: Side::Top, y: 70.0 }) {
+            Ok(x) => {
+                let (f, _) = bx(&x, 1);
+                near(f, [40., 105.], "box 1 followed the middle fold 20 mm down");
+                folds_cleanly(&Model::solve(&x).unwrap(), "after the top fold drag");
+            }
+            Err(e) => panic!("a 20 mm lower top fold with room below should fold: {e}"),
+        }
+        // Bottom fold up to 112: the middle fold at 57, box 1 at 47..67 leaves box 0's top.
+        let e = apply(&d, &Edit::MoveFold { index: 0, side: Side::Bottom, y: 112.0 }).expect_err("box 1 cannot follow");
+        let EditError::Refused { refusal, .. } = &e else { panic!("a refusal: {e}") };
+        assert!(refusal.feature != 0 && refusal.reason.starts_with("what is drawn on it cannot follow"), "says why the child cannot follow: {e}");
+        assert!(matches!(apply(&d, &Edit::MoveFold { index: 0, side: Side::Top, y: 160.0 }), Err(EditError::Invalid(_))), "top below bottom is bad input");
+    }
+
+    #[test]
+    fn polygon_corners_move_insert_and_remove_and_three_must_stay() {
+        let mut d = Design::new(148.0, 210.0);
+        d.features.push(FeatureSpec::Polygon { points: vec![[40., 60.], [100., 60.], [110., 150.], [30., 150.]] });
+        let pts = |d: &Design| match &d.features[0] {
+            FeatureSpec::Polygon { points } => points.clone(),
+            f => panic!("a polygon: {f:?}"),
+        };
+        let a = apply(&d, &Edit::MoveCorner { index: 0, corner: 1, to: [104., 60.] }).expect("moved corner folds");
+        assert_eq!(pts(&a), vec![[40., 60.], [104., 60.], [110., 150.], [30., 150.]]);
+        folds_cleanly(&Model::solve(&a).unwrap(), "moved corner");
+        let a = apply(&a, &Edit::AddCorner { index: 0, after: 1, at: [115., 100.] }).expect("a fifth corner folds");
+        assert_eq!(pts(&a).len(), 5, "five corners");
+        assert_eq!(pts(&a)[2], [115., 100.], "inserted after corner 1");
+        folds_cleanly(&Model::solve(&a).unwrap(), "five corners");
+        let a = apply(&a, &Edit::RemoveCorner { index: 0, corner: 2 }).expect("back to four");
+        assert_eq!(pts(&a), vec![[40., 60.], [104., 60.], [110., 150.], [30., 150.]]);
+        let a = apply(&a, &Edit::RemoveCorner { index: 0, corner: 3 }).expect("a triangle still folds");
+        let e = apply(&a, &Edit::RemoveCorner { index: 0, corner: 0 }).expect_err("three corners must stay");
+        assert!(matches!(&e, EditError::Invalid(m) if m.contains("three")), "{e}");
+        let e = apply(&d, &Edit::MoveCorner { index: 0, corner: 7, to: [1., 1.] }).expect_err("no corner 7");
+        assert!(e.to_string().contains("no corner 7 (it has 4)"), "{e}");
+        let boxed = tower();
+        assert!(matches!(apply(&boxed, &Edit::MoveCorner { index: 0, corner: 0, to: [1., 1.] }), Err(EditError::Invalid(_))), "a box has no corners to edit");
+        // A corner dragged off the card is refused; the polygon stays.
+        let e = apply(&d, &Edit::MoveCorner { index: 0, corner: 1, to: [160., 60.] }).expect_err("off the card");
+        assert!(matches!(e, EditError::Refused { .. }), "{e}");
+    }
+
+    #[test]
+    fn a_vfolds_point_slides_along_its_fold_and_its_cut_ends_move() {
+        let mut d = Design::new(148.0, 210.0);
+        d.features.push(FeatureSpec::Vfold { cut: vec![[50., 70.], [50., 140.]], point: [80., 105.] });
+        let m = Model::solve(&d).expect("the V-fold folds");
+        let a = apply_solved(&d, Some(&m), &Edit::MovePoint { index: 0, to: [90., 97.] }).expect("a point further right folds");
+        let FeatureSpec::Vfold { point, .. } = &a.design.features[0] else { panic!("a V-fold") };
+        near(*point, [90., 105.], "the point stays on the card's fold, at the foot of the pointer");
+        folds_cleanly(&a.model, "moved point");
+        let a = apply(&d, &Edit::MoveCutEnd { index: 0, end: End::Last, to: [54., 146.] }).expect("a longer cut folds");
+        let FeatureSpec::Vfold { cut, .. } = &a.features[0] else { panic!("a V-fold") };
+        assert_eq!(cut, &vec![[50., 70.], [54., 146.]], "the last end moved");
+        let a = apply(&d, &Edit::MoveCutEnd { index: 0, end: End::First, to: [50., 64.] }).expect("folds");
+        assert!(matches!(&a.features[0], FeatureSpec::Vfold { cut, .. } if cut[0] == [50., 64.]), "the first end moved");
+        folds_cleanly(&Model::solve(&a).unwrap(), "moved cut end");
+        // The point past the card's edge is refused; the V-fold stays.
+        let e = apply(&d, &Edit::MovePoint { index: 0, to: [160., 90.] }).expect_err("a point off the card");
+        assert!(matches!(e, EditError::Refused { .. } | EditError::Invalid(_)), "{e}");
+        assert!(matches!(apply(&d, &Edit::MoveFold { index: 0, side: Side::Top, y: 60.0 }), Err(EditError::Invalid(_))), "V-folds have no top fold");
+    }
+
+    #[test]
+    fn mirrored_features_move_with_their_twin_and_adding_is_fitted() {
+        let d = Design::new(148.0, 210.0);
+        let a = apply_solved(&d, None, &Edit::Add { specs: vec![FeatureSpec::Box { from: [20., 80.], to: [50., 130.] }], mirror: true }).expect("a mirrored box folds");
+        assert!(a.design.options(0).mirror, "stored mirrored");
+        assert_eq!(a.model.features().len(), 2, "with its twin");
+        // A box drawn on the twin (right half) stands on it.
+        let a = apply(&a.design, &Edit::Add { specs: vec![FeatureSpec::Box { from: [105., 95.], to: [120., 115.] }], mirror: false }).expect("on the twin");
+        let m = Model::solve(&a).unwrap();
+        assert_eq!(drawn_on(&m, 0), vec![(1, true)], "box 1 stands on box 0's twin");
+        let moved = apply(&a, &Edit::Move { index: 0, by: [3.0, 2.0] }).expect("the pair moves");
+        let m = Model::solve(&moved).unwrap();
+        let twin = m.features()[1].bbox;
+        assert!((twin.x0 - (148.0 - 53.0)).abs() < 1e-9 && (twin.y0 - 82.0).abs() < 1e-9, "the twin moved mirrored: {twin:?}");
+        let (f, t) = bx(&moved, 1);
+        near(f, [102., 97.], "what stands on the twin moved as the twin did (from)");
+        near(t, [117., 117.], "what stands on the twin moved as the twin did (to)");
+        folds_cleanly(&m, "moved pair");
+        // Adding a sloppy box nudges it; a refused one offers the smallest move.
+        let d = boxes((148.0, 210.0), &[([20., 60.], [50., 150.])]);
+        let a = apply_solved(&d, None, &Edit::Add { specs: vec![FeatureSpec::Box { from: [50.5, 70.], to: [80., 140.] }], mirror: false }).expect("nudged");
+        assert!(a.nudged.is_some_and(|[dx, _]| (dx + 0.5).abs() < 1e-9), "moved onto the neighbour's cut: {:?}", a.nudged);
+        let e = apply(&d, &Edit::Add { specs: vec![FeatureSpec::Box { from: [0., 0.], to: [f64::NAN, 1.] }], mirror: false }).expect_err("not a number");
+        assert!(matches!(e, EditError::Invalid(_)), "{e}");
+    }
+
+    #[test]
+    fn replace_set_folds_delete_and_resize_through_apply() {
+        let d = tower();
+        let a = apply(&d, &Edit::Replace { index: 2, spec: FeatureSpec::Box { from: [55., 80.], to: [93., 96.] } }).expect("narrower box 2");
+        assert_eq!(bx(&a, 2), ([55., 80.], [93., 96.]));
+        let a = apply_solved(&d, None, &Edit::Delete(1)).expect("delete");
+        assert_eq!((a.removed.clone(), a.design.features.len()), (vec![1, 2], 1), "box 1 and what stands on it");
+        folds_cleanly(&a.model, "after delete");
+        let a = apply(&d, &Edit::Resize { width: 160.0, height: 220.0 }).expect("grows");
+        assert_eq!((a.card.width, a.card.height), (160.0, 220.0));
+        assert!(matches!(apply(&d, &Edit::Resize { width: 1.0, height: 220.0 }), Err(EditError::Invalid(_))), "too small a card is bad input");
+        let mut p = Design::new(148.0, 210.0);
+        p.features.push(FeatureSpec::Polygon { points: vec![[40., 60.], [100., 60.], [110., 150.], [30., 150.]] });
+        let a = apply_solved(&p, None, &Edit::SetFolds { index: 0, top: Some(75.0), bottom: None }).expect("top fold lower");
+        assert_eq!(a.design.options(0).top_fold, Some(75.0));
+        assert_eq!(fold_heights(&a.model, 0)[0], Some(75.0), "the solved top fold is where it was dragged");
+        let a = apply_solved(&p, None, &Edit::MoveFold { index: 0, side: Side::Bottom, y: 140.0 }).expect("bottom fold higher");
+        assert_eq!(fold_heights(&a.model, 0)[2], Some(140.0), "MoveFold on a polygon stores the height");
+        folds_cleanly(&a.model, "dragged polygon fold");
     }
 }
