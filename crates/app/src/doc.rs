@@ -1,11 +1,16 @@
 //! The design as the world's source of truth: the [`Doc`] resource holds the [`Design`], its
 //! solved [`Model`], the undo history and a revision counter. All changes arrive as [`Edit`]
-//! messages and are applied in [`AppSet::Solve`](super::AppSet::Solve); the core solves only
-//! when an edit arrives, and a refused edit never changes the design.
+//! messages and are applied in [`AppSet::Solve`](super::AppSet::Solve) by the core's
+//! [`edit::apply`](foldlings_core::edit::apply); the core solves only when an edit arrives, and a
+//! refused edit never changes the design. A live drag ([`Edit::Live`]) solves on every pointer
+//! move from the design as it was when the drag began, shows each position that folds without
+//! an undo step, keeps the last one that folds where a position does not, and becomes one undo
+//! step on release ([`Edit::EndDrag`]).
 
 use super::AppSet;
 use super::store;
-use foldlings_core::design::{Design, FeatureOptions, FeatureSpec};
+use foldlings_core::design::{Design, FeatureSpec};
+use foldlings_core::edit::{self as core_edit, EditError};
 use foldlings_export as export;
 use foldlings_core::model::Model;
 use bevy::prelude::*;
@@ -36,13 +41,15 @@ pub struct Doc {
     pub solves: u64,
     /// The gallery file this design autosaves to (`None`: `autosave.json`).
     pub file: Option<PathBuf>,
+    /// During a live drag: the design (and its model) as it was when the drag began.
+    pub drag: Option<(Design, Model)>,
 }
 
 impl Doc {
     /// A document for an already valid design. Errors: the core's refusal, as text.
     pub fn new(design: Design) -> Result<Doc, String> {
         let model = Model::solve(&design).map_err(|r| r.to_string())?;
-        Ok(Doc { design, model, undo: vec![], redo: vec![], revision: 1, solves: 1, file: None })
+        Ok(Doc { design, model, undo: vec![], redo: vec![], revision: 1, solves: 1, file: None, drag: None })
     }
 
     /// The design to open: `path` if given, else the autosave in `data_dir`, else the city
@@ -86,6 +93,42 @@ impl Doc {
         self.redo.clear();
         self.model = model;
         self.revision += 1;
+    }
+
+    /// Show a position of a live drag (already solved as `model`): no undo step; the design
+    /// before the drag is kept until [`Doc::end_drag`].
+    pub fn live(&mut self, design: Design, model: Model) {
+        if self.drag.is_none() {
+            self.drag = Some((self.design.clone(), self.model.clone()));
+        }
+        self.solves += 1;
+        if design != self.design {
+            self.design = design;
+            self.model = model;
+            self.revision += 1;
+        }
+    }
+
+    /// The drag is over: what it reached is one undo step (none if nothing changed).
+    pub fn end_drag(&mut self) {
+        let Some((base, _)) = self.drag.take() else { return };
+        if base != self.design {
+            self.undo.push(base);
+            if self.undo.len() > UNDO_LIMIT {
+                self.undo.remove(0);
+            }
+            self.redo.clear();
+        }
+    }
+
+    /// The drag was taken over (a pinch, Escape): back to the design before it.
+    pub fn cancel_drag(&mut self) {
+        let Some((design, model)) = self.drag.take() else { return };
+        if design != self.design {
+            self.design = design;
+            self.model = model;
+            self.revision += 1;
+        }
     }
 
     fn restore(&mut self, design: Design) -> bool {
@@ -184,6 +227,17 @@ pub enum Edit {
     Resize { width: f64, height: f64 },
     /// Choose the fabrication profile by name (`hand`, `laser`, `plotter`).
     SetProfile(String),
+    /// Any edit of the core's, in one undo step (nudges, corners added or removed).
+    Change(core_edit::Edit),
+    /// One pointer position of a live drag: the edit from the design as it was when the drag
+    /// began, shown if it folds (no undo step); if not, the reason at its place while the
+    /// design stays at the last position that folded. Of several in one frame only the last is
+    /// solved.
+    Live(core_edit::Edit),
+    /// The drag is released: what it reached is one undo step.
+    EndDrag,
+    /// The drag is abandoned: back to the design before it.
+    CancelDrag,
 }
 
 /// A user command from the toolbar or the keyboard.
@@ -215,6 +269,8 @@ pub enum Action {
     ExportPng,
     /// Open the gallery (ignored where there is none: the kiosk).
     OpenGallery,
+    /// Move the selected feature by this much (sheet mm): the arrow keys.
+    Nudge([f64; 2]),
 }
 
 /// The selected feature (index into the design's features).
@@ -271,6 +327,15 @@ impl From<String> for Why {
 impl From<&foldlings_core::Refusal> for Why {
     fn from(r: &foldlings_core::Refusal) -> Why {
         Why { text: r.plain_words(), places: r.at.iter().map(|p| [p.x, p.y]).collect(), full: r.to_string(), fix: None }
+    }
+}
+
+impl From<EditError> for Why {
+    fn from(e: EditError) -> Why {
+        match e {
+            EditError::Refused { refusal, .. } => Why::from(&refusal),
+            EditError::Invalid(s) | EditError::Profile(s) => Why::from(s),
+        }
     }
 }
 
@@ -360,7 +425,27 @@ fn spec_points(s: &FeatureSpec) -> Vec<[f64; 2]> {
     }
 }
 
-/// Apply edits in order; solve once per edit. A refusal keeps the design and shows the reason.
+/// Where to show the refusal of a core edit when the solver names no place: the point the
+/// edit moves, or the feature's first point.
+fn edit_at(d: &Design, e: &core_edit::Edit) -> Option<[f64; 2]> {
+    use core_edit::Edit as E;
+    let first = |i: usize| d.features.get(i).and_then(|f| spec_points(f).first().copied());
+    match e {
+        E::MoveCorner { to, .. } | E::MovePoint { to, .. } | E::MoveCutEnd { to, .. } => Some(*to),
+        E::AddCorner { at, .. } => Some(*at),
+        E::Move { index, by } => first(*index).map(|p| [p[0] + by[0], p[1] + by[1]]),
+        E::MoveFold { index, y, .. } => first(*index).map(|p| [p[0], *y]),
+        E::Replace { spec, .. } => spec_points(spec).first().copied(),
+        E::SetFolds { index, top, bottom } => first(*index).map(|p| [p[0], top.or(*bottom).unwrap_or(p[1])]),
+        E::RemoveCorner { index, .. } | E::Delete(index) => first(*index),
+        E::Add { specs, .. } => specs.first().and_then(|s| spec_points(s).first().copied()),
+        E::Resize { .. } => None,
+    }
+}
+
+/// Apply edits in order; solve once per edit (of a live drag's moves in one frame, the last).
+/// The core makes every edit ([`core_edit::apply_solved`]); here it is recorded (undo, selection)
+/// and a refusal is shown beside the shape with its places. A refused edit keeps the design.
 pub fn apply_edits(
     mut edits: MessageReader<Edit>,
     mut doc: ResMut<Doc>,
@@ -369,7 +454,15 @@ pub fn apply_edits(
     mut last: ResMut<LastRefusal>,
     time: Res<Time>,
 ) {
-    for edit in edits.read() {
+    let all: Vec<Edit> = edits.read().cloned().collect();
+    for (n, edit) in all.iter().enumerate() {
+        if matches!(edit, Edit::Live(_)) && matches!(all.get(n + 1), Some(Edit::Live(_))) {
+            continue;
+        }
+        if !matches!(edit, Edit::Live(_) | Edit::EndDrag | Edit::CancelDrag) {
+            // Anything else ends a drag first (its positions are one undo step).
+            doc.end_drag();
+        }
         let now = time.elapsed_secs();
         // A refusal shown before this edit, and the design it was about.
         let (shown, revision) = (notice.until, doc.revision);
@@ -377,110 +470,101 @@ pub fn apply_edits(
             last.0 = Some(why.full);
             *notice = Notice { text: why.text, at, shape, places: why.places, fix: why.fix, until: now + NOTICE_SECS };
         };
+        // A core edit of the current design in one undo step, refused at its place.
+        let mut change = |doc: &mut Doc, e: core_edit::Edit, shape: Vec<[f64; 2]>| -> bool {
+            match core_edit::apply_solved(&doc.design, Some(&doc.model), &e) {
+                Ok(a) => {
+                    doc.accept(a.design, a.model);
+                    true
+                }
+                Err(err) => {
+                    refuse(err.into(), edit_at(&doc.design, &e), shape);
+                    false
+                }
+            }
+        };
         match edit {
             Edit::Add { specs, at, mirror } => {
-                let mut d = doc.design.clone();
-                for s in specs {
-                    d.features.push(s.clone());
-                    if *mirror {
-                        let k = d.features.len() - 1;
-                        d.set_options(k, FeatureOptions { mirror: true, ..FeatureOptions::default() });
-                    }
-                }
-                if let Err(e) = d.validate() {
-                    refuse(e.to_string().into(), Some(*at), specs.iter().flat_map(spec_points).collect());
-                    continue;
-                }
-                let n = d.features.len();
-                // Drawn within the design's fabrication profile: nudged out of a violation, or refused.
-                // Each check solves the design it settles on; the last one is what is accepted.
-                let profile = profile_of(&d);
-                let mut nudged = None;
-                let mut solved = None;
-                let mut refused = None;
-                for k in n - specs.len()..n {
-                    match foldlings_core::snap::fit_solved(&d, k, profile) {
-                        Ok((x, m, off)) => {
-                            d = x;
-                            solved = Some(m);
-                            nudged = off.or(nudged);
-                        }
-                        Err(e) => {
-                            refused = Some((k, e));
-                            break;
+                let e = core_edit::Edit::Add { specs: specs.clone(), mirror: *mirror };
+                match core_edit::apply_solved(&doc.design, Some(&doc.model), &e) {
+                    Ok(a) => {
+                        let n = a.design.features.len();
+                        let nudged = a.nudged;
+                        doc.accept(a.design, a.model);
+                        selection.0 = Some(n - 1);
+                        if let Some([dx, dy]) = nudged {
+                            *notice = Notice {
+                                text: format!("moved {:.2} mm so that it folds within the {} profile's limits", dx.hypot(dy), profile_of(&doc.design).name),
+                                at: Some(*at),
+                                shape: vec![],
+                                places: vec![],
+                                fix: None,
+                                until: now + NOTICE_SECS,
+                            };
                         }
                     }
-                }
-                if let Some((k, e)) = refused {
-                    // One shape refused for a spot: offer the smallest move that folds.
-                    let located = matches!(&e, foldlings_core::snap::NotFitted::Refused(r) if !r.at.is_empty());
-                    let fix = (located && specs.len() == 1 && !*mirror)
-                        .then(|| foldlings_core::snap::suggest_move(&d, k, profile))
-                        .flatten()
-                        .and_then(|[dx, dy]| {
-                            let moved = foldlings_core::snap::translated(&d, k, [dx, dy])?;
-                            let spec = moved.features.get(k)?.clone();
-                            Some(Fix { label: format!("move it {:.2} mm", dx.hypot(dy)), edit: Edit::Add { specs: vec![spec], at: [at[0] + dx, at[1] + dy], mirror: false } })
-                        });
-                    let mut why: Why = e.into();
-                    why.fix = fix;
-                    refuse(why, Some(*at), specs.iter().flat_map(spec_points).collect());
-                    continue;
-                }
-                let Some(m) = solved else { continue };
-                doc.accept(d, m);
-                selection.0 = Some(n - 1);
-                if let Some([dx, dy]) = nudged {
-                    *notice = Notice {
-                        text: format!("moved {:.2} mm so that it folds within the {} profile's limits", dx.hypot(dy), profile.name),
-                        at: Some(*at),
-                        shape: vec![],
-                        places: vec![],
-                        fix: None,
-                        until: now + NOTICE_SECS,
-                    };
+                    Err(err) => {
+                        // One shape refused for a spot: the core offers the smallest move that folds.
+                        let fix = match &err {
+                            EditError::Refused { fix: Some(s), .. } => Some(Fix {
+                                label: format!("move it {:.2} mm", s.by[0].hypot(s.by[1])),
+                                edit: Edit::Add { specs: vec![s.spec.clone()], at: [at[0] + s.by[0], at[1] + s.by[1]], mirror: false },
+                            }),
+                            _ => None,
+                        };
+                        let mut why: Why = err.into();
+                        why.fix = fix;
+                        refuse(why, Some(*at), specs.iter().flat_map(spec_points).collect());
+                    }
                 }
             }
             Edit::Replace { index, spec } => {
-                let mut d = doc.design.clone();
-                let Some(slot) = d.features.get_mut(*index) else { continue };
-                *slot = spec.clone();
-                // The spec now says where the folds are.
-                let o = d.options(*index);
-                d.set_options(*index, FeatureOptions { top_fold: None, bottom_fold: None, ..o });
-                let at = spec_points(spec).first().copied().unwrap_or_default();
-                match solve_within_profile(&d, *index) {
-                    Ok(m) => doc.accept(d, m),
-                    Err(e) => refuse(e.into(), Some(at), spec_points(spec)),
-                }
+                change(&mut doc, core_edit::Edit::Replace { index: *index, spec: spec.clone() }, spec_points(spec));
             }
             Edit::SetFolds { index, top, bottom } => {
-                if *index >= doc.design.features.len() {
-                    continue;
-                }
-                let mut d = doc.design.clone();
-                let o = d.options(*index);
-                d.set_options(*index, FeatureOptions { top_fold: top.or(o.top_fold), bottom_fold: bottom.or(o.bottom_fold), ..o });
-                let at = [spec_points(&d.features[*index]).first().map_or(0.0, |p| p[0]), top.or(*bottom).unwrap_or_default()];
-                if let Err(e) = d.validate() {
-                    refuse(e.to_string().into(), Some(at), vec![]);
-                    continue;
-                }
-                match solve_within_profile(&d, *index) {
-                    Ok(m) => doc.accept(d, m),
-                    Err(e) => refuse(e.into(), Some(at), vec![]),
+                change(&mut doc, core_edit::Edit::SetFolds { index: *index, top: *top, bottom: *bottom }, vec![]);
+            }
+            Edit::Change(e) => {
+                let delete = matches!(e, core_edit::Edit::Delete(_));
+                if change(&mut doc, e.clone(), vec![]) && delete {
+                    selection.0 = None;
                 }
             }
+            Edit::Live(e) => {
+                if doc.drag.is_none() {
+                    doc.drag = Some((doc.design.clone(), doc.model.clone()));
+                }
+                let Some((base, model)) = doc.drag.as_ref() else { continue };
+                match core_edit::apply_solved(base, Some(model), e) {
+                    Ok(a) => {
+                        doc.live(a.design, a.model);
+                        // It folds here again: the reason shown for an earlier position goes.
+                        if notice.visible(now) && notice.at.is_some() && notice.fix.is_none() {
+                            *notice = Notice::default();
+                        }
+                    }
+                    Err(err) => {
+                        // The feature stays where it last folded; the reason shows at the spot.
+                        let at = edit_at(base, e);
+                        doc.solves += 1;
+                        refuse(err.into(), at, vec![]);
+                    }
+                }
+            }
+            Edit::EndDrag => doc.end_drag(),
+            Edit::CancelDrag => doc.cancel_drag(),
             Edit::Delete(i) => {
                 if *i >= doc.design.features.len() {
                     continue;
                 }
                 // The core removes the feature with everything drawn on it (and keeps the
                 // per-feature options in step).
-                let outcome = foldlings_core::edit::delete(&doc.design, *i).and_then(|(d, _)| doc.propose(d));
-                match outcome {
-                    Ok(()) => selection.0 = None,
-                    Err(r) => refuse(format!("cannot delete: {r}").into(), None, vec![]),
+                match core_edit::apply_solved(&doc.design, Some(&doc.model), &core_edit::Edit::Delete(*i)) {
+                    Ok(a) => {
+                        doc.accept(a.design, a.model);
+                        selection.0 = None;
+                    }
+                    Err(e) => refuse(e.to_string().into(), None, vec![]),
                 }
             }
             Edit::Undo => {
@@ -505,12 +589,8 @@ pub fn apply_edits(
                     Err(r) => refuse(format!("cannot open: {r}").into(), None, vec![]),
                 }
             }
-            Edit::Resize { width, height } => match foldlings_core::edit::resize(&doc.design, *width, *height) {
-                Ok(d) => {
-                    if let Err(r) = doc.propose(d) {
-                        refuse(format!("cannot resize: {r}").into(), None, vec![]);
-                    }
-                }
+            Edit::Resize { width, height } => match core_edit::apply_solved(&doc.design, Some(&doc.model), &core_edit::Edit::Resize { width: *width, height: *height }) {
+                Ok(a) => doc.accept(a.design, a.model),
                 Err(e) => refuse(format!("cannot resize: {e}").into(), None, vec![]),
             },
             Edit::SetProfile(name) => {
@@ -548,18 +628,7 @@ pub fn apply_edits(
 
 /// The design's fabrication profile (an unknown name falls back to the default).
 pub fn profile_of(d: &Design) -> &'static foldlings_core::fabrication::Profile {
-    foldlings_core::fabrication::profile(&d.profile).unwrap_or(&foldlings_core::fabrication::PROFILES[0])
-}
-
-/// `d` solved, if the solver takes it and feature `index` keeps to the design's profile; else
-/// the solver's or the profile's reason.
-fn solve_within_profile(d: &Design, index: usize) -> Result<Model, foldlings_core::snap::NotFitted> {
-    let m = Model::solve(d).map_err(foldlings_core::snap::NotFitted::Refused)?;
-    let p = profile_of(d);
-    match foldlings_core::snap::blamed(&m, index, p).first() {
-        Some(v) => Err(foldlings_core::snap::NotFitted::Profile(v.line(p))),
-        None => Ok(m),
-    }
+    core_edit::profile_of(d)
 }
 
 /// Write the design atomically whenever it changed.

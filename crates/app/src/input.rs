@@ -320,7 +320,14 @@ fn window_input(
     }
 }
 
-fn key_input(keys: Res<ButtonInput<KeyCode>>, ui: Res<UiCapture>, mut out: MessageWriter<Action>, time: Res<Time>, kiosk: Option<Res<super::kiosk::Kiosk>>) {
+fn key_input(
+    keys: Res<ButtonInput<KeyCode>>,
+    ui: Res<UiCapture>,
+    mut out: MessageWriter<Action>,
+    time: Res<Time>,
+    kiosk: Option<Res<super::kiosk::Kiosk>>,
+    selection: Option<Res<super::doc::Selection>>,
+) {
     if ui.keyboard {
         return;
     }
@@ -373,7 +380,17 @@ fn key_input(keys: Res<ButtonInput<KeyCode>>, ui: Res<UiCapture>, mut out: Messa
     if keys.just_pressed(KeyCode::Space) {
         out.write(Action::ToggleOpen);
     }
-    // Held arrows turn the card at 90°/s.
+    // With a feature selected the arrows nudge it (Shift: further), one edit per press.
+    if selection.is_some_and(|s| s.0.is_some()) {
+        let step = if shift { super::tools::NUDGE_SHIFT_MM } else { super::tools::NUDGE_MM };
+        for (k, by) in [(KeyCode::ArrowLeft, [-step, 0.0]), (KeyCode::ArrowRight, [step, 0.0]), (KeyCode::ArrowUp, [0.0, -step]), (KeyCode::ArrowDown, [0.0, step])] {
+            if keys.just_pressed(k) {
+                out.write(Action::Nudge(by));
+            }
+        }
+        return;
+    }
+    // Otherwise held arrows turn the card at 90°/s.
     let rate = 90.0 * time.delta_secs();
     if keys.pressed(KeyCode::ArrowUp) {
         out.write(Action::Angle(rate.max(0.5)));

@@ -296,6 +296,9 @@ fn show(vis: &mut Visibility, on: bool) {
     }
 }
 
+/// The selected feature's outline (and its twin's), with its handles: a ring as large as a
+/// finger's tap ([`TAP_PX`]) at each corner, V-fold point and cut end, and at the middle of each
+/// fold that drags ([`super::tools::handles`]).
 fn highlight(doc: Res<Doc>, layout: Res<Layout>, selection: Res<Selection>, mut shape: Single<(&mut Shape, &mut Visibility), With<Highlight>>) {
     if !selection.is_changed() && !doc.is_changed() && !layout.is_changed() {
         return;
@@ -310,8 +313,21 @@ fn highlight(doc: Res<Doc>, layout: Res<Layout>, selection: Res<Selection>, mut 
         .filter_map(|s| doc.model.features().get(s))
         .flat_map(|f| bez_points(&f.outline).into_iter().map(|r| r.into_iter().map(|p| sheet_to_world2d(view.card, [p.x, p.y])).collect::<Vec<_>>()))
         .collect();
+    let handles = selection.0.map(|i| super::tools::handles(&doc, i)).unwrap_or_default();
     show(&mut shape.1, drawable(&lines));
-    *shape.0 = stroke_shape(&lines, SELECTED, 4.0 * view.mm_per_px);
+    if !drawable(&lines) {
+        return;
+    }
+    let mut b = ShapeBuilder::new();
+    for l in &lines {
+        b = b.add(&poly(l.iter().copied(), false));
+    }
+    for h in &handles {
+        b = b.add(&shapes::Circle { radius: TAP_PX * view.mm_per_px, center: sheet_to_world2d(view.card, h.at) });
+    }
+    let mut s = Stroke::new(SELECTED, 4.0 * view.mm_per_px);
+    s.options = s.options.with_line_cap(LineCap::Round).with_line_join(LineJoin::Round);
+    *shape.0 = b.stroke(s).build();
 }
 
 /// Mark the features that stick out past the closed card (`fabrication::safe_area`): the card

@@ -2,11 +2,22 @@
 //! `step(self, event, ctx) -> (Self, Option<Effect>)`, in plain Rust (sheet millimetres, no
 //! ECS), so it is tested on its own. The [`tool_system`] feeds it [`ToolInput`]s from the
 //! gesture layer and turns its effects into [`Edit`]s and selections.
+//!
+//! Editing in place (the Select tool): a press on a handle of the selected feature grabs it —
+//! a polygon's corner, a V-fold's point or an end of its cut, the top or bottom fold of a box,
+//! polygon or freeform — and a press elsewhere on a feature grabs the whole feature (and selects
+//! it). Every pointer move of the drag is one [`Edit::Live`] (solved at once, shown if it
+//! folds), the release one undo step. Handles are as large as a finger's tap
+//! ([`super::input::TAP_PX`]). Grabbed on a mirror twin, the drag is mirrored onto the feature.
+//! A tap on a corner of the selected polygon removes it (three stay), a tap on one of its
+//! edges adds a corner there. Arrow keys nudge the selected feature ([`NUDGE_MM`], Shift:
+//! [`NUDGE_SHIFT_MM`]).
 
 use super::AppSet;
 use super::doc::{Action, Doc, Edit, Mirror, Selection};
 use super::mode::Screen;
 use foldlings_core::design::FeatureSpec;
+use foldlings_core::edit::{Edit as CoreEdit, End, Side};
 use foldlings_core::sketch::FoldRole;
 use bevy::prelude::*;
 use kurbo::Shape as _;
@@ -39,9 +50,21 @@ pub enum Effect {
     Commit(FeatureSpec),
     /// Select whatever is under this point (or nothing).
     SelectAt(P),
-    /// Move the selected feature's folds (leaf features) by this many mm down the sheet.
-    DragFold { at: P, dy: f64 },
+    /// A drag that began at `at` is at `to` (solved live).
+    Drag { at: P, to: P },
+    /// The drag is released at `to` (one undo step).
+    DragEnd { at: P, to: P },
+    /// The drag was taken over (pinch, Escape).
+    DragCancel,
 }
+
+/// A press becomes a drag once the pointer travels this fraction of the tap radius (about 2 mm
+/// at the default zoom): a finger's wobble stays a tap, a deliberate drag starts at once.
+pub const DRAG_START: f64 = 0.3;
+
+/// An arrow key's nudge of the selected feature (mm), and with Shift.
+pub const NUDGE_MM: f64 = 0.5;
+pub const NUDGE_SHIFT_MM: f64 = 5.0;
 
 fn dist(a: P, b: P) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
@@ -197,8 +220,8 @@ impl VfoldTool {
     }
 }
 
-/// Select: tap a feature to select it; drag vertically to move its fold (the app decides
-/// whether the selected feature is a leaf).
+/// Select: tap a feature to select it; drag a handle or a feature to edit it (the app decides
+/// what the press grabbed, [`grab_at`]). Every move of a drag is an effect; the release ends it.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub enum SelectTool {
     #[default]
@@ -212,15 +235,156 @@ impl SelectTool {
         use ToolEvent::*;
         match (self, ev) {
             (SelectTool::Idle, Down(p)) => (SelectTool::Pressed { at: p }, None),
-            (SelectTool::Pressed { at }, Move(p)) if dist(at, p) > ctx.tap => (SelectTool::Dragging { at, last: p }, None),
-            (SelectTool::Dragging { at, .. }, Move(p)) => (SelectTool::Dragging { at, last: p }, None),
+            (SelectTool::Pressed { at }, Move(p)) if dist(at, p) > DRAG_START * ctx.tap => (SelectTool::Dragging { at, last: p }, Some(Effect::Drag { at, to: p })),
+            (SelectTool::Dragging { at, last }, Move(p)) if p != last => (SelectTool::Dragging { at, last: p }, Some(Effect::Drag { at, to: p })),
             (SelectTool::Pressed { at }, Up(_)) => (SelectTool::Idle, Some(Effect::SelectAt(at))),
             // One edit (one undo step) per drag, on release.
-            (SelectTool::Dragging { at, .. }, Up(p)) => (SelectTool::Idle, Some(Effect::DragFold { at, dy: p[1] - at[1] })),
+            (SelectTool::Dragging { at, .. }, Up(p)) => (SelectTool::Idle, Some(Effect::DragEnd { at, to: p })),
+            (SelectTool::Dragging { .. }, Cancel) => (SelectTool::Idle, Some(Effect::DragCancel)),
             (_, Cancel) => (SelectTool::Idle, None),
             (s, _) => (s, None),
         }
     }
+}
+
+/// What a press of the Select tool took hold of. Positions are where the handle was when the
+/// drag began; a drag moves it by the pointer's travel. `twin`: grabbed on the mirror twin
+/// (the travel's x is mirrored onto the feature).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Grab {
+    Body { index: usize, twin: bool },
+    Fold { index: usize, side: Side, y: f64 },
+    Corner { index: usize, corner: usize, from: P, twin: bool },
+    Point { index: usize, from: P, twin: bool },
+    CutEnd { index: usize, end: End, from: P, twin: bool },
+}
+
+impl Grab {
+    pub fn index(&self) -> usize {
+        match *self {
+            Grab::Body { index, .. } | Grab::Fold { index, .. } | Grab::Corner { index, .. } | Grab::Point { index, .. } | Grab::CutEnd { index, .. } => index,
+        }
+    }
+
+    /// The core edit for a pointer that went down at `at` and is now at `to`.
+    pub fn edit(&self, at: P, to: P) -> CoreEdit {
+        let d = [to[0] - at[0], to[1] - at[1]];
+        let m = |twin: bool| if twin { [-d[0], d[1]] } else { d };
+        let plus = |p: P, d: P| [p[0] + d[0], p[1] + d[1]];
+        match *self {
+            Grab::Body { index, twin } => CoreEdit::Move { index, by: m(twin) },
+            Grab::Fold { index, side, y } => CoreEdit::MoveFold { index, side, y: y + d[1] },
+            Grab::Corner { index, corner, from, twin } => CoreEdit::MoveCorner { index, corner, to: plus(from, m(twin)) },
+            Grab::Point { index, from, twin } => CoreEdit::MovePoint { index, to: plus(from, m(twin)) },
+            Grab::CutEnd { index, end, from, twin } => CoreEdit::MoveCutEnd { index, end, to: plus(from, m(twin)) },
+        }
+    }
+}
+
+/// A handle of a selected feature, where it is on the sheet (on a twin: mirrored there).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Handle {
+    pub at: P,
+    pub grab: Grab,
+}
+
+/// The handles of design feature `i` and of its mirror twin: a polygon's corners, a V-fold's
+/// point and cut ends, and the middle of a box's, polygon's or freeform's top and bottom fold
+/// (the whole fold line grabs it, see [`grab_at`]).
+pub fn handles(doc: &Doc, i: usize) -> Vec<Handle> {
+    let Some(spec) = doc.design.features.get(i) else { return vec![] };
+    let w = doc.design.card.width;
+    let mut out = vec![];
+    for s in doc.solved_of(i) {
+        let twin = doc.model.origin.get(s).is_some_and(|o| o.1);
+        let place = |p: &P| if twin { [w - p[0], p[1]] } else { *p };
+        match spec {
+            FeatureSpec::Polygon { points } => {
+                out.extend(points.iter().enumerate().map(|(corner, p)| Handle { at: place(p), grab: Grab::Corner { index: i, corner, from: *p, twin } }));
+            }
+            FeatureSpec::Vfold { cut, point } => {
+                out.push(Handle { at: place(point), grab: Grab::Point { index: i, from: *point, twin } });
+                if let (Some(a), Some(b)) = (cut.first(), cut.last()) {
+                    out.push(Handle { at: place(a), grab: Grab::CutEnd { index: i, end: End::First, from: *a, twin } });
+                    out.push(Handle { at: place(b), grab: Grab::CutEnd { index: i, end: End::Last, from: *b, twin } });
+                }
+            }
+            _ => {}
+        }
+        if !matches!(spec, FeatureSpec::Vfold { .. })
+            && let Some(f) = doc.model.features().get(s)
+        {
+            for (role, side) in [(FoldRole::Top, Side::Top), (FoldRole::Bottom, Side::Bottom)] {
+                if let Some(fl) = f.folds.iter().map(|&k| &doc.model.sketch.folds[k]).find(|fl| fl.role == role) {
+                    let mid = fl.line.midpoint();
+                    out.push(Handle { at: [mid.x, mid.y], grab: Grab::Fold { index: i, side, y: fl.line.p0.y } });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// What a press at `p` grabs: a handle of the selected feature within `tap` mm (corners and
+/// points before folds; a fold anywhere along its line), else the topmost feature under it,
+/// whole.
+pub fn grab_at(doc: &Doc, selected: Option<usize>, p: P, tap: f64) -> Option<Grab> {
+    if let Some(i) = selected {
+        let hs = handles(doc, i);
+        let point = hs
+            .iter()
+            .filter(|h| !matches!(h.grab, Grab::Fold { .. }))
+            .map(|h| (dist(h.at, p), h.grab))
+            .filter(|(d, _)| *d <= tap)
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((_, g)) = point {
+            return Some(g);
+        }
+        // A fold: within `tap` of its line, between its ends.
+        for s in doc.solved_of(i) {
+            let Some(f) = doc.model.features().get(s) else { continue };
+            for (role, side) in [(FoldRole::Top, Side::Top), (FoldRole::Bottom, Side::Bottom)] {
+                let Some(fl) = f.folds.iter().map(|&k| &doc.model.sketch.folds[k]).find(|fl| fl.role == role) else { continue };
+                let (x0, x1) = (fl.line.p0.x.min(fl.line.p1.x), fl.line.p0.x.max(fl.line.p1.x));
+                if !matches!(doc.design.features[i], FeatureSpec::Vfold { .. }) && (p[1] - fl.line.p0.y).abs() <= tap && p[0] >= x0 - tap && p[0] <= x1 + tap {
+                    return Some(Grab::Fold { index: i, side, y: fl.line.p0.y });
+                }
+            }
+        }
+    }
+    let s = solved_at(doc, p, tap)?;
+    let twin = doc.model.origin.get(s).is_some_and(|o| o.1);
+    Some(Grab::Body { index: doc.design_of(s), twin })
+}
+
+/// The corner edit a tap at `p` makes of the selected polygon: on a corner, remove it; on an
+/// edge (away from corners), add a corner at the foot of `p` on it. `None`: not on its outline.
+pub fn corner_tap(doc: &Doc, selected: Option<usize>, p: P, tap: f64) -> Option<CoreEdit> {
+    let i = selected?;
+    let FeatureSpec::Polygon { points } = doc.design.features.get(i)? else { return None };
+    let w = doc.design.card.width;
+    for s in doc.solved_of(i) {
+        let twin = doc.model.origin.get(s).is_some_and(|o| o.1);
+        let q = if twin { [w - p[0], p[1]] } else { p };
+        if let Some(corner) = points.iter().position(|c| dist(*c, q) <= tap) {
+            return Some(CoreEdit::RemoveCorner { index: i, corner });
+        }
+        for k in 0..points.len() {
+            let (a, b) = (points[k], points[(k + 1) % points.len()]);
+            let (ux, uy) = (b[0] - a[0], b[1] - a[1]);
+            let len2 = ux * ux + uy * uy;
+            if len2 <= 0.0 {
+                continue;
+            }
+            let t = (((q[0] - a[0]) * ux + (q[1] - a[1]) * uy) / len2).clamp(0.0, 1.0);
+            let foot = [a[0] + t * ux, a[1] + t * uy];
+            if dist(foot, q) <= tap {
+                let r = |v: f64| (v * 100.0).round() / 100.0;
+                return Some(CoreEdit::AddCorner { index: i, after: k, at: [r(foot[0]), r(foot[1])] });
+            }
+        }
+    }
+    None
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -373,8 +537,13 @@ pub struct ToolInput {
 pub fn plugin(app: &mut App) {
     app.add_message::<ToolInput>()
         .init_resource::<Tool>()
+        .init_resource::<DragGrab>()
         .add_systems(Update, (actions, tool_system).chain().in_set(AppSet::Tools));
 }
+
+/// What the Select tool's drag holds (decided on its first move, from the design before it).
+#[derive(Resource, Default, Debug, Clone, Copy, PartialEq)]
+pub struct DragGrab(pub Option<Grab>);
 
 /// The design feature whose (solved) outline is topmost under `p`, or within `tap` mm of it.
 pub fn feature_at(doc: &Doc, p: P, tap: f64) -> Option<usize> {
@@ -436,6 +605,11 @@ fn actions(
                     edits.write(Edit::Delete(i));
                 }
             }
+            Action::Nudge(by) => {
+                if let Some(index) = selection.0 {
+                    edits.write(Edit::Change(CoreEdit::Move { index, by }));
+                }
+            }
             Action::ToggleMirror => mirror.0 = !mirror.0,
             Action::FitSketch => {
                 layout.zoom = 1.0;
@@ -465,6 +639,7 @@ pub fn tool_system(
     mut tool: ResMut<Tool>,
     mut edits: MessageWriter<Edit>,
     mut selection: ResMut<Selection>,
+    mut grab: ResMut<DragGrab>,
     doc: Res<Doc>,
     mirror: Res<Mirror>,
 ) {
@@ -480,65 +655,39 @@ pub fn tool_system(
                 // With the mirror on, the core keeps a mirrored twin of the feature.
                 edits.write(Edit::Add { specs: vec![spec], at, mirror: mirror.0 });
             }
-            Some(Effect::SelectAt(p)) => selection.0 = feature_at(&doc, p, input.tap_mm),
-            Some(Effect::DragFold { at, dy }) => {
-                if let Some(e) = fold_drag(&doc, selection.0, at, dy, input.tap_mm) {
-                    edits.write(e);
+            Some(Effect::SelectAt(p)) => match corner_tap(&doc, selection.0, p, input.tap_mm) {
+                Some(e) => {
+                    edits.write(Edit::Change(e));
+                }
+                None => selection.0 = feature_at(&doc, p, input.tap_mm),
+            },
+            Some(Effect::Drag { at, to }) => {
+                if grab.0.is_none() {
+                    // The first move: what the press holds, in the design before the drag.
+                    grab.0 = grab_at(&doc, selection.0, at, input.tap_mm);
+                    if let Some(g) = grab.0
+                        && selection.0 != Some(g.index())
+                    {
+                        selection.0 = Some(g.index());
+                    }
+                }
+                if let Some(g) = grab.0 {
+                    edits.write(Edit::Live(g.edit(at, to)));
+                }
+            }
+            Some(Effect::DragEnd { at, to }) => {
+                if let Some(g) = grab.0.take() {
+                    edits.write(Edit::Live(g.edit(at, to)));
+                    edits.write(Edit::EndDrag);
+                }
+            }
+            Some(Effect::DragCancel) => {
+                if grab.0.take().is_some() {
+                    edits.write(Edit::CancelDrag);
                 }
             }
             None => {}
         }
-    }
-}
-
-/// The edit a vertical drag by `dy` mm from `at` makes of the selected feature, if it is a
-/// leaf (nothing drawn on it) without a mirror twin.
-///
-/// Grabbed within `tap` mm of its top or bottom fold, that fold moves and the middle fold
-/// follows the parallelogram rule; grabbed elsewhere, the whole feature moves. Boxes change
-/// their corners; polygons and freeform shapes keep their outline and store the dragged fold
-/// heights (`top_fold`/`bottom_fold` in the design file). V-folds have no such folds.
-pub fn fold_drag(doc: &Doc, selected: Option<usize>, at: P, dy: f64, tap: f64) -> Option<Edit> {
-    let i = selected.filter(|&i| feature_at(doc, at, tap) == Some(i))?;
-    if doc.with_descendants(i).len() != 1 || doc.design.options(i).mirror || dy == 0.0 || !dy.is_finite() {
-        return None;
-    }
-    match doc.design.features.get(i)? {
-        FeatureSpec::Box { from, to } => {
-            let (mut from, mut to) = (*from, *to);
-            if (at[1] - from[1]).abs() <= tap {
-                from[1] += dy;
-            } else if (at[1] - to[1]).abs() <= tap {
-                to[1] += dy;
-            } else {
-                from[1] += dy;
-                to[1] += dy;
-            }
-            let spec = FeatureSpec::Box { from: [from[0], from[1].min(to[1])], to: [to[0], from[1].max(to[1])] };
-            Some(Edit::Replace { index: i, spec })
-        }
-        spec @ (FeatureSpec::Polygon { points } | FeatureSpec::Freeform { points }) => {
-            let s = *doc.solved_of(i).first()?;
-            let f = doc.model.features().get(s)?;
-            let height = |role: FoldRole| {
-                f.folds.iter().map(|&k| &doc.model.sketch.folds[k]).find(|fl| fl.role == role).map(|fl| fl.line.p0.y)
-            };
-            let (top, bottom) = (height(FoldRole::Top), height(FoldRole::Bottom));
-            if let Some(y) = top.filter(|y| (at[1] - y).abs() <= tap) {
-                return Some(Edit::SetFolds { index: i, top: Some(y + dy), bottom: None });
-            }
-            if let Some(y) = bottom.filter(|y| (at[1] - y).abs() <= tap) {
-                return Some(Edit::SetFolds { index: i, top: None, bottom: Some(y + dy) });
-            }
-            // The whole shape moves; its folds are chosen afresh.
-            let moved: Vec<P> = points.iter().map(|p| [p[0], p[1] + dy]).collect();
-            let spec = match spec {
-                FeatureSpec::Polygon { .. } => FeatureSpec::Polygon { points: moved },
-                _ => FeatureSpec::Freeform { points: moved },
-            };
-            Some(Edit::Replace { index: i, spec })
-        }
-        FeatureSpec::Vfold { .. } => None,
     }
 }
 
@@ -642,7 +791,7 @@ mod tests {
     }
 
     #[test]
-    fn dragging_a_polygon_fold_moves_that_fold_only() {
+    fn presses_grab_the_polygons_folds_corners_or_the_whole_shape() {
         let mut d = foldlings_core::design::Design::new(148.0, 210.0);
         d.features.push(FeatureSpec::Polygon { points: vec![[40., 60.], [100., 60.], [110., 150.], [30., 150.]] });
         let doc = Doc::new(d).expect("the trapezoid folds");
@@ -651,15 +800,38 @@ mod tests {
         let y = |role| f.folds.iter().map(|&k| &doc.model.sketch.folds[k]).find(|fl| fl.role == role).map(|fl| fl.line.p0.y);
         let (top, bottom) = (y(FoldRole::Top).expect("top fold"), y(FoldRole::Bottom).expect("bottom fold"));
         assert!(top < 105.0 && bottom > 105.0, "folds either side of the card's fold: {top} {bottom}");
-        let e = fold_drag(&doc, Some(0), [70., top + 1.0], 8.0, 4.0);
-        assert_eq!(e, Some(Edit::SetFolds { index: 0, top: Some(top + 8.0), bottom: None }), "grabbed at the top fold");
-        let e = fold_drag(&doc, Some(0), [70., bottom - 1.0], -5.0, 4.0);
-        assert_eq!(e, Some(Edit::SetFolds { index: 0, top: None, bottom: Some(bottom - 5.0) }), "grabbed at the bottom fold");
-        let e = fold_drag(&doc, Some(0), [70., 125.0], 3.0, 4.0);
-        let Some(Edit::Replace { index: 0, spec: FeatureSpec::Polygon { points } }) = e else { panic!("grabbed inside: the shape moves, got {e:?}") };
-        assert!((points[0][1] - 63.0).abs() < 1e-9 && (points[2][1] - 153.0).abs() < 1e-9, "moved down by 3 mm: {points:?}");
-        assert_eq!(fold_drag(&doc, None, [70., top], 8.0, 4.0), None, "nothing selected, nothing moves");
-        assert_eq!(fold_drag(&doc, Some(0), [5., 5.], 8.0, 4.0), None, "a drag that starts off the selected feature");
+        let g = grab_at(&doc, Some(0), [70., top + 1.0], 4.0).expect("a grab");
+        assert_eq!(g, Grab::Fold { index: 0, side: Side::Top, y: top }, "grabbed at the top fold");
+        assert_eq!(g.edit([70., top + 1.0], [71., top + 9.0]), CoreEdit::MoveFold { index: 0, side: Side::Top, y: top + 8.0 }, "follows the pointer's travel down");
+        let g = grab_at(&doc, Some(0), [70., bottom - 1.0], 4.0).expect("a grab");
+        assert_eq!(g, Grab::Fold { index: 0, side: Side::Bottom, y: bottom }, "grabbed at the bottom fold");
+        let g = grab_at(&doc, Some(0), [101., 61.], 4.0).expect("a grab");
+        assert_eq!(g, Grab::Corner { index: 0, corner: 1, from: [100., 60.], twin: false }, "a corner before the fold near it");
+        assert_eq!(g.edit([101., 61.], [104., 59.]), CoreEdit::MoveCorner { index: 0, corner: 1, to: [103., 58.] });
+        let g = grab_at(&doc, Some(0), [70., 125.], 4.0).expect("a grab");
+        assert_eq!(g, Grab::Body { index: 0, twin: false }, "inside: the whole shape");
+        assert_eq!(g.edit([70., 125.], [75., 128.]), CoreEdit::Move { index: 0, by: [5., 3.] }, "in x and y");
+        assert_eq!(grab_at(&doc, None, [70., top], 4.0), Some(Grab::Body { index: 0, twin: false }), "unselected: a press on it grabs it whole");
+        assert_eq!(grab_at(&doc, Some(0), [5., 5.], 4.0), None, "a drag that starts on bare paper grabs nothing");
+        assert_eq!(handles(&doc, 0).len(), 6, "four corners and two folds");
+        // Taps: on a corner, remove it; on an edge, add one there; elsewhere, nothing.
+        assert_eq!(corner_tap(&doc, Some(0), [40.5, 60.5], 4.0), Some(CoreEdit::RemoveCorner { index: 0, corner: 0 }));
+        assert_eq!(corner_tap(&doc, Some(0), [70., 61.], 4.0), Some(CoreEdit::AddCorner { index: 0, after: 0, at: [70., 60.] }));
+        assert_eq!(corner_tap(&doc, Some(0), [70., 110.], 4.0), None, "inside is a selection tap");
+        assert_eq!(corner_tap(&doc, None, [40., 60.], 4.0), None, "nothing selected");
+    }
+
+    #[test]
+    fn a_grab_on_a_mirror_twin_mirrors_the_travel() {
+        let mut d = foldlings_core::design::Design::new(148.0, 210.0);
+        d.features.push(FeatureSpec::Vfold { cut: vec![[50., 70.], [50., 140.]], point: [30., 105.] });
+        d.set_options(0, foldlings_core::design::FeatureOptions { mirror: true, ..Default::default() });
+        let doc = Doc::new(d).expect("a mirrored V-fold folds");
+        let g = grab_at(&doc, Some(0), [118.5, 105.], 4.0).expect("the twin's point");
+        assert_eq!(g, Grab::Point { index: 0, from: [30., 105.], twin: true });
+        assert_eq!(g.edit([118., 105.], [113., 105.]), CoreEdit::MovePoint { index: 0, to: [35., 105.] }, "5 mm left on the twin is 5 mm right on the feature");
+        let g = grab_at(&doc, Some(0), [98., 141.], 4.0).expect("the twin's cut end");
+        assert_eq!(g, Grab::CutEnd { index: 0, end: End::Last, from: [50., 140.], twin: true });
     }
 
     #[test]
@@ -668,8 +840,10 @@ mod tests {
         let (_, e) = s.clone().step(ToolEvent::Up([11., 10.]), &CTX);
         assert_eq!(e, Some(Effect::SelectAt([10., 10.])));
         let (s, e) = s.step(ToolEvent::Move([10., 20.]), &CTX);
-        assert_eq!(e, None, "the drag commits on release");
-        let (s, _) = s.step(ToolEvent::Move([10., 22.]), &CTX);
-        assert_eq!(s.step(ToolEvent::Up([10., 22.]), &CTX), (SelectTool::Idle, Some(Effect::DragFold { at: [10., 10.], dy: 12.0 })));
+        assert_eq!(e, Some(Effect::Drag { at: [10., 10.], to: [10., 20.] }), "every move of the drag is shown");
+        let (s, e) = s.step(ToolEvent::Move([10., 22.]), &CTX);
+        assert_eq!(e, Some(Effect::Drag { at: [10., 10.], to: [10., 22.] }));
+        assert_eq!(s.clone().step(ToolEvent::Up([10., 22.]), &CTX), (SelectTool::Idle, Some(Effect::DragEnd { at: [10., 10.], to: [10., 22.] })));
+        assert_eq!(s.step(ToolEvent::Cancel, &CTX), (SelectTool::Idle, Some(Effect::DragCancel)), "a pinch abandons the drag");
     }
 }

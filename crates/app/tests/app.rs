@@ -826,3 +826,361 @@ fn a_stroke_refused_for_a_spot_offers_the_smallest_move_that_folds_in_one_tap() 
         assert!(v.is_empty(), "the fixed design passes the invariants at {theta}°: {v:?}");
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// Editing in place: live drags (issue 15). Each checks the design, its solve and the 3D preview
+// during the drag, one frame per pointer move, not only after release.
+// ---------------------------------------------------------------------------------------------
+
+/// The 3D preview shows the design as solved now: one plane entity per plane of the current
+/// model, each where the core's kinematics puts it at the opening angle.
+fn preview_matches(app: &mut App, what: &str) {
+    let theta = f64::from(app.world().resource::<Opening>().angle);
+    let model = doc(app).model.clone();
+    let pose = kinematics::pose(&model, theta);
+    let mut q = app.world_mut().query::<(&PlaneNode, &GlobalTransform)>();
+    let mut n = 0;
+    for (p, gt) in q.iter(app.world()) {
+        let pl = &model.planes[p.index];
+        let got = gt.transform_point(pose.lift(pl.interior).as_vec3());
+        let want = pose.world(p.index, pl.interior).as_vec3();
+        assert!(got.distance(want) < 0.05, "{what}: plane {} at {got} vs core {want}", p.index);
+        n += 1;
+    }
+    assert_eq!(n, model.planes.len(), "{what}: the preview shows the current model's planes");
+}
+
+/// The design shown folds cleanly (`check::invariants` at the check angles).
+fn invariants_hold(app: &App, what: &str) {
+    let m = &doc(app).model;
+    for theta in foldlings_core::model::CHECK_ANGLES {
+        let v = foldlings_core::check::invariants(m, theta);
+        assert!(v.is_empty(), "{what} at {theta}°: {v:?}");
+    }
+}
+
+/// A mouse drag through sheet points, one frame per point after the press; `during(app, k)`
+/// runs after the frame of point `k` (1..), before the release.
+fn drag_path(app: &mut App, path: &[[f64; 2]], mut during: impl FnMut(&mut App, usize)) {
+    let a = screen(app, path[0]);
+    cursor(app, a);
+    app.update();
+    button(app, ButtonState::Pressed);
+    app.update();
+    for (k, p) in path.iter().enumerate().skip(1) {
+        let s = screen(app, *p);
+        cursor(app, s);
+        app.update();
+        during(app, k);
+    }
+    button(app, ButtonState::Released);
+    app.update();
+    app.update();
+}
+
+fn the_box(app: &App, i: usize) -> ([f64; 2], [f64; 2]) {
+    match &doc(app).design.features[i] {
+        FeatureSpec::Box { from, to } => (*from, *to),
+        f => panic!("feature {i} is a box: {f:?}"),
+    }
+}
+
+fn select(app: &mut App, at: [f64; 2], index: usize) {
+    tap_key(app, KeyCode::KeyS);
+    click_mm(app, at);
+    assert_eq!(app.world().resource::<Selection>().0, Some(index), "feature {index} selected by a tap at {at:?}");
+}
+
+/// The pointer's sheet position after the round trip through screen pixels (0.01 mm).
+fn mm_step(app: &App, p: [f64; 2]) -> [f64; 2] {
+    let view = SketchView::of(app.world().resource::<Layout>(), app.world().resource::<Doc>()).expect("sketch is shown");
+    view.to_sheet(view.to_screen(p))
+}
+
+#[test]
+fn a_box_fold_follows_the_pointer_every_frame_and_the_release_is_one_undo_step() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [44., 80.], to: [104., 130.] });
+    let (mut app, _dir) = app_with(d);
+    select(&mut app, [70., 110.], 0);
+    let (undo, solves) = (doc(&app).undo.len(), doc(&app).solves);
+    let path: Vec<[f64; 2]> = (0..=8).map(|k| [70.0, 80.5 - 1.5 * k as f64]).collect();
+    let start = mm_step(&app, path[0]);
+    drag_path(&mut app, &path, |app, k| {
+        let want = 80.0 + (mm_step(app, path[k])[1] - start[1]);
+        if k == 1 {
+            // Not yet past the tap radius: a tap, not a drag.
+            return;
+        }
+        let (from, to) = the_box(app, 0);
+        assert!((from[1] - want).abs() < 0.02, "move {k}: the top fold is under the pointer, {} vs {want}", from[1]);
+        assert!((to[1] - 130.0).abs() < 1e-9, "move {k}: the bottom stays");
+        assert_eq!(doc(app).undo.len(), undo, "move {k}: no undo step while dragging");
+        let top = doc(app).model.features()[0].folds.iter().map(|&f| &doc(app).model.sketch.folds[f]).find(|f| f.role == foldlings_core::sketch::FoldRole::Top).map(|f| f.line.p0.y);
+        assert!(top.is_some_and(|y| (y - want).abs() < 0.02), "move {k}: the solved top fold too: {top:?}");
+        preview_matches(app, &format!("move {k}"));
+        invariants_hold(app, &format!("move {k}"));
+    });
+    let (from, _) = the_box(&app, 0);
+    assert!((from[1] - 68.0).abs() < 0.05, "released 12 mm higher: {from:?}");
+    assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step for the whole drag");
+    assert!(doc(&app).solves >= solves + 6, "solved on each pointer move: {} solves", doc(&app).solves - solves);
+    app.world_mut().write_message(Edit::Undo);
+    app.update();
+    assert_eq!(the_box(&app, 0).0, [44., 80.], "one undo goes back to before the drag");
+}
+
+#[test]
+fn a_feature_moves_in_x_and_y_with_what_is_drawn_on_it_and_stops_where_it_cannot_fold() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [30., 60.], to: [90., 140.] });
+    d.features.push(FeatureSpec::Box { from: [45., 85.], to: [75., 110.] });
+    let (mut app, _dir) = app_with(d);
+    assert_eq!(doc(&app).model.features()[1].parent, Some(0), "box 1 stands on box 0");
+    select(&mut app, [35., 125.], 0);
+    let undo = doc(&app).undo.len();
+    // Right and down 8 mm, then on towards the card's right edge (refused there), and back.
+    let mut path: Vec<[f64; 2]> = (0..=8).map(|k| [35.0 + k as f64, 125.0 + k as f64]).collect();
+    path.extend((1..=6).map(|k| [43.0 + 12.0 * k as f64, 133.0]));
+    path.extend((1..=3).map(|k| [115.0 - 20.0 * k as f64, 133.0]));
+    let start = mm_step(&app, path[0]);
+    let mut refused_seen = false;
+    let mut last_good = the_box(&app, 0);
+    drag_path(&mut app, &path, |app, k| {
+        let p = mm_step(app, path[k]);
+        let by = [p[0] - start[0], p[1] - start[1]];
+        if k == 1 {
+            return;
+        }
+        let (from, _) = the_box(app, 0);
+        let (child, _) = the_box(app, 1);
+        let followed = (from[0] - (30.0 + by[0])).abs() < 0.02 && (from[1] - (60.0 + by[1])).abs() < 0.02;
+        if followed {
+            assert!((child[0] - from[0] - 15.0).abs() < 1e-6 && (child[1] - from[1] - 25.0).abs() < 1e-6, "move {k}: box 1 moves with it: {child:?}");
+            last_good = the_box(app, 0);
+        } else {
+            refused_seen = true;
+            assert_eq!(the_box(app, 0), last_good, "move {k}: where it cannot fold, box 0 stays at the last place that folds");
+            let n = app.world().resource::<Notice>();
+            assert!(!n.text.is_empty() && n.at.is_some(), "move {k}: says why at the spot: {n:?}");
+        }
+        if k <= 8 || 90.0 + by[0] <= 135.0 {
+            assert!(followed, "move {k}: well inside the card it follows the pointer: {from:?} for {by:?}");
+        }
+        if 90.0 + by[0] >= 148.0 {
+            assert!(!followed, "move {k}: past the card's edge it cannot follow: {from:?}");
+        }
+        assert_eq!(doc(app).undo.len(), undo, "move {k}: no undo step while dragging");
+        preview_matches(app, &format!("move {k}"));
+        invariants_hold(app, &format!("move {k}"));
+    });
+    assert!(refused_seen, "the path crossed the card's edge");
+    let (from, _) = the_box(&app, 0);
+    let end = mm_step(&app, *path.last().unwrap());
+    assert!((from[0] - (30.0 + end[0] - start[0])).abs() < 0.02, "back where it folds, it followed again: {from:?}");
+    assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step");
+    assert_eq!(doc(&app).model.features()[1].parent, Some(0), "box 1 still on box 0");
+}
+
+#[test]
+fn a_feature_dragged_onto_another_fold_stands_on_it() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [20., 50.], to: [128., 150.] });
+    d.features.push(FeatureSpec::Box { from: [5., 95.], to: [15., 115.] });
+    let (mut app, _dir) = app_with(d);
+    assert_eq!(doc(&app).model.features()[1].parent, None);
+    tap_key(&mut app, KeyCode::KeyS);
+    // Unselected: a press on box 1 grabs it whole (and selects it).
+    let path: Vec<[f64; 2]> = (0..=7).map(|k| [10.0 + 5.0 * k as f64, 105.0 - 10.0 * k as f64 / 7.0]).collect();
+    drag_path(&mut app, &path, |app, k| {
+        if k >= 2 {
+            preview_matches(app, &format!("move {k}"));
+            invariants_hold(app, &format!("move {k}"));
+        }
+    });
+    assert_eq!(app.world().resource::<Selection>().0, Some(1), "the dragged feature is selected");
+    let (from, to) = the_box(&app, 1);
+    assert!((from[0] - 40.0).abs() < 0.05 && (to[1] - 105.0).abs() < 0.05, "dropped at 40, 85: {from:?} {to:?}");
+    assert_eq!(doc(&app).model.features()[1].parent, Some(0), "now driven by box 0's middle fold");
+}
+
+#[test]
+fn a_closed_polygons_corners_drag_live_and_taps_add_and_remove_corners() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Polygon { points: vec![[40., 60.], [100., 60.], [110., 150.], [30., 150.]] });
+    let (mut app, _dir) = app_with(d);
+    let corners = |app: &App| match &doc(app).design.features[0] {
+        FeatureSpec::Polygon { points } => points.clone(),
+        f => panic!("a polygon: {f:?}"),
+    };
+    select(&mut app, [70., 110.], 0);
+    let undo = doc(&app).undo.len();
+    let path: Vec<[f64; 2]> = (0..=6).map(|k| [110.0 + k as f64, 150.0 - 2.0 * k as f64]).collect();
+    let start = mm_step(&app, path[0]);
+    drag_path(&mut app, &path, |app, k| {
+        if k < 3 {
+            return;
+        }
+        let p = mm_step(app, path[k]);
+        let c = corners(app)[2];
+        assert!((c[0] - (110.0 + p[0] - start[0])).abs() < 0.02 && (c[1] - (150.0 + p[1] - start[1])).abs() < 0.02, "move {k}: corner 2 follows: {c:?}");
+        assert_eq!(corners(app)[0], [40., 60.], "move {k}: the other corners stay");
+        preview_matches(app, &format!("move {k}"));
+        invariants_hold(app, &format!("move {k}"));
+    });
+    assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step for the corner drag");
+    assert!((corners(&app)[2][0] - 116.0).abs() < 0.05, "released at 116: {:?}", corners(&app));
+    // A tap on the top edge adds a corner there; a tap on it removes it again.
+    click_mm(&mut app, [70.0, 60.5]);
+    let c = corners(&app);
+    assert_eq!(c.len(), 5, "a corner added on the edge: {c:?}");
+    assert!((c[1][0] - 70.0).abs() < 0.05 && (c[1][1] - 60.0).abs() < 1e-6, "on the edge, at the tap: {c:?}");
+    invariants_hold(&app, "five corners");
+    assert_eq!(app.world().resource::<Selection>().0, Some(0), "still selected");
+    click_mm(&mut app, c[1]);
+    assert_eq!(corners(&app).len(), 4, "the tapped corner removed");
+    assert_eq!(doc(&app).undo.len(), undo + 3, "each corner edit one undo step");
+}
+
+#[test]
+fn arrow_keys_nudge_the_selected_feature_half_a_millimetre_and_shift_five() {
+    let mut d = empty();
+    // Middle fold at 95 mm, clear of the card's fold whichever way it is nudged.
+    d.features.push(FeatureSpec::Box { from: [44., 70.], to: [104., 130.] });
+    let (mut app, _dir) = app_with(d);
+    select(&mut app, [70., 110.], 0);
+    let undo = doc(&app).undo.len();
+    tap_key(&mut app, KeyCode::ArrowRight);
+    assert_eq!(the_box(&app, 0).0, [44.5, 70.], "right 0.5 mm");
+    tap_key(&mut app, KeyCode::ArrowUp);
+    assert_eq!(the_box(&app, 0).0, [44.5, 69.5], "up 0.5 mm");
+    key(&mut app, KeyCode::ShiftLeft, ButtonState::Pressed);
+    app.update();
+    tap_key(&mut app, KeyCode::ArrowLeft);
+    tap_key(&mut app, KeyCode::ArrowUp);
+    key(&mut app, KeyCode::ShiftLeft, ButtonState::Released);
+    app.update();
+    let (from, to) = the_box(&app, 0);
+    assert!((from[0] - 39.5).abs() < 1e-9 && (from[1] - 64.5).abs() < 1e-9 && (to[0] - 99.5).abs() < 1e-9, "Shift: 5 mm left and up: {from:?} {to:?}");
+    tap_key(&mut app, KeyCode::ArrowDown);
+    assert!((the_box(&app, 0).0[1] - 65.0).abs() < 1e-9, "down 0.5 mm: {:?}", the_box(&app, 0));
+    assert_eq!(doc(&app).undo.len(), undo + 5, "each nudge one undo step");
+    assert_eq!(app.world().resource::<Opening>().target, 90.0, "with a selection the arrows do not turn the card");
+    preview_matches(&mut app, "after nudges");
+    invariants_hold(&app, "after nudges");
+    // A nudge that cannot fold changes nothing and says why.
+    for _ in 0..12 {
+        key(&mut app, KeyCode::ShiftLeft, ButtonState::Pressed);
+        tap_key(&mut app, KeyCode::ArrowRight);
+    }
+    key(&mut app, KeyCode::ShiftLeft, ButtonState::Released);
+    app.update();
+    let (from, to) = the_box(&app, 0);
+    assert!(to[0] < 148.0 && (from[0] - 39.5) % 5.0 < 1e-9, "never past the card's edge: {from:?} {to:?}");
+    assert!(app.world().resource::<LastRefusal>().0.is_some(), "the refused nudge says why");
+}
+
+#[test]
+fn a_vfolds_point_slides_along_its_fold_and_a_cut_end_drags_live() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Vfold { cut: vec![[50., 70.], [50., 140.]], point: [80., 105.] });
+    let (mut app, _dir) = app_with(d);
+    select(&mut app, [60., 105.], 0);
+    let vf = |app: &App| match &doc(app).design.features[0] {
+        FeatureSpec::Vfold { cut, point } => (cut.clone(), *point),
+        f => panic!("a V-fold: {f:?}"),
+    };
+    let path: Vec<[f64; 2]> = (0..=6).map(|k| [80.0 + 2.0 * k as f64, 105.0 - k as f64]).collect();
+    let start = mm_step(&app, path[0]);
+    drag_path(&mut app, &path, |app, k| {
+        if k < 3 {
+            return;
+        }
+        let p = mm_step(app, path[k]);
+        let (_, point) = vf(app);
+        assert!((point[0] - (80.0 + p[0] - start[0])).abs() < 0.02, "move {k}: the point follows along the fold: {point:?}");
+        assert!((point[1] - 105.0).abs() < 1e-9, "move {k}: and stays on the card's fold: {point:?}");
+        preview_matches(app, &format!("point move {k}"));
+        invariants_hold(app, &format!("point move {k}"));
+    });
+    assert!((vf(&app).1[0] - 92.0).abs() < 0.05, "released at 92: {:?}", vf(&app).1);
+    let path: Vec<[f64; 2]> = (0..=6).map(|k| [50.0 + 0.5 * k as f64, 140.0 + k as f64]).collect();
+    drag_path(&mut app, &path, |app, k| {
+        if k >= 3 {
+            let (cut, _) = vf(app);
+            assert!(cut[1][1] > 140.5, "move {k}: the cut's end follows: {cut:?}");
+            preview_matches(app, &format!("cut move {k}"));
+            invariants_hold(app, &format!("cut move {k}"));
+        }
+    });
+    let (cut, _) = vf(&app);
+    assert!((cut[1][0] - 53.0).abs() < 0.05 && (cut[1][1] - 146.0).abs() < 0.05 && cut[0] == [50., 70.], "the last end moved, the first stayed: {cut:?}");
+}
+
+#[test]
+fn a_mirrored_feature_dragged_by_its_twin_moves_both() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [20., 80.], to: [50., 130.] });
+    d.set_options(0, foldlings_core::design::FeatureOptions { mirror: true, ..Default::default() });
+    let (mut app, _dir) = app_with(d);
+    tap_key(&mut app, KeyCode::KeyS);
+    // The twin spans x 98..128: drag it 6 mm right (the feature goes 6 mm left).
+    let path: Vec<[f64; 2]> = (0..=6).map(|k| [113.0 + k as f64, 120.0]).collect();
+    drag_path(&mut app, &path, |app, k| {
+        if k >= 3 {
+            let (from, _) = the_box(app, 0);
+            let twin = doc(app).model.features()[1].bbox;
+            assert!((twin.x0 - (148.0 - from[0] - 30.0)).abs() < 1e-6, "move {k}: the twin mirrors the feature: {twin:?} {from:?}");
+            assert!(from[0] < 20.0, "move {k}: the feature moves the other way: {from:?}");
+            preview_matches(app, &format!("move {k}"));
+        }
+    });
+    let (from, _) = the_box(&app, 0);
+    assert!((from[0] - 14.0).abs() < 0.05, "6 mm left: {from:?}");
+    assert!(doc(&app).design.options(0).mirror, "still mirrored");
+}
+
+#[test]
+fn dragging_the_fold_of_a_feature_with_children_moves_them_or_says_why_on_the_spot() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [20., 50.], to: [128., 150.] });
+    d.features.push(FeatureSpec::Box { from: [40., 85.], to: [60., 105.] });
+    let (mut app, _dir) = app_with(d);
+    select(&mut app, [100., 140.], 0);
+    // Bottom fold up from 150 in 1.5 mm steps to 138: the middle fold and box 1 go up with it.
+    let path: Vec<[f64; 2]> = (0..=8).map(|k| [100.0, 149.5 - 1.5 * k as f64]).collect();
+    let start = mm_step(&app, path[0]);
+    drag_path(&mut app, &path, |app, k| {
+        if k < 2 {
+            return;
+        }
+        let dy = mm_step(app, path[k])[1] - start[1];
+        let (_, to) = the_box(app, 0);
+        let (child, _) = the_box(app, 1);
+        assert!((to[1] - (150.0 + dy)).abs() < 0.02, "move {k}: the bottom fold follows: {to:?}");
+        assert!((child[1] - (85.0 + dy)).abs() < 0.02, "move {k}: box 1 moves with the middle fold: {child:?}");
+        preview_matches(app, &format!("move {k}"));
+        invariants_hold(app, &format!("move {k}"));
+    });
+    let (child, _) = the_box(&app, 1);
+    assert!((child[1] - 73.0).abs() < 0.05, "box 1 moved up 12 mm: {child:?}");
+    // Further up, box 1 would leave box 0's top: refused on the spot, the fold stays at the
+    // last height where box 1 follows (8 mm steps: 130 and 122 fold, 114 does not).
+    let undo = doc(&app).undo.len();
+    let path: Vec<[f64; 2]> = (0..=3).map(|k| [100.0, 137.5 - 8.0 * k as f64]).collect();
+    let start = mm_step(&app, path[0]);
+    let mut bottoms = vec![];
+    drag_path(&mut app, &path, |app, k| {
+        bottoms.push(the_box(app, 0).1[1]);
+        if k == 3 {
+            let n = app.world().resource::<Notice>();
+            assert!(n.text.contains("cannot follow") && n.at.is_some(), "says on the spot why the children cannot follow: {n:?}");
+            assert!((bottoms[2] - bottoms[1]).abs() < 1e-9, "the fold stayed where box 1 still follows: {bottoms:?}");
+        }
+        preview_matches(app, &format!("move {k}"));
+    });
+    let dy2 = mm_step(&app, path[2])[1] - start[1];
+    assert!((the_box(&app, 0).1[1] - (138.0 + dy2)).abs() < 0.02, "released: the last height that folds: {:?}", the_box(&app, 0));
+    assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step");
+    invariants_hold(&app, "after the refused drag");
+}
