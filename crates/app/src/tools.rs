@@ -586,10 +586,16 @@ fn actions(
     mut gallery: Option<ResMut<super::gallery::Gallery>>,
     screen: Res<State<Screen>>,
     mut next_screen: ResMut<NextState<Screen>>,
+    mut grab: ResMut<DragGrab>,
 ) {
     for a in actions.read() {
         match *a {
             Action::Tool(k) => {
+                // A tool key (Escape too) during a drag abandons it: back to the design before.
+                if grab.0.take().is_some() {
+                    edits.write(Edit::CancelDrag);
+                    *tool = Tool::new(k);
+                }
                 if tool.kind() != k {
                     *tool = Tool::new(k);
                 }

@@ -1184,3 +1184,27 @@ fn dragging_the_fold_of_a_feature_with_children_moves_them_or_says_why_on_the_sp
     assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step");
     invariants_hold(&app, "after the refused drag");
 }
+
+#[test]
+fn escape_abandons_a_drag_and_the_design_is_as_before_it() {
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [44., 70.], to: [104., 130.] });
+    let (mut app, _dir) = app_with(d);
+    select(&mut app, [70., 110.], 0);
+    let (undo, revision) = (doc(&app).undo.len(), doc(&app).revision);
+    let path: Vec<[f64; 2]> = (0..=5).map(|k| [70.0 + 2.0 * k as f64, 110.0]).collect();
+    drag_path(&mut app, &path, |app, k| {
+        if k == 4 {
+            assert!(the_box(app, 0).0[0] > 50.0, "moving live: {:?}", the_box(app, 0));
+            tap_key(app, KeyCode::Escape);
+            assert_eq!(the_box(app, 0), ([44., 70.], [104., 130.]), "Escape: back where it was");
+        }
+        if k == 5 {
+            assert_eq!(the_box(app, 0), ([44., 70.], [104., 130.]), "moves after Escape do nothing");
+        }
+    });
+    assert_eq!(the_box(&app, 0), ([44., 70.], [104., 130.]), "the release after Escape changes nothing");
+    assert_eq!(doc(&app).undo.len(), undo, "no undo step for an abandoned drag");
+    assert!(doc(&app).revision > revision, "the live positions were shown");
+    preview_matches(&mut app, "after Escape");
+}
