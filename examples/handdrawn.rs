@@ -72,7 +72,8 @@ fn run(spec: FeatureSpec, seed: u64, st: &mut Stats) {
             }
         }
         Err(e) => {
-            let short: String = e.reason.split([':', ',']).next().unwrap_or("").chars().filter(|c| !c.is_ascii_digit()).collect();
+            // Counted by kind of refusal (the reason's variant, and the one inside it).
+            let short: String = format!("{:?}", e.reason).split([' ', '{', ',']).next().unwrap_or("").to_string();
             *st.reasons.entry(short).or_default() += 1;
             if std::env::var("FOLDLINGS_REFUSED").is_ok() {
                 println!("refused (seed {seed}): {e}\n{}", d.to_json());

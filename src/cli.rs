@@ -282,8 +282,9 @@ fn resize(file: &std::path::Path, size: &str, out: Option<&PathBuf>) -> Outcome 
     };
     let resized = match foldlings_core::edit::resize(&design, w, h) {
         Ok(d) => d,
-        Err(foldlings_core::edit::ResizeError::Invalid(m)) => return Outcome::err(2, format!("resize: {m}\n")),
+        Err(e @ foldlings_core::edit::ResizeError::Invalid { .. }) => return Outcome::err(2, format!("resize: {e}\n")),
         Err(foldlings_core::edit::ResizeError::Refused(r)) => return failure(file, Failure::Refused(r)),
+        Err(e) => return Outcome::err(1, format!("{}: {e}\n{}", file.display(), e.refusal().map(places).unwrap_or_default())),
     };
     let text = resized.to_json() + "\n";
     match out {

@@ -270,7 +270,31 @@ impl From<String> for Why {
 
 impl From<&foldlings_core::Refusal> for Why {
     fn from(r: &foldlings_core::Refusal) -> Why {
-        Why { text: r.plain_words(), places: r.at.iter().map(|p| [p.x, p.y]).collect(), full: r.to_string(), fix: None }
+        Why::prefixed("", r)
+    }
+}
+
+impl Why {
+    /// A refusal of an edit (`what`: "cannot delete: ", …): its plain words and places, and the
+    /// refusal in full.
+    pub fn prefixed(what: &str, r: &foldlings_core::Refusal) -> Why {
+        Why { text: format!("{what}{}", r.plain_words()), places: places(r), full: format!("{what}{r}"), fix: None }
+    }
+}
+
+/// A refusal's places as the sketch marks them.
+fn places(r: &foldlings_core::Refusal) -> Vec<[f64; 2]> {
+    r.at.iter().map(|p| [p.x, p.y]).collect()
+}
+
+impl From<foldlings_core::edit::ResizeError> for Why {
+    fn from(e: foldlings_core::edit::ResizeError) -> Why {
+        Why {
+            text: format!("cannot resize: {}", e.plain_words()),
+            places: e.refusal().map(places).unwrap_or_default(),
+            full: format!("cannot resize: {e}"),
+            fix: None,
+        }
     }
 }
 
@@ -480,7 +504,7 @@ pub fn apply_edits(
                 let outcome = foldlings_core::edit::delete(&doc.design, *i).and_then(|(d, _)| doc.propose(d));
                 match outcome {
                     Ok(()) => selection.0 = None,
-                    Err(r) => refuse(format!("cannot delete: {r}").into(), None, vec![]),
+                    Err(r) => refuse(Why::prefixed("cannot delete: ", &r), None, vec![]),
                 }
             }
             Edit::Undo => {
@@ -502,16 +526,16 @@ pub fn apply_edits(
                         // A different design: its history starts here.
                         doc.undo.clear();
                     }
-                    Err(r) => refuse(format!("cannot open: {r}").into(), None, vec![]),
+                    Err(r) => refuse(Why::prefixed("cannot open: ", &r), None, vec![]),
                 }
             }
             Edit::Resize { width, height } => match foldlings_core::edit::resize(&doc.design, *width, *height) {
                 Ok(d) => {
                     if let Err(r) = doc.propose(d) {
-                        refuse(format!("cannot resize: {r}").into(), None, vec![]);
+                        refuse(Why::prefixed("cannot resize: ", &r), None, vec![]);
                     }
                 }
-                Err(e) => refuse(format!("cannot resize: {e}").into(), None, vec![]),
+                Err(e) => refuse(e.into(), None, vec![]),
             },
             Edit::SetProfile(name) => {
                 let Some(p) = foldlings_core::fabrication::profile(name) else {

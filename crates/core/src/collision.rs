@@ -479,20 +479,24 @@ pub fn plane_name(m: &Model, p: usize) -> String {
     }
 }
 
+/// A plane as a refusal names it.
+fn plane_ref(m: &Model, p: usize) -> crate::refusal::PlaneName {
+    use crate::refusal::{FeatureRef, PlaneName};
+    match m.planes[p].feature {
+        Some(f) => PlaneName::Feature(FeatureRef::new(f), kind_name(&m.features()[f])),
+        None if p == m.backdrop => PlaneName::Backdrop,
+        None if p == m.base => PlaneName::Base,
+        None => PlaneName::MasterCard,
+    }
+}
+
 /// The refusal's reason for the newest feature of a collision.
-pub fn refusal_reason(m: &Model, c: &Collision) -> String {
+pub fn refusal_reason(m: &Model, c: &Collision) -> crate::refusal::Reason {
     let (a, b) = c.planes;
     let mine_first = m.planes[a].feature.map_or(-1, |f| f as i64) >= m.planes[b].feature.map_or(-1, |f| f as i64);
     let other = if mine_first { b } else { a };
-    let what = if m.planes[a].feature == m.planes[b].feature {
-        "two of its planes would pass through each other".to_string()
-    } else {
-        format!("it would pass through {}", plane_name(m, other))
-    };
-    format!(
-        "{what} at an opening of {}° (they cross along {:.1} mm); move it clear or make it smaller",
-        c.theta, c.crossing
-    )
+    let other = (m.planes[a].feature != m.planes[b].feature).then(|| plane_ref(m, other));
+    crate::refusal::Reason::Collision { other, theta: c.theta, crossing: c.crossing }
 }
 
 /// One line per pair of features for `foldlings check`, starting `collision:`.
@@ -762,7 +766,13 @@ mod tests {
         let d = design(box_v());
         let e = Model::solve(&d).expect_err("the V-fold passes through the box");
         assert_eq!(e.feature, 1, "the newest feature is named: {e}");
-        assert!(e.reason.contains("pass through feature 0 (box) at an opening of 45°"), "names the box and the angle: {e}");
+        assert!(
+            matches!(e.reason, crate::refusal::Reason::Collision { other: Some(crate::refusal::PlaneName::Feature(o, "box")), theta, .. } if o.index == 0 && theta == 45.0),
+            "names the box and the angle: {e}"
+        );
+        assert!(e.to_string().contains("pass through feature 0 (box) at an opening of 45°"), "{e}");
+        assert!(e.plain_words().starts_with("it would pass through another pop-up at an opening of 45°"), "{}", e.plain_words());
+        assert_eq!(e.at.len(), 2, "a collision is placed on both planes: {e:?}");
         // Independently: at 45° a grid point of a V-fold plane crosses a box plane inside both.
         let m = unchecked(&d);
         let pose = kinematics::pose(&m, 45.0);
@@ -772,7 +782,7 @@ mod tests {
         let d2 = design(box_v().into_iter().rev().collect());
         let e = Model::solve(&d2).expect_err("still colliding");
         assert_eq!(e.feature, 1, "{e}");
-        assert!(e.reason.contains("pass through feature 0 (vfold)"), "{e}");
+        assert!(matches!(e.reason, crate::refusal::Reason::Collision { other: Some(crate::refusal::PlaneName::Feature(o, "vfold")), .. } if o.index == 0), "{e}");
         // A later feature far away does not take the blame.
         let mut d3 = design(box_v());
         d3.features.push(FeatureSpec::Box { from: [120., 80.], to: [130., 120.] });
@@ -829,7 +839,7 @@ mod tests {
         assert_eq!(format!("{:?}", prepared.collisions(&display_angles(), true)), format!("{:?}", prepared.collisions_in(&display_angles(), true, false)));
         let refused = Model::solve(&d).expect_err("the collision is refused");
         assert_eq!(refused.feature, 1, "the V-fold is refused: {refused:?}");
-        assert!(refused.reason.contains("at an opening of 45°"), "{}", refused.reason);
+        assert!(matches!(refused.reason, crate::refusal::Reason::Collision { theta, .. } if theta == 45.0), "{refused}");
     }
 
     #[test]
@@ -840,7 +850,7 @@ mod tests {
         ];
         let e = Model::solve(&design(vv.clone())).expect_err("they pass through each other");
         assert_eq!(e.feature, 1, "{e}");
-        assert!(e.reason.contains("feature 0 (vfold)") && e.reason.contains("45°"), "{e}");
+        assert!(matches!(e.reason, crate::refusal::Reason::Collision { other: Some(crate::refusal::PlaneName::Feature(o, "vfold")), theta, .. } if o.index == 0 && theta == 45.0), "{e}");
         let m = unchecked(&design(vv));
         let pose = kinematics::pose(&m, 45.0);
         let hit = planes_of(&m, 1).iter().flat_map(|&v| planes_of(&m, 0).into_iter().map(move |b| (v, b))).find_map(|(v, b)| witness(&m, &pose, v, b, 0.5, 0.05));

@@ -3,6 +3,7 @@
 use crate::design::{Card, Design, FeatureSpec, MAX_CARD_SIDE};
 use crate::geom::{EPS, MIN_EDGE};
 use crate::model::Model;
+use crate::refusal::Reason;
 use crate::sketch::{self, Refusal};
 use kurbo::{Rect, Shape};
 use std::fmt;
@@ -15,13 +16,7 @@ use std::fmt;
 /// old design) of every feature removed, in order.
 pub fn delete(design: &Design, index: usize) -> Result<(Design, Vec<usize>), Refusal> {
     if index >= design.features.len() {
-        return Err(Refusal {
-            feature: index,
-            kind: "feature",
-            reason: format!("there is no feature {index} (the design has {})", design.features.len()),
-            at: vec![],
-            plain: None,
-        });
+        return Err(Refusal::new(index, "feature", Reason::NoSuchFeature { count: design.features.len() }));
     }
     let m = Model::solve(design)?;
     let feats = m.features();
@@ -56,18 +51,54 @@ pub const MIN_CARD_SIDE: f64 = 10.0;
 /// Why a card cannot be resized.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ResizeError {
-    /// The size is not a size (not a number, too small, too large): bad input.
-    Invalid(String),
-    /// A feature would leave the card or come too close to its edge, or the design does not
-    /// fold (before or after): the refusal names the design's feature.
+    /// The size is not a size: the card's `side` ("width" or "height") of `value` mm is not a
+    /// number, or not from [`MIN_CARD_SIDE`] to [`MAX_CARD_SIDE`] mm. Bad input.
+    Invalid { side: &'static str, value: f64 },
+    /// A feature would leave the card or come too close to its edge
+    /// ([`Reason::OffResizedCard`]): the refusal names the design's feature.
     Refused(Refusal),
+    /// The design does not fold as it is, so it is not resized.
+    AsItIs(Refusal),
+    /// Resized to `width` × `height` mm, the design does not fold (it should not happen).
+    Resized { width: f64, height: f64, refusal: Refusal },
+}
+
+impl ResizeError {
+    /// The solver's refusal, if that is why.
+    pub fn refusal(&self) -> Option<&Refusal> {
+        match self {
+            ResizeError::Invalid { .. } => None,
+            ResizeError::Refused(r) | ResizeError::AsItIs(r) | ResizeError::Resized { refusal: r, .. } => Some(r),
+        }
+    }
+
+    /// The words a person reads, without internal feature numbers.
+    pub fn plain_words(&self) -> String {
+        match self {
+            ResizeError::Invalid { .. } => self.to_string(),
+            ResizeError::Refused(r) => r.plain_words(),
+            ResizeError::AsItIs(r) => format!("the design does not fold as it is, so it is not resized: {}", r.plain_words()),
+            ResizeError::Resized { width, height, refusal } => {
+                format!("resized to {width} × {height} mm, it does not fold: {}", refusal.plain_words())
+            }
+        }
+    }
 }
 
 impl fmt::Display for ResizeError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ResizeError::Invalid(m) => write!(f, "{m}"),
+            ResizeError::Invalid { side, value } if !value.is_finite() => {
+                write!(f, "the card's {side} must be a number of millimetres, not {value}")
+            }
+            ResizeError::Invalid { side, value } => {
+                write!(f, "a card {side} of {value} mm is outside {MIN_CARD_SIDE}–{MAX_CARD_SIDE} mm")
+            }
             ResizeError::Refused(r) => write!(f, "{r}"),
+            ResizeError::AsItIs(r) => write!(f, "the design does not fold as it is, so it is not resized: {r}"),
+            ResizeError::Resized { width, height, refusal } => {
+                write!(f, "resized to {width} × {height} mm, it does not fold: {refusal}")
+            }
         }
     }
 }
@@ -119,19 +150,11 @@ fn extent(design: &Design, i: usize) -> Option<Rect> {
 /// [`MAX_CARD_SIDE`] mm is [`ResizeError::Invalid`]. The design given is never changed.
 pub fn resize(design: &Design, width: f64, height: f64) -> Result<Design, ResizeError> {
     for (name, v) in [("width", width), ("height", height)] {
-        if !v.is_finite() {
-            return Err(ResizeError::Invalid(format!("the card's {name} must be a number of millimetres, not {v}")));
-        }
-        if !(MIN_CARD_SIDE..=MAX_CARD_SIDE).contains(&v) {
-            return Err(ResizeError::Invalid(format!(
-                "a card {name} of {v} mm is outside {MIN_CARD_SIDE}–{MAX_CARD_SIDE} mm"
-            )));
+        if !v.is_finite() || !(MIN_CARD_SIDE..=MAX_CARD_SIDE).contains(&v) {
+            return Err(ResizeError::Invalid { side: name, value: v });
         }
     }
-    Model::solve(design).map_err(|mut r| {
-        r.reason = format!("the design does not fold as it is, so it is not resized: {}", r.reason);
-        ResizeError::Refused(r)
-    })?;
+    Model::solve(design).map_err(ResizeError::AsItIs)?;
     let Card { width: w0, height: h0 } = design.card;
     let (dx, dy) = ((width - w0) / 2.0, (height - h0) / 2.0);
     // Margins now, per feature: left, top, right, bottom.
@@ -152,23 +175,14 @@ pub fn resize(design: &Design, width: f64, height: f64) -> Result<Design, Resize
         ];
         let Some(&(m, side)) = margins.iter().min_by(|a, b| a.0.total_cmp(&b.0)) else { continue };
         if m < MIN_EDGE - EPS {
-            let what = if m < 0.0 {
-                format!("at {width} × {height} mm it would reach {:.2} mm past the card's {side} edge", -m)
-            } else {
-                format!("at {width} × {height} mm it would come {m:.2} mm from the card's {side} edge, closer than the {MIN_EDGE} mm of paper it needs")
+            let reason = Reason::OffResizedCard {
+                width,
+                height,
+                side,
+                margin: m,
+                fits: (fits.0.max(MIN_CARD_SIDE), fits.1.max(MIN_CARD_SIDE)),
             };
-            return Err(ResizeError::Refused(Refusal {
-                feature: i,
-                kind: design.features[i].kind_name(),
-                reason: format!(
-                    "{what}; this design fits cards from {:.2} × {:.2} mm (features stay where they are \
-                     relative to the central fold and the centre line)",
-                    fits.0.max(MIN_CARD_SIDE),
-                    fits.1.max(MIN_CARD_SIDE)
-                ),
-                at: vec![],
-                plain: None,
-            }));
+            return Err(ResizeError::Refused(Refusal::new(i, design.features[i].kind_name(), reason)));
         }
     }
     let shift = |p: &[f64; 2]| [p[0] + dx, p[1] + dy];
@@ -186,10 +200,7 @@ pub fn resize(design: &Design, width: f64, height: f64) -> Result<Design, Resize
         o.top_fold = o.top_fold.map(|y| y + dy);
         o.bottom_fold = o.bottom_fold.map(|y| y + dy);
     }
-    Model::solve(&out).map_err(|mut r| {
-        r.reason = format!("resized to {width} × {height} mm, it does not fold: {}", r.reason);
-        ResizeError::Refused(r)
-    })?;
+    Model::solve(&out).map_err(|refusal| ResizeError::Resized { width, height, refusal })?;
     Ok(out)
 }
 
@@ -289,8 +300,11 @@ mod tests {
         let e = resize(&d, 109.9, 52.0).expect_err("0.1 mm narrower does not fit");
         let ResizeError::Refused(e) = e else { panic!("a refusal, not bad input: {e}") };
         assert_eq!(e.feature, 0, "box 0 is the one that no longer fits: {e}");
-        assert!(e.reason.contains("0.95 mm from the card's left edge"), "{e}");
-        assert!(e.reason.contains("from 110.00 × 52.00 mm"), "says the smallest card: {e}");
+        assert!(
+            matches!(e.reason, Reason::OffResizedCard { side: "left", margin, fits, .. } if (margin - 0.95).abs() < 1e-9 && (fits.0 - 110.0).abs() < 1e-9 && (fits.1 - 52.0).abs() < 1e-9),
+            "0.95 mm from the left edge, and the smallest card: {e}"
+        );
+        assert!(e.to_string().contains("0.95 mm from the card's left edge") && e.to_string().contains("from 110.00 × 52.00 mm"), "{e}");
         let e = resize(&d, 110.0, 51.9).expect_err("0.1 mm shorter does not fit");
         let t = e.to_string();
         assert!(t.contains("at 110 × 51.9 mm it would come 0.95 mm from the card's") && (t.contains("top edge") || t.contains("bottom edge")), "{t}");
@@ -298,7 +312,7 @@ mod tests {
         let e = resize(&d, 40.0, 52.0).expect_err("far too narrow");
         let ResizeError::Refused(e) = e else { panic!("a refusal: {e}") };
         assert_eq!(e.feature, 0, "{e}");
-        assert!(e.reason.contains("past the card's left edge"), "{e}");
+        assert!(matches!(e.reason, Reason::OffResizedCard { side: "left", margin, .. } if margin < 0.0), "past the left edge: {e}");
         assert_eq!(d, original, "the design given is untouched");
     }
 
@@ -313,14 +327,19 @@ mod tests {
             (9.99, 210.0, "outside"),
             (148.0, 1e5, "outside"),
         ] {
+            let bad = if w.is_finite() && (MIN_CARD_SIDE..=MAX_CARD_SIDE).contains(&w) { ("height", h) } else { ("width", w) };
             match resize(&d, w, h) {
-                Err(ResizeError::Invalid(m)) => assert!(m.contains(what), "{w} × {h}: {m}"),
+                Err(e @ ResizeError::Invalid { side, value }) => {
+                    assert!(side == bad.0 && (value == bad.1 || value.is_nan() && bad.1.is_nan()), "{w} × {h}: {e:?}");
+                    assert!(e.to_string().contains(what), "{w} × {h}: {e}");
+                }
                 other => panic!("{w} × {h} is bad input, got {other:?}"),
             }
         }
         // A design that does not fold is refused as it is, not resized.
         let bad = boxes((148.0, 210.0), &[([20., 80.], [50., 130.]), ([40., 90.], [80., 120.])]);
         let e = resize(&bad, 200.0, 300.0).expect_err("does not fold");
-        assert!(matches!(&e, ResizeError::Refused(r) if r.feature == 1 && r.reason.contains("as it is")), "{e}");
+        assert!(matches!(&e, ResizeError::AsItIs(r) if r.feature == 1), "{e}");
+        assert!(e.to_string().contains("as it is"), "{e}");
     }
 }

@@ -21,6 +21,7 @@ pub mod graph;
 pub mod kinematics;
 pub mod model;
 pub mod pairs;
+pub mod refusal;
 pub mod shape;
 pub mod snap;
 pub mod sketch;

@@ -5,6 +5,7 @@ use crate::design::{Design, FeatureSpec};
 use crate::geom::{self, EPS, MIN_EDGE};
 use crate::graph::{self, Graph, Input};
 use crate::kinematics;
+use crate::refusal::{EdgeName, FeatureRef, Reason};
 use crate::sketch::{Feature, Refusal, Sketch};
 use kurbo::{Line, ParamCurveArclen, PathSeg, Point, Rect, Shape};
 use std::cmp::Reverse;
@@ -98,12 +99,10 @@ impl Model {
     pub fn solve(design: &Design) -> Result<Model, Refusal> {
         let (effective, origin) = expand_mirrors(design);
         let map = |mut r: Refusal| {
-            let (i, twin) = origin.get(r.feature).copied().unwrap_or((r.feature, false));
-            r.feature = i;
-            r.reason = renumber(&r.reason, &origin);
-            if twin {
-                r.reason = format!("its mirror twin: {}", r.reason);
-            }
+            r.map_features(|i| {
+                let (index, twin) = origin.get(i).copied().unwrap_or((i, false));
+                FeatureRef { index, twin }
+            });
             r
         };
         let sketch = Sketch::from_design(&effective).map_err(map)?;
@@ -172,7 +171,8 @@ impl Model {
     /// 135° ([`crate::collision`], which also says what is only flagged).
     fn check_collisions(&self) -> Result<(), Refusal> {
         match crate::collision::display_collision(self) {
-            Some(c) => Err(self.refuse(c.newest(), crate::collision::refusal_reason(self, &c))),
+            Some(c) => Err(self.refuse(c.newest(), crate::collision::refusal_reason(self, &c))
+                .at(vec![self.planes[c.planes.0].interior, self.planes[c.planes.1].interior])),
             None => Ok(()),
         }
     }
@@ -198,21 +198,14 @@ impl Model {
         [a, b].into_iter().flatten().filter_map(|p| self.blame_plane(p)).chain(self.graph.edges[e].tag.owner).max()
     }
 
-    fn refuse(&self, feature: Option<usize>, reason: String) -> Refusal {
+    fn refuse(&self, feature: Option<usize>, reason: Reason) -> Refusal {
         let feature = feature.unwrap_or(0);
         let kind = self.sketch.features.get(feature).map_or("card", |f| kind_name(f));
-        let mut reason = reason;
-        if let Some(f) = self.sketch.features.get(feature)
-            && !f.over.is_empty()
-        {
-            let list: Vec<String> = f.over.iter().map(|i| i.to_string()).collect();
-            reason.push_str(&format!(
-                " (it is drawn over feature {}: overlapping pop-ups fold only where their folds line up, \
-                 so give them the same top and bottom folds or move it clear)",
-                list.join(", ")
-            ));
+        let mut r = Refusal::new(feature, kind, reason);
+        if let Some(f) = self.sketch.features.get(feature) {
+            r.drawn_over = f.over.iter().map(|&i| FeatureRef::new(i)).collect();
         }
-        Refusal::new(feature, kind, reason)
+        r
     }
 
     fn classify_planes(&mut self) -> Result<(), Refusal> {
@@ -264,7 +257,7 @@ impl Model {
                 self.base = b;
                 Ok(())
             }
-            _ => Err(self.refuse(None, "the card has no separate backdrop and base".into())),
+            _ => Err(self.refuse(None, Reason::NoBackdrop)),
         }
     }
 
@@ -314,13 +307,8 @@ impl Model {
                     self.planes[g].orientation = self.planes[hp].orientation;
                 }
             } else if !seen[g] {
-                return Err(self.refuse(
-                    self.blame_plane(g),
-                    format!(
-                        "a piece of paper around ({:.1}, {:.1}) is joined to the card by no fold and would fall out",
-                        self.planes[g].interior.x, self.planes[g].interior.y
-                    ),
-                ));
+                let inside = self.planes[g].interior;
+                return Err(self.refuse(self.blame_plane(g), Reason::FallsOut { inside }).at(vec![inside]));
             }
         }
         // Orientation alternates across every fold, not only tree folds.
@@ -331,10 +319,8 @@ impl Model {
                 && !self.planes[b].hole
                 && self.planes[a].orientation == self.planes[b].orientation
             {
-                return Err(self.refuse(
-                    self.blame_edge(e),
-                    "its planes cannot alternate between vertical and horizontal across its folds".into(),
-                ));
+                let seg = self.graph.edges[e].seg;
+                return Err(self.refuse(self.blame_edge(e), Reason::NoAlternation).at(vec![kurbo::ParamCurve::eval(&seg, 0.5)]));
             }
         }
         Ok(())
@@ -348,18 +334,15 @@ impl Model {
             if let Some((e, gap)) = kinematics::worst_fold_gap(self, &pose)
                 && gap > 1e-6
             {
-                return Err(self.refuse(
-                    self.blame_edge(e),
-                    format!("its folds do not close up when the card opens to {theta}° (off by {gap:.3} mm)"),
-                ));
+                let seg = self.graph.edges[e].seg;
+                return Err(self.refuse(self.blame_edge(e), Reason::FoldsOpen { theta, gap })
+                    .at(vec![kurbo::ParamCurve::eval(&seg, 0.5)]));
             }
             if let Some((plane, depth)) = kinematics::worst_wedge(self, &pose)
                 && depth > 1e-6
             {
-                return Err(self.refuse(
-                    self.blame_plane(plane),
-                    format!("it would pass {depth:.2} mm through the card at an opening of {theta}°"),
-                ));
+                return Err(self.refuse(self.blame_plane(plane), Reason::ThroughCard { theta, depth })
+                    .at(vec![self.planes[plane].interior]));
             }
         }
         Ok(())
@@ -379,36 +362,6 @@ impl Model {
     pub fn count_holes(&self) -> usize {
         self.planes.iter().filter(|p| p.hole).count()
     }
-}
-
-/// Rewrite "feature N" and "hole N" in a message from solved-feature numbers to the design's, where mirror
-/// twins make them differ ("feature 3" may be the twin of the design's feature 2).
-fn renumber(text: &str, origin: &[(usize, bool)]) -> String {
-    if origin.iter().enumerate().all(|(i, o)| *o == (i, false)) {
-        return text.to_string();
-    }
-    let mut out = String::new();
-    let mut rest = text;
-    let next = |r: &str| {
-        ["feature ", "hole "].iter().filter_map(|w| r.find(w).map(|at| at + w.len())).min()
-    };
-    while let Some(at) = next(rest) {
-        let (head, tail) = rest.split_at(at);
-        out.push_str(head);
-        let digits: String = tail.chars().take_while(|c| c.is_ascii_digit()).collect();
-        match digits.parse::<usize>().ok().and_then(|n| origin.get(n)) {
-            Some(&(i, twin)) => {
-                out.push_str(&i.to_string());
-                if twin {
-                    out.push_str("'s mirror twin");
-                }
-            }
-            None => out.push_str(&digits),
-        }
-        rest = &tail[digits.len()..];
-    }
-    out.push_str(rest);
-    out
 }
 
 /// The checks of the whole card find *that* a design cannot fold, not which feature made it so.
@@ -537,27 +490,13 @@ fn build_graph(s: &Sketch) -> Graph<EdgeTag> {
     Graph::build(&inputs)
 }
 
-fn describe(tag: &EdgeTag) -> String {
-    let what = match tag.kind {
-        EdgeKind::Border => "the sheet's edge".to_string(),
-        EdgeKind::Cut => "a cut".to_string(),
-        EdgeKind::Fold(_) => "a fold".to_string(),
-    };
-    match (tag.kind, tag.owner) {
-        (EdgeKind::Border, _) => what,
-        (_, None) => format!("{what} of the master card"),
-        (_, Some(i)) => format!("{what} of feature {i}"),
-    }
-}
-
-/// An edge's name in plain words, without feature numbers (one, many, and whether there is
-/// only the one: "the"): "cut", "fold", "card's middle fold" (the master card's), "sheet's edge".
-fn plain_name(tag: &EdgeTag) -> (&'static str, &'static str, bool) {
-    match (tag.kind, tag.owner) {
-        (EdgeKind::Border, _) => ("sheet's edge", "sheet's edges", true),
-        (EdgeKind::Cut, _) => ("cut", "cuts", false),
-        (EdgeKind::Fold(_), None) => ("card's middle fold", "card's folds", true),
-        (EdgeKind::Fold(_), Some(_)) => ("fold", "folds", false),
+/// A graph edge as a refusal names it.
+fn edge_name(tag: &EdgeTag) -> EdgeName {
+    let owner = tag.owner.map(FeatureRef::new);
+    match tag.kind {
+        EdgeKind::Border => EdgeName::Border,
+        EdgeKind::Cut => EdgeName::Cut { owner },
+        EdgeKind::Fold(_) => EdgeName::Fold { owner },
     }
 }
 
@@ -573,21 +512,11 @@ fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
             continue;
         }
         let f = latest_owner_at_ends(g, e).unwrap_or(0);
-        return Err(Refusal {
-            feature: f,
-            kind: s.features.get(f).map_or("card", kind_name),
-            reason: format!(
-                "it leaves a piece of {} only {:.2} mm long between the edges that meet its ends, \
-                 shorter than the {MIN_EDGE} mm paper needs; move its edges apart or make them meet",
-                describe(&edge.tag),
-                lengths[e]
-            ),
-            at: vec![kurbo::ParamCurve::start(&edge.seg), kurbo::ParamCurve::end(&edge.seg)],
-            plain: Some(match plain_name(&edge.tag) {
-                (name, _, true) => format!("this piece of the {name} is only {:.2} mm long; paper needs {MIN_EDGE} mm", lengths[e]),
-                (name, _, false) => format!("this piece of {name} is only {:.2} mm long; paper needs {MIN_EDGE} mm", lengths[e]),
-            }),
-        });
+        return Err(Refusal::new(f, s.features.get(f).map_or("card", kind_name), Reason::ShortPiece {
+            edge: edge_name(&edge.tag),
+            length: lengths[e],
+        })
+        .at(vec![kurbo::ParamCurve::start(&edge.seg), kurbo::ParamCurve::end(&edge.seg)]));
     }
     let mut worst: Option<(f64, usize, usize)> = None;
     for (a, b) in graph::candidate_pairs(&segs, MIN_EDGE) {
@@ -613,23 +542,8 @@ fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
         let f = mine.tag.owner.unwrap_or(0);
         let kind = s.features.get(f).map_or("card", kind_name);
         let (p, q) = geom::closest_points(&mine.seg, &other.seg);
-        let ((m1, ms, _), (o1, _, the)) = (plain_name(&mine.tag), plain_name(&other.tag));
-        let plain = if m1 == o1 {
-            format!("these two {ms} are {d:.2} mm apart; paper needs {MIN_EDGE} mm")
-        } else {
-            format!("this {m1} is {d:.2} mm from {} {o1}; paper needs {MIN_EDGE} mm", if the { "the" } else { "a" })
-        };
-        return Err(Refusal {
-            feature: f,
-            kind,
-            reason: format!(
-                "{} comes {d:.2} mm from {}, closer than the {MIN_EDGE} mm paper needs; move it away or make them meet",
-                describe(&mine.tag),
-                describe(&other.tag)
-            ),
-            at: vec![p, q],
-            plain: Some(plain),
-        });
+        return Err(Refusal::new(f, kind, Reason::Clearance { mine: edge_name(&mine.tag), other: edge_name(&other.tag), gap: d })
+            .at(vec![p, q]));
     }
     Ok(())
 }
@@ -869,8 +783,8 @@ mod tests {
         let mut d = design(&[([100., 60.], [115., 110.]), ([10., 80.], [40., 130.])]);
         d.set_options(1, crate::design::FeatureOptions { mirror: true, ..Default::default() });
         let e = Model::solve(&d).unwrap_err();
-        assert_eq!(e.feature, 1, "{e}");
-        assert!(e.reason.starts_with("its mirror twin"), "{e}");
+        assert_eq!((e.feature, e.twin), (1, true), "the twin is refused: {e}");
+        assert!(e.to_string().starts_with("feature 1's mirror twin (box) refused: "), "{e}");
     }
 
     #[test]
@@ -889,28 +803,40 @@ mod tests {
         assert_eq!(ys, vec![70.0, 90.0, 125.0], "70 + (125 - 105) = 90");
         p.set_options(0, crate::design::FeatureOptions { top_fold: Some(50.0), ..Default::default() });
         let e = Model::solve(&p).unwrap_err();
-        assert!(e.reason.contains("top fold"), "a fold dragged off the shape is refused by name: {e}");
+        assert!(
+            matches!(e.reason, Reason::Truncation(crate::shape::ShapeError::FoldAboveShape { side: crate::shape::Side::Top, .. })),
+            "a fold dragged off the shape is refused by name: {e}"
+        );
         d.features.push(FeatureSpec::Box { from: [50., 100.], to: [90., 125.] });
         let e = Model::solve(&d).unwrap_err();
         assert_eq!(e.feature, 0, "{e}");
-        assert!(e.reason.contains("feature 1 is drawn on it"), "{e}");
+        assert_eq!(e.reason, Reason::DraggedUnder { child: FeatureRef::new(1) }, "{e}");
+        assert!(e.to_string().contains("feature 1 is drawn on it"), "the check's line names it: {e}");
+        assert!(e.plain_words().contains("another feature is drawn on it"), "the app's words do not: {}", e.plain_words());
     }
 
     #[test]
     fn messages_name_the_design_features_when_twins_shift_the_numbers() {
+        // Renumbering maps every feature a refusal names, not words.
         let origin = [(0, false), (0, true), (1, false), (2, false)];
-        assert_eq!(
-            renumber("it overlaps hole 3, drawn over feature 1 and feature 3; feature 12 is not one", &origin),
-            "it overlaps hole 2, drawn over feature 0's mirror twin and feature 2; feature 12 is not one",
-            "solved numbers become design numbers"
-        );
-        assert_eq!(renumber("feature 1 here", &[(0, false), (1, false)]), "feature 1 here", "no twins, no change");
+        let mut r = Refusal::new(3, "box", Reason::OverlapsHole { hole: FeatureRef::new(3) });
+        r.drawn_over = vec![FeatureRef::new(1), FeatureRef::new(3)];
+        r.map_features(|i| FeatureRef { index: origin[i].0, twin: origin[i].1 });
+        assert_eq!((r.feature, r.twin), (2, false), "solved feature 3 is the design's 2");
+        assert_eq!(r.reason, Reason::OverlapsHole { hole: FeatureRef::new(2) }, "the hole too");
+        assert_eq!(r.drawn_over, vec![FeatureRef { index: 0, twin: true }, FeatureRef::new(2)], "and those it is drawn over");
+        assert!(r.to_string().contains("it overlaps hole 2;") && r.to_string().contains("drawn over feature 0's mirror twin, feature 2"), "{r}");
         // Through a solve: box 1's twin... the design's box 2 overlaps the twin of box 0.
         let mut d = design(&[([10., 80.], [40., 130.]), ([60., 20.], [70., 30.]), ([100., 60.], [115., 110.])]);
         d.set_options(0, crate::design::FeatureOptions { mirror: true, ..Default::default() });
         let e = Model::solve(&d).unwrap_err();
         assert_eq!(e.feature, 2, "{e}");
-        assert!(e.reason.contains("feature 0's mirror twin"), "names the twin by the design's number: {e}");
+        let named = e.drawn_over.iter().chain(match &e.reason {
+            Reason::Clearance { other: crate::refusal::EdgeName::Cut { owner: Some(o) } | crate::refusal::EdgeName::Fold { owner: Some(o) }, .. } => Some(o),
+            _ => None,
+        });
+        assert!(named.into_iter().any(|r| *r == FeatureRef { index: 0, twin: true }), "names the twin by the design's number: {e:?}");
+        assert!(e.to_string().contains("feature 0's mirror twin"), "{e}");
     }
 
     #[test]
@@ -920,7 +846,8 @@ mod tests {
         let d = design(&[([20., 80.], [50., 130.]), ([40., 90.], [80., 120.]), ([100., 70.], [130., 140.])]);
         let e = Model::solve(&d).unwrap_err();
         assert_eq!(e.feature, 1, "{e}");
-        assert!(e.reason.contains("drawn over feature 0"), "{e}");
+        assert_eq!(e.drawn_over, vec![FeatureRef::new(0)], "{e}");
+        assert!(e.to_string().contains("drawn over feature 0"), "{e}");
     }
 
     #[test]
@@ -951,8 +878,12 @@ mod tests {
             assert_eq!(one.is_ok(), clean, "{name}: refused when there is a defect: {one:?}");
             if let Err(r) = one {
                 assert!(r.feature < n, "{name}: a defect's feature is refused: {r:?}");
-                let want = if name == "collision" { "would pass through" } else { "mm paper needs" };
-                assert!(r.reason.contains(want), "{name}: the {} refusal comes first: {r:?}", if name == "collision" { "collision" } else { "clearance" });
+                let first = if name == "collision" {
+                    matches!(r.reason, Reason::Collision { .. })
+                } else {
+                    matches!(r.reason, Reason::Clearance { .. } | Reason::ShortPiece { .. })
+                };
+                assert!(first, "{name}: the {} refusal comes first: {r:?}", if name == "collision" { "collision" } else { "clearance" });
             }
         }
     }
@@ -961,9 +892,9 @@ mod tests {
     fn boxes_too_close_are_refused_by_clearance() {
         let e = Model::solve(&design(&[([20., 80.], [50., 130.]), ([50.5, 80.], [80., 130.])])).unwrap_err();
         assert_eq!(e.feature, 1, "the later box is named: {e}");
-        assert!(e.reason.contains("0.50 mm"), "{e}");
+        assert!(gap_of(&e).is_some_and(|g| (g - 0.5).abs() < 1e-9), "{e}");
         let e = Model::solve(&design(&[([20., 90.], [50., 119.5])])).unwrap_err();
-        assert!(e.reason.contains("0.50 mm"), "middle fold 0.5 mm from the driving fold: {e}");
+        assert!(gap_of(&e).is_some_and(|g| (g - 0.5).abs() < 1e-9), "middle fold 0.5 mm from the driving fold: {e}");
         Model::solve(&design(&[([20., 90.], [50., 120.])])).expect("a symmetric box folds (middle on the driving fold)");
     }
 
@@ -1001,7 +932,7 @@ mod tests {
         }
         // Two boxes' sides 0.5 mm apart are no wedge: still refused.
         let e = Model::solve(&design(&[([20., 80.], [50., 130.]), ([50.5, 80.], [80., 130.])])).unwrap_err();
-        assert!(e.reason.contains("0.50 mm"), "{e}");
+        assert!(gap_of(&e).is_some_and(|g| (g - 0.5).abs() < 1e-9), "{e}");
     }
 
     #[test]
@@ -1010,13 +941,13 @@ mod tests {
         // comes 0.8 mm from hole 0's right cut (x = 40), along y 20..40.
         let d = design(&[([20., 20.], [40., 40.]), ([40.8, 25.], [60., 40.])]);
         let e = Model::solve(&d).unwrap_err();
-        assert!(e.reason.contains("comes 0.80 mm from"), "a clearance refusal: {e}");
+        assert!(matches!(e.reason, Reason::Clearance { gap, .. } if (gap - 0.8).abs() < 1e-9), "a clearance refusal: {e}");
         assert_eq!(e.at.len(), 2, "both places: {e:?}");
         let (p, q) = (e.at[0], e.at[1]);
         assert!(((p - q).hypot() - 0.8).abs() < 1e-6, "the places are the gap apart: {p:?} {q:?}");
         assert!((p.x - 40.8).abs() < 1e-9 && (q.x - 40.0).abs() < 1e-9, "on the newer hole's cut, then the older's: {p:?} {q:?}");
         assert!((25.0 - 1e-9..=40.0 + 1e-9).contains(&p.y) && (p.y - q.y).abs() < 1e-9, "across the gap where both cuts run: {p:?} {q:?}");
-        assert_eq!(e.plain.as_deref(), Some("these two cuts are 0.80 mm apart; paper needs 1 mm"), "{e:?}");
+        assert_eq!(e.plain_words(), "these two cuts are 0.80 mm apart; paper needs 1 mm", "{e:?}");
         assert!(!e.plain_words().contains("feature"), "no internal numbers: {}", e.plain_words());
         // A curve: the places are still the closest points, the reported gap apart.
         let mut d = design(&[([20., 20.], [40., 40.])]);
@@ -1028,7 +959,8 @@ mod tests {
             .collect();
         d.features.push(FeatureSpec::Freeform { points: circle });
         let e = Model::solve(&d).unwrap_err();
-        let gap: f64 = e.reason.split("comes ").nth(1).and_then(|t| t.split(" mm").next()).and_then(|t| t.parse().ok()).unwrap_or(f64::NAN);
+        let Reason::Clearance { gap, .. } = e.reason else { panic!("a clearance refusal of the round hole: {e}") };
+        let gap = (gap * 100.0).round() / 100.0;
         assert!(gap > 0.0 && gap < 1.0, "a clearance refusal of the round hole: {e}");
         assert_eq!(e.at.len(), 2, "{e:?}");
         let apart = (e.at[0] - e.at[1]).hypot();
@@ -1049,14 +981,18 @@ mod tests {
     fn a_short_piece_refusal_gives_the_pieces_ends() {
         // Boxes 0.5 mm apart across the master fold: the fold's piece between them is 0.5 mm.
         let e = Model::solve(&design(&[([20., 80.], [50., 130.]), ([50.5, 80.], [80., 130.])])).unwrap_err();
-        assert!(e.reason.contains("a piece of a fold of the master card only 0.50 mm long"), "a short piece: {e}");
+        assert!(
+            matches!(e.reason, Reason::ShortPiece { edge: crate::refusal::EdgeName::Fold { owner: None }, length } if (length - 0.5).abs() < 1e-9),
+            "a short piece of the master card's fold: {e}"
+        );
+        assert!(e.to_string().contains("a piece of a fold of the master card only 0.50 mm long"), "{e}");
         let mut ends = e.at.clone();
         ends.sort_by(|a, b| a.x.total_cmp(&b.x));
         assert_eq!(ends.len(), 2, "both ends: {e:?}");
         for (got, want) in ends.iter().zip([Point::new(50.0, 105.0), Point::new(50.5, 105.0)]) {
             assert!((*got - want).hypot() < 1e-9, "the piece's ends are {ends:?}, want (50, 105) and (50.5, 105)");
         }
-        assert_eq!(e.plain.as_deref(), Some("this piece of the card's middle fold is only 0.50 mm long; paper needs 1 mm"), "{e:?}");
+        assert_eq!(e.plain_words(), "this piece of the card's middle fold is only 0.50 mm long; paper needs 1 mm", "{e:?}");
     }
 
     #[test]
@@ -1065,19 +1001,39 @@ mod tests {
         let mut d = design(&[([70., 20.], [73.6, 40.])]);
         d.set_options(0, crate::design::FeatureOptions { mirror: true, ..Default::default() });
         let e = Model::solve(&d).unwrap_err();
-        assert!(e.reason.starts_with("its mirror twin") && e.reason.contains("0.80 mm"), "the twin is refused: {e}");
+        assert!(e.twin && gap_of(&e).is_some_and(|g| (g - 0.8).abs() < 1e-9), "the twin is refused: {e}");
         assert_eq!(e.feature, 0, "named by the design's number: {e}");
+        assert!(
+            matches!(e.reason, Reason::Clearance { mine: crate::refusal::EdgeName::Cut { owner: Some(m) }, other: crate::refusal::EdgeName::Cut { owner: Some(o) }, .. }
+                if m == FeatureRef { index: 0, twin: true } && o == FeatureRef::new(0)),
+            "the twin's cut and the hole's, by reference: {e:?}"
+        );
         assert_eq!(e.at.len(), 2, "{e:?}");
         let xs = [e.at[0].x, e.at[1].x];
         assert!((xs[0] - 74.4).abs() < 1e-9 && (xs[1] - 73.6).abs() < 1e-9, "the twin's cut, then the hole's, in design mm: {xs:?}");
-        assert!(e.plain.as_deref().is_some_and(|p| p.starts_with("these two cuts are 0.80 mm apart")), "{e:?}");
+        assert!(e.plain_words().starts_with("these two cuts are 0.80 mm apart"), "{e:?}");
+    }
+
+    /// The gap of a clearance refusal, or the length of a short piece (mm).
+    fn gap_of(e: &Refusal) -> Option<f64> {
+        match e.reason {
+            Reason::Clearance { gap, .. } => Some(gap),
+            Reason::ShortPiece { length, .. } => Some(length),
+            _ => None,
+        }
     }
 
     #[test]
     fn refusals_without_a_known_place_have_none() {
-        // Box 1 overlaps box 0 at other heights (a plane check, no single spot).
+        // The card without a backdrop has no one spot.
+        let e = Refusal::new(0, "card", Reason::NoBackdrop);
+        assert!(e.at.is_empty(), "no place: {e:?}");
+        assert_eq!(e.plain_words(), "the card has no separate backdrop and base", "the reason is the words shown");
+        // Box 1 overlaps box 0 at other heights: a plane check, placed on the plane or fold it found.
         let e = Model::solve(&design(&[([20., 80.], [50., 130.]), ([40., 90.], [80., 120.])])).unwrap_err();
-        assert!(e.at.is_empty() && e.plain.is_none(), "no place: {e:?}");
-        assert_eq!(e.plain_words(), e.reason, "the reason is the words shown");
+        assert_eq!(e.feature, 1, "{e}");
+        for p in &e.at {
+            assert!((20.0..=80.0).contains(&p.x) && (80.0..=130.0).contains(&p.y), "its place is on the boxes: {e:?}");
+        }
     }
 }

@@ -127,10 +127,10 @@ proptest! {
                 prop_assert!(!f.hole && f.folds.len() == 3, "a stroke across the fold is a pop-up\n{}", d.to_json());
             }
             Err(e) => {
-                prop_assert!(e.feature == 0 && !e.reason.is_empty(), "a refusal names the stroke: {}", e);
+                prop_assert!(e.feature == 0 && !e.plain_words().is_empty(), "a refusal names the stroke: {}", e);
                 // Edges too close together or a piece too short: it says where, two places on
                 // the sheet less than the clearance apart.
-                if e.reason.contains("mm paper needs") {
+                if matches!(e.reason, crate::refusal::Reason::Clearance { .. } | crate::refusal::Reason::ShortPiece { .. }) {
                     let on_sheet = e.at.iter().all(|p| (0.0..=148.0).contains(&p.x) && (0.0..=210.0).contains(&p.y));
                     prop_assert!(e.at.len() == 2 && on_sheet && (e.at[0] - e.at[1]).hypot() < 1.0, "a refusal names its places: {:?}", e);
                 }

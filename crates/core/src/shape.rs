@@ -335,9 +335,215 @@ fn catmull_rom_controls([p0, p1, p2, p3]: [Point; 4], [a1, a2, a3]: [f64; 3]) ->
 // Closed paths
 // ---------------------------------------------------------------------------------------------
 
+/// The top or the bottom fold (or edge) of a feature.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    Top,
+    Bottom,
+}
+
+impl std::fmt::Display for Side {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Side::Top => "top",
+            Side::Bottom => "bottom",
+        })
+    }
+}
+
+/// Where across a shape a fold is too narrow.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Across {
+    AboveFold,
+    BelowFold,
+    AtFold,
+    AtMiddleFold,
+}
+
+impl std::fmt::Display for Across {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Across::AboveFold => "above the fold",
+            Across::BelowFold => "below the fold",
+            Across::AtFold => "at the fold",
+            Across::AtMiddleFold => "at the middle fold",
+        })
+    }
+}
+
+/// Why an outline is not a single closed shape, or cannot be truncated into a pop-up
+/// ([`truncate`]). Heights `y` and lengths in mm; `Display` gives the words a designer reads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ShapeError {
+    /// More than one closed piece.
+    ManyPieces,
+    /// A point that is not a number.
+    InvalidPoint,
+    /// Drawing starts before a first point.
+    NoStart,
+    Empty,
+    /// The fold, the shortest fold length or the clearance is not a number ≥ 0.
+    BadNumbers,
+    /// A dragged fold's height is not a number.
+    BadFold { side: Side },
+    /// The shape does not reach both sides of the fold.
+    NotSpanning,
+    /// The shape reaches less than `clearance` above or below the fold.
+    NotReaching { clearance: f64 },
+    /// The widest chord `across` is `width` mm, shorter than `needs`.
+    TooNarrow { across: Across, width: f64, needs: f64 },
+    /// Every horizontal line above (below) the fold crosses the outline more than twice.
+    NoChord { across: Across },
+    /// The driving fold crosses the shape in more than one piece.
+    SplitAtFold,
+    /// No top or bottom fold keeps the middle fold clear of the side cuts' corners.
+    CornerEverywhere { dist: f64, mid: f64, corner: f64, clearance: f64 },
+    /// The middle fold `dist` mm from the driving fold (`dragged`: a fold was dragged).
+    MiddleNearFold { dist: f64, clearance: f64, dragged: bool },
+    /// The middle fold too close to the top or bottom fold.
+    MiddleNearEnds { clearance: f64 },
+    /// The middle fold's height crosses the shape in more than one piece.
+    MiddleSplit,
+    /// The middle fold `dist` mm from a corner of the side cuts.
+    MiddleNearCorner { mid: f64, corner: f64, dist: f64, clearance: f64 },
+    /// The outline cannot be cut at a fold: it is not simple.
+    NotSimple { at: FoldAt },
+    /// The outline reaches `past` mm past the top or bottom fold beside it.
+    PastFold { past: f64 },
+    /// A side cut comes back to the top or bottom fold's line.
+    SideCutBack,
+    /// The side cuts cannot be found.
+    Tangled,
+    /// A dragged fold at `y` above the shape's top.
+    FoldAboveShape { side: Side, y: f64, top: f64 },
+    /// A dragged fold at `y` below the shape's bottom.
+    FoldBelowShape { side: Side, y: f64, bottom: f64 },
+    /// A dragged fold at `y` on the wrong side of the driving fold at `fold`.
+    FoldWrongSide { side: Side, y: f64, fold: f64 },
+    /// A dragged fold only `gap` mm from the driving fold.
+    FoldNearFold { side: Side, y: f64, gap: f64, clearance: f64 },
+    /// A dragged fold crossing the shape in more than one piece.
+    FoldSplit { side: Side, y: f64 },
+    /// A dragged fold only `length` mm long.
+    FoldShort { side: Side, y: f64, length: f64, needs: f64 },
+}
+
+/// Which fold [`ShapeError::NotSimple`] could not cut the shape at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FoldAt {
+    Top,
+    Middle,
+    Bottom,
+}
+
+impl std::fmt::Display for ShapeError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let side_word = |side: &Side| if *side == Side::Top { "above" } else { "below" };
+        match self {
+            ShapeError::ManyPieces => f.write_str("the outline has more than one piece: draw a single closed shape"),
+            ShapeError::InvalidPoint => f.write_str("the outline has a point at an invalid position"),
+            ShapeError::NoStart => f.write_str("the outline does not start with a point"),
+            ShapeError::Empty => f.write_str("the outline is empty"),
+            ShapeError::BadNumbers => {
+                f.write_str("the fold position, the shortest fold length and the clearance must be valid numbers ≥ 0")
+            }
+            ShapeError::BadFold { side } => write!(f, "the {side} fold's position must be a valid number"),
+            ShapeError::NotSpanning => f.write_str("the shape does not span the fold: it must reach both above and below it"),
+            ShapeError::NotReaching { clearance } => write!(
+                f,
+                "the shape must reach at least {clearance:.2} mm above and below the fold to get top and bottom folds"
+            ),
+            ShapeError::TooNarrow { across: a @ (Across::AboveFold | Across::BelowFold), width, needs } => write!(
+                f,
+                "the shape is too narrow {a}: the widest horizontal fold there is {width:.2} mm, it needs {needs:.2} mm"
+            ),
+            ShapeError::TooNarrow { across, width, needs } => {
+                write!(f, "the shape is too narrow {across}: {width:.2} mm wide, it needs {needs:.2} mm")
+            }
+            ShapeError::NoChord { across } => write!(
+                f,
+                "no horizontal fold fits {across}: every horizontal line there crosses the outline more than twice"
+            ),
+            ShapeError::SplitAtFold => {
+                f.write_str("the shape is split in two at the fold: the driving fold must cross it in one piece")
+            }
+            ShapeError::CornerEverywhere { dist, mid, corner, clearance } => write!(
+                f,
+                "the middle fold would land {dist:.2} mm from a corner of the side cuts (the middle fold at \
+                 y = {mid:.1}, the corner at y = {corner:.1}; it needs {clearance:.2} mm, or exactly level with \
+                 it), and no lower top fold or higher bottom fold avoids every corner: smooth the shape's sides \
+                 near the middle fold"
+            ),
+            ShapeError::MiddleNearFold { dist, clearance, dragged } => {
+                let advice = if *dragged {
+                    "move the top or bottom fold"
+                } else {
+                    "make the shape's top and bottom more even about the fold, or clearly uneven"
+                };
+                write!(
+                    f,
+                    "the middle fold would land {dist:.2} mm from the fold (it needs {clearance:.2} mm, or exactly on it): {advice}"
+                )
+            }
+            ShapeError::MiddleNearEnds { clearance } => write!(
+                f,
+                "the middle fold would land too close to the top or bottom fold (it needs {clearance:.2} mm): \
+                 the shape reaches much further on one side of the fold than the other"
+            ),
+            ShapeError::MiddleSplit => f.write_str(
+                "the shape is split in two at the middle fold's height: the middle fold must cross it in one piece",
+            ),
+            ShapeError::MiddleNearCorner { mid, corner, dist, clearance } => write!(
+                f,
+                "the middle fold at y = {mid:.1} would land {dist:.2} mm from a corner of the side cuts at \
+                 y = {corner:.1} (it needs {clearance:.2} mm, or exactly level with it): move the top or bottom fold"
+            ),
+            ShapeError::NotSimple { at } => {
+                let what = match at {
+                    FoldAt::Top => "top fold",
+                    FoldAt::Middle => "middle fold",
+                    FoldAt::Bottom => "bottom fold",
+                };
+                write!(f, "could not cut the shape at its {what}: the outline is not a simple closed shape")
+            }
+            ShapeError::PastFold { past } => write!(
+                f,
+                "the outline reaches {past:.3} mm past the top or bottom fold beside it: a fold must cross the shape in one piece"
+            ),
+            ShapeError::SideCutBack => f.write_str("a side cut comes back to the top or bottom fold's line beside the fold"),
+            ShapeError::Tangled => {
+                f.write_str("could not find the side cuts: the outline between the top and bottom folds is tangled")
+            }
+            ShapeError::FoldAboveShape { side, y, top } => {
+                write!(f, "the {side} fold at y = {y:.1} lies above the shape (its top is at y = {top:.1})")
+            }
+            ShapeError::FoldBelowShape { side, y, bottom } => {
+                write!(f, "the {side} fold at y = {y:.1} lies below the shape (its bottom is at y = {bottom:.1})")
+            }
+            ShapeError::FoldWrongSide { side, y, fold } => {
+                write!(f, "the {side} fold at y = {y:.1} is not {} the fold at y = {fold:.1}", side_word(side))
+            }
+            ShapeError::FoldNearFold { side, y, gap, clearance } => write!(
+                f,
+                "the {side} fold at y = {y:.1} is only {gap:.2} mm {} the fold (it needs {clearance:.2} mm)",
+                side_word(side)
+            ),
+            ShapeError::FoldSplit { side, y } => write!(
+                f,
+                "the {side} fold at y = {y:.1} crosses the shape in more than one piece: a fold must cross it in one piece"
+            ),
+            ShapeError::FoldShort { side, y, length, needs } => {
+                write!(f, "the {side} fold at y = {y:.1} is only {length:.2} mm long (it needs {needs:.2} mm)")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ShapeError {}
+
 /// The segments of a single closed outline, in order. An outline that stops short of its start is
 /// closed with a line. Zero-length segments are dropped.
-fn closed_segments(path: &BezPath) -> Result<Vec<PathSeg>, String> {
+fn closed_segments(path: &BezPath) -> Result<Vec<PathSeg>, ShapeError> {
     let mut segs: Vec<PathSeg> = vec![];
     let mut start: Option<Point> = None;
     let mut last: Option<Point> = None;
@@ -345,15 +551,15 @@ fn closed_segments(path: &BezPath) -> Result<Vec<PathSeg>, String> {
     let finite = |p: Point| p.x.is_finite() && p.y.is_finite();
     for el in path.elements() {
         if closed {
-            return Err("the outline has more than one piece: draw a single closed shape".into());
+            return Err(ShapeError::ManyPieces);
         }
         let seg = match *el {
             PathEl::MoveTo(p) => {
                 if start.is_some() {
-                    return Err("the outline has more than one piece: draw a single closed shape".into());
+                    return Err(ShapeError::ManyPieces);
                 }
                 if !finite(p) {
-                    return Err("the outline has a point at an invalid position".into());
+                    return Err(ShapeError::InvalidPoint);
                 }
                 start = Some(p);
                 last = Some(p);
@@ -371,10 +577,10 @@ fn closed_segments(path: &BezPath) -> Result<Vec<PathSeg>, String> {
             }
         };
         let Some(seg) = seg else {
-            return Err("the outline does not start with a point".into());
+            return Err(ShapeError::NoStart);
         };
         if !control_points(&seg).all(finite) {
-            return Err("the outline has a point at an invalid position".into());
+            return Err(ShapeError::InvalidPoint);
         }
         last = Some(seg.end());
         if control_points(&seg).any(|p| (p - seg.start()).hypot() >= EPS) {
@@ -388,7 +594,7 @@ fn closed_segments(path: &BezPath) -> Result<Vec<PathSeg>, String> {
         segs.push(PathSeg::Line(kurbo::Line::new(l, s)));
     }
     if segs.is_empty() {
-        return Err("the outline is empty".into());
+        return Err(ShapeError::Empty);
     }
     // Close exactly: dropped tiny segments may leave sub-EPS gaps.
     let n = segs.len();
@@ -1195,7 +1401,7 @@ pub struct Truncation {
 /// or split near its top or bottom, the middle fold would land too close to another fold or to a
 /// corner of the side cuts, or the outline is not a single closed simple shape (repair it with
 /// [`largest_simple_loop`] first).
-pub fn truncate(shape: &BezPath, fold_y: f64, min_len: f64, clearance: f64) -> Result<Truncation, String> {
+pub fn truncate(shape: &BezPath, fold_y: f64, min_len: f64, clearance: f64) -> Result<Truncation, ShapeError> {
     truncate_at(shape, fold_y, None, None, min_len, clearance)
 }
 
@@ -1219,7 +1425,7 @@ pub fn truncate_at(
     bottom: Option<f64>,
     min_len: f64,
     clearance: f64,
-) -> Result<Truncation, String> {
+) -> Result<Truncation, ShapeError> {
     truncate_rule(shape, fold_y, top, bottom, [min_len; 2], min_len, clearance, false)
 }
 
@@ -1302,7 +1508,7 @@ pub fn truncate_hinged(
     bottom: Option<f64>,
     min_len: f64,
     clearance: f64,
-) -> Result<Truncation, String> {
+) -> Result<Truncation, ShapeError> {
     let floor = || truncate_rule(shape, fold_y, top, bottom, [min_len; 2], min_len, clearance, false);
     let Ok(segs) = closed_segments(shape) else { return floor() };
     let numbers = fold_y.is_finite() && min_len.is_finite() && clearance.is_finite() && min_len >= 0.0 && clearance >= 0.0;
@@ -1355,18 +1561,18 @@ fn truncate_rule(
     min_len: f64,
     clearance: f64,
     search: bool,
-) -> Result<Truncation, String> {
+) -> Result<Truncation, ShapeError> {
     if !fold_y.is_finite() || !min_len.is_finite() || !clearance.is_finite() || min_len < 0.0 || clearance < 0.0 {
-        return Err("the fold position, the shortest fold length and the clearance must be valid numbers ≥ 0".into());
+        return Err(ShapeError::BadNumbers);
     }
-    for (name, y) in [("top", top), ("bottom", bottom)] {
+    for (side, y) in [(Side::Top, top), (Side::Bottom, bottom)] {
         if y.is_some_and(|y| !y.is_finite()) {
-            return Err(format!("the {name} fold's position must be a valid number"));
+            return Err(ShapeError::BadFold { side });
         }
     }
     let segs = closed_segments(shape)?;
     if !spans(shape, fold_y) {
-        return Err("the shape does not span the fold: it must reach both above and below it".into());
+        return Err(ShapeError::NotSpanning);
     }
     let sec = Section::new(segs.clone());
     let flipped = Section::new(segs.iter().map(|s| Affine::FLIP_Y * *s).collect());
@@ -1387,7 +1593,7 @@ fn truncate_in(
     min_len: f64,
     clearance: f64,
     search: bool,
-) -> Result<Truncation, String> {
+) -> Result<Truncation, ShapeError> {
     let min_len = min_len.max(EPS);
     let hinge = hinge.map(|h| if h.is_finite() { h.max(min_len) } else { min_len });
     let (shape_top, shape_bottom) = (sec.top(), sec.bottom());
@@ -1396,34 +1602,23 @@ fn truncate_in(
         || shape_top > fold_y - clearance
         || shape_bottom < fold_y + clearance
     {
-        return Err(format!(
-            "the shape must reach at least {clearance:.2} mm above and below the fold to get top and bottom folds"
-        ));
+        return Err(ShapeError::NotReaching { clearance });
     }
-    let miss = |m: ChordMiss, where_: &str| match m.widest {
-        Some(w) => format!(
-            "the shape is too narrow {where_}: the widest horizontal fold there is {w:.2} mm, it needs {min_len:.2} mm"
-        ),
-        None => format!(
-            "no horizontal fold fits {where_}: every horizontal line there crosses the outline more than twice"
-        ),
+    let miss = |m: ChordMiss, across: Across| match m.widest {
+        Some(width) => ShapeError::TooNarrow { across, width, needs: min_len },
+        None => ShapeError::NoChord { across },
     };
     let top_y = match top {
         Some(y) => override_fold(&sec, true, y, fold_y, min_len, clearance)?,
-        None => sec.first_chord(fold_y - clearance, hinge[0]).map_err(|m| miss(m, "above the fold"))?,
+        None => sec.first_chord(fold_y - clearance, hinge[0]).map_err(|m| miss(m, Across::AboveFold))?,
     };
     let bottom_y = match bottom {
         Some(y) => override_fold(&sec, false, y, fold_y, min_len, clearance)?,
-        None => -flipped.first_chord(-(fold_y + clearance), hinge[1]).map_err(|m| miss(m, "below the fold"))?,
+        None => -flipped.first_chord(-(fold_y + clearance), hinge[1]).map_err(|m| miss(m, Across::BelowFold))?,
     };
-    let (dx0, dx1) = sec.chord(fold_y).ok_or_else(|| {
-        "the shape is split in two at the fold: the driving fold must cross it in one piece".to_string()
-    })?;
+    let (dx0, dx1) = sec.chord(fold_y).ok_or(ShapeError::SplitAtFold)?;
     if dx1 - dx0 < min_len {
-        return Err(format!(
-            "the shape is too narrow at the fold: {:.2} mm wide, it needs {min_len:.2} mm",
-            dx1 - dx0
-        ));
+        return Err(ShapeError::TooNarrow { across: Across::AtFold, width: dx1 - dx0, needs: min_len });
     }
     let corners = corner_heights(&sec, &segs);
     let split_margin = if search { clearance } else { 0.0 };
@@ -1456,12 +1651,7 @@ fn truncate_in(
             } else if let Some((b, m)) = flipped_rules.lower_top(-bottom_y, -top_y) {
                 (top_y, -b, -m)
             } else {
-                return Err(format!(
-                    "the middle fold would land {dist:.2} mm from a corner of the side cuts (the middle fold at \
-                     y = {mid:.1}, the corner at y = {corner:.1}; it needs {clearance:.2} mm, or exactly level with \
-                     it), and no lower top fold or higher bottom fold avoids every corner: smooth the shape's sides \
-                     near the middle fold"
-                ));
+                return Err(ShapeError::CornerEverywhere { dist, mid, corner, clearance });
             }
         }
         // A middle fold a hair off the driving fold (a shape drawn nearly symmetric about it)
@@ -1482,10 +1672,10 @@ fn truncate_in(
         }
         Err(e) => return Err(e.message(clearance, min_len, overridden)),
     };
-    let internal = |what: &str| format!("could not cut the shape at its {what}: the outline is not a simple closed shape");
-    let (tx0, tx1) = sec.chord(top_y).ok_or_else(|| internal("top fold"))?;
-    let (bx0, bx1) = sec.chord(bottom_y).ok_or_else(|| internal("bottom fold"))?;
-    let (mx0, mx1) = sec.chord(mid_y).ok_or_else(|| internal("middle fold"))?;
+    let internal = |at: FoldAt| ShapeError::NotSimple { at };
+    let (tx0, tx1) = sec.chord(top_y).ok_or(internal(FoldAt::Top))?;
+    let (bx0, bx1) = sec.chord(bottom_y).ok_or(internal(FoldAt::Bottom))?;
+    let (mx0, mx1) = sec.chord(mid_y).ok_or(internal(FoldAt::Middle))?;
     let (left, right) = side_cuts(&sec, top_y, bottom_y, [tx0, tx1, bx0, bx1])?;
     // The side cuts stay between the top and bottom folds (a cut rising past the top fold would
     // put paper behind the backdrop): a bump that reaches past a fold's line beside the fold's
@@ -1494,9 +1684,7 @@ fn truncate_in(
         worst.max(top_y - b.y0).max(b.y1 - bottom_y)
     });
     if past > EPS {
-        return Err(format!(
-            "the outline reaches {past:.3} mm past the top or bottom fold beside it: a fold must cross the shape in one piece"
-        ));
+        return Err(ShapeError::PastFold { past });
     }
     // A search must not stop at a height where the curved side cuts come back to the top or
     // bottom fold's line beside the fold (a bump touching it from below: drawn as a polyline, its
@@ -1510,7 +1698,7 @@ fn truncate_in(
             let up = b.y0 < seg.start().y - 1e-9 && b.y0 < top_y + FOLD_LINE_MARGIN;
             let down = b.y1 > seg.end().y + 1e-9 && b.y1 > bottom_y - FOLD_LINE_MARGIN;
             if up || down {
-                return Err("a side cut comes back to the top or bottom fold's line beside the fold".into());
+                return Err(ShapeError::SideCutBack);
             }
         }
     }
@@ -1567,37 +1755,26 @@ fn corner_heights(sec: &Section, segs: &[PathSeg]) -> Vec<f64> {
 /// Checks a dragged top (`is_top`) or bottom fold at `y`: within the shape, at least `clearance`
 /// from the fold on its own side, a single chord at least `min_len` long. Returns `y` snapped to
 /// a critical height within [`Y_TOL`].
-fn override_fold(sec: &Section, is_top: bool, y: f64, fold: f64, min_len: f64, clearance: f64) -> Result<f64, String> {
-    let name = if is_top { "top" } else { "bottom" };
+fn override_fold(sec: &Section, is_top: bool, y: f64, fold: f64, min_len: f64, clearance: f64) -> Result<f64, ShapeError> {
+    let side = if is_top { Side::Top } else { Side::Bottom };
     let y = sec.snap(y);
     if y < sec.top() {
-        return Err(format!("the {name} fold at y = {y:.1} lies above the shape (its top is at y = {:.1})", sec.top()));
+        return Err(ShapeError::FoldAboveShape { side, y, top: sec.top() });
     }
     if y > sec.bottom() {
-        return Err(format!(
-            "the {name} fold at y = {y:.1} lies below the shape (its bottom is at y = {:.1})",
-            sec.bottom()
-        ));
+        return Err(ShapeError::FoldBelowShape { side, y, bottom: sec.bottom() });
     }
     // Distance from the fold on the fold's own side (negative: on the wrong side).
     let gap = if is_top { fold - y } else { y - fold };
-    let side = if is_top { "above" } else { "below" };
     if gap <= 0.0 {
-        return Err(format!("the {name} fold at y = {y:.1} is not {side} the fold at y = {fold:.1}"));
+        return Err(ShapeError::FoldWrongSide { side, y, fold });
     }
     if gap < clearance - SLACK {
-        return Err(format!(
-            "the {name} fold at y = {y:.1} is only {gap:.2} mm {side} the fold (it needs {clearance:.2} mm)"
-        ));
+        return Err(ShapeError::FoldNearFold { side, y, gap, clearance });
     }
-    let (x0, x1) = sec.chord(y).ok_or_else(|| {
-        format!("the {name} fold at y = {y:.1} crosses the shape in more than one piece: a fold must cross it in one piece")
-    })?;
+    let (x0, x1) = sec.chord(y).ok_or(ShapeError::FoldSplit { side, y })?;
     if x1 - x0 < min_len - SLACK {
-        return Err(format!(
-            "the {name} fold at y = {y:.1} is only {:.2} mm long (it needs {min_len:.2} mm)",
-            x1 - x0
-        ));
+        return Err(ShapeError::FoldShort { side, y, length: x1 - x0, needs: min_len });
     }
     Ok(y)
 }
@@ -1619,34 +1796,13 @@ enum MidFail {
 }
 
 impl MidFail {
-    fn message(self, clearance: f64, min_len: f64, overridden: bool) -> String {
+    fn message(self, clearance: f64, min_len: f64, overridden: bool) -> ShapeError {
         match self {
-            MidFail::Fold(d) => {
-                let advice = if overridden {
-                    "move the top or bottom fold"
-                } else {
-                    "make the shape's top and bottom more even about the fold, or clearly uneven"
-                };
-                format!(
-                    "the middle fold would land {d:.2} mm from the fold (it needs {clearance:.2} mm, or exactly on it): \
-                     {advice}"
-                )
-            }
-            MidFail::Ends => format!(
-                "the middle fold would land too close to the top or bottom fold (it needs {clearance:.2} mm): \
-                 the shape reaches much further on one side of the fold than the other"
-            ),
-            MidFail::Split => {
-                "the shape is split in two at the middle fold's height: the middle fold must cross it in one piece"
-                    .to_string()
-            }
-            MidFail::Narrow(w) => {
-                format!("the shape is too narrow at the middle fold: {w:.2} mm wide, it needs {min_len:.2} mm")
-            }
-            MidFail::Corner { mid, corner, dist } => format!(
-                "the middle fold at y = {mid:.1} would land {dist:.2} mm from a corner of the side cuts at \
-                 y = {corner:.1} (it needs {clearance:.2} mm, or exactly level with it): move the top or bottom fold"
-            ),
+            MidFail::Fold(dist) => ShapeError::MiddleNearFold { dist, clearance, dragged: overridden },
+            MidFail::Ends => ShapeError::MiddleNearEnds { clearance },
+            MidFail::Split => ShapeError::MiddleSplit,
+            MidFail::Narrow(width) => ShapeError::TooNarrow { across: Across::AtMiddleFold, width, needs: min_len },
+            MidFail::Corner { mid, corner, dist } => ShapeError::MiddleNearCorner { mid, corner, dist, clearance },
         }
     }
 }
@@ -1774,8 +1930,8 @@ type Cut = (usize, f64, f64, Point, Point);
 
 /// The outline between the top and bottom chords: left from (x0, top) to (x0', bottom), right
 /// from (x1, top) to (x1', bottom).
-fn side_cuts(sec: &Section, top: f64, bottom: f64, xs: [f64; 4]) -> Result<(Vec<PathSeg>, Vec<PathSeg>), String> {
-    let tangled = || "could not find the side cuts: the outline between the top and bottom folds is tangled".to_string();
+fn side_cuts(sec: &Section, top: f64, bottom: f64, xs: [f64; 4]) -> Result<(Vec<PathSeg>, Vec<PathSeg>), ShapeError> {
+    let tangled = || ShapeError::Tangled;
     let (top_s, bottom_s) = (sec.snap(top), sec.snap(bottom));
     let mut cuts: Vec<Cut> = vec![];
     for pc in &sec.pieces {
@@ -1841,7 +1997,7 @@ fn side_cuts(sec: &Section, top: f64, bottom: f64, xs: [f64; 4]) -> Result<(Vec<
     } else {
         return Err(tangled());
     };
-    let build = |v: Vec<Cut>, from: Point, to: Point| -> Result<Vec<PathSeg>, String> {
+    let build = |v: Vec<Cut>, from: Point, to: Point| -> Result<Vec<PathSeg>, ShapeError> {
         // Merge consecutive ranges of one segment, then cut the segments out.
         let mut merged: Vec<Cut> = vec![];
         for c in v {
@@ -2262,12 +2418,15 @@ mod tests {
             (10., 103.),
         ]);
         let e = truncate(&s, 100., 1., 1.).expect_err("no fold clears the corners");
-        assert!(e.contains("0.40 mm from a corner of the side cuts"), "{e}");
-        assert!(e.contains("y = 99.0") && e.contains("y = 99.4"), "names the middle fold and the corner: {e}");
+        assert!(
+            matches!(e, ShapeError::CornerEverywhere { dist, mid, corner, .. } if close(dist, 0.4, 1e-9) && close(mid, 99.0, 1e-9) && close(corner, 99.4, 1e-9)),
+            "names the middle fold and the corner: {e:?}"
+        );
+        assert!(e.to_string().contains("0.40 mm from a corner of the side cuts"), "plain words: {e}");
         // With the bottom dragged to 102.5 the middle is at 96 + 2.5 = 98.5, 0.5 mm from the
         // corner at 98 (and 0.9 mm from 97.6 and 99.4): refused, nothing is moved.
         let e = truncate_at(&s, 100., None, Some(102.5), 1., 1.).expect_err("0.5 mm from the corner at 98");
-        assert!(e.contains("0.50 mm from a corner") && e.contains("y = 98.0"), "{e}");
+        assert!(matches!(e, ShapeError::MiddleNearCorner { dist, corner, .. } if close(dist, 0.5, 1e-9) && close(corner, 98.0, 1e-9)), "{e:?}");
         // With no clearance needed every fold is clear: the first choice stands.
         let t = truncate(&s, 100., 1., 0.).expect("no clearance");
         assert_eq!((t.top.0, t.bottom.0, t.middle.0), (96., 103., 99.), "first choice with 0 clearance");
@@ -2297,27 +2456,28 @@ mod tests {
     fn dragged_folds_outside_the_shape_or_too_narrow_are_refused() {
         let r = poly(&[(10., 60.), (50., 60.), (50., 140.), (10., 140.)]);
         let e = truncate_at(&r, 100., Some(58.), None, 4., 2.).expect_err("above the shape");
-        assert!(e.contains("the top fold at y = 58.0 lies above the shape"), "{e}");
+        assert_eq!(e, ShapeError::FoldAboveShape { side: Side::Top, y: 58.0, top: 60.0 }, "{e}");
+        assert_eq!(e.to_string(), "the top fold at y = 58.0 lies above the shape (its top is at y = 60.0)", "plain words");
         let e = truncate_at(&r, 100., None, Some(150.), 4., 2.).expect_err("below the shape");
-        assert!(e.contains("the bottom fold at y = 150.0 lies below the shape"), "{e}");
+        assert_eq!(e, ShapeError::FoldBelowShape { side: Side::Bottom, y: 150.0, bottom: 140.0 }, "{e}");
         let e = truncate_at(&r, 100., Some(99.5), None, 4., 2.).expect_err("too close to the fold");
-        assert!(e.contains("the top fold at y = 99.5 is only 0.50 mm above the fold"), "{e}");
+        assert!(matches!(e, ShapeError::FoldNearFold { side: Side::Top, y, gap, .. } if y == 99.5 && close(gap, 0.5, 1e-9)), "{e}");
         let e = truncate_at(&r, 100., None, Some(95.), 4., 2.).expect_err("on the wrong side");
-        assert!(e.contains("the bottom fold at y = 95.0 is not below the fold"), "{e}");
+        assert_eq!(e, ShapeError::FoldWrongSide { side: Side::Bottom, y: 95.0, fold: 100.0 }, "{e}");
         let e = truncate_at(&r, 100., Some(f64::NAN), None, 4., 2.).expect_err("not a number");
-        assert!(e.contains("top fold"), "{e}");
+        assert_eq!(e, ShapeError::BadFold { side: Side::Top }, "{e}");
         // The house roof is 60 (y - 60) / 25 wide: 0.4 mm at y = 60 + 1/6.
         let h = poly(&[(44., 130.), (104., 130.), (104., 85.), (74., 60.), (44., 85.)]);
         let e = truncate_at(&h, 105., Some(60. + 1. / 6.), None, 1., 1.).expect_err("too narrow");
-        assert!(e.contains("the top fold at y = 60.2 is only 0.40 mm long (it needs 1.00 mm)"), "{e}");
+        assert!(matches!(e, ShapeError::FoldShort { side: Side::Top, length, needs, .. } if close(length, 0.4, 1e-6) && needs == 1.0), "{e}");
         // The diamond is 140 - y wide below its waist: 2 mm at y = 138.
         let d = poly(&[(30., 60.), (50., 100.), (30., 140.), (10., 100.)]);
         let e = truncate_at(&d, 100., None, Some(138.), 4., 2.).expect_err("too narrow");
-        assert!(e.contains("the bottom fold at y = 138.0 is only 2.00 mm long"), "{e}");
+        assert!(matches!(e, ShapeError::FoldShort { side: Side::Bottom, y, length, .. } if y == 138.0 && close(length, 2.0, 1e-6)), "{e}");
         // The W's two peaks: at y = 55 the line crosses it twice.
         let w = poly(&[(10., 140.), (10., 70.), (20., 50.), (30., 65.), (40., 50.), (50., 70.), (50., 140.)]);
         let e = truncate_at(&w, 100., Some(55.), None, 4., 2.).expect_err("split");
-        assert!(e.contains("the top fold at y = 55.0 crosses the shape in more than one piece"), "{e}");
+        assert_eq!(e, ShapeError::FoldSplit { side: Side::Top, y: 55.0 }, "{e}");
     }
 
     #[test]
@@ -2325,8 +2485,12 @@ mod tests {
         let h = poly(&[(44., 130.), (104., 130.), (104., 85.), (74., 60.), (44., 85.)]);
         // Top dragged to 60.5 (a 1.2 mm chord): middle 60.5 + 25 = 85.5, 0.5 mm below the shoulders.
         let e = truncate_at(&h, 105., Some(60.5), None, 1., 1.).expect_err("0.5 mm from the shoulders");
+        assert!(
+            matches!(e, ShapeError::MiddleNearCorner { mid, corner, dist, .. } if close(mid, 85.5, 1e-9) && close(corner, 85.0, 1e-9) && close(dist, 0.5, 1e-9)),
+            "{e:?}"
+        );
         let want = "the middle fold at y = 85.5 would land 0.50 mm from a corner of the side cuts at y = 85.0";
-        assert!(e.contains(want), "{e}");
+        assert!(e.to_string().contains(want), "plain words: {e}");
         // Dragged to 62: middle 87, clear; the bottom stays the flat edge.
         let t = truncate_at(&h, 105., Some(62.), None, 1., 1.).expect("2 mm below the shoulders");
         assert_eq!((t.top.0, t.bottom.0, t.middle.0), (62., 130., 87.), "62 + 25 = 87");
@@ -2339,7 +2503,7 @@ mod tests {
         assert!(close(t.middle.1, 44., 1e-12) && close(t.middle.2, 104., 1e-12), "middle chord {:?}", t.middle);
         // Bottom dragged to 129.5: middle 84.92, 0.08 mm above the shoulders.
         let e = truncate_at(&h, 105., None, Some(129.5), 1., 1.).expect_err("just above the shoulders");
-        assert!(e.contains("0.08 mm from a corner"), "{e}");
+        assert!(matches!(e, ShapeError::MiddleNearCorner { dist, .. } if (dist - 0.08).abs() < 0.005), "{e:?}");
     }
 
     #[test]
@@ -2371,7 +2535,7 @@ mod tests {
         assert_eq!(t.left, vec![PathSeg::Line(Line::new((10., 60.), (10., 140.)))], "left wall, cut at 60");
         assert!(close(t.outline.area(), 1600., 1e-9), "20 x 80: {}", t.outline.area());
         let e = truncate(&s, 100., 25., 2.).expect_err("never 25 mm wide");
-        assert!(e.contains("widest horizontal fold there is 20.00 mm"), "{e}");
+        assert!(matches!(e, ShapeError::TooNarrow { across: Across::AboveFold | Across::BelowFold, width, needs } if close(width, 20.0, 1e-6) && needs == 25.0), "{e:?}");
     }
 
     #[test]
@@ -2584,12 +2748,12 @@ mod tests {
     #[test]
     fn bad_input_is_refused_without_panicking() {
         let e = truncate(&BezPath::new(), 100., 4., 2.).expect_err("empty");
-        assert!(e.contains("empty"), "{e}");
+        assert_eq!(e, ShapeError::Empty, "{e}");
         let mut two = poly(&[(0., 0.), (10., 0.), (10., 200.)]);
         two.move_to((50., 50.));
         two.line_to((60., 50.));
         let e = truncate(&two, 100., 4., 2.).expect_err("two pieces");
-        assert!(e.contains("more than one piece"), "{e}");
+        assert_eq!(e, ShapeError::ManyPieces, "{e}");
         let nan = poly(&[(0., 0.), (f64::NAN, 0.), (10., 200.)]);
         assert!(truncate(&nan, 100., 4., 2.).is_err(), "NaN point");
         let r = poly(&[(10., 60.), (50., 60.), (50., 140.), (10., 140.)]);
@@ -2605,10 +2769,10 @@ mod tests {
     fn refusals() {
         let below = poly(&[(10., 110.), (50., 110.), (50., 140.), (10., 140.)]);
         let e = truncate(&below, 100., 4., 2.).expect_err("does not span");
-        assert!(e.contains("does not span"), "{e}");
+        assert_eq!(e, ShapeError::NotSpanning, "{e}");
         let thin = poly(&[(10., 60.), (10.5, 60.), (10.5, 140.), (10., 140.)]);
         let e = truncate(&thin, 100., 1., 2.).expect_err("too narrow");
-        assert!(e.contains("too narrow"), "{e}");
+        assert!(matches!(e, ShapeError::TooNarrow { width, .. } if width < 1.0), "{e}");
         // Top 60, bottom 142: middle at 102, 2 mm from the fold, clearance 5.
         let uneven = poly(&[(10., 60.), (50., 60.), (50., 142.), (10., 142.)]);
         // The rule moves the bottom fold up by those 2 mm so the middle lands on the fold...
@@ -2616,15 +2780,15 @@ mod tests {
         assert!((t.bottom.0 - 140.0).abs() < 1e-9 && (t.middle.0 - 100.0).abs() < 1e-9, "{:?} {:?}", t.bottom, t.middle);
         // ...but folds the user dragged there stay, and are refused.
         let e = truncate_at(&uneven, 100., Some(60.), Some(142.), 4., 5.).expect_err("middle too close");
-        assert!(e.contains("middle fold would land 2.00 mm"), "{e}");
+        assert!(matches!(e, ShapeError::MiddleNearFold { dist, clearance, dragged: true } if close(dist, 2.0, 1e-9) && clearance == 5.0), "{e:?}");
         assert!(truncate(&uneven, 100., 4., 1.).is_ok(), "with 1 mm clearance it fits");
         let tall_top = poly(&[(10., 10.), (50., 10.), (50., 101.), (10., 101.)]);
         let e = truncate(&tall_top, 100., 4., 2.).expect_err("bottom too close to the fold");
-        assert!(e.contains("below the fold"), "{e}");
+        assert_eq!(e, ShapeError::NotReaching { clearance: 2.0 }, "the bottom reaches 1 mm below the fold: {e}");
         // An hourglass pinched at the fold.
         let pinch = poly(&[(10., 60.), (50., 60.), (30.5, 100.), (50., 140.), (10., 140.), (29.5, 100.)]);
         let e = truncate(&pinch, 100., 4., 2.).expect_err("pinched at the fold");
-        assert!(e.contains("too narrow at the fold"), "{e}");
+        assert!(matches!(e, ShapeError::TooNarrow { across: Across::AtFold, width, .. } if close(width, 1.0, 1e-6)), "{e:?}");
     }
 
     // --- hand-drawn strokes: closing, tremor, pinches; hinges that hold ---
@@ -2801,7 +2965,7 @@ mod tests {
         assert!(hinges(&t).0 < MIN_HINGE, "and is short: {}", hinges(&t).0);
         // Where the chord is under 1 mm it is still refused.
         let e2 = truncate_hinged(&e, 105.0, Some(90.0 + 1e-4), None, 1.0, 1.0);
-        assert!(e2.is_err_and(|e| e.contains("top fold")), "a dragged fold shorter than paper allows is refused");
+        assert!(e2.is_err_and(|e| matches!(e, ShapeError::FoldShort { side: Side::Top, .. })), "a dragged fold shorter than paper allows is refused");
     }
 
     #[test]

@@ -170,39 +170,69 @@ pub struct Feature {
     pub over: Vec<usize>,
 }
 
-/// A feature that cannot fold, and why.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Refusal {
-    pub feature: usize,
-    pub kind: &'static str,
-    pub reason: String,
-    /// Where on the sheet (design mm), where the check knows it: the two closest points of
-    /// edges too close together, the two ends of a piece too short; empty otherwise.
-    pub at: Vec<Point>,
-    /// The reason in plain words, without the internal feature numbers ("these two cuts are
-    /// 0.82 mm apart; paper needs 1 mm"), where the check that refused words it so.
-    pub plain: Option<String>,
+pub use crate::refusal::{FeatureRef, Reason, Refusal, What};
+use crate::refusal::Side;
+
+/// Why tapped points or a stroke's samples make no outline ([`polygon_path`],
+/// [`freeform_path`]). `Display` gives the words a designer reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutlineError {
+    /// Fewer than 3 distinct points (`n`).
+    TooFewPoints { n: usize },
+    /// The polygon's points lie (nearly) on one line.
+    Collinear,
+    PolygonCrossesItself,
+    /// Fewer than 3 usable samples (`n`).
+    StrokeTooShort { n: usize },
+    NotSmoothed,
+    EnclosesNoPaper,
+    StrokeCrossesItself,
 }
 
-impl Refusal {
-    /// A refusal without a place or plain words.
-    pub fn new(feature: usize, kind: &'static str, reason: String) -> Refusal {
-        Refusal { feature, kind, reason, at: vec![], plain: None }
-    }
-
-    /// What the app shows: the plain words, else the reason.
-    pub fn plain_words(&self) -> String {
-        self.plain.clone().unwrap_or_else(|| self.reason.clone())
-    }
-}
-
-impl fmt::Display for Refusal {
+impl fmt::Display for OutlineError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "feature {} ({}) refused: {}", self.feature, self.kind, self.reason)
+        match self {
+            OutlineError::TooFewPoints { n } => write!(f, "a polygon needs at least 3 distinct points, this one has {n}"),
+            OutlineError::Collinear => f.write_str("the polygon's points lie (nearly) on one line: it encloses no paper"),
+            OutlineError::PolygonCrossesItself => f.write_str("the polygon's outline crosses itself beyond repair"),
+            OutlineError::StrokeTooShort { n } => {
+                write!(f, "the stroke is too short: {n} usable samples, at least 3 are needed")
+            }
+            OutlineError::NotSmoothed => f.write_str("the stroke could not be smoothed"),
+            OutlineError::EnclosesNoPaper => f.write_str("the stroke encloses no paper"),
+            OutlineError::StrokeCrossesItself => f.write_str("the stroke crosses itself beyond repair"),
+        }
     }
 }
 
-impl std::error::Error for Refusal {}
+impl std::error::Error for OutlineError {}
+
+/// A reason and the places it has (sheet mm), before the refused feature is named.
+struct Why(Reason, Vec<Point>);
+
+impl From<Reason> for Why {
+    fn from(r: Reason) -> Why {
+        Why(r, vec![])
+    }
+}
+
+impl From<shape::ShapeError> for Why {
+    fn from(e: shape::ShapeError) -> Why {
+        Why(Reason::Truncation(e), vec![])
+    }
+}
+
+impl From<vfold::VFoldError> for Why {
+    fn from(e: vfold::VFoldError) -> Why {
+        Why(Reason::VFold(e), e.places())
+    }
+}
+
+impl From<OutlineError> for Why {
+    fn from(e: OutlineError) -> Why {
+        Why(Reason::Outline(e), vec![])
+    }
+}
 
 /// A top or bottom fold shorter than [`shape::MIN_HINGE`] ([`Sketch::short_hinges`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -307,16 +337,11 @@ impl Sketch {
             if (o.top_fold.is_some() || o.bottom_fold.is_some())
                 && let Some(child) = self.features.iter().find(|c| c.parent == Some(f.index))
             {
-                return Err(Refusal {
-                    feature: f.index,
-                    kind: design.features[f.index].kind_name(),
-                    reason: format!(
-                        "its folds were dragged, but feature {} is drawn on it; only features with nothing on them can have their folds moved",
-                        child.index
-                    ),
-                    at: vec![],
-                    plain: None,
-                });
+                return Err(Refusal::new(
+                    f.index,
+                    design.features[f.index].kind_name(),
+                    Reason::DraggedUnder { child: FeatureRef::new(child.index) },
+                ));
             }
         }
         Ok(())
@@ -358,9 +383,9 @@ impl Sketch {
 
     /// [`Sketch::add_with`], given the freeform's outline if it was computed already
     /// ([`freeform_path`] of its points).
-    fn add_prepared(&mut self, spec: &FeatureSpec, options: FeatureOptions, outline: Option<Result<BezPath, String>>) -> Result<(), Refusal> {
+    fn add_prepared(&mut self, spec: &FeatureSpec, options: FeatureOptions, outline: Option<Result<BezPath, OutlineError>>) -> Result<(), Refusal> {
         let index = self.features.len();
-        let refuse = |reason: String| Refusal::new(index, spec.kind_name(), reason);
+        let refuse = |why: Why| Refusal::new(index, spec.kind_name(), why.0).at(why.1);
         let dragged = options.top_fold.is_some() || options.bottom_fold.is_some();
         match spec {
             FeatureSpec::Box { from, to } => {
@@ -372,44 +397,33 @@ impl Sketch {
                     r.y1 = y;
                 }
                 if r.y0 >= r.y1 {
-                    return Err(refuse(format!(
-                        "its top fold (y = {:.1}) must stay above its bottom fold (y = {:.1})",
-                        r.y0, r.y1
-                    )));
+                    return Err(refuse(Reason::FoldsCrossed { top: r.y0, bottom: r.y1 }.into()));
                 }
                 self.add_box(index, r).map_err(refuse)
             }
             FeatureSpec::Vfold { .. } if dragged => {
-                Err(refuse("a V-fold has no top and bottom folds to drag; move its point or its cut instead".into()))
+                Err(refuse(Reason::NoFoldsToDrag.into()))
             }
             FeatureSpec::Polygon { points } => {
-                let shape = polygon_path(points).map_err(refuse)?;
+                let shape = polygon_path(points).map_err(|e| refuse(e.into()))?;
                 self.add_shape(index, Kind::Polygon, shape, options).map_err(refuse)
             }
             FeatureSpec::Freeform { points } => {
-                let shape = outline.unwrap_or_else(|| freeform_path(points)).map_err(refuse)?;
+                let shape = outline.unwrap_or_else(|| freeform_path(points)).map_err(|e| refuse(e.into()))?;
                 self.add_shape(index, Kind::Freeform, shape, options).map_err(refuse)
             }
             FeatureSpec::Vfold { cut, point } => self.add_vfold(index, cut, *point).map_err(refuse),
         }
     }
 
-    fn add_box(&mut self, index: usize, r: Rect) -> Result<(), String> {
+    fn add_box(&mut self, index: usize, r: Rect) -> Result<(), Why> {
         if r.width() < EPS || r.height() < EPS {
-            return Err(format!(
-                "the box is degenerate ({:.3} × {:.3} mm): drag a diagonal, not a line",
-                r.width(),
-                r.height()
-            ));
+            return Err(Reason::DegenerateBox { width: r.width(), height: r.height() }.into());
         }
         if r.width() < MIN_EDGE || r.height() < MIN_EDGE {
-            return Err(format!(
-                "the box is {:.2} × {:.2} mm, smaller than the shortest cuttable edge ({MIN_EDGE} mm)",
-                r.width(),
-                r.height()
-            ));
+            return Err(Reason::TooSmall { what: What::Box, width: r.width(), height: r.height() }.into());
         }
-        self.check_on_sheet(r, "box")?;
+        self.check_on_sheet(r, What::Box)?;
         let outline = r.to_path(0.1);
         let over = self.check_overlaps(&outline, r)?;
 
@@ -420,7 +434,7 @@ impl Sketch {
             if !f.is_horizontal() {
                 let seg = PathSeg::Line(p);
                 if (0..4).any(|k| !geom::intersections(&seg, &rect_side(r, k)).is_empty()) || r.contains(p.p0) {
-                    return Err("it meets a V-fold's slanted fold: a box can only span a horizontal fold (there is no exact 3D solution for boxes on slanted folds here)".into());
+                    return Err(Reason::SlantedFold { what: What::Box }.into());
                 }
                 continue;
             }
@@ -436,20 +450,19 @@ impl Sketch {
             } else if ((y - r.y0).abs() < MIN_EDGE && (y - r.y0).abs() > EPS)
                 || ((y - r.y1).abs() < MIN_EDGE && (y - r.y1).abs() > EPS)
             {
-                return Err(format!(
-                    "its {} edge is {:.2} mm from a fold at y = {y:.2}; keep at least {MIN_EDGE} mm away, or cross the fold",
-                    if (y - r.y0).abs() < (y - r.y1).abs() { "top" } else { "bottom" },
-                    (y - r.y0).abs().min((y - r.y1).abs())
+                let (side, edge) = if (y - r.y0).abs() < (y - r.y1).abs() { (Side::Top, r.y0) } else { (Side::Bottom, r.y1) };
+                // The place: the middle of the stretch where the edge runs beside the fold.
+                let x = 0.5 * (a.max(r.x0) + b.min(r.x1));
+                return Err(Why(
+                    Reason::NearFold { side, gap: (y - edge).abs(), fold_y: y },
+                    vec![Point::new(x, edge), Point::new(x, y)],
                 ));
             }
         }
         spans.sort_unstable();
         let spans = self.driving_choice(spans).map_err(|ys| {
-            format!(
-                "it spans {} folds at the same depth (at y = {}); a box must span one fold (drawn over others, the outermost), or none to make a hole",
-                ys.len(),
-                ys.join(", ")
-            )
+            let at = ys.iter().map(|&y| Point::new(r.center().x, y)).collect();
+            Why(Reason::SpansFolds { what: What::Box, ys }, at)
         })?;
         let Some(&driving) = spans.first() else {
             // A hole in whatever plane holds it.
@@ -485,10 +498,9 @@ impl Sketch {
             self.features.iter().any(|f| f.bbox.contains(p) && f.outline.winding(p) != 0)
         };
         if d.visible_within(t0, t1).is_empty() || !(on_fold(r.x0) || under(r.x0)) || !(on_fold(r.x1) || under(r.x1)) {
-            return Err(format!(
-                "it reaches past the end of the fold it spans (y = {:.1}); keep its sides on that fold",
-                d.line.p0.y
-            ));
+            // The place: the side that leaves the fold.
+            let x = if on_fold(r.x0) || under(r.x0) { r.x1 } else { r.x0 };
+            return Err(Why(Reason::PastFoldEnd { fold_y: d.line.p0.y }, vec![Point::new(x, d.line.p0.y)]));
         }
         let yd = d.line.p0.y;
         let sense = d.sense;
@@ -520,12 +532,12 @@ impl Sketch {
     /// The driving fold among the folds a new feature spans: drawn over other features, it stands
     /// on the outermost fold (the one least deep in the feature tree) and hides the others inside
     /// its outline. Two at the same depth are ambiguous (their heights are returned).
-    fn driving_choice(&self, spans: Vec<usize>) -> Result<Vec<usize>, Vec<String>> {
+    fn driving_choice(&self, spans: Vec<usize>) -> Result<Vec<usize>, Vec<f64>> {
         let depth = |f: usize| self.folds[f].owner.map_or(0, |o| self.features[o].depth);
         let Some(best) = spans.iter().map(|&f| depth(f)).min() else { return Ok(spans) };
         let outer: Vec<usize> = spans.iter().copied().filter(|&f| depth(f) == best).collect();
         if outer.len() > 1 {
-            return Err(outer.iter().map(|&i| format!("{:.1}", self.folds[i].line.p0.y)).collect());
+            return Err(outer.iter().map(|&i| self.folds[i].line.p0.y).collect());
         }
         Ok(outer)
     }
@@ -558,7 +570,7 @@ impl Sketch {
     /// A new feature is drawn on top of the others and may overlap them, but not a hole (there
     /// is no paper there to fold), not from inside one, and not so as to hide an earlier feature
     /// completely.
-    fn check_overlaps(&self, outline: &BezPath, r: Rect) -> Result<Vec<usize>, String> {
+    fn check_overlaps(&self, outline: &BezPath, r: Rect) -> Result<Vec<usize>, Why> {
         let mut crossed: Vec<usize> = vec![];
         for t in outline.segments() {
             for (fi, k) in self.index.outlines.query(Shape::bounding_box(&t).inflate(EPS, EPS)) {
@@ -566,11 +578,10 @@ impl Sketch {
                     continue;
                 }
                 let Some(s) = self.features[fi].outline.segments().nth(k) else { continue };
-                if !geom::intersections(&s, &t).is_empty() {
+                let hits = geom::intersections(&s, &t);
+                if let Some(h) = hits.first() {
                     if self.features[fi].hole {
-                        return Err(format!(
-                            "it overlaps hole {fi}; draw it beside the hole (there is no paper in it to fold)"
-                        ));
+                        return Err(Why(Reason::OverlapsHole { hole: FeatureRef::new(fi) }, vec![s.eval(h.0)]));
                     }
                     crossed.push(fi);
                 }
@@ -579,14 +590,14 @@ impl Sketch {
         for e in self.index.corners.locate_in_envelope(envelope(r, EPS)) {
             let c = e.geom();
             if !crossed.contains(&e.data) && outline.winding(Point::new(c[0], c[1])) != 0 {
-                return Err(format!("it would hide feature {} completely; delete that one instead", e.data));
+                return Err(Why(Reason::HidesFeature { other: FeatureRef::new(e.data) }, vec![Point::new(c[0], c[1])]));
             }
         }
         let Some(c) = outline.segments().next().map(|s| s.start()) else { return Ok(crossed) };
         for e in self.index.holes.locate_all_at_point([c.x, c.y]) {
             let f = &self.features[e.data];
             if f.outline.winding(c) != 0 {
-                return Err(format!("it lies inside hole {}, where the paper has been cut away", f.index));
+                return Err(Why(Reason::InsideHole { hole: FeatureRef::new(f.index) }, vec![c]));
             }
         }
         crossed.sort_unstable();
@@ -640,20 +651,26 @@ impl Sketch {
         }
     }
 
-    fn check_on_sheet(&self, r: Rect, what: &str) -> Result<(), String> {
+    fn check_on_sheet(&self, r: Rect, what: What) -> Result<(), Why> {
         let sheet = self.sheet();
+        // The place: the middle of the feature's side nearest the sheet's edge, on that edge.
+        let near = || {
+            let c = r.center();
+            let sides = [
+                (r.x0 - sheet.x0, Point::new(r.x0, c.y), Point::new(sheet.x0, c.y)),
+                (r.y0 - sheet.y0, Point::new(c.x, r.y0), Point::new(c.x, sheet.y0)),
+                (sheet.x1 - r.x1, Point::new(r.x1, c.y), Point::new(sheet.x1, c.y)),
+                (sheet.y1 - r.y1, Point::new(c.x, r.y1), Point::new(c.x, sheet.y1)),
+            ];
+            let (_, p, q) = sides.into_iter().min_by(|a, b| a.0.total_cmp(&b.0)).unwrap_or((0.0, c, c));
+            vec![p, q]
+        };
         if r.x0 < -EPS || r.y0 < -EPS || r.x1 > sheet.x1 + EPS || r.y1 > sheet.y1 + EPS {
-            return Err(format!(
-                "the {what} ({:.1}, {:.1})–({:.1}, {:.1}) extends past the sheet (0, 0)–({}, {})",
-                r.x0, r.y0, r.x1, r.y1, sheet.x1, sheet.y1
-            ));
+            return Err(Why(Reason::OffSheet { what, rect: r, sheet: (sheet.x1, sheet.y1) }, near()));
         }
         let margin = (r.x0 - sheet.x0).min(r.y0 - sheet.y0).min(sheet.x1 - r.x1).min(sheet.y1 - r.y1);
         if margin < MIN_EDGE - EPS {
-            return Err(format!(
-                "the {what} comes {:.2} mm from the sheet's edge; keep at least {MIN_EDGE} mm of paper around it",
-                margin.max(0.0)
-            ));
+            return Err(Why(Reason::NearSheetEdge { what, margin: margin.max(0.0) }, near()));
         }
         Ok(())
     }
@@ -675,15 +692,11 @@ impl Sketch {
 
     /// A polygon or smoothed freeform: a pop-up when it spans one fold (truncated to get its
     /// folds), a hole when it spans none.
-    fn add_shape(&mut self, index: usize, kind: Kind, shape: BezPath, options: FeatureOptions) -> Result<(), String> {
+    fn add_shape(&mut self, index: usize, kind: Kind, shape: BezPath, options: FeatureOptions) -> Result<(), Why> {
         let r = Shape::bounding_box(&shape);
-        let what = if kind == Kind::Polygon { "polygon" } else { "shape" };
+        let what = if kind == Kind::Polygon { What::Polygon } else { What::Shape };
         if r.width() < MIN_EDGE || r.height() < MIN_EDGE {
-            return Err(format!(
-                "the {what} is {:.2} × {:.2} mm, smaller than the shortest cuttable edge ({MIN_EDGE} mm)",
-                r.width(),
-                r.height()
-            ));
+            return Err(Reason::TooSmall { what, width: r.width(), height: r.height() }.into());
         }
         self.check_on_sheet(r, what)?;
         let segs: Vec<PathSeg> = shape.segments().collect();
@@ -696,9 +709,7 @@ impl Sketch {
                 continue;
             }
             if !self.folds[i].is_horizontal() {
-                return Err(format!(
-                    "it meets a V-fold's slanted fold: a {what} can only span a horizontal fold (there is no exact 3D solution for it on slanted folds here)"
-                ));
+                return Err(Reason::SlantedFold { what }.into());
             }
             if shape::spans(&shape, self.folds[i].line.p0.y) && !spans.contains(&i) {
                 spans.push(i);
@@ -706,15 +717,12 @@ impl Sketch {
         }
         spans.sort_unstable();
         let spans = self.driving_choice(spans).map_err(|ys| {
-            format!(
-                "it spans {} folds at the same depth (at y = {}); a {what} must span one fold (drawn over others, the outermost), or none to make a hole",
-                ys.len(),
-                ys.join(", ")
-            )
+            let at = ys.iter().map(|&y| Point::new(r.center().x, y)).collect();
+            Why(Reason::SpansFolds { what, ys }, at)
         })?;
         let Some(&driving) = spans.first() else {
             if options.top_fold.is_some() || options.bottom_fold.is_some() {
-                return Err("it spans no fold, so it is a hole and has no folds to drag".into());
+                return Err(Reason::HoleHasNoFolds.into());
             }
             let over = self.check_overlaps(&shape, r)?;
             let parent = self.innermost_container(r);
@@ -742,7 +750,7 @@ impl Sketch {
         let (t0, t1) = (d.t_of_x(t.driving.0), d.t_of_x(t.driving.1));
         let (t0, t1) = (t0.min(t1), t0.max(t1));
         if d.visible_within(t0, t1).is_empty() {
-            return Err(format!("it reaches past the end of the fold it spans (y = {yd:.1}); keep it on that fold"));
+            return Err(Reason::PastFoldEnd { fold_y: yd }.into());
         }
         let outline = t.outline.clone();
         let tr = Shape::bounding_box(&outline);
@@ -779,21 +787,21 @@ impl Sketch {
     }
 
     /// A V-fold: a cut crossing one fold once and a point on that fold.
-    fn add_vfold(&mut self, index: usize, cut: &[[f64; 2]], point: [f64; 2]) -> Result<(), String> {
+    fn add_vfold(&mut self, index: usize, cut: &[[f64; 2]], point: [f64; 2]) -> Result<(), Why> {
         let pts: Vec<Point> = cut.iter().map(|p| Point::new(p[0], p[1])).collect();
         if pts.len() < 2 {
-            return Err("a V-fold's cut needs at least two points".into());
+            return Err(Reason::VFoldCutTooShort.into());
         }
         let segs: Vec<PathSeg> = vfold::polyline(&pts).into_iter().filter(|s| (s.end() - s.start()).hypot() > EPS).collect();
         if segs.is_empty() {
-            return Err("the V-fold's cut has no length".into());
+            return Err(Reason::VFoldCutTooShort.into());
         }
         let mut r = Rect::from_points(pts[0], pts[0]);
         for p in &pts {
             r = r.union_pt(*p);
         }
         r = r.union_pt(Point::new(point[0], point[1]));
-        self.check_on_sheet(r, "V-fold")?;
+        self.check_on_sheet(r, What::VFold)?;
         let mut crossed: Vec<usize> = vec![];
         for (i, piece) in self.pieces_near(r, 0.0) {
             let seg = PathSeg::Line(piece);
@@ -802,23 +810,21 @@ impl Sketch {
             }
         }
         let driving = match crossed.as_slice() {
-            [] => return Err("the V-fold's cut must cross a fold once, and it crosses none".into()),
+            [] => return Err(Reason::VFold(vfold::VFoldError::CrossesNot).into()),
             [one] => *one,
             many => {
-                return Err(format!("the V-fold's cut crosses {} folds; it must cross exactly one, once", many.len()));
+                return Err(Reason::VFoldCrossesFolds { folds: many.len() }.into());
             }
         };
         let d = &self.folds[driving];
         if d.joint != Joint::Parallel || matches!(d.role, FoldRole::Diagonal(_)) {
-            return Err("V-folds on the diagonal fold of another V-fold are not supported: there is no exact \
-                        3D solution for them here"
-                .into());
+            return Err(Reason::VFoldOnDiagonal.into());
         }
         let g = vfold::solve(d.line, d.sense, &segs, Point::new(point[0], point[1]), MIN_EDGE)?;
         let (tp, tq) = (d.t_of(g.p), d.t_of(g.q));
         let (t0, t1) = (tp.min(tq), tp.max(tq));
         if !d.visible_within(t0, t1).iter().any(|&(a, b)| a <= t0 + 1e-12 && b >= t1 - 1e-12) {
-            return Err("the V-fold's point and cut must sit on one stretch of its fold, inside the feature it is drawn on".into());
+            return Err(Reason::VFoldAcrossStretches.into());
         }
         let mut outline = BezPath::new();
         outline.move_to(g.p);
@@ -942,11 +948,11 @@ fn pinch_wedge() -> f64 {
 }
 
 /// A closed polygon through tapped points.
-pub fn polygon_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
+pub fn polygon_path(points: &[[f64; 2]]) -> Result<BezPath, OutlineError> {
     let pts: Vec<Point> = points.iter().map(|p| Point::new(p[0], p[1])).collect();
     let pts = shape::thin_samples(&pts, EPS);
     if pts.len() < 3 {
-        return Err(format!("a polygon needs at least 3 distinct points, this one has {}", pts.len()));
+        return Err(OutlineError::TooFewPoints { n: pts.len() });
     }
     // Corners tapped within the clearance of each other across a neck are pushed apart, as a
     // freeform's samples are ([`PINCH_WIDTH`]).
@@ -958,9 +964,9 @@ pub fn polygon_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     }
     path.close_path();
     if Shape::area(&path).abs() < MIN_EDGE * MIN_EDGE {
-        return Err("the polygon's points lie (nearly) on one line: it encloses no paper".into());
+        return Err(OutlineError::Collinear);
     }
-    let repaired = shape::largest_simple_loop(&path).ok_or("the polygon's outline crosses itself beyond repair")?;
+    let repaired = shape::largest_simple_loop(&path).ok_or(OutlineError::PolygonCrossesItself)?;
     Ok(shape::orient_ccw(&repaired))
 }
 
@@ -974,7 +980,7 @@ struct Outlines<'a> {
     strokes: Vec<(usize, &'a [[f64; 2]])>,
     /// Stroke `k` of `strokes` is taken by some thread.
     claimed: Vec<std::sync::atomic::AtomicBool>,
-    done: Vec<std::sync::OnceLock<Result<BezPath, String>>>,
+    done: Vec<std::sync::OnceLock<Result<BezPath, OutlineError>>>,
     /// Set when solving stops (a refusal): the others fit nothing more.
     stop: std::sync::atomic::AtomicBool,
 }
@@ -1043,7 +1049,7 @@ impl<'a> Outlines<'a> {
     /// waited for. While it is being fitted elsewhere, this thread fits strokes nobody has taken
     /// yet, from the last one back (the other thread takes them from the first on), rather than
     /// sit idle: it needs them later.
-    fn get(&self, i: usize) -> Option<Result<BezPath, String>> {
+    fn get(&self, i: usize) -> Option<Result<BezPath, OutlineError>> {
         let k = self.strokes.binary_search_by_key(&i, |s| s.0).ok()?;
         if self.claim(k) {
             self.fit(k);
@@ -1072,12 +1078,12 @@ impl<'a> Outlines<'a> {
 /// centripetal Catmull-Rom spline, refitted within the fit tolerance, and trimmed at its
 /// self-intersections to the largest loop. Away from the places widened, the outline stays
 /// within twice the fit tolerance, at most [`DRAW_TOL`], of the samples kept.
-pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
+pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, OutlineError> {
     let pts: Vec<Point> = points.iter().map(|p| Point::new(p[0], p[1])).collect();
     let pts = shape::thin_samples(&pts, SAMPLE_SPACING);
     let pts = shape::close_stroke(&pts, CLOSE_WINDOW, CLOSE_REACH);
     if pts.len() < 3 {
-        return Err(format!("the stroke is too short: {} usable samples, at least 3 are needed", pts.len()));
+        return Err(OutlineError::StrokeTooShort { n: pts.len() });
     }
     let tol = fit_tolerance(&pts);
     // A trembling stroke, once smoothed, needs no sample closer than a millimetre to the last
@@ -1086,13 +1092,13 @@ pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     // which costs most, has half as many pieces to fit. A stroke without tremor is left as it is.
     let pts = if tol > SIMPLIFY_TOL { shape::thin_samples(&shape::smooth_stroke(&pts, 3, tol), 2.0 * SAMPLE_SPACING) } else { pts };
     if pts.len() < 3 {
-        return Err(format!("the stroke is too short: {} usable samples, at least 3 are needed", pts.len()));
+        return Err(OutlineError::StrokeTooShort { n: pts.len() });
     }
     // Where the stroke comes within the clearance of itself, widen it (to 1.2 times the
     // clearance, and a point or notch to 1.5 times the narrowest wedge the clearance check lets
     // by, so that the spline through the samples keeps it).
     let (pts, _) = shape::widen_pinches(&pts, PINCH_WIDTH, pinch_wedge());
-    let spline = shape::catmull_rom_closed(&pts, 0.5).ok_or("the stroke could not be smoothed")?;
+    let spline = shape::catmull_rom_closed(&pts, 0.5).ok_or(OutlineError::NotSmoothed)?;
     // One cubic per sample is far more than the shape needs: refit it with as few cubics as
     // keep within the fit tolerance of the spline (kurbo's simplifier), which makes every later
     // step (repair, truncation, the planar graph, export) several times cheaper. `fit` gives
@@ -1101,10 +1107,10 @@ pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, String> {
     let spline = if simple.segments().count() >= 3 { simple } else { spline };
     let repaired = shape::largest_simple_loop(&spline).ok_or_else(|| {
         // A stroke back and forth along a line has nothing to repair: it encloses nothing.
-        if Shape::area(&spline).abs() < MIN_EDGE * MIN_EDGE { "the stroke encloses no paper" } else { "the stroke crosses itself beyond repair" }
+        if Shape::area(&spline).abs() < MIN_EDGE * MIN_EDGE { OutlineError::EnclosesNoPaper } else { OutlineError::StrokeCrossesItself }
     })?;
     if Shape::area(&repaired).abs() < MIN_EDGE * MIN_EDGE {
-        return Err("the stroke encloses no paper".into());
+        return Err(OutlineError::EnclosesNoPaper);
     }
     Ok(shape::orient_ccw(&repaired))
 }
@@ -1129,7 +1135,7 @@ mod tests {
         let d = crate::testing::mixed(100);
         let strokes = d.features.iter().filter(|f| matches!(f, FeatureSpec::Freeform { .. })).count();
         assert!(strokes >= 20, "mixed(100) has many strokes ({strokes}): other threads fit some");
-        let got: Vec<Option<Result<BezPath, String>>> = Outlines::of(&d, |o| (0..d.features.len()).map(|i| o.get(i)).collect());
+        let got: Vec<Option<Result<BezPath, OutlineError>>> = Outlines::of(&d, |o| (0..d.features.len()).map(|i| o.get(i)).collect());
         for (i, f) in d.features.iter().enumerate() {
             match f {
                 FeatureSpec::Freeform { points } => {
@@ -1144,7 +1150,7 @@ mod tests {
         let mut short = Design::new(148.0, 210.0);
         short.features = vec![FeatureSpec::Freeform { points: vec![[10.0, 10.0], [10.5, 10.0]] }; 6];
         let first = Outlines::of(&short, |o| o.get(0));
-        assert!(first.as_ref().is_some_and(|r| r.as_ref().is_err_and(|e| e.contains("too short"))), "{first:?}");
+        assert!(first.as_ref().is_some_and(|r| r.as_ref().is_err_and(|e| matches!(e, OutlineError::StrokeTooShort { .. }))), "{first:?}");
         // Solving that stops at once (the first feature refused) returns with the others still
         // to fit: the fitting thread stops.
         let mut bad = d.clone();
@@ -1211,20 +1217,22 @@ mod tests {
         let mut s = Sketch::new(card());
         s.add(&bx([10., 10.], [30., 30.])).expect("hole on the backdrop");
         assert!(s.features[0].hole);
-        let cases = [
-            (bx([10., 10.], [10., 50.]), "degenerate"),
-            (bx([50., 100.], [50.5, 110.]), "shortest cuttable"),
-            (bx([140., 100.], [150., 110.]), "past the sheet"),
-            (bx([20., 20.], [40., 40.]), "overlaps hole 0"),
-            (bx([5., 5.], [50., 50.]), "hide feature 0"),
-            (bx([15., 15.], [20., 20.]), "inside hole 0"),
-            (bx([60., 105.5], [80., 120.]), "from a fold"),
-            (FeatureSpec::Polygon { points: vec![[0., 0.]; 3] }, "at least 3 distinct points"),
+        let cases: [(FeatureSpec, &str, fn(&Reason) -> bool); 8] = [
+            (bx([10., 10.], [10., 50.]), "degenerate", |r| matches!(r, Reason::DegenerateBox { width, .. } if *width == 0.0)),
+            (bx([50., 100.], [50.5, 110.]), "shortest cuttable", |r| matches!(r, Reason::TooSmall { what: What::Box, width, .. } if *width == 0.5)),
+            (bx([140., 100.], [150., 110.]), "past the sheet", |r| matches!(r, Reason::OffSheet { what: What::Box, .. })),
+            (bx([20., 20.], [40., 40.]), "overlaps hole 0", |r| *r == Reason::OverlapsHole { hole: FeatureRef::new(0) }),
+            (bx([5., 5.], [50., 50.]), "hide feature 0", |r| *r == Reason::HidesFeature { other: FeatureRef::new(0) }),
+            (bx([15., 15.], [20., 20.]), "inside hole 0", |r| *r == Reason::InsideHole { hole: FeatureRef::new(0) }),
+            (bx([60., 105.5], [80., 120.]), "from a fold", |r| matches!(r, Reason::NearFold { side: Side::Top, gap, fold_y } if (gap - 0.5).abs() < 1e-9 && *fold_y == 105.0)),
+            (FeatureSpec::Polygon { points: vec![[0., 0.]; 3] }, "at least 3 distinct points", |r| *r == Reason::Outline(OutlineError::TooFewPoints { n: 1 })),
         ];
-        for (spec, want) in cases {
+        for (spec, want, is) in cases {
             let before = s.features.len();
             let e = s.add(&spec).expect_err(want);
-            assert!(e.reason.contains(want), "want {want:?} in {e}");
+            assert!(is(&e.reason), "want {want:?}: {e:?}");
+            assert!(e.to_string().contains(want), "the check's line names it ({want:?}): {e}");
+            assert!(!e.plain_words().contains("feature 0") && !e.plain_words().contains("hole 0"), "no internal numbers in the app's words: {}", e.plain_words());
             assert_eq!(e.feature, before, "names the new feature");
             assert_eq!(s.features.len(), before, "a refusal changes nothing");
         }
@@ -1237,7 +1245,11 @@ mod tests {
         // Two features side by side, each with its middle fold at 95: a box spanning both.
         s.add(&bx([10., 60.], [25., 140.])).unwrap();
         let e = s.add(&bx([20., 90.], [40., 100.])).unwrap_err();
-        assert!(e.reason.contains("spans 2 folds at the same depth"), "{e}");
+        assert!(matches!(&e.reason, Reason::SpansFolds { what: What::Box, ys } if ys == &[95.0, 95.0]), "{e}");
+        assert_eq!(e.at.len(), 2, "both folds are places: {e:?}");
+        for p in &e.at {
+            assert!((p.y - 95.0).abs() < 1e-9 && (20.0..=40.0).contains(&p.x), "on the folds, inside the box: {p:?}");
+        }
     }
 
     #[test]

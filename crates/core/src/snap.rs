@@ -47,6 +47,8 @@ impl fmt::Display for NotFitted {
     }
 }
 
+impl std::error::Error for NotFitted {}
+
 /// The profile violations design feature `index` is blamed for.
 pub fn blamed(m: &Model, index: usize, p: &Profile) -> Vec<Violation> {
     fabrication::violations(m, p).into_iter().filter(|v| v.feature == Some(index)).collect()
@@ -55,13 +57,11 @@ pub fn blamed(m: &Model, index: usize, p: &Profile) -> Vec<Violation> {
 /// Check feature `index` of `design` (just drawn) against profile `p`, nudging it out of
 /// violations if a small move does it. `Err`: the solver's refusal of the design as drawn, or
 /// the profile's reason when no nudge helps.
-pub fn fit(design: &Design, index: usize, p: &Profile) -> Result<Fit, String> {
-    fit_solved(design, index, p)
-        .map(|(d, _, moved)| match moved {
-            None => Fit::AsDrawn(d),
-            Some(offset) => Fit::Moved(d, offset),
-        })
-        .map_err(|e| e.to_string())
+pub fn fit(design: &Design, index: usize, p: &Profile) -> Result<Fit, NotFitted> {
+    fit_solved(design, index, p).map(|(d, _, moved)| match moved {
+        None => Fit::AsDrawn(d),
+        Some(offset) => Fit::Moved(d, offset),
+    })
 }
 
 /// [`fit`], also returning the solved model of the design it settles on (so the caller need
@@ -191,7 +191,7 @@ mod tests {
         let v = blamed(&m, 0, &wide);
         assert!(v.iter().any(|v| v.what.contains("between two junctions is 5.00 mm")), "the margins break the profile: {v:?}");
         let e = fit(&d, 0, &wide).expect_err("too wide for the profile wherever it goes");
-        assert!(e.contains("profile wide") && e.contains("no nudge"), "says the profile and that nudging did not help: {e}");
+        assert!(matches!(&e, NotFitted::Profile(p) if p.contains("profile wide") && p.contains("no nudge")), "says the profile and that nudging did not help: {e}");
         // Squeezed 1.5 mm between two boxes, the hand profile snaps the new box's side onto its
         // neighbour's cut (they become one cut), which the solver accepts.
         let d = card_with(&[([20., 60.], [50., 150.]), ([80., 60.], [110., 150.]), ([51.5, 70.], [78.5, 140.])]);
@@ -201,7 +201,7 @@ mod tests {
         // A design the solver refuses is refused with the solver's reason.
         let bad = card_with(&[([140., 60.], [160., 150.])]);
         let e = fit(&bad, 0, hand).expect_err("past the sheet's edge");
-        assert!(!e.contains("profile"), "the solver's own reason, not the profile's: {e}");
+        assert!(matches!(&e, NotFitted::Refused(r) if matches!(r.reason, crate::refusal::Reason::OffSheet { .. })), "the solver's own reason, not the profile's: {e}");
     }
 
     #[test]
@@ -224,7 +224,11 @@ mod tests {
         // A box whose top is 0.3 mm from the fold it stands beside (box 0's top fold at y = 50).
         let d = card_with(&[([20., 50.], [128., 150.]), ([40., 50.3], [100., 120.])]);
         let r = Model::solve(&d).expect_err("a top 0.3 mm from a fold is refused");
-        assert!(r.feature == 1 && r.reason.contains("0.30 mm from a fold"), "the new box is refused for its top: {r:?}");
+        assert!(
+            r.feature == 1 && matches!(r.reason, crate::refusal::Reason::NearFold { side: crate::shape::Side::Top, gap, fold_y } if (gap - 0.3).abs() < 1e-9 && fold_y == 50.0),
+            "the new box is refused for its top: {r:?}"
+        );
+        assert!(r.plain_words().contains("its top edge is 0.30 mm from a fold"), "{}", r.plain_words());
         let (_, m, off) = fit_solved(&d, 1, hand).expect("a nudge fixes it");
         let [dx, dy] = off.expect("it was moved");
         let reach = hand.min_edge.max(hand.cut_fold).max(hand.cut_cut) * MAX_NUDGE_FACTOR;
@@ -240,7 +244,7 @@ mod tests {
         vf.features.push(FeatureSpec::Vfold { cut: vec![[50., 70.], [50., 140.]], point: [80., 105.] });
         vf.features.push(FeatureSpec::Box { from: [55., 95.], to: [75., 115.] });
         let e = fit_solved(&vf, 1, hand).expect_err("no nudge takes it off the slanted folds");
-        assert!(matches!(&e, NotFitted::Refused(r) if r.reason.contains("slanted")), "the solver's refusal stands: {e}");
+        assert!(matches!(&e, NotFitted::Refused(r) if matches!(r.reason, crate::refusal::Reason::SlantedFold { .. })), "the solver's refusal stands: {e}");
     }
 
     #[test]

@@ -178,6 +178,137 @@ fn finite(p: Point) -> bool {
     p.x.is_finite() && p.y.is_finite()
 }
 
+/// Which end of a V-fold's cut: its start (diagonal A's) or its end (diagonal B's).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CutEnd {
+    Start,
+    End,
+}
+
+/// Why a cut and a point make no V-fold ([`solve`], [`project_onto_fold`]). Lengths in mm,
+/// angles in degrees, points in sheet mm; pieces of the cut numbered from 1. `Display` gives the
+/// words a designer reads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum VFoldError {
+    /// The fold or the point has a coordinate that is not a number.
+    NotANumber,
+    /// The driving fold has no length.
+    NoFold,
+    /// The point's foot lies beyond the fold's ends.
+    PointBeyondFold { point: Point },
+    /// The minimum length is not a number ≥ 0.
+    BadMinimum { min_len: f64 },
+    NoCut,
+    /// Piece `piece` of the cut has a coordinate that is not a number.
+    PieceNotANumber { piece: usize },
+    /// A gap between pieces `piece` and `piece + 1`.
+    Gap { piece: usize, gap: f64 },
+    /// Piece `piece` runs along the fold.
+    AlongFold { piece: usize },
+    CrossesNot,
+    /// The cut crosses the fold's line `times` times.
+    CrossesMany { times: usize },
+    /// An end of the cut `dist` mm from the fold.
+    EndNearFold { end: CutEnd, at: Point, dist: f64, min_len: f64 },
+    /// Both ends on one side of the fold.
+    OnlyTouches,
+    /// The cut crosses the fold's line beyond its end.
+    BeyondFoldEnd,
+    /// The point `dist` mm from where the cut crosses the fold (at `crossing`).
+    PointNearCrossing { dist: f64, crossing: Point, min_len: f64 },
+    /// The point `dist` mm from the cut.
+    PointOnCut { dist: f64, point: Point },
+    /// The diagonals open by `phi` + `theta_b` ≥ 180°.
+    ReachesBack { phi: f64, theta_b: f64 },
+    /// Diagonal to `end` only `length` mm long.
+    ShortDiagonal { end: CutEnd, length: f64, min_len: f64 },
+    /// Diagonal to `end` crosses the cut.
+    DiagonalCrossesCut { end: CutEnd },
+    MiddleMissesCut,
+    /// The middle fold only `length` mm long.
+    ShortMiddle { length: f64, min_len: f64 },
+}
+
+impl std::fmt::Display for VFoldError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let word = |e: &CutEnd| if *e == CutEnd::Start { "start" } else { "end" };
+        match self {
+            VFoldError::NotANumber => f.write_str("the fold or the point has a coordinate that is not a number"),
+            VFoldError::NoFold => f.write_str("the driving fold has no length"),
+            VFoldError::PointBeyondFold { point } => write!(
+                f,
+                "the V-fold's point ({:.1}, {:.1}) is beyond the end of its fold; pick a point along the fold",
+                point.x, point.y
+            ),
+            VFoldError::BadMinimum { min_len } => write!(f, "the minimum length must be a non-negative number, not {min_len}"),
+            VFoldError::NoCut => f.write_str("the V-fold has no cut"),
+            VFoldError::PieceNotANumber { piece } => write!(f, "piece {piece} of the cut has a coordinate that is not a number"),
+            VFoldError::Gap { piece, gap } => write!(
+                f,
+                "the cut has a gap of {gap:.3} mm between its pieces {piece} and {}; draw it as one stroke",
+                piece + 1
+            ),
+            VFoldError::AlongFold { piece } => write!(f, "piece {piece} of the cut runs along the fold; the cut must cross it"),
+            VFoldError::CrossesNot => f.write_str("the cut does not cross the fold; a V-fold's cut must cross its fold once"),
+            VFoldError::CrossesMany { times } => write!(
+                f,
+                "the cut crosses the fold (or its extension) {times} times; a V-fold's cut must cross it exactly once"
+            ),
+            VFoldError::EndNearFold { end, at, dist, min_len } => write!(
+                f,
+                "the cut's {} ({:.1}, {:.1}) is {dist:.2} mm from the fold, too close: both ends must be at least {min_len} mm clear of it",
+                word(end),
+                at.x,
+                at.y
+            ),
+            VFoldError::OnlyTouches => f.write_str("the cut only touches the fold; it must cross from one side to the other"),
+            VFoldError::BeyondFoldEnd => {
+                f.write_str("the cut crosses the line of the fold beyond the fold's end; it must cross the fold itself")
+            }
+            VFoldError::PointNearCrossing { dist, min_len, .. } => write!(
+                f,
+                "the V-fold's point is {dist:.2} mm from where the cut crosses the fold; move it at least {min_len} mm away"
+            ),
+            VFoldError::PointOnCut { dist, .. } => {
+                write!(f, "the V-fold's point lies on the cut ({dist:.2} mm away); move it along the fold")
+            }
+            VFoldError::ReachesBack { phi, theta_b } => write!(
+                f,
+                "the cut's ends reach back past the V-fold's point: its diagonals open by {phi:.1}° + {theta_b:.1}° = {:.1}°, which must stay under 180°; move the point further from the cut along the fold",
+                phi + theta_b
+            ),
+            VFoldError::ShortDiagonal { end, length, min_len } => {
+                let name = if *end == CutEnd::Start { "A (to the cut's start)" } else { "B (to the cut's end)" };
+                write!(f, "diagonal fold {name} is {length:.2} mm long, shorter than {min_len} mm")
+            }
+            VFoldError::DiagonalCrossesCut { end } => write!(
+                f,
+                "diagonal fold {} from the V-fold's point to the cut's {} crosses the cut; reshape the cut or move the point",
+                if *end == CutEnd::Start { "A" } else { "B" },
+                word(end)
+            ),
+            VFoldError::MiddleMissesCut => f.write_str("the middle fold does not meet the cut; reshape the cut"),
+            VFoldError::ShortMiddle { length, min_len } => {
+                write!(f, "the middle fold is {length:.2} mm long, shorter than {min_len} mm")
+            }
+        }
+    }
+}
+
+impl std::error::Error for VFoldError {}
+
+impl VFoldError {
+    /// Where on the sheet (mm), where the error has one place.
+    pub fn places(&self) -> Vec<Point> {
+        match self {
+            VFoldError::PointBeyondFold { point } | VFoldError::PointOnCut { point, .. } => vec![*point],
+            VFoldError::EndNearFold { at, .. } => vec![*at],
+            VFoldError::PointNearCrossing { crossing, .. } => vec![*crossing],
+            _ => vec![],
+        }
+    }
+}
+
 /// Signed distance of `pt` from the line through `driving` (positive on the side where
 /// `(D.p1 − D.p0) × (pt − D.p0) > 0`; in y-down sheet coordinates, for a fold drawn left to
 /// right, that is below it).
@@ -188,22 +319,19 @@ fn signed_distance(driving: Line, pt: Point) -> f64 {
 
 /// The foot of `pt` on the driving fold. Refuses a fold shorter than [`EPS`] and a point whose
 /// foot falls beyond the fold's ends.
-pub fn project_onto_fold(driving: Line, pt: Point) -> Result<Point, String> {
+pub fn project_onto_fold(driving: Line, pt: Point) -> Result<Point, VFoldError> {
     let d = driving.p1 - driving.p0;
     let len2 = d.hypot2();
     if !(finite(driving.p0) && finite(driving.p1) && finite(pt)) {
-        return Err("the fold or the point has a coordinate that is not a number".into());
+        return Err(VFoldError::NotANumber);
     }
     if len2 < EPS * EPS {
-        return Err("the driving fold has no length".into());
+        return Err(VFoldError::NoFold);
     }
     let t = (pt - driving.p0).dot(d) / len2;
     let slack = EPS / len2.sqrt();
     if t < -slack || t > 1.0 + slack {
-        return Err(format!(
-            "the V-fold's point ({:.1}, {:.1}) is beyond the end of its fold; pick a point along the fold",
-            pt.x, pt.y
-        ));
+        return Err(VFoldError::PointBeyondFold { point: pt });
     }
     Ok(driving.eval(t.clamp(0.0, 1.0)))
 }
@@ -220,7 +348,7 @@ pub fn solve_polyline(
     cut: &[Point],
     p: Point,
     min_len: f64,
-) -> Result<VFoldGeom, String> {
+) -> Result<VFoldGeom, VFoldError> {
     solve(driving, driving_sense, &polyline(cut), p, min_len)
 }
 
@@ -233,14 +361,14 @@ pub fn solve(
     cut: &[PathSeg],
     p: Point,
     min_len: f64,
-) -> Result<VFoldGeom, String> {
+) -> Result<VFoldGeom, VFoldError> {
     if !(min_len.is_finite() && min_len >= 0.0) {
-        return Err(format!("the minimum length must be a non-negative number, not {min_len}"));
+        return Err(VFoldError::BadMinimum { min_len });
     }
     let close = min_len.max(EPS);
     let p = project_onto_fold(driving, p)?;
     if cut.is_empty() {
-        return Err("the V-fold has no cut".into());
+        return Err(VFoldError::NoCut);
     }
     for (i, s) in cut.iter().enumerate() {
         let pts: &[Point] = match s {
@@ -249,17 +377,13 @@ pub fn solve(
             PathSeg::Cubic(c) => &[c.p0, c.p1, c.p2, c.p3],
         };
         if !pts.iter().all(|&p| finite(p)) {
-            return Err(format!("piece {} of the cut has a coordinate that is not a number", i + 1));
+            return Err(VFoldError::PieceNotANumber { piece: i + 1 });
         }
     }
     for (i, w) in cut.windows(2).enumerate() {
         let gap = (w[0].end() - w[1].start()).hypot();
         if gap > EPS {
-            return Err(format!(
-                "the cut has a gap of {gap:.3} mm between its pieces {} and {}; draw it as one stroke",
-                i + 1,
-                i + 2
-            ));
+            return Err(VFoldError::Gap { piece: i + 1, gap });
         }
     }
     let a_end = cut[0].start();
@@ -281,7 +405,7 @@ pub fn solve(
             && dist(l.p1).abs() < EPS
             && l.length() > EPS
         {
-            return Err(format!("piece {} of the cut runs along the fold; the cut must cross it", i + 1));
+            return Err(VFoldError::AlongFold { piece: i + 1 });
         }
     }
     let mut crossings: Vec<Point> = vec![];
@@ -294,44 +418,34 @@ pub fn solve(
         }
     }
     let q = match crossings.as_slice() {
-        [] => return Err("the cut does not cross the fold; a V-fold's cut must cross its fold once".into()),
+        [] => return Err(VFoldError::CrossesNot),
         [q] => *q,
         more => {
-            return Err(format!(
-                "the cut crosses the fold (or its extension) {} times; a V-fold's cut must cross it exactly once",
-                more.len()
-            ));
+            return Err(VFoldError::CrossesMany { times: more.len() });
         }
     };
     let (da, db) = (dist(a_end), dist(b_end));
-    for (name, d, pt) in [("start", da, a_end), ("end", db, b_end)] {
+    for (end, d, pt) in [(CutEnd::Start, da, a_end), (CutEnd::End, db, b_end)] {
         if d.abs() < close {
-            return Err(format!(
-                "the cut's {name} ({:.1}, {:.1}) is {:.2} mm from the fold, too close: both ends must be at least {min_len} mm clear of it",
-                pt.x,
-                pt.y,
-                d.abs()
-            ));
+            return Err(VFoldError::EndNearFold { end, at: pt, dist: d.abs(), min_len });
         }
     }
     if da.signum() == db.signum() {
-        return Err("the cut only touches the fold; it must cross from one side to the other".into());
+        return Err(VFoldError::OnlyTouches);
     }
     let tq = (q - driving.p0).dot(driving.p1 - driving.p0) / (driving.p1 - driving.p0).hypot2();
     if !(-EPS..=1.0 + EPS).contains(&tq) {
-        return Err("the cut crosses the line of the fold beyond the fold's end; it must cross the fold itself".into());
+        return Err(VFoldError::BeyondFoldEnd);
     }
 
     // The apex.
     let pq = (q - p).hypot();
     if pq < close {
-        return Err(format!(
-            "the V-fold's point is {pq:.2} mm from where the cut crosses the fold; move it at least {min_len} mm away"
-        ));
+        return Err(VFoldError::PointNearCrossing { dist: pq, crossing: q, min_len });
     }
     let near = cut.iter().map(|s| s.nearest(p, 1e-12).distance_sq).fold(f64::INFINITY, f64::min).sqrt();
     if near < close {
-        return Err(format!("the V-fold's point lies on the cut ({near:.2} mm away); move it along the fold"));
+        return Err(VFoldError::PointOnCut { dist: near, point: p });
     }
 
     // Angles from the ray toward the slit.
@@ -340,28 +454,20 @@ pub fn solve(
     let phi = angle_between(r, va);
     let theta_b = angle_between(r, vb);
     if phi + theta_b >= PI - 1e-9 {
-        return Err(format!(
-            "the cut's ends reach back past the V-fold's point: its diagonals open by {:.1}° + {:.1}° = {:.1}°, which must stay under 180°; move the point further from the cut along the fold",
-            phi.to_degrees(),
-            theta_b.to_degrees(),
-            (phi + theta_b).to_degrees()
-        ));
+        return Err(VFoldError::ReachesBack { phi: phi.to_degrees(), theta_b: theta_b.to_degrees() });
     }
-    for (name, v) in [("A (to the cut's start)", va), ("B (to the cut's end)", vb)] {
+    for (end, v) in [(CutEnd::Start, va), (CutEnd::End, vb)] {
         if v.hypot() < close {
-            return Err(format!("diagonal fold {name} is {:.2} mm long, shorter than {min_len} mm", v.hypot()));
+            return Err(VFoldError::ShortDiagonal { end, length: v.hypot(), min_len });
         }
     }
     // The diagonals A and B must reach their cut ends without crossing the cut.
-    for (name, end) in [("A", a_end), ("B", b_end)] {
+    for (name, end) in [(CutEnd::Start, a_end), (CutEnd::End, b_end)] {
         let diag = PathSeg::Line(Line::new(p, end));
         for s in cut {
             for (ts, _) in geom::intersections(s, &diag) {
                 if (s.eval(ts) - end).hypot() > 10.0 * EPS {
-                    return Err(format!(
-                        "diagonal fold {name} from the V-fold's point to the cut's {} crosses the cut; reshape the cut or move the point",
-                        if name == "A" { "start" } else { "end" }
-                    ));
+                    return Err(VFoldError::DiagonalCrossesCut { end: name });
                 }
             }
         }
@@ -381,11 +487,11 @@ pub fn solve(
         }
     }
     let Some((m_len, mi, mt)) = best else {
-        return Err("the middle fold does not meet the cut; reshape the cut".into());
+        return Err(VFoldError::MiddleMissesCut);
     };
     let m_end = cut[mi].eval(mt);
     if m_len < close {
-        return Err(format!("the middle fold is {m_len:.2} mm long, shorter than {min_len} mm"));
+        return Err(VFoldError::ShortMiddle { length: m_len, min_len });
     }
     let m_side = if phi >= theta_b { Side::A } else { Side::B };
     Ok(VFoldGeom {
@@ -868,43 +974,47 @@ mod tests {
         let d = master();
         let err = |cut: &[Point], p: Point| solve_polyline(d, Sense::Valley, cut, p, 1.0).unwrap_err();
         let e = err(&[pt(74., 65.), pt(74., 95.)], pt(34., 105.));
-        assert!(e.contains("does not cross"), "{e}");
+        assert_eq!(e, VFoldError::CrossesNot, "{e}");
+        assert!(e.to_string().contains("does not cross the fold"), "plain words: {e}");
         let e = err(&[pt(74., 65.), pt(74., 145.), pt(90., 145.), pt(90., 65.)], pt(34., 105.));
-        assert!(e.contains("2 times"), "{e}");
+        assert_eq!(e, VFoldError::CrossesMany { times: 2 }, "{e}");
         let e = err(&[pt(74., 65.), pt(74., 145.)], pt(74., 105.));
-        assert!(e.contains("from where the cut crosses"), "{e}");
+        assert!(matches!(e, VFoldError::PointNearCrossing { dist, .. } if dist < 1e-9), "{e}");
+        assert!(e.places().iter().all(|p| (*p - pt(74., 105.)).hypot() < 0.5), "the place is the crossing: {:?}", e.places());
         let e = err(&[pt(74., 65.), pt(74., 145.)], pt(74.5, 105.));
-        assert!(e.contains("from where the cut crosses"), "within min_len of q: {e}");
+        assert!(matches!(e, VFoldError::PointNearCrossing { dist, .. } if (dist - 0.5).abs() < 1e-9), "within min_len of q: {e}");
         // A cut that bends back over the apex.
         let e = err(&[pt(30., 80.), pt(30., 104.5), pt(74., 104.5), pt(74., 145.)], pt(30., 105.));
-        assert!(e.contains("lies on the cut"), "{e}");
+        assert!(matches!(e, VFoldError::PointOnCut { .. }), "{e}");
         // φ + θ_b ≥ 180°: the ends lie behind the apex.
         let e = err(&[pt(20., 65.), pt(74., 65.), pt(74., 145.), pt(20., 145.)], pt(34., 105.));
-        assert!(e.contains("under 180°"), "{e}");
+        assert!(matches!(e, VFoldError::ReachesBack { phi, theta_b } if phi + theta_b >= 180.0 - 1e-6), "{e}");
         let e = err(&[pt(74., 105.), pt(74., 145.)], pt(34., 105.));
-        assert!(e.contains("is 0.00 mm from the fold"), "{e}");
+        assert!(matches!(e, VFoldError::EndNearFold { end: CutEnd::Start, dist, .. } if dist < 1e-9), "{e}");
         let e = err(&[pt(74., 104.5), pt(74., 145.)], pt(34., 105.));
-        assert!(e.contains("is 0.50 mm from the fold"), "end within min_len of D: {e}");
+        assert!(matches!(e, VFoldError::EndNearFold { end: CutEnd::Start, dist, .. } if (dist - 0.5).abs() < 1e-9), "end within min_len of D: {e}");
+        assert!(e.places().iter().all(|p| (*p - pt(74., 104.5)).hypot() < 0.5), "the place is the cut's end: {:?}", e.places());
         let e = solve_polyline(d, Sense::Valley, &[pt(74., 65.), pt(74., 145.)], pt(72., 105.), 3.0).unwrap_err();
-        assert!(e.contains("from where the cut crosses"), "{e}");
+        assert!(matches!(e, VFoldError::PointNearCrossing { min_len, .. } if min_len == 3.0), "{e}");
         // Diagonal A would run through the cut's hook.
         let e = err(&[pt(74., 65.), pt(74., 80.), pt(40., 80.), pt(40., 120.), pt(74., 145.)], pt(20., 105.));
-        assert!(e.contains("diagonal fold A") && e.contains("crosses the cut"), "{e}");
+        assert_eq!(e, VFoldError::DiagonalCrossesCut { end: CutEnd::Start }, "{e}");
+        assert!(e.to_string().contains("diagonal fold A") && e.to_string().contains("crosses the cut"), "plain words: {e}");
         let e = err(&[pt(160., 65.), pt(160., 145.)], pt(34., 105.));
-        assert!(e.contains("beyond the fold's end"), "{e}");
+        assert_eq!(e, VFoldError::BeyondFoldEnd, "{e}");
         let e = err(&[pt(74., 65.), pt(74., 145.)], pt(-10., 105.));
-        assert!(e.contains("beyond the end of its fold"), "{e}");
+        assert!(matches!(e, VFoldError::PointBeyondFold { point } if point == pt(-10., 105.)), "{e}");
         let e = err(&[pt(74., 65.), pt(74., 105.), pt(80., 65.)], pt(34., 105.));
-        assert!(e.contains("only touches"), "{e}");
+        assert_eq!(e, VFoldError::OnlyTouches, "{e}");
         let e = solve(d, Sense::Valley, &[], pt(34., 105.), 1.0).unwrap_err();
-        assert!(e.contains("no cut"), "{e}");
+        assert_eq!(e, VFoldError::NoCut, "{e}");
         let gap =
             [PathSeg::Line(Line::new((74., 65.), (74., 100.))), PathSeg::Line(Line::new((75., 100.), (74., 145.)))];
         let e = solve(d, Sense::Valley, &gap, pt(34., 105.), 1.0).unwrap_err();
-        assert!(e.contains("gap"), "{e}");
+        assert!(matches!(e, VFoldError::Gap { piece: 1, gap } if (gap - 1.0).abs() < 1e-9), "{e}");
         let e =
             solve_polyline(Line::new((5., 5.), (5., 5.)), Sense::Valley, &[pt(0., 0.), pt(1., 1.)], pt(5., 5.), 1.0)
                 .unwrap_err();
-        assert!(e.contains("no length"), "{e}");
+        assert_eq!(e, VFoldError::NoFold, "{e}");
     }
 }

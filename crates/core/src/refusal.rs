@@ -1,0 +1,633 @@
+//! Why a design does not fold, as data: a [`Refusal`] names the feature refused, says what went
+//! wrong as a typed [`Reason`] (with its numbers: lengths and heights in design millimetres,
+//! angles in degrees), other features by typed reference ([`FeatureRef`]), and the places on the
+//! sheet (design mm) where it happened, where the check knows them.
+//!
+//! Words are made here and only here. A reason's `Display` gives the plain words a person reads
+//! in the app, with no internal feature numbers ("these two cuts are 0.80 mm apart; paper needs
+//! 1 mm"); [`Refusal`]'s `Display` is the line `foldlings check` prints: the feature refused,
+//! then the same words with the other features named ("it overlaps hole 3; …"). Mirror twins are
+//! resolved by reference ([`Refusal::map_features`]), never by rewriting text.
+
+use crate::geom::MIN_EDGE;
+pub use crate::shape::{ShapeError, Side};
+use crate::sketch::OutlineError;
+use crate::vfold::VFoldError;
+use kurbo::{Point, Rect};
+use std::fmt;
+
+/// A feature a refusal names: its index (in the solved sketch; in the design once
+/// [`crate::model::Model::solve`] has mapped mirror twins) and whether it is that feature's
+/// mirror twin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FeatureRef {
+    pub index: usize,
+    pub twin: bool,
+}
+
+impl FeatureRef {
+    pub fn new(index: usize) -> FeatureRef {
+        FeatureRef { index, twin: false }
+    }
+
+    /// "feature 3", "feature 3's mirror twin", with `word` for "feature" ("hole 3").
+    fn named(&self, word: &str) -> String {
+        let twin = if self.twin { "'s mirror twin" } else { "" };
+        format!("{word} {}{twin}", self.index)
+    }
+}
+
+/// What a shape-level check calls the feature it checks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum What {
+    Box,
+    Polygon,
+    /// A freeform stroke's outline.
+    Shape,
+    VFold,
+}
+
+impl fmt::Display for What {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            What::Box => "box",
+            What::Polygon => "polygon",
+            What::Shape => "shape",
+            What::VFold => "V-fold",
+        })
+    }
+}
+
+/// A graph edge a clearance or short-piece refusal names (`owner`: `None` is the master card).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EdgeName {
+    /// The sheet's edge.
+    Border,
+    Cut { owner: Option<FeatureRef> },
+    Fold { owner: Option<FeatureRef> },
+}
+
+impl EdgeName {
+    /// Plain words, without feature numbers: one, many, and whether there is only the one
+    /// ("the"): "cut", "fold", "card's middle fold" (the master card's), "sheet's edge".
+    fn plain(&self) -> (&'static str, &'static str, bool) {
+        match self {
+            EdgeName::Border => ("sheet's edge", "sheet's edges", true),
+            EdgeName::Cut { .. } => ("cut", "cuts", false),
+            EdgeName::Fold { owner: None } => ("card's middle fold", "card's folds", true),
+            EdgeName::Fold { owner: Some(_) } => ("fold", "folds", false),
+        }
+    }
+
+    /// With the owner named: "a cut of feature 2", "a fold of the master card", "the sheet's edge".
+    fn named(&self) -> String {
+        let (what, owner) = match self {
+            EdgeName::Border => return "the sheet's edge".into(),
+            EdgeName::Cut { owner } => ("a cut", owner),
+            EdgeName::Fold { owner } => ("a fold", owner),
+        };
+        match owner {
+            None => format!("{what} of the master card"),
+            Some(o) => format!("{what} of {}", o.named("feature")),
+        }
+    }
+
+    fn owner_mut(&mut self) -> Option<&mut FeatureRef> {
+        match self {
+            EdgeName::Border => None,
+            EdgeName::Cut { owner } | EdgeName::Fold { owner } => owner.as_mut(),
+        }
+    }
+}
+
+/// A plane a collision names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlaneName {
+    /// A plane of a feature, and the feature's kind ("box").
+    Feature(FeatureRef, &'static str),
+    Backdrop,
+    Base,
+    MasterCard,
+}
+
+impl PlaneName {
+    fn plain(&self) -> &'static str {
+        match self {
+            PlaneName::Feature(..) => "another pop-up",
+            PlaneName::Backdrop => "the backdrop",
+            PlaneName::Base => "the base",
+            PlaneName::MasterCard => "the card",
+        }
+    }
+
+    fn named(&self) -> String {
+        match self {
+            PlaneName::Feature(r, kind) => format!("{} ({kind})", r.named("feature")),
+            PlaneName::Backdrop => "the backdrop".into(),
+            PlaneName::Base => "the base".into(),
+            PlaneName::MasterCard => "the master card".into(),
+        }
+    }
+}
+
+/// What went wrong, with the numbers (mm, degrees) it needs. `Display`: plain words.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reason {
+    /// A box's dragged top fold at or below its bottom fold.
+    FoldsCrossed { top: f64, bottom: f64 },
+    /// Folds dragged on a V-fold, which has no top and bottom folds.
+    NoFoldsToDrag,
+    /// Folds dragged on a shape that spans no fold (a hole).
+    HoleHasNoFolds,
+    /// Folds dragged on a feature with another drawn on it.
+    DraggedUnder { child: FeatureRef },
+    /// A polygon's or stroke's points make no outline.
+    Outline(OutlineError),
+    /// A box dragged as a line.
+    DegenerateBox { width: f64, height: f64 },
+    /// Smaller than the shortest cuttable edge.
+    TooSmall { what: What, width: f64, height: f64 },
+    /// Reaches past the sheet (`rect` is the feature's extent, `sheet` the card's size).
+    OffSheet { what: What, rect: Rect, sheet: (f64, f64) },
+    /// Closer than [`MIN_EDGE`] to the sheet's edge.
+    NearSheetEdge { what: What, margin: f64 },
+    /// Meets a V-fold's slanted fold.
+    SlantedFold { what: What },
+    /// A box's top or bottom edge `gap` mm from a fold at `fold_y`.
+    NearFold { side: Side, gap: f64, fold_y: f64 },
+    /// Spans several folds at the same depth (their heights).
+    SpansFolds { what: What, ys: Vec<f64> },
+    /// Reaches past the end of the fold it spans (at `fold_y`).
+    PastFoldEnd { fold_y: f64 },
+    OverlapsHole { hole: FeatureRef },
+    HidesFeature { other: FeatureRef },
+    InsideHole { hole: FeatureRef },
+    /// The shape's truncation into top, middle and bottom folds fails.
+    Truncation(ShapeError),
+    /// A V-fold's cut and point do not make a V-fold.
+    VFold(VFoldError),
+    /// A V-fold's cut with fewer than two points, or no length.
+    VFoldCutTooShort,
+    /// A V-fold's cut crossing several folds.
+    VFoldCrossesFolds { folds: usize },
+    /// A V-fold drawn on another V-fold's diagonal fold.
+    VFoldOnDiagonal,
+    /// A V-fold's point and cut on different stretches of its fold.
+    VFoldAcrossStretches,
+    /// A piece of an edge between two junctions shorter than [`MIN_EDGE`].
+    ShortPiece { edge: EdgeName, length: f64 },
+    /// Two edges that do not meet closer than [`MIN_EDGE`] (`mine` belongs to the refused feature).
+    Clearance { mine: EdgeName, other: EdgeName, gap: f64 },
+    NoBackdrop,
+    /// A piece of paper joined by no fold (a point inside it, mm).
+    FallsOut { inside: Point },
+    NoAlternation,
+    /// Folds that do not close up at `theta`° (by `gap` mm).
+    FoldsOpen { theta: f64, gap: f64 },
+    /// A plane through the card by `depth` mm at `theta`°.
+    ThroughCard { theta: f64, depth: f64 },
+    /// Planes through each other at `theta`°, crossing along `crossing` mm (`other`: `None` when
+    /// both are the refused feature's own).
+    Collision { other: Option<PlaneName>, theta: f64, crossing: f64 },
+    /// An edit named a feature the design does not have.
+    NoSuchFeature { count: usize },
+    /// Resized to `width` × `height` mm, the feature would come `margin` mm from (negative: past)
+    /// the card's `side` edge; the design fits cards from `fits` mm.
+    OffResizedCard { width: f64, height: f64, side: &'static str, margin: f64, fits: (f64, f64) },
+}
+
+impl Reason {
+    /// The words, with other features named (`named`) or in plain words.
+    fn write(&self, f: &mut fmt::Formatter<'_>, named: bool) -> fmt::Result {
+        let other = |r: &FeatureRef, word: &str, plain: &str| if named { r.named(word) } else { plain.to_string() };
+        match self {
+            Reason::FoldsCrossed { top, bottom } => {
+                write!(f, "its top fold (y = {top:.1}) must stay above its bottom fold (y = {bottom:.1})")
+            }
+            Reason::NoFoldsToDrag => {
+                f.write_str("a V-fold has no top and bottom folds to drag; move its point or its cut instead")
+            }
+            Reason::HoleHasNoFolds => f.write_str("it spans no fold, so it is a hole and has no folds to drag"),
+            Reason::DraggedUnder { child } => write!(
+                f,
+                "its folds were dragged, but {} is drawn on it; only features with nothing on them can have their folds moved",
+                other(child, "feature", "another feature")
+            ),
+            Reason::Outline(e) => fmt::Display::fmt(e, f),
+            Reason::DegenerateBox { width, height } => {
+                write!(f, "the box is degenerate ({width:.3} × {height:.3} mm): drag a diagonal, not a line")
+            }
+            Reason::TooSmall { what, width, height } => write!(
+                f,
+                "the {what} is {width:.2} × {height:.2} mm, smaller than the shortest cuttable edge ({MIN_EDGE} mm)"
+            ),
+            Reason::OffSheet { what, rect: r, sheet } => write!(
+                f,
+                "the {what} ({:.1}, {:.1})–({:.1}, {:.1}) extends past the sheet (0, 0)–({}, {})",
+                r.x0, r.y0, r.x1, r.y1, sheet.0, sheet.1
+            ),
+            Reason::NearSheetEdge { what, margin } => write!(
+                f,
+                "the {what} comes {margin:.2} mm from the sheet's edge; keep at least {MIN_EDGE} mm of paper around it"
+            ),
+            Reason::SlantedFold { what } => write!(
+                f,
+                "it meets a V-fold's slanted fold: a {what} can only span a horizontal fold (there is no exact 3D solution for it on slanted folds here)"
+            ),
+            Reason::NearFold { side, gap, fold_y } => write!(
+                f,
+                "its {side} edge is {gap:.2} mm from a fold at y = {fold_y:.2}; keep at least {MIN_EDGE} mm away, or cross the fold"
+            ),
+            Reason::SpansFolds { what, ys } => {
+                let ys: Vec<String> = ys.iter().map(|y| format!("{y:.1}")).collect();
+                write!(
+                    f,
+                    "it spans {} folds at the same depth (at y = {}); a {what} must span one fold (drawn over others, the outermost), or none to make a hole",
+                    ys.len(),
+                    ys.join(", ")
+                )
+            }
+            Reason::PastFoldEnd { fold_y } => {
+                write!(f, "it reaches past the end of the fold it spans (y = {fold_y:.1}); keep it on that fold")
+            }
+            Reason::OverlapsHole { hole } => write!(
+                f,
+                "it overlaps {}; draw it beside the hole (there is no paper in it to fold)",
+                other(hole, "hole", "a hole")
+            ),
+            Reason::HidesFeature { other: o } => {
+                write!(f, "it would hide {} completely; delete that one instead", other(o, "feature", "a shape drawn before it"))
+            }
+            Reason::InsideHole { hole } => {
+                write!(f, "it lies inside {}, where the paper has been cut away", other(hole, "hole", "a hole"))
+            }
+            Reason::Truncation(e) => fmt::Display::fmt(e, f),
+            Reason::VFold(e) => fmt::Display::fmt(e, f),
+            Reason::VFoldCutTooShort => f.write_str("a V-fold's cut needs at least two points and some length"),
+            Reason::VFoldCrossesFolds { folds } => {
+                write!(f, "the V-fold's cut crosses {folds} folds; it must cross exactly one, once")
+            }
+            Reason::VFoldOnDiagonal => f.write_str(
+                "V-folds on the diagonal fold of another V-fold are not supported: there is no exact 3D solution for them here",
+            ),
+            Reason::VFoldAcrossStretches => f.write_str(
+                "the V-fold's point and cut must sit on one stretch of its fold, inside the feature it is drawn on",
+            ),
+            Reason::ShortPiece { edge, length } => {
+                if named {
+                    write!(
+                        f,
+                        "it leaves a piece of {} only {length:.2} mm long between the edges that meet its ends, \
+                         shorter than the {MIN_EDGE} mm paper needs; move its edges apart or make them meet",
+                        edge.named()
+                    )
+                } else {
+                    let (name, _, the) = edge.plain();
+                    let the = if the { "the " } else { "" };
+                    write!(f, "this piece of {the}{name} is only {length:.2} mm long; paper needs {MIN_EDGE} mm")
+                }
+            }
+            Reason::Clearance { mine, other, gap } => {
+                if named {
+                    write!(
+                        f,
+                        "{} comes {gap:.2} mm from {}, closer than the {MIN_EDGE} mm paper needs; move it away or make them meet",
+                        mine.named(),
+                        other.named()
+                    )
+                } else {
+                    let ((m1, ms, _), (o1, _, the)) = (mine.plain(), other.plain());
+                    if m1 == o1 {
+                        write!(f, "these two {ms} are {gap:.2} mm apart; paper needs {MIN_EDGE} mm")
+                    } else {
+                        write!(f, "this {m1} is {gap:.2} mm from {} {o1}; paper needs {MIN_EDGE} mm", if the { "the" } else { "a" })
+                    }
+                }
+            }
+            Reason::NoBackdrop => f.write_str("the card has no separate backdrop and base"),
+            Reason::FallsOut { inside } => write!(
+                f,
+                "a piece of paper around ({:.1}, {:.1}) is joined to the card by no fold and would fall out",
+                inside.x, inside.y
+            ),
+            Reason::NoAlternation => f.write_str("its planes cannot alternate between vertical and horizontal across its folds"),
+            Reason::FoldsOpen { theta, gap } => {
+                write!(f, "its folds do not close up when the card opens to {theta}° (off by {gap:.3} mm)")
+            }
+            Reason::ThroughCard { theta, depth } => {
+                write!(f, "it would pass {depth:.2} mm through the card at an opening of {theta}°")
+            }
+            Reason::Collision { other, theta, crossing } => {
+                match other {
+                    None => f.write_str("two of its planes would pass through each other")?,
+                    Some(p) => write!(f, "it would pass through {}", if named { p.named() } else { p.plain().to_string() })?,
+                }
+                write!(f, " at an opening of {theta}° (they cross along {crossing:.1} mm); move it clear or make it smaller")
+            }
+            Reason::NoSuchFeature { count } => write!(f, "there is no such feature (the design has {count})"),
+            Reason::OffResizedCard { width, height, side, margin, fits } => {
+                if *margin < 0.0 {
+                    write!(f, "at {width} × {height} mm it would reach {:.2} mm past the card's {side} edge", -margin)?;
+                } else {
+                    write!(
+                        f,
+                        "at {width} × {height} mm it would come {margin:.2} mm from the card's {side} edge, closer than the {MIN_EDGE} mm of paper it needs"
+                    )?;
+                }
+                write!(
+                    f,
+                    "; this design fits cards from {:.2} × {:.2} mm (features stay where they are relative to the central fold and the centre line)",
+                    fits.0, fits.1
+                )
+            }
+        }
+    }
+
+    /// The words with other features named ("it overlaps hole 3"), for `foldlings check`.
+    pub fn named(&self) -> impl fmt::Display + '_ {
+        struct Named<'a>(&'a Reason);
+        impl fmt::Display for Named<'_> {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                self.0.write(f, true)
+            }
+        }
+        Named(self)
+    }
+
+    /// Every feature the reason names, to renumber ([`Refusal::map_features`]).
+    fn refs_mut(&mut self) -> Vec<&mut FeatureRef> {
+        match self {
+            Reason::DraggedUnder { child: r }
+            | Reason::OverlapsHole { hole: r }
+            | Reason::HidesFeature { other: r }
+            | Reason::InsideHole { hole: r } => vec![r],
+            Reason::ShortPiece { edge, .. } => edge.owner_mut().into_iter().collect(),
+            Reason::Clearance { mine, other, .. } => mine.owner_mut().into_iter().chain(other.owner_mut()).collect(),
+            Reason::Collision { other: Some(PlaneName::Feature(r, _)), .. } => vec![r],
+            _ => vec![],
+        }
+    }
+}
+
+/// Plain words, without internal feature numbers.
+impl fmt::Display for Reason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.write(f, false)
+    }
+}
+
+/// A feature that cannot fold, why, and where.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Refusal {
+    /// The feature refused (solved index in a sketch; the design's index from
+    /// [`crate::model::Model::solve`]).
+    pub feature: usize,
+    /// The refused feature is the mirror twin of `feature`.
+    pub twin: bool,
+    /// Its kind ("box", "polygon", "freeform", "vfold"; "card" for the master card).
+    pub kind: &'static str,
+    pub reason: Reason,
+    /// Where on the sheet (design mm), where the check knows it: the two closest points of
+    /// edges too close together, the two ends of a piece too short, a corner of the box too near
+    /// a fold and the fold beside it, …; empty where there is no one place.
+    pub at: Vec<Point>,
+    /// Earlier features it is drawn over, when that is why (overlapping pop-ups fold only where
+    /// their folds line up).
+    pub drawn_over: Vec<FeatureRef>,
+}
+
+impl Refusal {
+    /// A refusal of `feature` without a place.
+    pub fn new(feature: usize, kind: &'static str, reason: Reason) -> Refusal {
+        Refusal { feature, twin: false, kind, reason, at: vec![], drawn_over: vec![] }
+    }
+
+    /// The same, at `places` (design mm).
+    pub fn at(mut self, places: Vec<Point>) -> Refusal {
+        self.at = places;
+        self
+    }
+
+    /// What the app shows: the reason in plain words, without internal feature numbers.
+    pub fn plain_words(&self) -> String {
+        let mut s = self.reason.to_string();
+        if !self.drawn_over.is_empty() {
+            s.push_str(OVER_PLAIN);
+        }
+        s
+    }
+
+    /// Renumber every feature the refusal names (the refused one, and those its reason names)
+    /// through `map` (a sketch's feature index to the design's feature and whether it is the twin).
+    pub fn map_features(&mut self, map: impl Fn(usize) -> FeatureRef) {
+        let me = map(self.feature);
+        self.feature = me.index;
+        self.twin = me.twin;
+        for r in self.reason.refs_mut().into_iter().chain(self.drawn_over.iter_mut()) {
+            *r = map(r.index);
+        }
+    }
+}
+
+const OVER_PLAIN: &str =
+    " (it is drawn over another pop-up: overlapping pop-ups fold only where their folds line up, so give them the same top and bottom folds or move it clear)";
+
+/// The line `foldlings check` prints: "feature 2 (box) refused: it overlaps hole 0; …".
+impl fmt::Display for Refusal {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let twin = if self.twin { "'s mirror twin" } else { "" };
+        write!(f, "feature {}{twin} ({}) refused: {}", self.feature, self.kind, self.reason.named())?;
+        if !self.drawn_over.is_empty() {
+            let list: Vec<String> = self.drawn_over.iter().map(|r| r.named("feature")).collect();
+            write!(
+                f,
+                " (it is drawn over {}: overlapping pop-ups fold only where their folds line up, \
+                 so give them the same top and bottom folds or move it clear)",
+                list.join(", ")
+            )?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for Refusal {}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::{Design, FeatureOptions, FeatureSpec};
+    use crate::model::Model;
+
+    fn bx(a: [f64; 2], b: [f64; 2]) -> FeatureSpec {
+        FeatureSpec::Box { from: a, to: b }
+    }
+
+    fn design(features: Vec<FeatureSpec>) -> Design {
+        let mut d = Design::new(148.0, 210.0);
+        d.features = features;
+        d
+    }
+
+    /// Whether the plain words name a feature by its internal number ("feature 0 (", "hole 2").
+    fn internal_numbers(words: &str) -> bool {
+        ["feature ", "hole "].iter().any(|w| {
+            words.match_indices(w).any(|(i, _)| words[i + w.len()..].starts_with(|c: char| c.is_ascii_digit()))
+        })
+    }
+
+    /// Every refusal kind with a place reports it, within 0.5 mm of the real spot (worked out by
+    /// hand from each design), and its plain words name no feature by number.
+    #[test]
+    fn each_refusal_with_a_place_reports_it_within_half_a_millimetre() {
+        // (what, design, the reason's kind, the spots the places must be near)
+        type Kind = fn(&Reason) -> bool;
+        let cases: Vec<(&str, Design, Kind, Vec<[f64; 2]>)> = vec![
+            (
+                "two holes' cuts 0.8 mm apart",
+                design(vec![bx([20., 20.], [40., 40.]), bx([40.8, 25.], [60., 40.])]),
+                |r| matches!(r, Reason::Clearance { .. }),
+                vec![[40.8, 25.], [40., 25.]],
+            ),
+            (
+                "a piece of the master fold 0.5 mm long between two boxes",
+                design(vec![bx([20., 80.], [50., 130.]), bx([50.5, 80.], [80., 130.])]),
+                |r| matches!(r, Reason::ShortPiece { .. }),
+                vec![[50., 105.], [50.5, 105.]],
+            ),
+            (
+                "a box's top 0.3 mm below a fold at y = 50 (box 0's top)",
+                design(vec![bx([20., 50.], [128., 150.]), bx([40., 50.3], [100., 120.])]),
+                |r| matches!(r, Reason::NearFold { side: Side::Top, .. }),
+                vec![[70., 50.3], [70., 50.]],
+            ),
+            (
+                "a box across two folds at y = 95",
+                design(vec![bx([30., 60.], [118., 140.]), bx([10., 60.], [25., 140.]), bx([20., 90.], [40., 100.])]),
+                |r| matches!(r, Reason::SpansFolds { .. }),
+                vec![[30., 95.], [30., 95.]],
+            ),
+            (
+                "a box across a hole's side (x = 30)",
+                design(vec![bx([10., 10.], [30., 30.]), bx([20., 20.], [40., 40.])]),
+                |r| matches!(r, Reason::OverlapsHole { .. }),
+                vec![[30., 20.]],
+            ),
+            (
+                "a box over a whole hole (its corner at (10, 10))",
+                design(vec![bx([10., 10.], [30., 30.]), bx([5., 5.], [50., 50.])]),
+                |r| matches!(r, Reason::HidesFeature { .. }),
+                vec![[10., 10.]],
+            ),
+            (
+                "a box inside a hole (its corner at (15, 15))",
+                design(vec![bx([10., 10.], [30., 30.]), bx([15., 15.], [20., 20.])]),
+                |r| matches!(r, Reason::InsideHole { .. }),
+                vec![[15., 15.]],
+            ),
+            (
+                "a box past the sheet's right edge",
+                design(vec![bx([140., 100.], [150., 110.])]),
+                |r| matches!(r, Reason::OffSheet { .. }),
+                vec![[150., 105.], [148., 105.]],
+            ),
+            (
+                "a box 0.5 mm from the sheet's left edge",
+                design(vec![bx([0.5, 100.], [20., 110.])]),
+                |r| matches!(r, Reason::NearSheetEdge { .. }),
+                vec![[0.5, 105.], [0., 105.]],
+            ),
+            (
+                "a V-fold whose cut ends 0.5 mm from the fold",
+                design(vec![FeatureSpec::Vfold { cut: vec![[74., 104.5], [74., 145.]], point: [34., 105.] }]),
+                |r| matches!(r, Reason::VFold(crate::vfold::VFoldError::EndNearFold { .. })),
+                vec![[74., 104.5]],
+            ),
+            (
+                "a V-fold whose point is where its cut crosses the fold",
+                design(vec![FeatureSpec::Vfold { cut: vec![[74., 65.], [74., 145.]], point: [74.5, 105.] }]),
+                |r| matches!(r, Reason::VFold(crate::vfold::VFoldError::PointNearCrossing { .. })),
+                vec![[74., 105.]],
+            ),
+            (
+                "a V-fold swinging through a box (the box's and the V-fold's planes)",
+                design(vec![bx([38., 40.], [54., 113.]), FeatureSpec::Vfold { cut: vec![[70., 40.], [137., 163.]], point: [58., 105.] }]),
+                |r| matches!(r, Reason::Collision { .. }),
+                vec![],
+            ),
+        ];
+        for (what, d, kind, spots) in cases {
+            let e = match Model::solve(&d) {
+                Err(e) => e,
+                Ok(_) => panic!("{what}: refused"),
+            };
+            assert!(kind(&e.reason), "{what}: the kind of refusal: {e:?}");
+            assert!(!e.at.is_empty(), "{what}: has a place: {e:?}");
+            for p in &e.at {
+                assert!((0.0..=148.0).contains(&p.x) && (0.0..=210.0).contains(&p.y) || matches!(e.reason, Reason::OffSheet { .. }), "{what}: on the sheet: {p:?}");
+            }
+            if spots.is_empty() {
+                // A collision's places are on its two planes: inside the features' outlines.
+                let m = crate::model::Model::without_collision_check(crate::sketch::Sketch::from_design(&d).expect("solves")).expect("folds but for the collision");
+                for p in &e.at {
+                    let inside = m.features().iter().any(|f| f.bbox.contains(*p));
+                    assert!(inside, "{what}: a place on one of the colliding features: {p:?} ({e:?})");
+                }
+                assert_eq!(e.at.len(), 2, "{what}: both planes: {e:?}");
+            } else {
+                assert_eq!(e.at.len(), spots.len(), "{what}: as many places as spots: {e:?}");
+                for (p, s) in e.at.iter().zip(&spots) {
+                    let off = (*p - Point::new(s[0], s[1])).hypot();
+                    // Clearance places run along the gap: only the cross-gap coordinate is fixed.
+                    let off = if matches!(e.reason, Reason::Clearance { .. }) { (p.x - s[0]).abs() } else { off };
+                    assert!(off <= 0.5, "{what}: a place {off:.3} mm from ({}, {}): {e:?}", s[0], s[1]);
+                }
+            }
+            let words = e.plain_words();
+            assert!(!internal_numbers(&words), "{what}: no internal numbers in {words:?}");
+        }
+    }
+
+    /// The plain words of every kind of reason name no feature by number; the check's line does.
+    #[test]
+    fn plain_words_name_no_feature_by_number() {
+        let f = FeatureRef { index: 3, twin: true };
+        let edge = EdgeName::Cut { owner: Some(f) };
+        let reasons = [
+            Reason::DraggedUnder { child: f },
+            Reason::OverlapsHole { hole: f },
+            Reason::HidesFeature { other: f },
+            Reason::InsideHole { hole: f },
+            Reason::ShortPiece { edge, length: 0.5 },
+            Reason::Clearance { mine: edge, other: EdgeName::Fold { owner: Some(FeatureRef::new(2)) }, gap: 0.8 },
+            Reason::Collision { other: Some(PlaneName::Feature(f, "box")), theta: 45.0, crossing: 3.0 },
+        ];
+        for r in reasons {
+            let mut refusal = Refusal::new(4, "box", r.clone());
+            refusal.drawn_over = vec![FeatureRef::new(1)];
+            let plain = refusal.plain_words();
+            assert!(!internal_numbers(&plain), "plain words with a number: {plain:?}");
+            let line = refusal.to_string();
+            assert!(line.starts_with("feature 4 (box) refused: "), "{line}");
+            assert!(line.contains("3's mirror twin") && line.contains("drawn over feature 1"), "the check's line names them: {line}");
+        }
+        // The words people read, a few in full.
+        let gap = Reason::Clearance { mine: EdgeName::Cut { owner: Some(f) }, other: EdgeName::Cut { owner: None }, gap: 0.8 };
+        assert_eq!(gap.to_string(), "these two cuts are 0.80 mm apart; paper needs 1 mm");
+        let near = Reason::NearFold { side: Side::Top, gap: 0.3, fold_y: 50.0 };
+        assert_eq!(near.to_string(), "its top edge is 0.30 mm from a fold at y = 50.00; keep at least 1 mm away, or cross the fold");
+        let hole = Reason::OverlapsHole { hole: f };
+        assert_eq!(hole.to_string(), "it overlaps a hole; draw it beside the hole (there is no paper in it to fold)");
+    }
+
+    #[test]
+    fn a_mirror_twins_refusal_names_the_twin_and_keeps_its_place() {
+        // Hole 0 (x 70..73.6) and its twin (x 74.4..78) are 0.8 mm apart across the centre line.
+        let mut d = design(vec![bx([70., 20.], [73.6, 40.])]);
+        d.set_options(0, FeatureOptions { mirror: true, ..Default::default() });
+        let e = Model::solve(&d).expect_err("the twin is 0.8 mm from its original");
+        assert_eq!((e.feature, e.twin), (0, true), "{e:?}");
+        assert!(e.to_string().starts_with("feature 0's mirror twin (box) refused: a cut of feature 0's mirror twin comes 0.80 mm from a cut of feature 0"), "{e}");
+        assert_eq!(e.plain_words(), "these two cuts are 0.80 mm apart; paper needs 1 mm");
+        assert!((e.at[0].x - 74.4).abs() < 0.5 && (e.at[1].x - 73.6).abs() < 0.5, "{:?}", e.at);
+    }
+}
