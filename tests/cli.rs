@@ -1203,13 +1203,86 @@ fn check_prints_where_a_refusal_is_in_millimetres() {
     assert!((p.0 - 40.8).abs() < 0.006 && (q.0 - 40.0).abs() < 0.006, "on hole 1's cut, then on hole 0's: {at:?}");
     assert!((p.1 - q.1).abs() < 0.006 && (25.0 - 0.006..=40.006).contains(&p.1), "straight across the gap, where both cuts run: {at:?}");
     assert!(at.contains(" mm and (") && at.ends_with(" mm"), "millimetres, two places: {at:?}");
-    // A refusal with no single place prints no location line.
-    let over = boxes((148.0, 210.0), &[([20., 80.], [50., 130.]), ([40., 90.], [80., 120.])]);
-    let p = write(dir.path(), "over.json", &over.to_json());
+    // A refusal with no single place prints no location line: folds dragged on a box with
+    // another drawn on it.
+    let dragged = design_json(
+        r#"[{"kind":"box","from":[30,70],"to":[118,140],"top_fold":75},{"kind":"box","from":[50,100],"to":[90,125]}]"#,
+    );
+    let p = write(dir.path(), "dragged.json", &dragged.to_json());
     let o = run(&["check", p.to_str().unwrap()]);
     let t = text(&o);
     assert_eq!(o.status.code(), Some(1), "refused: {t}");
-    assert!(t.contains("refused:") && !t.lines().any(|l| l.starts_with("at (")), "no place to give: {t}");
+    assert!(t.contains("feature 0 (box) refused: its folds were dragged, but feature 1 is drawn on it"), "{t}");
+    assert!(!t.lines().any(|l| l.starts_with("at (")), "no place to give: {t}");
+}
+
+/// The `at (x, y) mm` line of a `foldlings check` refusal, as points.
+fn places_printed(t: &str) -> Vec<(f64, f64)> {
+    let Some(at) = t.lines().find_map(|l| l.strip_prefix("at ")) else { return vec![] };
+    at.split(" and ")
+        .filter_map(|p| {
+            let xy = p.trim().strip_prefix('(')?.strip_suffix(" mm")?.strip_suffix(')')?;
+            let (x, y) = xy.split_once(", ")?;
+            Some((x.parse().ok()?, y.parse().ok()?))
+        })
+        .collect()
+}
+
+#[test]
+fn check_prints_where_every_kind_of_placed_refusal_is() {
+    let dir = tempfile::tempdir().unwrap();
+    // (what, features, the words of the check's line, the spots: each printed place within 0.5 mm)
+    let cases: [(&str, &str, &str, &[(f64, f64)]); 6] = [
+        (
+            "a box's top 0.3 mm below box 0's top fold (y = 50)",
+            r#"[{"kind":"box","from":[20,50],"to":[128,150]},{"kind":"box","from":[40,50.3],"to":[100,120]}]"#,
+            "feature 1 (box) refused: its top edge is 0.30 mm from a fold at y = 50.00",
+            &[(70.0, 50.3), (70.0, 50.0)],
+        ),
+        (
+            "a box across hole 0's right side",
+            r#"[{"kind":"box","from":[10,10],"to":[30,30]},{"kind":"box","from":[20,20],"to":[40,40]}]"#,
+            "feature 1 (box) refused: it overlaps hole 0",
+            &[(30.0, 20.0)],
+        ),
+        (
+            "a box inside hole 0",
+            r#"[{"kind":"box","from":[10,10],"to":[30,30]},{"kind":"box","from":[15,15],"to":[20,20]}]"#,
+            "it lies inside hole 0",
+            &[(15.0, 15.0)],
+        ),
+        (
+            "a box past the sheet's right edge",
+            r#"[{"kind":"box","from":[140,100],"to":[150,110]}]"#,
+            "extends past the sheet",
+            &[(150.0, 105.0), (148.0, 105.0)],
+        ),
+        (
+            "a V-fold's cut ending 0.5 mm from the fold",
+            r#"[{"kind":"vfold","cut":[[74,104.5],[74,145]],"point":[34,105]}]"#,
+            "feature 0 (vfold) refused: the cut's start (74.0, 104.5) is 0.50 mm from the fold",
+            &[(74.0, 104.5)],
+        ),
+        (
+            "a box over a whole hole",
+            r#"[{"kind":"box","from":[10,10],"to":[30,30]},{"kind":"box","from":[5,5],"to":[50,50]}]"#,
+            "it would hide feature 0 completely",
+            &[(10.0, 10.0)],
+        ),
+    ];
+    for (what, features, words, spots) in cases {
+        let p = write(dir.path(), "placed.json", &design_json(features).to_json());
+        let o = run(&["check", p.to_str().unwrap()]);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(1), "{what}: refused: {t}");
+        assert!(t.contains(words), "{what}: want {words:?} in {t}");
+        let got = places_printed(&t);
+        assert_eq!(got.len(), spots.len(), "{what}: one printed place per spot: {t}");
+        for (g, s) in got.iter().zip(spots) {
+            let off = (g.0 - s.0).hypot(g.1 - s.1);
+            assert!(off <= 0.5, "{what}: printed ({}, {}) is {off:.2} mm from ({}, {}): {t}", g.0, g.1, s.0, s.1);
+        }
+    }
 }
 
 /// Hand-drawn input through the real binary and the independent FOLD checker: 24 trembling

@@ -824,3 +824,25 @@ fn a_stroke_refused_for_a_spot_offers_the_smallest_move_that_folds_in_one_tap() 
         assert!(v.is_empty(), "the fixed design passes the invariants at {theta}°: {v:?}");
     }
 }
+
+#[test]
+fn a_box_refused_across_a_hole_rings_where_it_crosses_in_plain_words() {
+    // A hole in the backdrop (x 20..40, y 20..40) and a box dragged across its right side,
+    // 10 mm in: too far for a nudge. The refusal's place is where the box's top crosses the
+    // hole's right cut, (40, 30).
+    let mut d = empty();
+    d.features.push(FeatureSpec::Box { from: [20.0, 20.0], to: [40.0, 40.0] });
+    let (mut app, _dir) = app_with(d.clone());
+    app.world_mut().write_message(Action::Tool(ToolKind::Box));
+    app.update();
+    drag_mm(&mut app, [30.0, 30.0], [60.0, 50.0]);
+    assert_eq!(doc(&app).design, d, "refused: the design is unchanged");
+    let full = app.world().resource::<LastRefusal>().0.clone().unwrap_or_default();
+    assert!(full.contains("feature 1 (box) refused: it overlaps hole 0"), "the refusal in full names the hole: {full}");
+    let notice = app.world().resource::<Notice>().clone();
+    assert!(notice.text.starts_with("it overlaps a hole"), "plain words: {:?}", notice.text);
+    assert!(!notice.text.contains("hole 0") && !notice.text.contains("feature"), "no internal numbers: {:?}", notice.text);
+    assert_eq!(notice.places.len(), 1, "one place: {:?}", notice.places);
+    let p = notice.places[0];
+    assert!((p[0] - 40.0).abs() < 0.5 && (p[1] - 30.0).abs() < 0.5, "where the box's top crosses the hole's right cut: {p:?}");
+}

@@ -168,6 +168,8 @@ pub enum Reason {
     VFold(VFoldError),
     /// A V-fold's cut with fewer than two points, or no length.
     VFoldCutTooShort,
+    /// A V-fold's cut crossing no fold.
+    VFoldCrossesNoFold,
     /// A V-fold's cut crossing several folds.
     VFoldCrossesFolds { folds: usize },
     /// A V-fold drawn on another V-fold's diagonal fold.
@@ -264,6 +266,7 @@ impl Reason {
             Reason::Truncation(e) => fmt::Display::fmt(e, f),
             Reason::VFold(e) => fmt::Display::fmt(e, f),
             Reason::VFoldCutTooShort => f.write_str("a V-fold's cut needs at least two points and some length"),
+            Reason::VFoldCrossesNoFold => f.write_str("the V-fold's cut must cross a fold once, and it crosses none"),
             Reason::VFoldCrossesFolds { folds } => {
                 write!(f, "the V-fold's cut crosses {folds} folds; it must cross exactly one, once")
             }

@@ -810,7 +810,7 @@ impl Sketch {
             }
         }
         let driving = match crossed.as_slice() {
-            [] => return Err(Reason::VFold(vfold::VFoldError::CrossesNot).into()),
+            [] => return Err(Reason::VFoldCrossesNoFold.into()),
             [one] => *one,
             many => {
                 return Err(Reason::VFoldCrossesFolds { folds: many.len() }.into());
