@@ -326,7 +326,31 @@ impl From<String> for Why {
 
 impl From<&foldlings_core::Refusal> for Why {
     fn from(r: &foldlings_core::Refusal) -> Why {
-        Why { text: r.plain_words(), places: r.at.iter().map(|p| [p.x, p.y]).collect(), full: r.to_string(), fix: None }
+        Why::prefixed("", r)
+    }
+}
+
+impl Why {
+    /// A refusal of an edit (`what`: "cannot delete: ", …): its plain words and places, and the
+    /// refusal in full.
+    pub fn prefixed(what: &str, r: &foldlings_core::Refusal) -> Why {
+        Why { text: format!("{what}{}", r.plain_words()), places: places(r), full: format!("{what}{r}"), fix: None }
+    }
+}
+
+/// A refusal's places as the sketch marks them.
+fn places(r: &foldlings_core::Refusal) -> Vec<[f64; 2]> {
+    r.at.iter().map(|p| [p.x, p.y]).collect()
+}
+
+impl From<foldlings_core::edit::ResizeError> for Why {
+    fn from(e: foldlings_core::edit::ResizeError) -> Why {
+        Why {
+            text: format!("cannot resize: {}", e.plain_words()),
+            places: e.refusal().map(places).unwrap_or_default(),
+            full: format!("cannot resize: {e}"),
+            fix: None,
+        }
     }
 }
 
@@ -564,7 +588,8 @@ pub fn apply_edits(
                         doc.accept(a.design, a.model);
                         selection.0 = None;
                     }
-                    Err(e) => refuse(e.to_string().into(), None, vec![]),
+                    // The core's refusal says "cannot delete: …" itself.
+                    Err(e) => refuse(e.into(), None, vec![]),
                 }
             }
             Edit::Undo => {
@@ -586,12 +611,17 @@ pub fn apply_edits(
                         // A different design: its history starts here.
                         doc.undo.clear();
                     }
-                    Err(r) => refuse(format!("cannot open: {r}").into(), None, vec![]),
+                    Err(r) => refuse(Why::prefixed("cannot open: ", &r), None, vec![]),
                 }
             }
             Edit::Resize { width, height } => match core_edit::apply_solved(&doc.design, Some(&doc.model), &core_edit::Edit::Resize { width: *width, height: *height }) {
                 Ok(a) => doc.accept(a.design, a.model),
-                Err(e) => refuse(format!("cannot resize: {e}").into(), None, vec![]),
+                Err(e) => {
+                    let mut why = Why::from(e);
+                    why.text = format!("cannot resize: {}", why.text);
+                    why.full = format!("cannot resize: {}", why.full);
+                    refuse(why, None, vec![]);
+                }
             },
             Edit::SetProfile(name) => {
                 let Some(p) = foldlings_core::fabrication::profile(name) else {

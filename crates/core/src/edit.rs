@@ -13,6 +13,7 @@ use crate::design::{Card, Design, FeatureOptions, FeatureSpec, MAX_CARD_SIDE};
 use crate::fabrication::{self, Profile};
 use crate::geom::{EPS, MIN_EDGE};
 use crate::model::Model;
+use crate::refusal::{EditLead, Reason};
 use crate::sketch::{self, FoldRole, Refusal};
 use crate::snap;
 use kurbo::{Rect, Shape};
@@ -26,13 +27,7 @@ use std::fmt;
 /// old design) of every feature removed, in order.
 pub fn delete(design: &Design, index: usize) -> Result<(Design, Vec<usize>), Refusal> {
     if index >= design.features.len() {
-        return Err(Refusal {
-            feature: index,
-            kind: "feature",
-            reason: format!("there is no feature {index} (the design has {})", design.features.len()),
-            at: vec![],
-            plain: None,
-        });
+        return Err(Refusal::new(index, "feature", Reason::NoSuchFeature { count: design.features.len() }));
     }
     let m = Model::solve(design)?;
     let feats = m.features();
@@ -67,18 +62,54 @@ pub const MIN_CARD_SIDE: f64 = 10.0;
 /// Why a card cannot be resized.
 #[derive(Clone, Debug, PartialEq)]
 pub enum ResizeError {
-    /// The size is not a size (not a number, too small, too large): bad input.
-    Invalid(String),
-    /// A feature would leave the card or come too close to its edge, or the design does not
-    /// fold (before or after): the refusal names the design's feature.
+    /// The size is not a size: the card's `side` ("width" or "height") of `value` mm is not a
+    /// number, or not from [`MIN_CARD_SIDE`] to [`MAX_CARD_SIDE`] mm. Bad input.
+    Invalid { side: &'static str, value: f64 },
+    /// A feature would leave the card or come too close to its edge
+    /// ([`Reason::OffResizedCard`]): the refusal names the design's feature.
     Refused(Refusal),
+    /// The design does not fold as it is, so it is not resized.
+    AsItIs(Refusal),
+    /// Resized to `width` × `height` mm, the design does not fold (it should not happen).
+    Resized { width: f64, height: f64, refusal: Refusal },
+}
+
+impl ResizeError {
+    /// The solver's refusal, if that is why.
+    pub fn refusal(&self) -> Option<&Refusal> {
+        match self {
+            ResizeError::Invalid { .. } => None,
+            ResizeError::Refused(r) | ResizeError::AsItIs(r) | ResizeError::Resized { refusal: r, .. } => Some(r),
+        }
+    }
+
+    /// The words a person reads, without internal feature numbers.
+    pub fn plain_words(&self) -> String {
+        match self {
+            ResizeError::Invalid { .. } => self.to_string(),
+            ResizeError::Refused(r) => r.plain_words(),
+            ResizeError::AsItIs(r) => format!("the design does not fold as it is, so it is not resized: {}", r.plain_words()),
+            ResizeError::Resized { width, height, refusal } => {
+                format!("resized to {width} × {height} mm, it does not fold: {}", refusal.plain_words())
+            }
+        }
+    }
 }
 
 impl fmt::Display for ResizeError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            ResizeError::Invalid(m) => write!(f, "{m}"),
+            ResizeError::Invalid { side, value } if !value.is_finite() => {
+                write!(f, "the card's {side} must be a number of millimetres, not {value}")
+            }
+            ResizeError::Invalid { side, value } => {
+                write!(f, "a card {side} of {value} mm is outside {MIN_CARD_SIDE}–{MAX_CARD_SIDE} mm")
+            }
             ResizeError::Refused(r) => write!(f, "{r}"),
+            ResizeError::AsItIs(r) => write!(f, "the design does not fold as it is, so it is not resized: {r}"),
+            ResizeError::Resized { width, height, refusal } => {
+                write!(f, "resized to {width} × {height} mm, it does not fold: {refusal}")
+            }
         }
     }
 }
@@ -130,19 +161,11 @@ fn extent(design: &Design, i: usize) -> Option<Rect> {
 /// [`MAX_CARD_SIDE`] mm is [`ResizeError::Invalid`]. The design given is never changed.
 pub fn resize(design: &Design, width: f64, height: f64) -> Result<Design, ResizeError> {
     for (name, v) in [("width", width), ("height", height)] {
-        if !v.is_finite() {
-            return Err(ResizeError::Invalid(format!("the card's {name} must be a number of millimetres, not {v}")));
-        }
-        if !(MIN_CARD_SIDE..=MAX_CARD_SIDE).contains(&v) {
-            return Err(ResizeError::Invalid(format!(
-                "a card {name} of {v} mm is outside {MIN_CARD_SIDE}–{MAX_CARD_SIDE} mm"
-            )));
+        if !v.is_finite() || !(MIN_CARD_SIDE..=MAX_CARD_SIDE).contains(&v) {
+            return Err(ResizeError::Invalid { side: name, value: v });
         }
     }
-    Model::solve(design).map_err(|mut r| {
-        r.reason = format!("the design does not fold as it is, so it is not resized: {}", r.reason);
-        ResizeError::Refused(r)
-    })?;
+    Model::solve(design).map_err(ResizeError::AsItIs)?;
     let Card { width: w0, height: h0 } = design.card;
     let (dx, dy) = ((width - w0) / 2.0, (height - h0) / 2.0);
     // Margins now, per feature: left, top, right, bottom.
@@ -163,23 +186,14 @@ pub fn resize(design: &Design, width: f64, height: f64) -> Result<Design, Resize
         ];
         let Some(&(m, side)) = margins.iter().min_by(|a, b| a.0.total_cmp(&b.0)) else { continue };
         if m < MIN_EDGE - EPS {
-            let what = if m < 0.0 {
-                format!("at {width} × {height} mm it would reach {:.2} mm past the card's {side} edge", -m)
-            } else {
-                format!("at {width} × {height} mm it would come {m:.2} mm from the card's {side} edge, closer than the {MIN_EDGE} mm of paper it needs")
+            let reason = Reason::OffResizedCard {
+                width,
+                height,
+                side,
+                margin: m,
+                fits: (fits.0.max(MIN_CARD_SIDE), fits.1.max(MIN_CARD_SIDE)),
             };
-            return Err(ResizeError::Refused(Refusal {
-                feature: i,
-                kind: design.features[i].kind_name(),
-                reason: format!(
-                    "{what}; this design fits cards from {:.2} × {:.2} mm (features stay where they are \
-                     relative to the central fold and the centre line)",
-                    fits.0.max(MIN_CARD_SIDE),
-                    fits.1.max(MIN_CARD_SIDE)
-                ),
-                at: vec![],
-                plain: None,
-            }));
+            return Err(ResizeError::Refused(Refusal::new(i, design.features[i].kind_name(), reason)));
         }
     }
     let shift = |p: &[f64; 2]| [p[0] + dx, p[1] + dy];
@@ -197,10 +211,7 @@ pub fn resize(design: &Design, width: f64, height: f64) -> Result<Design, Resize
         o.top_fold = o.top_fold.map(|y| y + dy);
         o.bottom_fold = o.bottom_fold.map(|y| y + dy);
     }
-    Model::solve(&out).map_err(|mut r| {
-        r.reason = format!("resized to {width} × {height} mm, it does not fold: {}", r.reason);
-        ResizeError::Refused(r)
-    })?;
+    Model::solve(&out).map_err(|refusal| ResizeError::Resized { width, height, refusal })?;
     Ok(out)
 }
 
@@ -421,7 +432,7 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
         Edit::Delete(index) => {
             let i = feature(design, *index)?;
             let (d, removed) = delete(design, i).map_err(|mut r| {
-                r.reason = format!("cannot delete: {}", r.reason);
+                r.reason = r.reason.behind(EditLead::CannotDelete);
                 EditError::from(r)
             })?;
             let mut a = finish(d, None)?;
@@ -430,8 +441,12 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
         }
         Edit::Resize { width, height } => match resize(design, *width, *height) {
             Ok(d) => finish(d, None),
-            Err(ResizeError::Invalid(m)) => Err(EditError::Invalid(m)),
-            Err(ResizeError::Refused(r)) => Err(r.into()),
+            Err(e @ ResizeError::Invalid { .. }) => Err(EditError::Invalid(e.to_string())),
+            Err(ResizeError::Refused(r) | ResizeError::Resized { refusal: r, .. }) => Err(r.into()),
+            Err(ResizeError::AsItIs(mut r)) => {
+                r.reason = r.reason.behind(EditLead::NotAsItIs);
+                Err(r.into())
+            }
         },
     }
 }
@@ -442,7 +457,7 @@ fn structure<'a>(design: &Design, model: Option<&'a Model>, slot: &'a mut Option
         return Ok(m);
     }
     let m = Model::solve(design).map_err(|mut r| {
-        r.reason = format!("the design does not fold as it is, so it is not edited: {}", r.reason);
+        r.reason = r.reason.behind(EditLead::NotAsItIs);
         EditError::from(r)
     })?;
     Ok(slot.insert(m))
@@ -650,9 +665,7 @@ fn move_fold(design: &Design, m: &Model, i: usize, side: Side, y: f64) -> Result
     }
     finish(d, Some(i)).map_err(|e| match e {
         EditError::Refused { mut refusal, fix } if refusal.feature != i => {
-            let lead = "what is drawn on it cannot follow the fold there";
-            refusal.reason = format!("{lead}: {}", refusal.reason);
-            refusal.plain = refusal.plain.map(|p| format!("{lead}: {p}"));
+            refusal.reason = refusal.reason.behind(EditLead::ChildCannotFollow);
             EditError::Refused { refusal, fix }
         }
         e => e,
@@ -755,8 +768,11 @@ mod tests {
         let e = resize(&d, 109.9, 52.0).expect_err("0.1 mm narrower does not fit");
         let ResizeError::Refused(e) = e else { panic!("a refusal, not bad input: {e}") };
         assert_eq!(e.feature, 0, "box 0 is the one that no longer fits: {e}");
-        assert!(e.reason.contains("0.95 mm from the card's left edge"), "{e}");
-        assert!(e.reason.contains("from 110.00 × 52.00 mm"), "says the smallest card: {e}");
+        assert!(
+            matches!(e.reason, Reason::OffResizedCard { side: "left", margin, fits, .. } if (margin - 0.95).abs() < 1e-9 && (fits.0 - 110.0).abs() < 1e-9 && (fits.1 - 52.0).abs() < 1e-9),
+            "0.95 mm from the left edge, and the smallest card: {e}"
+        );
+        assert!(e.to_string().contains("0.95 mm from the card's left edge") && e.to_string().contains("from 110.00 × 52.00 mm"), "{e}");
         let e = resize(&d, 110.0, 51.9).expect_err("0.1 mm shorter does not fit");
         let t = e.to_string();
         assert!(t.contains("at 110 × 51.9 mm it would come 0.95 mm from the card's") && (t.contains("top edge") || t.contains("bottom edge")), "{t}");
@@ -764,7 +780,7 @@ mod tests {
         let e = resize(&d, 40.0, 52.0).expect_err("far too narrow");
         let ResizeError::Refused(e) = e else { panic!("a refusal: {e}") };
         assert_eq!(e.feature, 0, "{e}");
-        assert!(e.reason.contains("past the card's left edge"), "{e}");
+        assert!(matches!(e.reason, Reason::OffResizedCard { side: "left", margin, .. } if margin < 0.0), "past the left edge: {e}");
         assert_eq!(d, original, "the design given is untouched");
     }
 
@@ -779,15 +795,20 @@ mod tests {
             (9.99, 210.0, "outside"),
             (148.0, 1e5, "outside"),
         ] {
+            let bad = if w.is_finite() && (MIN_CARD_SIDE..=MAX_CARD_SIDE).contains(&w) { ("height", h) } else { ("width", w) };
             match resize(&d, w, h) {
-                Err(ResizeError::Invalid(m)) => assert!(m.contains(what), "{w} × {h}: {m}"),
+                Err(e @ ResizeError::Invalid { side, value }) => {
+                    assert!(side == bad.0 && (value == bad.1 || value.is_nan() && bad.1.is_nan()), "{w} × {h}: {e:?}");
+                    assert!(e.to_string().contains(what), "{w} × {h}: {e}");
+                }
                 other => panic!("{w} × {h} is bad input, got {other:?}"),
             }
         }
         // A design that does not fold is refused as it is, not resized.
         let bad = boxes((148.0, 210.0), &[([20., 80.], [50., 130.]), ([40., 90.], [80., 120.])]);
         let e = resize(&bad, 200.0, 300.0).expect_err("does not fold");
-        assert!(matches!(&e, ResizeError::Refused(r) if r.feature == 1 && r.reason.contains("as it is")), "{e}");
+        assert!(matches!(&e, ResizeError::AsItIs(r) if r.feature == 1), "{e}");
+        assert!(e.to_string().contains("as it is"), "{e}");
     }
     /// `check::invariants` at every check angle, and no collisions.
     fn folds_cleanly(m: &Model, what: &str) {
@@ -833,7 +854,7 @@ mod tests {
         // Off the card: refused with the solver's reason; the design given is untouched.
         let before = d.clone();
         let e = apply(&d, &Edit::Move { index: 0, by: [40.0, 0.0] }).expect_err("past the card's edge");
-        assert!(matches!(&e, EditError::Refused { refusal, .. } if !refusal.reason.is_empty()), "{e}");
+        assert!(matches!(&e, EditError::Refused { refusal, .. } if !refusal.plain_words().is_empty()), "{e}");
         assert_eq!(d, before, "a refused edit changes nothing");
         for bad in [Edit::Move { index: 9, by: [1.0, 0.0] }, Edit::Move { index: 0, by: [f64::NAN, 0.0] }] {
             assert!(matches!(apply(&d, &bad), Err(EditError::Invalid(_))), "{bad:?} is bad input");
@@ -882,7 +903,8 @@ mod tests {
         // Bottom fold up to 112: the middle fold at 57, box 1 at 47..67 leaves box 0's top.
         let e = apply(&d, &Edit::MoveFold { index: 0, side: Side::Bottom, y: 112.0 }).expect_err("box 1 cannot follow");
         let EditError::Refused { refusal, .. } = &e else { panic!("a refusal: {e}") };
-        assert!(refusal.feature != 0 && refusal.reason.starts_with("what is drawn on it cannot follow"), "says why the child cannot follow: {e}");
+        assert!(refusal.feature != 0 && matches!(refusal.reason, Reason::Edit { lead: EditLead::ChildCannotFollow, .. }), "says why the child cannot follow: {e}");
+        assert!(refusal.plain_words().starts_with("what is drawn on it cannot follow the fold there: "), "in words: {e}");
         assert!(matches!(apply(&d, &Edit::MoveFold { index: 0, side: Side::Top, y: 160.0 }), Err(EditError::Invalid(_))), "top below bottom is bad input");
     }
 

@@ -16,7 +16,7 @@
 use crate::model::{EdgeKind, Model};
 use crate::sketch::{FoldLine, Joint, Sense};
 use glam::{DMat3, DVec3};
-use kurbo::{Line, ParamCurve, Point};
+use kurbo::{Line, ParamCurve, PathSeg, Point};
 
 /// A rigid motion: `world = rot · p + trans`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -158,17 +158,29 @@ pub fn worst_fold_gap(m: &Model, pose: &Pose) -> Option<(usize, f64)> {
     worst
 }
 
+/// Pieces a curved edge is sampled in by [`worst_wedge`]: enough that a cubic between two
+/// samples bulges by far less than the meshes' 0.05 mm flattening.
+const WEDGE_SAMPLES: usize = 16;
+
 /// The paper plane that reaches furthest through the base or the backdrop (mm), if any does.
 pub fn worst_wedge(m: &Model, pose: &Pose) -> Option<(usize, f64)> {
     let (base_n, base_o) = plane_frame(pose, m.base);
     let (back_n, back_o) = plane_frame(pose, m.backdrop);
     let mut worst: Option<(usize, f64)> = None;
     for p in m.paper() {
-        for v in m.graph.ring(m.graph.faces[p].outer) {
-            let q = pose.world(p, m.graph.vertices[m.graph.halves[v].origin]);
-            let depth = (-(q - base_o).dot(base_n)).max(-(q - back_o).dot(back_n));
-            if depth > 0.0 && worst.is_none_or(|w| depth > w.1) {
-                worst = Some((p, depth));
+        for h in m.graph.ring(m.graph.faces[p].outer) {
+            // The edge's start and, along a curved edge (a freeform's cut), points between:
+            // a curve can bulge through the card between its ends.
+            let seg = m.graph.edges[h / 2].seg;
+            let inner = if matches!(seg, PathSeg::Line(_)) { 0 } else { WEDGE_SAMPLES };
+            let start = std::iter::once(m.graph.vertices[m.graph.halves[h].origin]);
+            let along = (1..inner).map(|k| seg.eval(k as f64 / inner as f64));
+            for at in start.chain(along) {
+                let q = pose.world(p, at);
+                let depth = (-(q - base_o).dot(base_n)).max(-(q - back_o).dot(back_n));
+                if depth > 0.0 && worst.is_none_or(|w| depth > w.1) {
+                    worst = Some((p, depth));
+                }
             }
         }
     }

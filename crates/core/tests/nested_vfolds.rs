@@ -131,5 +131,10 @@ fn a_nested_point_on_the_parents_point_is_refused_in_words() {
     let d = design(&format!(r#"{LEVEL1},{{"kind":"vfold","cut":[[54.3,45.4],[76.2,68.75]],"point":[20.3,105]}}"#));
     let e = Model::solve(&d).expect_err("a point on the parent's point");
     assert_eq!(e.feature, 1, "{e}");
-    assert!(e.reason.contains("from the point of the V-fold it stands on"), "{e}");
+    assert!(
+        matches!(e.reason, foldlings_core::refusal::Reason::Slanted { why: foldlings_core::refusal::Slanted::NearParentPoint { gap, .. }, .. } if gap < 1.0),
+        "{e:?}"
+    );
+    assert!(e.plain_words().contains("from the point of the V-fold it stands on"), "{e}");
+    assert_eq!(e.at.len(), 2, "marked at the nested V-fold's point or cut and at the parent's point: {:?}", e.at);
 }

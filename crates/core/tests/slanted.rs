@@ -117,22 +117,28 @@ fn where_a_box_cannot_stand_on_a_slanted_fold_it_says_why() {
     let refused = |name: &str, f: &str| {
         let e = Model::solve(&design(f)).expect_err(name);
         assert_eq!(e.feature, 1, "{name}: {e}");
-        e.reason
+        (e.reason.clone(), e.plain_words())
     };
-    let r = refused("across A and the master fold", r#"{"kind":"box","from":[7.233,106.003],"to":[40.062,97.157]}"#);
+    use foldlings_core::refusal::{Reason, Slanted};
+    let (k, r) = refused("across A and the master fold", r#"{"kind":"box","from":[7.233,106.003],"to":[40.062,97.157]}"#);
+    assert!(matches!(k, Reason::Slanted { why: Slanted::AcrossFolds { folds: 2 }, .. }), "{k:?}");
     assert!(r.contains("dragged across 2 folds") && r.contains("that fold only"), "{r}");
-    let r = refused("past A's end", r#"{"kind":"box","from":[83.835,34.189],"to":[107.18,34.235]}"#);
+    let (k, r) = refused("past A's end", r#"{"kind":"box","from":[83.835,34.189],"to":[107.18,34.235]}"#);
+    assert!(matches!(k, Reason::Slanted { why: Slanted::PastEnd { .. }, .. }), "{k:?}");
     assert!(r.contains("past the end of the slanted fold"), "{r}");
-    let r = refused(
+    let (k, r) = refused(
         "dragged folds",
         r#"{"kind":"box","from":[40.974,68.888],"to":[77.907,64.419],"top_fold":60}"#,
     );
+    assert!(matches!(k, Reason::Slanted { why: Slanted::Dragged, .. }), "{k:?}");
     assert!(r.contains("stands on a slanted fold") && r.contains("draw it again"), "{r}");
     // A triangle with one corner on A (at (60, 67.5)), the rest 8 mm past it.
-    let r = refused("a triangle touching A", r#"{"kind":"polygon","points":[[60,67.5],[76.415,63.077],[54.529,83.595]]}"#);
+    let (k, r) = refused("a triangle touching A", r#"{"kind":"polygon","points":[[60,67.5],[76.415,63.077],[54.529,83.595]]}"#);
+    assert!(matches!(k, Reason::Slanted { why: Slanted::TouchesOnly, .. }), "{k:?}");
     assert!(r.contains("without crossing it"), "{r}");
     // A box whose corner reaches over A, dragged between two corners on the same side of it.
-    let r = refused("beside A", r#"{"kind":"box","from":[50,60],"to":[75,40]}"#);
+    let (k, r) = refused("beside A", r#"{"kind":"box","from":[50,60],"to":[75,40]}"#);
+    assert!(matches!(k, Reason::SlantedFold { .. }), "{k:?}");
     assert!(r.contains("slanted fold") && r.contains("across it"), "{r}");
 }
 
