@@ -1,7 +1,7 @@
 //! A digest of every export of the benchmark designs and the bundled examples, to show that a
 //! change meant only to make solving faster changes no output: run it before and after, and
 //! compare. `cargo run --release --no-default-features --example digest`. "files" covers the
-//! SVG, the FOLD at 0, 45, 90, 135 and 180°, and the collision sweep (or the refusal); "edges"
+//! SVG (every flavour, the scale bar, a sheet of two), the FOLD at 0, 45, 90, 135 and 180°, and the collision sweep (or the refusal); "edges"
 //! the planar graph's edges written in full precision.
 use std::hash::{Hash, Hasher};
 
@@ -29,6 +29,12 @@ fn main() {
                     foldlings_export::fold_text(&m, a, None).hash(&mut files);
                 }
                 format!("{:?}", foldlings_core::collision::sweep(&m)).hash(&mut files);
+                // The cutter flavours, the print flavour's scale bar, and a sheet of two copies.
+                for flavor in foldlings_export::Flavor::ALL {
+                    format!("{:?}", foldlings_export::svg_flavored(&m, Some(name.as_str()), flavor, false)).hash(&mut files);
+                    format!("{:?}", foldlings_export::svg_sheet(&[(&m, None), (&m, Some("two"))], (600.0, 400.0), flavor)).hash(&mut files);
+                }
+                format!("{:?}", foldlings_export::svg_flavored(&m, None, foldlings_export::Flavor::Print, true)).hash(&mut files);
                 for e in &m.graph.edges {
                     format!("{:?}", e.seg).hash(&mut edges);
                 }

@@ -100,18 +100,61 @@ fn path_d(seg: &PathSeg) -> String {
     out
 }
 
-/// The SVG root in real millimetres and its title: what every flavour starts with.
-fn svg_header(w: f64, h: f64, title: Option<&str>) -> String {
-    let mut out = String::new();
-    let _ = writeln!(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
-    let _ = writeln!(
-        out,
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" \
-         width=\"{}mm\" height=\"{}mm\" viewBox=\"0 0 {} {}\">",
-        num(w), num(h), num(w), num(h)
-    );
-    let _ = writeln!(out, "  <title>{}</title>", xml_escape(title.unwrap_or("Foldlings pop-up card")));
-    out
+/// One layer of an SVG export: an Inkscape layer (a top-level group whose `id` and label are
+/// the layer's name), its style attributes, and its elements, written one per line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layer {
+    pub id: &'static str,
+    /// Attributes after the label, each with its leading space (` fill="none" …`).
+    pub style: String,
+    /// The elements, each a line indented four spaces.
+    pub body: String,
+}
+
+/// An SVG export before it is written: the sheet in real millimetres, its title and
+/// description, and its layers in drawing order. Every SVG this crate makes is one of these,
+/// written by [`SvgDoc::write`] (the only place that writes the SVG root and its groups).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SvgDoc {
+    /// Width and height (mm).
+    pub size: (f64, f64),
+    pub title: String,
+    pub desc: Option<String>,
+    pub layers: Vec<Layer>,
+}
+
+impl SvgDoc {
+    fn new(size: (f64, f64), title: Option<&str>) -> SvgDoc {
+        SvgDoc { size, title: title.unwrap_or("Foldlings pop-up card").to_string(), desc: None, layers: vec![] }
+    }
+
+    /// The layer named `id`, if there is one.
+    pub fn layer(&self, id: &str) -> Option<&Layer> {
+        self.layers.iter().find(|l| l.id == id)
+    }
+
+    pub fn write(&self) -> String {
+        let (w, h) = self.size;
+        let mut out = String::new();
+        let _ = writeln!(out, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>");
+        let _ = writeln!(
+            out,
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" \
+             width=\"{}mm\" height=\"{}mm\" viewBox=\"0 0 {} {}\">",
+            num(w), num(h), num(w), num(h)
+        );
+        let _ = writeln!(out, "  <title>{}</title>", xml_escape(&self.title));
+        if let Some(d) = &self.desc {
+            let _ = writeln!(out, "  <desc>{d}</desc>");
+        }
+        for l in &self.layers {
+            let _ = writeln!(out, "  <g id=\"{id}\" inkscape:groupmode=\"layer\" inkscape:label=\"{id}\"{}>", l.style, id = l.id);
+            out.push_str(&l.body);
+            let _ = writeln!(out, "  </g>");
+        }
+        out.push_str("</svg>\n");
+        out
+    }
 }
 
 fn xml_escape(s: &str) -> String {
@@ -121,7 +164,11 @@ fn xml_escape(s: &str) -> String {
 /// SVG of the flat pattern. Cuts (with the sheet outline) solid, mountain folds dotted, valley
 /// folds dot-dash; curves stay curves.
 pub fn svg(m: &Model, title: Option<&str>) -> String {
-    let (w, h) = (m.sketch.card.width, m.sketch.card.height);
+    print_doc(m, title).write()
+}
+
+/// [`svg`] before it is written.
+fn print_doc(m: &Model, title: Option<&str>) -> SvgDoc {
     let mut groups: [(&str, &str, String); 3] = [
         ("cut", "none", String::new()),
         ("mountain", MOUNTAIN_DASH, String::new()),
@@ -142,19 +189,13 @@ pub fn svg(m: &Model, title: Option<&str>) -> String {
         };
         let _ = writeln!(groups[g].2, "    <path d=\"{}\"/>", path_d(&edge.seg));
     }
-    let mut out = svg_header(w, h, title);
-    for (id, dash, body) in &groups {
-        let dash_attr = if *dash == "none" { String::new() } else { format!(" stroke-dasharray=\"{dash}\"") };
-        let _ = writeln!(
-            out,
-            "  <g id=\"{id}\" inkscape:groupmode=\"layer\" inkscape:label=\"{id}\" fill=\"none\" stroke=\"#000000\" \
-             stroke-width=\"0.25\" stroke-linecap=\"round\"{dash_attr}>"
-        );
-        out.push_str(body);
-        let _ = writeln!(out, "  </g>");
+    let mut doc = SvgDoc::new((m.sketch.card.width, m.sketch.card.height), title);
+    for (id, dash, body) in groups {
+        let dash_attr = if dash == "none" { String::new() } else { format!(" stroke-dasharray=\"{dash}\"") };
+        let style = format!(" fill=\"none\" stroke=\"#000000\" stroke-width=\"0.25\" stroke-linecap=\"round\"{dash_attr}");
+        doc.layers.push(Layer { id, style, body });
     }
-    out.push_str("</svg>\n");
-    out
+    doc
 }
 
 /// The kinds of SVG `foldlings export --svg-flavor` writes.
@@ -221,9 +262,14 @@ pub const SCALE_BAR_MARGIN: f64 = 5.0;
 /// line, so a checker that wants every line to be one refuses it, and a cutter would cut it.
 /// Errors: a scale bar on another flavour, or on a card too small to hold it.
 pub fn svg_flavored(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: bool) -> Result<String, String> {
+    Ok(svg_doc(m, title, flavor, scale_bar)?.write())
+}
+
+/// [`svg_flavored`] before it is written: its layers, for a sheet of several designs or a test.
+pub fn svg_doc(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: bool) -> Result<SvgDoc, String> {
     let (w, h) = (m.sketch.card.width, m.sketch.card.height);
     match (flavor, scale_bar) {
-        (Flavor::Print, false) => return Ok(svg(m, title)),
+        (Flavor::Print, false) => return Ok(print_doc(m, title)),
         (Flavor::Print, true) => {
             if w < SCALE_BAR + 2.0 * SCALE_BAR_MARGIN || h < 4.0 * SCALE_BAR_MARGIN {
                 return Err(format!(
@@ -231,19 +277,16 @@ pub fn svg_flavored(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: b
                     num(w), num(h), num(SCALE_BAR), num(SCALE_BAR + 2.0 * SCALE_BAR_MARGIN), num(4.0 * SCALE_BAR_MARGIN)
                 ));
             }
-            let mut s = svg(m, title);
+            let mut doc = print_doc(m, title);
             let (x0, x1, y) = (SCALE_BAR_MARGIN, SCALE_BAR_MARGIN + SCALE_BAR, h - SCALE_BAR_MARGIN);
             let tick = 1.5;
-            let bar = format!(
-                "  <g id=\"scale\" inkscape:groupmode=\"layer\" inkscape:label=\"scale\" fill=\"none\" stroke=\"#000000\" stroke-width=\"0.25\">\n\
-                 \x20   <path d=\"M{a} {y} L{b} {y} M{a} {t0} L{a} {t1} M{b} {t0} L{b} {t1}\"/>\n\
-                 \x20   <text x=\"{a}\" y=\"{ty}\" font-family=\"sans-serif\" font-size=\"3\" fill=\"#000000\" stroke=\"none\">{len} mm</text>\n\
-                 \x20 </g>\n",
+            let body = format!(
+                "    <path d=\"M{a} {y} L{b} {y} M{a} {t0} L{a} {t1} M{b} {t0} L{b} {t1}\"/>\n\
+                 \x20   <text x=\"{a}\" y=\"{ty}\" font-family=\"sans-serif\" font-size=\"3\" fill=\"#000000\" stroke=\"none\">{len} mm</text>\n",
                 a = num(x0), b = num(x1), y = num(y), t0 = num(y - tick), t1 = num(y + tick), ty = num(y - 2.0 * tick), len = num(SCALE_BAR)
             );
-            let at = s.rfind("</svg>").expect("svg() closes its root");
-            s.insert_str(at, &bar);
-            return Ok(s);
+            doc.layers.push(Layer { id: "scale", style: " fill=\"none\" stroke=\"#000000\" stroke-width=\"0.25\"".into(), body });
+            return Ok(doc);
         }
         (_, true) => {
             return Err(format!(
@@ -274,25 +317,17 @@ pub fn svg_flavored(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: b
         let dash: Vec<String> = dash.iter().map(|&v| num(v)).collect();
         let _ = writeln!(bodies[g], "    <path d=\"{}\" stroke-dasharray=\"{}\"/>", path_d(&seg), dash.join(","));
     }
-    let mut out = svg_header(w, h, title);
-    let _ = writeln!(
-        out,
-        "  <desc>Foldlings {} export: folds are perforations for the {} profile (dashes at least {} mm, gaps at least {} mm), \
-         stopped {} mm short of the cuts they meet.</desc>",
+    let mut doc = SvgDoc::new((w, h), title);
+    doc.desc = Some(format!(
+        "Foldlings {} export: folds are perforations for the {} profile (dashes at least {} mm, gaps at least {} mm), \
+         stopped {} mm short of the cuts they meet.",
         flavor.name(), p.name, num(p.min_edge), num(fabrication::min_gap(p)), num(p.cut_fold)
-    );
-    for ((id, colour), body) in ids.iter().zip(colours).zip(&bodies) {
-        let _ = writeln!(
-            out,
-            "  <g id=\"{id}\" inkscape:groupmode=\"layer\" inkscape:label=\"{id}\" fill=\"none\" stroke=\"{colour}\" \
-             stroke-width=\"{}\" stroke-linecap=\"butt\">",
-            num(stroke)
-        );
-        out.push_str(body);
-        let _ = writeln!(out, "  </g>");
+    ));
+    for ((id, colour), body) in ids.into_iter().zip(colours).zip(bodies) {
+        let style = format!(" fill=\"none\" stroke=\"{colour}\" stroke-width=\"{}\" stroke-linecap=\"butt\"", num(stroke));
+        doc.layers.push(Layer { id, style, body });
     }
-    out.push_str("</svg>\n");
-    Ok(out)
+    Ok(doc)
 }
 
 /// How a FOLD file writes the two sides of a cut. Either way each side has its own vertices
@@ -945,50 +980,25 @@ pub fn svg_sheet(parts: &[(&Model, Option<&str>)], sheet: (f64, f64), flavor: Fl
             sheet.1
         )
     })?;
-    // Layer id -> (opening tag, bodies of every design).
-    let mut layers: Vec<(String, String, String)> = vec![];
+    // Each layer of the sheet holds that layer of every design, moved into place (the style of
+    // the first design that has it; a flavour styles a layer the same in every design).
+    let mut doc = SvgDoc::new(sheet, Some(&format!("{} Foldlings designs on one sheet", parts.len())));
     for ((m, title), (x, y)) in parts.iter().zip(&places) {
-        let one = svg_flavored(m, *title, flavor, false)?;
-        for (open, id, body) in top_groups(&one) {
-            let moved = format!("    <g transform=\"translate({} {})\">\n{body}    </g>\n", num(*x), num(*y));
-            match layers.iter_mut().find(|l| l.1 == id) {
-                Some(l) => l.2.push_str(&moved),
-                None => layers.push((open, id, moved)),
+        for layer in svg_doc(m, *title, flavor, false)?.layers {
+            let mut moved = format!("    <g transform=\"translate({} {})\">\n", num(*x), num(*y));
+            for line in layer.body.lines() {
+                let _ = writeln!(moved, "  {line}");
+            }
+            moved.push_str("    </g>\n");
+            match doc.layers.iter_mut().find(|l| l.id == layer.id) {
+                Some(l) => l.body.push_str(&moved),
+                None => doc.layers.push(Layer { body: moved, ..layer }),
             }
         }
     }
-    let mut out = svg_header(sheet.0, sheet.1, Some(&format!("{} Foldlings designs on one sheet", parts.len())));
-    for (open, _, body) in layers {
-        let _ = writeln!(out, "{open}");
-        out.push_str(&body);
-        let _ = writeln!(out, "  </g>");
-    }
-    out.push_str("</svg>\n");
-    Ok(out)
+    Ok(doc.write())
 }
 
-/// The top-level `<g …>` elements of an SVG this module wrote: (opening tag, id, inner text).
-fn top_groups(svg: &str) -> Vec<(String, String, String)> {
-    let mut out = vec![];
-    let mut lines = svg.lines();
-    while let Some(line) = lines.next() {
-        if !line.starts_with("  <g ") {
-            continue;
-        }
-        let id = line.split("id=\"").nth(1).and_then(|r| r.split('"').next()).unwrap_or("").to_string();
-        let mut body = String::new();
-        for inner in lines.by_ref() {
-            if inner == "  </g>" {
-                break;
-            }
-            body.push_str("  ");
-            body.push_str(inner);
-            body.push('\n');
-        }
-        out.push((line.to_string(), id, body));
-    }
-    out
-}
 
 #[cfg(test)]
 mod sheet_tests {
