@@ -35,12 +35,16 @@ pub struct Design {
     pub options: Vec<FeatureOptions>,
 }
 
+/// The default profile's name (a design without a `"profile"` field uses it; the profiles
+/// themselves are [`crate::fabrication::PROFILES`], whose first entry it names).
+pub const DEFAULT_PROFILE: &str = "hand";
+
 fn default_profile() -> String {
-    crate::fabrication::DEFAULT_PROFILE.to_string()
+    DEFAULT_PROFILE.to_string()
 }
 
 fn is_default_profile(p: &str) -> bool {
-    p == crate::fabrication::DEFAULT_PROFILE
+    p == DEFAULT_PROFILE
 }
 
 /// Optional fields of a feature object in the design file. A file without them loads as before.

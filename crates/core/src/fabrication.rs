@@ -11,7 +11,7 @@ use crate::geom::{self, EPS};
 use crate::graph;
 use crate::kinematics;
 use crate::model::{kind_name, latest_owner_at_ends, linked, short_between_junctions, EdgeKind, EdgeTag, Model};
-use crate::sketch::Sense;
+use crate::motion::Sense;
 use kurbo::{ParamCurve, ParamCurveArclen, PathSeg};
 
 /// Warnings for a solved design: features that stick out of the closed card (safe area), and
@@ -122,8 +122,9 @@ pub const PROFILES: [Profile; 3] = [
     },
 ];
 
-/// The default profile's name (a design without a `"profile"` field uses it).
-pub const DEFAULT_PROFILE: &str = "hand";
+/// The default profile's name (a design without a `"profile"` field uses it; the file format
+/// owns it, [`crate::design::DEFAULT_PROFILE`]).
+pub use crate::design::DEFAULT_PROFILE;
 
 /// A profile by name (case-insensitive).
 pub fn profile(name: &str) -> Option<&'static Profile> {

@@ -5,7 +5,7 @@
 use crate::geom;
 use crate::kinematics::{self, Pose};
 use crate::model::{EdgeKind, Model};
-use crate::sketch::Sense;
+use crate::motion::Sense;
 use glam::DVec3;
 use kurbo::Point;
 

@@ -10,6 +10,10 @@ pub const EPS: f64 = 1e-6;
 pub const MIN_EDGE: f64 = 1.0;
 /// How closely curves are approximated by lines in exports and distance checks (mm).
 pub const FLATTEN_TOL: f64 = 0.05;
+/// The narrowest wedge of paper between two edges that meet that the clearance check lets by
+/// without the edges' own ends meeting within the clearance (degrees): [`crate::model`]'s wedge
+/// test, and the pinches a stroke's outline keeps ([`crate::sketch`]).
+pub const WEDGE_ANGLE: f64 = 30.0;
 
 pub fn bbox(seg: &PathSeg) -> Rect {
     seg.bounding_box()

@@ -8,6 +8,7 @@
 //! component, which becomes a hole ring of the smallest face of another component that holds it.
 
 use crate::geom::{self, EPS};
+use crate::pairs::CellHasher;
 use kurbo::{ParamCurve, ParamCurveArea, PathSeg, Point, Rect};
 use std::collections::HashMap;
 
@@ -77,31 +78,6 @@ pub struct Graph<T> {
 pub fn candidate_pairs(segs: &[PathSeg], pad: f64) -> Vec<(usize, usize)> {
     let rects: Vec<Rect> = segs.iter().map(|s| geom::bbox(s).inflate(pad / 2.0, pad / 2.0)).collect();
     crate::pairs::overlapping(&rects)
-}
-
-/// A small fast hasher for grid cells (the default SipHash is built to resist attacks on keys
-/// from outside; these keys are our own grid coordinates).
-#[derive(Default)]
-pub(crate) struct CellHasher(u64);
-
-impl std::hash::Hasher for CellHasher {
-    fn finish(&self) -> u64 {
-        self.0
-    }
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.write_u64(u64::from(b));
-        }
-    }
-    fn write_u64(&mut self, v: u64) {
-        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x517c_c1b7_2722_0a95);
-    }
-    fn write_i64(&mut self, v: i64) {
-        self.write_u64(v as u64);
-    }
-    fn write_usize(&mut self, v: usize) {
-        self.write_u64(v as u64);
-    }
 }
 
 /// Per cell: the last vertex put in it (earlier ones are chained by `VertexMap::next`).

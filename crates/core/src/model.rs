@@ -1,10 +1,12 @@
 //! The solved card: the planar graph of all cuts and folds, its faces as planes, the plane tree,
-//! and the checks that refuse a design that cannot fold.
+//! and the checks of the flat sheet that refuse a design that cannot fold (clearance, planes,
+//! tree). The checks that need the card posed in 3D (folds closing up, collisions) and
+//! [`Model::solve`] itself are in [`crate::solve`], the layer above the kinematics and the
+//! collisions, so that this module reads neither. Lengths in mm, angles in degrees.
 
 use crate::design::{Design, FeatureSpec};
 use crate::geom::{self, EPS, MIN_EDGE};
 use crate::graph::{self, Graph, Input};
-use crate::kinematics;
 use crate::refusal::{EdgeName, FeatureRef, Reason};
 use crate::sketch::{Feature, Refusal, Sketch};
 use kurbo::{Line, ParamCurveArclen, PathSeg, Point, Rect, Shape};
@@ -94,89 +96,6 @@ pub fn solve_on_this_thread() {
 pub const CHECK_ANGLES: [f64; 5] = [0.0, 45.0, 90.0, 135.0, 180.0];
 
 impl Model {
-    /// Solve a design: every feature (and the mirror twins of mirrored ones), the graph, the
-    /// planes, and the checks. A refusal names the design's feature.
-    pub fn solve(design: &Design) -> Result<Model, Refusal> {
-        let (effective, origin) = expand_mirrors(design);
-        let map = |mut r: Refusal| {
-            r.map_features(|i| {
-                let (index, twin) = origin.get(i).copied().unwrap_or((i, false));
-                FeatureRef { index, twin }
-            });
-            r
-        };
-        let sketch = Sketch::from_design(&effective).map_err(map)?;
-        match Model::from_sketch(sketch) {
-            Ok(mut m) => {
-                m.origin = origin;
-                Ok(m)
-            }
-            Err(r) => Err(map(first_failure(&effective, r))),
-        }
-    }
-
-    pub fn from_sketch(sketch: Sketch) -> Result<Model, Refusal> {
-        Model::checked(sketch, true)
-    }
-
-    /// Every check but the collisions (tests look at refused collisions with it).
-    #[cfg(test)]
-    pub(crate) fn without_collision_check(sketch: Sketch) -> Result<Model, Refusal> {
-        Model::checked(sketch, false)
-    }
-
-    /// The graph, the planes and their tree, and the checks, refused by the first that fails
-    /// in this order: clearance, planes, tree, folds, collisions. The clearance, fold and
-    /// collision checks only read the model, so once the tree is built they run side by side
-    /// (on rayon's threads, when the design is big enough to pay for it); the refusal is still
-    /// the first one in that order.
-    fn checked(sketch: Sketch, collisions: bool) -> Result<Model, Refusal> {
-        // Below some 40 features the checks take well under 0.1 ms: not worth another thread.
-        let parallel = sketch.features.len() >= 40;
-        Model::checked_in(sketch, collisions, parallel)
-    }
-
-    /// [`Model::checked`], the last checks side by side or one after the other.
-    fn checked_in(sketch: Sketch, collisions: bool, parallel: bool) -> Result<Model, Refusal> {
-        let graph = build_graph(&sketch);
-        if !parallel {
-            check_clearance(&sketch, &graph)?;
-        }
-        let origin = (0..sketch.features.len()).map(|i| (i, false)).collect();
-        let mut m = Model { sketch, graph, planes: vec![], backdrop: 0, base: 0, order: vec![], origin };
-        let planes = m.classify_planes().and_then(|()| m.build_tree());
-        if !parallel {
-            planes?;
-            m.check_folds()?;
-            if collisions {
-                m.check_collisions()?;
-            }
-            return Ok(m);
-        }
-        if let Err(r) = planes {
-            check_clearance(&m.sketch, &m.graph)?;
-            return Err(r);
-        }
-        let (clearance, (folds, collided)) = rayon::join(
-            || check_clearance(&m.sketch, &m.graph),
-            || rayon::join(|| m.check_folds(), || if collisions { m.check_collisions() } else { Ok(()) }),
-        );
-        clearance?;
-        folds?;
-        collided?;
-        Ok(m)
-    }
-
-    /// No two planes may pass through each other while the card stands open, between 45° and
-    /// 135° ([`crate::collision`], which also says what is only flagged).
-    fn check_collisions(&self) -> Result<(), Refusal> {
-        match crate::collision::display_collision(self) {
-            Some(c) => Err(self.refuse(c.newest(), crate::collision::refusal_reason(self, &c))
-                .at(vec![self.planes[c.planes.0].interior, self.planes[c.planes.1].interior])),
-            None => Ok(()),
-        }
-    }
-
     pub fn features(&self) -> &[Feature] {
         &self.sketch.features
     }
@@ -187,18 +106,18 @@ impl Model {
 
     /// The latest feature that touches a plane's area: a later feature drawn over or beside an
     /// earlier one is what changed it (only used to word a refusal).
-    fn blame_plane(&self, p: usize) -> Option<usize> {
+    pub(crate) fn blame_plane(&self, p: usize) -> Option<usize> {
         let r = plane_bbox(self, p).inflate(EPS, EPS);
         self.sketch.features.iter().rev().find(|f| f.bbox.overlaps(r)).map(|f| f.index)
     }
 
     /// The latest feature involved with an edge: one touching a plane beside it, or its owner.
-    fn blame_edge(&self, e: usize) -> Option<usize> {
+    pub(crate) fn blame_edge(&self, e: usize) -> Option<usize> {
         let (a, b) = (self.graph.halves[2 * e].face, self.graph.halves[2 * e + 1].face);
         [a, b].into_iter().flatten().filter_map(|p| self.blame_plane(p)).chain(self.graph.edges[e].tag.owner).max()
     }
 
-    fn refuse(&self, feature: Option<usize>, reason: Reason) -> Refusal {
+    pub(crate) fn refuse(&self, feature: Option<usize>, reason: Reason) -> Refusal {
         let feature = feature.unwrap_or(0);
         let kind = self.sketch.features.get(feature).map_or("card", |f| kind_name(f));
         let mut r = Refusal::new(feature, kind, reason);
@@ -208,7 +127,7 @@ impl Model {
         r
     }
 
-    fn classify_planes(&mut self) -> Result<(), Refusal> {
+    pub(crate) fn classify_planes(&mut self) -> Result<(), Refusal> {
         let feats = &self.sketch.features;
         for (fi, face) in self.graph.faces.iter().enumerate() {
             let rings = self.graph.face_rings(fi, geom::FLATTEN_TOL);
@@ -263,7 +182,7 @@ impl Model {
 
     /// Plane tree: visiting paper planes from the top of the sheet down, each plane's parent is
     /// the plane across the fold through which it is first reached — its top fold.
-    fn build_tree(&mut self) -> Result<(), Refusal> {
+    pub(crate) fn build_tree(&mut self) -> Result<(), Refusal> {
         let n = self.planes.len();
         let mut seen = vec![false; n];
         let mut heap = BinaryHeap::new();
@@ -326,28 +245,6 @@ impl Model {
         Ok(())
     }
 
-    /// Every fold must close up (planes joined by a fold share it in 3D) and nothing may pass
-    /// through the base or the backdrop, at each of [`CHECK_ANGLES`].
-    fn check_folds(&self) -> Result<(), Refusal> {
-        for theta in CHECK_ANGLES {
-            let pose = kinematics::pose(self, theta);
-            if let Some((e, gap)) = kinematics::worst_fold_gap(self, &pose)
-                && gap > 1e-6
-            {
-                let seg = self.graph.edges[e].seg;
-                return Err(self.refuse(self.blame_edge(e), Reason::FoldsOpen { theta, gap })
-                    .at(vec![kurbo::ParamCurve::eval(&seg, 0.5)]));
-            }
-            if let Some((plane, depth)) = kinematics::worst_wedge(self, &pose)
-                && depth > 1e-6
-            {
-                return Err(self.refuse(self.blame_plane(plane), Reason::ThroughCard { theta, depth })
-                    .at(vec![self.planes[plane].interior]));
-            }
-        }
-        Ok(())
-    }
-
     /// The graph edge's segment.
     pub fn edge_seg(&self, e: usize) -> PathSeg {
         self.graph.edges[e].seg
@@ -361,39 +258,6 @@ impl Model {
 
     pub fn count_holes(&self) -> usize {
         self.planes.iter().filter(|p| p.hole).count()
-    }
-}
-
-/// The checks of the whole card find *that* a design cannot fold, not which feature made it so.
-/// Name the feature whose addition first breaks it, as a user adding features one by one would
-/// have seen: the shortest failing prefix, found by binary search (a few more solves, only on
-/// refusal). Falls back to the whole design's refusal where prefixes do not behave.
-fn first_failure(design: &Design, whole: Refusal) -> Refusal {
-    let prefix = |k: usize| -> Result<(), Refusal> {
-        let mut d = Design { features: design.features[..k].to_vec(), options: vec![], ..design.clone() };
-        for i in 0..k {
-            d.set_options(i, design.options(i));
-        }
-        let sketch = Sketch::from_design(&d)?;
-        Model::from_sketch(sketch).map(|_| ())
-    };
-    let n = design.features.len();
-    // Invariant: prefix `lo` folds, prefix `hi` does not.
-    let (mut lo, mut hi) = (0usize, n);
-    if prefix(0).is_err() {
-        return whole;
-    }
-    while hi - lo > 1 {
-        let mid = (lo + hi) / 2;
-        if prefix(mid).is_ok() { lo = mid } else { hi = mid }
-    }
-    match prefix(hi) {
-        Err(mut r) => {
-            r.feature = hi - 1;
-            r.kind = design.features[hi - 1].kind_name();
-            r
-        }
-        Ok(()) => whole,
     }
 }
 
@@ -460,7 +324,7 @@ pub fn kind_name(f: &Feature) -> &'static str {
     }
 }
 
-fn build_graph(s: &Sketch) -> Graph<EdgeTag> {
+pub(crate) fn build_graph(s: &Sketch) -> Graph<EdgeTag> {
     let sheet = s.sheet();
     let mut inputs = vec![];
     let corners = [
@@ -502,7 +366,7 @@ fn edge_name(tag: &EdgeTag) -> EdgeName {
 
 /// Two edges that do not meet must stay at least [`MIN_EDGE`] apart, or the paper between them
 /// tears or burns away.
-fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
+pub(crate) fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
     let segs: Vec<PathSeg> = g.edges.iter().map(|e| e.seg).collect();
     let lengths: Vec<f64> = segs.iter().map(|seg| seg.arclen(1e-4)).collect();
     // A piece between two junctions (vertices where three or more edges meet) must be long
@@ -616,9 +480,9 @@ pub(crate) fn linked(g: &Graph<EdgeTag>, a: usize, b: usize, reach: f64, lengths
     false
 }
 
-/// The narrowest wedge of paper between two edges that meet that the clearance check lets by
-/// without the edges' own ends meeting within the clearance (degrees): [`wedge`].
-pub const WEDGE_ANGLE: f64 = 30.0;
+/// The narrowest wedge of paper the clearance check lets by (degrees): [`wedge`]. It lives in
+/// [`geom`] because the outlines below the model keep it too ([`crate::sketch`]'s pinch widening).
+pub use crate::geom::WEDGE_ANGLE;
 
 /// Whether edges `a` and `b` come closer than `reach` only where they close in on a junction
 /// they both lead to, as the two sides of a wedge of paper at least [`WEDGE_ANGLE`] wide do: for

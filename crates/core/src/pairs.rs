@@ -7,6 +7,31 @@
 use kurbo::Rect;
 use std::collections::BTreeSet;
 
+/// A small fast hasher for grid cells (the default SipHash is built to resist attacks on keys
+/// from outside; these keys are our own grid coordinates).
+#[derive(Default)]
+pub(crate) struct CellHasher(u64);
+
+impl std::hash::Hasher for CellHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+    fn write_i64(&mut self, v: i64) {
+        self.write_u64(v as u64);
+    }
+    fn write_usize(&mut self, v: usize) {
+        self.write_u64(v as u64);
+    }
+}
+
 /// Total order key for an `f64`.
 fn key(v: f64) -> i64 {
     let b = v.to_bits() as i64;
@@ -270,7 +295,7 @@ impl<T> Default for SegIndex<T> {
 /// reports a box from one of them only: the cell of the lower corner of box ∩ query.
 #[derive(Clone, Debug)]
 struct Grid<T> {
-    cells: std::collections::HashMap<(i64, i64), Vec<(u64, Rect, T)>, std::hash::BuildHasherDefault<crate::graph::CellHasher>>,
+    cells: std::collections::HashMap<(i64, i64), Vec<(u64, Rect, T)>, std::hash::BuildHasherDefault<CellHasher>>,
     big: Vec<(u64, Rect, T)>,
 }
 

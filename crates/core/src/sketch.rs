@@ -17,30 +17,6 @@ use kurbo::{Affine, BezPath, Line, ParamCurve, PathSeg, Point, Rect, Shape};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{AABB, RTree};
 use crate::pairs::SegIndex;
-use std::fmt;
-
-/// Mountain or valley, as seen from the design side of the sheet.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Sense {
-    Mountain,
-    Valley,
-}
-
-impl Sense {
-    pub fn opposite(self) -> Sense {
-        match self {
-            Sense::Mountain => Sense::Valley,
-            Sense::Valley => Sense::Mountain,
-        }
-    }
-    /// +1 for valley, −1 for mountain (the sign of FOLD's `edges_foldAngle`).
-    pub fn sign(self) -> f64 {
-        match self {
-            Sense::Mountain => -1.0,
-            Sense::Valley => 1.0,
-        }
-    }
-}
 
 /// Which fold of its feature a fold line is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -183,40 +159,10 @@ pub struct Feature {
     pub over: Vec<usize>,
 }
 
-pub use crate::refusal::{FeatureRef, Reason, Refusal, Slanted, What};
+pub use crate::motion::Sense;
+pub use crate::refusal::{FeatureRef, OutlineError, Reason, Refusal, Slanted, What};
 use crate::refusal::Side;
 
-/// Why tapped points or a stroke's samples make no outline ([`polygon_path`],
-/// [`freeform_path`]). `Display` gives the words a designer reads.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum OutlineError {
-    /// Fewer than 3 distinct points (`n`).
-    TooFewPoints { n: usize },
-    /// The polygon's points lie (nearly) on one line.
-    Collinear,
-    PolygonCrossesItself,
-    /// Fewer than 3 usable samples (`n`).
-    StrokeTooShort { n: usize },
-    NotSmoothed,
-    EnclosesNoPaper,
-    StrokeCrossesItself,
-}
-
-impl fmt::Display for OutlineError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            OutlineError::TooFewPoints { n } => write!(f, "a polygon needs at least 3 distinct points, this one has {n}"),
-            OutlineError::Collinear => f.write_str("the polygon's points lie (nearly) on one line: it encloses no paper"),
-            OutlineError::PolygonCrossesItself => f.write_str("the polygon's outline crosses itself beyond repair"),
-            OutlineError::StrokeTooShort { n } => {
-                write!(f, "the stroke is too short: {n} usable samples, at least 3 are needed")
-            }
-            OutlineError::NotSmoothed => f.write_str("the stroke could not be smoothed"),
-            OutlineError::EnclosesNoPaper => f.write_str("the stroke encloses no paper"),
-            OutlineError::StrokeCrossesItself => f.write_str("the stroke crosses itself beyond repair"),
-        }
-    }
-}
 
 impl std::error::Error for OutlineError {}
 
@@ -1129,9 +1075,9 @@ pub fn fit_tolerance(points: &[Point]) -> f64 {
 
 /// The way-round-to-distance ratio below which [`shape::widen_pinches`] leaves two samples be:
 /// the sides of a point or notch 1.5 times as wide as the narrowest wedge the clearance check
-/// lets by ([`crate::model::WEDGE_ANGLE`]), so that the spline through them keeps it.
+/// lets by ([`crate::geom::WEDGE_ANGLE`]), so that the spline through them keeps it.
 fn pinch_wedge() -> f64 {
-    1.0 / (0.75 * crate::model::WEDGE_ANGLE.to_radians()).tan()
+    1.0 / (0.75 * crate::geom::WEDGE_ANGLE.to_radians()).tan()
 }
 
 /// A closed polygon through tapped points.

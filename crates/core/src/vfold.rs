@@ -73,7 +73,7 @@
 //! [`VFoldGeom::side_sign`] / [`VFoldGeom::side_of`] translate them to sheet geometry.
 
 use crate::geom::{self, EPS};
-use crate::sketch::Sense;
+use crate::motion::Sense;
 use kurbo::{BezPath, Line, ParamCurve, ParamCurveNearest, PathSeg, Point, Shape, Vec2};
 use std::f64::consts::PI;
 
@@ -539,7 +539,7 @@ pub fn fold_turns(g: &VFoldGeom, theta_deg: f64) -> (f64, f64, f64) {
 /// `p` only sees the dihedral angle of its driving fold, so the rule is the same at every level.
 pub fn fold_turns_from(g: &VFoldGeom, rho_d: f64) -> (f64, f64, f64) {
     let rho_d = rho_d.clamp(0.0, 180.0);
-    let rho_ab = crate::kinematics::v_turn(rho_d, g.phi, g.theta_b);
+    let rho_ab = crate::motion::v_turn(rho_d, g.phi, g.theta_b);
     (rho_ab, rho_ab, rho_d)
 }
 
@@ -555,8 +555,8 @@ pub fn fold_turns_from(g: &VFoldGeom, rho_d: f64) -> (f64, f64, f64) {
 /// (the trilateration has no unique answer there).
 pub fn middle_fold_direction(
     g: &VFoldGeom,
-    side_a: &crate::kinematics::Rigid,
-    side_b: &crate::kinematics::Rigid,
+    side_a: &crate::motion::Rigid,
+    side_b: &crate::motion::Rigid,
 ) -> Result<glam::DVec3, String> {
     use glam::DVec3;
     let dir = |v: Vec2| DVec3::new(v.x, 0.0, v.y).normalize();
@@ -716,7 +716,7 @@ impl VFoldGeom {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::kinematics::{Rigid, joint};
+    use crate::motion::{Rigid, joint};
     use glam::DVec3;
     use kurbo::CubicBez;
 
