@@ -1,5 +1,8 @@
 //! Collisions: paper planes that would pass through each other while the card opens or closes.
 //!
+//! Length: about 536 lines of code and 422 of tests beside them (over the ~800-line
+//! guide only with its tests, which exercise this module's rules on whole designs).
+//!
 //! # What is tested
 //!
 //! The opening angle is sampled and at each sample every paper plane is posed by the forward

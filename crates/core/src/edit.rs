@@ -8,6 +8,9 @@
 //! fabrication profile), mirroring, replacing, moving a feature with everything drawn on it,
 //! moving a fold (what stands on it follows), a polygon's corners, a V-fold's point and the
 //! ends of its cut, deleting and resizing.
+//!
+//! Length: about 674 lines of code and 333 of tests beside them (over the ~800-line
+//! guide only with its tests, which exercise this module's rules on whole designs).
 
 use crate::design::{Card, Design, FeatureOptions, FeatureSpec, MAX_CARD_SIDE};
 use crate::fabrication::{self, Profile};

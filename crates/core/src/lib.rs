@@ -12,8 +12,8 @@
 //!
 //! Layers, lowest first (a module's code outside its tests uses only modules before it in this
 //! list; tests/layers.rs checks every crate path against it):
-//! `geom` → `pairs` → `fit` → `motion` → `design` → `shape` → `vfold` → `refusal` → `sketch` →
-//! `graph` → `model` → `kinematics` → `collision` → `folded` → `solve` → `fabrication` →
+//! `geom` → `pairs` → `fit` → `motion` → `design` → `shape` → `outline` → `vfold` → `refusal` →
+//! `sketch` → `graph` → `model` → `kinematics` → `collision` → `folded` → `solve` → `fabrication` →
 //! `check` → `snap` → `edit` → `testing`
 
 pub mod check;
@@ -28,6 +28,7 @@ pub mod graph;
 pub mod kinematics;
 pub mod model;
 pub mod motion;
+pub mod outline;
 pub mod pairs;
 pub mod refusal;
 pub mod shape;

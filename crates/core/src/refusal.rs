@@ -11,41 +11,11 @@
 
 use crate::geom::MIN_EDGE;
 pub use crate::shape::{ShapeError, Side};
+use crate::outline::OutlineError;
 use crate::vfold::VFoldError;
 use kurbo::{Point, Rect};
 use std::fmt;
 
-/// Why tapped points or a stroke's samples make no outline ([`crate::sketch::polygon_path`],
-/// [`crate::sketch::freeform_path`]). `Display` gives the words a designer reads.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum OutlineError {
-    /// Fewer than 3 distinct points (`n`).
-    TooFewPoints { n: usize },
-    /// The polygon's points lie (nearly) on one line.
-    Collinear,
-    PolygonCrossesItself,
-    /// Fewer than 3 usable samples (`n`).
-    StrokeTooShort { n: usize },
-    NotSmoothed,
-    EnclosesNoPaper,
-    StrokeCrossesItself,
-}
-
-impl fmt::Display for OutlineError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            OutlineError::TooFewPoints { n } => write!(f, "a polygon needs at least 3 distinct points, this one has {n}"),
-            OutlineError::Collinear => f.write_str("the polygon's points lie (nearly) on one line: it encloses no paper"),
-            OutlineError::PolygonCrossesItself => f.write_str("the polygon's outline crosses itself beyond repair"),
-            OutlineError::StrokeTooShort { n } => {
-                write!(f, "the stroke is too short: {n} usable samples, at least 3 are needed")
-            }
-            OutlineError::NotSmoothed => f.write_str("the stroke could not be smoothed"),
-            OutlineError::EnclosesNoPaper => f.write_str("the stroke encloses no paper"),
-            OutlineError::StrokeCrossesItself => f.write_str("the stroke crosses itself beyond repair"),
-        }
-    }
-}
 
 /// A feature a refusal names: its index (in the solved sketch; in the design once
 /// [`crate::model::Model::solve`] has mapped mirror twins) and whether it is that feature's

@@ -71,6 +71,9 @@
 //! closes the loop onto the other driving-fold side; it is not a tree edge. [`Side::A`] /
 //! [`Side::B`] name the two sides of `D` (the sides holding the cut's start and end);
 //! [`VFoldGeom::side_sign`] / [`VFoldGeom::side_of`] translate them to sheet geometry.
+//!
+//! Length: about 715 lines of code (a fifth of it this description) and 480 of tests beside
+//! them (over the ~800-line guide only with its tests).
 
 use crate::geom::{self, EPS};
 use crate::motion::Sense;

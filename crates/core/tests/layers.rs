@@ -1,8 +1,8 @@
 //! The core's modules form layers without cycles: each module's code outside its tests uses only
 //! modules before it in the list at the top of `src/lib.rs` (the same list as ARCHITECTURE.md's
 //! "Inside the core"). This reads every `crate::` path in `src/` (doc comments and comments
-//! skipped, `#[cfg(test)] mod …` blocks skipped: a test of a low module may solve a whole design)
-//! and fails on any path into a module at or above the module's own layer, on a module missing
+//! skipped, `#[cfg(test)] mod …` blocks and files skipped: a test of a low module may solve a
+//! whole design) and fails on any path into a module at or above the module's own layer, on a module missing
 //! from the list, and on a listed module with no file.
 
 use std::collections::{BTreeSet, HashMap};
@@ -156,6 +156,19 @@ fn violations(module: &str, code: &str, order: &[String], roots: &HashMap<String
         .collect()
 }
 
+/// The files of modules declared test-only in `src` (`#[cfg(test)] mod name;` in `dir/x.rs` or
+/// `dir/mod.rs`: `dir/name.rs`), which are tests like `#[cfg(test)] mod tests { … }` blocks.
+fn test_only_files(path: &Path, src: &str) -> Vec<PathBuf> {
+    let dir = path.parent().expect("a file in a folder");
+    let lines: Vec<&str> = src.lines().map(str::trim).collect();
+    lines
+        .windows(2)
+        .filter(|w| w[0] == "#[cfg(test)]")
+        .filter_map(|w| w[1].strip_prefix("mod ").and_then(|m| m.strip_suffix(';')))
+        .map(|name| dir.join(format!("{name}.rs")))
+        .collect()
+}
+
 /// Every `.rs` file under `dir`, with the module it belongs to (its first component under src).
 fn sources(src: &Path) -> Vec<(String, PathBuf)> {
     let mut out = vec![];
@@ -189,7 +202,15 @@ fn modules_use_only_lower_layers() {
     let roots = root_reexports(&lib);
     let mut found = BTreeSet::new();
     let mut bad = vec![];
-    for (module, path) in sources(&src) {
+    let files = sources(&src);
+    let mut tests_only = BTreeSet::new();
+    for (_, path) in &files {
+        tests_only.extend(test_only_files(path, &std::fs::read_to_string(path).expect("a source file")));
+    }
+    for (module, path) in files {
+        if tests_only.contains(&path) {
+            continue;
+        }
         // The crate root and the crate's own property tests sit above every layer.
         if module == "lib" || module == "proptests" {
             continue;
@@ -232,4 +253,6 @@ fn the_check_finds_an_upward_import() {
     assert!(violations("sketch", &code, &order, &roots).is_empty(), "comments and test blocks are not imports: {code}");
     assert!(code.contains("fn after()"), "code after a test block is still read: {code}");
     assert_eq!(violations("sketch", "let s = \"//\"; crate::model::f();", &order, &roots).len(), 1, "a // inside a string is no comment");
+    let declared = test_only_files(Path::new("/src/shape/mod.rs"), "mod real;\n#[cfg(test)]\nmod truncate_tests;\n#[cfg(test)]\nmod tests {\n}\n");
+    assert_eq!(declared, vec![PathBuf::from("/src/shape/truncate_tests.rs")], "a test-only module file is found, an inline one and a real one are not");
 }
