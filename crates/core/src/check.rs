@@ -9,6 +9,11 @@ use glam::DVec3;
 
 /// Tolerance of the invariant check (mm).
 pub const TOL: f64 = 1e-6;
+/// A face's folded area may differ from its flat area by this share of it (unitless, of at least
+/// 1 mm²): rounding in the poses, far under a real stretch.
+pub const AREA_SHARE: f64 = 1e-6;
+/// A fold may turn past 180° by this much (degrees): rounding in the single-slit formula.
+pub const ANGLE_SLACK: f64 = 1e-9;
 
 /// One broken invariant.
 #[derive(Clone, Debug, PartialEq)]
@@ -73,7 +78,7 @@ pub fn mesh_invariants(mesh: &Mesh) -> Vec<Violation> {
             area2 += a.cross(b) / 2.0;
             area3 += (mesh.v3[ring[i]] - o3).cross(mesh.v3[ring[i + 1]] - o3) / 2.0;
         }
-        if (area3.length() - area2.abs()).abs() > 1e-6 * area2.abs().max(1.0) {
+        if (area3.length() - area2.abs()).abs() > AREA_SHARE * area2.abs().max(1.0) {
             out.push(Violation { what: "flat", detail: format!("face {f}: area {area2} flat, {} folded", area3.length()) });
         }
     }
@@ -94,7 +99,7 @@ pub fn mesh_invariants(mesh: &Mesh) -> Vec<Violation> {
         out.push(Violation { what: "wedge", detail: format!("{through} vertices pass through the card, by up to {depth} mm") });
     }
     for e in &mesh.edges {
-        if matches!(e.assign, Assign::Mountain | Assign::Valley) && e.angle.abs() > 180.0 + 1e-9 {
+        if matches!(e.assign, Assign::Mountain | Assign::Valley) && e.angle.abs() > 180.0 + ANGLE_SLACK {
             out.push(Violation { what: "angle", detail: format!("fold angle {} out of range", e.angle) });
         }
     }

@@ -74,6 +74,12 @@ pub const DISPLAY_RANGE: (f64, f64) = (45.0, 135.0);
 pub const TOUCH: f64 = 1e-6;
 /// Crossings shorter than this along the line common to both planes are touches (mm).
 pub const MIN_CROSSING: f64 = 1e-3;
+/// Share of a step lost to rounding in `(to − from) / step` that still counts the last angle
+/// (unitless).
+const STEP_ROUNDING: f64 = 1e-9;
+/// Padding of a sheared box, as a share of its largest coordinate (unitless; the box in mm):
+/// rounding of the shear's sine and cosine.
+const SHEAR_PAD: f64 = 1e-9;
 
 /// The angles of the full sweep: 2°, 4°, …, 178°.
 pub fn sweep_angles() -> Vec<f64> {
@@ -87,7 +93,7 @@ pub fn display_angles() -> Vec<f64> {
 
 /// `from`, `from + step`, … up to `to` (inclusive within rounding).
 pub fn angles(from: f64, to: f64, step: f64) -> Vec<f64> {
-    let n = ((to - from) / step + 1e-9).floor().max(0.0) as usize;
+    let n = ((to - from) / step + STEP_ROUNDING).floor().max(0.0) as usize;
     (0..=n).map(|k| from + step * k as f64).collect()
 }
 
@@ -145,7 +151,7 @@ pub fn crossing(a: &Placed, b: &Placed) -> Option<f64> {
         return None;
     }
     let u = a.normal.cross(b.normal);
-    if u.length() < 1e-12 {
+    if u.length() < geom::UNIT_ZERO {
         return None;
     }
     let u = u.normalize();
@@ -247,7 +253,7 @@ fn sheared(b: Aabb, theta: f64) -> Aabb {
     let (s, c) = theta.to_radians().sin_cos();
     let (lo, hi) = b;
     let (z0, z1) = ((lo.y * c).min(hi.y * c), (lo.y * c).max(hi.y * c));
-    let pad = DVec3::splat(1e-9 * (1.0 + hi.abs().max(lo.abs()).max_element()));
+    let pad = DVec3::splat(SHEAR_PAD * (1.0 + hi.abs().max(lo.abs()).max_element()));
     (DVec3::new(lo.x, lo.y * s, lo.z + z0) - pad, DVec3::new(hi.x, hi.y * s, hi.z + z1) + pad)
 }
 

@@ -44,7 +44,7 @@ pub fn safe_area(m: &Model) -> Vec<(usize, f64)> {
             worst[f] = worst[f].max(over);
         }
     }
-    worst.into_iter().enumerate().filter(|&(_, o)| o > 1e-6).collect()
+    worst.into_iter().enumerate().filter(|&(_, o)| o > EPS).collect()
 }
 
 /// The safe-area guide for a box drawn across the master fold (the sketch shows it while a box
@@ -246,7 +246,7 @@ fn owner_key(o: Option<usize>) -> i64 {
 pub fn violations(m: &Model, p: &Profile) -> Vec<Violation> {
     let g = &m.graph;
     let segs: Vec<PathSeg> = g.edges.iter().map(|e| e.seg).collect();
-    let lengths: Vec<f64> = segs.iter().map(|s| s.arclen(1e-4)).collect();
+    let lengths: Vec<f64> = segs.iter().map(|s| s.arclen(geom::ARCLEN_ACC)).collect();
     let lines: Vec<Option<Line>> = (0..g.edges.len()).map(|e| line_of(m, e)).collect();
     let mut out: Vec<Violation> = vec![];
     for (e, edge) in g.edges.iter().enumerate() {
@@ -373,7 +373,7 @@ pub fn drawn(array: &[f64], len: f64) -> (Vec<f64>, Vec<f64>) {
     let (mut dashes, mut gaps) = (vec![], vec![]);
     let mut at = 0.0;
     let mut i = 0;
-    while at < len - 1e-9 && !array.is_empty() {
+    while at < len - geom::LEN_ZERO && !array.is_empty() {
         let step = array[i % array.len()].min(len - at);
         if i % 2 == 0 { dashes.push(step) } else { gaps.push(step) }
         at += step;
@@ -385,13 +385,13 @@ pub fn drawn(array: &[f64], len: f64) -> (Vec<f64>, Vec<f64>) {
 /// A fold piece `seg`, shortened by `by` at its start and/or end. `None` when less than
 /// `keep` would be left.
 pub fn shorten(seg: &PathSeg, start: bool, end: bool, by: f64, keep: f64) -> Option<PathSeg> {
-    let len = seg.arclen(1e-6);
+    let len = seg.arclen(geom::ARCLEN_FINE);
     let cut = by * (f64::from(u8::from(start)) + f64::from(u8::from(end)));
     if len - cut < keep - EPS {
         return None;
     }
-    let t0 = if start { seg.inv_arclen(by, 1e-6) } else { 0.0 };
-    let t1 = if end { seg.inv_arclen(len - by, 1e-6) } else { 1.0 };
+    let t0 = if start { seg.inv_arclen(by, geom::ARCLEN_FINE) } else { 0.0 };
+    let t1 = if end { seg.inv_arclen(len - by, geom::ARCLEN_FINE) } else { 1.0 };
     Some(seg.subsegment(t0..t1))
 }
 
@@ -437,8 +437,8 @@ pub fn perforation(m: &Model, e: usize, p: &Profile, sense: Sense) -> Vec<PathSe
     let mut out = Vec::with_capacity(dashes.len());
     let mut at = 0.0;
     for (i, d) in dashes.iter().enumerate() {
-        let t0 = if at <= 0.0 { 0.0 } else { seg.inv_arclen(at, 1e-9) };
-        let t1 = if at + d >= len - 1e-9 { 1.0 } else { seg.inv_arclen(at + d, 1e-9) };
+        let t0 = if at <= 0.0 { 0.0 } else { seg.inv_arclen(at, geom::ARCLEN_EXACT) };
+        let t1 = if at + d >= len - geom::LEN_ZERO { 1.0 } else { seg.inv_arclen(at + d, geom::ARCLEN_EXACT) };
         out.push(seg.subsegment(t0..t1));
         at += d + gaps.get(i).copied().unwrap_or(0.0);
     }
@@ -447,7 +447,7 @@ pub fn perforation(m: &Model, e: usize, p: &Profile, sense: Sense) -> Vec<PathSe
 
 /// The path length of a segment (for callers that pattern it).
 pub fn length(seg: &PathSeg) -> f64 {
-    seg.arclen(1e-6)
+    seg.arclen(geom::ARCLEN_FINE)
 }
 
 #[cfg(test)]

@@ -94,6 +94,7 @@ pub fn simplify_bezpath(path: impl IntoIterator<Item = PathEl>, accuracy: f64) -
 
 /// kurbo's (crate-private) `PathSeg::tangents`: end tangents, robust to degenerate control points.
 fn tangents(seg: &PathSeg) -> (Vec2, Vec2) {
+    /// A control vector shorter than this (mm) is degenerate: the next one gives the tangent (kurbo's value).
     const EPS: f64 = 1e-12;
     match seg {
         PathSeg::Line(l) => {
@@ -274,6 +275,7 @@ impl CurveDist {
 
     /// kurbo's `eval_arc`, also giving up once the error cannot be kept ([`Keep`]).
     fn eval_arc(&self, arcparams: &[f64; N_SAMPLE], c: CubicBez, keep: Keep) -> Option<f64> {
+        /// Accuracy of the cubic's arc length (mm), as kurbo's `eval_arc` asks.
         const EPS: f64 = 1e-9;
         let c_arclen = c.arclen(EPS);
         let mut max_err2 = 0.0;
@@ -355,6 +357,13 @@ struct ArcWalk {
     arc: f64,
 }
 
+/// A cubic moving slower than this (mm per unit t) has no Newton step: kurbo's method answers.
+const SPEED_ZERO: f64 = 1e-9;
+/// Accuracy of the arc lengths of the walk's Newton steps (mm), under the 1e-12 it stops at.
+const ARC_ACC: f64 = 1e-13;
+/// A Newton step shorter than this (t) has settled.
+const STEP_DONE: f64 = 1e-12;
+
 impl ArcWalk {
     fn inv_arclen(&mut self, c: &CubicBez, arclen: f64, total_arclen: f64, accuracy: f64) -> f64 {
         if arclen <= 0.0 {
@@ -373,14 +382,14 @@ impl ArcWalk {
         let mut arc = a0;
         for _ in 0..16 {
             let v = speed(t);
-            if !(v > 1e-9) {
+            if !(v > SPEED_ZERO) {
                 break;
             }
             let next = (t - (arc - arclen) / v).clamp(t0, 1.0);
             let step = next - t;
             t = next;
-            arc = if t > t0 { a0 + c.subsegment(t0..t).arclen(1e-13) } else { a0 };
-            if step.abs() < 1e-12 {
+            arc = if t > t0 { a0 + c.subsegment(t0..t).arclen(ARC_ACC) } else { a0 };
+            if step.abs() < STEP_DONE {
                 self.t = t;
                 self.arc = arc;
                 return t;
@@ -523,6 +532,7 @@ fn cubic_fit(th0: f64, th1: f64, area: f64, mx: f64) -> ([(CubicBez, f64, f64); 
             nr += 1;
         }
     };
+    /// A leading coefficient below this makes the quartic a cubic (kurbo's value).
     const EPS: f64 = 1e-12;
     if a4.abs() > EPS {
         let a = a3 / a4;

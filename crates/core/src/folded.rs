@@ -172,8 +172,8 @@ fn bridge(v2: &[Point], poly: Vec<usize>, hole: Vec<usize>) -> Vec<usize> {
         .collect();
     let crosses = |a: Point, b: Point| {
         segs.iter().any(|&(p, q)| {
-            let shares = [p, q].iter().any(|&x| (x - a).hypot() < 1e-9 || (x - b).hypot() < 1e-9);
-            !shares && geom::segment_distance(kurbo::Line::new(a, b), kurbo::Line::new(p, q)) < 1e-9
+            let shares = [p, q].iter().any(|&x| (x - a).hypot() < geom::LEN_ZERO || (x - b).hypot() < geom::LEN_ZERO);
+            !shares && geom::segment_distance(kurbo::Line::new(a, b), kurbo::Line::new(p, q)) < geom::LEN_ZERO
         })
     };
     let mut best: Option<(f64, usize, usize)> = None;

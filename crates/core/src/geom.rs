@@ -15,6 +15,48 @@ pub const FLATTEN_TOL: f64 = 0.05;
 /// test, and the pinches a stroke's outline keeps ([`crate::sketch`]).
 pub const WEDGE_ANGLE: f64 = 30.0;
 
+// Numerical tolerances, named once. Each sits far below what a person draws, a cutter cuts or a
+// check measures (the finest of those is EPS, 1e-6 mm) and far above f64 rounding at card sizes
+// (some 1e-13 mm at 300 mm), so none of them decides whether a design folds.
+
+/// Lengths, gaps, widths and heights at or below this are zero (mm; mm² where an area is
+/// compared): what is left of equal values after a few operations.
+pub const LEN_ZERO: f64 = 1e-9;
+/// Curve parameters (a segment's t, 0–1) closer than this are the same place: a hit or turning
+/// point reported twice by kurbo's solvers, which agree to about 1e-12.
+pub const T_SAME: f64 = 1e-9;
+/// Where a bisection stops and how close parameters must be to meet exactly (t, 0–1; mm for a
+/// height): the precision kurbo's own solvers reach.
+pub const T_EXACT: f64 = 1e-12;
+/// Accuracy asked of kurbo's nearest-point search (mm): well under [`EPS`], which its distance is
+/// compared with.
+pub const NEAREST_ACC: f64 = 1e-12;
+/// Accuracy of edge lengths compared with the fabrication limits and the clearance (mm): those are
+/// tenths of a millimetre and up.
+pub const ARCLEN_ACC: f64 = 1e-4;
+/// Accuracy of the lengths that lay out dashes and shorten folds (mm): far finer than a dash.
+pub const ARCLEN_FINE: f64 = 1e-6;
+/// Accuracy of the arc-length inversions that put a dash's ends in place (mm).
+pub const ARCLEN_EXACT: f64 = 1e-9;
+/// Hits closer than this are one crossing (mm): subdivision reports neighbours of one crossing a
+/// few 1e-7 mm apart.
+pub const HIT_MERGE: f64 = 1e-5;
+/// Lengths of cross products and squared sines below this are degenerate (unitless: products of
+/// unit vectors, or of directions about 1 mm long).
+pub const UNIT_ZERO: f64 = 1e-12;
+/// Newton steps on a pair of curves: a determinant below this is singular (mm²) and a step
+/// below it has converged (t).
+pub const NEWTON_ZERO: f64 = 1e-14;
+/// Two lines are parallel when their cross product is under this share of [`EPS`] times the
+/// longer one's length (unitless): the shorter one's far end strays from the other's direction
+/// by at most 1e-9 mm.
+const PARALLEL_SHARE: f64 = 1e-3;
+/// How closely a part of a curve is flattened for the first guess of a curve-curve crossing (mm):
+/// Newton steps refine the guess to [`NEWTON_ZERO`].
+const PART_FLATTEN: f64 = 1e-4;
+/// How far along a segment (t) the chord stands in for a derivative that vanishes at its start.
+const TANGENT_PROBE: f64 = 1e-3;
+
 pub fn bbox(seg: &PathSeg) -> Rect {
     seg.bounding_box()
 }
@@ -51,7 +93,7 @@ impl<T> Pipe for T {}
 
 fn dedupe_params(mut v: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     v.sort_by(|x, y| x.0.total_cmp(&y.0));
-    v.dedup_by(|x, y| (x.0 - y.0).abs() < 1e-9 && (x.1 - y.1).abs() < 1e-9);
+    v.dedup_by(|x, y| (x.0 - y.0).abs() < T_SAME && (x.1 - y.1).abs() < T_SAME);
     v
 }
 
@@ -67,7 +109,7 @@ fn endpoint_touches(a: &PathSeg, b: &PathSeg) -> Vec<(f64, f64)> {
         if !hb.contains(p) {
             continue;
         }
-        let n = b.nearest(p, 1e-12);
+        let n = b.nearest(p, NEAREST_ACC);
         if n.distance_sq < EPS * EPS {
             out.push((t, n.t));
         }
@@ -76,7 +118,7 @@ fn endpoint_touches(a: &PathSeg, b: &PathSeg) -> Vec<(f64, f64)> {
         if !ha.contains(p) {
             continue;
         }
-        let n = a.nearest(p, 1e-12);
+        let n = a.nearest(p, NEAREST_ACC);
         if n.distance_sq < EPS * EPS {
             out.push((n.t, t));
         }
@@ -104,7 +146,7 @@ fn line_line(a: &Line, b: &Line) -> Vec<(f64, f64)> {
         return vec![];
     }
     // Parallel (within a tolerance measured as a distance, not an angle).
-    if den.abs() <= EPS * l1.max(l2) * 1e-3 || (den / (l1 * l2)).abs() < 1e-12 {
+    if den.abs() <= EPS * l1.max(l2) * PARALLEL_SHARE || (den / (l1 * l2)).abs() < UNIT_ZERO {
         // Collinear? distance of b.p0 from line a.
         if (d1.cross(r) / l1).abs() > EPS {
             return vec![];
@@ -145,7 +187,7 @@ fn curve_curve(a: &PathSeg, b: &PathSeg) -> Vec<(f64, f64)> {
     // Merge hits that land on the same point (subdivision reports neighbours of one crossing).
     let mut merged: Vec<(f64, f64)> = vec![];
     for h in out.drain(..) {
-        if !merged.iter().any(|m| (a.eval(m.0) - a.eval(h.0)).hypot() < 1e-5) {
+        if !merged.iter().any(|m| (a.eval(m.0) - a.eval(h.0)).hypot() < HIT_MERGE) {
             merged.push(h);
         }
     }
@@ -186,7 +228,7 @@ struct Part {
 impl Part {
     fn new(seg: &PathSeg, r: (f64, f64)) -> Part {
         let sub = seg.subsegment(r.0..r.1);
-        Part { r, hull: hull(&sub).inflate(1e-9, 1e-9), flat: flat(&sub, 1e-4) }
+        Part { r, hull: hull(&sub).inflate(LEN_ZERO, LEN_ZERO), flat: flat(&sub, PART_FLATTEN) }
     }
 
     fn halves(&self, seg: &PathSeg) -> [Part; 2] {
@@ -214,14 +256,14 @@ fn subdivide(a: &PathSeg, b: &PathSeg, pa: &Part, pb: &Part, depth: u32, out: &m
                 let ja = deriv_at(a, ta);
                 let jb = -deriv_at(b, tb);
                 let det = ja.cross(jb);
-                if det.abs() < 1e-14 {
+                if det.abs() < NEWTON_ZERO {
                     break;
                 }
                 let dta = f.cross(jb) / det;
                 let dtb = ja.cross(f) / det;
                 ta = (ta - dta).clamp(0.0, 1.0);
                 tb = (tb - dtb).clamp(0.0, 1.0);
-                if dta.abs() < 1e-14 && dtb.abs() < 1e-14 {
+                if dta.abs() < NEWTON_ZERO && dtb.abs() < NEWTON_ZERO {
                     break;
                 }
             }
@@ -382,11 +424,11 @@ pub fn deriv_at(seg: &PathSeg, t: f64) -> Vec2 {
 /// derivative vanishes, as for a cubic whose first control point sits on its start).
 pub fn start_tangent(seg: &PathSeg) -> Vec2 {
     let d = deriv_at(seg, 0.0);
-    if d.hypot() > 1e-9 {
+    if d.hypot() > LEN_ZERO {
         return d.normalize();
     }
-    let d = seg.eval(1e-3) - seg.start();
-    if d.hypot() > 1e-12 {
+    let d = seg.eval(TANGENT_PROBE) - seg.start();
+    if d.hypot() > T_EXACT {
         return d.normalize();
     }
     (seg.end() - seg.start()).normalize()
@@ -438,7 +480,7 @@ pub fn inside_rings(p: Point, rings: &[Vec<Point>]) -> bool {
 pub fn interior_point(rings: &[Vec<Point>]) -> Option<Point> {
     let mut ys: Vec<f64> = rings.iter().flatten().map(|p| p.y).collect();
     ys.sort_by(f64::total_cmp);
-    ys.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    ys.dedup_by(|a, b| (*a - *b).abs() < LEN_ZERO);
     if ys.len() < 2 {
         return None;
     }
@@ -462,7 +504,7 @@ pub fn interior_point(rings: &[Vec<Point>]) -> Option<Point> {
             .map(|c| (c[1] - c[0], (c[0] + c[1]) / 2.0))
             .max_by(|a, b| a.0.total_cmp(&b.0));
         if let Some((w, x)) = best
-            && w > 1e-9
+            && w > LEN_ZERO
         {
             return Some(Point::new(x, y));
         }

@@ -80,6 +80,10 @@ pub fn candidate_pairs(segs: &[PathSeg], pad: f64) -> Vec<(usize, usize)> {
     crate::pairs::overlapping(&rects)
 }
 
+/// Two pieces between the same vertices whose midpoints are closer than this are one piece drawn
+/// twice (mm): well under any feature's size, well over the vertices' merging ([`EPS`]).
+const SAME_PIECE: f64 = 1e-4;
+
 /// Per cell: the last vertex put in it (earlier ones are chained by `VertexMap::next`).
 type Cells = HashMap<(i64, i64), usize, std::hash::BuildHasherDefault<CellHasher>>;
 
@@ -92,6 +96,8 @@ struct VertexMap {
 }
 
 impl VertexMap {
+    /// Side of the grid cells points are hashed into (mm): far larger than [`EPS`], so that points
+    /// within EPS of each other are in the same or a neighbouring cell.
     const CELL: f64 = 1e-4;
     fn new(capacity: usize) -> Self {
         VertexMap {
@@ -181,8 +187,8 @@ impl<T: Clone> Graph<T> {
                     // Coincident piece from an earlier input: the later input wins.
                     let mid = seg.eval(0.5);
                     let dup = seen.get(&key).and_then(|list| {
-                        list.iter().copied().find(|&e| (pieces[e].seg.eval(0.5) - mid).hypot() < 1e-4
-                            || (pieces[e].seg.reverse().eval(0.5) - mid).hypot() < 1e-4)
+                        list.iter().copied().find(|&e| (pieces[e].seg.eval(0.5) - mid).hypot() < SAME_PIECE
+                            || (pieces[e].seg.reverse().eval(0.5) - mid).hypot() < SAME_PIECE)
                     });
                     match dup {
                         Some(e) => {

@@ -371,7 +371,7 @@ fn edge_name(tag: &EdgeTag) -> EdgeName {
 /// tears or burns away.
 pub(crate) fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refusal> {
     let segs: Vec<PathSeg> = g.edges.iter().map(|e| e.seg).collect();
-    let lengths: Vec<f64> = segs.iter().map(|seg| seg.arclen(1e-4)).collect();
+    let lengths: Vec<f64> = segs.iter().map(|seg| seg.arclen(geom::ARCLEN_ACC)).collect();
     // A piece between two junctions (vertices where three or more edges meet) must be long
     // enough to cut or fold: a sliver of a cut or fold between two others tears or burns away.
     for (e, edge) in g.edges.iter().enumerate() {

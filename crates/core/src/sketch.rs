@@ -330,7 +330,7 @@ impl Sketch {
             for &k in &f.folds {
                 let fold = &self.folds[k];
                 let length = fold.line.length();
-                if matches!(fold.role, FoldRole::Top | FoldRole::Bottom) && length < shape::MIN_HINGE - 1e-9 {
+                if matches!(fold.role, FoldRole::Top | FoldRole::Bottom) && length < shape::MIN_HINGE - geom::LEN_ZERO {
                     out.push(ShortHinge { feature: f.index, role: fold.role, y: fold.line.p0.y, length });
                 }
             }
@@ -469,7 +469,7 @@ impl Sketch {
         let (t0, t1) = d.t_range(r);
         let on_fold = |x: f64| {
             let t = d.t_of_x(x);
-            d.visible_within(t - 1e-12, t + 1e-12).iter().any(|&(a, b)| a <= t && t <= b)
+            d.visible_within(t - geom::T_EXACT, t + geom::T_EXACT).iter().any(|&(a, b)| a <= t && t <= b)
         };
         let under = |x: f64| {
             let p = Point::new(x, d.line.p0.y);
@@ -617,7 +617,7 @@ impl Sketch {
                 ts.push(1.0);
                 ts.sort_by(f64::total_cmp);
                 for t in ts {
-                    if t - last < 1e-9 {
+                    if t - last < geom::T_SAME {
                         continue;
                     }
                     let piece = c.subsegment(last..t);
@@ -829,7 +829,7 @@ impl Sketch {
         }
         let (tp, tq) = (d.t_of(g.p), d.t_of(g.q));
         let (t0, t1) = (tp.min(tq), tp.max(tq));
-        if !d.visible_within(t0, t1).iter().any(|&(a, b)| a <= t0 + 1e-12 && b >= t1 - 1e-12) {
+        if !d.visible_within(t0, t1).iter().any(|&(a, b)| a <= t0 + geom::T_EXACT && b >= t1 - geom::T_EXACT) {
             return Err(Reason::VFoldAcrossStretches.into());
         }
         let mut outline = BezPath::new();
@@ -949,7 +949,7 @@ impl Sketch {
         // It stands on one stretch of the fold, clear of its ends.
         let slack = MIN_EDGE / len;
         let (t0, t1) = (chord.0.min(chord.1) / len, chord.0.max(chord.1) / len);
-        if !d.visible_within(t0, t1).iter().any(|&(a, b)| a + slack <= t0 + 1e-12 && t1 - 1e-12 <= b - slack) {
+        if !d.visible_within(t0, t1).iter().any(|&(a, b)| a + slack <= t0 + geom::T_EXACT && t1 - geom::T_EXACT <= b - slack) {
             return Err(refused(Slanted::PastEnd { from: d.line.p0, to: d.line.p1 }).into());
         }
         // And across no other fold.
@@ -1024,10 +1024,14 @@ enum OnSlanted {
 }
 
 
+/// Accuracy of the nearest point in [`strictly_inside`] (mm): its distance is compared with
+/// [`EPS`], a thousand times more.
+const INSIDE_ACC: f64 = 1e-9;
+
 /// Inside a closed outline and not on its boundary.
 fn strictly_inside(p: Point, outline: &BezPath) -> bool {
     use kurbo::ParamCurveNearest;
-    outline.winding(p) != 0 && outline.segments().all(|s| s.nearest(p, 1e-9).distance_sq > EPS * EPS)
+    outline.winding(p) != 0 && outline.segments().all(|s| s.nearest(p, INSIDE_ACC).distance_sq > EPS * EPS)
 }
 
 /// Parameter intervals of `seg` strictly inside `outline`.
@@ -1036,9 +1040,9 @@ fn inside_intervals(seg: &PathSeg, outline: &BezPath) -> Vec<(f64, f64)> {
     ts.push(0.0);
     ts.push(1.0);
     ts.sort_by(f64::total_cmp);
-    ts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    ts.dedup_by(|a, b| (*a - *b).abs() < geom::T_EXACT);
     ts.windows(2)
-        .filter(|w| w[1] - w[0] > 1e-12 && strictly_inside(seg.eval((w[0] + w[1]) / 2.0), outline))
+        .filter(|w| w[1] - w[0] > geom::T_EXACT && strictly_inside(seg.eval((w[0] + w[1]) / 2.0), outline))
         .map(|w| (w[0], w[1]))
         .collect()
 }

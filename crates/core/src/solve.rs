@@ -7,6 +7,7 @@
 //! Lengths in mm, angles in degrees.
 
 use crate::design::Design;
+use crate::geom::EPS;
 use crate::kinematics;
 use crate::model::{CHECK_ANGLES, Model, build_graph, check_clearance, expand_mirrors};
 use crate::refusal::{FeatureRef, Reason};
@@ -102,14 +103,14 @@ impl Model {
         for theta in CHECK_ANGLES {
             let pose = kinematics::pose(self, theta);
             if let Some((e, gap)) = kinematics::worst_fold_gap(self, &pose)
-                && gap > 1e-6
+                && gap > EPS
             {
                 let seg = self.graph.edges[e].seg;
                 return Err(self.refuse(self.blame_edge(e), Reason::FoldsOpen { theta, gap })
                     .at(vec![kurbo::ParamCurve::eval(&seg, 0.5)]));
             }
             if let Some((plane, depth)) = kinematics::worst_wedge(self, &pose)
-                && depth > 1e-6
+                && depth > EPS
             {
                 return Err(self.refuse(self.blame_plane(plane), Reason::ThroughCard { theta, depth })
                     .at(vec![self.planes[plane].interior]));

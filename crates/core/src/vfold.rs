@@ -80,6 +80,10 @@ use crate::motion::Sense;
 use kurbo::{BezPath, Line, ParamCurve, ParamCurveNearest, PathSeg, Point, Shape, Vec2};
 use std::f64::consts::PI;
 
+/// Diagonals whose angles from the slit sum to within this of 180° reach back across it
+/// (radians): rounding of the angles, not a V-fold.
+const REACH_BACK: f64 = 1e-9;
+
 /// A side of the driving fold: the one holding the cut's start (`A`) or its end (`B`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Side {
@@ -458,7 +462,7 @@ pub fn solve(
     if pq < close {
         return Err(VFoldError::PointNearCrossing { dist: pq, crossing: q, min_len });
     }
-    let near = cut.iter().map(|s| s.nearest(p, 1e-12).distance_sq).fold(f64::INFINITY, f64::min).sqrt();
+    let near = cut.iter().map(|s| s.nearest(p, geom::NEAREST_ACC).distance_sq).fold(f64::INFINITY, f64::min).sqrt();
     if near < close {
         return Err(VFoldError::PointOnCut { dist: near, point: p });
     }
@@ -468,7 +472,7 @@ pub fn solve(
     let (va, vb) = (a_end - p, b_end - p);
     let phi = angle_between(r, va);
     let theta_b = angle_between(r, vb);
-    if phi + theta_b >= PI - 1e-9 {
+    if phi + theta_b >= PI - REACH_BACK {
         return Err(VFoldError::ReachesBack { phi: phi.to_degrees(), theta_b: theta_b.to_degrees() });
     }
     for (end, v) in [(CutEnd::Start, va), (CutEnd::End, vb)] {
@@ -567,7 +571,7 @@ pub fn middle_fold_direction(
     let b3 = side_b.rot * dir(g.b_end - g.p);
     let cg = a3.dot(b3).clamp(-1.0, 1.0);
     let sg2 = 1.0 - cg * cg;
-    if sg2 < 1e-12 {
+    if sg2 < geom::UNIT_ZERO {
         return Err("the V-fold's diagonals A and B point the same way, so its middle fold has no unique place".into());
     }
     let (beta_a, beta_b) = (g.theta_b, g.phi);

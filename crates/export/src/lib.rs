@@ -501,7 +501,10 @@ impl Json {
             self.push(if v.is_sign_negative() { "-0.0" } else { "0.0" });
             return;
         }
-        if !(v.abs() >= 1e-5 && v.abs() < 1e9 && k / 1e6 == v) {
+        // The range whose numbers with six decimals are serde_json's shortest form too (unitless):
+        // below 1e-5 and from 1e9 serde_json writes an exponent.
+        const SIX_DECIMALS: (f64, f64) = (1e-5, 1e9);
+        if !(v.abs() >= SIX_DECIMALS.0 && v.abs() < SIX_DECIMALS.1 && k / 1e6 == v) {
             self.push(&serde_json::to_string(&v).expect("a number serialises"));
             return;
         }

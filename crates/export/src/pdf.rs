@@ -158,7 +158,9 @@ pub fn printable(m: &Model, title: Option<&str>, paper: Paper) -> Result<Vec<u8>
     }
     let box_w = pw - 2.0 * MARGIN;
     let box_h = 0.45 * ph;
-    let s = (box_w / (x1 - x0).max(1e-9)).min(box_h / (y1 - y0).max(1e-9));
+    // A drawing narrower than this (mm) is scaled as if this wide: keeps the scale finite.
+    const MIN_SPAN: f64 = 1e-9;
+    let s = (box_w / (x1 - x0).max(MIN_SPAN)).min(box_h / (y1 - y0).max(MIN_SPAN));
     let place = |(x, y): (f64, f64)| (MARGIN + (x - x0) * s, MARGIN + 10.0 + (y - y0) * s);
     // Far faces first.
     let mut order: Vec<usize> = (0..mesh.faces.len()).collect();

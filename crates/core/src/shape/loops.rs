@@ -4,6 +4,14 @@
 
 use super::*;
 
+/// Turning points this close to a segment's end (t) are its end.
+const EXTREMA_END: f64 = 1e-6;
+/// Accuracy of the lengths that size the radius around shared ends, a quarter of the shorter
+/// piece (mm).
+const SHORT_ARCLEN: f64 = 1e-3;
+/// Cuts of one node this close along the path (its parameter: piece index + t) are one cut.
+const CUT_SAME: f64 = 1e-6;
+
 /// A piece of an original segment, monotone in x and in y (so it cannot cross itself).
 #[derive(Clone, Copy, Debug)]
 struct Atom {
@@ -30,11 +38,11 @@ pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
     let mut atoms: Vec<Atom> = vec![];
     for (i, seg) in segs.iter().enumerate() {
         let mut ts: Vec<f64> = vec![0.0];
-        let mut ex: Vec<f64> = seg.extrema().into_iter().filter(|t| *t > 1e-6 && *t < 1.0 - 1e-6).collect();
+        let mut ex: Vec<f64> = seg.extrema().into_iter().filter(|t| *t > EXTREMA_END && *t < 1.0 - EXTREMA_END).collect();
         ex.sort_by(f64::total_cmp);
         ts.extend(ex);
         ts.push(1.0);
-        ts.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+        ts.dedup_by(|a, b| (*a - *b).abs() < geom::T_SAME);
         for w in ts.windows(2) {
             let sub = if w[0] == 0.0 && w[1] == 1.0 { *seg } else { seg.subsegment(w[0]..w[1]) };
             atoms.push(Atom { seg: i, t0: w[0], t1: w[1], sub });
@@ -48,7 +56,7 @@ pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
     let mut hits: Vec<(f64, f64, Point)> = vec![];
     // Only pairs whose boxes overlap (an output-sensitive sweep, not all m² pairs).
     let exact: Vec<kurbo::Rect> = atoms.iter().map(|a| ParamCurveExtrema::bounding_box(&a.sub)).collect();
-    let boxes: Vec<kurbo::Rect> = exact.iter().map(|b| b.inflate(1e-6, 1e-6)).collect();
+    let boxes: Vec<kurbo::Rect> = exact.iter().map(|b| b.inflate(EPS, EPS)).collect();
     for (i, j) in crate::pairs::overlapping(&boxes) {
         // Neighbours that lie in opposite quadrants around their shared end S (the outline goes
         // on through S in x and in y) are at least as far apart as either point is from S: every
@@ -74,10 +82,10 @@ pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
             if i == 0 && j == m - 1 {
                 shared.push(a.start());
             }
-            let radius = 0.05_f64.min(0.25 * a.arclen(1e-3).min(b.arclen(1e-3)));
+            let radius = 0.05_f64.min(0.25 * a.arclen(SHORT_ARCLEN).min(b.arclen(SHORT_ARCLEN)));
             for (u, v) in geom::intersections(a, b) {
                 let p = a.eval(u);
-                if shared.iter().any(|s| (p - *s).hypot() < radius.max(1e-5)) {
+                if shared.iter().any(|s| (p - *s).hypot() < radius.max(geom::HIT_MERGE)) {
                     continue;
                 }
                 hits.push((i as f64 + u, j as f64 + v, p));
@@ -86,13 +94,13 @@ pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
     }
     if hits.is_empty() {
         let area = signed_area(&segs);
-        return (area.abs() > 1e-9).then(|| path.clone());
+        return (area.abs() > geom::LEN_ZERO).then(|| path.clone());
     }
     // Nodes: crossings clustered by position.
     let mut nodes: Vec<Point> = vec![];
     let mut cuts: Vec<(f64, usize)> = vec![];
     for &(sa, sb, p) in &hits {
-        let id = match nodes.iter().position(|q| (*q - p).hypot() < 1e-5) {
+        let id = match nodes.iter().position(|q| (*q - p).hypot() < geom::HIT_MERGE) {
             Some(k) => k,
             None => {
                 nodes.push(p);
@@ -100,23 +108,23 @@ pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
             }
         };
         for s in [sa, sb] {
-            let s = if s >= m as f64 - 1e-12 { 0.0 } else { s.max(0.0) };
+            let s = if s >= m as f64 - geom::T_EXACT { 0.0 } else { s.max(0.0) };
             cuts.push((s, id));
         }
     }
     cuts.sort_by(|x, y| x.0.total_cmp(&y.0));
-    cuts.dedup_by(|x, y| x.1 == y.1 && (x.0 - y.0).abs() < 1e-6);
+    cuts.dedup_by(|x, y| x.1 == y.1 && (x.0 - y.0).abs() < CUT_SAME);
     if cuts.len() >= 2
         && let (Some(f), Some(l)) = (cuts.first(), cuts.last())
         && f.1 == l.1
-        && (f.0 + m as f64 - l.0) < 1e-6
+        && (f.0 + m as f64 - l.0) < CUT_SAME
     {
         cuts.pop();
     }
     let k = cuts.len();
     if k < 2 {
         let area = signed_area(&segs);
-        return (area.abs() > 1e-9).then(|| path.clone());
+        return (area.abs() > geom::LEN_ZERO).then(|| path.clone());
     }
     // Pieces of the loop between consecutive cuts: (from s, to s (may exceed m), end node).
     let pieces: Vec<(f64, f64, usize)> = (0..k)
@@ -153,7 +161,7 @@ pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
         }
     }
     let (area, segs) = best?;
-    (area > 1e-9).then(|| path_of(&segs))
+    (area > geom::LEN_ZERO).then(|| path_of(&segs))
 }
 
 /// The segments of a loop made of `lp` (indices into `pieces`), snapped to the node points so the
@@ -172,7 +180,7 @@ fn loop_segments(
     for &pi in lp {
         let &(s0, s1, end_node) = pieces.get(pi)?;
         let mut s = s0;
-        while s < s1 - 1e-12 {
+        while s < s1 - geom::T_EXACT {
             let ai = (s.floor() as usize).min(2 * m);
             let next = ((ai + 1) as f64).min(s1);
             let atom = atoms.get(ai % m)?;
@@ -181,7 +189,7 @@ fn loop_segments(
             let t1 = atom.t0 + u1.min(1.0) * (atom.t1 - atom.t0);
             if t1 > t0 {
                 match ranges.last_mut() {
-                    Some(r) if r.0 == atom.seg && (r.2 - t0).abs() < 1e-12 && r.3.is_none() => r.2 = t1,
+                    Some(r) if r.0 == atom.seg && (r.2 - t0).abs() < geom::T_EXACT && r.3.is_none() => r.2 = t1,
                     _ => ranges.push((atom.seg, t0, t1, None)),
                 }
             }

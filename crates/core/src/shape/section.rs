@@ -4,6 +4,9 @@
 
 use super::*;
 
+/// A line rising by less than this is horizontal (mm): only keeps the division for its t finite.
+const FLAT_DY: f64 = 1e-300;
+
 /// A piece of an outline segment on which y is monotone.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Piece {
@@ -57,7 +60,7 @@ fn y_turns(seg: &PathSeg) -> Vec<f64> {
             kurbo::common::solve_quadratic(d0, 2.0 * (d1 - d0), d0 - 2.0 * d1 + d2).into_iter().collect()
         }
     };
-    ts.retain(|t| *t > 1e-9 && *t < 1.0 - 1e-9);
+    ts.retain(|t| *t > geom::T_SAME && *t < 1.0 - geom::T_SAME);
     ts.sort_by(f64::total_cmp);
     ts
 }
@@ -69,7 +72,7 @@ impl Section {
             let mut ts = vec![0.0];
             ts.extend(y_turns(seg));
             ts.push(1.0);
-            ts.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+            ts.dedup_by(|a, b| (*a - *b).abs() < geom::T_EXACT);
             for w in ts.windows(2) {
                 let p0 = if w[0] == 0.0 { seg.start() } else { seg.eval(w[0]) };
                 let p1 = if w[1] == 1.0 { seg.end() } else { seg.eval(w[1]) };
@@ -141,7 +144,7 @@ impl Section {
         };
         if let PathSeg::Line(l) = seg {
             let dy = l.p1.y - l.p0.y;
-            if dy.abs() < 1e-300 {
+            if dy.abs() < FLAT_DY {
                 return pc.t0;
             }
             return ((y - l.p0.y) / dy).clamp(0.0, 1.0);
@@ -191,7 +194,7 @@ impl Section {
             }
             let newton = t - v / d;
             let next = if newton.is_finite() && newton > lo && newton < hi { newton } else { 0.5 * (lo + hi) };
-            if (next - t).abs() <= 1e-14 || next <= lo || next >= hi {
+            if (next - t).abs() <= geom::NEWTON_ZERO || next <= lo || next >= hi {
                 return next.clamp(lo, hi);
             }
             t = next;
@@ -360,7 +363,7 @@ impl Section {
             let found = if lines(left) && lines(right) {
                 // Both crossings move linearly with y, so does the width.
                 (whi >= min_len).then(|| c + (min_len - wlo) / (whi - wlo) * (hi - c))
-            } else if quick && self.at_most_apart(left, right, c, hi) < min_len - 1e-9 {
+            } else if quick && self.at_most_apart(left, right, c, hi) < min_len - geom::LEN_ZERO {
                 None
             } else {
                 let n = (((hi - c) / 0.02).ceil() as usize).clamp(64, 8192);
@@ -371,7 +374,7 @@ impl Section {
                     let w = width(y);
                     note(w);
                     if w >= min_len {
-                        found = Some(refine_crossing(|y| width(y) - min_len, (prev, wprev - min_len), (y, w - min_len), 1e-12));
+                        found = Some(refine_crossing(|y| width(y) - min_len, (prev, wprev - min_len), (y, w - min_len), geom::T_EXACT));
                         break;
                     }
                     (prev, wprev) = (y, w);

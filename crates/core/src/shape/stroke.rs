@@ -104,7 +104,7 @@ pub fn stroke_tremor(points: &[Point]) -> f64 {
             let tangent = d - b;
             let len = tangent.hypot();
             let miss = c.to_vec2() - pred;
-            (len > 1e-9 && pred.x.is_finite() && pred.y.is_finite()).then(|| (miss.cross(tangent) / len).abs())
+            (len > geom::LEN_ZERO && pred.x.is_finite() && pred.y.is_finite()).then(|| (miss.cross(tangent) / len).abs())
         })
         .collect();
     if misses.is_empty() {
@@ -132,7 +132,7 @@ pub fn smooth_stroke(points: &[Point], rounds: usize, limit: f64) -> Vec<Point> 
             let (b, c, d) = (cur[(i + n - 1) % n], cur[i], cur[(i + 1) % n]);
             let tangent = d - b;
             let len = tangent.hypot();
-            if len < 1e-9 {
+            if len < geom::LEN_ZERO {
                 next[i] = c;
                 continue;
             }
@@ -197,11 +197,11 @@ pub fn widen_pinches(points: &[Point], clearance: f64, ratio: f64) -> (Vec<Point
                     continue;
                 }
                 let want = clearance.min(way / ratio);
-                let dir = if d > 1e-9 {
+                let dir = if d > geom::LEN_ZERO {
                     gap / d
                 } else {
                     let t = pts[(i + 1) % n] - pts[(i + n - 1) % n];
-                    let l = t.hypot().max(1e-12);
+                    let l = t.hypot().max(geom::UNIT_ZERO);
                     kurbo::Vec2::new(-t.y, t.x) / l
                 };
                 let half = 0.5 * (want - d) * 1.05;

@@ -5,6 +5,12 @@
 
 use super::*;
 
+/// The hinge target sits this far under the widest chord seen (mm), so that the search finds
+/// where it was seen.
+const UNDER_WIDEST: f64 = 1e-7;
+/// A side cut's middle may stray this far past its top or bottom fold by rounding (mm).
+const MID_SLACK: f64 = 1e-7;
+
 /// A shape spanning a fold, cut down to a pop-up: its top, driving, middle and bottom folds and
 /// its two side cuts.
 #[derive(Clone, Debug)]
@@ -212,7 +218,7 @@ pub fn truncate_hinged(
         match sec.chord_search(sec.top(), y_lim, target, false) {
             Ok(_) => target,
             // Just under the widest chord seen, so that the search finds where it was seen.
-            Err(ChordMiss { widest: Some(w) }) => (w - 1e-7).max(min_len),
+            Err(ChordMiss { widest: Some(w) }) => (w - UNDER_WIDEST).max(min_len),
             Err(ChordMiss { widest: None }) => min_len,
         }
     };
@@ -380,8 +386,8 @@ fn truncate_in(
     if search {
         for seg in left.iter().chain(&right).filter(|s| !matches!(s, PathSeg::Line(_))) {
             let b = ParamCurveExtrema::bounding_box(seg);
-            let up = b.y0 < seg.start().y - 1e-9 && b.y0 < top_y + FOLD_LINE_MARGIN;
-            let down = b.y1 > seg.end().y + 1e-9 && b.y1 > bottom_y - FOLD_LINE_MARGIN;
+            let up = b.y0 < seg.start().y - geom::LEN_ZERO && b.y0 < top_y + FOLD_LINE_MARGIN;
+            let down = b.y1 > seg.end().y + geom::LEN_ZERO && b.y1 > bottom_y - FOLD_LINE_MARGIN;
             if up || down {
                 return Err(ShapeError::SideCutBack);
             }
@@ -653,7 +659,7 @@ fn side_cuts(sec: &Section, top: f64, bottom: f64, xs: [f64; 4]) -> Result<(Vec<
             .map(|(i, c)| (i, (c.3 - *t).hypot()))
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .ok_or_else(tangled)?;
-        if d > 1e-6 {
+        if d > EPS {
             return Err(tangled());
         }
         idx[k] = i;
@@ -699,7 +705,7 @@ fn side_cuts(sec: &Section, top: f64, bottom: f64, xs: [f64; 4]) -> Result<(Vec<
         for (k, (s, t0, t1, p, q)) in merged.into_iter().enumerate() {
             let seg = sec.segs.get(s).ok_or_else(tangled)?;
             let mid = seg.eval(0.5 * (t0 + t1)).y;
-            if mid < top - 1e-7 || mid > bottom + 1e-7 {
+            if mid < top - MID_SLACK || mid > bottom + MID_SLACK {
                 return Err(tangled());
             }
             let sub = if t0 == 0.0 && t1 == 1.0 {
