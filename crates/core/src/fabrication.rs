@@ -55,7 +55,7 @@ pub fn safe_area(m: &Model) -> Vec<(usize, f64)> {
 /// its top allows and the highest top its bottom allows; `None` unless it spans the fold.
 pub fn box_safe_limits(height: f64, y_top: f64, y_bottom: f64) -> Option<(f64, f64)> {
     let fold = height / 2.0;
-    if !(y_top < fold && fold < y_bottom) || !height.is_finite() {
+    if !(y_top < fold && fold < y_bottom && height.is_finite()) {
         return None;
     }
     let (a, b) = (fold - y_top, y_bottom - fold);

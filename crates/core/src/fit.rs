@@ -262,8 +262,8 @@ impl CurveDist {
                 let (_, deriv) = ParamCurveFit::sample_pt_deriv(source, t);
                 arclen += deriv.hypot();
             }
-            if i < N_SAMPLE {
-                params[i] = arclen;
+            if let Some(p) = params.get_mut(i) {
+                *p = arclen;
             }
         }
         let arclen_inv = arclen.recip();

@@ -233,8 +233,8 @@ impl<T: Clone> Graph<T> {
                 pos[h] = k;
             }
         }
-        let dest = |h: usize| if h % 2 == 0 { edges[h / 2].v } else { edges[h / 2].u };
-        let origin = |h: usize| if h % 2 == 0 { edges[h / 2].u } else { edges[h / 2].v };
+        let dest = |h: usize| if h.is_multiple_of(2) { edges[h / 2].v } else { edges[h / 2].u };
+        let origin = |h: usize| if h.is_multiple_of(2) { edges[h / 2].u } else { edges[h / 2].v };
         let mut halves: Vec<Half> = (0..edges.len() * 2)
             .map(|h| {
                 let v = dest(h);
@@ -331,7 +331,7 @@ impl<T: Clone> Graph<T> {
     /// The segment of half-edge `h`, oriented along it.
     pub fn half_seg(&self, h: usize) -> PathSeg {
         let s = self.edges[h / 2].seg;
-        if h % 2 == 0 { s } else { s.reverse() }
+        if h.is_multiple_of(2) { s } else { s.reverse() }
     }
 
     /// Half-edges of the ring that starts at `h`.

@@ -217,7 +217,7 @@ impl Model {
                 }
             }
         }
-        for g in 0..n {
+        for (g, &reached) in seen.iter().enumerate() {
             if self.planes[g].hole {
                 // Held by the paper plane across its outline.
                 let face = &self.graph.faces[g];
@@ -228,7 +228,7 @@ impl Model {
                 if let Some(hp) = holder {
                     self.planes[g].orientation = self.planes[hp].orientation;
                 }
-            } else if !seen[g] {
+            } else if !reached {
                 let inside = self.planes[g].interior;
                 return Err(self.refuse(self.blame_plane(g), Reason::FallsOut { inside }).at(vec![inside]));
             }

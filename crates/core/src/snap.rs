@@ -105,7 +105,7 @@ fn nudged(design: &Design, index: usize, p: &Profile, reach: f64) -> Option<(Des
     nudges(reach).into_iter().find_map(|offset| {
         let moved = translated(design, index, offset).filter(|d| d.validate().is_ok())?;
         let m = Model::solve(&moved).ok()?;
-        blamed(&m, index, p).is_empty().then(|| (moved, m, Some(offset)))
+        blamed(&m, index, p).is_empty().then_some((moved, m, Some(offset)))
     })
 }
 

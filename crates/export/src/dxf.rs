@@ -178,7 +178,7 @@ fn cut_chains(m: &Model) -> Vec<(Vec<Point>, bool)> {
             out_halves[edge.v].push(2 * e + 1);
         }
     }
-    let origin = |h: usize| if h % 2 == 0 { g.edges[h / 2].u } else { g.edges[h / 2].v };
+    let origin = |h: usize| if h.is_multiple_of(2) { g.edges[h / 2].u } else { g.edges[h / 2].v };
     let target = |h: usize| origin(h ^ 1);
     let mut used = vec![false; g.edges.len()];
     let mut chains = vec![];
@@ -206,12 +206,11 @@ fn cut_chains(m: &Model) -> Vec<(Vec<Point>, bool)> {
             h = next;
         }
     };
-    for v in 0..g.vertices.len() {
-        if out_halves[v].len() == 2 {
+    for halves in &out_halves {
+        if halves.len() == 2 {
             continue;
         }
-        for k in 0..out_halves[v].len() {
-            let h = out_halves[v][k];
+        for &h in halves {
             if !used[h / 2] {
                 chains.push(walk(h, &mut used));
             }

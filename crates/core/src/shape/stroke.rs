@@ -164,7 +164,7 @@ pub const MAX_PINCH_SAMPLES: usize = 8192;
 pub fn widen_pinches(points: &[Point], clearance: f64, ratio: f64) -> (Vec<Point>, bool) {
     let n = points.len();
     let mut pts = points.to_vec();
-    if !(6..=MAX_PINCH_SAMPLES).contains(&n) || !(clearance > 0.0 && ratio > 0.0) {
+    if !((6..=MAX_PINCH_SAMPLES).contains(&n) && clearance > 0.0 && ratio > 0.0) {
         return (pts, false);
     }
     let mut moved = false;

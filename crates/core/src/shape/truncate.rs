@@ -300,23 +300,23 @@ fn truncate_in(
         None => ShapeError::NoChord { across },
     };
     let top_y = match top {
-        Some(y) => override_fold(&sec, true, y, fold_y, min_len, clearance)?,
+        Some(y) => override_fold(sec, true, y, fold_y, min_len, clearance)?,
         None => sec.first_chord(fold_y - clearance, hinge[0]).map_err(|m| miss(m, Across::AboveFold))?,
     };
     let bottom_y = match bottom {
-        Some(y) => override_fold(&sec, false, y, fold_y, min_len, clearance)?,
+        Some(y) => override_fold(sec, false, y, fold_y, min_len, clearance)?,
         None => -flipped.first_chord(-(fold_y + clearance), hinge[1]).map_err(|m| miss(m, Across::BelowFold))?,
     };
     let (dx0, dx1) = sec.chord(fold_y).ok_or(ShapeError::SplitAtFold)?;
     if dx1 - dx0 < min_len {
         return Err(ShapeError::TooNarrow { across: Across::AtFold, width: dx1 - dx0, needs: min_len });
     }
-    let corners = corner_heights(&sec, &segs);
+    let corners = corner_heights(sec, segs);
     let split_margin = if search { clearance } else { 0.0 };
-    let rules = MiddleRules { sec: &sec, fold: fold_y, min_len, hinge: hinge[0], clearance, split_margin, corners: corners.clone() };
+    let rules = MiddleRules { sec, fold: fold_y, min_len, hinge: hinge[0], clearance, split_margin, corners: corners.clone() };
     let overridden = top.is_some() || bottom.is_some();
     let flipped_rules = || MiddleRules {
-        sec: &flipped,
+        sec: flipped,
         fold: -fold_y,
         min_len,
         hinge: hinge[1],
@@ -352,8 +352,8 @@ fn truncate_in(
             let level = [(top_y, 2.0 * fold_y - top_y), (2.0 * fold_y - bottom_y, bottom_y)]
                 .into_iter()
                 .find_map(|(t, b)| {
-                    let t = override_fold(&sec, true, t, fold_y, hinge[0], clearance).ok()?;
-                    let b = override_fold(&sec, false, b, fold_y, hinge[1], clearance).ok()?;
+                    let t = override_fold(sec, true, t, fold_y, hinge[0], clearance).ok()?;
+                    let b = override_fold(sec, false, b, fold_y, hinge[1], clearance).ok()?;
                     rules.middle(t, b).ok().map(|m| (t, b, m))
                 });
             match level.or_else(|| if search { moved(top_y, bottom_y) } else { None }) {
@@ -367,7 +367,7 @@ fn truncate_in(
     let (tx0, tx1) = sec.chord(top_y).ok_or(internal(FoldAt::Top))?;
     let (bx0, bx1) = sec.chord(bottom_y).ok_or(internal(FoldAt::Bottom))?;
     let (mx0, mx1) = sec.chord(mid_y).ok_or(internal(FoldAt::Middle))?;
-    let (left, right) = side_cuts(&sec, top_y, bottom_y, [tx0, tx1, bx0, bx1])?;
+    let (left, right) = side_cuts(sec, top_y, bottom_y, [tx0, tx1, bx0, bx1])?;
     // The side cuts stay between the top and bottom folds (a cut rising past the top fold would
     // put paper behind the backdrop): a bump that reaches past a fold's line beside the fold's
     // chord, by less than the cross-section's tolerances tell, is caught here.
