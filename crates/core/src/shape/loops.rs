@@ -15,10 +15,10 @@ const CUT_SAME: f64 = 1e-6;
 /// A piece of an original segment, monotone in x and in y (so it cannot cross itself).
 #[derive(Clone, Copy, Debug)]
 struct Atom {
-    pub(super) seg: usize,
-    pub(super) t0: f64,
-    pub(super) t1: f64,
-    pub(super) sub: PathSeg,
+    seg: usize,
+    t0: f64,
+    t1: f64,
+    sub: PathSeg,
 }
 
 /// Repairs a self-intersecting closed outline: cuts it at its self-intersections and keeps the

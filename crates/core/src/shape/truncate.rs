@@ -503,17 +503,17 @@ impl MidFail {
 /// holds as well).
 struct MiddleRules<'a> {
     sec: &'a Section,
-    pub(super) fold: f64,
-    pub(super) min_len: f64,
+    fold: f64,
+    min_len: f64,
     /// The shortest top fold (in this orientation) the rules accept: at least `min_len`.
     hinge: f64,
-    pub(super) clearance: f64,
+    clearance: f64,
     /// How far past the end of a stretch where the cross-section is split the search puts the
     /// middle fold (0: right at it, where the outline touches the fold's line; the clearance for
     /// [`truncate_hinged`], so that the middle fold clears the cusp or dip that ends it).
     split_margin: f64,
     /// Heights of the outline's corners ([`corner_heights`]), sorted.
-    pub(super) corners: Vec<f64>,
+    corners: Vec<f64>,
 }
 
 impl MiddleRules<'_> {
