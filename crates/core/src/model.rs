@@ -483,7 +483,7 @@ pub(crate) fn linked(g: &Graph<EdgeTag>, a: usize, b: usize, reach: f64, lengths
     false
 }
 
-/// The narrowest wedge of paper the clearance check lets by (degrees): [`wedge`]. It lives in
+/// The narrowest wedge of paper the clearance check lets by (degrees): `wedge`. It lives in
 /// [`geom`] because the outlines below the model keep it too ([`crate::sketch`]'s pinch widening).
 pub use crate::geom::WEDGE_ANGLE;
 

@@ -1,7 +1,7 @@
 //! A feature's outline from what was drawn: the closed polygon through tapped points
 //! ([`polygon_path`]) and the smoothed, refitted and repaired spline of a freehand stroke
 //! ([`freeform_path`]), with the drawing and fit tolerances they keep (mm) and the fitting of a
-//! design's strokes ahead of the solver ([`Outlines`]). Sheet coordinates in mm, y down. The
+//! design's strokes ahead of the solver (`Outlines`). Sheet coordinates in mm, y down. The
 //! sketch ([`crate::sketch`], which re-exports all of it) places the outlines as features.
 
 use crate::design::{Design, FeatureSpec};
