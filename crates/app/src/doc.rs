@@ -240,10 +240,37 @@ pub enum Edit {
     CancelDrag,
 }
 
+/// The drawing tools (their state machines are in [`super::tools`]; their keys and labels in
+/// [`super::keys`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ToolKind {
+    Select,
+    #[default]
+    Box,
+    Freeform,
+    Polygon,
+    Vfold,
+}
+
+impl ToolKind {
+    pub const ALL: [ToolKind; 5] = [ToolKind::Select, ToolKind::Box, ToolKind::Freeform, ToolKind::Polygon, ToolKind::Vfold];
+
+    /// Its name on a button ("Box").
+    pub fn name(self) -> &'static str {
+        match self {
+            ToolKind::Select => "Select",
+            ToolKind::Box => "Box",
+            ToolKind::Freeform => "Freeform",
+            ToolKind::Polygon => "Polygon",
+            ToolKind::Vfold => "V-fold",
+        }
+    }
+}
+
 /// A user command from the toolbar or the keyboard.
 #[derive(Message, Clone, Copy, Debug, PartialEq)]
 pub enum Action {
-    Tool(super::tools::ToolKind),
+    Tool(ToolKind),
     Undo,
     Redo,
     DeleteSelected,
@@ -395,21 +422,7 @@ pub struct StartNotice(pub String);
 #[derive(Resource, Debug, Clone)]
 pub struct DataDir(pub PathBuf);
 
-/// `$FOLDLINGS_DATA_DIR`, else `$XDG_DATA_HOME/foldlings`, else `~/.local/share/foldlings`.
-/// In a browser: `foldlings`, the prefix of the app's keys in local storage.
-pub fn data_dir() -> PathBuf {
-    if cfg!(target_arch = "wasm32") {
-        return PathBuf::from("foldlings");
-    }
-    if let Some(d) = std::env::var_os("FOLDLINGS_DATA_DIR").filter(|d| !d.is_empty()) {
-        return PathBuf::from(d);
-    }
-    if let Some(d) = std::env::var_os("XDG_DATA_HOME").filter(|d| !d.is_empty()) {
-        return PathBuf::from(d).join("foldlings");
-    }
-    let home = std::env::var_os("HOME").map_or_else(|| PathBuf::from("."), PathBuf::from);
-    home.join(".local/share/foldlings")
-}
+pub use super::store::data_dir;
 
 pub fn autosave_path(data_dir: &Path) -> PathBuf {
     data_dir.join("autosave.json")

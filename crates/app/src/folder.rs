@@ -21,7 +21,7 @@ pub fn export_dir(data_dir: &Path) -> PathBuf {
     if let Some(p) = picked(data_dir) {
         return p;
     }
-    if data_dir == super::doc::data_dir() && std::env::var_os("FOLDLINGS_DATA_DIR").is_none()
+    if data_dir == super::store::data_dir() && std::env::var_os("FOLDLINGS_DATA_DIR").is_none()
         && let Some(docs) = documents_dir()
     {
         return docs.join("Foldlings");

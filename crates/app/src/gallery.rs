@@ -27,7 +27,7 @@ pub fn thumb(d: &Design) -> Vec<(Vec<[f32; 2]>, Vec<u16>, Orientation)> {
     let Ok(m) = Model::solve(d) else { return vec![] };
     m.paper()
         .filter_map(|p| {
-            let (v, i) = super::preview::triangulate(&m.graph.face_rings(p, 0.5))?;
+            let (v, i) = super::triangulate::triangulate(&m.graph.face_rings(p, 0.5))?;
             Some((v, i, m.planes[p].orientation))
         })
         .collect()

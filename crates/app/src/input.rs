@@ -11,7 +11,6 @@
 use super::AppSet;
 use super::doc::{Action, Doc};
 use super::opening::Opening;
-use super::tools::{ToolEvent, ToolInput, ToolKind};
 use bevy::input::ButtonState;
 use bevy::input::mouse::MouseScrollUnit;
 use bevy::input::touch::TouchPhase;
@@ -320,12 +319,36 @@ fn window_input(
     }
 }
 
+/// A pointer event on the sketch, in sheet millimetres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ToolEvent {
+    Down([f64; 2]),
+    Move([f64; 2]),
+    Up([f64; 2]),
+    /// The mouse moved over the sketch with no button down.
+    Hover([f64; 2]),
+    /// The gesture was taken over (a second finger: pinch) or Escape.
+    Cancel,
+}
+
+/// An arrow key's nudge of the selected feature (mm), and with Shift.
+pub const NUDGE_MM: f64 = 0.5;
+pub const NUDGE_SHIFT_MM: f64 = 5.0;
+
+/// Tool input from the gesture layer.
+#[derive(Message, Clone, Copy, Debug, PartialEq)]
+pub struct ToolInput {
+    pub event: ToolEvent,
+    /// Finger tap radius in mm at the current zoom.
+    pub tap_mm: f64,
+}
+
 fn key_input(
     keys: Res<ButtonInput<KeyCode>>,
     ui: Res<UiCapture>,
     mut out: MessageWriter<Action>,
     time: Res<Time>,
-    kiosk: Option<Res<super::kiosk::Kiosk>>,
+    kiosk: Option<Res<super::mode::Exhibition>>,
     selection: Option<Res<super::doc::Selection>>,
 ) {
     if ui.keyboard {
@@ -333,56 +356,12 @@ fn key_input(
     }
     let ctrl = keys.any_pressed([KeyCode::ControlLeft, KeyCode::ControlRight, KeyCode::SuperLeft, KeyCode::SuperRight]);
     let shift = keys.any_pressed([KeyCode::ShiftLeft, KeyCode::ShiftRight]);
-    if ctrl && keys.just_pressed(KeyCode::KeyZ) {
-        out.write(if shift { Action::Redo } else { Action::Undo });
-    }
-    if ctrl && keys.just_pressed(KeyCode::KeyY) {
-        out.write(Action::Redo);
-    }
-    if keys.any_just_pressed([KeyCode::Delete, KeyCode::Backspace]) {
-        out.write(Action::DeleteSelected);
-    }
-    if keys.just_pressed(KeyCode::Tab) {
-        out.write(Action::TogglePreview);
-    }
-    // Files: not in the kiosk, where "Make my card" is the only way a file is written.
-    if kiosk.is_none() {
-        if ctrl && keys.just_pressed(KeyCode::KeyE) {
-            out.write(if shift { Action::ExportFold } else { Action::ExportSvg });
-        }
-        if ctrl && keys.just_pressed(KeyCode::KeyI) {
-            out.write(Action::ExportPng);
-        }
-        if !ctrl && keys.just_pressed(KeyCode::KeyG) {
-            out.write(Action::OpenGallery);
-        }
-    }
-    if !ctrl {
-        for (k, t) in [
-            (KeyCode::KeyB, ToolKind::Box),
-            (KeyCode::KeyF, ToolKind::Freeform),
-            (KeyCode::KeyP, ToolKind::Polygon),
-            (KeyCode::KeyV, ToolKind::Vfold),
-            (KeyCode::KeyS, ToolKind::Select),
-            (KeyCode::Escape, ToolKind::Select),
-        ] {
-            if keys.just_pressed(k) {
-                out.write(Action::Tool(t));
-            }
-        }
-        if keys.just_pressed(KeyCode::KeyM) {
-            out.write(Action::ToggleMirror);
-        }
-        if keys.any_just_pressed([KeyCode::Home, KeyCode::Digit0]) {
-            out.write(Action::FitSketch);
-        }
-    }
-    if keys.just_pressed(KeyCode::Space) {
-        out.write(Action::ToggleOpen);
+    for a in super::keys::pressed(|k| keys.just_pressed(k), ctrl, shift, kiosk.is_some()) {
+        out.write(a);
     }
     // With a feature selected the arrows nudge it (Shift: further), one edit per press.
     if selection.is_some_and(|s| s.0.is_some()) {
-        let step = if shift { super::tools::NUDGE_SHIFT_MM } else { super::tools::NUDGE_MM };
+        let step = if shift { NUDGE_SHIFT_MM } else { NUDGE_MM };
         for (k, by) in [(KeyCode::ArrowLeft, [-step, 0.0]), (KeyCode::ArrowRight, [step, 0.0]), (KeyCode::ArrowUp, [0.0, -step]), (KeyCode::ArrowDown, [0.0, step])] {
             if keys.just_pressed(k) {
                 out.write(Action::Nudge(by));

@@ -241,6 +241,7 @@ impl Plugin for KioskPlugin {
         if !app.world().contains_resource::<State<Screen>>() {
             super::mode::plugin(app);
         }
+        app.insert_resource(super::mode::Exhibition);
         app.insert_resource(Kiosk { export_dir: o.export_dir.clone(), idle: o.idle, settings })
             .insert_resource(state)
             // Every kiosk starts on the attract screen.

@@ -168,8 +168,8 @@ fn design_frame(
         ui.add_space(4.0);
         ui.horizontal_wrapped(|ui| {
             for k in [ToolKind::Box, ToolKind::Freeform, ToolKind::Polygon, ToolKind::Vfold, ToolKind::Select] {
-                // Without the keyboard shortcut ("Box (B)" → "Box").
-                let name = k.label().split(" (").next().unwrap_or(k.label());
+                // Without the keyboard shortcut.
+                let name = k.name();
                 if ui.selectable_label(tool.kind() == k, egui::RichText::new(name).size(24.0)).clicked() {
                     actions.write(Action::Tool(k));
                 }

@@ -28,10 +28,14 @@ pub mod folder;
 pub mod gallery;
 pub mod guide;
 pub mod input;
+pub mod keys;
+#[cfg(test)]
+mod layers;
 pub mod kiosk;
 pub mod mode;
 pub mod opening;
 pub mod tools;
+pub mod triangulate;
 
 pub mod preview;
 pub mod kiosk_ui;

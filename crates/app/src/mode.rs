@@ -28,6 +28,11 @@ pub enum Screen {
     Ticket,
 }
 
+/// The app runs as an exhibition kiosk (inserted by the kiosk's plugin): visitors write no
+/// files and open no gallery; the lower layers read this instead of the kiosk itself.
+#[derive(Resource, Debug, Clone, Copy)]
+pub struct Exhibition;
+
 #[derive(States, Default, Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Operator {
     #[default]

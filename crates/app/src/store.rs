@@ -223,3 +223,19 @@ mod tests {
         assert!(deliver(&blocked, "image/svg+xml", b"x").unwrap_err().starts_with("could not save"));
     }
 }
+
+/// `$FOLDLINGS_DATA_DIR`, else `$XDG_DATA_HOME/foldlings`, else `~/.local/share/foldlings`.
+/// In a browser: `foldlings`, the prefix of the app's keys in local storage.
+pub fn data_dir() -> PathBuf {
+    if cfg!(target_arch = "wasm32") {
+        return PathBuf::from("foldlings");
+    }
+    if let Some(d) = std::env::var_os("FOLDLINGS_DATA_DIR").filter(|d| !d.is_empty()) {
+        return PathBuf::from(d);
+    }
+    if let Some(d) = std::env::var_os("XDG_DATA_HOME").filter(|d| !d.is_empty()) {
+        return PathBuf::from(d).join("foldlings");
+    }
+    let home = std::env::var_os("HOME").map_or_else(|| PathBuf::from("."), PathBuf::from);
+    home.join(".local/share/foldlings")
+}

@@ -15,6 +15,7 @@
 
 use super::AppSet;
 use super::doc::{Action, Doc, Edit, Mirror, Selection};
+pub use super::input::{NUDGE_MM, NUDGE_SHIFT_MM, ToolEvent, ToolInput};
 use super::mode::Screen;
 use foldlings_core::design::FeatureSpec;
 use foldlings_core::edit::{Edit as CoreEdit, End, Side};
@@ -24,17 +25,6 @@ use kurbo::Shape as _;
 
 pub type P = [f64; 2];
 
-/// A pointer event on the sketch, in sheet millimetres.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ToolEvent {
-    Down(P),
-    Move(P),
-    Up(P),
-    /// The mouse moved over the sketch with no button down.
-    Hover(P),
-    /// The gesture was taken over (a second finger: pinch) or Escape.
-    Cancel,
-}
 
 /// What a machine needs to know about the world.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -62,9 +52,6 @@ pub enum Effect {
 /// at the default zoom): a finger's wobble stays a tap, a deliberate drag starts at once.
 pub const DRAG_START: f64 = 0.3;
 
-/// An arrow key's nudge of the selected feature (mm), and with Shift.
-pub const NUDGE_MM: f64 = 0.5;
-pub const NUDGE_SHIFT_MM: f64 = 5.0;
 
 fn dist(a: P, b: P) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
@@ -387,28 +374,7 @@ pub fn corner_tap(doc: &Doc, selected: Option<usize>, p: P, tap: f64) -> Option<
     None
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub enum ToolKind {
-    Select,
-    #[default]
-    Box,
-    Freeform,
-    Polygon,
-    Vfold,
-}
-
-impl ToolKind {
-    pub const ALL: [ToolKind; 5] = [ToolKind::Select, ToolKind::Box, ToolKind::Freeform, ToolKind::Polygon, ToolKind::Vfold];
-    pub fn label(self) -> &'static str {
-        match self {
-            ToolKind::Select => "Select (S)",
-            ToolKind::Box => "Box (B)",
-            ToolKind::Freeform => "Freeform (F)",
-            ToolKind::Polygon => "Polygon (P)",
-            ToolKind::Vfold => "V-fold (V)",
-        }
-    }
-}
+pub use super::doc::ToolKind;
 
 /// The current tool and its state.
 #[derive(Resource, Clone, Debug, PartialEq)]
@@ -526,13 +492,6 @@ pub fn vfold_apex(doc: &Doc, cut: &[P], at: P) -> Option<P> {
 }
 
 
-/// Tool input from the gesture layer.
-#[derive(Message, Clone, Copy, Debug, PartialEq)]
-pub struct ToolInput {
-    pub event: ToolEvent,
-    /// Finger tap radius in mm at the current zoom.
-    pub tap_mm: f64,
-}
 
 pub fn plugin(app: &mut App) {
     app.add_message::<ToolInput>()

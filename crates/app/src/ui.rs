@@ -7,6 +7,7 @@ use super::AppSet;
 use super::doc::{Action, DataDir, Doc, Mirror, Notice, Selection, slug};
 use super::input::{Layout, STATUS_PX, SketchView, TOOLBAR_PX, UiCapture, Views};
 use super::opening::Opening;
+use super::keys;
 use super::tools::{Tool, ToolKind};
 use bevy::camera::ClearColorConfig;
 use bevy::camera::visibility::RenderLayers;
@@ -137,10 +138,10 @@ fn toolbar(
                 }
             }
             ui.separator();
-            if ui.add_enabled(!doc.undo.is_empty(), egui::Button::new("Undo")).on_hover_text("Ctrl+Z").clicked() {
+            if ui.add_enabled(!doc.undo.is_empty(), egui::Button::new("Undo")).on_hover_text(keys::shortcut(Action::Undo).unwrap_or_default()).clicked() {
                 actions.write(Action::Undo);
             }
-            if ui.add_enabled(!doc.redo.is_empty(), egui::Button::new("Redo")).on_hover_text("Ctrl+Shift+Z").clicked() {
+            if ui.add_enabled(!doc.redo.is_empty(), egui::Button::new("Redo")).on_hover_text(keys::shortcut(Action::Redo).unwrap_or_default()).clicked() {
                 actions.write(Action::Redo);
             }
             if ui.add_enabled(selection.0.is_some(), egui::Button::new("Delete")).on_hover_text("Delete").clicked() {
@@ -166,15 +167,15 @@ fn toolbar(
             }
             ui.separator();
             ui.menu_button("Export", |ui| {
-                if ui.button("SVG for a cutter").on_hover_text("Ctrl+E").clicked() {
+                if ui.button("SVG for a cutter").on_hover_text(keys::shortcut(Action::ExportSvg).unwrap_or_default()).clicked() {
                     actions.write(Action::ExportSvg);
                     ui.close();
                 }
-                if ui.button("FOLD (origami tools)").on_hover_text("Ctrl+Shift+E").clicked() {
+                if ui.button("FOLD (origami tools)").on_hover_text(keys::shortcut(Action::ExportFold).unwrap_or_default()).clicked() {
                     actions.write(Action::ExportFold);
                     ui.close();
                 }
-                if ui.button("PNG picture of the 3D card").on_hover_text("Ctrl+I").clicked() {
+                if ui.button("PNG picture of the 3D card").on_hover_text(keys::shortcut(Action::ExportPng).unwrap_or_default()).clicked() {
                     actions.write(Action::ExportPng);
                     ui.close();
                 }
@@ -195,7 +196,7 @@ fn toolbar(
             if ui.selectable_label(card_panel.open, "Card").on_hover_text("size, units, how it is made").clicked() {
                 card_panel.open = !card_panel.open;
             }
-            if ui.button("Gallery").on_hover_text("G").clicked() {
+            if ui.button("Gallery").on_hover_text(keys::shortcut(Action::OpenGallery).unwrap_or_default()).clicked() {
                 actions.write(Action::OpenGallery);
             }
         });
