@@ -26,6 +26,7 @@ pub mod folded;
 pub mod geom;
 pub mod graph;
 pub mod kinematics;
+pub mod link;
 pub mod model;
 pub mod motion;
 pub mod outline;
