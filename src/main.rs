@@ -28,7 +28,10 @@ fn main() {
     {
         let args = app_cli::AppCli::parse();
         match args.command {
-            None => start_app(args.design, args.kiosk.then(|| app_cli::kiosk_options(args.export_dir, args.idle_minutes))),
+            None => {
+                let (design, link) = app_cli::design_or_link(args.design);
+                start_app(design, args.kiosk.then(|| app_cli::kiosk_options(args.export_dir, args.idle_minutes)), link)
+            }
             Some(app_cli::AppCommand::Render(r)) => std::process::exit(app_cli::render(r)),
             Some(app_cli::AppCommand::Core(cmd)) => {
                 foldlings_core::model::solve_on_this_thread();
@@ -67,13 +70,13 @@ mod app_cli {
         name = "foldlings",
         version,
         about = "Design single-sheet pop-up cards that always fold.",
-        long_about = "Design single-sheet pop-up cards that always fold.\n\nWith no command the app opens: on DESIGN if given, else on the autosaved design, else on the city example.",
+        long_about = "Design single-sheet pop-up cards that always fold.\n\nWith no command the app opens: on DESIGN if given, else on the autosaved design, else on the city example. DESIGN may be a design link (an address with #d=…, as Export ▸ Share copies): its card opens as a new gallery entry.",
         args_conflicts_with_subcommands = true
     )]
     pub struct AppCli {
         #[command(subcommand)]
         pub command: Option<AppCommand>,
-        /// A design file to open in the app.
+        /// A design file to open in the app, or a design link ('https://…#d=…', quoted).
         pub design: Option<PathBuf>,
         /// Exhibition kiosk mode: fullscreen and touch-sized, visitors design one card each and
         /// "Make my card" writes it to the export folder under a ticket number. Nothing quits or
@@ -96,28 +99,45 @@ mod app_cli {
         app::kiosk::KioskOptions { export_dir, idle: std::time::Duration::from_secs(u64::from(minutes) * 60) }
     }
 
+    /// A `DESIGN` argument that is a design link (it has `#d=`) is a link to open, not a file.
+    pub fn design_or_link(design: Option<PathBuf>) -> (Option<PathBuf>, Option<String>) {
+        match design {
+            Some(p) if p.to_str().is_some_and(foldlings_core::link::is_link) => (None, p.to_str().map(str::to_string)),
+            d => (d, None),
+        }
+    }
+
     #[derive(Subcommand, Debug)]
     pub enum AppCommand {
-        /// Draw a design with the app's renderer and save a PNG.
+        /// Draw a design with the app's renderer and save a PNG, or a GIF of it opening.
         Render(RenderArgs),
         #[command(flatten)]
         Core(crate::cli::Command),
     }
 
     #[derive(Args, Debug)]
+    #[command(group = clap::ArgGroup::new("out").required(true).args(["png", "gif"]))]
     pub struct RenderArgs {
         file: PathBuf,
+        /// One picture at --angle.
         #[arg(long, value_name = "OUT.png")]
-        png: PathBuf,
-        /// sketch, preview or both.
-        #[arg(long, default_value = "both")]
-        view: String,
-        /// Opening angle, degrees (0 closed, 90 standard, 180 flat).
-        #[arg(long, default_value_t = 90.0, allow_negative_numbers = true)]
+        png: Option<PathBuf>,
+        /// The card opening from closed to flat and back, looping, at 25 frames a second (GIF:
+        /// the animation every chat app and social site plays).
+        #[arg(long, value_name = "OUT.gif")]
+        gif: Option<PathBuf>,
+        /// GIF: how long one opening and closing lasts, seconds (up to 30).
+        #[arg(long, default_value_t = 2.0, requires = "gif", allow_negative_numbers = true)]
+        seconds: f32,
+        /// sketch, preview or both (default: both for --png, preview for --gif).
+        #[arg(long)]
+        view: Option<String>,
+        /// Opening angle, degrees (0 closed, 90 standard, 180 flat); --png only.
+        #[arg(long, default_value_t = 90.0, allow_negative_numbers = true, conflicts_with = "gif")]
         angle: f32,
-        /// Picture size in pixels, WxH.
-        #[arg(long, default_value = "1280x800")]
-        size: String,
+        /// Picture size in pixels, WxH (default: 1280x800 for --png, 480x480 for --gif).
+        #[arg(long)]
+        size: Option<String>,
         /// Frames to draw before the picture is taken.
         #[arg(long, default_value_t = 20)]
         frames: u32,
@@ -128,12 +148,18 @@ mod app_cli {
             if !r.angle.is_finite() || !(0.0..=180.0).contains(&r.angle) {
                 return Err(format!("--angle must be between 0 and 180 degrees, got {}", r.angle));
             }
-            let views = render::parse_views(&r.view)?;
-            let size = render::parse_size(&r.size)?;
-            if r.png.as_os_str().is_empty() {
-                return Err("--png needs a file name".into());
+            let gif = r.gif.is_some();
+            if gif && (!r.seconds.is_finite() || r.seconds < 0.1 || r.seconds > render::GIF_MAX_SECONDS) {
+                return Err(format!("--seconds must be between 0.1 and {} seconds, got {}", render::GIF_MAX_SECONDS, r.seconds));
             }
-            Ok(render::RenderJob { png: r.png, views, angle: r.angle, size, frames: r.frames.max(1) })
+            let views = render::parse_views(r.view.as_deref().unwrap_or(if gif { "preview" } else { "both" }))?;
+            let size = render::parse_size(r.size.as_deref().unwrap_or(if gif { "480x480" } else { "1280x800" }))?;
+            let out = r.png.or(r.gif).unwrap_or_default();
+            if out.as_os_str().is_empty() {
+                return Err(format!("--{} needs a file name", if gif { "gif" } else { "png" }));
+            }
+            let angle = if gif { 0.0 } else { r.angle };
+            Ok(render::RenderJob { png: out, gif: gif.then_some(r.seconds), views, angle, size, frames: r.frames.max(1) })
         })();
         let job = match job {
             Ok(j) => j,
@@ -142,7 +168,7 @@ mod app_cli {
                 return 2;
             }
         };
-        match app::run(app::Options { design: Some(r.file), render: Some(job), kiosk: None }) {
+        match app::run(app::Options { design: Some(r.file), render: Some(job), kiosk: None, link: None }) {
             Ok(()) => 0,
             Err(e) => {
                 eprintln!("{e}");
@@ -153,8 +179,8 @@ mod app_cli {
 }
 
 #[cfg(all(feature = "app", not(target_arch = "wasm32")))]
-fn start_app(design: Option<std::path::PathBuf>, kiosk: Option<foldlings_app::kiosk::KioskOptions>) {
-    if let Err(e) = foldlings_app::run(foldlings_app::Options { design, render: None, kiosk }) {
+fn start_app(design: Option<std::path::PathBuf>, kiosk: Option<foldlings_app::kiosk::KioskOptions>, link: Option<String>) {
+    if let Err(e) = foldlings_app::run(foldlings_app::Options { design, render: None, kiosk, link }) {
         eprintln!("{e}");
         std::process::exit(2);
     }

@@ -122,3 +122,76 @@ fn every_svg_flavour_of_the_examples_renders_with_cuts_where_the_fold_file_says(
         }
     }
 }
+
+/// `foldlings render FILE --gif`: the app's renderer needs a window; under `xvfb-run` when no
+/// display is set (as tests/smoke.sh runs it).
+fn render_gif(design: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let bin = env!("CARGO_BIN_EXE_foldlings");
+    let mut args: Vec<String> = vec!["render".into(), design.display().to_string(), "--gif".into(), out.display().to_string()];
+    args.extend(extra.iter().map(|s| s.to_string()));
+    let mut cmd = if std::env::var_os("DISPLAY").is_some() {
+        Command::new(bin)
+    } else {
+        let mut c = Command::new("xvfb-run");
+        c.args(["-a", "-s", "-screen 0 1280x800x24", bin]);
+        c
+    };
+    // Software rendering: multisampling off, as the app does on llvmpipe.
+    cmd.args(&args).env("FOLDLINGS_MSAA", "1").output().expect("the binary runs (xvfb-run is needed without a display)")
+}
+
+/// The frames of a GIF as shown (each composited over the last), with its size and delays.
+fn gif_frames(path: &Path) -> (u32, u32, Vec<Vec<[u8; 4]>>, Vec<u16>) {
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut d = opts.read_info(std::fs::File::open(path).unwrap()).unwrap_or_else(|e| panic!("{}: not a GIF: {e}", path.display()));
+    let (w, h) = (u32::from(d.width()), u32::from(d.height()));
+    let mut canvas = vec![[0u8; 4]; (w * h) as usize];
+    let (mut frames, mut delays) = (vec![], vec![]);
+    while let Some(f) = d.read_next_frame().unwrap_or_else(|e| panic!("{}: a damaged frame: {e}", path.display())) {
+        for y in 0..f.height as usize {
+            for x in 0..f.width as usize {
+                let i = (y * f.width as usize + x) * 4;
+                if f.buffer[i + 3] > 0 {
+                    canvas[(f.top as usize + y) * w as usize + f.left as usize + x] = [f.buffer[i], f.buffer[i + 1], f.buffer[i + 2], 255];
+                }
+            }
+        }
+        frames.push(canvas.clone());
+        delays.push(f.delay);
+    }
+    (w, h, frames, delays)
+}
+
+#[test]
+fn render_gif_of_every_example_opens_and_closes_looping_within_two_mib() {
+    let dir = tempfile::tempdir().unwrap();
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples");
+    for name in ["city", "towers", "garden"] {
+        let out = dir.path().join(format!("{name}.gif"));
+        let t = std::time::Instant::now();
+        let o = render_gif(&examples.join(format!("{name}.json")), &out, &["--size", "480x480", "--seconds", "2"]);
+        assert!(o.status.success(), "{name}: render --gif failed: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+        let bytes = std::fs::metadata(&out).unwrap().len();
+        let (w, h, frames, delays) = gif_frames(&out);
+        println!("gif: {name}: {bytes} bytes, {} frames, {w}x{h}, {:.1} s to render", frames.len(), t.elapsed().as_secs_f64());
+        assert_eq!((w, h), (480, 480), "{name}: the size asked for");
+        assert_eq!(frames.len(), 50, "{name}: 2 s at 25 frames a second");
+        assert!(delays.iter().all(|&d| d == 4), "{name}: 4/100 s a frame: {delays:?}");
+        assert!(bytes <= 2 * 1024 * 1024, "{name}: {bytes} bytes, more than the 2 MiB goal");
+        let differ = |a: &[[u8; 4]], b: &[[u8; 4]]| a.iter().zip(b).filter(|(p, q)| p != q).count() as f64 / a.len() as f64;
+        // Closed at both ends (the loop's seam is invisible), open (flat) in the middle.
+        assert_eq!(differ(&frames[0], &frames[49]), 0.0, "{name}: the first and last frames are the same closed card");
+        let open = differ(&frames[0], &frames[25]);
+        assert!(open > 0.05, "{name}: the flat card (frame 25) differs from the closed one in {:.1}% of the pixels", 100.0 * open);
+        // It moves every frame on the way (no frozen stretch), and is not blank.
+        for k in 1..49 {
+            assert!(differ(&frames[k - 1], &frames[k]) > 0.0, "{name}: frame {k} is the same as frame {}", k - 1);
+        }
+        let colours: std::collections::HashSet<[u8; 4]> = frames[25].iter().copied().collect();
+        assert!(colours.len() > 12, "{name}: the open card has shaded planes ({} colours)", colours.len());
+    }
+    // Bad arguments say so before any window opens.
+    let o = render_gif(&examples.join("city.json"), &dir.path().join("x.gif"), &["--seconds", "-1"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--seconds"), "a negative duration is refused: {}", String::from_utf8_lossy(&o.stderr));
+}

@@ -36,6 +36,7 @@ pub mod tools;
 pub mod preview;
 pub mod kiosk_ui;
 pub mod render;
+pub mod share;
 pub mod sketch;
 pub mod store;
 pub mod ui;
@@ -106,6 +107,9 @@ pub struct Options {
     pub render: Option<render::RenderJob>,
     /// Exhibition kiosk mode (`--kiosk`): fullscreen, no way out without the operator's chord.
     pub kiosk: Option<kiosk::KioskOptions>,
+    /// A design link to open as a new gallery entry (`foldlings 'https://…#d=…'`; in a browser
+    /// the page's own `#d=` address).
+    pub link: Option<String>,
 }
 
 /// The app's logic, without windows or rendering: messages, resources, and the systems of
@@ -125,7 +129,7 @@ pub fn logic_plugin(app: &mut App) {
         )
             .chain(),
     );
-    app.add_plugins((mode::plugin, doc::plugin, input::plugin, tools::plugin, entities::plugin, opening::plugin, guide::plugin));
+    app.add_plugins((mode::plugin, doc::plugin, input::plugin, tools::plugin, entities::plugin, opening::plugin, guide::plugin, share::plugin));
 }
 
 /// Start the window app (blocks until it exits). Errors are clear messages for the terminal.
@@ -176,15 +180,19 @@ pub fn run(options: Options) -> Result<(), String> {
         app.insert_resource(job);
         app.add_plugins(render::plugin);
     } else {
-        app.add_plugins((ui::plugin, render::frame_time_plugin, guide::ui_plugin));
+        app.add_plugins((ui::plugin, render::frame_time_plugin, guide::ui_plugin, share::ui_plugin));
         app.insert_resource(guide::Guide::at_start(&data_dir, kiosk.is_some()));
         match kiosk {
             Some(k) => {
                 app.add_plugins((kiosk::KioskPlugin(k), kiosk_ui::plugin));
             }
             None => {
+                let link = options.link.clone().or_else(share::page_link);
+                if let Some(l) = &link {
+                    app.insert_resource(share::StartLink(l.clone()));
+                }
                 app.init_resource::<gallery::Gallery>();
-                if first_run {
+                if first_run && link.is_none() {
                     app.world_mut().resource_mut::<NextState<mode::Screen>>().set(mode::Screen::Gallery);
                 }
             }

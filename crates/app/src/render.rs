@@ -1,5 +1,10 @@
 //! `foldlings render FILE --png OUT.png`: the real renderer draws the design, one screenshot is
-//! saved, the app exits. Also the frame-time report of the interactive app.
+//! saved, the app exits. `--gif OUT.gif`: the card opening from closed (0°) to flat (180°) and
+//! back, one screenshot per frame at [`GIF_FPS`], as a looping GIF (the [`Recorder`], also used
+//! by the app's Export menu on the preview). Also the frame-time report of the interactive app.
+//!
+//! Units: angles in degrees (0 closed, 180 flat), sizes in physical pixels, GIF delays in
+//! hundredths of a second (the format's unit).
 
 use super::AppSet;
 use super::input::{Layout, Views};
@@ -11,7 +16,10 @@ use std::path::PathBuf;
 
 #[derive(Resource, Clone, Debug)]
 pub struct RenderJob {
+    /// The picture to write: a PNG, or the GIF when `gif` is set.
     pub png: PathBuf,
+    /// `Some(seconds)`: an animated GIF of the opening lasting this long, instead of one picture.
+    pub gif: Option<f32>,
     pub views: Views,
     pub angle: f32,
     pub size: UVec2,
@@ -69,7 +77,8 @@ pub fn plugin(app: &mut App) {
     app.init_resource::<Progress>()
         .insert_resource(waiting.clone())
         .add_systems(Startup, start)
-        .add_systems(Update, step.after(AppSet::Visuals));
+        .add_systems(Update, step.after(AppSet::Visuals))
+        .add_plugins(recorder_plugin);
     if let Some(render) = app.get_sub_app_mut(bevy::render::RenderApp) {
         render.insert_resource(waiting).add_systems(bevy::render::Render, count_waiting.in_set(bevy::render::RenderSystems::Cleanup));
     }
@@ -95,6 +104,10 @@ fn step(mut commands: Commands, job: Res<RenderJob>, mut progress: ResMut<Progre
     let ready = progress.settled >= SETTLED_FRAMES || progress.frames >= MAX_FRAMES;
     if progress.frames >= wait && ready && !progress.shot {
         progress.shot = true;
+        if let Some(seconds) = job.gif {
+            commands.insert_resource(Recorder::new(seconds, Deliver::File(job.png.clone()), false, None));
+            return;
+        }
         let path = job.png.clone();
         commands.spawn(Screenshot::primary_window()).observe(move |shot: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>, mut progress: ResMut<Progress>| {
             let img = shot.image.clone().try_into_dynamic().map_err(|e| format!("{e:?}")).map(|i| i.to_rgb8());
@@ -123,6 +136,236 @@ fn step(mut commands: Commands, job: Res<RenderJob>, mut progress: ResMut<Progre
     }
 }
 
+/// Frames per second of the opening GIF: 25 is the smoothest rate GIF plays exactly (delays are
+/// whole hundredths of a second: 4/100 s).
+pub const GIF_FPS: u32 = 25;
+/// The longest side of the GIF the app's Export menu writes (pixels): small enough to post.
+pub const GIF_MAX_SIDE: u32 = 480;
+/// The longest animation (seconds): 30 s at 25 frames per second is 750 frames.
+pub const GIF_MAX_SECONDS: f32 = 30.0;
+
+/// The opening angles of an animation of `frames` frames: closed (0°) to flat (180°) and back,
+/// easing in and out (a cosine, so the card slows at both ends), the last frame closed like the
+/// first. At least two frames.
+pub fn opening_angles(frames: usize) -> Vec<f32> {
+    let n = frames.max(2);
+    (0..n)
+        .map(|i| {
+            let t = i as f64 / (n - 1) as f64;
+            (90.0 * (1.0 - (std::f64::consts::TAU * t).cos())) as f32
+        })
+        .collect()
+}
+
+/// Frames of an animation of `seconds` at [`GIF_FPS`] (at least two).
+pub fn gif_frames(seconds: f32) -> usize {
+    ((seconds.clamp(0.0, GIF_MAX_SECONDS) * GIF_FPS as f32).round() as usize).max(2)
+}
+
+/// Encode frames (all the same size) as a looping GIF, `delay` hundredths of a second each.
+///
+/// One palette for all frames (NeuQuant over a sample of every frame: 255 colours and one
+/// transparent index), so a colour does not flicker from frame to frame; each frame after the
+/// first holds only the rectangle that changed, the unchanged pixels in it transparent, which
+/// keeps a card opening over a still background small.
+pub fn encode_gif(frames: &[image::RgbImage], delay: u16) -> Result<Vec<u8>, String> {
+    let first = frames.first().ok_or("no frames to encode")?;
+    let (w, h) = first.dimensions();
+    if frames.iter().any(|f| f.dimensions() != (w, h)) {
+        return Err("the frames differ in size".into());
+    }
+    let (w16, h16) = (u16::try_from(w).map_err(|_| "wider than a GIF can be")?, u16::try_from(h).map_err(|_| "taller than a GIF can be")?);
+    const CLEAR: u8 = 255;
+    // About 40 000 pixels from each frame train the palette.
+    let step = ((w as usize * h as usize) / 40_000).max(1);
+    let mut sample = Vec::new();
+    for f in frames {
+        for p in f.pixels().step_by(step) {
+            sample.extend_from_slice(&[p[0], p[1], p[2], 255]);
+        }
+    }
+    let quant = color_quant::NeuQuant::new(10, 255, &sample);
+    let mut palette = quant.color_map_rgb();
+    palette.resize(256 * 3, 0);
+    let mut cache: std::collections::HashMap<[u8; 3], u8> = std::collections::HashMap::new();
+    let mut index = |p: &image::Rgb<u8>| *cache.entry(p.0).or_insert_with(|| quant.index_of(&[p[0], p[1], p[2], 255]) as u8);
+    let mut out = Vec::new();
+    {
+        let mut enc = gif::Encoder::new(&mut out, w16, h16, &palette).map_err(|e| e.to_string())?;
+        enc.set_repeat(gif::Repeat::Infinite).map_err(|e| e.to_string())?;
+        let mut prev: Option<Vec<u8>> = None;
+        for f in frames {
+            let idx: Vec<u8> = f.pixels().map(&mut index).collect();
+            // The rectangle that changed since the previous frame (all of the first frame).
+            let (mut x0, mut y0, mut x1, mut y1) = (0, 0, w as usize, h as usize);
+            if let Some(p) = &prev {
+                let changed = |i: usize| idx[i] != p[i];
+                let (wu, hu) = (w as usize, h as usize);
+                let rows: Vec<usize> = (0..hu).filter(|&y| (0..wu).any(|x| changed(y * wu + x))).collect();
+                match (rows.first(), rows.last()) {
+                    (Some(&a), Some(&b)) => {
+                        (y0, y1) = (a, b + 1);
+                        x0 = (0..wu).find(|&x| (y0..y1).any(|y| changed(y * wu + x))).unwrap_or(0);
+                        x1 = (0..wu).rev().find(|&x| (y0..y1).any(|y| changed(y * wu + x))).map_or(wu, |x| x + 1);
+                    }
+                    // Nothing changed: one transparent pixel.
+                    _ => (x0, y0, x1, y1) = (0, 0, 1, 1),
+                }
+            }
+            let mut buf = Vec::with_capacity((x1 - x0) * (y1 - y0));
+            for y in y0..y1 {
+                for x in x0..x1 {
+                    let i = y * w as usize + x;
+                    let same = prev.as_ref().is_some_and(|p| p[i] == idx[i]);
+                    buf.push(if same { CLEAR } else { idx[i] });
+                }
+            }
+            let frame = gif::Frame {
+                delay,
+                dispose: gif::DisposalMethod::Keep,
+                transparent: prev.is_some().then_some(CLEAR),
+                left: x0 as u16,
+                top: y0 as u16,
+                width: (x1 - x0) as u16,
+                height: (y1 - y0) as u16,
+                buffer: std::borrow::Cow::Owned(buf),
+                ..Default::default()
+            };
+            enc.write_frame(&frame).map_err(|e| e.to_string())?;
+            prev = Some(idx);
+        }
+        enc.into_inner().map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}
+
+/// Where a finished GIF goes.
+#[derive(Clone, Debug)]
+pub enum Deliver {
+    /// `foldlings render --gif`: write the file and exit the app.
+    File(PathBuf),
+    /// The app's Export menu: the export folder (or a download in a browser), news in the status bar.
+    Export(PathBuf),
+}
+
+/// A GIF being recorded: each frame sets the opening angle, the next takes the screenshot.
+#[derive(Resource, Debug)]
+pub struct Recorder {
+    pub angles: Vec<f32>,
+    pub frames: Vec<image::RgbImage>,
+    /// Waiting for the screenshot of frame `frames.len()`; frames drawn at its angle.
+    waiting: bool,
+    drawn: u32,
+    pub deliver: Deliver,
+    /// Crop each screenshot to the 3D preview and scale it to [`GIF_MAX_SIDE`] (the app);
+    /// else the whole window at its size (`render --gif`).
+    pub preview_only: bool,
+    /// The angle to go back to afterwards (the app).
+    pub restore: Option<f32>,
+    retries: u32,
+}
+
+impl Recorder {
+    pub fn new(seconds: f32, deliver: Deliver, preview_only: bool, restore: Option<f32>) -> Recorder {
+        Recorder { angles: opening_angles(gif_frames(seconds)), frames: vec![], waiting: false, drawn: 0, deliver, preview_only, restore, retries: 0 }
+    }
+}
+
+/// Records GIFs: [`Recorder`] present, one frame at a time.
+pub fn recorder_plugin(app: &mut App) {
+    app.add_systems(Update, record.in_set(AppSet::Solve));
+}
+
+fn record(
+    mut commands: Commands,
+    rec: Option<ResMut<Recorder>>,
+    mut opening: ResMut<Opening>,
+    mut notice: Option<ResMut<super::doc::Notice>>,
+    time: Res<Time>,
+    mut exit: MessageWriter<AppExit>,
+) {
+    let Some(mut rec) = rec else { return };
+    if rec.waiting {
+        return;
+    }
+    let i = rec.frames.len();
+    let unreadable = rec.retries > 2 * RETRIES;
+    if i == rec.angles.len() || unreadable {
+        let delay = (100 / GIF_FPS) as u16;
+        let encoded = if unreadable { Err("the renderer's pictures could not be read".to_string()) } else { encode_gif(&rec.frames, delay) };
+        if let Some(a) = rec.restore {
+            opening.set(a, true);
+        }
+        commands.remove_resource::<Recorder>();
+        match (&rec.deliver, encoded) {
+            (Deliver::File(path), Ok(bytes)) => match foldlings_export::write_atomic(path, &bytes) {
+                Ok(()) => {
+                    println!("wrote {} ({} frames, {} bytes)", path.display(), rec.frames.len(), bytes.len());
+                    exit.write(AppExit::Success);
+                }
+                Err(e) => {
+                    eprintln!("could not write {}: {e}", path.display());
+                    exit.write(AppExit::error());
+                }
+            },
+            (Deliver::File(path), Err(e)) => {
+                eprintln!("could not encode {}: {e}", path.display());
+                exit.write(AppExit::error());
+            }
+            (Deliver::Export(path), r) => {
+                let text = r.and_then(|b| super::store::deliver(path, "image/gif", &b)).unwrap_or_else(|e| e);
+                if let Some(n) = notice.as_mut() {
+                    **n = super::doc::Notice::status(text, time.elapsed_secs());
+                }
+            }
+        }
+        return;
+    }
+    let angle = rec.angles[i];
+    opening.set(angle, true);
+    // The frame after the angle is set shows it (joints turn in AppSet::Animation).
+    rec.drawn += 1;
+    if rec.drawn < 2 {
+        return;
+    }
+    rec.drawn = 0;
+    rec.waiting = true;
+    if let (Deliver::Export(_), Some(n)) = (&rec.deliver, notice.as_mut()) {
+        **n = super::doc::Notice::status(format!("recording the opening: frame {} of {}", i + 1, rec.angles.len()), time.elapsed_secs());
+    }
+    commands.spawn(Screenshot::primary_window()).observe(
+        |shot: On<ScreenshotCaptured>, rec: Option<ResMut<Recorder>>, layout: Res<Layout>, windows: Query<&Window, With<bevy::window::PrimaryWindow>>| {
+            let Some(mut rec) = rec else { return };
+            rec.waiting = false;
+            let Ok(img) = shot.image.clone().try_into_dynamic() else {
+                rec.retries += 1;
+                return;
+            };
+            let mut img = img.to_rgb8();
+            if rec.preview_only {
+                let scale = windows.single().map_or(1.0, |w| w.scale_factor());
+                let r = layout.preview().unwrap_or(layout.canvas());
+                let (x, y) = ((r.min.x * scale) as u32, (r.min.y * scale) as u32);
+                let (w, h) = (((r.width() * scale) as u32).min(img.width().saturating_sub(x)).max(1), ((r.height() * scale) as u32).min(img.height().saturating_sub(y)).max(1));
+                img = image::imageops::crop_imm(&img, x, y, w, h).to_image();
+                let side = img.width().max(img.height());
+                if side > GIF_MAX_SIDE {
+                    let k = GIF_MAX_SIDE as f32 / side as f32;
+                    let (w, h) = (((img.width() as f32 * k).round() as u32).max(1), ((img.height() as f32 * k).round() as u32).max(1));
+                    img = image::imageops::resize(&img, w, h, image::imageops::FilterType::Triangle);
+                }
+            }
+            // The first pictures can come before the pipelines are ready: a blank one is retaken.
+            let first = img.pixels().next().copied();
+            if rec.frames.is_empty() && img.pixels().all(|p| Some(*p) == first) && rec.retries < RETRIES {
+                rec.retries += 1;
+                return;
+            }
+            rec.frames.push(img);
+        },
+    );
+}
+
 /// Log the smoothed frame time every few seconds (and at exit with FOLDLINGS_FRAME_LOG set).
 pub fn frame_time_plugin(app: &mut App) {
     app.add_systems(Update, report_frame_time);
@@ -141,5 +384,82 @@ fn report_frame_time(store: Res<DiagnosticsStore>, time: Res<Time<Real>>, mut ne
     if let Some(ft) = store.get(&FrameTimeDiagnosticsPlugin::FRAME_TIME).and_then(|d| d.smoothed()) {
         let fps = store.get(&FrameTimeDiagnosticsPlugin::FPS).and_then(|d| d.smoothed()).unwrap_or(0.0);
         info!("frame time {ft:.1} ms ({fps:.0} fps)");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Decode a GIF into its frames as shown (each composited over the last: disposal Keep).
+    fn shown(bytes: &[u8]) -> (u32, u32, Vec<Vec<[u8; 4]>>, Vec<u16>) {
+        let mut opts = gif::DecodeOptions::new();
+        opts.set_color_output(gif::ColorOutput::RGBA);
+        let mut d = opts.read_info(bytes).expect("a GIF");
+        let (w, h) = (u32::from(d.width()), u32::from(d.height()));
+        let mut canvas = vec![[0u8; 4]; (w * h) as usize];
+        let (mut frames, mut delays) = (vec![], vec![]);
+        while let Some(f) = d.read_next_frame().expect("a frame") {
+            for y in 0..f.height as usize {
+                for x in 0..f.width as usize {
+                    let i = (y * f.width as usize + x) * 4;
+                    let p = [f.buffer[i], f.buffer[i + 1], f.buffer[i + 2], f.buffer[i + 3]];
+                    if p[3] > 0 {
+                        canvas[(f.top as usize + y) * w as usize + f.left as usize + x] = p;
+                    }
+                }
+            }
+            frames.push(canvas.clone());
+            delays.push(f.delay);
+        }
+        (w, h, frames, delays)
+    }
+
+    #[test]
+    fn the_opening_goes_from_closed_to_flat_and_back_smoothly() {
+        let a = opening_angles(gif_frames(2.0));
+        assert_eq!(a.len(), 50, "2 s at 25 frames a second");
+        assert!(a[0].abs() < 1e-4 && a[49].abs() < 1e-4, "closed at both ends: {} {}", a[0], a[49]);
+        let top = a.iter().cloned().fold(0.0f32, f32::max);
+        assert!((top - 180.0).abs() < 0.5, "flat in the middle: {top}");
+        assert!(a[..25].windows(2).all(|w| w[1] > w[0]) && a[25..].windows(2).all(|w| w[1] < w[0]), "opens, then closes: {a:?}");
+        let steps: Vec<f32> = a.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
+        assert!(steps.iter().all(|&s| s < 12.0), "no jump of more than 12° between frames: {steps:?}");
+        assert_eq!(gif_frames(0.0), 2, "at least two frames");
+        assert_eq!(gif_frames(1000.0), (GIF_MAX_SECONDS * GIF_FPS as f32) as usize, "at most the longest animation");
+    }
+
+    #[test]
+    fn encoded_frames_decode_to_the_pictures_within_the_palettes_error() {
+        // A still background with a moving square in 3 shades, and a gradient strip.
+        let (w, h) = (96u32, 64u32);
+        let frames: Vec<image::RgbImage> = (0..6)
+            .map(|k| {
+                image::RgbImage::from_fn(w, h, |x, y| {
+                    if (10 + 8 * k..26 + 8 * k).contains(&x) && (20..36).contains(&y) {
+                        image::Rgb([200, 40 + 30 * (k as u8 % 3), 40])
+                    } else if y > 56 {
+                        image::Rgb([(x * 2) as u8, 120, 200])
+                    } else {
+                        image::Rgb([245, 240, 230])
+                    }
+                })
+            })
+            .collect();
+        let bytes = encode_gif(&frames, 4).expect("encodes");
+        let (dw, dh, shown, delays) = shown(&bytes);
+        assert_eq!((dw, dh), (w, h), "the size");
+        assert_eq!(shown.len(), frames.len(), "one GIF frame per picture");
+        assert!(delays.iter().all(|&d| d == 4), "4/100 s each: {delays:?}");
+        for (k, (f, s)) in frames.iter().zip(&shown).enumerate() {
+            let worst = f.pixels().zip(s).map(|(p, q)| (0..3).map(|c| (p[c] as i32 - q[c] as i32).abs()).max().unwrap()).max().unwrap();
+            assert!(worst <= 12, "frame {k}: every pixel within 12 levels of the picture (worst {worst})");
+            assert!(s.iter().all(|p| p[3] == 255), "frame {k}: no hole where the background was kept");
+        }
+        // Unchanged frames cost little: the whole is much smaller than six full frames.
+        let one = encode_gif(&frames[..1], 4).unwrap().len();
+        assert!(bytes.len() < 3 * one, "{} bytes for 6 frames, {one} for one", bytes.len());
+        assert!(encode_gif(&[], 4).is_err(), "no frames: an error");
+        assert!(encode_gif(&[frames[0].clone(), image::RgbImage::new(3, 3)], 4).is_err(), "frames of two sizes: an error");
     }
 }

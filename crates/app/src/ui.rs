@@ -109,6 +109,7 @@ fn toolbar(
     // (styled yet, revision seen, features outside the safe area at it, collisions flagged at it)
     mut seen: Local<(bool, u64, usize, Vec<String>)>,
     diagnostics: Res<bevy::diagnostic::DiagnosticsStore>,
+    (mut share, recording): (MessageWriter<super::share::ShareAction>, Option<Res<super::render::Recorder>>),
 ) -> Result {
     let ctx = contexts.ctx_mut()?.clone();
     if !seen.0 {
@@ -180,6 +181,16 @@ fn toolbar(
                 }
                 if ui.button("DXF (cutter software)").on_hover_text("laser and plotter profiles: folds perforated").clicked() {
                     actions.write(Action::ExportDxf);
+                    ui.close();
+                }
+                if ui.add_enabled(recording.is_none(), egui::Button::new("GIF of the card opening")).on_hover_text("2 s, closed to flat and back, looping: small enough to post").clicked() {
+                    share.write(super::share::ShareAction::Gif);
+                    ui.close();
+                }
+                ui.separator();
+                let tip = if cfg!(target_arch = "wasm32") { "the PNG and SVG to the share sheet (downloads where the browser cannot share files)" } else { "copy a link that holds the whole card: opening it adds the card in Foldlings" };
+                if ui.button("Share").on_hover_text(tip).clicked() {
+                    share.write(super::share::ShareAction::Share);
                     ui.close();
                 }
                 // A browser downloads exports: there is no folder to choose.
@@ -254,7 +265,8 @@ fn toolbar(
         }
     }
     // Zoom buttons in the preview's corner (touch screens have no wheel; a pinch opens the card).
-    if let Some(r) = layout.preview() {
+    // (Not while a GIF is recorded from the preview.)
+    if let Some(r) = layout.preview().filter(|_| recording.is_none()) {
         egui::Area::new(egui::Id::new("preview zoom")).fixed_pos(egui::pos2(r.max.x - 104.0, r.max.y - 48.0)).show(&ctx, |ui| {
             ui.horizontal(|ui| {
                 if ui.add(egui::Button::new(egui::RichText::new(" + ").size(18.0))).on_hover_text("zoom in (Ctrl+wheel)").clicked() {

@@ -23,6 +23,9 @@ const W: Entity = Entity::PLACEHOLDER;
 /// Kiosk mode and the first-run guide (in this binary: one link of Bevy fewer).
 #[path = "app/kiosk.rs"]
 mod kiosk;
+/// Opening design links.
+#[path = "app/share.rs"]
+mod share;
 
 fn app_with(design: Design) -> (App, tempfile::TempDir) {
     let dir = tempfile::tempdir().expect("temp dir");
