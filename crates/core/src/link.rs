@@ -142,11 +142,18 @@ mod tests {
     use super::*;
     use crate::testing;
 
-    const EXAMPLES: &[(&str, &str)] = &[
-        ("city", include_str!("../../../assets/examples/city.json")),
-        ("towers", include_str!("../../../assets/examples/towers.json")),
-        ("garden", include_str!("../../../assets/examples/garden.json")),
-    ];
+    /// Every example in assets/examples (read when the test runs, so a new example is covered).
+    fn examples() -> Vec<(String, String)> {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/examples");
+        let mut v: Vec<(String, String)> = std::fs::read_dir(&dir)
+            .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "json"))
+            .map(|p| (p.file_stem().unwrap().to_string_lossy().into_owned(), std::fs::read_to_string(&p).unwrap()))
+            .collect();
+        v.sort();
+        v
+    }
 
     fn round_trip(name: &str, d: &Design) -> usize {
         let link = encode(d).unwrap_or_else(|e| panic!("{name}: encode: {e}"));
@@ -161,7 +168,9 @@ mod tests {
     #[test]
     fn every_example_and_test_design_round_trips_through_a_link() {
         let mut lens = vec![];
-        for (name, json) in EXAMPLES {
+        let examples = examples();
+        assert!(examples.len() >= 4, "the examples are found: {:?}", examples.iter().map(|e| &e.0).collect::<Vec<_>>());
+        for (name, json) in &examples {
             let d = Design::from_json(json).expect("the example parses");
             let n = round_trip(name, &d);
             // Compressed: the link is much shorter than the example's file.
@@ -185,7 +194,7 @@ mod tests {
 
     #[test]
     fn the_fragment_and_the_bare_payload_decode_and_other_addresses_too() {
-        let d = Design::from_json(EXAMPLES[0].1).unwrap();
+        let d = Design::from_json(&examples()[0].1).unwrap();
         let link = encode_with_base(&d, "http://127.0.0.1:8080/index.html#old").unwrap();
         assert!(link.starts_with("http://127.0.0.1:8080/index.html#d="), "the old fragment is dropped: {link}");
         let frag = &link[link.find('#').unwrap()..];
@@ -197,7 +206,7 @@ mod tests {
 
     #[test]
     fn damaged_links_say_why_and_never_panic() {
-        let d = Design::from_json(EXAMPLES[1].1).unwrap();
+        let d = Design::from_json(&examples()[1].1).unwrap();
         let link = encode(&d).unwrap();
         let cut = &link[..link.len() - link.len() / 3];
         let e = decode(cut).unwrap_err();
