@@ -30,6 +30,13 @@ fn main() {
         match args.command {
             None => {
                 let (design, link) = app_cli::design_or_link(args.design);
+                if let Some(l) = &link {
+                    // A link that opens nothing says why here, before a window opens.
+                    if let Err(e) = app_cli::check_link(l, args.kiosk) {
+                        eprintln!("{e}");
+                        std::process::exit(2);
+                    }
+                }
                 start_app(design, args.kiosk.then(|| app_cli::kiosk_options(args.export_dir, args.idle_minutes)), link)
             }
             Some(app_cli::AppCommand::Render(r)) => std::process::exit(app_cli::render(r)),
@@ -107,6 +114,17 @@ mod app_cli {
         }
     }
 
+    /// Whether a link given on the command line would open a card: its design decodes and
+    /// folds, and the app is not in kiosk mode (where visitors start from a fresh card).
+    pub fn check_link(link: &str, kiosk: bool) -> Result<(), String> {
+        if kiosk {
+            return Err("a design link cannot be opened in kiosk mode (visitors start from a fresh card)".into());
+        }
+        let d = foldlings_core::link::decode(link).map_err(|e| format!("could not open the link: {e}"))?;
+        foldlings_core::Model::solve(&d).map_err(|r| format!("could not open the link: its card does not fold ({r})"))?;
+        Ok(())
+    }
+
     #[derive(Subcommand, Debug)]
     pub enum AppCommand {
         /// Draw a design with the app's renderer and save a PNG, or a GIF of it opening.
@@ -154,6 +172,18 @@ mod app_cli {
             }
             let views = render::parse_views(r.view.as_deref().unwrap_or(if gif { "preview" } else { "both" }))?;
             let size = render::parse_size(r.size.as_deref().unwrap_or(if gif { "480x480" } else { "1280x800" }))?;
+            // The frames are held until the GIF's palette is made from all of them.
+            let frame_bytes = 3 * u64::from(size.x) * u64::from(size.y) * render::gif_frames(r.seconds) as u64;
+            if gif && frame_bytes > render::GIF_MAX_FRAME_BYTES {
+                return Err(format!(
+                    "a {}x{} GIF of {} s holds {} MB of frames while it is made, more than {} MB: make it smaller or shorter",
+                    size.x,
+                    size.y,
+                    r.seconds,
+                    frame_bytes >> 20,
+                    render::GIF_MAX_FRAME_BYTES >> 20
+                ));
+            }
             let out = r.png.or(r.gif).unwrap_or_default();
             if out.as_os_str().is_empty() {
                 return Err(format!("--{} needs a file name", if gif { "gif" } else { "png" }));

@@ -1387,3 +1387,32 @@ fn kiosk_flags_are_checked_before_any_window_opens() {
         assert!(err.contains(want), "{args:?} says {want:?}: {err}");
     }
 }
+
+/// `foldlings 'https://…#d=…'` opens the link's card in the app; a link that would open nothing
+/// says why and exits 2 before any window opens (no display is given here: a link that got
+/// through would fail differently, without these words).
+#[test]
+fn a_design_link_that_opens_nothing_says_why_before_any_window() {
+    let city = Design::from_json(include_str!("../assets/examples/city.json")).unwrap();
+    let good = foldlings_core::link::encode(&city).expect("the city's link");
+    let mut bad = Design::new(148.0, 210.0);
+    bad.features.push(FeatureSpec::Box { from: [-10.0, 50.0], to: [60.0, 150.0] });
+    assert!(Model::solve(&bad).is_err(), "precondition: the box across the card's edge does not fold");
+    let unfoldable = foldlings_core::link::encode(&bad).unwrap();
+    let long = format!("https://foldlings.app/#d={}", "A".repeat(foldlings_core::link::MAX_LINK_CHARS));
+    let cases = [
+        (good[..good.len() - 30].to_string(), "damaged"),
+        (good.replacen("#d=", "#d=%", 1), "character"),
+        (long, "characters long"),
+        (unfoldable, "does not fold"),
+    ];
+    for (link, want) in cases {
+        let o = bin().arg(&link).env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY").output().expect("the binary runs");
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{want}: exit 2: {t}");
+        assert!(t.contains("could not open the link") && t.contains(want), "{want}: the reason: {t}");
+        assert!(!t.contains("panicked"), "{want}: no panic: {t}");
+    }
+    let o = bin().args(["--kiosk", &good]).env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY").output().expect("the binary runs");
+    assert!(o.status.code() == Some(2) && text(&o).contains("kiosk"), "no link in kiosk mode: {}", text(&o));
+}

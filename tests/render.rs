@@ -1,7 +1,8 @@
 //! Every SVG flavour of the built-in examples, rendered by a real SVG renderer (resvg, the
 //! renderer of Inkscape-free pipelines and many cutter front ends): the picture is not blank,
 //! every cut the FOLD file holds is drawn where the FOLD file puts it, and nothing is drawn
-//! far from every line of the FOLD file.
+//! far from every line of the FOLD file. And `render --gif`: the card opening as a looping GIF
+//! of every example (frames, size, closed first and flat in the middle, at most 2 MiB).
 
 use std::path::Path;
 use std::process::Command;
@@ -167,7 +168,15 @@ fn gif_frames(path: &Path) -> (u32, u32, Vec<Vec<[u8; 4]>>, Vec<u16>) {
 fn render_gif_of_every_example_opens_and_closes_looping_within_two_mib() {
     let dir = tempfile::tempdir().unwrap();
     let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples");
-    for name in ["city", "towers", "garden"] {
+    let mut names: Vec<String> = std::fs::read_dir(&examples)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert!(names.len() >= 4, "the examples are found: {names:?}");
+    for name in &names {
         let out = dir.path().join(format!("{name}.gif"));
         let t = std::time::Instant::now();
         let o = render_gif(&examples.join(format!("{name}.json")), &out, &["--size", "480x480", "--seconds", "2"]);
@@ -180,12 +189,15 @@ fn render_gif_of_every_example_opens_and_closes_looping_within_two_mib() {
         assert!(delays.iter().all(|&d| d == 4), "{name}: 4/100 s a frame: {delays:?}");
         assert!(bytes <= 2 * 1024 * 1024, "{name}: {bytes} bytes, more than the 2 MiB goal");
         let differ = |a: &[[u8; 4]], b: &[[u8; 4]]| a.iter().zip(b).filter(|(p, q)| p != q).count() as f64 / a.len() as f64;
-        // Closed at both ends (the loop's seam is invisible), open (flat) in the middle.
-        assert_eq!(differ(&frames[0], &frames[49]), 0.0, "{name}: the first and last frames are the same closed card");
+        // Closed first, flat (open) in the middle: they differ as a closed and an open card do.
         let open = differ(&frames[0], &frames[25]);
-        assert!(open > 0.05, "{name}: the flat card (frame 25) differs from the closed one in {:.1}% of the pixels", 100.0 * open);
-        // It moves every frame on the way (no frozen stretch), and is not blank.
-        for k in 1..49 {
+        assert!(open > 0.05, "{name}: the flat card (frame 25) differs from the closed one in only {:.1}% of the pixels", 100.0 * open);
+        // The loop's seam: the last frame is one step from the closed first one, far nearer it
+        // than the open card is.
+        let seam = differ(&frames[49], &frames[0]);
+        assert!(seam < open / 3.0, "{name}: the last frame is nearly closed ({:.1}% differs, the open card {:.1}%)", 100.0 * seam, 100.0 * open);
+        // It moves every frame (no frozen stretch), and is not blank.
+        for k in 1..50 {
             assert!(differ(&frames[k - 1], &frames[k]) > 0.0, "{name}: frame {k} is the same as frame {}", k - 1);
         }
         let colours: std::collections::HashSet<[u8; 4]> = frames[25].iter().copied().collect();
@@ -194,4 +206,6 @@ fn render_gif_of_every_example_opens_and_closes_looping_within_two_mib() {
     // Bad arguments say so before any window opens.
     let o = render_gif(&examples.join("city.json"), &dir.path().join("x.gif"), &["--seconds", "-1"]);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--seconds"), "a negative duration is refused: {}", String::from_utf8_lossy(&o.stderr));
+    let o = render_gif(&examples.join("city.json"), &dir.path().join("y.gif"), &["--size", "0x480"]);
+    assert!(!o.status.success() && !dir.path().join("y.gif").exists(), "a zero size is refused and writes nothing: {}", String::from_utf8_lossy(&o.stderr));
 }

@@ -2,7 +2,8 @@
 //!
 //! - **Links**: the whole design in the URL fragment ([`foldlings_core::link`]): nothing leaves
 //!   the device until the person sends the link. Opening one ([`OpenLink`]: the command line's
-//!   `foldlings 'https://…#d=…'`, or a browser page opened at such an address) adds the card to
+//!   `foldlings 'https://…#d=…'`, or a browser page opened at such an address or given one in
+//!   its address bar while open) adds the card to
 //!   the gallery as a new entry and opens it. A damaged or oversized link, or one whose card does
 //!   not fold, opens nothing, changes nothing, and says why in the status bar. Before the link's
 //!   card replaces an open design that lives only in the autosave, that design is kept as a
@@ -16,6 +17,7 @@
 
 use super::AppSet;
 use super::doc::{DataDir, Doc, EXAMPLES, Edit, Notice, slug};
+use super::mode::Screen;
 use bevy::prelude::*;
 use foldlings_core::design::Design;
 use foldlings_core::link;
@@ -83,7 +85,17 @@ fn start_link(start: Option<Res<StartLink>>, mut links: MessageWriter<OpenLink>)
     }
 }
 
-fn open_links(mut links: MessageReader<OpenLink>, doc: Res<Doc>, dir: Option<Res<DataDir>>, mut edits: MessageWriter<Edit>, mut notice: ResMut<Notice>, time: Res<Time>) {
+#[allow(clippy::too_many_arguments)]
+fn open_links(
+    mut links: MessageReader<OpenLink>,
+    doc: Res<Doc>,
+    dir: Option<Res<DataDir>>,
+    mut edits: MessageWriter<Edit>,
+    mut notice: ResMut<Notice>,
+    time: Res<Time>,
+    screen: Res<State<Screen>>,
+    mut next: ResMut<NextState<Screen>>,
+) {
     for OpenLink(text) in links.read() {
         let now = time.elapsed_secs();
         let Some(dir) = dir.as_ref() else { continue };
@@ -94,6 +106,10 @@ fn open_links(mut links: MessageReader<OpenLink>, doc: Res<Doc>, dir: Option<Res
                 info!("opened a link: {name:?} as {}{kept}", o.file.display());
                 *notice = Notice::status(format!("opened “{name}” from the link as a new gallery entry{kept}"), now);
                 edits.write(Edit::Open { design: o.design, file: Some(o.file) });
+                // The card is shown: the gallery, if it was open, gives way to it.
+                if *screen.get() == Screen::Gallery {
+                    next.set(Screen::Design);
+                }
             }
             Err(e) => {
                 warn!("{e}");
@@ -108,6 +124,22 @@ pub fn ui_plugin(app: &mut App) {
     app.add_message::<ShareAction>().add_plugins(super::render::recorder_plugin).add_systems(Update, share_actions.in_set(AppSet::Tools));
     #[cfg(not(target_arch = "wasm32"))]
     app.init_non_send::<Clipboard>();
+    // A link pasted into the address bar of the open page changes only its fragment: the page
+    // is not loaded again, so the fragment is looked at twice a second.
+    #[cfg(target_arch = "wasm32")]
+    app.add_systems(Update, watch_page_link.in_set(AppSet::Input));
+}
+
+#[cfg(target_arch = "wasm32")]
+fn watch_page_link(time: Res<Time<Real>>, mut next: Local<f32>, mut links: MessageWriter<OpenLink>) {
+    let now = time.elapsed_secs();
+    if now < *next {
+        return;
+    }
+    *next = now + 0.5;
+    if let Some(l) = page_link() {
+        links.write(OpenLink(l));
+    }
 }
 
 /// The link of the open design: at the page's own address in a browser, else at

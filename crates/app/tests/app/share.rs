@@ -101,3 +101,15 @@ fn a_link_given_at_start_opens_once_the_app_runs() {
     // The city example was open unchanged: nothing to keep, only the new entry.
     assert_eq!(gallery_files(dir.path()).len(), 1, "one new gallery entry: {:?}", gallery_files(dir.path()));
 }
+
+#[test]
+fn a_link_opened_over_the_gallery_shows_its_card() {
+    use foldlings_app::mode::Screen;
+    let (mut app, _dir) = app_with(foldlings_core::testing::side_by_side(1));
+    app.world_mut().resource_mut::<NextState<Screen>>().set(Screen::Gallery);
+    app.update();
+    assert_eq!(*app.world().resource::<State<Screen>>().get(), Screen::Gallery, "precondition: the gallery is open");
+    open(&mut app, &link::encode(&shared()).unwrap());
+    assert_eq!(doc(&app).design, shared(), "the link's card is open");
+    assert_eq!(*app.world().resource::<State<Screen>>().get(), Screen::Design, "the gallery gives way to the card");
+}
