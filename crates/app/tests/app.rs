@@ -1210,6 +1210,7 @@ fn escape_abandons_a_drag_and_the_design_is_as_before_it() {
     assert_eq!(doc(&app).undo.len(), undo, "no undo step for an abandoned drag");
     assert!(doc(&app).revision > revision, "the live positions were shown");
     preview_matches(&mut app, "after Escape");
+}
 
 #[test]
 fn a_box_refused_across_a_hole_rings_where_it_crosses_in_plain_words() {
