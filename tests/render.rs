@@ -192,16 +192,21 @@ fn render_gif_of_every_example_opens_and_closes_looping_within_two_mib() {
         // Closed first, flat (open) in the middle: they differ as a closed and an open card do.
         let open = differ(&frames[0], &frames[25]);
         assert!(open > 0.05, "{name}: the flat card (frame 25) differs from the closed one in only {:.1}% of the pixels", 100.0 * open);
-        // The loop's seam: the last frame is one step from the closed first one, far nearer it
-        // than the open card is.
-        let seam = differ(&frames[49], &frames[0]);
-        assert!(seam < open / 3.0, "{name}: the last frame is nearly closed ({:.1}% differs, the open card {:.1}%)", 100.0 * seam, 100.0 * open);
-        // It moves every frame (no frozen stretch), and is not blank.
+        // The loop's seam: the last frame is the card at the second frame's angle (one step
+        // before closed), so it is drawn the same.
+        let seam = differ(&frames[49], &frames[1]);
+        assert!(seam < 0.005, "{name}: the last frame is the second one's picture ({:.2}% differs)", 100.0 * seam);
+        // It moves every frame (no frozen stretch).
         for k in 1..50 {
             assert!(differ(&frames[k - 1], &frames[k]) > 0.0, "{name}: frame {k} is the same as frame {}", k - 1);
         }
         let colours: std::collections::HashSet<[u8; 4]> = frames[25].iter().copied().collect();
-        assert!(colours.len() > 12, "{name}: the open card has shaded planes ({} colours)", colours.len());
+        // The paper is drawn flat (the app's own shader): the background, both sides of the
+        // paper and the cut lines.
+        assert!(colours.len() >= 3, "{name}: the open card shows the background and both sides of the paper ({} colours)", colours.len());
+        let background = frames[25][0];
+        let paper = frames[25].iter().filter(|p| **p != background).count() as f64 / frames[25].len() as f64;
+        assert!(paper > 0.1, "{name}: the open card covers {:.1}% of the picture", 100.0 * paper);
     }
     // Bad arguments say so before any window opens.
     let o = render_gif(&examples.join("city.json"), &dir.path().join("x.gif"), &["--seconds", "-1"]);

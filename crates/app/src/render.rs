@@ -147,16 +147,22 @@ pub const GIF_MAX_SECONDS: f32 = 30.0;
 /// e.g. 1280x1280 for 8 s. The examples' 480x480, 2 s take 33 MiB.
 pub const GIF_MAX_FRAME_BYTES: u64 = 1 << 30;
 
+/// The opening angle the GIF shows as closed (degrees): at 0° the two pages lie in one plane
+/// and the renderer draws them through each other in stripes (measured: the butterfly's first
+/// frame); 1.5° looks closed and draws cleanly.
+pub const GIF_CLOSED_DEG: f32 = 1.5;
+
 /// The opening angles of an animation of `frames` frames: closed (0°) to flat (180°) and back,
 /// easing in and out (a cosine, so the card slows at both ends). One period over the frames,
-/// the first closed and (with an even count) the middle one flat; the last is one step before
+/// the first closed ([`GIF_CLOSED_DEG`]) and (with an even count) the middle one flat; the last is one step before
 /// closed, so the loop runs on without a repeated frame at its seam. At least two frames.
 pub fn opening_angles(frames: usize) -> Vec<f32> {
     let n = frames.max(2);
     (0..n)
         .map(|i| {
             let t = i as f64 / n as f64;
-            (90.0 * (1.0 - (std::f64::consts::TAU * t).cos())) as f32
+            let closed = f64::from(GIF_CLOSED_DEG);
+            (closed + (180.0 - closed) / 2.0 * (1.0 - (std::f64::consts::TAU * t).cos())) as f32
         })
         .collect()
 }
@@ -423,11 +429,11 @@ mod tests {
     fn the_opening_goes_from_closed_to_flat_and_back_smoothly() {
         let a = opening_angles(gif_frames(2.0));
         assert_eq!(a.len(), 50, "2 s at 25 frames a second");
-        assert!(a[0].abs() < 1e-4, "closed at the start: {}", a[0]);
+        assert!((a[0] - GIF_CLOSED_DEG).abs() < 1e-4, "closed at the start: {}", a[0]);
         assert!((a[25] - 180.0).abs() < 1e-3, "flat in the middle: {}", a[25]);
         assert!(a[..=25].windows(2).all(|w| w[1] > w[0]) && a[25..].windows(2).all(|w| w[1] < w[0]), "opens, then closes: {a:?}");
         // The loop's seam (last frame to the first) is a step like the others: no repeated frame.
-        assert!((a[49] - a[1]).abs() < 1e-3 && a[49] > 0.0, "the last frame mirrors the second: {} {}", a[49], a[1]);
+        assert!((a[49] - a[1]).abs() < 1e-3 && a[49] > a[0], "the last frame mirrors the second: {} {}", a[49], a[1]);
         let mut steps: Vec<f32> = a.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
         steps.push(a[49] - a[0]);
         assert!(steps.iter().all(|&s| s > 0.0 && s < 12.0), "every step moves, none more than 12°: {steps:?}");
