@@ -1,7 +1,8 @@
 //! Every SVG flavour of the built-in examples, rendered by a real SVG renderer (resvg, the
 //! renderer of Inkscape-free pipelines and many cutter front ends): the picture is not blank,
 //! every cut the FOLD file holds is drawn where the FOLD file puts it, and nothing is drawn
-//! far from every line of the FOLD file.
+//! far from every line of the FOLD file. And `render --gif`: the card opening as a looping GIF
+//! of every example (frames, size, closed first and flat in the middle, at most 2 MiB).
 
 use std::path::Path;
 use std::process::Command;
@@ -121,4 +122,95 @@ fn every_svg_flavour_of_the_examples_renders_with_cuts_where_the_fold_file_says(
             assert!(stray.is_empty(), "{name} {flavor}: {} of {clear} points far from every line are drawn: {:?}", stray.len(), &stray[..stray.len().min(5)]);
         }
     }
+}
+
+/// `foldlings render FILE --gif`: the app's renderer needs a window; under `xvfb-run` when no
+/// display is set (as tests/smoke.sh runs it).
+fn render_gif(design: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
+    let bin = env!("CARGO_BIN_EXE_foldlings");
+    let mut args: Vec<String> = vec!["render".into(), design.display().to_string(), "--gif".into(), out.display().to_string()];
+    args.extend(extra.iter().map(|s| s.to_string()));
+    let mut cmd = if std::env::var_os("DISPLAY").is_some() {
+        Command::new(bin)
+    } else {
+        let mut c = Command::new("xvfb-run");
+        c.args(["-a", "-s", "-screen 0 1280x800x24", bin]);
+        c
+    };
+    // Software rendering: multisampling off, as the app does on llvmpipe.
+    cmd.args(&args).env("FOLDLINGS_MSAA", "1").output().expect("the binary runs (xvfb-run is needed without a display)")
+}
+
+/// The frames of a GIF as shown (each composited over the last), with its size and delays.
+fn gif_frames(path: &Path) -> (u32, u32, Vec<Vec<[u8; 4]>>, Vec<u16>) {
+    let mut opts = gif::DecodeOptions::new();
+    opts.set_color_output(gif::ColorOutput::RGBA);
+    let mut d = opts.read_info(std::fs::File::open(path).unwrap()).unwrap_or_else(|e| panic!("{}: not a GIF: {e}", path.display()));
+    let (w, h) = (u32::from(d.width()), u32::from(d.height()));
+    let mut canvas = vec![[0u8; 4]; (w * h) as usize];
+    let (mut frames, mut delays) = (vec![], vec![]);
+    while let Some(f) = d.read_next_frame().unwrap_or_else(|e| panic!("{}: a damaged frame: {e}", path.display())) {
+        for y in 0..f.height as usize {
+            for x in 0..f.width as usize {
+                let i = (y * f.width as usize + x) * 4;
+                if f.buffer[i + 3] > 0 {
+                    canvas[(f.top as usize + y) * w as usize + f.left as usize + x] = [f.buffer[i], f.buffer[i + 1], f.buffer[i + 2], 255];
+                }
+            }
+        }
+        frames.push(canvas.clone());
+        delays.push(f.delay);
+    }
+    (w, h, frames, delays)
+}
+
+#[test]
+fn render_gif_of_every_example_opens_and_closes_looping_within_two_mib() {
+    let dir = tempfile::tempdir().unwrap();
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples");
+    let mut names: Vec<String> = std::fs::read_dir(&examples)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .map(|p| p.file_stem().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert!(names.len() >= 4, "the examples are found: {names:?}");
+    for name in &names {
+        let out = dir.path().join(format!("{name}.gif"));
+        let t = std::time::Instant::now();
+        let o = render_gif(&examples.join(format!("{name}.json")), &out, &["--size", "480x480", "--seconds", "2"]);
+        assert!(o.status.success(), "{name}: render --gif failed: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+        let bytes = std::fs::metadata(&out).unwrap().len();
+        let (w, h, frames, delays) = gif_frames(&out);
+        println!("gif: {name}: {bytes} bytes, {} frames, {w}x{h}, {:.1} s to render", frames.len(), t.elapsed().as_secs_f64());
+        assert_eq!((w, h), (480, 480), "{name}: the size asked for");
+        assert_eq!(frames.len(), 50, "{name}: 2 s at 25 frames a second");
+        assert!(delays.iter().all(|&d| d == 4), "{name}: 4/100 s a frame: {delays:?}");
+        assert!(bytes <= 2 * 1024 * 1024, "{name}: {bytes} bytes, more than the 2 MiB goal");
+        let differ = |a: &[[u8; 4]], b: &[[u8; 4]]| a.iter().zip(b).filter(|(p, q)| p != q).count() as f64 / a.len() as f64;
+        // Closed first, flat (open) in the middle: they differ as a closed and an open card do.
+        let open = differ(&frames[0], &frames[25]);
+        assert!(open > 0.05, "{name}: the flat card (frame 25) differs from the closed one in only {:.1}% of the pixels", 100.0 * open);
+        // The loop's seam: the last frame is the card at the second frame's angle (one step
+        // before closed), so it is drawn the same.
+        let seam = differ(&frames[49], &frames[1]);
+        assert!(seam < 0.005, "{name}: the last frame is the second one's picture ({:.2}% differs)", 100.0 * seam);
+        // It moves every frame (no frozen stretch).
+        for k in 1..50 {
+            assert!(differ(&frames[k - 1], &frames[k]) > 0.0, "{name}: frame {k} is the same as frame {}", k - 1);
+        }
+        let colours: std::collections::HashSet<[u8; 4]> = frames[25].iter().copied().collect();
+        // The paper is drawn flat (the app's own shader): the background, both sides of the
+        // paper and the cut lines.
+        assert!(colours.len() >= 3, "{name}: the open card shows the background and both sides of the paper ({} colours)", colours.len());
+        let background = frames[25][0];
+        let paper = frames[25].iter().filter(|p| **p != background).count() as f64 / frames[25].len() as f64;
+        assert!(paper > 0.1, "{name}: the open card covers {:.1}% of the picture", 100.0 * paper);
+    }
+    // Bad arguments say so before any window opens.
+    let o = render_gif(&examples.join("city.json"), &dir.path().join("x.gif"), &["--seconds", "-1"]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--seconds"), "a negative duration is refused: {}", String::from_utf8_lossy(&o.stderr));
+    let o = render_gif(&examples.join("city.json"), &dir.path().join("y.gif"), &["--size", "0x480"]);
+    assert!(!o.status.success() && !dir.path().join("y.gif").exists(), "a zero size is refused and writes nothing: {}", String::from_utf8_lossy(&o.stderr));
 }
