@@ -1,14 +1,19 @@
-// The browser build in headless Chromium (software WebGL2): it draws the card, a mouse drag
+// The browser build in headless Chromium (software WebGL2): the wasm is at most 5 MiB gzipped
+// (brotli, measured by scripts/web-build, reported), the first picture's time after navigation
+// and the app's frame time at 1280×800 and 390×844 are measured, it draws the card, a mouse drag
 // across the fold adds a box that is autosaved to localStorage and still there after a
 // reload, SVG and PNG exports download, the gallery stores a new card, a full storage is
-// reported without losing the open design, and on a phone-sized portrait page a finger drag adds a box
-// and a two-finger pinch turns the 3D card. Run by tests/web.sh, which serves dist/ and
-// passes URL, OUT (screenshots), PW_DIR (playwright-core's folder) and CHROMIUM.
+// reported without losing the open design, after one visit the app opens and draws with the
+// network off (the service worker) and a new build's worker replaces the cache, and on a
+// phone-sized portrait page a finger drag adds a box and a two-finger pinch turns the 3D card.
+// Run by tests/web.sh, which serves a copy of dist/ (SITE) and passes URL, SITE, OUT
+// (screenshots, console log, measured.json), PW_DIR (playwright-core's folder) and CHROMIUM.
 import { createRequire } from 'node:module';
 import { readFileSync, writeFileSync } from 'node:fs';
-import { inflateSync } from 'node:zlib';
+import { inflateSync, gzipSync } from 'node:zlib';
+import { loadavg } from 'node:os';
 
-const { URL: url, OUT: out, PW_DIR: pwDir, CHROMIUM: chromiumPath } = process.env;
+const { URL: url, SITE: site, OUT: out, PW_DIR: pwDir, CHROMIUM: chromiumPath } = process.env;
 const { chromium } = createRequire(pwDir + '/')('playwright-core');
 
 const AUTOSAVE = 'foldlings/autosave.json';
@@ -17,9 +22,16 @@ const VERTICAL = [179, 207, 242];
 const HORIZONTAL = [250, 214, 168];
 const EMPTY = JSON.stringify({ foldlings: 1, name: 'web', card: { width: 148, height: 210 }, features: [] });
 
+// Issue 16's goals: the download, and the first picture after navigation from localhost.
+const MIB = 1024 * 1024;
+const GZIP_GOAL = 5 * MIB;
+const FIRST_PICTURE_GOAL_MS = 1500;
+
 let passed = 0;
 let failed = 0;
 const logs = [];
+// What the test measured, for BENCHMARKS.md: written to $OUT/measured.json.
+const measured = {};
 function check(ok, what, detail = '') {
   if (ok) {
     passed++;
@@ -131,6 +143,66 @@ async function waitForCard(page, name, column, yMax, seconds) {
   }
 }
 
+// Milliseconds from the start of the navigation to the first screenshot that shows the card on
+// the column x (looking at that column only, so screenshots come fast): an upper bound on when
+// it was drawn; `after` is when the screenshot before it was taken (a lower bound).
+async function timeFirstPicture(page, x, yMax, seconds) {
+  const origin = await page.evaluate(() => performance.timeOrigin);
+  const until = Date.now() + seconds * 1000;
+  let before = origin;
+  for (;;) {
+    const img = decodePng(await page.screenshot({ clip: { x, y: 0, width: 1, height: yMax } }));
+    const done = Date.now();
+    if (cardOnColumn(img, 0, img.h)) return { ms: Math.round(done - origin), after: Math.round(before - origin) };
+    if (done > until) return null;
+    before = done;
+  }
+}
+
+// The app's own frame time (it logs its smoothed frame time every 5 s; the status bar shows the
+// same number): the first report from the page `tag` that comes 3 s or more from now (the
+// app's first report, at its start, averages only its first frames).
+async function frameTime(tag, seconds = 15) {
+  let from = logs.length;
+  const start = Date.now();
+  while (Date.now() < start + seconds * 1000) {
+    const early = Date.now() - start < 3000;
+    for (; from < logs.length; from++) {
+      const m = logs[from].startsWith(`[${tag}]`) && /frame time ([\d.]+) ms/.exec(logs[from]);
+      if (m && !early) return Number(m[1]);
+    }
+    await new Promise((r) => setTimeout(r, 250));
+  }
+  return null;
+}
+
+// Drag a diagonal across the fold with the mouse: 30 % to 70 % of the card's width, ±15 % of its
+// height, on the sketch's middle column x.
+async function dragBox(page, card, x) {
+  const h = card.bottom - card.top;
+  const w = h * (148 / 210);
+  await page.mouse.move(x - 0.2 * w, card.fold - 0.15 * h);
+  await page.mouse.down();
+  await page.mouse.move(x + 0.2 * w, card.fold + 0.15 * h, { steps: 12 });
+  await page.mouse.up();
+}
+
+// The page's service worker and the caches it keeps: whether it controls the page, the cache
+// names, and the paths in the first cache. Waits up to `seconds` for `want(state)`.
+async function serviceWorkerState(page, seconds, want) {
+  const until = Date.now() + seconds * 1000;
+  for (;;) {
+    const state = await page.evaluate(async () => {
+      if (!('serviceWorker' in navigator)) return { error: 'no navigator.serviceWorker' };
+      const keys = await caches.keys();
+      const paths = keys.length ? (await (await caches.open(keys[0])).keys()).map((r) => new URL(r.url).pathname) : [];
+      return { controlled: !!navigator.serviceWorker.controller, keys, paths };
+    });
+    if (want(state) || Date.now() > until) return state;
+    await page.waitForTimeout(250);
+  }
+}
+
 async function autosaved(page) {
   const text = await page.evaluate((k) => localStorage.getItem(k), AUTOSAVE);
   try {
@@ -183,15 +255,43 @@ const browser = await chromium.launch({
 });
 
 try {
+  // --- The download: what scripts/web-build wrote (build.json), versioned names, the size.
+  const build = JSON.parse(readFileSync(`${site}/build.json`, 'utf8'));
+  {
+    const wasm = readFileSync(`${site}/${build.wasm}`);
+    const gz = gzipSync(wasm, { level: 9 }).length;
+    // Brotli at its best quality takes a minute on a busy machine: scripts/web-build measured it.
+    const br = build.wasm_brotli_bytes;
+    const js = readFileSync(`${site}/${build.js}`);
+    Object.assign(measured, { version: build.version, wasm_bytes: wasm.length, wasm_gzip_bytes: gz, wasm_brotli_bytes: br, js_bytes: js.length, js_gzip_bytes: gzipSync(js, { level: 9 }).length });
+    const mib = (n) => `${(n / MIB).toFixed(2)} MiB`;
+    console.log(`web: ${build.wasm}: ${mib(wasm.length)}, ${mib(gz)} gzipped (-9), ${mib(br)} brotli (11); ${build.js}: ${js.length} bytes`);
+    check(gz <= GZIP_GOAL, `the wasm is at most ${mib(GZIP_GOAL)} gzipped`, `${mib(gz)}`);
+    const html = readFileSync(`${site}/index.html`, 'utf8');
+    const sw = readFileSync(`${site}/sw.js`, 'utf8');
+    const hash = /^[0-9a-f]{12}$/.test(build.version);
+    check(hash && build.wasm === `foldlings-${build.version}_bg.wasm` && build.js === `foldlings-${build.version}.js`
+      && html.includes(`'./${build.js}'`) && js.includes(`'${build.wasm}'`) && sw.includes(`const VERSION = '${build.version}'`)
+      && sw.includes(`"./${build.wasm}"`) && sw.includes(`"./${build.js}"`),
+      'the JS and wasm are named after the build\'s hash, which the page, the glue and the service worker use', JSON.stringify(build));
+  }
+
   // --- Desktop, 1280×800, mouse.
   {
     const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
-    await page.goto(url);
+    const nav = Date.now();
+    await page.goto(url, { waitUntil: 'commit' });
+    // The sketch is the left half: look down its middle column.
+    const first = await timeFirstPicture(page, 320, 800, 240);
     const webgl2 = await page.evaluate(() => !!document.createElement('canvas').getContext('webgl2'));
     check(webgl2, 'the browser has WebGL2');
-    // The sketch is the left half: look down its middle column.
     const { img, card } = await waitForCard(page, 'desktop-start', () => 320, (i) => i.h, 240);
-    console.log(`web: first picture after ${((Date.now() - t0) / 1000).toFixed(1)} s`);
+    if (first) {
+      measured.first_picture_ms_1280x800 = first.ms;
+      console.log(`web: first picture ${first.ms} ms after navigation (the screenshot before it: ${first.after} ms; goal ${FIRST_PICTURE_GOAL_MS} ms: ${first.ms <= FIRST_PICTURE_GOAL_MS ? 'met' : 'NOT met'}), a fresh browser context, ${((Date.now() - nav) / 1000).toFixed(1)} s since goto`);
+    }
+    measured.frame_ms_1280x800 = await frameTime('1280x800');
+    console.log(`web: frame time at 1280x800 (the empty card): ${measured.frame_ms_1280x800} ms`);
     const n = colours(img);
     check(n > 50, 'the page is not blank', `${n} colours`);
     if (check(!!card, 'the empty card is drawn in the sketch (both paper colours on its middle column)')) {
@@ -212,10 +312,12 @@ try {
       check(changed(img, withBox, sketch) > 0.01, 'the box is drawn in the sketch');
 
       // Reload: the app reopens the autosaved design from localStorage.
+      const reloadAt = Date.now();
       await page.reload();
       const again = await waitForCard(page, 'desktop-reload', () => 320, (i) => i.h, 120);
       await page.waitForTimeout(1500);
       const reloaded = await shot(page, 'desktop-reload');
+      console.log(`web: the reload (the browser's code cache warm) drew after ${((Date.now() - reloadAt) / 1000).toFixed(1)} s`);
       const after = await autosaved(page);
       check(after?.features?.length === 1, 'the design is still in localStorage after a reload', JSON.stringify(after));
       const diff = changed(withBox, reloaded, sketch);
@@ -273,12 +375,69 @@ try {
     await ctx.close();
   }
 
+  // --- Offline: one visit installs the service worker, which caches the build; with the network
+  // off a reload opens the app from the cache, and drawing works. Then a new build (its worker
+  // under a new version) replaces the cache.
+  {
+    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
+    await page.goto(url);
+    const online = await waitForCard(page, 'offline-first', () => 320, (i) => i.h, 120);
+    check(!!online.card, 'offline: the first visit draws the card');
+    const want = [`/${build.wasm}`, `/${build.js}`, '/index.html', '/', '/manifest.webmanifest', '/icons/icon-192.png', '/icons/maskable-512.png'];
+    const sw = await serviceWorkerState(page, 90, (s) => s.controlled && s.paths?.length > 0);
+    const missing = want.filter((p) => !sw.paths?.includes(p));
+    check(sw.controlled && sw.keys?.length === 1 && sw.keys[0] === `foldlings-${build.version}` && missing.length === 0,
+      'after one visit the service worker controls the page and caches the build', `${JSON.stringify(sw)}; missing ${missing}`);
+
+    await ctx.setOffline(true);
+    const probe = logs.length;
+    const outside = await page.evaluate(() => fetch(`./not-in-the-build.txt?${Math.random()}`).then((r) => `status ${r.status}`, (e) => `failed: ${e}`));
+    // Chromium logs that refused request as an error: it was meant to fail.
+    await page.waitForTimeout(300);
+    for (let i = probe; i < logs.length; i++) logs[i] = logs[i].replace(/ error: (Failed to load resource: net::ERR_)/, ' expected offline: $1');
+    check(outside.startsWith('failed'), 'offline: the network is off (a file outside the build does not load)', outside);
+    await page.reload({ waitUntil: 'commit' });
+    const first = await timeFirstPicture(page, 320, 800, 120);
+    const { img, card } = await waitForCard(page, 'offline-reload', () => 320, (i) => i.h, 60);
+    if (first) {
+      measured.first_picture_ms_offline = first.ms;
+      console.log(`web: offline, the first picture ${first.ms} ms after navigation (from the service worker's cache)`);
+    }
+    if (check(!!card, 'offline: after a reload with the network off the card is drawn')) {
+      await dragBox(page, card, 320);
+      const d = await waitForFeatures(page, 1, 20);
+      check(d?.features?.length === 1 && d.features[0].kind === 'box', 'offline: a mouse drag adds a box, autosaved', JSON.stringify(d));
+      await page.waitForTimeout(1500);
+      const withBox = await shot(page, 'offline-box');
+      check(changed(img, withBox, [0, card.top, 640, card.bottom]) > 0.01, 'offline: the box is drawn in the sketch');
+    }
+    await ctx.setOffline(false);
+
+    // A new build: the same files under a new version (what scripts/web-build writes when the
+    // JS or wasm change). The browser finds the new worker, which installs and deletes the old cache.
+    const swPath = `${site}/sw.js`;
+    const original = readFileSync(swPath, 'utf8');
+    const next = `${build.version}-next`;
+    writeFileSync(swPath, original.replace(`const VERSION = '${build.version}'`, `const VERSION = '${next}'`));
+    try {
+      await page.evaluate(async () => (await navigator.serviceWorker.getRegistration())?.update());
+      const updated = await serviceWorkerState(page, 60, (s) => s.keys?.length === 1 && s.keys[0] === `foldlings-${next}`);
+      check(updated.keys?.length === 1 && updated.keys[0] === `foldlings-${next}` && updated.paths?.includes(`/${build.wasm}`),
+        'a new build\'s service worker replaces the old cache with its own', JSON.stringify(updated));
+    } finally {
+      writeFileSync(swPath, original);
+    }
+    await ctx.close();
+  }
+
   // --- First visit (nothing stored): the gallery opens over the example; "+ New card" stores a
   // new design in localStorage and opens it.
   {
     const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, null);
     await page.goto(url);
     const { card } = await waitForCard(page, 'gallery-start', () => 320, (i) => i.h, 120);
+    measured.frame_ms_1280x800_gallery = await frameTime('1280x800');
+    console.log(`web: frame time at 1280x800 with the gallery open: ${measured.frame_ms_1280x800_gallery} ms`);
     await page.waitForTimeout(1500);
     await shot(page, 'gallery-start');
     if (check(!!card, 'first visit: the example card is drawn behind the gallery')) {
@@ -337,10 +496,17 @@ try {
   {
     const viewport = { width: 390, height: 844 };
     const { ctx, page } = await newPage({ viewport, isMobile: true, hasTouch: true }, EMPTY);
-    await page.goto(url);
+    await page.goto(url, { waitUntil: 'commit' });
     const x = viewport.width / 2;
     // Portrait: the sketch is above the preview, so the card is in the upper part.
+    const first = await timeFirstPicture(page, x, Math.round(viewport.height * 0.62), 120);
     const { img, card } = await waitForCard(page, 'phone-start', () => x, (i) => Math.round(i.h * 0.62), 120);
+    if (first) {
+      measured.first_picture_ms_390x844 = first.ms;
+      console.log(`web: phone, the first picture ${first.ms} ms after navigation`);
+    }
+    measured.frame_ms_390x844 = await frameTime('390x844');
+    console.log(`web: frame time at 390x844 (the empty card): ${measured.frame_ms_390x844} ms`);
     check(colours(img) > 50, 'the phone page is not blank', `${colours(img)} colours`);
     if (check(!!card, 'portrait: the card is drawn in the sketch above the preview')) {
       const cdp = await ctx.newCDPSession(page);
@@ -385,6 +551,9 @@ try {
 }
 
 writeFileSync(`${out}/console.log`, logs.join('\n') + '\n');
+measured.load_average_1min = Number(loadavg()[0].toFixed(2));
+writeFileSync(`${out}/measured.json`, JSON.stringify(measured, null, 2) + '\n');
+console.log(`web: measured ${JSON.stringify(measured)}`);
 const errors = logs.filter((l) => / (error|page error):/.test(l) && !/Using exceptions for control flow/.test(l));
 check(errors.length === 0, 'no errors in the browser console', errors.slice(0, 5).join(' | '));
 console.log(`web: ${((Date.now() - t0) / 1000).toFixed(1)} s; screenshots and console log in ${out}`);
