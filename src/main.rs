@@ -14,10 +14,12 @@ use clap::Parser;
 use crate::cli::Cli;
 
 /// In a browser there is no command line: the app opens on the autosaved design (local
-/// storage), else the city example. `scripts/web-build` builds this.
+/// storage), else the city example; `index.html?floor` opens an empty Bevy window instead (the
+/// floor its frame time is compared with, BENCHMARKS.md). `scripts/web-build` builds this.
 #[cfg(all(target_arch = "wasm32", feature = "app"))]
 fn main() {
-    if let Err(e) = foldlings_app::run(foldlings_app::Options::default()) {
+    let run = if foldlings_app::floor::requested() { foldlings_app::floor::run() } else { foldlings_app::run(foldlings_app::Options::default()) };
+    if let Err(e) = run {
         web_sys::console::error_1(&e.into());
     }
 }

@@ -375,6 +375,22 @@ try {
     await ctx.close();
   }
 
+  // --- The floor (issue 17): `?floor` opens an empty Bevy window instead of the app (the same
+  // plugins, window and camera settings, nothing drawn), whose frame time is the least a frame
+  // of this build costs in this browser; the app's frame at 1280×800 is compared with it.
+  {
+    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, null);
+    await page.goto(`${url}?floor`);
+    measured.frame_ms_1280x800_floor = await frameTime('1280x800', 25);
+    const app = measured.frame_ms_1280x800;
+    const floor = measured.frame_ms_1280x800_floor;
+    if (check(floor > 0, 'the empty window (?floor) runs and reports its frame time', String(floor)) && app > 0) {
+      measured.frame_ratio_1280x800 = Number((app / floor).toFixed(2));
+      console.log(`web: frame time at 1280x800: the app ${app} ms, an empty Bevy window ${floor} ms: ${measured.frame_ratio_1280x800}× (issue 17's goal: at most 1.5×)`);
+    }
+    await ctx.close();
+  }
+
   // --- Offline: one visit installs the service worker, which caches the build; with the network
   // off a reload opens the app from the cache, and drawing works. Then a new build (its worker
   // under a new version) replaces the cache.

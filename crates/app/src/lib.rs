@@ -24,6 +24,7 @@
 pub mod card;
 pub mod doc;
 pub mod entities;
+pub mod floor;
 pub mod folder;
 pub mod gallery;
 pub mod guide;
@@ -84,7 +85,7 @@ pub fn software_renderer(info: Option<&bevy::render::renderer::RenderAdapterInfo
 
 /// On a software renderer (llvmpipe) multisampling costs about half the frame: turn it off
 /// unless `FOLDLINGS_MSAA` asks for it.
-fn software_msaa(info: Option<Res<bevy::render::renderer::RenderAdapterInfo>>, mut cams: Query<&mut Msaa, With<Camera>>, mut done: Local<bool>) {
+pub(crate) fn software_msaa(info: Option<Res<bevy::render::renderer::RenderAdapterInfo>>, mut cams: Query<&mut Msaa, With<Camera>>, mut done: Local<bool>) {
     if *done {
         return;
     }
@@ -128,6 +129,9 @@ pub fn logic_plugin(app: &mut App) {
     app.add_plugins((mode::plugin, doc::plugin, input::plugin, tools::plugin, entities::plugin, opening::plugin, guide::plugin));
 }
 
+/// The log's filter: Bevy's own messages at `info`, the renderer's only when they matter.
+pub const LOG_FILTER: &str = "wgpu=error,naga=warn,bevy_render=warn";
+
 /// Start the window app (blocks until it exits). Errors are clear messages for the terminal.
 pub fn run(options: Options) -> Result<(), String> {
     let kiosk = options.kiosk.clone();
@@ -161,7 +165,7 @@ pub fn run(options: Options) -> Result<(), String> {
     app.add_plugins(
         DefaultPlugins
             .set(WindowPlugin { primary_window: Some(window), ..window_plugin })
-            .set(bevy::log::LogPlugin { filter: "wgpu=error,naga=warn,bevy_render=warn".into(), ..default() }),
+            .set(bevy::log::LogPlugin { filter: LOG_FILTER.into(), ..default() }),
     );
     app.add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default());
     app.insert_resource(doc);
