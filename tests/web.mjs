@@ -266,7 +266,10 @@ try {
     Object.assign(measured, { version: build.version, wasm_bytes: wasm.length, wasm_gzip_bytes: gz, wasm_brotli_bytes: br, js_bytes: js.length, js_gzip_bytes: gzipSync(js, { level: 9 }).length });
     const mib = (n) => `${(n / MIB).toFixed(2)} MiB`;
     console.log(`web: ${build.wasm}: ${mib(wasm.length)}, ${mib(gz)} gzipped (-9), ${mib(br)} brotli (11); ${build.js}: ${js.length} bytes`);
-    check(gz <= GZIP_GOAL, `the wasm is at most ${mib(GZIP_GOAL)} gzipped`, `${mib(gz)}`);
+    // The size goal is the deployed build's (scripts/web-build's `web` profile); CI builds the
+    // tests' `dev` profile (FOLDLINGS_WEB_PROFILE=dev in scripts/test), four times larger.
+    if (build.profile === 'web') check(gz <= GZIP_GOAL, `the wasm is at most ${mib(GZIP_GOAL)} gzipped`, `${mib(gz)}`);
+    else console.log(`web: size goal not checked: the ${build.profile} profile is not the deployed build`);
     const html = readFileSync(`${site}/index.html`, 'utf8');
     const sw = readFileSync(`${site}/sw.js`, 'utf8');
     const hash = /^[0-9a-f]{12}$/.test(build.version);

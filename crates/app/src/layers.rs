@@ -23,7 +23,9 @@ const ORDER: &[&str] = &[
     "kiosk",
     "kiosk_ui",
     "render",
+    "share",
     "ui",
+    "floor",
 ];
 
 /// The modules a source file uses (`super::m` or `crate::m`), outside comments and tests.

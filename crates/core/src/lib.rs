@@ -12,7 +12,7 @@
 //!
 //! Layers, lowest first (a module's code outside its tests uses only modules before it in this
 //! list; tests/layers.rs checks every crate path against it):
-//! `geom` → `pairs` → `fit` → `motion` → `design` → `shape` → `outline` → `vfold` → `refusal` →
+//! `geom` → `pairs` → `fit` → `motion` → `design` → `link` → `shape` → `outline` → `vfold` → `refusal` →
 //! `sketch` → `graph` → `model` → `kinematics` → `collision` → `folded` → `solve` → `fabrication` →
 //! `check` → `snap` → `edit` → `testing`
 
