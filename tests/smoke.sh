@@ -5,6 +5,12 @@
 # 20-feature example is opened and animated (Space pressed repeatedly) and the frame time that
 # FrameTimeDiagnosticsPlugin measured is printed.
 #
+# The app draws only on change (reactive): the idle app is measured to cost almost no CPU.
+#
+# FOLDLINGS_BACKEND=vulkan|gl picks the graphics backend (default: automatic; Vulkan on
+# llvmpipe here) and the log must show that backend was used. SMOKE_QUICK=1 skips the frame-time
+# and idle parts (the second backend's run in scripts/test: the drawing, the render).
+#
 # Needs: xvfb-run, xdotool, ImageMagick (import, convert); a built binary:
 #   cargo build && sh tests/smoke.sh [path/to/foldlings]
 # Exit 0 on success; the screenshots stay in $OUT (default: a temporary folder).
@@ -14,9 +20,21 @@ HERE=$(cd "$(dirname "$0")/.." && pwd)
 OUT=${OUT:-$(mktemp -d)}
 DATA=$(mktemp -d)
 export FOLDLINGS_DATA_DIR="$DATA"
+BACKEND=${FOLDLINGS_BACKEND:-}
 printf '{"foldlings":1,"name":"smoke","card":{"width":148,"height":210},"features":[]}' > "$OUT/empty.json"
+start=$(date +%s)
 
-fail() { echo "smoke: FAIL: $*" >&2; exit 1; }
+fail() { echo "smoke${BACKEND:+ ($BACKEND)}: FAIL: $*" >&2; exit 1; }
+
+# The log names the backend the renderer runs on ("graphics: Vulkan on llvmpipe ...").
+used_backend() {
+  line=$(grep -m1 "graphics: " "$1" | sed 's/.*graphics: //') || fail "no graphics line in $1: $(tail -5 "$1")"
+  case "$BACKEND" in
+    vulkan) case "$line" in Vulkan*) ;; *) fail "FOLDLINGS_BACKEND=vulkan but the app drew with: $line" ;; esac ;;
+    gl) case "$line" in Gl*) ;; *) fail "FOLDLINGS_BACKEND=gl but the app drew with: $line" ;; esac ;;
+  esac
+  echo "smoke: $line"
+}
 
 xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
   "$0" "$1/empty.json" > "$1/app.log" 2>&1 &
@@ -48,6 +66,7 @@ xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
   kill $app; wait $app || true
 ' "$BIN" "$OUT"
 
+used_backend "$OUT/app.log"
 grep -q '"box"' "$DATA/autosave.json" || fail "the autosave has no box: $(cat "$DATA/autosave.json" 2>/dev/null)"
 colours=$(convert "$OUT/smoke.png" -format %k info:)
 [ "$colours" -gt 50 ] || fail "screenshot looks blank ($colours colours)"
@@ -72,10 +91,35 @@ tones=$(convert "$OUT/render.png" -crop 450x500+450+0 +repage -format %k info:)
 awk -v p="$paper" 'BEGIN { exit !(p > 0.08) }' || fail "the 3D view is (nearly) empty: $paper of it is not the background $bg"
 [ "$tones" -gt 12 ] || fail "the 3D view has only $tones colours: no shaded planes"
 echo "smoke: render wrote $OUT/render.png ($size, $colours colours; 3D view: $paper not background, $tones colours)"
+used_backend "$OUT/render.log"
+if [ "${SMOKE_QUICK:-}" = 1 ]; then
+  echo "smoke${BACKEND:+ ($BACKEND)}: ok in $(($(date +%s) - start)) s (quick)"
+  exit 0
+fi
 
-# Frame time with a 20-feature design animating (Space every 0.7 s for ~20 s).
+# Idle: the design open, nothing moving, no input for 8 s. Drawing only on change, the app wakes
+# about once a second; drawing every frame (FOLDLINGS_REDRAW=continuous) it would keep a core
+# busy. CPU seconds from /proc (utime + stime, in clock ticks).
 xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
-  "$0" "$2/assets/examples/towers.json" > "$1/towers.log" 2>&1 &
+  cpu() { awk -v t="$(getconf CLK_TCK)" "{ printf \"%.2f\", (\$14 + \$15) / t }" "/proc/$1/stat"; }
+  for mode in reactive continuous; do
+    FOLDLINGS_REDRAW=$mode "$0" "$2/assets/examples/towers.json" > "$1/idle-$mode.log" 2>&1 &
+    app=$!
+    xdotool search --sync --onlyvisible --name Foldlings > /dev/null
+    sleep 4
+    a=$(cpu $app); sleep 8; b=$(cpu $app)
+    echo "$mode $a $b" >> "$1/idle.txt"
+    kill $app; wait $app || true
+  done
+' "$BIN" "$OUT" "$HERE"
+idle=$(awk '$1 == "reactive" { print $3 - $2 }' "$OUT/idle.txt")
+busy=$(awk '$1 == "continuous" { print $3 - $2 }' "$OUT/idle.txt")
+echo "smoke: idle for 8 s: $idle CPU-s drawing on change, $busy CPU-s drawing every frame"
+awk -v i="$idle" -v b="$busy" 'BEGIN { exit !(i < 0.25 * b && i < 2.0) }' || fail "the idle app is not idle: $idle CPU-s in 8 s (every frame: $busy)"
+
+# Frame time with a 20-feature design animating (Space every 0.7 s for ~20 s), every frame drawn.
+xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
+  FOLDLINGS_REDRAW=continuous "$0" "$2/assets/examples/towers.json" > "$1/towers.log" 2>&1 &
   app=$!
   wid=$(xdotool search --sync --onlyvisible --name Foldlings | head -1)
   sleep 3
@@ -85,4 +129,4 @@ xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
   kill $app; wait $app || true
 ' "$BIN" "$OUT" "$HERE"
 grep "frame time" "$OUT/towers.log" | sed 's/.*frame time/frame time/' | tail -3
-echo "smoke: ok"
+echo "smoke${BACKEND:+ ($BACKEND)}: ok in $(($(date +%s) - start)) s"

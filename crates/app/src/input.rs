@@ -391,7 +391,7 @@ fn key_input(
         return;
     }
     // Otherwise held arrows turn the card at 90°/s.
-    let rate = 90.0 * time.delta_secs();
+    let rate = 90.0 * time.delta_secs().min(super::opening::MAX_STEP);
     if keys.pressed(KeyCode::ArrowUp) {
         out.write(Action::Angle(rate.max(0.5)));
     }

@@ -20,12 +20,23 @@
 //!
 //! [`logic_plugin`] is everything except rendering and windows, so tests run it headless with
 //! `MinimalPlugins`.
+//!
+//! # Redrawing
+//!
+//! The window app draws only when something changes ([`redraw_plugin`]): it sleeps until input
+//! or a window event, and draws continuously while the card animates, while a button, finger or
+//! key is held (dragging), while shaders compile, and on the kiosk's attract screen. Otherwise it
+//! wakes once every [`IDLE_WAIT`] (clocks, idle timers) or when a notice is due to disappear.
+//! `FOLDLINGS_REDRAW=continuous` draws every frame (frame-time measurements); `foldlings render`
+//! always does.
 
 pub mod card;
 pub mod doc;
 pub mod entities;
 pub mod folder;
 pub mod gallery;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod gpu;
 pub mod guide;
 pub mod input;
 pub mod kiosk;
@@ -97,6 +108,76 @@ fn software_msaa(info: Option<Res<bevy::render::renderer::RenderAdapterInfo>>, m
     }
 }
 
+/// Longest sleep of the idle window app between two frames (see *Redrawing* above): the
+/// kiosk's idle timer and clock move on this often without input.
+pub const IDLE_WAIT: std::time::Duration = std::time::Duration::from_secs(1);
+
+/// Whether the window app draws every frame (`FOLDLINGS_REDRAW=continuous`) or only on change
+/// (the default; `reactive`).
+pub fn continuous_from_env() -> Result<bool, String> {
+    match std::env::var("FOLDLINGS_REDRAW").as_deref().map(str::trim) {
+        Err(_) | Ok("") | Ok("reactive") => Ok(false),
+        Ok("continuous") => Ok(true),
+        Ok(other) => Err(format!("FOLDLINGS_REDRAW must be reactive or continuous, got {other:?}")),
+    }
+}
+
+/// Why the app must draw the next frame now, if it must (see *Redrawing* above).
+pub fn busy(world: &World) -> Option<&'static str> {
+    if world.get_resource::<opening::Opening>().is_some_and(|o| o.angle != o.target) {
+        return Some("animating");
+    }
+    if world.get_resource::<ButtonInput<MouseButton>>().is_some_and(|b| b.get_pressed().next().is_some())
+        || world.get_resource::<Touches>().is_some_and(|t| t.iter().next().is_some())
+    {
+        return Some("dragging");
+    }
+    if world.get_resource::<ButtonInput<KeyCode>>().is_some_and(|k| k.get_pressed().next().is_some()) {
+        return Some("key held");
+    }
+    if world.get_resource::<State<mode::Screen>>().is_some_and(|s| *s.get() == mode::Screen::Attract) {
+        return Some("attract loop");
+    }
+    if world.get_resource::<render::Waiting>().is_some_and(|w| w.count() > 0) {
+        return Some("shaders compiling");
+    }
+    None
+}
+
+/// Draw on change only: [`bevy::winit::WinitSettings`] sleeps up to [`IDLE_WAIT`] (less when a
+/// notice is due to go) and [`busy`] asks for the next frame while anything moves.
+pub fn redraw_plugin(app: &mut App) {
+    let idle = bevy::winit::UpdateMode::reactive_low_power(IDLE_WAIT);
+    app.insert_resource(bevy::winit::WinitSettings { focused_mode: idle, unfocused_mode: idle });
+    // Timers (notices, the kiosk's idle minutes) keep real time across a sleep: Bevy's virtual
+    // clock would otherwise count at most 0.25 s of each. Animations cap their own step
+    // (opening::MAX_STEP).
+    if let Some(mut virt) = app.world_mut().get_resource_mut::<Time<Virtual>>() {
+        virt.set_max_delta(IDLE_WAIT + std::time::Duration::from_millis(250));
+    }
+    app.add_systems(Last, keep_drawing);
+}
+
+fn keep_drawing(world: &mut World) {
+    if busy(world).is_some() {
+        world.write_message(bevy::window::RequestRedraw);
+        return;
+    }
+    // A notice disappears at its time: wake then, not up to IDLE_WAIT later.
+    let vnow = world.get_resource::<Time>().map_or(0.0, |t| t.elapsed_secs());
+    let wait = world
+        .get_resource::<doc::Notice>()
+        .filter(|n| n.visible(vnow))
+        .map_or(IDLE_WAIT, |n| std::time::Duration::from_secs_f32((n.until - vnow).clamp(0.016, IDLE_WAIT.as_secs_f32())));
+    let mode = bevy::winit::UpdateMode::reactive_low_power(wait);
+    if let Some(mut w) = world.get_resource_mut::<bevy::winit::WinitSettings>()
+        && w.focused_mode != mode
+    {
+        w.focused_mode = mode;
+        w.unfocused_mode = mode;
+    }
+}
+
 /// How the app starts.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
@@ -157,12 +238,31 @@ pub fn run(options: Options) -> Result<(), String> {
         window_plugin.close_when_requested = false;
         window_plugin.exit_condition = bevy::window::ExitCondition::DontExit;
     }
+    let continuous = options.render.is_some() || continuous_from_env()?;
+    let plugins = DefaultPlugins
+        .set(WindowPlugin { primary_window: Some(window), ..window_plugin })
+        .set(bevy::log::LogPlugin { filter: "wgpu=error,naga=warn,bevy_render=warn".into(), ..default() });
+    // The backend and adapter are chosen before Bevy starts (gpu.rs): no adapter is a clear
+    // paragraph and exit status 2, never Bevy's panic.
+    #[cfg(not(target_arch = "wasm32"))]
+    let (plugins, chosen) = {
+        let chosen = gpu::select(kiosk.is_some()).map_err(|e| e.map_or_else(|bad| bad, |none| none.to_string()))?;
+        let settings = bevy::render::settings::WgpuSettings { backends: Some(chosen.api.backends()), ..default() };
+        (plugins.set(bevy::render::RenderPlugin { render_creation: settings.into(), ..default() }), chosen)
+    };
     let mut app = App::new();
-    app.add_plugins(
-        DefaultPlugins
-            .set(WindowPlugin { primary_window: Some(window), ..window_plugin })
-            .set(bevy::log::LogPlugin { filter: "wgpu=error,naga=warn,bevy_render=warn".into(), ..default() }),
-    );
+    app.add_plugins(plugins);
+    #[cfg(not(target_arch = "wasm32"))]
+    app.add_systems(Startup, move |info: Option<Res<bevy::render::renderer::RenderAdapterInfo>>| match info {
+        Some(i) => info!("graphics: {:?} on {} ({}), chosen from {chosen}", i.backend, i.name, i.driver),
+        None => warn!("graphics: no renderer (chosen {chosen})"),
+    });
+    app.add_plugins(render::waiting_plugin);
+    if !continuous {
+        app.add_plugins(redraw_plugin);
+    } else {
+        app.insert_resource(bevy::winit::WinitSettings::continuous());
+    }
     app.add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default());
     app.insert_resource(doc);
     app.insert_resource(doc::DataDir(data_dir.clone()));
@@ -193,5 +293,73 @@ pub fn run(options: Options) -> Result<(), String> {
     match app.run() {
         AppExit::Success => Ok(()),
         AppExit::Error(c) => Err(format!("foldlings stopped with an error (code {c})")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bevy::window::RequestRedraw;
+    use bevy::winit::{UpdateMode, WinitSettings};
+
+    /// A world as the window app's `Last` sees it, with nothing moving.
+    fn still_world() -> World {
+        let mut world = World::new();
+        world.insert_resource(opening::Opening::default());
+        world.insert_resource(ButtonInput::<MouseButton>::default());
+        world.insert_resource(ButtonInput::<KeyCode>::default());
+        world.insert_resource(Touches::default());
+        world.insert_resource(render::Waiting::default());
+        world.insert_resource(Time::<()>::default());
+        world.insert_resource(doc::Notice::status(String::new(), 0.0));
+        let idle = UpdateMode::reactive_low_power(IDLE_WAIT);
+        world.insert_resource(WinitSettings { focused_mode: idle, unfocused_mode: idle });
+        world.init_resource::<Messages<RequestRedraw>>();
+        world
+    }
+
+    fn redraws(world: &mut World) -> usize {
+        world.resource_mut::<Messages<RequestRedraw>>().update();
+        keep_drawing(world);
+        world.resource::<Messages<RequestRedraw>>().len()
+    }
+
+    #[test]
+    fn nothing_moving_asks_for_no_frame_and_each_motion_does() {
+        let mut world = still_world();
+        assert_eq!(busy(&world), None, "a still card is not busy");
+        assert_eq!(redraws(&mut world), 0, "no redraw requested when nothing moves");
+        world.resource_mut::<opening::Opening>().set(0.0, false);
+        assert_eq!(busy(&world), Some("animating"), "the card closing animates");
+        assert_eq!(redraws(&mut world), 1, "one redraw requested while it animates");
+        world.resource_mut::<opening::Opening>().set(0.0, true);
+        assert_eq!(busy(&world), None, "arrived: still again");
+        world.resource_mut::<ButtonInput<MouseButton>>().press(MouseButton::Left);
+        assert_eq!(busy(&world), Some("dragging"), "a held button is a drag");
+        world.resource_mut::<ButtonInput<MouseButton>>().release(MouseButton::Left);
+        world.resource_mut::<ButtonInput<KeyCode>>().press(KeyCode::ArrowUp);
+        assert_eq!(busy(&world), Some("key held"), "a held arrow turns the card");
+        world.resource_mut::<ButtonInput<KeyCode>>().release(KeyCode::ArrowUp);
+        assert_eq!(busy(&world), None, "released: still");
+        world.insert_resource(State::new(mode::Screen::Attract));
+        assert_eq!(busy(&world), Some("attract loop"), "the kiosk's attract loop moves");
+        for still in [mode::Screen::Design, mode::Screen::Gallery, mode::Screen::Ticket] {
+            world.insert_resource(State::new(still));
+            assert_eq!(busy(&world), None, "{still:?} with nothing moving is not busy");
+        }
+    }
+
+    #[test]
+    fn a_notice_wakes_the_app_when_it_is_due_to_go() {
+        let mut world = still_world();
+        *world.resource_mut::<doc::Notice>() = doc::Notice::status("saved".into(), 0.0);
+        world.resource_mut::<Time>().advance_by(std::time::Duration::from_secs_f32(doc::NOTICE_SECS - 0.3));
+        assert_eq!(redraws(&mut world), 0, "a notice alone asks for no frame now");
+        let UpdateMode::Reactive { wait, .. } = world.resource::<WinitSettings>().focused_mode else { panic!("reactive") };
+        assert!((wait.as_secs_f32() - 0.3).abs() < 0.01, "the next frame comes when the notice goes (0.3 s), got {wait:?}");
+        world.resource_mut::<Time>().advance_by(std::time::Duration::from_secs(1));
+        redraws(&mut world);
+        let UpdateMode::Reactive { wait, .. } = world.resource::<WinitSettings>().focused_mode else { panic!("reactive") };
+        assert_eq!(wait, IDLE_WAIT, "gone: back to the idle wait");
     }
 }

@@ -9,6 +9,9 @@ pub const OPEN: f32 = 90.0;
 pub const CLOSED: f32 = 0.0;
 /// Rate of the exponential ease (1/s): about 95% of the way in 0.4 s.
 pub const EASE_RATE: f32 = 8.0;
+/// The longest step of an animation (s): the first frame after the app slept (it draws only on
+/// change; lib.rs, *Redrawing*) comes up to a second after the last and must not jump.
+pub const MAX_STEP: f32 = 0.05;
 
 #[derive(Resource, Debug, Clone, Copy, PartialEq)]
 pub struct Opening {
@@ -62,7 +65,7 @@ pub fn ease_angle(mut opening: ResMut<Opening>, time: Res<Time>) {
     if o.angle == o.target {
         return;
     }
-    let k = 1.0 - (-EASE_RATE * time.delta_secs()).exp();
+    let k = 1.0 - (-EASE_RATE * time.delta_secs().min(MAX_STEP)).exp();
     let mut a = o.angle + (o.target - o.angle) * k;
     if (a - o.target).abs() < 0.05 {
         a = o.target;

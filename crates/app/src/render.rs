@@ -52,9 +52,26 @@ struct Progress {
 /// Retakes of a blank picture before giving up.
 const RETRIES: u32 = 8;
 
-/// Pipelines still compiling in the render world (shared with the main world).
+/// Pipelines still compiling in the render world (shared with the main world; as of the last
+/// frame rendered). Inserted by [`waiting_plugin`].
 #[derive(Resource, Clone, Default)]
-struct Waiting(std::sync::Arc<std::sync::atomic::AtomicUsize>);
+pub struct Waiting(std::sync::Arc<std::sync::atomic::AtomicUsize>);
+
+impl Waiting {
+    pub fn count(&self) -> usize {
+        self.0.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
+/// Count the pipelines still compiling each frame into [`Waiting`] (the picture waits for them;
+/// the window app keeps drawing until they are ready).
+pub fn waiting_plugin(app: &mut App) {
+    let waiting = Waiting::default();
+    app.insert_resource(waiting.clone());
+    if let Some(render) = app.get_sub_app_mut(bevy::render::RenderApp) {
+        render.insert_resource(waiting).add_systems(bevy::render::Render, count_waiting.in_set(bevy::render::RenderSystems::Cleanup));
+    }
+}
 
 fn count_waiting(cache: Res<bevy::render::render_resource::PipelineCache>, waiting: Res<Waiting>) {
     waiting.0.store(cache.waiting_pipelines().count(), std::sync::atomic::Ordering::Relaxed);
@@ -65,14 +82,10 @@ const SETTLED_FRAMES: u32 = 5;
 const MAX_FRAMES: u32 = 1200;
 
 pub fn plugin(app: &mut App) {
-    let waiting = Waiting::default();
-    app.init_resource::<Progress>()
-        .insert_resource(waiting.clone())
-        .add_systems(Startup, start)
-        .add_systems(Update, step.after(AppSet::Visuals));
-    if let Some(render) = app.get_sub_app_mut(bevy::render::RenderApp) {
-        render.insert_resource(waiting).add_systems(bevy::render::Render, count_waiting.in_set(bevy::render::RenderSystems::Cleanup));
+    if !app.world().contains_resource::<Waiting>() {
+        app.add_plugins(waiting_plugin);
     }
+    app.init_resource::<Progress>().add_systems(Startup, start).add_systems(Update, step.after(AppSet::Visuals));
 }
 
 fn start(job: Res<RenderJob>, mut layout: ResMut<Layout>, mut opening: ResMut<Opening>) {
@@ -86,7 +99,7 @@ fn step(mut commands: Commands, job: Res<RenderJob>, mut progress: ResMut<Progre
     progress.frames += 1;
     // Shaders compile in the background (slowly on software renderers): wait until none is
     // compiling for a few frames, so the picture has every pass in it.
-    if waiting.0.load(std::sync::atomic::Ordering::Relaxed) == 0 {
+    if waiting.count() == 0 {
         progress.settled += 1;
     } else {
         progress.settled = 0;
@@ -123,9 +136,19 @@ fn step(mut commands: Commands, job: Res<RenderJob>, mut progress: ResMut<Progre
     }
 }
 
-/// Log the smoothed frame time every few seconds (and at exit with FOLDLINGS_FRAME_LOG set).
+/// Log the smoothed frame time every few seconds. FOLDLINGS_FRAME_LOG=1: also Bevy's frame time
+/// and count every second, as `crates/app/examples/frame_floor.rs` logs them (scripts/frame-ratio
+/// compares the two).
 pub fn frame_time_plugin(app: &mut App) {
     app.add_systems(Update, report_frame_time);
+    // (FOLDLINGS_PASS_TIMES adds Bevy's log of every diagnostic instead.)
+    if std::env::var_os("FOLDLINGS_FRAME_LOG").is_some() && std::env::var_os("FOLDLINGS_PASS_TIMES").is_none() {
+        app.add_plugins(bevy::diagnostic::LogDiagnosticsPlugin {
+            wait_duration: std::time::Duration::from_secs(1),
+            filter: Some([FrameTimeDiagnosticsPlugin::FRAME_TIME, FrameTimeDiagnosticsPlugin::FRAME_COUNT].into_iter().collect()),
+            ..default()
+        });
+    }
     // FOLDLINGS_PASS_TIMES=1: log the time of every render pass each second (profiling).
     if std::env::var_os("FOLDLINGS_PASS_TIMES").is_some() {
         app.add_plugins((bevy::render::diagnostic::RenderDiagnosticsPlugin, bevy::diagnostic::LogDiagnosticsPlugin::default()));

@@ -1,0 +1,299 @@
+//! Which graphics backend the app draws with, chosen before Bevy starts (issue 17).
+//!
+//! # Policy
+//!
+//! * `FOLDLINGS_BACKEND=vulkan|gl` (or wgpu's own `WGPU_BACKEND`, if ours is unset) forces one
+//!   backend; `metal` and `dx12` are accepted for macOS and Windows builds. Unset or `auto`:
+//!   the adapters of Vulkan and then of OpenGL/GLES (EGL) are listed, and the first of these wins:
+//!   a Vulkan graphics card, a GL graphics card, a Vulkan software renderer (Mesa's lavapipe), a
+//!   GL software renderer (Mesa's llvmpipe). So a machine whose only Vulkan driver is the
+//!   software one but whose graphics card has a GL driver (older Intel and AMD) draws on the card.
+//!   GL is listed only when Vulkan has no graphics card (it costs a GL context).
+//! * `WGPU_ADAPTER_NAME` (wgpu's and Bevy's) is a requirement here: only adapters whose name
+//!   contains it (ignoring case) count. Bevy alone falls back to any adapter.
+//! * No adapter at all: [`NoGpu`], one paragraph for the terminal (what was tried, what to
+//!   install, that the command line still works); the program exits with status 2. Nothing here
+//!   panics: a backend whose driver panics while it is listed counts as one without adapters.
+//!
+//! Listing the adapters creates a wgpu instance per backend; it takes tens of milliseconds with
+//! Mesa (the note in BENCHMARKS.md, *Graphics backends*).
+
+use std::fmt;
+
+/// What the user asked for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Request {
+    Auto,
+    Only(Api),
+}
+
+/// The graphics APIs the app can ask wgpu for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Api {
+    Vulkan,
+    Gl,
+    Metal,
+    Dx12,
+}
+
+impl Api {
+    pub fn backends(self) -> wgpu::Backends {
+        match self {
+            Api::Vulkan => wgpu::Backends::VULKAN,
+            Api::Gl => wgpu::Backends::GL,
+            Api::Metal => wgpu::Backends::METAL,
+            Api::Dx12 => wgpu::Backends::DX12,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Api::Vulkan => "Vulkan",
+            Api::Gl => "OpenGL/GLES (EGL)",
+            Api::Metal => "Metal",
+            Api::Dx12 => "Direct3D 12",
+        }
+    }
+}
+
+/// Parse `FOLDLINGS_BACKEND` (`None`: unset).
+pub fn parse_request(s: Option<&str>) -> Result<Request, String> {
+    let Some(s) = s.map(str::trim).filter(|s| !s.is_empty()) else { return Ok(Request::Auto) };
+    match s.to_ascii_lowercase().as_str() {
+        "auto" => Ok(Request::Auto),
+        "vulkan" | "vk" => Ok(Request::Only(Api::Vulkan)),
+        "gl" | "gles" | "opengl" => Ok(Request::Only(Api::Gl)),
+        "metal" => Ok(Request::Only(Api::Metal)),
+        "dx12" | "d3d12" => Ok(Request::Only(Api::Dx12)),
+        _ => Err(format!("FOLDLINGS_BACKEND must be vulkan, gl or auto (metal, dx12 on macOS, Windows), got {s:?}")),
+    }
+}
+
+/// The request from the environment: `FOLDLINGS_BACKEND`, else `WGPU_BACKEND`.
+pub fn request_from_env() -> Result<Request, String> {
+    if let Ok(s) = std::env::var("FOLDLINGS_BACKEND") {
+        return parse_request(Some(&s));
+    }
+    match std::env::var("WGPU_BACKEND") {
+        // wgpu's variable may list several ("vulkan,gl"): then our own order decides.
+        Ok(s) if !s.contains(',') => parse_request(Some(&s)).map_err(|e| e.replacen("FOLDLINGS_BACKEND", "WGPU_BACKEND", 1)),
+        _ => Ok(Request::Auto),
+    }
+}
+
+/// One adapter a backend offers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Found {
+    pub api: Api,
+    pub name: String,
+    pub driver: String,
+    /// Drawn on the CPU (Mesa's llvmpipe or lavapipe, SwiftShader).
+    pub software: bool,
+}
+
+impl fmt::Display for Found {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} on {}", self.api.name(), self.name)?;
+        if !self.driver.is_empty() {
+            write!(f, " ({})", self.driver)?;
+        }
+        if self.software {
+            write!(f, ", a software renderer")?;
+        }
+        Ok(())
+    }
+}
+
+/// What listing one backend's adapters gave: adapters, or why there are none.
+pub type Listing = Result<Vec<Found>, String>;
+
+/// No adapter could be had: what was tried and why each gave none.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NoGpu {
+    pub tried: Vec<(Api, String)>,
+    /// The `WGPU_ADAPTER_NAME` every adapter had to match.
+    pub name: Option<String>,
+    pub kiosk: bool,
+}
+
+impl fmt::Display for NoGpu {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let tried: Vec<String> = self.tried.iter().map(|(api, why)| format!("{} ({why})", api.name())).collect();
+        write!(f, "foldlings: the app cannot start: no graphics adapter could be opened. Tried {}.", tried.join("; "))?;
+        if let Some(n) = &self.name {
+            write!(f, " Only adapters named like WGPU_ADAPTER_NAME={n:?} were accepted; unset it to take any.")?;
+        }
+        write!(
+            f,
+            " Foldlings needs Vulkan or OpenGL (GLES 3) drivers; Mesa's work on any machine, without a graphics card too \
+             (on Debian or Ubuntu: sudo apt install mesa-vulkan-drivers libgl1-mesa-dri libegl1). \
+             FOLDLINGS_BACKEND=vulkan or FOLDLINGS_BACKEND=gl forces one backend. \
+             The command line works without graphics: foldlings check, foldlings export and foldlings resize (foldlings --help)."
+        )?;
+        if self.kiosk {
+            write!(f, " The kiosk cannot show this on its screen: drawing anything at all needs one of these drivers.")?;
+        }
+        Ok(())
+    }
+}
+
+fn rank(f: &Found) -> u8 {
+    match (f.software, f.api) {
+        (false, Api::Vulkan | Api::Metal | Api::Dx12) => 0,
+        (false, Api::Gl) => 1,
+        (true, Api::Vulkan | Api::Metal | Api::Dx12) => 2,
+        (true, Api::Gl) => 3,
+    }
+}
+
+/// Choose among listings (the order of the module documentation), keeping only adapters whose
+/// name contains `name` (ignoring case). Pure: the tests feed it made-up listings.
+pub fn choose(listings: &[(Api, Listing)], name: Option<&str>, kiosk: bool) -> Result<Found, NoGpu> {
+    let wanted = name.map(str::to_lowercase);
+    let mut best: Option<&Found> = None;
+    let mut tried = Vec::new();
+    for (api, listing) in listings {
+        match listing {
+            Err(why) => tried.push((*api, why.clone())),
+            Ok(found) => {
+                let ok: Vec<&Found> = found.iter().filter(|f| wanted.as_ref().is_none_or(|w| f.name.to_lowercase().contains(w.as_str()))).collect();
+                if ok.is_empty() {
+                    let why = if found.is_empty() {
+                        "no adapter".to_string()
+                    } else {
+                        let names: Vec<&str> = found.iter().map(|f| f.name.as_str()).collect();
+                        format!("only {}", names.join(", "))
+                    };
+                    tried.push((*api, why));
+                }
+                for f in ok {
+                    if best.is_none_or(|b| rank(f) < rank(b)) {
+                        best = Some(f);
+                    }
+                }
+            }
+        }
+    }
+    best.cloned().ok_or(NoGpu { tried, name: name.map(str::to_string), kiosk })
+}
+
+/// Whether `listings` already hold the best possible kind of adapter (a graphics card on
+/// Vulkan), so GL need not be listed.
+fn settled(listings: &[(Api, Listing)]) -> bool {
+    listings.iter().any(|(_, l)| l.as_ref().is_ok_and(|v| v.iter().any(|f| rank(f) == 0)))
+}
+
+/// List the adapters of one backend (no window needed). A driver that panics while listed
+/// counts as none, and its message is kept; the panic prints nothing.
+pub fn list(api: Api) -> Listing {
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let got = std::panic::catch_unwind(|| list_unguarded(api));
+    std::panic::set_hook(hook);
+    match got {
+        Ok(l) => l,
+        Err(p) => {
+            let msg = p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned()).unwrap_or_default();
+            Err(format!("the driver failed while listing adapters: {msg}"))
+        }
+    }
+}
+
+fn list_unguarded(api: Api) -> Listing {
+    let backends = api.backends();
+    if !wgpu::Instance::enabled_backend_features().contains(backends) {
+        return Err("not built into this program".into());
+    }
+    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle().with_env();
+    desc.backends = backends;
+    let instance = wgpu::Instance::new(desc);
+    let adapters = bevy::tasks::block_on(instance.enumerate_adapters(backends));
+    Ok(adapters
+        .iter()
+        .map(|a| {
+            let i = a.get_info();
+            Found { api, name: i.name.clone(), driver: i.driver.clone(), software: i.device_type == wgpu::DeviceType::Cpu }
+        })
+        .collect())
+}
+
+/// The backend to start Bevy with, from the environment and the adapters this machine has.
+/// `Err(Ok(..))`: no adapter; `Err(Err(..))`: a bad `FOLDLINGS_BACKEND`.
+pub fn select(kiosk: bool) -> Result<Found, Result<NoGpu, String>> {
+    let request = request_from_env().map_err(Err)?;
+    let name = std::env::var("WGPU_ADAPTER_NAME").ok().filter(|s| !s.is_empty());
+    let mut listings = Vec::new();
+    match request {
+        Request::Only(api) => listings.push((api, list(api))),
+        Request::Auto => {
+            listings.push((Api::Vulkan, list(Api::Vulkan)));
+            if !settled(&listings) {
+                listings.push((Api::Gl, list(Api::Gl)));
+            }
+        }
+    }
+    choose(&listings, name.as_deref(), kiosk).map_err(Ok)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn found(api: Api, name: &str, software: bool) -> Found {
+        Found { api, name: name.into(), driver: String::new(), software }
+    }
+
+    #[test]
+    fn requests_parse_and_bad_ones_are_named() {
+        assert_eq!(parse_request(None), Ok(Request::Auto), "unset is automatic");
+        assert_eq!(parse_request(Some(" ")), Ok(Request::Auto), "empty is automatic");
+        assert_eq!(parse_request(Some("GL")), Ok(Request::Only(Api::Gl)), "case is ignored");
+        assert_eq!(parse_request(Some("vulkan")), Ok(Request::Only(Api::Vulkan)), "vulkan");
+        let e = parse_request(Some("glide")).expect_err("an unknown backend is refused");
+        assert!(e.contains("\"glide\"") && e.contains("vulkan, gl"), "the message names the value and the choices: {e}");
+    }
+
+    #[test]
+    fn a_graphics_card_beats_a_software_renderer_whatever_its_api() {
+        let lists = [
+            (Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe (LLVM 15)", true)])),
+            (Api::Gl, Ok(vec![found(Api::Gl, "Mesa Intel(R) HD Graphics 4000", false)])),
+        ];
+        let f = choose(&lists, None, false).expect("an adapter");
+        assert_eq!((f.api, f.software), (Api::Gl, false), "the GL card wins over lavapipe: {f}");
+        let lists = [(Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe", true)])), (Api::Gl, Ok(vec![found(Api::Gl, "llvmpipe", true)]))];
+        assert_eq!(choose(&lists, None, false).expect("an adapter").api, Api::Vulkan, "between software renderers Vulkan wins");
+        let lists = [(Api::Vulkan, Err("no Vulkan loader".to_string())), (Api::Gl, Ok(vec![found(Api::Gl, "llvmpipe", true)]))];
+        assert_eq!(choose(&lists, None, false).expect("GL when Vulkan has nothing").api, Api::Gl, "GL is the fallback");
+        assert!(settled(&[(Api::Vulkan, Ok(vec![found(Api::Vulkan, "AMD", false)]))]), "a Vulkan card needs no GL listing");
+        assert!(!settled(&[(Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe", true)]))]), "lavapipe alone: GL is listed too");
+    }
+
+    #[test]
+    fn no_adapter_says_what_was_tried_what_to_install_and_what_still_works() {
+        let lists = [(Api::Vulkan, Err("no Vulkan driver".to_string())), (Api::Gl, Ok(vec![]))];
+        let e = choose(&lists, None, true).expect_err("nothing to draw with");
+        let s = e.to_string();
+        for want in ["Vulkan (no Vulkan driver)", "OpenGL/GLES (EGL) (no adapter)", "mesa-vulkan-drivers", "libgl1-mesa-dri", "foldlings check", "foldlings export", "foldlings resize", "kiosk"] {
+            assert!(s.contains(want), "the paragraph says {want:?}: {s}");
+        }
+        assert!(!s.contains('\n'), "one paragraph, one line: {s}");
+    }
+
+    #[test]
+    fn the_adapter_name_is_a_requirement() {
+        let lists = [(Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe (LLVM 15)", true)]))];
+        assert_eq!(choose(&lists, Some("LLVMPIPE"), false).expect("a match ignoring case").name, "llvmpipe (LLVM 15)", "the name matches");
+        let e = choose(&lists, Some("no such gpu"), false).expect_err("no adapter of that name");
+        let s = e.to_string();
+        assert!(s.contains("only llvmpipe (LLVM 15)") && s.contains("WGPU_ADAPTER_NAME=\"no such gpu\""), "it says what there was and why it was refused: {s}");
+    }
+
+    #[test]
+    fn a_backend_not_built_in_has_no_adapters_and_does_not_panic() {
+        // Metal is compiled only on Apple systems, Direct3D only on Windows.
+        let api = if cfg!(target_vendor = "apple") { Api::Dx12 } else { Api::Metal };
+        let got = list(api);
+        assert!(got.as_ref().is_err_and(|e| e.contains("not built")) || got.as_ref().is_ok_and(|v| v.is_empty()), "{api:?} on this system: {got:?}");
+    }
+}
