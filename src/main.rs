@@ -155,7 +155,10 @@ mod app_cli {
 #[cfg(all(feature = "app", not(target_arch = "wasm32")))]
 fn start_app(design: Option<std::path::PathBuf>, kiosk: Option<foldlings_app::kiosk::KioskOptions>) {
     if let Err(e) = foldlings_app::run(foldlings_app::Options { design, render: None, kiosk }) {
-        eprintln!("{e}");
+        // Empty: said already (the kiosk without graphics).
+        if !e.is_empty() {
+            eprintln!("{e}");
+        }
         std::process::exit(2);
     }
 }

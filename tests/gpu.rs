@@ -5,7 +5,7 @@
 //! "No drivers" is made with the loaders' own variables: the Vulkan loader is pointed at a
 //! driver list that does not exist (`VK_ICD_FILENAMES`, `VK_DRIVER_FILES`) and so is GLVND's EGL
 //! (`__EGL_VENDOR_LIBRARY_FILENAMES`). No window or display is needed: the adapters are listed
-//! before a window is opened.
+//! before a window is opened, and `DISPLAY` is unset.
 #![cfg(feature = "app")]
 
 use std::path::Path;
@@ -25,7 +25,11 @@ fn driverless(data: &Path) -> Command {
         .env_remove("FOLDLINGS_BACKEND")
         .env_remove("WGPU_BACKEND")
         .env_remove("WGPU_ADAPTER_NAME")
-        .env_remove("RUST_BACKTRACE");
+        .env_remove("RUST_BACKTRACE")
+        // No X display either: the kiosk cannot show the paragraph on a screen (tests/smoke.sh
+        // checks that it does under Xvfb).
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY");
     c
 }
 
@@ -64,7 +68,7 @@ fn render_and_kiosk_without_drivers_exit_2_and_the_kiosk_says_it_cannot_show_it(
     assert!(!png.exists(), "no picture was written");
     let o = driverless(data.path()).args(["--kiosk", "--export-dir"]).arg(data.path().join("kiosk")).output().expect("the binary runs");
     assert_no_gpu_paragraph(&o, "the kiosk", &["Vulkan ("]);
-    assert!(text(&o).contains("The kiosk cannot show this on its screen"), "the kiosk says why the screen stays dark: {}", text(&o));
+    assert!(text(&o).contains("The kiosk cannot show this on its screen (no X display: DISPLAY is unset)"), "the kiosk says why the screen stays dark: {}", text(&o));
 }
 
 #[test]

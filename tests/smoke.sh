@@ -8,8 +8,12 @@
 # The app draws only on change (reactive): the idle app is measured to cost almost no CPU.
 #
 # FOLDLINGS_BACKEND=vulkan|gl picks the graphics backend (default: automatic; Vulkan on
-# llvmpipe here) and the log must show that backend was used. SMOKE_QUICK=1 skips the frame-time
-# and idle parts (the second backend's run in scripts/test: the drawing, the render).
+# lavapipe here) and the log must show that backend was used. SMOKE_NO_VULKAN=1 is a machine
+# with OpenGL but no Vulkan driver (the Vulkan loader is pointed at a driver list that does not
+# exist): the app's window must fall back to GL by itself, and `foldlings render` is then run with
+# FOLDLINGS_BACKEND=gl on the machine's own drivers (GL forced although Vulkan is there).
+# SMOKE_QUICK=1 skips the frame-time and idle parts (the GL run in scripts/test: the drawing,
+# the render).
 #
 # Needs: xvfb-run, xdotool, ImageMagick (import, convert); a built binary:
 #   cargo build && sh tests/smoke.sh [path/to/foldlings]
@@ -21,6 +25,13 @@ OUT=${OUT:-$(mktemp -d)}
 DATA=$(mktemp -d)
 export FOLDLINGS_DATA_DIR="$DATA"
 BACKEND=${FOLDLINGS_BACKEND:-}
+if [ "${SMOKE_NO_VULKAN:-}" = 1 ]; then
+  [ -z "$BACKEND" ] || { echo "smoke: SMOKE_NO_VULKAN=1 tests the automatic choice: unset FOLDLINGS_BACKEND" >&2; exit 1; }
+  BACKEND=gl
+  NO_VK="VK_ICD_FILENAMES=/nonexistent/smoke-icd.json VK_DRIVER_FILES=/nonexistent/smoke-icd.json"
+else
+  NO_VK=""
+fi
 printf '{"foldlings":1,"name":"smoke","card":{"width":148,"height":210},"features":[]}' > "$OUT/empty.json"
 start=$(date +%s)
 
@@ -30,14 +41,14 @@ fail() { echo "smoke${BACKEND:+ ($BACKEND)}: FAIL: $*" >&2; exit 1; }
 used_backend() {
   line=$(grep -m1 "graphics: " "$1" | sed 's/.*graphics: //') || fail "no graphics line in $1: $(tail -5 "$1")"
   case "$BACKEND" in
-    vulkan) case "$line" in Vulkan*) ;; *) fail "FOLDLINGS_BACKEND=vulkan but the app drew with: $line" ;; esac ;;
-    gl) case "$line" in Gl*) ;; *) fail "FOLDLINGS_BACKEND=gl but the app drew with: $line" ;; esac ;;
+    vulkan) case "$line" in Vulkan*) ;; *) fail "expected Vulkan, the app drew with: $line" ;; esac ;;
+    gl) case "$line" in Gl*) ;; *) fail "expected GL, the app drew with: $line" ;; esac ;;
   esac
   echo "smoke: $line"
 }
 
 xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
-  "$0" "$1/empty.json" > "$1/app.log" 2>&1 &
+  env $2 "$0" "$1/empty.json" > "$1/app.log" 2>&1 &
   app=$!
   wid=$(xdotool search --sync --onlyvisible --name Foldlings | head -1)
   sleep 4
@@ -64,7 +75,7 @@ xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
   sleep 4
   import -window root "$1/smoke-freeform.png"
   kill $app; wait $app || true
-' "$BIN" "$OUT"
+' "$BIN" "$OUT" "$NO_VK"
 
 used_backend "$OUT/app.log"
 grep -q '"box"' "$DATA/autosave.json" || fail "the autosave has no box: $(cat "$DATA/autosave.json" 2>/dev/null)"
@@ -77,7 +88,7 @@ if grep -q "may tear" "$OUT/check.txt"; then fail "the ellipse's hinges are shor
 echo "smoke: a trembling freeform ellipse drawn with xdotool is accepted, its hinges 5 mm or more"
 
 # `foldlings render` draws one frame with the real renderer and saves it.
-xvfb-run -a -s "-screen 0 1280x800x24" "$BIN" render "$HERE/assets/examples/city.json" --png "$OUT/render.png" --angle 70 --size 900x500 > "$OUT/render.log" 2>&1 \
+xvfb-run -a -s "-screen 0 1280x800x24" env FOLDLINGS_BACKEND="$BACKEND" "$BIN" render "$HERE/assets/examples/city.json" --png "$OUT/render.png" --angle 70 --size 900x500 > "$OUT/render.log" 2>&1 \
   || fail "render failed: $(tail -3 "$OUT/render.log")"
 size=$(convert "$OUT/render.png" -format %wx%h info:)
 [ "$size" = 900x500 ] || fail "render is $size, not 900x500"
@@ -92,6 +103,30 @@ awk -v p="$paper" 'BEGIN { exit !(p > 0.08) }' || fail "the 3D view is (nearly) 
 [ "$tones" -gt 12 ] || fail "the 3D view has only $tones colours: no shaded planes"
 echo "smoke: render wrote $OUT/render.png ($size, $colours colours; 3D view: $paper not background, $tones colours)"
 used_backend "$OUT/render.log"
+if [ "${SMOKE_NO_VULKAN:-}" = 1 ]; then
+  # No driver at all (Vulkan's and EGL's loaders find none): the kiosk shows the paragraph on its
+  # screen, drawn with the X server's own font, until a key is pressed; then it exits with status 2.
+  xvfb-run -a -s "-screen 0 1280x800x24" sh -u -c '
+    VK_ICD_FILENAMES=/nonexistent/smoke-icd.json VK_DRIVER_FILES=/nonexistent/smoke-icd.json \
+      __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/smoke-egl.json "$0" --kiosk --export-dir "$1/kiosk" > "$1/nogpu.log" 2>&1 &
+    app=$!
+    for i in $(seq 1 50); do xdotool search --name "Foldlings: no graphics" > /dev/null 2>&1 && break; sleep 0.2; done
+    sleep 1
+    import -window root "$1/nogpu.png"
+    kill -0 $app 2> /dev/null && echo running > "$1/nogpu.shown"
+    xdotool key Escape
+    for i in $(seq 1 50); do kill -0 $app 2> /dev/null || break; sleep 0.1; done
+    kill $app 2> /dev/null
+    wait $app; echo $? > "$1/nogpu.status"
+  ' "$BIN" "$OUT"
+  [ -f "$OUT/nogpu.shown" ] || fail "the kiosk without graphics did not stay on screen: $(cat "$OUT/nogpu.log")"
+  [ "$(cat "$OUT/nogpu.status")" = 2 ] || fail "the kiosk without graphics exited with $(cat "$OUT/nogpu.status") after a key, not 2: $(cat "$OUT/nogpu.log")"
+  grep -q "The kiosk shows this on its screen too" "$OUT/nogpu.log" || fail "the kiosk's paragraph does not say it is on screen: $(cat "$OUT/nogpu.log")"
+  bg=$(convert "$OUT/nogpu.png" -format '%[pixel:p{3,3}]' info:)
+  text=$(convert "$OUT/nogpu.png" -colorspace gray -threshold 50% -format '%[fx:mean]' info:)
+  awk -v t="$text" 'BEGIN { exit !(t > 0.01 && t < 0.3) }' || fail "the kiosk's screen shows no text: $text of it is light (background $bg)"
+  echo "smoke: the kiosk without graphics shows the paragraph on screen ($text of it light text on $bg), exits 2 after a key"
+fi
 if [ "${SMOKE_QUICK:-}" = 1 ]; then
   echo "smoke${BACKEND:+ ($BACKEND)}: ok in $(($(date +%s) - start)) s (quick)"
   exit 0

@@ -20,7 +20,25 @@ fn main() {
     let two = std::env::args().any(|a| a == "two");
     let mut app = App::new();
     let window = Window { resolution: bevy::window::WindowResolution::new(1280, 800), title: "frame floor".into(), ..default() };
-    app.add_plugins(DefaultPlugins.set(WindowPlugin { primary_window: Some(window), ..default() }));
+    // The backend and adapter as the app chooses them (FOLDLINGS_BACKEND, GL made on X11's
+    // display), so the floor is measured on the app's renderer.
+    let chosen = match foldlings_app::gpu::select() {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("{}", e.map_or_else(|bad| bad, |none| none.to_string()));
+            std::process::exit(2);
+        }
+    };
+    let creation = foldlings_app::gpu::render_creation(&chosen, default()).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2)
+    });
+    app.add_plugins(
+        DefaultPlugins
+            .set(WindowPlugin { primary_window: Some(window), ..default() })
+            .set(bevy::render::RenderPlugin { render_creation: creation, ..default() }),
+    );
+    app.add_systems(Startup, |info: Res<bevy::render::renderer::RenderAdapterInfo>| info!("graphics: {:?} on {} ({})", info.backend, info.name, info.driver));
     app.add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default());
     app.add_plugins(bevy::diagnostic::LogDiagnosticsPlugin {
         wait_duration: Duration::from_secs(1),

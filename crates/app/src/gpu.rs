@@ -15,6 +15,12 @@
 //!   install, that the command line still works); the program exits with status 2. Nothing here
 //!   panics: a backend whose driver panics while it is listed counts as one without adapters.
 //!
+//! * On GL the app makes the renderer itself ([`render_creation`]): Bevy 0.19 creates its wgpu
+//!   instance without a display, so EGL falls back to Mesa's surfaceless platform, whose
+//!   configurations cannot draw into a window (Bevy then stops at an empty list of present
+//!   modes). Here the instance gets X11's default display (`$DISPLAY`; the app's winit is built
+//!   for X11 only), and the device is asked for as Bevy asks (its `Functionality` priority).
+//!
 //! Listing the adapters creates a wgpu instance per backend; it takes tens of milliseconds with
 //! Mesa (the note in BENCHMARKS.md, *Graphics backends*).
 
@@ -113,7 +119,20 @@ pub struct NoGpu {
     pub tried: Vec<(Api, String)>,
     /// The `WGPU_ADAPTER_NAME` every adapter had to match.
     pub name: Option<String>,
-    pub kiosk: bool,
+    /// Whether this is the kiosk, and whether it shows the paragraph on its screen.
+    pub kiosk: KioskScreen,
+}
+
+/// The kiosk's screen when there is no adapter (plain_screen.rs).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum KioskScreen {
+    /// Not the kiosk.
+    #[default]
+    No,
+    /// The kiosk shows the paragraph on its screen too.
+    Shown,
+    /// The kiosk cannot show it there, and why.
+    Dark(String),
 }
 
 impl fmt::Display for NoGpu {
@@ -130,8 +149,10 @@ impl fmt::Display for NoGpu {
              FOLDLINGS_BACKEND=vulkan or FOLDLINGS_BACKEND=gl forces one backend. \
              The command line works without graphics: foldlings check, foldlings export and foldlings resize (foldlings --help)."
         )?;
-        if self.kiosk {
-            write!(f, " The kiosk cannot show this on its screen: drawing anything at all needs one of these drivers.")?;
+        match &self.kiosk {
+            KioskScreen::No => {}
+            KioskScreen::Shown => write!(f, " The kiosk shows this on its screen too, until a key is pressed there.")?,
+            KioskScreen::Dark(why) => write!(f, " The kiosk cannot show this on its screen ({why}).")?,
         }
         Ok(())
     }
@@ -148,7 +169,7 @@ fn rank(f: &Found) -> u8 {
 
 /// Choose among listings (the order of the module documentation), keeping only adapters whose
 /// name contains `name` (ignoring case). Pure: the tests feed it made-up listings.
-pub fn choose(listings: &[(Api, Listing)], name: Option<&str>, kiosk: bool) -> Result<Found, NoGpu> {
+pub fn choose(listings: &[(Api, Listing)], name: Option<&str>) -> Result<Found, NoGpu> {
     let wanted = name.map(str::to_lowercase);
     let mut best: Option<&Found> = None;
     let mut tried = Vec::new();
@@ -174,7 +195,7 @@ pub fn choose(listings: &[(Api, Listing)], name: Option<&str>, kiosk: bool) -> R
             }
         }
     }
-    best.cloned().ok_or(NoGpu { tried, name: name.map(str::to_string), kiosk })
+    best.cloned().ok_or(NoGpu { tried, name: name.map(str::to_string), kiosk: KioskScreen::No })
 }
 
 /// Whether `listings` already hold the best possible kind of adapter (a graphics card on
@@ -219,7 +240,7 @@ fn list_unguarded(api: Api) -> Listing {
 
 /// The backend to start Bevy with, from the environment and the adapters this machine has.
 /// `Err(Ok(..))`: no adapter; `Err(Err(..))`: a bad `FOLDLINGS_BACKEND`.
-pub fn select(kiosk: bool) -> Result<Found, Result<NoGpu, String>> {
+pub fn select() -> Result<Found, Result<NoGpu, String>> {
     let request = request_from_env().map_err(Err)?;
     let name = std::env::var("WGPU_ADAPTER_NAME").ok().filter(|s| !s.is_empty());
     let mut listings = Vec::new();
@@ -232,7 +253,77 @@ pub fn select(kiosk: bool) -> Result<Found, Result<NoGpu, String>> {
             }
         }
     }
-    choose(&listings, name.as_deref(), kiosk).map_err(Ok)
+    choose(&listings, name.as_deref()).map_err(Ok)
+}
+
+/// X11's default display (the server `$DISPLAY` names), for EGL: a null Xlib display asks EGL
+/// to open it itself.
+#[derive(Debug)]
+struct DefaultX11Display;
+
+impl wgpu::rwh::HasDisplayHandle for DefaultX11Display {
+    fn display_handle(&self) -> Result<wgpu::rwh::DisplayHandle<'_>, wgpu::rwh::HandleError> {
+        let raw = wgpu::rwh::RawDisplayHandle::Xlib(wgpu::rwh::XlibDisplayHandle::new(None, 0));
+        // SAFETY: the handle points at nothing (EGL opens the default display), so nothing it
+        // borrows can go away.
+        Ok(unsafe { wgpu::rwh::DisplayHandle::borrow_raw(raw) })
+    }
+}
+
+/// How Bevy's renderer is made for the chosen adapter: on Vulkan (and Metal, Direct3D) Bevy makes
+/// it from `settings` limited to that backend; on GL it is made here on X11's display (module
+/// documentation). `Err`: the GL adapter listed before could not be had on the display.
+pub fn render_creation(chosen: &Found, mut settings: bevy::render::settings::WgpuSettings) -> Result<bevy::render::settings::RenderCreation, NoGpu> {
+    settings.backends = Some(chosen.api.backends());
+    if chosen.api != Api::Gl || std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
+        return Ok(settings.into());
+    }
+    let fail = |why: String| NoGpu { tried: vec![(Api::Gl, why)], name: None, kiosk: KioskScreen::No };
+    let mut desc = wgpu::InstanceDescriptor::new_with_display_handle(Box::new(DefaultX11Display));
+    desc.backends = wgpu::Backends::GL;
+    desc.flags = settings.instance_flags;
+    desc.memory_budget_thresholds = settings.instance_memory_budget_thresholds;
+    desc.backend_options.gl.gles_minor_version = settings.gles3_minor_version;
+    let instance = wgpu::Instance::new(desc);
+    let adapters = bevy::tasks::block_on(instance.enumerate_adapters(wgpu::Backends::GL));
+    // The adapter chosen from the surfaceless listing, by name; else the display's first.
+    let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+    let Some(adapter) = adapters.iter().position(|a| a.get_info().name == chosen.name).or((!adapters.is_empty()).then_some(0)).map(|i| adapters[i].clone()) else {
+        return Err(fail(format!("{} was listed, but no adapter on the X display {:?}", chosen.name, std::env::var("DISPLAY").unwrap_or_default())));
+    };
+    let info = adapter.get_info();
+    // As bevy_render's initialize_renderer with its default priority (Functionality).
+    let mut features = adapter.features();
+    if info.device_type == wgpu::DeviceType::DiscreteGpu {
+        features.remove(wgpu::Features::MAPPABLE_PRIMARY_BUFFERS);
+    }
+    if let Some(off) = settings.disabled_features {
+        features.remove(off);
+    }
+    features |= settings.features;
+    let mut limits = adapter.limits();
+    if let Some(c) = settings.constrained_limits.as_ref() {
+        limits = limits.or_worse_values_from(c);
+    }
+    let device_desc = wgpu::DeviceDescriptor {
+        label: settings.device_label.as_deref(),
+        required_features: features,
+        required_limits: limits,
+        // SAFETY: as Bevy's own renderer asks (bevy_render's initialize_renderer).
+        experimental_features: unsafe { wgpu::ExperimentalFeatures::enabled() },
+        memory_hints: settings.memory_hints.clone(),
+        trace: wgpu::Trace::Off,
+    };
+    let (device, queue) = bevy::tasks::block_on(adapter.request_device(&device_desc)).map_err(|e| fail(format!("{} (of {}) gave no device: {e}", info.name, names.join(", "))))?;
+    use bevy::render::renderer::{RenderAdapter, RenderAdapterInfo, RenderDevice, RenderInstance, RenderQueue, WgpuWrapper};
+    use std::sync::Arc;
+    Ok(bevy::render::settings::RenderCreation::manual(
+        RenderDevice::from(device),
+        RenderQueue(Arc::new(WgpuWrapper::new(queue))),
+        RenderAdapterInfo(WgpuWrapper::new(info)),
+        RenderAdapter(Arc::new(WgpuWrapper::new(adapter))),
+        RenderInstance(Arc::new(WgpuWrapper::new(instance))),
+    ))
 }
 
 #[cfg(test)]
@@ -259,12 +350,12 @@ mod tests {
             (Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe (LLVM 15)", true)])),
             (Api::Gl, Ok(vec![found(Api::Gl, "Mesa Intel(R) HD Graphics 4000", false)])),
         ];
-        let f = choose(&lists, None, false).expect("an adapter");
+        let f = choose(&lists, None).expect("an adapter");
         assert_eq!((f.api, f.software), (Api::Gl, false), "the GL card wins over lavapipe: {f}");
         let lists = [(Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe", true)])), (Api::Gl, Ok(vec![found(Api::Gl, "llvmpipe", true)]))];
-        assert_eq!(choose(&lists, None, false).expect("an adapter").api, Api::Vulkan, "between software renderers Vulkan wins");
+        assert_eq!(choose(&lists, None).expect("an adapter").api, Api::Vulkan, "between software renderers Vulkan wins");
         let lists = [(Api::Vulkan, Err("no Vulkan loader".to_string())), (Api::Gl, Ok(vec![found(Api::Gl, "llvmpipe", true)]))];
-        assert_eq!(choose(&lists, None, false).expect("GL when Vulkan has nothing").api, Api::Gl, "GL is the fallback");
+        assert_eq!(choose(&lists, None).expect("GL when Vulkan has nothing").api, Api::Gl, "GL is the fallback");
         assert!(settled(&[(Api::Vulkan, Ok(vec![found(Api::Vulkan, "AMD", false)]))]), "a Vulkan card needs no GL listing");
         assert!(!settled(&[(Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe", true)]))]), "lavapipe alone: GL is listed too");
     }
@@ -272,19 +363,24 @@ mod tests {
     #[test]
     fn no_adapter_says_what_was_tried_what_to_install_and_what_still_works() {
         let lists = [(Api::Vulkan, Err("no Vulkan driver".to_string())), (Api::Gl, Ok(vec![]))];
-        let e = choose(&lists, None, true).expect_err("nothing to draw with");
+        let mut e = choose(&lists, None).expect_err("nothing to draw with");
         let s = e.to_string();
-        for want in ["Vulkan (no Vulkan driver)", "OpenGL/GLES (EGL) (no adapter)", "mesa-vulkan-drivers", "libgl1-mesa-dri", "foldlings check", "foldlings export", "foldlings resize", "kiosk"] {
+        for want in ["Vulkan (no Vulkan driver)", "OpenGL/GLES (EGL) (no adapter)", "mesa-vulkan-drivers", "libgl1-mesa-dri", "foldlings check", "foldlings export", "foldlings resize"] {
             assert!(s.contains(want), "the paragraph says {want:?}: {s}");
         }
         assert!(!s.contains('\n'), "one paragraph, one line: {s}");
+        assert!(!s.contains("kiosk"), "not the kiosk: no word of it: {s}");
+        e.kiosk = KioskScreen::Shown;
+        assert!(e.to_string().contains("The kiosk shows this on its screen too"), "the kiosk's screen shows it: {e}");
+        e.kiosk = KioskScreen::Dark("no X display: DISPLAY is unset".into());
+        assert!(e.to_string().contains("The kiosk cannot show this on its screen (no X display: DISPLAY is unset)."), "why the kiosk's screen is dark: {e}");
     }
 
     #[test]
     fn the_adapter_name_is_a_requirement() {
         let lists = [(Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe (LLVM 15)", true)]))];
-        assert_eq!(choose(&lists, Some("LLVMPIPE"), false).expect("a match ignoring case").name, "llvmpipe (LLVM 15)", "the name matches");
-        let e = choose(&lists, Some("no such gpu"), false).expect_err("no adapter of that name");
+        assert_eq!(choose(&lists, Some("LLVMPIPE")).expect("a match ignoring case").name, "llvmpipe (LLVM 15)", "the name matches");
+        let e = choose(&lists, Some("no such gpu")).expect_err("no adapter of that name");
         let s = e.to_string();
         assert!(s.contains("only llvmpipe (LLVM 15)") && s.contains("WGPU_ADAPTER_NAME=\"no such gpu\""), "it says what there was and why it was refused: {s}");
     }

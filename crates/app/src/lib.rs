@@ -37,6 +37,8 @@ pub mod folder;
 pub mod gallery;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod gpu;
+#[cfg(target_os = "linux")]
+pub mod plain_screen;
 pub mod guide;
 pub mod input;
 pub mod kiosk;
@@ -178,6 +180,33 @@ fn keep_drawing(world: &mut World) {
     }
 }
 
+/// No graphics adapter: the paragraph for the terminal (gpu.rs). The kiosk also shows it on its
+/// screen where it can (plain_screen.rs), until a key is pressed there; it prints the paragraph
+/// first, and then the message returned is empty (said already).
+#[cfg(not(target_arch = "wasm32"))]
+fn no_adapter(mut none: gpu::NoGpu, kiosk: bool) -> String {
+    if !kiosk {
+        return none.to_string();
+    }
+    #[cfg(target_os = "linux")]
+    match plain_screen::PlainScreen::open() {
+        Ok(screen) => {
+            none.kiosk = gpu::KioskScreen::Shown;
+            eprintln!("{none}");
+            return match screen.show(&none.to_string()) {
+                Ok(()) => String::new(),
+                Err(e) => format!("foldlings: the kiosk could not show it on its screen after all: {e}"),
+            };
+        }
+        Err(why) => none.kiosk = gpu::KioskScreen::Dark(why),
+    }
+    #[cfg(not(target_os = "linux"))]
+    {
+        none.kiosk = gpu::KioskScreen::Dark("it can only on Linux's X11 display".into());
+    }
+    none.to_string()
+}
+
 /// How the app starts.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
@@ -209,7 +238,8 @@ pub fn logic_plugin(app: &mut App) {
     app.add_plugins((mode::plugin, doc::plugin, input::plugin, tools::plugin, entities::plugin, opening::plugin, guide::plugin));
 }
 
-/// Start the window app (blocks until it exits). Errors are clear messages for the terminal.
+/// Start the window app (blocks until it exits). Errors are clear messages for the terminal (an
+/// empty one was printed already: the kiosk without graphics, `no_adapter`).
 pub fn run(options: Options) -> Result<(), String> {
     let kiosk = options.kiosk.clone();
     // The kiosk keeps its autosave apart from the user's and starts every visitor on a blank card.
@@ -245,10 +275,10 @@ pub fn run(options: Options) -> Result<(), String> {
     // The backend and adapter are chosen before Bevy starts (gpu.rs): no adapter is a clear
     // paragraph and exit status 2, never Bevy's panic.
     #[cfg(not(target_arch = "wasm32"))]
-    let (plugins, chosen) = {
-        let chosen = gpu::select(kiosk.is_some()).map_err(|e| e.map_or_else(|bad| bad, |none| none.to_string()))?;
-        let settings = bevy::render::settings::WgpuSettings { backends: Some(chosen.api.backends()), ..default() };
-        (plugins.set(bevy::render::RenderPlugin { render_creation: settings.into(), ..default() }), chosen)
+    let (plugins, chosen) = match gpu::select().and_then(|c| gpu::render_creation(&c, default()).map(|r| (c, r)).map_err(Ok)) {
+        Ok((chosen, creation)) => (plugins.set(bevy::render::RenderPlugin { render_creation: creation, ..default() }), chosen),
+        Err(Err(bad_request)) => return Err(bad_request),
+        Err(Ok(none)) => return Err(no_adapter(none, kiosk.is_some())),
     };
     let mut app = App::new();
     app.add_plugins(plugins);
