@@ -189,10 +189,15 @@ mod tests {
     #[test]
     fn wrapping_keeps_every_word_and_the_width() {
         let text = "foldlings: the app cannot start: no graphics adapter could be opened. Tried Vulkan (no adapter); OpenGL/GLES (EGL) (no adapter).";
-        for cols in [10, 17, 40, 200] {
+        let letters = |s: &str| s.chars().filter(|c| !c.is_whitespace()).collect::<String>();
+        for cols in [5, 10, 17, 40, 200] {
             let lines = wrap(text, cols);
             assert!(lines.iter().all(|l| l.chars().count() <= cols), "no line longer than {cols}: {lines:?}");
-            assert_eq!(lines.join(" ").split_whitespace().collect::<Vec<_>>(), text.split_whitespace().collect::<Vec<_>>(), "every word, in order, at {cols} columns");
+            assert_eq!(letters(&lines.concat()), letters(text), "every letter, in order, at {cols} columns");
+            // Words no longer than a line ("OpenGL/GLES" is 11) are not cut.
+            if cols >= 11 {
+                assert_eq!(lines.join(" ").split_whitespace().collect::<Vec<_>>(), text.split_whitespace().collect::<Vec<_>>(), "every word whole, in order, at {cols} columns");
+            }
         }
         assert_eq!(wrap("abcdefghij", 4), ["abcd", "efgh", "ij"], "a word longer than a line is cut");
     }
