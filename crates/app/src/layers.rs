@@ -5,6 +5,8 @@
 /// Lowest first: plain storage and states, the document and its messages, then input, the
 /// tools, the views, the kiosk and the panels.
 const ORDER: &[&str] = &[
+    "gpu",
+    "plain_screen",
     "store",
     "mode",
     "triangulate",

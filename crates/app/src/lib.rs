@@ -20,6 +20,15 @@
 //!
 //! [`logic_plugin`] is everything except rendering and windows, so tests run it headless with
 //! `MinimalPlugins`.
+//!
+//! # Redrawing
+//!
+//! The window app draws only when something changes ([`redraw_plugin`]): it sleeps until input
+//! or a window event, and draws continuously while the card animates, while a button, finger or
+//! key is held (dragging), while shaders compile, and on the kiosk's attract screen. Otherwise it
+//! wakes once every [`IDLE_WAIT`] (clocks, idle timers) or when a notice is due to disappear.
+//! `FOLDLINGS_REDRAW=continuous` draws every frame (frame-time measurements); `foldlings render`
+//! always does.
 
 pub mod card;
 pub mod doc;
@@ -27,6 +36,10 @@ pub mod entities;
 pub mod floor;
 pub mod folder;
 pub mod gallery;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod gpu;
+#[cfg(target_os = "linux")]
+pub mod plain_screen;
 pub mod guide;
 pub mod input;
 pub mod keys;
@@ -103,6 +116,103 @@ pub(crate) fn software_msaa(info: Option<Res<bevy::render::renderer::RenderAdapt
     }
 }
 
+/// Longest sleep of the idle window app between two frames (see *Redrawing* above): the
+/// kiosk's idle timer and clock move on this often without input.
+pub const IDLE_WAIT: std::time::Duration = std::time::Duration::from_secs(1);
+
+/// Whether the window app draws every frame (`FOLDLINGS_REDRAW=continuous`) or only on change
+/// (the default; `reactive`).
+pub fn continuous_from_env() -> Result<bool, String> {
+    match std::env::var("FOLDLINGS_REDRAW").as_deref().map(str::trim) {
+        Err(_) | Ok("") | Ok("reactive") => Ok(false),
+        Ok("continuous") => Ok(true),
+        Ok(other) => Err(format!("FOLDLINGS_REDRAW must be reactive or continuous, got {other:?}")),
+    }
+}
+
+/// Why the app must draw the next frame now, if it must (see *Redrawing* above).
+pub fn busy(world: &World) -> Option<&'static str> {
+    if world.get_resource::<opening::Opening>().is_some_and(|o| o.angle != o.target) {
+        return Some("animating");
+    }
+    if world.get_resource::<ButtonInput<MouseButton>>().is_some_and(|b| b.get_pressed().next().is_some())
+        || world.get_resource::<Touches>().is_some_and(|t| t.iter().next().is_some())
+    {
+        return Some("dragging");
+    }
+    if world.get_resource::<ButtonInput<KeyCode>>().is_some_and(|k| k.get_pressed().next().is_some()) {
+        return Some("key held");
+    }
+    if world.get_resource::<State<mode::Screen>>().is_some_and(|s| *s.get() == mode::Screen::Attract) {
+        return Some("attract loop");
+    }
+    if world.get_resource::<render::Waiting>().is_some_and(|w| w.count() > 0) {
+        return Some("shaders compiling");
+    }
+    None
+}
+
+/// Draw on change only: [`bevy::winit::WinitSettings`] sleeps up to [`IDLE_WAIT`] (less when a
+/// notice is due to go) and [`busy`] asks for the next frame while anything moves.
+pub fn redraw_plugin(app: &mut App) {
+    let idle = bevy::winit::UpdateMode::reactive_low_power(IDLE_WAIT);
+    app.insert_resource(bevy::winit::WinitSettings { focused_mode: idle, unfocused_mode: idle });
+    // Timers (notices, the kiosk's idle minutes) keep real time across a sleep: Bevy's virtual
+    // clock would otherwise count at most 0.25 s of each. Animations cap their own step
+    // (opening::MAX_STEP).
+    if let Some(mut virt) = app.world_mut().get_resource_mut::<Time<Virtual>>() {
+        virt.set_max_delta(IDLE_WAIT + std::time::Duration::from_millis(250));
+    }
+    app.add_systems(Last, keep_drawing);
+}
+
+fn keep_drawing(world: &mut World) {
+    if busy(world).is_some() {
+        world.write_message(bevy::window::RequestRedraw);
+        return;
+    }
+    // A notice disappears at its time: wake then, not up to IDLE_WAIT later.
+    let vnow = world.get_resource::<Time>().map_or(0.0, |t| t.elapsed_secs());
+    let wait = world
+        .get_resource::<doc::Notice>()
+        .filter(|n| n.visible(vnow))
+        .map_or(IDLE_WAIT, |n| std::time::Duration::from_secs_f32((n.until - vnow).clamp(0.016, IDLE_WAIT.as_secs_f32())));
+    let mode = bevy::winit::UpdateMode::reactive_low_power(wait);
+    if let Some(mut w) = world.get_resource_mut::<bevy::winit::WinitSettings>()
+        && w.focused_mode != mode
+    {
+        w.focused_mode = mode;
+        w.unfocused_mode = mode;
+    }
+}
+
+/// No graphics adapter: the paragraph for the terminal (gpu.rs). The kiosk also shows it on its
+/// screen where it can (plain_screen.rs), until a key is pressed there; it prints the paragraph
+/// first, and then the message returned is empty (said already).
+#[cfg(not(target_arch = "wasm32"))]
+fn no_adapter(mut none: gpu::NoGpu, kiosk: bool) -> String {
+    if !kiosk {
+        return none.to_string();
+    }
+    #[cfg(target_os = "linux")]
+    match plain_screen::PlainScreen::open() {
+        Ok(screen) => {
+            none.kiosk = gpu::KioskScreen::Shown;
+            eprintln!("{none}");
+            return match screen.show(&none.to_string()) {
+                Ok(()) => String::new(),
+                Err(e) => format!("foldlings: the kiosk could not show it on its screen after all: {e}"),
+            };
+        }
+        Err(why) => none.kiosk = gpu::KioskScreen::Dark(why),
+    }
+    #[cfg(not(target_os = "linux"))]
+    {
+        none.kiosk = gpu::KioskScreen::Dark("it can only on Linux's X11 display".into());
+    }
+    none.to_string()
+}
+
 /// How the app starts.
 #[derive(Clone, Debug, Default)]
 pub struct Options {
@@ -140,7 +250,8 @@ pub fn logic_plugin(app: &mut App) {
 /// The log's filter: Bevy's own messages at `info`, the renderer's only when they matter.
 pub const LOG_FILTER: &str = "wgpu=error,naga=warn,bevy_render=warn";
 
-/// Start the window app (blocks until it exits). Errors are clear messages for the terminal.
+/// Start the window app (blocks until it exits). Errors are clear messages for the terminal (an
+/// empty one was printed already: the kiosk without graphics, `no_adapter`).
 pub fn run(options: Options) -> Result<(), String> {
     let kiosk = options.kiosk.clone();
     // The kiosk keeps its autosave apart from the user's and starts every visitor on a blank card.
@@ -169,12 +280,31 @@ pub fn run(options: Options) -> Result<(), String> {
         window_plugin.close_when_requested = false;
         window_plugin.exit_condition = bevy::window::ExitCondition::DontExit;
     }
+    let continuous = options.render.is_some() || continuous_from_env()?;
+    let plugins = DefaultPlugins
+        .set(WindowPlugin { primary_window: Some(window), ..window_plugin })
+        .set(bevy::log::LogPlugin { filter: LOG_FILTER.into(), ..default() });
+    // The backend and adapter are chosen before Bevy starts (gpu.rs): no adapter is a clear
+    // paragraph and exit status 2, never Bevy's panic.
+    #[cfg(not(target_arch = "wasm32"))]
+    let (plugins, chosen) = match gpu::select().and_then(|c| gpu::render_creation(&c, default()).map(|r| (c, r)).map_err(Ok)) {
+        Ok((chosen, creation)) => (plugins.set(bevy::render::RenderPlugin { render_creation: creation, ..default() }), chosen),
+        Err(Err(bad_request)) => return Err(bad_request),
+        Err(Ok(none)) => return Err(no_adapter(none, kiosk.is_some())),
+    };
     let mut app = App::new();
-    app.add_plugins(
-        DefaultPlugins
-            .set(WindowPlugin { primary_window: Some(window), ..window_plugin })
-            .set(bevy::log::LogPlugin { filter: LOG_FILTER.into(), ..default() }),
-    );
+    app.add_plugins(plugins);
+    #[cfg(not(target_arch = "wasm32"))]
+    app.add_systems(Startup, move |info: Option<Res<bevy::render::renderer::RenderAdapterInfo>>| match info {
+        Some(i) => info!("graphics: {:?} on {} ({}), chosen from {chosen}", i.backend, i.name, i.driver),
+        None => warn!("graphics: no renderer (chosen {chosen})"),
+    });
+    app.add_plugins(render::waiting_plugin);
+    if !continuous {
+        app.add_plugins(redraw_plugin);
+    } else {
+        app.insert_resource(bevy::winit::WinitSettings::continuous());
+    }
     app.add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default());
     app.insert_resource(doc);
     app.insert_resource(doc::DataDir(data_dir.clone()));
@@ -209,5 +339,73 @@ pub fn run(options: Options) -> Result<(), String> {
     match app.run() {
         AppExit::Success => Ok(()),
         AppExit::Error(c) => Err(format!("foldlings stopped with an error (code {c})")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bevy::window::RequestRedraw;
+    use bevy::winit::{UpdateMode, WinitSettings};
+
+    /// A world as the window app's `Last` sees it, with nothing moving.
+    fn still_world() -> World {
+        let mut world = World::new();
+        world.insert_resource(opening::Opening::default());
+        world.insert_resource(ButtonInput::<MouseButton>::default());
+        world.insert_resource(ButtonInput::<KeyCode>::default());
+        world.insert_resource(Touches::default());
+        world.insert_resource(render::Waiting::default());
+        world.insert_resource(Time::<()>::default());
+        world.insert_resource(doc::Notice::status(String::new(), 0.0));
+        let idle = UpdateMode::reactive_low_power(IDLE_WAIT);
+        world.insert_resource(WinitSettings { focused_mode: idle, unfocused_mode: idle });
+        world.init_resource::<Messages<RequestRedraw>>();
+        world
+    }
+
+    fn redraws(world: &mut World) -> usize {
+        world.resource_mut::<Messages<RequestRedraw>>().update();
+        keep_drawing(world);
+        world.resource::<Messages<RequestRedraw>>().len()
+    }
+
+    #[test]
+    fn nothing_moving_asks_for_no_frame_and_each_motion_does() {
+        let mut world = still_world();
+        assert_eq!(busy(&world), None, "a still card is not busy");
+        assert_eq!(redraws(&mut world), 0, "no redraw requested when nothing moves");
+        world.resource_mut::<opening::Opening>().set(0.0, false);
+        assert_eq!(busy(&world), Some("animating"), "the card closing animates");
+        assert_eq!(redraws(&mut world), 1, "one redraw requested while it animates");
+        world.resource_mut::<opening::Opening>().set(0.0, true);
+        assert_eq!(busy(&world), None, "arrived: still again");
+        world.resource_mut::<ButtonInput<MouseButton>>().press(MouseButton::Left);
+        assert_eq!(busy(&world), Some("dragging"), "a held button is a drag");
+        world.resource_mut::<ButtonInput<MouseButton>>().release(MouseButton::Left);
+        world.resource_mut::<ButtonInput<KeyCode>>().press(KeyCode::ArrowUp);
+        assert_eq!(busy(&world), Some("key held"), "a held arrow turns the card");
+        world.resource_mut::<ButtonInput<KeyCode>>().release(KeyCode::ArrowUp);
+        assert_eq!(busy(&world), None, "released: still");
+        world.insert_resource(State::new(mode::Screen::Attract));
+        assert_eq!(busy(&world), Some("attract loop"), "the kiosk's attract loop moves");
+        for still in [mode::Screen::Design, mode::Screen::Gallery, mode::Screen::Ticket] {
+            world.insert_resource(State::new(still));
+            assert_eq!(busy(&world), None, "{still:?} with nothing moving is not busy");
+        }
+    }
+
+    #[test]
+    fn a_notice_wakes_the_app_when_it_is_due_to_go() {
+        let mut world = still_world();
+        *world.resource_mut::<doc::Notice>() = doc::Notice::status("saved".into(), 0.0);
+        world.resource_mut::<Time>().advance_by(std::time::Duration::from_secs_f32(doc::NOTICE_SECS - 0.3));
+        assert_eq!(redraws(&mut world), 0, "a notice alone asks for no frame now");
+        let UpdateMode::Reactive { wait, .. } = world.resource::<WinitSettings>().focused_mode else { panic!("reactive") };
+        assert!((wait.as_secs_f32() - 0.3).abs() < 0.01, "the next frame comes when the notice goes (0.3 s), got {wait:?}");
+        world.resource_mut::<Time>().advance_by(std::time::Duration::from_secs(1));
+        redraws(&mut world);
+        let UpdateMode::Reactive { wait, .. } = world.resource::<WinitSettings>().focused_mode else { panic!("reactive") };
+        assert_eq!(wait, IDLE_WAIT, "gone: back to the idle wait");
     }
 }
