@@ -3,8 +3,8 @@
 //! Run: `cargo bench --no-default-features --bench solve`.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use foldlings_core::testing::{mixed, nested, side_by_side};
 use foldlings_core::Model;
+use foldlings_core::testing::{mixed, nested, side_by_side};
 use foldlings_export as export;
 use std::hint::black_box;
 
@@ -15,8 +15,11 @@ static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 fn bench(c: &mut Criterion) {
     // As the command line does.
     foldlings_core::model::solve_on_this_thread();
-    let kinds: [(&str, fn(usize) -> foldlings_core::Design, &[usize]); 3] =
-        [("side_by_side", side_by_side, &[1, 10, 100, 1000]), ("nested", nested, &[1, 10, 100, 1000]), ("mixed", mixed, &[10, 100])];
+    let kinds: [(&str, fn(usize) -> foldlings_core::Design, &[usize]); 3] = [
+        ("side_by_side", side_by_side, &[1, 10, 100, 1000]),
+        ("nested", nested, &[1, 10, 100, 1000]),
+        ("mixed", mixed, &[10, 100]),
+    ];
     for (name, make, sizes) in kinds {
         let mut g = c.benchmark_group(format!("solve_{name}"));
         for &n in sizes {

@@ -14,7 +14,10 @@ fn main() {
     }
     for f in ["city", "garden", "towers"] {
         let path = format!("{}/assets/examples/{f}.json", env!("CARGO_MANIFEST_DIR"));
-        match std::fs::read_to_string(&path).map_err(|e| e.to_string()).and_then(|t| foldlings_core::Design::from_json(&t).map_err(|e| e.to_string())) {
+        match std::fs::read_to_string(&path)
+            .map_err(|e| e.to_string())
+            .and_then(|t| foldlings_core::Design::from_json(&t).map_err(|e| e.to_string()))
+        {
             Ok(d) => designs.push((f.into(), d)),
             Err(e) => eprintln!("{path}: {e}"),
         }
@@ -31,10 +34,16 @@ fn main() {
                 format!("{:?}", foldlings_core::collision::sweep(&m)).hash(&mut files);
                 // The cutter flavours, the print flavour's scale bar, and a sheet of two copies.
                 for flavor in foldlings_export::Flavor::ALL {
-                    format!("{:?}", foldlings_export::svg_flavored(&m, Some(name.as_str()), flavor, false)).hash(&mut files);
-                    format!("{:?}", foldlings_export::svg_sheet(&[(&m, None), (&m, Some("two"))], (600.0, 400.0), flavor)).hash(&mut files);
+                    format!("{:?}", foldlings_export::svg_flavored(&m, Some(name.as_str()), flavor, false))
+                        .hash(&mut files);
+                    format!(
+                        "{:?}",
+                        foldlings_export::svg_sheet(&[(&m, None), (&m, Some("two"))], (600.0, 400.0), flavor)
+                    )
+                    .hash(&mut files);
                 }
-                format!("{:?}", foldlings_export::svg_flavored(&m, None, foldlings_export::Flavor::Print, true)).hash(&mut files);
+                format!("{:?}", foldlings_export::svg_flavored(&m, None, foldlings_export::Flavor::Print, true))
+                    .hash(&mut files);
                 for e in &m.graph.edges {
                     format!("{:?}", e.seg).hash(&mut edges);
                 }

@@ -7,9 +7,9 @@
 //! refused (the feature then stays where it last folded), and the plain solve of the design
 //! (best of five) beside them.
 //! Run: `cargo run --release --no-default-features --example drag`.
+use foldlings_core::Model;
 use foldlings_core::design::{Design, FeatureSpec};
 use foldlings_core::edit::{Edit, Side, apply_solved};
-use foldlings_core::Model;
 use std::time::Instant;
 
 /// The program's allocator (as in src/main.rs), so the numbers are the program's.
@@ -21,7 +21,11 @@ const STEPS: usize = 40;
 fn top_fold(m: &Model, i: usize) -> Option<f64> {
     let s = m.origin.iter().position(|&o| o == (i, false))?;
     let f = &m.features()[s];
-    f.folds.iter().map(|&k| &m.sketch.folds[k]).find(|fl| fl.role == foldlings_core::sketch::FoldRole::Top).map(|fl| fl.line.p0.y)
+    f.folds
+        .iter()
+        .map(|&k| &m.sketch.folds[k])
+        .find(|fl| fl.role == foldlings_core::sketch::FoldRole::Top)
+        .map(|fl| fl.line.p0.y)
 }
 
 fn main() {
@@ -33,7 +37,16 @@ fn main() {
     }
     println!(
         "{:>10} {:>8} {:>8} | {:>6} {:>9} {:>9} | {:>8} {:>9} {:>9} | {:>8}",
-        "design", "features", "solve ms", "steps", "median ms", "worst ms", "folded", "median ms", "worst ms", "refused"
+        "design",
+        "features",
+        "solve ms",
+        "steps",
+        "median ms",
+        "worst ms",
+        "folded",
+        "median ms",
+        "worst ms",
+        "refused"
     );
     for (name, d) in designs {
         let m = Model::solve(&d).expect("the design folds");

@@ -11,9 +11,9 @@
 //! the solve time per stroke, and the solve + export (SVG and FOLD) time of 300-sample strokes.
 //! `FOLDLINGS_REFUSED=1` prints every refused input as a design file.
 
+use foldlings_core::Model;
 use foldlings_core::design::{Design, FeatureSpec};
 use foldlings_core::testing::{HandPolygon, HandShape, Rng, hand_polygon, hand_stroke};
-use foldlings_core::Model;
 use std::collections::BTreeMap;
 use std::time::Instant;
 
@@ -34,7 +34,15 @@ struct Stats {
 
 impl Stats {
     fn new(name: &'static str) -> Stats {
-        Stats { name, tried: 0, accepted: 0, shares: vec![], worst_wide: None, solve_ms: vec![], reasons: BTreeMap::new() }
+        Stats {
+            name,
+            tried: 0,
+            accepted: 0,
+            shares: vec![],
+            worst_wide: None,
+            solve_ms: vec![],
+            reasons: BTreeMap::new(),
+        }
     }
 }
 

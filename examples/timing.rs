@@ -16,7 +16,9 @@ fn main() {
     foldlings_core::model::solve_on_this_thread();
     // Optional filter: `timing nested 1000`.
     let args: Vec<String> = std::env::args().skip(1).collect();
-    for (name, make) in [("side_by_side", side_by_side as fn(usize) -> foldlings_core::Design), ("nested", nested), ("mixed", mixed)] {
+    for (name, make) in
+        [("side_by_side", side_by_side as fn(usize) -> foldlings_core::Design), ("nested", nested), ("mixed", mixed)]
+    {
         for n in [1usize, 10, 100, 1000] {
             if args.first().is_some_and(|a| a != name) || args.get(1).is_some_and(|a| a.parse() != Ok(n)) {
                 continue;
@@ -46,16 +48,24 @@ fn main() {
             let (mut display, mut sweep) = (f64::MAX, f64::MAX);
             for _ in 0..5 {
                 let t = Instant::now();
-                assert!(foldlings_core::collision::display_collision(&m).is_none(), "benchmark designs are collision-free");
+                assert!(
+                    foldlings_core::collision::display_collision(&m).is_none(),
+                    "benchmark designs are collision-free"
+                );
                 display = display.min(ms(t));
                 let t = Instant::now();
                 assert!(foldlings_core::collision::sweep(&m).is_empty(), "benchmark designs are collision-free");
                 sweep = sweep.min(ms(t));
             }
-            println!("{name:>12} {n:>5}: collision check in solve {display:>8.3} ms, full sweep (check) {sweep:>8.3} ms");
+            println!(
+                "{name:>12} {n:>5}: collision check in solve {display:>8.3} ms, full sweep (check) {sweep:>8.3} ms"
+            );
             println!(
                 "{name:>12} {n:>5}: sketch {sketch:>8.3} ms, model {model:>8.3} ms, svg {svg_ms:>7.3} ms, fold {fold_ms:>8.3} ms ({} planes, {} candidate pairs, {} + {} bytes)",
-                m.planes.len(), pairs(&m), svg.len(), fold.len()
+                m.planes.len(),
+                pairs(&m),
+                svg.len(),
+                fold.len()
             );
         }
     }

@@ -4,12 +4,12 @@
 //! Exit codes: 0 the design folds; 1 a feature is refused (the message names it and why);
 //! 2 the file is not a valid design, or the command line or an output file is wrong.
 
+use clap::{Parser, Subcommand};
 use foldlings_core::design::{Design, DesignError};
-use foldlings_export as export;
 use foldlings_core::fabrication;
 use foldlings_core::model::Model;
 use foldlings_core::sketch::Refusal;
-use clap::{Parser, Subcommand};
+use foldlings_export as export;
 use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
@@ -225,21 +225,34 @@ fn export_sheet(
     scale_bar: bool,
 ) -> Outcome {
     let Some(sheet) = sheet else {
-        return Outcome::err(2, "export: several designs go on one sheet: give --sheet WxH (mm), e.g. --sheet 600x400\n".into());
+        return Outcome::err(
+            2,
+            "export: several designs go on one sheet: give --sheet WxH (mm), e.g. --sheet 600x400\n".into(),
+        );
     };
-    let size = sheet.split_once(['x', 'X']).and_then(|(w, h)| Some((w.trim().parse::<f64>().ok()?, h.trim().parse::<f64>().ok()?)));
-    let Some(size) = size.filter(|(w, h)| w.is_finite() && h.is_finite() && *w > 0.0 && *h > 0.0 && *w <= 1e5 && *h <= 1e5) else {
+    let size = sheet
+        .split_once(['x', 'X'])
+        .and_then(|(w, h)| Some((w.trim().parse::<f64>().ok()?, h.trim().parse::<f64>().ok()?)));
+    let Some(size) =
+        size.filter(|(w, h)| w.is_finite() && h.is_finite() && *w > 0.0 && *h > 0.0 && *w <= 1e5 && *h <= 1e5)
+    else {
         return Outcome::err(2, format!("export: --sheet wants WIDTHxHEIGHT in mm, like 600x400, not {sheet:?}\n"));
     };
     if fold || scale_bar {
-        return Outcome::err(2, "export: a sheet is an SVG for a cutter: --fold, --dxf, --pdf and --scale-bar take one design\n".into());
+        return Outcome::err(
+            2,
+            "export: a sheet is an SVG for a cutter: --fold, --dxf, --pdf and --scale-bar take one design\n".into(),
+        );
     }
     let Some(out) = svg else {
         return Outcome::err(2, "export: give --svg OUT.svg for the sheet\n".into());
     };
     let Some(flavor) = export::Flavor::parse(svg_flavor) else {
         let known: Vec<&str> = export::Flavor::ALL.iter().map(|f| f.name()).collect();
-        return Outcome::err(2, format!("export: unknown --svg-flavor {svg_flavor:?}; known flavours: {}\n", known.join(", ")));
+        return Outcome::err(
+            2,
+            format!("export: unknown --svg-flavor {svg_flavor:?}; known flavours: {}\n", known.join(", ")),
+        );
     };
     let mut solved = vec![];
     for f in files {
@@ -254,7 +267,13 @@ fn export_sheet(
         Err(e) => return Outcome::err(2, format!("export: {e}\n")),
     };
     match export::write_atomic(out, text.as_bytes()) {
-        Ok(()) => Outcome::ok(format!("wrote {} ({} designs on a {} × {} mm sheet)\n", out.display(), files.len(), size.0, size.1)),
+        Ok(()) => Outcome::ok(format!(
+            "wrote {} ({} designs on a {} × {} mm sheet)\n",
+            out.display(),
+            files.len(),
+            size.0,
+            size.1
+        )),
         Err(e) => Outcome::err(2, format!("cannot write {}: {e}\n", out.display())),
     }
 }
@@ -273,7 +292,10 @@ fn resize(file: &std::path::Path, size: &str, out: Option<&PathBuf>) -> Outcome 
     let Some((w, h)) = parse_size(size) else {
         return Outcome::err(
             2,
-            format!("resize: --size wants WIDTHxHEIGHT in mm, like 160x240, or a preset ({}), not {size:?}\n", preset_names()),
+            format!(
+                "resize: --size wants WIDTHxHEIGHT in mm, like 160x240, or a preset ({}), not {size:?}\n",
+                preset_names()
+            ),
         );
     };
     let design = match Design::load(file) {
@@ -284,7 +306,9 @@ fn resize(file: &std::path::Path, size: &str, out: Option<&PathBuf>) -> Outcome 
         Ok(d) => d,
         Err(e @ foldlings_core::edit::ResizeError::Invalid { .. }) => return Outcome::err(2, format!("resize: {e}\n")),
         Err(foldlings_core::edit::ResizeError::Refused(r)) => return failure(file, Failure::Refused(r)),
-        Err(e) => return Outcome::err(1, format!("{}: {e}\n{}", file.display(), e.refusal().map(places).unwrap_or_default())),
+        Err(e) => {
+            return Outcome::err(1, format!("{}: {e}\n{}", file.display(), e.refusal().map(places).unwrap_or_default()));
+        }
     };
     let text = resized.to_json() + "\n";
     match out {
@@ -335,17 +359,26 @@ pub fn run(cmd: &Command) -> Outcome {
             let file = &files[0];
             let Some(flavor) = export::Flavor::parse(svg_flavor) else {
                 let known: Vec<&str> = export::Flavor::ALL.iter().map(|f| f.name()).collect();
-                return Outcome::err(2, format!("export: unknown --svg-flavor {svg_flavor:?}; known flavours: {}\n", known.join(", ")));
+                return Outcome::err(
+                    2,
+                    format!("export: unknown --svg-flavor {svg_flavor:?}; known flavours: {}\n", known.join(", ")),
+                );
             };
             let Some(fold_cuts) = export::FoldCuts::parse(fold_cuts) else {
                 let known: Vec<&str> = export::FoldCuts::ALL.iter().map(|c| c.name()).collect();
-                return Outcome::err(2, format!("export: unknown --fold-cuts {fold_cuts:?}; known: {}\n", known.join(", ")));
+                return Outcome::err(
+                    2,
+                    format!("export: unknown --fold-cuts {fold_cuts:?}; known: {}\n", known.join(", ")),
+                );
             };
             if svg.is_none() && *scale_bar {
                 return Outcome::err(2, "export: --scale-bar is drawn on the SVG; give --svg OUT.svg\n".into());
             }
             if svg.is_none() && dxf.is_none() && flavor != export::Flavor::Print {
-                return Outcome::err(2, "export: --svg-flavor shapes the SVG and the DXF; give --svg OUT.svg or --dxf OUT.dxf\n".into());
+                return Outcome::err(
+                    2,
+                    "export: --svg-flavor shapes the SVG and the DXF; give --svg OUT.svg or --dxf OUT.dxf\n".into(),
+                );
             }
             if svg.is_none() && fold.is_none() && pdf.is_none() && dxf.is_none() {
                 return Outcome::err(

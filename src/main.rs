@@ -8,17 +8,21 @@ mod cli;
 #[global_allocator]
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
-#[cfg(not(target_arch = "wasm32"))]
-use clap::Parser;
 #[cfg(not(feature = "app"))]
 use crate::cli::Cli;
+#[cfg(not(target_arch = "wasm32"))]
+use clap::Parser;
 
 /// In a browser there is no command line: the app opens on the autosaved design (local
 /// storage), else the city example; `index.html?floor` opens an empty Bevy window instead (the
 /// floor its frame time is compared with, BENCHMARKS.md). `scripts/web-build` builds this.
 #[cfg(all(target_arch = "wasm32", feature = "app"))]
 fn main() {
-    let run = if foldlings_app::floor::requested() { foldlings_app::floor::run() } else { foldlings_app::run(foldlings_app::Options::default()) };
+    let run = if foldlings_app::floor::requested() {
+        foldlings_app::floor::run()
+    } else {
+        foldlings_app::run(foldlings_app::Options::default())
+    };
     if let Err(e) = run {
         web_sys::console::error_1(&e.into());
     }
@@ -123,7 +127,8 @@ mod app_cli {
             return Err("a design link cannot be opened in kiosk mode (visitors start from a fresh card)".into());
         }
         let d = foldlings_core::link::decode(link).map_err(|e| format!("could not open the link: {e}"))?;
-        foldlings_core::Model::solve(&d).map_err(|r| format!("could not open the link: its card does not fold ({r})"))?;
+        foldlings_core::Model::solve(&d)
+            .map_err(|r| format!("could not open the link: its card does not fold ({r})"))?;
         Ok(())
     }
 
@@ -170,7 +175,11 @@ mod app_cli {
             }
             let gif = r.gif.is_some();
             if gif && (!r.seconds.is_finite() || r.seconds < 0.1 || r.seconds > render::GIF_MAX_SECONDS) {
-                return Err(format!("--seconds must be between 0.1 and {} seconds, got {}", render::GIF_MAX_SECONDS, r.seconds));
+                return Err(format!(
+                    "--seconds must be between 0.1 and {} seconds, got {}",
+                    render::GIF_MAX_SECONDS,
+                    r.seconds
+                ));
             }
             let views = render::parse_views(r.view.as_deref().unwrap_or(if gif { "preview" } else { "both" }))?;
             let size = render::parse_size(r.size.as_deref().unwrap_or(if gif { "480x480" } else { "1280x800" }))?;
@@ -191,7 +200,14 @@ mod app_cli {
                 return Err(format!("--{} needs a file name", if gif { "gif" } else { "png" }));
             }
             let angle = if gif { 0.0 } else { r.angle };
-            Ok(render::RenderJob { png: out, gif: gif.then_some(r.seconds), views, angle, size, frames: r.frames.max(1) })
+            Ok(render::RenderJob {
+                png: out,
+                gif: gif.then_some(r.seconds),
+                views,
+                angle,
+                size,
+                frames: r.frames.max(1),
+            })
         })();
         let job = match job {
             Ok(j) => j,
@@ -211,7 +227,11 @@ mod app_cli {
 }
 
 #[cfg(all(feature = "app", not(target_arch = "wasm32")))]
-fn start_app(design: Option<std::path::PathBuf>, kiosk: Option<foldlings_app::kiosk::KioskOptions>, link: Option<String>) {
+fn start_app(
+    design: Option<std::path::PathBuf>,
+    kiosk: Option<foldlings_app::kiosk::KioskOptions>,
+    link: Option<String>,
+) {
     if let Err(e) = foldlings_app::run(foldlings_app::Options { design, render: None, kiosk, link }) {
         // Empty: said already (the kiosk without graphics).
         if !e.is_empty() {

@@ -57,9 +57,27 @@ fn export_and_check(dir: &Path, name: &str, d: &Design, angle: f64) {
     let fold = dir.join(format!("{name}.fold"));
     let fold_c = dir.join(format!("{name}.c.fold"));
     let a = angle.to_string();
-    let o = run(&["export", design.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--angle", &a]);
+    let o = run(&[
+        "export",
+        design.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+        "--fold",
+        fold.to_str().unwrap(),
+        "--angle",
+        &a,
+    ]);
     assert!(o.status.success(), "{name}: export failed: {}", text(&o));
-    let o = run(&["export", design.to_str().unwrap(), "--fold", fold_c.to_str().unwrap(), "--angle", &a, "--fold-cuts", "cut"]);
+    let o = run(&[
+        "export",
+        design.to_str().unwrap(),
+        "--fold",
+        fold_c.to_str().unwrap(),
+        "--angle",
+        &a,
+        "--fold-cuts",
+        "cut",
+    ]);
     assert!(o.status.success(), "{name}: export with C cuts failed: {}", text(&o));
     let Some(tools) = tools() else {
         eprintln!("../shared/tools not found: skipping the independent checkers");
@@ -85,8 +103,10 @@ fn export_and_check(dir: &Path, name: &str, d: &Design, angle: f64) {
 }
 
 fn design_json(features: &str) -> Design {
-    Design::from_json(&format!(r#"{{"foldlings":1,"name":"test","card":{{"width":148,"height":210}},"features":{features}}}"#))
-        .expect("test design parses")
+    Design::from_json(&format!(
+        r#"{{"foldlings":1,"name":"test","card":{{"width":148,"height":210}},"features":{features}}}"#
+    ))
+    .expect("test design parses")
 }
 
 /// Stroke samples around an ellipse, as JSON.
@@ -107,21 +127,40 @@ fn designs() -> Vec<(&'static str, Design)> {
         ("single", boxes(a5, &[([44., 80.], [104., 130.])])),
         ("asymmetric", boxes(a5, &[([44., 60.], [104., 120.])])),
         ("reversed", boxes(a5, &[([104., 120.], [44., 60.])])),
-        ("side_by_side", boxes(a5, &[([10., 80.], [40., 130.]), ([50., 70.], [90., 115.]), ([100., 95.], [138., 150.])])),
         (
-            "nested3",
-            boxes(a5, &[([20., 50.], [128., 150.]), ([35., 70.], [113., 110.]), ([50., 80.], [98., 96.])]),
+            "side_by_side",
+            boxes(a5, &[([10., 80.], [40., 130.]), ([50., 70.], [90., 115.]), ([100., 95.], [138., 150.])]),
         ),
-        ("holes", boxes(a5, &[([10., 10.], [30., 30.]), ([44., 80.], [104., 130.]), ([60., 85.], [80., 95.]), ([60., 140.], [80., 160.])])),
+        ("nested3", boxes(a5, &[([20., 50.], [128., 150.]), ([35., 70.], [113., 110.]), ([50., 80.], [98., 96.])])),
+        (
+            "holes",
+            boxes(
+                a5,
+                &[
+                    ([10., 10.], [30., 30.]),
+                    ([44., 80.], [104., 130.]),
+                    ([60., 85.], [80., 95.]),
+                    ([60., 140.], [80., 160.]),
+                ],
+            ),
+        ),
         ("house", design_json(r#"[{"kind":"polygon","points":[[44,130],[104,130],[104,85],[74,60],[44,85]]}]"#)),
         (
             "house_dragged",
-            design_json(r#"[{"kind":"polygon","points":[[44,130],[104,130],[104,85],[74,60],[44,85]],"top_fold":70,"bottom_fold":125}]"#),
+            design_json(
+                r#"[{"kind":"polygon","points":[[44,130],[104,130],[104,85],[74,60],[44,85]],"top_fold":70,"bottom_fold":125}]"#,
+            ),
         ),
         ("polygon", design_json(r#"[{"kind":"polygon","points":[[44,130],[104,130],[104,90],[74,70],[44,90]]}]"#)),
         ("diamond", design_json(r#"[{"kind":"polygon","points":[[74,60],[104,105],[74,150],[44,105]]}]"#)),
-        ("freeform", design_json(&format!(r#"[{{"kind":"freeform","points":{}}}]"#, circle(74.0, 105.0, 22.0, 28.0, 48)))),
-        ("freeform_hole", design_json(&format!(r#"[{{"kind":"freeform","points":{}}}]"#, circle(30.0, 40.0, 8.0, 6.0, 30)))),
+        (
+            "freeform",
+            design_json(&format!(r#"[{{"kind":"freeform","points":{}}}]"#, circle(74.0, 105.0, 22.0, 28.0, 48))),
+        ),
+        (
+            "freeform_hole",
+            design_json(&format!(r#"[{{"kind":"freeform","points":{}}}]"#, circle(30.0, 40.0, 8.0, 6.0, 30))),
+        ),
         ("polygon_hole", design_json(r#"[{"kind":"polygon","points":[[10,30],[25,30],[18,20]]}]"#)),
         ("vfold", design_json(r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]}]"#)),
         ("vfold_asym", design_json(r#"[{"kind":"vfold","cut":[[60,80],[72,100],[66,135]],"point":[100,105]}]"#)),
@@ -136,9 +175,22 @@ fn designs() -> Vec<(&'static str, Design)> {
             ),
         ),
         ("overlap_joined", boxes(a5, &[([30., 80.], [70., 125.]), ([60., 80.], [100., 125.])])),
-        ("overlap_hole", design_json(r#"[{"kind":"box","from":[30,70],"to":[110,140]},{"kind":"polygon","points":[[100,75],[120,75],[120,95],[100,95]]}]"#)),
-        ("city", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/city.json")).expect("example loads")),
-        ("garden", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/garden.json")).expect("example loads")),
+        (
+            "overlap_hole",
+            design_json(
+                r#"[{"kind":"box","from":[30,70],"to":[110,140]},{"kind":"polygon","points":[[100,75],[120,75],[120,95],[100,95]]}]"#,
+            ),
+        ),
+        (
+            "city",
+            Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/city.json"))
+                .expect("example loads"),
+        ),
+        (
+            "garden",
+            Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/garden.json"))
+                .expect("example loads"),
+        ),
         // Nested V-folds (each on the one before's diagonal A) and a box standing square to a diagonal.
         (
             "vfold_nested2",
@@ -162,7 +214,11 @@ fn designs() -> Vec<(&'static str, Design)> {
                    {"kind":"box","from":[40.974,68.888],"to":[77.907,64.419]}]"#,
             ),
         ),
-        ("butterfly", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/butterfly.json")).expect("example loads")),
+        (
+            "butterfly",
+            Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/butterfly.json"))
+                .expect("example loads"),
+        ),
     ]
 }
 
@@ -213,7 +269,10 @@ fn nested_boxes_alternate_in_and_out() {
     for p in m.paper() {
         let n = pose.planes[p].rot * glam::DVec3::Y;
         let expect_h = m.planes[p].orientation == foldlings_core::model::Orientation::Horizontal;
-        assert!((n.y.abs() - if expect_h { 1.0 } else { 0.0 }).abs() < 1e-9, "plane {p}: orientation matches the normal {n}");
+        assert!(
+            (n.y.abs() - if expect_h { 1.0 } else { 0.0 }).abs() < 1e-9,
+            "plane {p}: orientation matches the normal {n}"
+        );
     }
 }
 
@@ -284,7 +343,8 @@ fn check_flags_collisions_and_refuses_them_when_the_card_stands_open() {
 fn every_test_design_and_example_is_collision_free() {
     let dir = tempfile::tempdir().unwrap();
     let mut all = designs();
-    let towers = Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/towers.json")).expect("example loads");
+    let towers = Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/towers.json"))
+        .expect("example loads");
     all.push(("towers", towers));
     for (name, d) in all {
         let m = assert_folds(name, &d);
@@ -308,10 +368,14 @@ fn resize_keeps_features_in_place_and_refuses_what_would_leave_the_card() {
     let big = Design::load(&out).expect("the resized file loads");
     assert_eq!((big.card.width, big.card.height), (200.0, 300.0), "new size");
     let before = Design::load(&city).unwrap();
-    let (FeatureSpec::Box { from: a, .. }, FeatureSpec::Box { from: b, .. }) = (&before.features[0], &big.features[0]) else {
+    let (FeatureSpec::Box { from: a, .. }, FeatureSpec::Box { from: b, .. }) = (&before.features[0], &big.features[0])
+    else {
         panic!("city's first feature is a box")
     };
-    assert!((b[0] - a[0] - 26.0).abs() < 1e-9 && (b[1] - a[1] - 45.0).abs() < 1e-9, "moved by half the growth: {a:?} → {b:?}");
+    assert!(
+        (b[0] - a[0] - 26.0).abs() < 1e-9 && (b[1] - a[1] - 45.0).abs() < 1e-9,
+        "moved by half the growth: {a:?} → {b:?}"
+    );
     assert_folds("city_resized", &big);
     export_and_check(dir.path(), "city_resized", &big, 90.0);
     let o = run(&["check", out.to_str().unwrap()]);
@@ -326,7 +390,10 @@ fn resize_keeps_features_in_place_and_refuses_what_would_leave_the_card() {
     let o = run(&["resize", city.to_str().unwrap(), "--size", "100x150", "-o", small.to_str().unwrap()]);
     let t = text(&o);
     assert_eq!(o.status.code(), Some(1), "{t}");
-    assert!(t.contains("feature 1 (box) refused: at 100 × 150 mm it would"), "names the first feature that does not fit: {t}");
+    assert!(
+        t.contains("feature 1 (box) refused: at 100 × 150 mm it would"),
+        "names the first feature that does not fit: {t}"
+    );
     assert!(!small.exists(), "nothing written on failure");
     // Bad input: exit 2, nothing written.
     for size in ["abc", "0x100", "NaNx100", "100x1e6", "100"] {
@@ -354,7 +421,11 @@ fn refusals_exit_1_and_name_the_feature() {
     let dir = tempfile::tempdir().unwrap();
     let a5 = (148.0, 210.0);
     let cases: Vec<(&str, Design, &str)> = vec![
-        ("past the sheet", boxes(a5, &[([44., 80.], [104., 130.]), ([120., 80.], [160., 130.])]), "feature 1 (box) refused: the box"),
+        (
+            "past the sheet",
+            boxes(a5, &[([44., 80.], [104., 130.]), ([120., 80.], [160., 130.])]),
+            "feature 1 (box) refused: the box",
+        ),
         ("tiny", boxes(a5, &[([44., 80.], [44.5, 130.])]), "shortest cuttable edge"),
         ("degenerate", boxes(a5, &[([44., 80.], [44., 130.])]), "degenerate"),
         ("too close", boxes(a5, &[([20., 80.], [50., 130.]), ([50.4, 80.], [80., 130.])]), "0.40 mm"),
@@ -388,12 +459,17 @@ fn malformed_files_exit_2_with_a_reason() {
         (r#"[1, 2, 3]"#, "foldlings"),
         ("", "EOF"),
         ("\u{0}\u{1}garbage", "valid"),
-        (r#"{"foldlings": 1, "card": {"width": 100, "height": 100}, "features": [{"kind": "box", "from": [1], "to": [2, 3]}]}"#, "line 1"),
+        (
+            r#"{"foldlings": 1, "card": {"width": 100, "height": 100}, "features": [{"kind": "box", "from": [1], "to": [2, 3]}]}"#,
+            "line 1",
+        ),
     ];
     for (body, want) in cases {
         let p = write(dir.path(), "bad.json", body);
         let out = dir.path().join("bad.fold");
-        for args in [vec!["check", p.to_str().unwrap()], vec!["export", p.to_str().unwrap(), "--fold", out.to_str().unwrap()]] {
+        for args in
+            [vec!["check", p.to_str().unwrap()], vec!["export", p.to_str().unwrap(), "--fold", out.to_str().unwrap()]]
+        {
             let o = run(&args);
             let t = text(&o);
             assert_eq!(o.status.code(), Some(2), "{body:?}: exit 2: {t}");
@@ -423,9 +499,18 @@ fn every_kind_is_refused_with_a_reason_when_it_cannot_fold() {
         (r#"[{"kind":"freeform","points":[[10,10],[10.1,10.1]]}]"#, "too short"),
         (r#"[{"kind":"freeform","points":[[10,100],[20,100],[30,100],[40,100],[50,100]]}]"#, "encloses no paper"),
         (r#"[{"kind":"polygon","points":[[40,104.6],[100,104.6],[70,180]]}]"#, "feature 0 (polygon)"),
-        (r#"[{"kind":"box","from":[30,60],"to":[118,150]},{"kind":"polygon","points":[[20,100],[60,100],[40,120]]}]"#, "feature 1 (polygon)"),
-        (r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]},{"kind":"box","from":[55,80],"to":[70,95]}]"#, "meets a slanted fold without standing on it"),
-        (r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]},{"kind":"vfold","cut":[[60,85],[70,90]],"point":[65,92]}]"#, "feature 1 (vfold)"),
+        (
+            r#"[{"kind":"box","from":[30,60],"to":[118,150]},{"kind":"polygon","points":[[20,100],[60,100],[40,120]]}]"#,
+            "feature 1 (polygon)",
+        ),
+        (
+            r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]},{"kind":"box","from":[55,80],"to":[70,95]}]"#,
+            "meets a slanted fold without standing on it",
+        ),
+        (
+            r#"[{"kind":"vfold","cut":[[50,70],[50,140]],"point":[80,105]},{"kind":"vfold","cut":[[60,85],[70,90]],"point":[65,92]}]"#,
+            "feature 1 (vfold)",
+        ),
     ];
     for (features, want) in cases {
         let p = write(dir.path(), "k.json", &design_json(features).to_json());
@@ -454,7 +539,12 @@ fn export_arguments_are_checked() {
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&f).unwrap()).unwrap();
     assert_eq!(v["foldlings:openingAngle"], 90.0);
     // The crease pattern is written y up: the sheet's top-left corner is at (0, 210).
-    let top_left = v["vertices_coords"].as_array().unwrap().iter().position(|p| p[0] == 0.0 && p[1] == 210.0).expect("corner vertex at (0, 210)");
+    let top_left = v["vertices_coords"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|p| p[0] == 0.0 && p[1] == 210.0)
+        .expect("corner vertex at (0, 210)");
     let y = v["file_frames"][0]["vertices_coords"][top_left][1].as_f64().unwrap();
     assert!((y - 105.0).abs() < 1e-6, "backdrop corner is 105 mm up at 90°: {y}");
     let o = run(&["export", p.to_str().unwrap(), "--fold", f.to_str().unwrap(), "--fold-cuts", "slit"]);
@@ -481,7 +571,12 @@ fn random_bytes_never_panic() {
         let p = dir.path().join("r.json");
         std::fs::write(&p, &bytes).unwrap();
         let o = run(&["check", p.to_str().unwrap()]);
-        assert!(matches!(o.status.code(), Some(0..=2)), "exit code in 0..=2 for {:?}: {}", String::from_utf8_lossy(&bytes), text(&o));
+        assert!(
+            matches!(o.status.code(), Some(0..=2)),
+            "exit code in 0..=2 for {:?}: {}",
+            String::from_utf8_lossy(&bytes),
+            text(&o)
+        );
         assert!(!text(&o).contains("panicked"), "no panic");
     }
 }
@@ -502,7 +597,12 @@ fn svgcheck(svg: &Path, d: &Design, fold: &Path) -> Option<Output> {
     Some(
         Command::new("python3")
             .arg(tools.join("svgcheck.py"))
-            .args([svg.to_str().unwrap(), &d.card.width.to_string(), &d.card.height.to_string(), fold.to_str().unwrap()])
+            .args([
+                svg.to_str().unwrap(),
+                &d.card.width.to_string(),
+                &d.card.height.to_string(),
+                fold.to_str().unwrap(),
+            ])
             .output()
             .expect("python3 runs"),
     )
@@ -526,7 +626,8 @@ fn fold_total(svg: &str, id: &str) -> f64 {
         .skip(1)
         .map(|p| {
             let d = p.split('"').next().unwrap();
-            let n: Vec<f64> = d.replace('L', " ").split_whitespace().map(|v| v.parse().expect("a straight fold")).collect();
+            let n: Vec<f64> =
+                d.replace('L', " ").split_whitespace().map(|v| v.parse().expect("a straight fold")).collect();
             assert_eq!(n.len(), 4, "one straight line: {d}");
             (n[2] - n[0]).hypot(n[3] - n[1])
         })
@@ -542,7 +643,8 @@ fn assert_fold_lengths(name: &str, flavor: &str, svg: &str, fold: &Path, d: &Des
     let mut want = [0.0, 0.0];
     for (e, a) in v["edges_vertices"].as_array().unwrap().iter().zip(v["edges_assignment"].as_array().unwrap()) {
         let (p, q) = (&xy[e[0].as_u64().unwrap() as usize], &xy[e[1].as_u64().unwrap() as usize]);
-        let len = (p[0].as_f64().unwrap() - q[0].as_f64().unwrap()).hypot(p[1].as_f64().unwrap() - q[1].as_f64().unwrap());
+        let len =
+            (p[0].as_f64().unwrap() - q[0].as_f64().unwrap()).hypot(p[1].as_f64().unwrap() - q[1].as_f64().unwrap());
         match a.as_str().unwrap() {
             "M" => want[0] += len,
             "V" => want[1] += len,
@@ -611,12 +713,19 @@ fn every_svg_flavour_of_every_design_passes_svgcheck() {
                     assert_eq!(attr(&s, "<g id=\"mountain\"", "stroke").as_deref(), Some("#0000FF"), "{name}");
                     assert_eq!(attr(&s, "<g id=\"valley\"", "stroke").as_deref(), Some("#00A0FF"), "{name}");
                     for id in ids {
-                        assert_eq!(attr(&s, &format!("<g id=\"{id}\""), "stroke-width").as_deref(), Some("0.01"), "{name}: hairline {id}");
+                        assert_eq!(
+                            attr(&s, &format!("<g id=\"{id}\""), "stroke-width").as_deref(),
+                            Some("0.01"),
+                            "{name}: hairline {id}"
+                        );
                     }
                 }
                 _ => {
                     for id in &ids[1..] {
-                        assert!(attr(&s, &format!("<g id=\"{id}\""), "inkscape:groupmode").as_deref() == Some("layer"), "{name}: {id} is a layer");
+                        assert!(
+                            attr(&s, &format!("<g id=\"{id}\""), "inkscape:groupmode").as_deref() == Some("layer"),
+                            "{name}: {id} is a layer"
+                        );
                     }
                 }
             }
@@ -634,11 +743,16 @@ fn every_svg_flavour_of_every_design_passes_svgcheck() {
                 // Cuts are the print SVG's cuts, path for path.
                 let paths = |svg: &str, id: &str| -> Vec<String> {
                     let body = svg.split(&format!("<g id=\"{id}\"")).nth(1).unwrap().split("</g>").next().unwrap();
-                    let mut v: Vec<String> = body.split("<path d=\"").skip(1).map(|p| p.split('"').next().unwrap().to_string()).collect();
+                    let mut v: Vec<String> =
+                        body.split("<path d=\"").skip(1).map(|p| p.split('"').next().unwrap().to_string()).collect();
                     v.sort();
                     v
                 };
-                assert_eq!(paths(&s, "cut"), paths(&std::fs::read_to_string(&plain).unwrap(), "cut"), "{name} {flavor}: the same cuts");
+                assert_eq!(
+                    paths(&s, "cut"),
+                    paths(&std::fs::read_to_string(&plain).unwrap(), "cut"),
+                    "{name} {flavor}: the same cuts"
+                );
                 // Folds are the FOLD file's, less what stops short of the cuts.
                 assert_fold_lengths(name, flavor, &s, &fold, &d, [ids[1], ids[2]]);
             }
@@ -649,7 +763,12 @@ fn every_svg_flavour_of_every_design_passes_svgcheck() {
                     // Shortened folds are shorter than the crease pattern's (checked above, to
                     // the 0.001 mm); everything else svgcheck checks must pass.
                     let t = text(&sc);
-                    let other: Vec<&str> = t.lines().filter(|l| !l.starts_with("svgcheck:") && !l.starts_with("mountain:") && !l.starts_with("valley:")).collect();
+                    let other: Vec<&str> = t
+                        .lines()
+                        .filter(|l| {
+                            !l.starts_with("svgcheck:") && !l.starts_with("mountain:") && !l.starts_with("valley:")
+                        })
+                        .collect();
                     assert!(other.is_empty(), "{name} {flavor}: svgcheck: {t}");
                     let sc = svgcheck_structure(&svg, &d).unwrap();
                     assert!(sc.status.success(), "{name} {flavor}: svgcheck without the FOLD file: {}", text(&sc));
@@ -674,10 +793,18 @@ fn export_flavour_and_scale_bar_arguments_are_checked() {
     let o = run(&["export", p.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--svg-flavor", "pdf"]);
     assert_eq!(o.status.code(), Some(2), "unknown flavour: {}", text(&o));
     assert!(text(&o).contains("known flavours: print, laser, plotter"), "{}", text(&o));
-    let o = run(&["export", p.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--svg-flavor", "laser", "--scale-bar"]);
+    let o =
+        run(&["export", p.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--svg-flavor", "laser", "--scale-bar"]);
     assert_eq!(o.status.code(), Some(2), "a laser would cut the scale bar: {}", text(&o));
     assert!(!svg.exists(), "nothing written");
-    let o = run(&["export", p.to_str().unwrap(), "--fold", dir.path().join("x.fold").to_str().unwrap(), "--svg-flavor", "laser"]);
+    let o = run(&[
+        "export",
+        p.to_str().unwrap(),
+        "--fold",
+        dir.path().join("x.fold").to_str().unwrap(),
+        "--svg-flavor",
+        "laser",
+    ]);
     assert_eq!(o.status.code(), Some(2), "a flavour without --svg: {}", text(&o));
     let o = run(&["export", p.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--scale-bar"]);
     assert!(o.status.success(), "{}", text(&o));
@@ -706,7 +833,12 @@ fn check_reports_the_profile_and_strict_fails_on_violations() {
     let lines: Vec<&str> = t.lines().filter(|l| l.starts_with("profile hand:")).collect();
     assert!(lines.len() >= 3, "header and violations, hand by default: {t}");
     assert!(lines[0].contains("violations") && lines[0].contains("shortest edge 2 mm"), "{t}");
-    assert!(lines[1..].iter().all(|l| l.contains("feature 1 (box)") && l.contains("1.50 mm") && l.contains("the limit is 2 mm")), "{t}");
+    assert!(
+        lines[1..]
+            .iter()
+            .all(|l| l.contains("feature 1 (box)") && l.contains("1.50 mm") && l.contains("the limit is 2 mm")),
+        "{t}"
+    );
     assert!(lines.iter().any(|l| l.contains("between two junctions")), "the 1.5 mm piece of the master fold: {t}");
     let o = run(&["check", f, "--strict"]);
     assert_eq!(o.status.code(), Some(1), "strict: {}", text(&o));
@@ -733,14 +865,22 @@ fn check_reports_the_profile_and_strict_fails_on_violations() {
     let p3 = write(dir.path(), "odd.json", &odd.to_json());
     let o = run(&["check", p3.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
-    assert!(text(&o).contains("the design's \"profile\": unknown profile \"waterjet\"") && !text(&o).contains("panicked"), "{}", text(&o));
+    assert!(
+        text(&o).contains("the design's \"profile\": unknown profile \"waterjet\"") && !text(&o).contains("panicked"),
+        "{}",
+        text(&o)
+    );
     // A roomy design has none in any profile.
     let (_, single) = designs().into_iter().find(|(n, _)| *n == "single").unwrap();
     let p4 = write(dir.path(), "single.json", &single.to_json());
     for profile in ["hand", "laser", "plotter"] {
         let o = run(&["check", p4.to_str().unwrap(), "--profile", profile, "--strict"]);
         assert_eq!(o.status.code(), Some(0), "{profile}: {}", text(&o));
-        assert!(text(&o).contains(&format!("profile {profile}: ")) && text(&o).contains("no violations"), "{}", text(&o));
+        assert!(
+            text(&o).contains(&format!("profile {profile}: ")) && text(&o).contains("no violations"),
+            "{}",
+            text(&o)
+        );
     }
 }
 
@@ -771,7 +911,10 @@ fn a_printable_pdf_at_one_to_one() {
 fn several_designs_go_on_one_cutter_sheet() {
     let dir = tempfile::tempdir().unwrap();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples");
-    let files: Vec<String> = ["city.json", "garden.json", "towers.json"].iter().map(|f| root.join(f).to_string_lossy().into_owned()).collect();
+    let files: Vec<String> = ["city.json", "garden.json", "towers.json"]
+        .iter()
+        .map(|f| root.join(f).to_string_lossy().into_owned())
+        .collect();
     for flavor in ["print", "laser", "plotter"] {
         let out = dir.path().join(format!("sheet-{flavor}.svg"));
         let mut args: Vec<&str> = vec!["export"];
@@ -786,7 +929,11 @@ fn several_designs_go_on_one_cutter_sheet() {
             assert!(svg.contains(place), "{flavor}: a design at {place}");
         }
         if let Some(tools) = tools() {
-            let sc = Command::new("python3").arg(tools.join("svgcheck.py")).args([out.to_str().unwrap(), "600", "500"]).output().unwrap();
+            let sc = Command::new("python3")
+                .arg(tools.join("svgcheck.py"))
+                .args([out.to_str().unwrap(), "600", "500"])
+                .output()
+                .unwrap();
             assert!(sc.status.success(), "{flavor}: svgcheck on the sheet: {}", text(&sc));
         }
     }
@@ -794,7 +941,11 @@ fn several_designs_go_on_one_cutter_sheet() {
     let out = dir.path().join("small.svg");
     let mut args: Vec<&str> = vec!["export"];
     args.extend(files.iter().map(|s| s.as_str()));
-    for (sheet, extra, want) in [("200x250", None, "does not fit"), ("600by400", None, "WIDTHxHEIGHT"), ("600x400", Some("--fold"), "one design")] {
+    for (sheet, extra, want) in [
+        ("200x250", None, "does not fit"),
+        ("600by400", None, "WIDTHxHEIGHT"),
+        ("600x400", Some("--fold"), "one design"),
+    ] {
         let mut a = args.clone();
         a.extend(["--sheet", sheet, "--svg", out.to_str().unwrap()]);
         let f = dir.path().join("x.fold");
@@ -816,7 +967,10 @@ fn several_designs_go_on_one_cutter_sheet() {
 fn ezdxf() -> bool {
     let ok = Command::new("python3").args(["-c", "import ezdxf"]).output().is_ok_and(|o| o.status.success());
     if !ok {
-        assert!(std::env::var_os("FOLDLINGS_REQUIRE_EZDXF").is_none(), "FOLDLINGS_REQUIRE_EZDXF is set but python3 cannot import ezdxf (pip install ezdxf)");
+        assert!(
+            std::env::var_os("FOLDLINGS_REQUIRE_EZDXF").is_none(),
+            "FOLDLINGS_REQUIRE_EZDXF is set but python3 cannot import ezdxf (pip install ezdxf)"
+        );
         eprintln!("python3 with ezdxf not found: skipping the DXF read-back");
     }
     ok
@@ -912,7 +1066,16 @@ fn svg_dashes(svg: &str, id: &str) -> Vec<f64> {
         let d = path.split('"').next().unwrap();
         let n: Vec<f64> = d.replace('L', " ").split_whitespace().map(|v| v.parse().expect("a straight fold")).collect();
         let len = (n[2] - n[0]).hypot(n[3] - n[1]);
-        let dash: Vec<f64> = path.split("stroke-dasharray=\"").nth(1).expect("dashed").split('"').next().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+        let dash: Vec<f64> = path
+            .split("stroke-dasharray=\"")
+            .nth(1)
+            .expect("dashed")
+            .split('"')
+            .next()
+            .unwrap()
+            .split(',')
+            .map(|v| v.parse().unwrap())
+            .collect();
         let (mut at, mut i) = (0.0, 0);
         while at < len - 1e-9 {
             let step = dash[i % dash.len()].min(len - at);
@@ -941,10 +1104,28 @@ fn every_dxf_reads_back_in_ezdxf_as_the_fold_file_has_it() {
     for (name, d) in designs() {
         let (design, fold) = design_and_c_fold(dir.path(), name, &d);
         let f = fold_lines(&fold);
-        for (flavor, ids) in [("print", ["mountain", "valley"]), ("laser", ["mountain", "valley"]), ("plotter", ["score-mountain", "score-valley"])] {
-            let (dxf, svg) = (dir.path().join(format!("{name}-{flavor}.dxf")), dir.path().join(format!("{name}-{flavor}.svg")));
-            let o = run(&["export", design.to_str().unwrap(), "--dxf", dxf.to_str().unwrap(), "--svg", svg.to_str().unwrap(), "--svg-flavor", flavor]);
-            assert!(o.status.success() && text(&o).contains(&format!("wrote {}", dxf.display())), "{name} {flavor}: {}", text(&o));
+        for (flavor, ids) in [
+            ("print", ["mountain", "valley"]),
+            ("laser", ["mountain", "valley"]),
+            ("plotter", ["score-mountain", "score-valley"]),
+        ] {
+            let (dxf, svg) =
+                (dir.path().join(format!("{name}-{flavor}.dxf")), dir.path().join(format!("{name}-{flavor}.svg")));
+            let o = run(&[
+                "export",
+                design.to_str().unwrap(),
+                "--dxf",
+                dxf.to_str().unwrap(),
+                "--svg",
+                svg.to_str().unwrap(),
+                "--svg-flavor",
+                flavor,
+            ]);
+            assert!(
+                o.status.success() && text(&o).contains(&format!("wrote {}", dxf.display())),
+                "{name} {flavor}: {}",
+                text(&o)
+            );
             let r = dxfcheck(&dxf);
             let what = format!("{name} {flavor}");
             assert_eq!(r["version"], "AC1009", "{what}: DXF R12");
@@ -955,10 +1136,14 @@ fn every_dxf_reads_back_in_ezdxf_as_the_fold_file_has_it() {
                 assert_eq!(r["layers"][layer]["color"], colour, "{what}: layer {layer}'s colour");
             }
             let layers: Vec<&String> = r["entities"].as_object().unwrap().keys().collect();
-            assert!(layers.iter().all(|l| ["CUT", "MOUNTAIN", "VALLEY"].contains(&l.as_str())), "{what}: entities on the three layers only: {layers:?}");
+            assert!(
+                layers.iter().all(|l| ["CUT", "MOUNTAIN", "VALLEY"].contains(&l.as_str())),
+                "{what}: entities on the three layers only: {layers:?}"
+            );
             let layer = |k: usize| &r["entities"][["CUT", "MOUNTAIN", "VALLEY"][k]];
             let num = |v: &serde_json::Value| v.as_f64().unwrap_or(0.0);
-            let points = |k: usize| -> Vec<[f64; 2]> { serde_json::from_value(layer(k)["points"].clone()).unwrap_or_default() };
+            let points =
+                |k: usize| -> Vec<[f64; 2]> { serde_json::from_value(layer(k)["points"].clone()).unwrap_or_default() };
             // Cuts: every point on the FOLD file's cut lines (a missing y flip puts them tens of
             // mm off), the same length (both flattened within 0.05 mm), the same closed loops.
             let cut = layer(0);
@@ -968,7 +1153,10 @@ fn every_dxf_reads_back_in_ezdxf_as_the_fold_file_has_it() {
                 assert!(off < 1e-3, "{what}: cut point {p:?} is {off} mm from the FOLD file's cut lines");
             }
             let (got, want) = (num(&cut["length"]), f.length[0]);
-            assert!((got - want).abs() < 1e-3 + 1e-6 * want, "{what}: {got:.4} mm of cut lines, the FOLD file has {want:.4}");
+            assert!(
+                (got - want).abs() < 1e-3 + 1e-6 * want,
+                "{what}: {got:.4} mm of cut lines, the FOLD file has {want:.4}"
+            );
             assert!(f.loops >= 1, "{what}: the FOLD file's sheet outline is a closed loop");
             assert_eq!(cut["loops"], f.loops, "{what}: closed cut loops (the FOLD file has {})", f.loops);
             assert_eq!(cut["closed"], f.loops, "{what}: each closed loop is one closed polyline");
@@ -987,19 +1175,31 @@ fn every_dxf_reads_back_in_ezdxf_as_the_fold_file_has_it() {
                 }
                 let got = num(&l["length"]);
                 if flavor == "print" {
-                    assert!((got - f.length[k]).abs() < 1e-3, "{what}: {got:.4} mm of {kind}, the FOLD file has {:.4}", f.length[k]);
+                    assert!(
+                        (got - f.length[k]).abs() < 1e-3,
+                        "{what}: {got:.4} mm of {kind}, the FOLD file has {:.4}",
+                        f.length[k]
+                    );
                 } else {
                     // The dashes the SVG of this flavour draws, one to one; the SVG's folds are
                     // the FOLD file's less the stop short of the cuts (assert_fold_lengths).
                     let mut want = svg_dashes(&std::fs::read_to_string(&svg).unwrap(), ids[k - 1]);
                     want.sort_by(f64::total_cmp);
                     let pieces: Vec<f64> = serde_json::from_value(l["pieces"].clone()).unwrap();
-                    assert_eq!(pieces.len(), want.len(), "{what}: one entity per dash of the {flavor} SVG's {kind} folds");
+                    assert_eq!(
+                        pieces.len(),
+                        want.len(),
+                        "{what}: one entity per dash of the {flavor} SVG's {kind} folds"
+                    );
                     let worst = pieces.iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
                     // The SVG writes its dash array to 0.1 µm; repeated tens of times along a
                     // fold, the rounding piles up on the fold's last dash (a few µm).
                     assert!(worst < 5e-3, "{what}: {kind} dashes differ from the SVG's by up to {worst} mm");
-                    assert!(got < f.length[k] - 1e-3, "{what}: {got:.4} mm of {kind} dashes is less than the {:.4} mm of folds", f.length[k]);
+                    assert!(
+                        got < f.length[k] - 1e-3,
+                        "{what}: {got:.4} mm of {kind} dashes is less than the {:.4} mm of folds",
+                        f.length[k]
+                    );
                 }
             }
             if flavor != "print" {
@@ -1007,8 +1207,16 @@ fn every_dxf_reads_back_in_ezdxf_as_the_fold_file_has_it() {
             }
             eprintln!(
                 "dxf: {what}: cut {:.3} mm (FOLD {:.3}) in {} entities, {} closed loops; mountain {:.3} mm in {}, valley {:.3} mm in {} (FOLD {:.3}, {:.3})",
-                num(&cut["length"]), f.length[0], cut["count"], f.loops,
-                num(&layer(1)["length"]), layer(1)["count"], num(&layer(2)["length"]), layer(2)["count"], f.length[1], f.length[2]
+                num(&cut["length"]),
+                f.length[0],
+                cut["count"],
+                f.loops,
+                num(&layer(1)["length"]),
+                layer(1)["count"],
+                num(&layer(2)["length"]),
+                layer(2)["count"],
+                f.length[1],
+                f.length[2]
             );
             checked += 1;
         }
@@ -1025,7 +1233,10 @@ fn dxf_arguments_are_checked_and_nothing_is_written_on_failure() {
     let missing = dir.path().join("no/such/dir/x.dxf");
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["--dxf", missing.to_str().unwrap()], "cannot write"),
-        (vec!["--svg", svg.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--dxf", missing.to_str().unwrap()], "cannot write"),
+        (
+            vec!["--svg", svg.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--dxf", missing.to_str().unwrap()],
+            "cannot write",
+        ),
         (vec!["--dxf", dxf.to_str().unwrap(), "--svg-flavor", "waterjet"], "known flavours: print, laser, plotter"),
         (vec!["--dxf", dxf.to_str().unwrap(), "--scale-bar"], "--scale-bar"),
         (vec!["--dxf", dxf.to_str().unwrap(), "--angle", "200"], "--angle"),
@@ -1061,7 +1272,8 @@ fn dxf_arguments_are_checked_and_nothing_is_written_on_failure() {
 /// missing piece fails the test instead of skipping it.
 fn origami_sim() -> Option<(PathBuf, String)> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/tools/origami-sim");
-    let pw = std::env::var("PW_DIR").unwrap_or_else(|_| format!("{}/.cache/foldlings/playwright", std::env::var("HOME").unwrap_or_default()));
+    let pw = std::env::var("PW_DIR")
+        .unwrap_or_else(|_| format!("{}/.cache/foldlings/playwright", std::env::var("HOME").unwrap_or_default()));
     let ok = dir.join("simulate.mjs").exists()
         && Path::new(&pw).join("node_modules/playwright-core").exists()
         && Command::new("node").arg("--version").output().is_ok_and(|o| o.status.success());
@@ -1096,15 +1308,27 @@ fn origami_sim_check(sim: &(PathBuf, String), dir: &Path, name: &str, d: &Design
     let mut rms = [f64::NAN; 2];
     for (k, angle) in [90.0, SIM_OTHER_ANGLE].into_iter().enumerate() {
         let fold = dir.join(format!("{name}_{angle}.fold"));
-        let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--angle", &angle.to_string()]);
+        let o =
+            run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--angle", &angle.to_string()]);
         assert!(o.status.success(), "{name}: export at {angle}°: {}", text(&o));
         if k == 0 {
             // File › Import, as a person opens it.
-            let o = sim_run(|| Command::new("node").arg(tools.join("ui_import_check.mjs")).arg(&fold).env("PW_DIR", pw).output().expect("node runs"), |o| {
-                text(o).contains("\"opened\":")
-            });
+            let o = sim_run(
+                || {
+                    Command::new("node")
+                        .arg(tools.join("ui_import_check.mjs"))
+                        .arg(&fold)
+                        .env("PW_DIR", pw)
+                        .output()
+                        .expect("node runs")
+                },
+                |o| text(o).contains("\"opened\":"),
+            );
             let out = text(&o);
-            assert!(o.status.success() && out.contains("\"opened\":true"), "{name}: Origami Simulator's File › Import did not open it: {out}");
+            assert!(
+                o.status.success() && out.contains("\"opened\":true"),
+                "{name}: Origami Simulator's File › Import did not open it: {out}"
+            );
         }
         let json = dir.join(format!("{name}_{angle}.sim.json"));
         let o = sim_run(
@@ -1122,7 +1346,8 @@ fn origami_sim_check(sim: &(PathBuf, String), dir: &Path, name: &str, d: &Design
             |_| json.exists(),
         );
         assert!(o.status.success(), "{name} at {angle}°: simulate.mjs failed: {}", text(&o));
-        let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).expect("simulate.mjs wrote its JSON")).expect("its JSON parses");
+        let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).expect("simulate.mjs wrote its JSON"))
+            .expect("its JSON parses");
         let r = v["rmsMm"].as_f64().unwrap_or(f64::NAN);
         assert!(
             v["verdict"] == "AGREES" && r <= 0.1,
@@ -1144,7 +1369,10 @@ fn sim_run(run: impl Fn() -> Output, answered: impl Fn(&Output) -> bool) -> Outp
         if answered(&o) {
             break;
         }
-        eprintln!("origami simulator's harness gave no answer, trying again: {}", text(&o).lines().take(4).collect::<Vec<_>>().join(" / "));
+        eprintln!(
+            "origami simulator's harness gave no answer, trying again: {}",
+            text(&o).lines().take(4).collect::<Vec<_>>().join(" / ")
+        );
         o = run();
     }
     o
@@ -1155,7 +1383,11 @@ fn origami_sim_on(names: &[&str]) {
     let Some(sim) = origami_sim() else { return };
     let dir = tempfile::tempdir().unwrap();
     let mut all = designs();
-    all.push(("towers", Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/towers.json")).expect("example loads")));
+    all.push((
+        "towers",
+        Design::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/examples/towers.json"))
+            .expect("example loads"),
+    ));
     let chosen: Vec<(&str, Design)> = all.into_iter().filter(|(n, _)| names.is_empty() || names.contains(n)).collect();
     assert!(names.is_empty() || chosen.len() == names.len(), "every named design exists");
     let (a, b) = chosen.split_at(chosen.len() / 2);
@@ -1195,9 +1427,15 @@ fn origami_simulator_folds_every_test_design() {
 #[test]
 fn rabbit_ear_reads_every_fold_export_with_the_same_faces() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let re = std::env::var("RABBIT_EAR_DIR").unwrap_or_else(|_| format!("{}/.cache/foldlings/rabbit-ear", std::env::var("HOME").unwrap_or_default()));
-    if !Path::new(&re).join("node_modules/rabbit-ear").exists() || Command::new("node").arg("--version").output().is_err() {
-        assert!(std::env::var_os("FOLDLINGS_REQUIRE_ORIGAMI_SIM").is_none(), "FOLDLINGS_REQUIRE_ORIGAMI_SIM is set but rabbit-ear ({re}) or node is missing");
+    let re = std::env::var("RABBIT_EAR_DIR")
+        .unwrap_or_else(|_| format!("{}/.cache/foldlings/rabbit-ear", std::env::var("HOME").unwrap_or_default()));
+    if !Path::new(&re).join("node_modules/rabbit-ear").exists()
+        || Command::new("node").arg("--version").output().is_err()
+    {
+        assert!(
+            std::env::var_os("FOLDLINGS_REQUIRE_ORIGAMI_SIM").is_none(),
+            "FOLDLINGS_REQUIRE_ORIGAMI_SIM is set but rabbit-ear ({re}) or node is missing"
+        );
         eprintln!("rabbit-ear or node not found: skipping");
         return;
     }
@@ -1209,13 +1447,33 @@ fn rabbit_ear_reads_every_fold_export_with_the_same_faces() {
         for angle in ["90", "45"] {
             for cuts in ["border", "cut"] {
                 let fold = tmp.path().join(format!("{name}_{angle}_{cuts}.fold"));
-                let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--angle", angle, "--fold-cuts", cuts]);
+                let o = run(&[
+                    "export",
+                    design.to_str().unwrap(),
+                    "--fold",
+                    fold.to_str().unwrap(),
+                    "--angle",
+                    angle,
+                    "--fold-cuts",
+                    cuts,
+                ]);
                 assert!(o.status.success(), "{name}: export: {}", text(&o));
-                let o = Command::new("node").arg(dir.join("tests/rabbitear.mjs")).arg(&fold).env("RABBIT_EAR_DIR", &re).output().expect("node runs");
+                let o = Command::new("node")
+                    .arg(dir.join("tests/rabbitear.mjs"))
+                    .arg(&fold)
+                    .env("RABBIT_EAR_DIR", &re)
+                    .output()
+                    .expect("node runs");
                 let out = text(&o);
-                assert!(o.status.success() && out.contains("\"agrees\":true"), "{name} at {angle}° (cuts as {cuts}): Rabbit Ear: {out}");
+                assert!(
+                    o.status.success() && out.contains("\"agrees\":true"),
+                    "{name} at {angle}° (cuts as {cuts}): Rabbit Ear: {out}"
+                );
                 let faces = serde_json::from_slice::<serde_json::Value>(&std::fs::read(&fold).unwrap()).unwrap()["faces_vertices"].as_array().unwrap().len();
-                assert!(out.contains(&format!("\"faces\":{faces},")), "{name}: Rabbit Ear finds the file's {faces} faces: {out}");
+                assert!(
+                    out.contains(&format!("\"faces\":{faces},")),
+                    "{name}: Rabbit Ear finds the file's {faces} faces: {out}"
+                );
             }
         }
     }
@@ -1231,19 +1489,27 @@ fn check_prints_where_a_refusal_is_in_millimetres() {
     let t = text(&o);
     assert_eq!(o.status.code(), Some(1), "refused: {t}");
     let lines: Vec<&str> = t.lines().collect();
-    let i = lines.iter().position(|l| l.contains("feature 1 (box) refused: a cut of feature 1 comes 0.80 mm from a cut of feature 0")).unwrap_or_else(|| panic!("the refusal as before: {t}"));
+    let i = lines
+        .iter()
+        .position(|l| l.contains("feature 1 (box) refused: a cut of feature 1 comes 0.80 mm from a cut of feature 0"))
+        .unwrap_or_else(|| panic!("the refusal as before: {t}"));
     let at = lines.get(i + 1).copied().unwrap_or_default();
     let nums: Vec<f64> = at
         .strip_prefix("at ")
         .unwrap_or_else(|| panic!("the next line says where: {t}"))
         .split(" mm")
-        .filter_map(|s| s.trim().trim_start_matches("and").trim().strip_prefix('(')?.strip_suffix(')').map(str::to_string))
+        .filter_map(|s| {
+            s.trim().trim_start_matches("and").trim().strip_prefix('(')?.strip_suffix(')').map(str::to_string)
+        })
         .flat_map(|s| s.split(", ").map(|n| n.parse::<f64>().unwrap_or(f64::NAN)).collect::<Vec<_>>())
         .collect();
     assert_eq!(nums.len(), 4, "two points, x and y in mm: {at:?}");
     let (p, q) = ((nums[0], nums[1]), (nums[2], nums[3]));
     assert!((p.0 - 40.8).abs() < 0.006 && (q.0 - 40.0).abs() < 0.006, "on hole 1's cut, then on hole 0's: {at:?}");
-    assert!((p.1 - q.1).abs() < 0.006 && (25.0 - 0.006..=40.006).contains(&p.1), "straight across the gap, where both cuts run: {at:?}");
+    assert!(
+        (p.1 - q.1).abs() < 0.006 && (25.0 - 0.006..=40.006).contains(&p.1),
+        "straight across the gap, where both cuts run: {at:?}"
+    );
     assert!(at.contains(" mm and (") && at.ends_with(" mm"), "millimetres, two places: {at:?}");
     // A refusal with no single place prints no location line: folds dragged on a box with
     // another drawn on it.
@@ -1340,12 +1606,18 @@ fn hand_drawn_strokes_and_polygons_that_are_accepted_pass_foldcheck_at_five_angl
     for k in 0..4 {
         for kind in HandShape::ALL {
             let tremor = 0.5 * k as f64 / 3.0;
-            shapes.push((format!("{}_{k}", kind.name()), FeatureSpec::Freeform { points: hand_stroke(&mut rng, kind, 148.0, 210.0, tremor) }));
+            shapes.push((
+                format!("{}_{k}", kind.name()),
+                FeatureSpec::Freeform { points: hand_stroke(&mut rng, kind, 148.0, 210.0, tremor) },
+            ));
         }
     }
     for k in 0..3 {
         for kind in HandPolygon::ALL {
-            shapes.push((format!("{}_{k}", kind.name()), FeatureSpec::Polygon { points: hand_polygon(&mut rng, kind, 148.0, 210.0, 0.4) }));
+            shapes.push((
+                format!("{}_{k}", kind.name()),
+                FeatureSpec::Polygon { points: hand_polygon(&mut rng, kind, 148.0, 210.0, 0.4) },
+            ));
         }
     }
     let mut accepted = 0;
@@ -1359,9 +1631,21 @@ fn hand_drawn_strokes_and_polygons_that_are_accepted_pass_foldcheck_at_five_angl
         let design = write(dir.path(), &format!("{name}.json"), &d.to_json());
         for angle in CHECK_ANGLES {
             let fold = dir.path().join(format!("{name}_{angle}.fold"));
-            let o = run(&["export", design.to_str().unwrap(), "--fold", fold.to_str().unwrap(), "--angle", &angle.to_string()]);
+            let o = run(&[
+                "export",
+                design.to_str().unwrap(),
+                "--fold",
+                fold.to_str().unwrap(),
+                "--angle",
+                &angle.to_string(),
+            ]);
             assert!(o.status.success(), "{name} at {angle}°: export: {}", text(&o));
-            let fc = Command::new("python3").arg(tools.join("foldcheck.py")).arg(&fold).args(["--angle", &angle.to_string()]).output().expect("python3 runs");
+            let fc = Command::new("python3")
+                .arg(tools.join("foldcheck.py"))
+                .arg(&fold)
+                .args(["--angle", &angle.to_string()])
+                .output()
+                .expect("python3 runs");
             assert!(fc.status.success(), "{name} at {angle}°: foldcheck: {}", text(&fc));
         }
     }
@@ -1381,7 +1665,11 @@ fn kiosk_flags_are_checked_before_any_window_opens() {
         (&["--idle-minutes", "5"], "--kiosk"),
     ];
     for (args, want) in cases {
-        let out = std::process::Command::new(bin).args(args).env("FOLDLINGS_DATA_DIR", std::env::temp_dir()).output().expect("runs");
+        let out = std::process::Command::new(bin)
+            .args(args)
+            .env("FOLDLINGS_DATA_DIR", std::env::temp_dir())
+            .output()
+            .expect("runs");
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?} exits 2: {err}");
         assert!(err.contains(want), "{args:?} says {want:?}: {err}");
@@ -1413,6 +1701,11 @@ fn a_design_link_that_opens_nothing_says_why_before_any_window() {
         assert!(t.contains("could not open the link") && t.contains(want), "{want}: the reason: {t}");
         assert!(!t.contains("panicked"), "{want}: no panic: {t}");
     }
-    let o = bin().args(["--kiosk", &good]).env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY").output().expect("the binary runs");
+    let o = bin()
+        .args(["--kiosk", &good])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("the binary runs");
     assert!(o.status.code() == Some(2) && text(&o).contains("kiosk"), "no link in kiosk mode: {}", text(&o));
 }

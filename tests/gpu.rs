@@ -41,8 +41,18 @@ fn text(o: &Output) -> String {
 fn assert_no_gpu_paragraph(o: &Output, what: &str, tried: &[&str]) {
     let t = text(o);
     assert_eq!(o.status.code(), Some(2), "{what}: exit status 2 without graphics: {t}");
-    assert!(!t.contains("panicked") && !t.contains("backtrace") && !t.contains("RUST_BACKTRACE"), "{what}: no panic or backtrace: {t}");
-    for want in ["no graphics adapter", "mesa-vulkan-drivers", "libgl1-mesa-dri", "foldlings check", "foldlings export", "foldlings resize"] {
+    assert!(
+        !t.contains("panicked") && !t.contains("backtrace") && !t.contains("RUST_BACKTRACE"),
+        "{what}: no panic or backtrace: {t}"
+    );
+    for want in [
+        "no graphics adapter",
+        "mesa-vulkan-drivers",
+        "libgl1-mesa-dri",
+        "foldlings check",
+        "foldlings export",
+        "foldlings resize",
+    ] {
         assert!(t.contains(want), "{what}: the paragraph says {want:?}: {t}");
     }
     for api in tried {
@@ -63,12 +73,21 @@ fn the_app_without_drivers_says_what_to_install_and_exits_2() {
 fn render_and_kiosk_without_drivers_exit_2_and_the_kiosk_says_it_cannot_show_it() {
     let data = tempfile::tempdir().expect("temp dir");
     let png = data.path().join("out.png");
-    let o = driverless(data.path()).arg("render").arg(example()).arg("--png").arg(&png).output().expect("the binary runs");
+    let o =
+        driverless(data.path()).arg("render").arg(example()).arg("--png").arg(&png).output().expect("the binary runs");
     assert_no_gpu_paragraph(&o, "render", &["Vulkan ("]);
     assert!(!png.exists(), "no picture was written");
-    let o = driverless(data.path()).args(["--kiosk", "--export-dir"]).arg(data.path().join("kiosk")).output().expect("the binary runs");
+    let o = driverless(data.path())
+        .args(["--kiosk", "--export-dir"])
+        .arg(data.path().join("kiosk"))
+        .output()
+        .expect("the binary runs");
     assert_no_gpu_paragraph(&o, "the kiosk", &["Vulkan ("]);
-    assert!(text(&o).contains("The kiosk cannot show this on its screen (no X display: DISPLAY is unset)"), "the kiosk says why the screen stays dark: {}", text(&o));
+    assert!(
+        text(&o).contains("The kiosk cannot show this on its screen (no X display: DISPLAY is unset)"),
+        "the kiosk says why the screen stays dark: {}",
+        text(&o)
+    );
 }
 
 #[test]
@@ -77,18 +96,37 @@ fn a_forced_backend_that_is_not_there_is_the_same_clear_exit() {
     // Metal is never built into a Linux or Windows program, Direct3D never into a macOS one.
     let absent = if cfg!(target_vendor = "apple") { "dx12" } else { "metal" };
     let o = driverless(data.path()).env("FOLDLINGS_BACKEND", absent).arg(example()).output().expect("the binary runs");
-    let name = if absent == "metal" { "Metal (not built into this program)" } else { "Direct3D 12 (not built into this program)" };
+    let name = if absent == "metal" {
+        "Metal (not built into this program)"
+    } else {
+        "Direct3D 12 (not built into this program)"
+    };
     assert_no_gpu_paragraph(&o, &format!("FOLDLINGS_BACKEND={absent}"), &[name]);
     assert!(!text(&o).contains("OpenGL"), "a forced backend is the only one tried: {}", text(&o));
     // With the machine's drivers left alone, an adapter name that no adapter has.
     let mut c = Command::new(env!("CARGO_BIN_EXE_foldlings"));
-    let o = c.env("FOLDLINGS_DATA_DIR", data.path()).env("WGPU_ADAPTER_NAME", "no such graphics card 4711").env_remove("FOLDLINGS_BACKEND").env_remove("WGPU_BACKEND").arg(example()).output().expect("the binary runs");
+    let o = c
+        .env("FOLDLINGS_DATA_DIR", data.path())
+        .env("WGPU_ADAPTER_NAME", "no such graphics card 4711")
+        .env_remove("FOLDLINGS_BACKEND")
+        .env_remove("WGPU_BACKEND")
+        .arg(example())
+        .output()
+        .expect("the binary runs");
     assert_no_gpu_paragraph(&o, "WGPU_ADAPTER_NAME nonsense", &["Vulkan ("]);
-    assert!(text(&o).contains("WGPU_ADAPTER_NAME=\"no such graphics card 4711\""), "it names the requirement that failed: {}", text(&o));
+    assert!(
+        text(&o).contains("WGPU_ADAPTER_NAME=\"no such graphics card 4711\""),
+        "it names the requirement that failed: {}",
+        text(&o)
+    );
     // A value that is no backend at all: status 2 and the choices.
     let o = driverless(data.path()).env("FOLDLINGS_BACKEND", "glide").arg(example()).output().expect("the binary runs");
     assert_eq!(o.status.code(), Some(2), "an unknown backend is refused with status 2: {}", text(&o));
-    assert!(text(&o).contains("FOLDLINGS_BACKEND must be vulkan, gl or auto") && !text(&o).contains("panicked"), "it says the choices: {}", text(&o));
+    assert!(
+        text(&o).contains("FOLDLINGS_BACKEND must be vulkan, gl or auto") && !text(&o).contains("panicked"),
+        "it says the choices: {}",
+        text(&o)
+    );
 }
 
 #[test]
@@ -97,7 +135,8 @@ fn the_command_line_works_without_drivers() {
     let o = driverless(data.path()).arg("check").arg(example()).output().expect("the binary runs");
     assert_eq!(o.status.code(), Some(0), "check folds the example without graphics: {}", text(&o));
     let svg = data.path().join("city.svg");
-    let o = driverless(data.path()).arg("export").arg(example()).arg("--svg").arg(&svg).output().expect("the binary runs");
+    let o =
+        driverless(data.path()).arg("export").arg(example()).arg("--svg").arg(&svg).output().expect("the binary runs");
     assert_eq!(o.status.code(), Some(0), "export works without graphics: {}", text(&o));
     let written = std::fs::read_to_string(&svg).unwrap_or_default();
     assert!(written.contains("<svg") && written.contains("<path"), "the SVG has paths ({} bytes)", written.len());

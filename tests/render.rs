@@ -12,7 +12,12 @@ const PX_PER_MM: f64 = 4.0;
 
 fn export(args: &[&str]) {
     let o = Command::new(env!("CARGO_BIN_EXE_foldlings")).args(args).output().expect("the binary runs");
-    assert!(o.status.success(), "export {args:?}: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "export {args:?}: {}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
 }
 
 /// The FOLD file's edges as (assignment, a, b) in the design's coordinates (y down: the
@@ -36,8 +41,9 @@ fn distance_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 /// The SVG rendered at [`PX_PER_MM`]: (width, height, alpha of every pixel).
 fn render(svg: &Path, w_mm: f64, h_mm: f64) -> (u32, u32, Vec<u8>) {
     let data = std::fs::read(svg).unwrap();
-    let tree = resvg::usvg::Tree::from_data(&data, &resvg::usvg::Options::default(), &resvg::usvg::Resolvers::default())
-        .unwrap_or_else(|e| panic!("{}: resvg cannot parse it: {e}", svg.display()));
+    let tree =
+        resvg::usvg::Tree::from_data(&data, &resvg::usvg::Options::default(), &resvg::usvg::Resolvers::default())
+            .unwrap_or_else(|e| panic!("{}: resvg cannot parse it: {e}", svg.display()));
     let size = tree.size();
     let (w, h) = ((w_mm * PX_PER_MM).round() as u32, (h_mm * PX_PER_MM).round() as u32);
     // The root is sized in mm: resvg's size is in CSS pixels (96 per inch); scale to ours.
@@ -103,7 +109,12 @@ fn every_svg_flavour_of_the_examples_renders_with_cuts_where_the_fold_file_says(
                     }
                 }
             }
-            assert!(missing.is_empty(), "{name} {flavor}: {} of {samples} points on the FOLD file's cuts are blank: {:?}", missing.len(), &missing[..missing.len().min(5)]);
+            assert!(
+                missing.is_empty(),
+                "{name} {flavor}: {} of {samples} points on the FOLD file's cuts are blank: {:?}",
+                missing.len(),
+                &missing[..missing.len().min(5)]
+            );
             // Nothing is drawn 1 mm or more from every line of the FOLD file (grid of 2 mm).
             let mut stray = vec![];
             let mut clear = 0;
@@ -119,7 +130,12 @@ fn every_svg_flavour_of_the_examples_renders_with_cuts_where_the_fold_file_says(
                 }
             }
             assert!(clear > 1000, "{name} {flavor}: the grid found {clear} points clear of every line");
-            assert!(stray.is_empty(), "{name} {flavor}: {} of {clear} points far from every line are drawn: {:?}", stray.len(), &stray[..stray.len().min(5)]);
+            assert!(
+                stray.is_empty(),
+                "{name} {flavor}: {} of {clear} points far from every line are drawn: {:?}",
+                stray.len(),
+                &stray[..stray.len().min(5)]
+            );
         }
     }
 }
@@ -128,7 +144,8 @@ fn every_svg_flavour_of_the_examples_renders_with_cuts_where_the_fold_file_says(
 /// display is set (as tests/smoke.sh runs it).
 fn render_gif(design: &Path, out: &Path, extra: &[&str]) -> std::process::Output {
     let bin = env!("CARGO_BIN_EXE_foldlings");
-    let mut args: Vec<String> = vec!["render".into(), design.display().to_string(), "--gif".into(), out.display().to_string()];
+    let mut args: Vec<String> =
+        vec!["render".into(), design.display().to_string(), "--gif".into(), out.display().to_string()];
     args.extend(extra.iter().map(|s| s.to_string()));
     let mut cmd = if std::env::var_os("DISPLAY").is_some() {
         Command::new(bin)
@@ -145,7 +162,9 @@ fn render_gif(design: &Path, out: &Path, extra: &[&str]) -> std::process::Output
 fn gif_frames(path: &Path) -> (u32, u32, Vec<Vec<[u8; 4]>>, Vec<u16>) {
     let mut opts = gif::DecodeOptions::new();
     opts.set_color_output(gif::ColorOutput::RGBA);
-    let mut d = opts.read_info(std::fs::File::open(path).unwrap()).unwrap_or_else(|e| panic!("{}: not a GIF: {e}", path.display()));
+    let mut d = opts
+        .read_info(std::fs::File::open(path).unwrap())
+        .unwrap_or_else(|e| panic!("{}: not a GIF: {e}", path.display()));
     let (w, h) = (u32::from(d.width()), u32::from(d.height()));
     let mut canvas = vec![[0u8; 4]; (w * h) as usize];
     let (mut frames, mut delays) = (vec![], vec![]);
@@ -154,7 +173,8 @@ fn gif_frames(path: &Path) -> (u32, u32, Vec<Vec<[u8; 4]>>, Vec<u16>) {
             for x in 0..f.width as usize {
                 let i = (y * f.width as usize + x) * 4;
                 if f.buffer[i + 3] > 0 {
-                    canvas[(f.top as usize + y) * w as usize + f.left as usize + x] = [f.buffer[i], f.buffer[i + 1], f.buffer[i + 2], 255];
+                    canvas[(f.top as usize + y) * w as usize + f.left as usize + x] =
+                        [f.buffer[i], f.buffer[i + 1], f.buffer[i + 2], 255];
                 }
             }
         }
@@ -180,18 +200,32 @@ fn render_gif_of_every_example_opens_and_closes_looping_within_two_mib() {
         let out = dir.path().join(format!("{name}.gif"));
         let t = std::time::Instant::now();
         let o = render_gif(&examples.join(format!("{name}.json")), &out, &["--size", "480x480", "--seconds", "2"]);
-        assert!(o.status.success(), "{name}: render --gif failed: {}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+        assert!(
+            o.status.success(),
+            "{name}: render --gif failed: {}{}",
+            String::from_utf8_lossy(&o.stdout),
+            String::from_utf8_lossy(&o.stderr)
+        );
         let bytes = std::fs::metadata(&out).unwrap().len();
         let (w, h, frames, delays) = gif_frames(&out);
-        println!("gif: {name}: {bytes} bytes, {} frames, {w}x{h}, {:.1} s to render", frames.len(), t.elapsed().as_secs_f64());
+        println!(
+            "gif: {name}: {bytes} bytes, {} frames, {w}x{h}, {:.1} s to render",
+            frames.len(),
+            t.elapsed().as_secs_f64()
+        );
         assert_eq!((w, h), (480, 480), "{name}: the size asked for");
         assert_eq!(frames.len(), 50, "{name}: 2 s at 25 frames a second");
         assert!(delays.iter().all(|&d| d == 4), "{name}: 4/100 s a frame: {delays:?}");
         assert!(bytes <= 2 * 1024 * 1024, "{name}: {bytes} bytes, more than the 2 MiB goal");
-        let differ = |a: &[[u8; 4]], b: &[[u8; 4]]| a.iter().zip(b).filter(|(p, q)| p != q).count() as f64 / a.len() as f64;
+        let differ =
+            |a: &[[u8; 4]], b: &[[u8; 4]]| a.iter().zip(b).filter(|(p, q)| p != q).count() as f64 / a.len() as f64;
         // Closed first, flat (open) in the middle: they differ as a closed and an open card do.
         let open = differ(&frames[0], &frames[25]);
-        assert!(open > 0.05, "{name}: the flat card (frame 25) differs from the closed one in only {:.1}% of the pixels", 100.0 * open);
+        assert!(
+            open > 0.05,
+            "{name}: the flat card (frame 25) differs from the closed one in only {:.1}% of the pixels",
+            100.0 * open
+        );
         // The loop's seam: the last frame is the card at the second frame's angle (one step
         // before closed), so it is drawn the same.
         let seam = differ(&frames[49], &frames[1]);
@@ -203,14 +237,26 @@ fn render_gif_of_every_example_opens_and_closes_looping_within_two_mib() {
         let colours: std::collections::HashSet<[u8; 4]> = frames[25].iter().copied().collect();
         // The paper is drawn flat (the app's own shader): the background, both sides of the
         // paper and the cut lines.
-        assert!(colours.len() >= 3, "{name}: the open card shows the background and both sides of the paper ({} colours)", colours.len());
+        assert!(
+            colours.len() >= 3,
+            "{name}: the open card shows the background and both sides of the paper ({} colours)",
+            colours.len()
+        );
         let background = frames[25][0];
         let paper = frames[25].iter().filter(|p| **p != background).count() as f64 / frames[25].len() as f64;
         assert!(paper > 0.1, "{name}: the open card covers {:.1}% of the picture", 100.0 * paper);
     }
     // Bad arguments say so before any window opens.
     let o = render_gif(&examples.join("city.json"), &dir.path().join("x.gif"), &["--seconds", "-1"]);
-    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--seconds"), "a negative duration is refused: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        !o.status.success() && String::from_utf8_lossy(&o.stderr).contains("--seconds"),
+        "a negative duration is refused: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let o = render_gif(&examples.join("city.json"), &dir.path().join("y.gif"), &["--size", "0x480"]);
-    assert!(!o.status.success() && !dir.path().join("y.gif").exists(), "a zero size is refused and writes nothing: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        !o.status.success() && !dir.path().join("y.gif").exists(),
+        "a zero size is refused and writes nothing: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }

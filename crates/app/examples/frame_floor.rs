@@ -19,7 +19,8 @@ fn main() {
     // Without the UI camera: the preview camera is the last and copies the picture.
     let two = std::env::args().any(|a| a == "two");
     let mut app = App::new();
-    let window = Window { resolution: bevy::window::WindowResolution::new(1280, 800), title: "frame floor".into(), ..default() };
+    let window =
+        Window { resolution: bevy::window::WindowResolution::new(1280, 800), title: "frame floor".into(), ..default() };
     // The backend and adapter as the app chooses them (FOLDLINGS_BACKEND, GL made on X11's
     // display), so the floor is measured on the app's renderer.
     let chosen = match foldlings_app::gpu::select() {
@@ -38,15 +39,28 @@ fn main() {
             .set(WindowPlugin { primary_window: Some(window), ..default() })
             .set(bevy::render::RenderPlugin { render_creation: creation, ..default() }),
     );
-    app.add_systems(Startup, |info: Res<bevy::render::renderer::RenderAdapterInfo>| info!("graphics: {:?} on {} ({})", info.backend, info.name, info.driver));
+    app.add_systems(Startup, |info: Res<bevy::render::renderer::RenderAdapterInfo>| {
+        info!("graphics: {:?} on {} ({})", info.backend, info.name, info.driver)
+    });
     app.add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default());
     app.add_plugins(bevy::diagnostic::LogDiagnosticsPlugin {
         wait_duration: Duration::from_secs(1),
-        filter: Some([bevy::diagnostic::FrameTimeDiagnosticsPlugin::FRAME_TIME, bevy::diagnostic::FrameTimeDiagnosticsPlugin::FRAME_COUNT].into_iter().collect()),
+        filter: Some(
+            [
+                bevy::diagnostic::FrameTimeDiagnosticsPlugin::FRAME_TIME,
+                bevy::diagnostic::FrameTimeDiagnosticsPlugin::FRAME_COUNT,
+            ]
+            .into_iter()
+            .collect(),
+        ),
         ..default()
     });
     app.add_systems(Startup, move |mut commands: Commands| {
-        let flat = (Msaa::Off, bevy::core_pipeline::tonemapping::Tonemapping::None, bevy::core_pipeline::tonemapping::DebandDither::Disabled);
+        let flat = (
+            Msaa::Off,
+            bevy::core_pipeline::tonemapping::Tonemapping::None,
+            bevy::core_pipeline::tonemapping::DebandDither::Disabled,
+        );
         if bare {
             commands.spawn((Camera2d, flat));
             return;
@@ -56,7 +70,12 @@ fn main() {
         commands.spawn((
             Camera3d::default(),
             flat,
-            Camera { order: 1, clear_color: ClearColorConfig::None, output_mode: if two { default() } else { skip }, ..default() },
+            Camera {
+                order: 1,
+                clear_color: ClearColorConfig::None,
+                output_mode: if two { default() } else { skip },
+                ..default()
+            },
             bevy::light::cluster::ClusterConfig::Single,
             bevy::render::view::NoIndirectDrawing,
         ));

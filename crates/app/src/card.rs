@@ -6,9 +6,9 @@
 //! every edit it is one undo step.
 
 use super::doc::{Doc, Edit};
-use foldlings_core::fabrication::{MM_PER_INCH, PRESETS, PROFILES};
 use bevy::prelude::*;
 use bevy_egui::egui;
+use foldlings_core::fabrication::{MM_PER_INCH, PRESETS, PROFILES};
 
 /// The units lengths are shown and typed in.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -54,7 +54,14 @@ impl Units {
     /// A card's open sheet and folded size, e.g. `148 × 420 mm open (148 × 210 mm folded)`.
     pub fn card(self, width: f64, height: f64) -> String {
         let n = |mm: f64| self.show(mm).trim_end_matches(self.suffix()).trim().to_string();
-        format!("{} × {} {u} open ({} × {} {u} folded)", n(width), n(height), n(width), n(height / 2.0), u = self.suffix())
+        format!(
+            "{} × {} {u} open ({} × {} {u} folded)",
+            n(width),
+            n(height),
+            n(width),
+            n(height / 2.0),
+            u = self.suffix()
+        )
     }
 }
 
@@ -106,13 +113,20 @@ pub fn show(ctx: &egui::Context, panel: &mut CardPanel, units: &mut Units, doc: 
             };
             for v in [&mut panel.width, &mut panel.height] {
                 let mut shown = units.from_mm(*v);
-                let field = egui::DragValue::new(&mut shown).speed(speed).max_decimals(decimals).suffix(format!(" {}", units.suffix()));
+                let field = egui::DragValue::new(&mut shown)
+                    .speed(speed)
+                    .max_decimals(decimals)
+                    .suffix(format!(" {}", units.suffix()));
                 if ui.add(field).changed() {
                     *v = units.to_mm(shown);
                 }
             }
             let changed = (panel.width - card.width).abs() > 1e-6 || (panel.height - card.height).abs() > 1e-6;
-            if ui.add_enabled(changed, egui::Button::new("Resize")).on_hover_text("features keep their place about the central fold").clicked() {
+            if ui
+                .add_enabled(changed, egui::Button::new("Resize"))
+                .on_hover_text("features keep their place about the central fold")
+                .clicked()
+            {
                 edits.push(Edit::Resize { width: panel.width, height: panel.height });
             }
         });
@@ -120,7 +134,13 @@ pub fn show(ctx: &egui::Context, panel: &mut CardPanel, units: &mut Units, doc: 
         ui.label("Made by (limits new drawing keeps to):");
         for p in PROFILES {
             let current = doc.design.profile.eq_ignore_ascii_case(p.name);
-            let text = format!("{} — {}; shortest edge {}, cut to fold {}", p.name, p.about, units.show(p.min_edge), units.show(p.cut_fold));
+            let text = format!(
+                "{} — {}; shortest edge {}, cut to fold {}",
+                p.name,
+                p.about,
+                units.show(p.min_edge),
+                units.show(p.cut_fold)
+            );
             if ui.radio(current, text).clicked() && !current {
                 edits.push(Edit::SetProfile(p.name.to_string()));
             }

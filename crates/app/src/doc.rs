@@ -9,11 +9,11 @@
 
 use super::AppSet;
 use super::store;
+use bevy::prelude::*;
 use foldlings_core::design::{Design, FeatureSpec};
 use foldlings_core::edit::{self as core_edit, EditError};
-use foldlings_export as export;
 use foldlings_core::model::Model;
-use bevy::prelude::*;
+use foldlings_export as export;
 use std::path::{Path, PathBuf};
 
 /// Undo steps kept (the issue asks for at least 200).
@@ -209,22 +209,39 @@ impl Doc {
 pub enum Edit {
     /// Add features in one undo step, each with a mirror twin if `mirror`; `at` is where to
     /// show a refusal (sheet mm).
-    Add { specs: Vec<FeatureSpec>, at: [f64; 2], mirror: bool },
+    Add {
+        specs: Vec<FeatureSpec>,
+        at: [f64; 2],
+        mirror: bool,
+    },
     /// Move feature `index` to a new spec (dragging folds).
-    Replace { index: usize, spec: FeatureSpec },
+    Replace {
+        index: usize,
+        spec: FeatureSpec,
+    },
     /// Move the top and/or bottom fold of a polygon or freeform feature (`None`: leave it);
     /// the middle fold follows the parallelogram rule.
-    SetFolds { index: usize, top: Option<f64>, bottom: Option<f64> },
+    SetFolds {
+        index: usize,
+        top: Option<f64>,
+        bottom: Option<f64>,
+    },
     /// Delete a feature with its descendants.
     Delete(usize),
     Undo,
     Redo,
     /// Open another design (gallery, new), autosaving to `file` from then on.
-    Open { design: Design, file: Option<PathBuf> },
+    Open {
+        design: Design,
+        file: Option<PathBuf>,
+    },
     /// Rename the design.
     Rename(String),
     /// Resize the card (open sheet, mm); features keep their place about the central fold.
-    Resize { width: f64, height: f64 },
+    Resize {
+        width: f64,
+        height: f64,
+    },
     /// Choose the fabrication profile by name (`hand`, `laser`, `plotter`).
     SetProfile(String),
     /// Any edit of the core's, in one undo step (nudges, corners added or removed).
@@ -253,7 +270,8 @@ pub enum ToolKind {
 }
 
 impl ToolKind {
-    pub const ALL: [ToolKind; 5] = [ToolKind::Select, ToolKind::Box, ToolKind::Freeform, ToolKind::Polygon, ToolKind::Vfold];
+    pub const ALL: [ToolKind; 5] =
+        [ToolKind::Select, ToolKind::Box, ToolKind::Freeform, ToolKind::Polygon, ToolKind::Vfold];
 
     /// Its name on a button ("Box").
     pub fn name(self) -> &'static str {
@@ -446,11 +464,24 @@ pub fn plugin(app: &mut App) {
         .add_systems(Update, (apply_edits, autosave).chain().in_set(AppSet::Solve));
 }
 
-fn start_notice(start: Option<Res<StartNotice>>, mut notice: ResMut<Notice>, time: Res<Time>, mut saved: ResMut<Saved>, doc: Res<Doc>) {
+fn start_notice(
+    start: Option<Res<StartNotice>>,
+    mut notice: ResMut<Notice>,
+    time: Res<Time>,
+    mut saved: ResMut<Saved>,
+    doc: Res<Doc>,
+) {
     // The design as opened is on disk already (or is an example): no autosave until it changes.
     saved.0 = doc.revision;
     if let Some(s) = start {
-        *notice = Notice { text: s.0.clone(), at: None, shape: vec![], places: vec![], fix: None, until: time.elapsed_secs() + 2.0 * NOTICE_SECS };
+        *notice = Notice {
+            text: s.0.clone(),
+            at: None,
+            shape: vec![],
+            places: vec![],
+            fix: None,
+            until: time.elapsed_secs() + 2.0 * NOTICE_SECS,
+        };
     }
 }
 
@@ -531,7 +562,11 @@ pub fn apply_edits(
                         selection.0 = Some(n - 1);
                         if let Some([dx, dy]) = nudged {
                             *notice = Notice {
-                                text: format!("moved {:.2} mm so that it folds within the {} profile's limits", dx.hypot(dy), profile_of(&doc.design).name),
+                                text: format!(
+                                    "moved {:.2} mm so that it folds within the {} profile's limits",
+                                    dx.hypot(dy),
+                                    profile_of(&doc.design).name
+                                ),
                                 at: Some(*at),
                                 shape: vec![],
                                 places: vec![],
@@ -545,7 +580,11 @@ pub fn apply_edits(
                         let fix = match &err {
                             EditError::Refused { fix: Some(s), .. } => Some(Fix {
                                 label: format!("move it {:.2} mm", s.by[0].hypot(s.by[1])),
-                                edit: Edit::Add { specs: vec![s.spec.clone()], at: [at[0] + s.by[0], at[1] + s.by[1]], mirror: false },
+                                edit: Edit::Add {
+                                    specs: vec![s.spec.clone()],
+                                    at: [at[0] + s.by[0], at[1] + s.by[1]],
+                                    mirror: false,
+                                },
                             }),
                             _ => None,
                         };
@@ -627,7 +666,11 @@ pub fn apply_edits(
                     Err(r) => refuse(Why::prefixed("cannot open: ", &r), None, vec![]),
                 }
             }
-            Edit::Resize { width, height } => match core_edit::apply_solved(&doc.design, Some(&doc.model), &core_edit::Edit::Resize { width: *width, height: *height }) {
+            Edit::Resize { width, height } => match core_edit::apply_solved(
+                &doc.design,
+                Some(&doc.model),
+                &core_edit::Edit::Resize { width: *width, height: *height },
+            ) {
                 Ok(a) => doc.accept(a.design, a.model),
                 Err(e) => {
                     let mut why = Why::from(e);
@@ -638,7 +681,15 @@ pub fn apply_edits(
             },
             Edit::SetProfile(name) => {
                 let Some(p) = foldlings_core::fabrication::profile(name) else {
-                    refuse(format!("no profile called {name:?}; the profiles are {}", foldlings_core::fabrication::profile_names()).into(), None, vec![]);
+                    refuse(
+                        format!(
+                            "no profile called {name:?}; the profiles are {}",
+                            foldlings_core::fabrication::profile_names()
+                        )
+                        .into(),
+                        None,
+                        vec![],
+                    );
                     continue;
                 };
                 let mut d = doc.design.clone();
@@ -663,7 +714,8 @@ pub fn apply_edits(
             }
         }
         // The design changed: an earlier refusal no longer applies (its words, shape and rings go).
-        if doc.revision != revision && notice.until == shown && (!notice.places.is_empty() || !notice.shape.is_empty()) {
+        if doc.revision != revision && notice.until == shown && (!notice.places.is_empty() || !notice.shape.is_empty())
+        {
             *notice = Notice::default();
         }
     }
@@ -675,7 +727,13 @@ pub fn profile_of(d: &Design) -> &'static foldlings_core::fabrication::Profile {
 }
 
 /// Write the design atomically whenever it changed.
-fn autosave(doc: Res<Doc>, mut saved: ResMut<Saved>, dir: Option<Res<DataDir>>, mut notice: ResMut<Notice>, time: Res<Time>) {
+fn autosave(
+    doc: Res<Doc>,
+    mut saved: ResMut<Saved>,
+    dir: Option<Res<DataDir>>,
+    mut notice: ResMut<Notice>,
+    time: Res<Time>,
+) {
     if saved.0 == doc.revision {
         return;
     }
@@ -687,7 +745,9 @@ fn autosave(doc: Res<Doc>, mut saved: ResMut<Saved>, dir: Option<Res<DataDir>>, 
     let mut result = save_to(&auto, &doc.design);
     let link = auto.with_extension("file");
     if let Some(f) = &doc.file {
-        result = result.and_then(|()| save_to(f, &doc.design)).and_then(|()| store::write(&link, f.to_string_lossy().as_bytes()));
+        result = result
+            .and_then(|()| save_to(f, &doc.design))
+            .and_then(|()| store::write(&link, f.to_string_lossy().as_bytes()));
     } else if store::exists(&link) {
         let _ = store::remove(&link);
     }
@@ -704,10 +764,8 @@ pub fn save_to(path: &Path, design: &Design) -> std::io::Result<()> {
 /// A file-name-safe version of the design's name.
 pub fn slug(design: &Design) -> String {
     let name = design.name.as_deref().unwrap_or("card");
-    let s: String = name
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' })
-        .collect();
+    let s: String =
+        name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '-' }).collect();
     let s = s.trim_matches('-').to_string();
     if s.is_empty() { "card".into() } else { s }
 }
@@ -733,7 +791,9 @@ fn export_actions(
 ) {
     for a in actions.read() {
         let (ext, mime, bytes) = match a {
-            Action::ExportSvg => ("svg", "image/svg+xml", export::svg(&doc.model, doc.design.name.as_deref()).into_bytes()),
+            Action::ExportSvg => {
+                ("svg", "image/svg+xml", export::svg(&doc.model, doc.design.name.as_deref()).into_bytes())
+            }
             Action::ExportFold => {
                 let v = export::fold(&doc.model, 90.0, doc.design.name.as_deref());
                 ("fold", "application/json", serde_json::to_vec_pretty(&v).unwrap_or_default())

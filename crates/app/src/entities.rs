@@ -14,10 +14,10 @@
 use super::AppSet;
 use super::doc::Doc;
 use super::opening::Opening;
+use bevy::prelude::*;
 use foldlings_core::kinematics;
 use foldlings_core::model::{EdgeKind, Orientation};
 use foldlings_core::sketch::FoldLine;
-use bevy::prelude::*;
 
 /// The master card (root of the plane hierarchy).
 #[derive(Component, Debug)]
@@ -110,7 +110,13 @@ pub fn to_transform(r: &kinematics::Rigid) -> Transform {
 }
 
 fn joint_transform(j: &Joint, theta: f64) -> Transform {
-    let r = kinematics::joint(j.fold.line, j.child_point, j.fold.sense, kinematics::fold_turn(&j.fold, theta), j.half_height);
+    let r = kinematics::joint(
+        j.fold.line,
+        j.child_point,
+        j.fold.sense,
+        kinematics::fold_turn(&j.fold, theta),
+        j.half_height,
+    );
     to_transform(&r)
 }
 
@@ -138,7 +144,11 @@ pub fn sync_entities(
         .iter()
         .map(|f| {
             commands
-                .spawn((FeatureNode { index: f.index, hole: f.hole, depth: f.depth }, Spawned, Name::new(format!("feature {}", f.index))))
+                .spawn((
+                    FeatureNode { index: f.index, hole: f.hole, depth: f.depth },
+                    Spawned,
+                    Name::new(format!("feature {}", f.index)),
+                ))
                 .id()
         })
         .collect();
@@ -185,10 +195,18 @@ pub fn sync_entities(
             };
             (fl, plane_e[parent].unwrap_or(root))
         };
-        let joint = Joint { fold: m.sketch.folds[fold_index].clone(), fold_index, child_point: pl.interior, half_height: hh };
+        let joint =
+            Joint { fold: m.sketch.folds[fold_index].clone(), fold_index, child_point: pl.interior, half_height: hh };
         let tf = joint_transform(&joint, theta);
         let j = commands
-            .spawn((joint, tf, Visibility::default(), Spawned, ChildOf(parent), Name::new(format!("joint of plane {p}"))))
+            .spawn((
+                joint,
+                tf,
+                Visibility::default(),
+                Spawned,
+                ChildOf(parent),
+                Name::new(format!("joint of plane {p}")),
+            ))
             .id();
         commands.entity(e).insert(ChildOf(j));
     }

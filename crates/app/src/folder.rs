@@ -21,7 +21,8 @@ pub fn export_dir(data_dir: &Path) -> PathBuf {
     if let Some(p) = picked(data_dir) {
         return p;
     }
-    if data_dir == super::store::data_dir() && std::env::var_os("FOLDLINGS_DATA_DIR").is_none()
+    if data_dir == super::store::data_dir()
+        && std::env::var_os("FOLDLINGS_DATA_DIR").is_none()
         && let Some(docs) = documents_dir()
     {
         return docs.join("Foldlings");
@@ -70,7 +71,8 @@ pub fn choose(data_dir: &Path, dir: &Path) -> Result<PathBuf, String> {
     std::fs::write(&probe, b"").map_err(|e| format!("cannot write in {}: {e}", dir.display()))?;
     let _ = std::fs::remove_file(&probe);
     std::fs::create_dir_all(data_dir).map_err(|e| e.to_string())?;
-    foldlings_export::write_atomic(&data_dir.join(PICK_FILE), dir.to_string_lossy().as_bytes()).map_err(|e| format!("cannot remember the folder: {e}"))?;
+    foldlings_export::write_atomic(&data_dir.join(PICK_FILE), dir.to_string_lossy().as_bytes())
+        .map_err(|e| format!("cannot remember the folder: {e}"))?;
     Ok(dir.to_path_buf())
 }
 
@@ -123,7 +125,11 @@ pub fn show(ctx: &egui::Context, st: &mut FolderChooser, data_dir: &Path) -> Opt
         egui::ScrollArea::vertical().max_height(220.0).show(ui, |ui| {
             let subs = subfolders(&at);
             if subs.is_empty() {
-                ui.weak(if at.is_dir() { "(no folders inside)" } else { "(this folder does not exist yet: it is made when chosen)" });
+                ui.weak(if at.is_dir() {
+                    "(no folders inside)"
+                } else {
+                    "(this folder does not exist yet: it is made when chosen)"
+                });
             }
             for s in subs {
                 let name = s.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();

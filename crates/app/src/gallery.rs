@@ -125,92 +125,106 @@ pub fn show(ctx: &bevy_egui::egui::Context, g: &mut Gallery, dir: &DataDir, doc:
     let mut open = true;
     let mut stay = true;
     let mut refresh = false;
-    egui::Window::new("Gallery").open(&mut open).collapsible(false).resizable(true).default_size([760.0, 560.0]).anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0]).show(ctx, |ui| {
-        ui.horizontal(|ui| {
-            if ui.button(egui::RichText::new("+ New card").size(16.0)).clicked() {
-                match new_design(&dir.0) {
-                    Ok((p, d)) => {
-                        edits.push(Edit::Open { design: d, file: Some(p) });
-                        stay = false;
+    egui::Window::new("Gallery")
+        .open(&mut open)
+        .collapsible(false)
+        .resizable(true)
+        .default_size([760.0, 560.0])
+        .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
+        .show(ctx, |ui| {
+            ui.horizontal(|ui| {
+                if ui.button(egui::RichText::new("+ New card").size(16.0)).clicked() {
+                    match new_design(&dir.0) {
+                        Ok((p, d)) => {
+                            edits.push(Edit::Open { design: d, file: Some(p) });
+                            stay = false;
+                        }
+                        Err(e) => g.message = Some(format!("cannot create a design: {e}")),
                     }
-                    Err(e) => g.message = Some(format!("cannot create a design: {e}")),
+                    refresh = true;
                 }
-                refresh = true;
-            }
-            if let Some(m) = &g.message {
-                ui.label(m);
-            }
-        });
-        ui.separator();
-        egui::ScrollArea::vertical().show(ui, |ui| {
-            let entries = g.entries.clone().unwrap_or_default();
-            ui.horizontal_wrapped(|ui| {
-                for e in &entries {
-                    ui.group(|ui| {
-                        ui.set_width(160.0);
-                        ui.vertical(|ui| {
-                            let (rect, resp) = ui.allocate_exact_size(egui::vec2(150.0, 150.0), egui::Sense::click());
-                            paint_thumb(ui, rect, e);
-                            let current = e.path.is_some() && e.path == doc.file;
-                            let title = if e.path.is_none() { format!("{} (example)", e.name) } else { e.name.clone() };
-                            ui.label(egui::RichText::new(title).strong().color(if current { egui::Color32::YELLOW } else { egui::Color32::LIGHT_GRAY }));
-                            let mut open_it = resp.clicked();
-                            ui.horizontal_wrapped(|ui| {
-                                open_it |= ui.button("Open").clicked();
-                                if let Some(p) = &e.path {
-                                    if ui.button("Rename").clicked() {
-                                        g.renaming = Some((p.clone(), e.name.clone()));
-                                    }
-                                    if ui.button("Duplicate").clicked() {
-                                        if let Err(m) = duplicate(&dir.0, p) {
-                                            g.message = Some(m);
+                if let Some(m) = &g.message {
+                    ui.label(m);
+                }
+            });
+            ui.separator();
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                let entries = g.entries.clone().unwrap_or_default();
+                ui.horizontal_wrapped(|ui| {
+                    for e in &entries {
+                        ui.group(|ui| {
+                            ui.set_width(160.0);
+                            ui.vertical(|ui| {
+                                let (rect, resp) =
+                                    ui.allocate_exact_size(egui::vec2(150.0, 150.0), egui::Sense::click());
+                                paint_thumb(ui, rect, e);
+                                let current = e.path.is_some() && e.path == doc.file;
+                                let title =
+                                    if e.path.is_none() { format!("{} (example)", e.name) } else { e.name.clone() };
+                                ui.label(egui::RichText::new(title).strong().color(if current {
+                                    egui::Color32::YELLOW
+                                } else {
+                                    egui::Color32::LIGHT_GRAY
+                                }));
+                                let mut open_it = resp.clicked();
+                                ui.horizontal_wrapped(|ui| {
+                                    open_it |= ui.button("Open").clicked();
+                                    if let Some(p) = &e.path {
+                                        if ui.button("Rename").clicked() {
+                                            g.renaming = Some((p.clone(), e.name.clone()));
                                         }
+                                        if ui.button("Duplicate").clicked() {
+                                            if let Err(m) = duplicate(&dir.0, p) {
+                                                g.message = Some(m);
+                                            }
+                                            refresh = true;
+                                        }
+                                        if ui.button("Delete").clicked() {
+                                            if let Err(m) = delete(p) {
+                                                g.message = Some(m);
+                                            }
+                                            refresh = true;
+                                        }
+                                    }
+                                });
+                                if let Some((rp, text)) = &mut g.renaming
+                                    && Some(&*rp) == e.path.as_ref()
+                                {
+                                    let r = ui.text_edit_singleline(text);
+                                    if r.lost_focus() || ui.button("OK").clicked() {
+                                        let (rp, text) = (rp.clone(), text.clone());
+                                        match rename(&rp, &text) {
+                                            Ok(()) if doc.file.as_ref() == Some(&rp) => edits.push(Edit::Rename(text)),
+                                            Ok(()) => {}
+                                            Err(m) => g.message = Some(m),
+                                        }
+                                        g.renaming = None;
                                         refresh = true;
                                     }
-                                    if ui.button("Delete").clicked() {
-                                        if let Err(m) = delete(p) {
-                                            g.message = Some(m);
+                                }
+                                if open_it {
+                                    match (&e.design, &e.path) {
+                                        (Ok(d), Some(p)) => {
+                                            edits.push(Edit::Open { design: d.clone(), file: Some(p.clone()) })
                                         }
+                                        // An example opens as a new gallery copy, so it can be changed.
+                                        (Ok(d), None) => match add(&dir.0, d) {
+                                            Ok(p) => edits.push(Edit::Open { design: d.clone(), file: Some(p) }),
+                                            Err(err) => g.message = Some(format!("cannot copy the example: {err}")),
+                                        },
+                                        (Err(m), _) => g.message = Some(m.clone()),
+                                    }
+                                    if !edits.is_empty() {
+                                        stay = false;
                                         refresh = true;
                                     }
                                 }
                             });
-                            if let Some((rp, text)) = &mut g.renaming
-                                && Some(&*rp) == e.path.as_ref()
-                            {
-                                let r = ui.text_edit_singleline(text);
-                                if r.lost_focus() || ui.button("OK").clicked() {
-                                    let (rp, text) = (rp.clone(), text.clone());
-                                    match rename(&rp, &text) {
-                                        Ok(()) if doc.file.as_ref() == Some(&rp) => edits.push(Edit::Rename(text)),
-                                        Ok(()) => {}
-                                        Err(m) => g.message = Some(m),
-                                    }
-                                    g.renaming = None;
-                                    refresh = true;
-                                }
-                            }
-                            if open_it {
-                                match (&e.design, &e.path) {
-                                    (Ok(d), Some(p)) => edits.push(Edit::Open { design: d.clone(), file: Some(p.clone()) }),
-                                    // An example opens as a new gallery copy, so it can be changed.
-                                    (Ok(d), None) => match add(&dir.0, d) {
-                                        Ok(p) => edits.push(Edit::Open { design: d.clone(), file: Some(p) }),
-                                        Err(err) => g.message = Some(format!("cannot copy the example: {err}")),
-                                    },
-                                    (Err(m), _) => g.message = Some(m.clone()),
-                                }
-                                if !edits.is_empty() {
-                                    stay = false;
-                                    refresh = true;
-                                }
-                            }
                         });
-                    });
-                }
+                    }
+                });
             });
         });
-    });
     if refresh {
         g.refresh(&dir.0);
     }
@@ -222,7 +236,13 @@ pub fn paint_thumb(ui: &bevy_egui::egui::Ui, rect: bevy_egui::egui::Rect, e: &En
     let painter = ui.painter_at(rect);
     painter.rect_filled(rect, 4.0, egui::Color32::from_gray(40));
     let Ok(d) = &e.design else {
-        painter.text(rect.center(), egui::Align2::CENTER_CENTER, "cannot read", egui::FontId::proportional(13.0), egui::Color32::LIGHT_RED);
+        painter.text(
+            rect.center(),
+            egui::Align2::CENTER_CENTER,
+            "cannot read",
+            egui::FontId::proportional(13.0),
+            egui::Color32::LIGHT_RED,
+        );
         return;
     };
     let (w, h) = (d.card.width as f32, d.card.height as f32);

@@ -82,7 +82,9 @@ pub fn request_from_env() -> Result<Request, String> {
     }
     match std::env::var("WGPU_BACKEND") {
         // wgpu's variable may list several ("vulkan,gl"): then our own order decides.
-        Ok(s) if !s.contains(',') => parse_request(Some(&s)).map_err(|e| e.replacen("FOLDLINGS_BACKEND", "WGPU_BACKEND", 1)),
+        Ok(s) if !s.contains(',') => {
+            parse_request(Some(&s)).map_err(|e| e.replacen("FOLDLINGS_BACKEND", "WGPU_BACKEND", 1))
+        }
         _ => Ok(Request::Auto),
     }
 }
@@ -177,7 +179,10 @@ pub fn choose(listings: &[(Api, Listing)], name: Option<&str>) -> Result<Found, 
         match listing {
             Err(why) => tried.push((*api, why.clone())),
             Ok(found) => {
-                let ok: Vec<&Found> = found.iter().filter(|f| wanted.as_ref().is_none_or(|w| f.name.to_lowercase().contains(w.as_str()))).collect();
+                let ok: Vec<&Found> = found
+                    .iter()
+                    .filter(|f| wanted.as_ref().is_none_or(|w| f.name.to_lowercase().contains(w.as_str())))
+                    .collect();
                 if ok.is_empty() {
                     let why = if found.is_empty() {
                         "no adapter".to_string()
@@ -214,7 +219,11 @@ pub fn list(api: Api) -> Listing {
     match got {
         Ok(l) => l,
         Err(p) => {
-            let msg = p.downcast_ref::<&str>().map(|s| s.to_string()).or_else(|| p.downcast_ref::<String>().cloned()).unwrap_or_default();
+            let msg = p
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| p.downcast_ref::<String>().cloned())
+                .unwrap_or_default();
             Err(format!("the driver failed while listing adapters: {msg}"))
         }
     }
@@ -233,7 +242,12 @@ fn list_unguarded(api: Api) -> Listing {
         .iter()
         .map(|a| {
             let i = a.get_info();
-            Found { api, name: i.name.clone(), driver: i.driver.clone(), software: i.device_type == wgpu::DeviceType::Cpu }
+            Found {
+                api,
+                name: i.name.clone(),
+                driver: i.driver.clone(),
+                software: i.device_type == wgpu::DeviceType::Cpu,
+            }
         })
         .collect())
 }
@@ -273,7 +287,10 @@ impl wgpu::rwh::HasDisplayHandle for DefaultX11Display {
 /// How Bevy's renderer is made for the chosen adapter: on Vulkan (and Metal, Direct3D) Bevy makes
 /// it from `settings` limited to that backend; on GL it is made here on X11's display (module
 /// documentation). `Err`: the GL adapter listed before could not be had on the display.
-pub fn render_creation(chosen: &Found, mut settings: bevy::render::settings::WgpuSettings) -> Result<bevy::render::settings::RenderCreation, NoGpu> {
+pub fn render_creation(
+    chosen: &Found,
+    mut settings: bevy::render::settings::WgpuSettings,
+) -> Result<bevy::render::settings::RenderCreation, NoGpu> {
     settings.backends = Some(chosen.api.backends());
     if chosen.api != Api::Gl || std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
         return Ok(settings.into());
@@ -288,8 +305,17 @@ pub fn render_creation(chosen: &Found, mut settings: bevy::render::settings::Wgp
     let adapters = bevy::tasks::block_on(instance.enumerate_adapters(wgpu::Backends::GL));
     // The adapter chosen from the surfaceless listing, by name; else the display's first.
     let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
-    let Some(adapter) = adapters.iter().position(|a| a.get_info().name == chosen.name).or((!adapters.is_empty()).then_some(0)).map(|i| adapters[i].clone()) else {
-        return Err(fail(format!("{} was listed, but no adapter on the X display {:?}", chosen.name, std::env::var("DISPLAY").unwrap_or_default())));
+    let Some(adapter) = adapters
+        .iter()
+        .position(|a| a.get_info().name == chosen.name)
+        .or((!adapters.is_empty()).then_some(0))
+        .map(|i| adapters[i].clone())
+    else {
+        return Err(fail(format!(
+            "{} was listed, but no adapter on the X display {:?}",
+            chosen.name,
+            std::env::var("DISPLAY").unwrap_or_default()
+        )));
     };
     let info = adapter.get_info();
     // As bevy_render's initialize_renderer with its default priority (Functionality).
@@ -314,8 +340,11 @@ pub fn render_creation(chosen: &Found, mut settings: bevy::render::settings::Wgp
         memory_hints: settings.memory_hints.clone(),
         trace: wgpu::Trace::Off,
     };
-    let (device, queue) = bevy::tasks::block_on(adapter.request_device(&device_desc)).map_err(|e| fail(format!("{} (of {}) gave no device: {e}", info.name, names.join(", "))))?;
-    use bevy::render::renderer::{RenderAdapter, RenderAdapterInfo, RenderDevice, RenderInstance, RenderQueue, WgpuWrapper};
+    let (device, queue) = bevy::tasks::block_on(adapter.request_device(&device_desc))
+        .map_err(|e| fail(format!("{} (of {}) gave no device: {e}", info.name, names.join(", "))))?;
+    use bevy::render::renderer::{
+        RenderAdapter, RenderAdapterInfo, RenderDevice, RenderInstance, RenderQueue, WgpuWrapper,
+    };
     use std::sync::Arc;
     Ok(bevy::render::settings::RenderCreation::manual(
         RenderDevice::from(device),
@@ -341,7 +370,10 @@ mod tests {
         assert_eq!(parse_request(Some("GL")), Ok(Request::Only(Api::Gl)), "case is ignored");
         assert_eq!(parse_request(Some("vulkan")), Ok(Request::Only(Api::Vulkan)), "vulkan");
         let e = parse_request(Some("glide")).expect_err("an unknown backend is refused");
-        assert!(e.contains("\"glide\"") && e.contains("vulkan, gl"), "the message names the value and the choices: {e}");
+        assert!(
+            e.contains("\"glide\"") && e.contains("vulkan, gl"),
+            "the message names the value and the choices: {e}"
+        );
     }
 
     #[test]
@@ -352,12 +384,26 @@ mod tests {
         ];
         let f = choose(&lists, None).expect("an adapter");
         assert_eq!((f.api, f.software), (Api::Gl, false), "the GL card wins over lavapipe: {f}");
-        let lists = [(Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe", true)])), (Api::Gl, Ok(vec![found(Api::Gl, "llvmpipe", true)]))];
-        assert_eq!(choose(&lists, None).expect("an adapter").api, Api::Vulkan, "between software renderers Vulkan wins");
-        let lists = [(Api::Vulkan, Err("no Vulkan loader".to_string())), (Api::Gl, Ok(vec![found(Api::Gl, "llvmpipe", true)]))];
+        let lists = [
+            (Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe", true)])),
+            (Api::Gl, Ok(vec![found(Api::Gl, "llvmpipe", true)])),
+        ];
+        assert_eq!(
+            choose(&lists, None).expect("an adapter").api,
+            Api::Vulkan,
+            "between software renderers Vulkan wins"
+        );
+        let lists =
+            [(Api::Vulkan, Err("no Vulkan loader".to_string())), (Api::Gl, Ok(vec![found(Api::Gl, "llvmpipe", true)]))];
         assert_eq!(choose(&lists, None).expect("GL when Vulkan has nothing").api, Api::Gl, "GL is the fallback");
-        assert!(settled(&[(Api::Vulkan, Ok(vec![found(Api::Vulkan, "AMD", false)]))]), "a Vulkan card needs no GL listing");
-        assert!(!settled(&[(Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe", true)]))]), "lavapipe alone: GL is listed too");
+        assert!(
+            settled(&[(Api::Vulkan, Ok(vec![found(Api::Vulkan, "AMD", false)]))]),
+            "a Vulkan card needs no GL listing"
+        );
+        assert!(
+            !settled(&[(Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe", true)]))]),
+            "lavapipe alone: GL is listed too"
+        );
     }
 
     #[test]
@@ -365,7 +411,15 @@ mod tests {
         let lists = [(Api::Vulkan, Err("no Vulkan driver".to_string())), (Api::Gl, Ok(vec![]))];
         let mut e = choose(&lists, None).expect_err("nothing to draw with");
         let s = e.to_string();
-        for want in ["Vulkan (no Vulkan driver)", "OpenGL/GLES (EGL) (no adapter)", "mesa-vulkan-drivers", "libgl1-mesa-dri", "foldlings check", "foldlings export", "foldlings resize"] {
+        for want in [
+            "Vulkan (no Vulkan driver)",
+            "OpenGL/GLES (EGL) (no adapter)",
+            "mesa-vulkan-drivers",
+            "libgl1-mesa-dri",
+            "foldlings check",
+            "foldlings export",
+            "foldlings resize",
+        ] {
             assert!(s.contains(want), "the paragraph says {want:?}: {s}");
         }
         assert!(!s.contains('\n'), "one paragraph, one line: {s}");
@@ -373,16 +427,26 @@ mod tests {
         e.kiosk = KioskScreen::Shown;
         assert!(e.to_string().contains("The kiosk shows this on its screen too"), "the kiosk's screen shows it: {e}");
         e.kiosk = KioskScreen::Dark("no X display: DISPLAY is unset".into());
-        assert!(e.to_string().contains("The kiosk cannot show this on its screen (no X display: DISPLAY is unset)."), "why the kiosk's screen is dark: {e}");
+        assert!(
+            e.to_string().contains("The kiosk cannot show this on its screen (no X display: DISPLAY is unset)."),
+            "why the kiosk's screen is dark: {e}"
+        );
     }
 
     #[test]
     fn the_adapter_name_is_a_requirement() {
         let lists = [(Api::Vulkan, Ok(vec![found(Api::Vulkan, "llvmpipe (LLVM 15)", true)]))];
-        assert_eq!(choose(&lists, Some("LLVMPIPE")).expect("a match ignoring case").name, "llvmpipe (LLVM 15)", "the name matches");
+        assert_eq!(
+            choose(&lists, Some("LLVMPIPE")).expect("a match ignoring case").name,
+            "llvmpipe (LLVM 15)",
+            "the name matches"
+        );
         let e = choose(&lists, Some("no such gpu")).expect_err("no adapter of that name");
         let s = e.to_string();
-        assert!(s.contains("only llvmpipe (LLVM 15)") && s.contains("WGPU_ADAPTER_NAME=\"no such gpu\""), "it says what there was and why it was refused: {s}");
+        assert!(
+            s.contains("only llvmpipe (LLVM 15)") && s.contains("WGPU_ADAPTER_NAME=\"no such gpu\""),
+            "it says what there was and why it was refused: {s}"
+        );
     }
 
     #[test]
@@ -390,6 +454,9 @@ mod tests {
         // Metal is compiled only on Apple systems, Direct3D only on Windows.
         let api = if cfg!(target_vendor = "apple") { Api::Dx12 } else { Api::Metal };
         let got = list(api);
-        assert!(got.as_ref().is_err_and(|e| e.contains("not built")) || got.as_ref().is_ok_and(|v| v.is_empty()), "{api:?} on this system: {got:?}");
+        assert!(
+            got.as_ref().is_err_and(|e| e.contains("not built")) || got.as_ref().is_ok_and(|v| v.is_empty()),
+            "{api:?} on this system: {got:?}"
+        );
     }
 }

@@ -7,8 +7,8 @@
 use super::AppSet;
 use super::doc::{Doc, LastExport};
 use super::opening::Opening;
-use foldlings_core::design::{Design, FeatureSpec};
 use bevy::prelude::*;
+use foldlings_core::design::{Design, FeatureSpec};
 use std::path::{Path, PathBuf};
 
 /// The file whose existence means "the guide was done or skipped".
@@ -50,10 +50,18 @@ impl Step {
     /// How to do it (kiosk wording differs where the kiosk has other buttons).
     pub fn how(self, kiosk: bool) -> &'static str {
         match (self, kiosk) {
-            (Step::DrawBox, _) => "With the Box tool, drag a rectangle that crosses the dashed middle line of the card. It pops up in the 3D view.",
-            (Step::OpenCard, true) => "Tap Close and Open, or pinch the screen with two fingers, and watch the card fold.",
-            (Step::OpenCard, false) => "Press Space or move the angle slider (or pinch with two fingers) and watch it fold.",
-            (Step::Freeform, _) => "Pick Freeform and draw one shape in a single stroke, across the fold or on your box.",
+            (Step::DrawBox, _) => {
+                "With the Box tool, drag a rectangle that crosses the dashed middle line of the card. It pops up in the 3D view."
+            }
+            (Step::OpenCard, true) => {
+                "Tap Close and Open, or pinch the screen with two fingers, and watch the card fold."
+            }
+            (Step::OpenCard, false) => {
+                "Press Space or move the angle slider (or pinch with two fingers) and watch it fold."
+            }
+            (Step::Freeform, _) => {
+                "Pick Freeform and draw one shape in a single stroke, across the fold or on your box."
+            }
             (Step::Export, true) => "Tap \"Make my card\": your card goes to the cutter under a ticket number.",
             (Step::Export, false) => "Open Export and choose \"SVG for a cutter\" (or FOLD) to write the file.",
             (Step::Done, true) => "Your card is on its way to the cutter.",
@@ -170,7 +178,12 @@ pub fn plugin(app: &mut App) {
         .add_systems(Update, (guide_cmds, advance).chain().after(AppSet::Solve).before(AppSet::Visuals));
 }
 
-fn guide_cmds(mut cmds: MessageReader<GuideCmd>, mut guide: ResMut<Guide>, mut notice: ResMut<super::doc::Notice>, time: Res<Time>) {
+fn guide_cmds(
+    mut cmds: MessageReader<GuideCmd>,
+    mut guide: ResMut<Guide>,
+    mut notice: ResMut<super::doc::Notice>,
+    time: Res<Time>,
+) {
     for c in cmds.read() {
         let how = match c {
             GuideCmd::Skip => "skipped",
@@ -228,17 +241,37 @@ fn show(
         // Top right, over the empty sky of the 3D view, clear of the sketch; on a narrow
         // (portrait) screen, where the preview sits below the sketch, at the bottom over it.
         .anchor(
-            if layout.canvas().width() < layout.canvas().height() { egui::Align2::RIGHT_BOTTOM } else { egui::Align2::RIGHT_TOP },
-            if layout.canvas().width() < layout.canvas().height() { [-8.0, -(super::input::STATUS_PX + 8.0)] } else { [-12.0, layout.top + 10.0] },
+            if layout.canvas().width() < layout.canvas().height() {
+                egui::Align2::RIGHT_BOTTOM
+            } else {
+                egui::Align2::RIGHT_TOP
+            },
+            if layout.canvas().width() < layout.canvas().height() {
+                [-8.0, -(super::input::STATUS_PX + 8.0)]
+            } else {
+                [-12.0, layout.top + 10.0]
+            },
         )
         .default_width(330.0 * big)
         .show(&ctx, |ui| {
             ui.set_max_width(330.0 * big);
             for (k, s) in Step::TODO.iter().enumerate() {
                 let done = step == Step::Done || Step::TODO.iter().position(|t| *t == step).is_some_and(|cur| k < cur);
-                let mark = if done { "✔" } else if *s == step { "➡" } else { "  " };
+                let mark = if done {
+                    "✔"
+                } else if *s == step {
+                    "➡"
+                } else {
+                    "  "
+                };
                 let text = egui::RichText::new(format!("{mark} {}. {}", k + 1, s.title())).size(15.0 * big);
-                let text = if *s == step { text.strong().color(egui::Color32::YELLOW) } else if done { text.color(egui::Color32::LIGHT_GREEN) } else { text };
+                let text = if *s == step {
+                    text.strong().color(egui::Color32::YELLOW)
+                } else if done {
+                    text.color(egui::Color32::LIGHT_GREEN)
+                } else {
+                    text
+                };
                 ui.label(text);
             }
             ui.separator();

@@ -87,7 +87,14 @@ pub struct Layout {
 
 impl Default for Layout {
     fn default() -> Self {
-        Layout { window: Vec2::new(1280.0, 800.0), top: TOOLBAR_PX, bottom: STATUS_PX, views: Views::Both, zoom: 1.0, pan: Vec2::ZERO }
+        Layout {
+            window: Vec2::new(1280.0, 800.0),
+            top: TOOLBAR_PX,
+            bottom: STATUS_PX,
+            views: Views::Both,
+            zoom: 1.0,
+            pan: Vec2::ZERO,
+        }
     }
 }
 
@@ -221,7 +228,10 @@ pub fn plugin(app: &mut App) {
         .init_resource::<Gestures>()
         .init_resource::<MouseState>()
         .add_systems(Update, (window_input, key_input).in_set(AppSet::Input))
-        .add_systems(Update, (pinch, route_pointers, wheel, trackpad_pinch, zoom_actions).chain().in_set(AppSet::Gestures));
+        .add_systems(
+            Update,
+            (pinch, route_pointers, wheel, trackpad_pinch, zoom_actions).chain().in_set(AppSet::Gestures),
+        );
 }
 
 /// Zoom the preview by `factor` (> 1: closer), within sensible distances.
@@ -362,7 +372,12 @@ fn key_input(
     // With a feature selected the arrows nudge it (Shift: further), one edit per press.
     if selection.is_some_and(|s| s.0.is_some()) {
         let step = if shift { NUDGE_SHIFT_MM } else { NUDGE_MM };
-        for (k, by) in [(KeyCode::ArrowLeft, [-step, 0.0]), (KeyCode::ArrowRight, [step, 0.0]), (KeyCode::ArrowUp, [0.0, -step]), (KeyCode::ArrowDown, [0.0, step])] {
+        for (k, by) in [
+            (KeyCode::ArrowLeft, [-step, 0.0]),
+            (KeyCode::ArrowRight, [step, 0.0]),
+            (KeyCode::ArrowUp, [0.0, -step]),
+            (KeyCode::ArrowDown, [0.0, step]),
+        ] {
             if keys.just_pressed(k) {
                 out.write(Action::Nudge(by));
             }
@@ -485,7 +500,13 @@ pub fn zoom_sketch(layout: &mut Layout, doc: &Doc, px: Vec2, factor: f32) {
     layout.pan = k - (px - after.rect.center()) * after.mm_per_px - after.card / 2.0;
 }
 
-fn wheel(mut wheel: MessageReader<WheelMsg>, mut layout: ResMut<Layout>, doc: Res<Doc>, mut opening: ResMut<Opening>, mut orbit: ResMut<Orbit>) {
+fn wheel(
+    mut wheel: MessageReader<WheelMsg>,
+    mut layout: ResMut<Layout>,
+    doc: Res<Doc>,
+    mut opening: ResMut<Opening>,
+    mut orbit: ResMut<Orbit>,
+) {
     for w in wheel.read() {
         if layout.sketch().is_some_and(|r| r.contains(w.pos)) {
             // The wheel over the sketch zooms it about the cursor.

@@ -156,12 +156,20 @@ mod tests {
         assert_eq!(pressed(only(KeyCode::KeyZ), true, false, false), vec![Action::Undo], "Ctrl+Z");
         assert_eq!(pressed(only(KeyCode::KeyZ), true, true, false), vec![Action::Redo], "Ctrl+Shift+Z");
         assert!(pressed(only(KeyCode::KeyZ), false, false, false).is_empty(), "Z alone does nothing");
-        assert_eq!(pressed(only(KeyCode::KeyB), false, true, false), vec![Action::Tool(ToolKind::Box)], "Shift+B is still Box");
+        assert_eq!(
+            pressed(only(KeyCode::KeyB), false, true, false),
+            vec![Action::Tool(ToolKind::Box)],
+            "Shift+B is still Box"
+        );
         assert!(pressed(only(KeyCode::KeyB), true, false, false).is_empty(), "Ctrl+B is not Box");
         assert_eq!(pressed(only(KeyCode::KeyE), true, false, false), vec![Action::ExportSvg], "Ctrl+E");
         assert!(pressed(only(KeyCode::KeyE), true, false, true).is_empty(), "no export in the kiosk");
         assert!(pressed(only(KeyCode::KeyG), false, false, true).is_empty(), "no gallery in the kiosk");
-        assert_eq!(pressed(only(KeyCode::Space), true, true, true), vec![Action::ToggleOpen], "Space with anything held");
+        assert_eq!(
+            pressed(only(KeyCode::Space), true, true, true),
+            vec![Action::ToggleOpen],
+            "Space with anything held"
+        );
         // No two bindings fire for one key and one set of modifiers.
         for b in BINDINGS {
             for (ctrl, shift) in [(false, false), (false, true), (true, false), (true, true)] {

@@ -15,12 +15,10 @@
 //! the operator asked to quit.
 
 use super::AppSet;
-pub use super::mode::{Operator, Screen};
 use super::doc::{self, Doc, EXAMPLES, Edit, LastExport};
 use super::input::{Layout, Views};
+pub use super::mode::{Operator, Screen};
 use super::opening::Opening;
-use foldlings_core::design::Design;
-pub use foldlings_export::tickets::*;
 use bevy::app::MainScheduleOrder;
 use bevy::ecs::schedule::ScheduleLabel;
 use bevy::input::ButtonState;
@@ -28,6 +26,8 @@ use bevy::input::keyboard::KeyboardInput;
 use bevy::input::touch::TouchPhase;
 use bevy::prelude::*;
 use bevy::window::WindowEvent;
+use foldlings_core::design::Design;
+pub use foldlings_export::tickets::*;
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -67,7 +67,12 @@ impl ChordTracker {
     pub fn feed(&mut self, key: KeyCode, pressed: bool) -> bool {
         let modifier = matches!(
             key,
-            KeyCode::ControlLeft | KeyCode::ControlRight | KeyCode::AltLeft | KeyCode::AltRight | KeyCode::ShiftLeft | KeyCode::ShiftRight
+            KeyCode::ControlLeft
+                | KeyCode::ControlRight
+                | KeyCode::AltLeft
+                | KeyCode::AltRight
+                | KeyCode::ShiftLeft
+                | KeyCode::ShiftRight
         );
         if modifier {
             self.held.retain(|&k| k != key);
@@ -256,7 +261,12 @@ impl Plugin for KioskPlugin {
             .add_systems(Update, watch_input.in_set(AppSet::Input))
             .add_systems(
                 Update,
-                (commands, super::mode::apply_transitions, idle_reset.run_if(not(in_state(Screen::Attract)).and_then(in_state(Operator::Closed))), attract.run_if(in_state(Screen::Attract)))
+                (
+                    commands,
+                    super::mode::apply_transitions,
+                    idle_reset.run_if(not(in_state(Screen::Attract)).and_then(in_state(Operator::Closed))),
+                    attract.run_if(in_state(Screen::Attract)),
+                )
                     .chain()
                     .in_set(AppSet::Tools),
             )
@@ -277,7 +287,8 @@ fn recover(dir: Option<Res<doc::DataDir>>, kiosk: Res<Kiosk>, mut state: ResMut<
     }
     match write_ticket(&kiosk.export_dir, &d, &kiosk.settings, false) {
         Ok(t) => {
-            state.operator_message = Some(format!("the design left on screen at the last stop is queued as ticket {}", label(t.number)));
+            state.operator_message =
+                Some(format!("the design left on screen at the last stop is queued as ticket {}", label(t.number)));
             let _ = std::fs::remove_file(doc::autosave_path(&dir.0));
         }
         Err(e) => state.operator_message = Some(e),
@@ -369,7 +380,11 @@ fn commands(
                         state.ticket = Some(t);
                         next_screen.set(Screen::Ticket);
                     }
-                    Err(e) => state.problem = Some(format!("Sorry, your card could not be saved — please ask a member of staff. Your design is still here. ({e})")),
+                    Err(e) => {
+                        state.problem = Some(format!(
+                            "Sorry, your card could not be saved — please ask a member of staff. Your design is still here. ({e})"
+                        ))
+                    }
                 }
             }
             KioskCmd::NewVisitor => {
@@ -411,8 +426,13 @@ fn commands(
             KioskCmd::SetSettings(s) if operating => {
                 kiosk.settings = s.normalized();
                 state.operator_message = Some(match save_settings(&kiosk.export_dir, &kiosk.settings) {
-                    Ok(()) => format!("profile {}, flavour {} saved in {}", kiosk.settings.profile, kiosk.settings.flavor, SETTINGS_FILE),
-                    Err(e) => format!("the settings apply now but could not be saved: {}", folder_error(&kiosk.export_dir, e)),
+                    Ok(()) => format!(
+                        "profile {}, flavour {} saved in {}",
+                        kiosk.settings.profile, kiosk.settings.flavor, SETTINGS_FILE
+                    ),
+                    Err(e) => {
+                        format!("the settings apply now but could not be saved: {}", folder_error(&kiosk.export_dir, e))
+                    }
                 });
             }
             KioskCmd::Reexport(_) | KioskCmd::Delete(_) | KioskCmd::SetSettings(_) => {}
@@ -445,7 +465,8 @@ fn idle_reset(
                 info!("idle: the design is queued as ticket {}", label(t.number));
             }
             Err(e) => {
-                state.problem = Some(format!("Your card could not be saved ({e}); it stays here — please ask a member of staff."));
+                state.problem =
+                    Some(format!("Your card could not be saved ({e}); it stays here — please ask a member of staff."));
                 idle.last_input = now;
                 return;
             }
@@ -505,12 +526,9 @@ mod tests {
     fn the_chord_needs_all_three_modifiers_and_o() {
         let all = Mods { ctrl: true, alt: true, shift: true };
         assert!(is_operator_chord(all, KeyCode::KeyO), "Ctrl+Alt+Shift+O is the chord");
-        for m in [
-            Mods { ctrl: false, ..all },
-            Mods { alt: false, ..all },
-            Mods { shift: false, ..all },
-            Mods::default(),
-        ] {
+        for m in
+            [Mods { ctrl: false, ..all }, Mods { alt: false, ..all }, Mods { shift: false, ..all }, Mods::default()]
+        {
             assert!(!is_operator_chord(m, KeyCode::KeyO), "{m:?}+O is not the chord");
         }
         for k in [KeyCode::KeyQ, KeyCode::Escape, KeyCode::F4, KeyCode::KeyW, KeyCode::Delete] {
@@ -526,14 +544,49 @@ mod tests {
             events.iter().map(|&(k, p)| t.feed(k, p)).filter(|&s| s).count()
         };
         // All of it within one frame, as xdotool or a fast hand sends it.
-        let quick = [(ControlLeft, true), (AltLeft, true), (ShiftLeft, true), (KeyO, true), (KeyO, false), (ShiftLeft, false), (AltLeft, false), (ControlLeft, false)];
+        let quick = [
+            (ControlLeft, true),
+            (AltLeft, true),
+            (ShiftLeft, true),
+            (KeyO, true),
+            (KeyO, false),
+            (ShiftLeft, false),
+            (AltLeft, false),
+            (ControlLeft, false),
+        ];
         assert_eq!(strike(&quick), 1, "a quick chord counts once");
-        assert_eq!(strike(&[(ControlRight, true), (AltRight, true), (ShiftRight, true), (KeyO, true)]), 1, "right-hand modifiers");
-        assert_eq!(strike(&[(ControlLeft, true), (AltLeft, true), (ShiftLeft, true), (ShiftLeft, false), (KeyO, true)]), 0, "Shift let go before O");
-        assert_eq!(strike(&[(KeyO, true), (ControlLeft, true), (AltLeft, true), (ShiftLeft, true), (KeyO, false)]), 0, "O before the modifiers");
-        assert_eq!(strike(&[(ControlLeft, true), (AltLeft, true), (KeyQ, true), (F4, true), (Escape, true), (KeyO, true)]), 0, "no shift: no chord");
+        assert_eq!(
+            strike(&[(ControlRight, true), (AltRight, true), (ShiftRight, true), (KeyO, true)]),
+            1,
+            "right-hand modifiers"
+        );
+        assert_eq!(
+            strike(&[(ControlLeft, true), (AltLeft, true), (ShiftLeft, true), (ShiftLeft, false), (KeyO, true)]),
+            0,
+            "Shift let go before O"
+        );
+        assert_eq!(
+            strike(&[(KeyO, true), (ControlLeft, true), (AltLeft, true), (ShiftLeft, true), (KeyO, false)]),
+            0,
+            "O before the modifiers"
+        );
+        assert_eq!(
+            strike(&[(ControlLeft, true), (AltLeft, true), (KeyQ, true), (F4, true), (Escape, true), (KeyO, true)]),
+            0,
+            "no shift: no chord"
+        );
         // Left Shift let go while right Shift is still held: still held.
-        assert_eq!(strike(&[(ControlLeft, true), (AltLeft, true), (ShiftLeft, true), (ShiftRight, true), (ShiftLeft, false), (KeyO, true)]), 1);
+        assert_eq!(
+            strike(&[
+                (ControlLeft, true),
+                (AltLeft, true),
+                (ShiftLeft, true),
+                (ShiftRight, true),
+                (ShiftLeft, false),
+                (KeyO, true)
+            ]),
+            1
+        );
     }
 
     #[test]
@@ -561,5 +614,4 @@ mod tests {
             assert!(parse_idle_minutes(bad).is_err(), "{bad:?} refused");
         }
     }
-
 }

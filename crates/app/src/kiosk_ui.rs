@@ -10,10 +10,10 @@ use super::kiosk::{self, CHORD, Kiosk, KioskCmd, KioskState, QueueEntry, Setting
 use super::mode::{Operator, Screen};
 use super::opening::Opening;
 use super::tools::{Tool, ToolKind};
-use foldlings_export::Flavor;
-use foldlings_core::fabrication;
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
+use foldlings_core::fabrication;
+use foldlings_export::Flavor;
 use std::path::PathBuf;
 use std::time::SystemTime;
 
@@ -97,7 +97,19 @@ fn screens(
         }
         attract_overlay(&ctx, screen, &doc, time.elapsed_secs());
     } else {
-        design_frame(&ctx, &state, &doc, &tool, &selection, &opening, &notice, time.elapsed_secs(), &mut layout, &mut actions, &mut cmds);
+        design_frame(
+            &ctx,
+            &state,
+            &doc,
+            &tool,
+            &selection,
+            &opening,
+            &notice,
+            time.elapsed_secs(),
+            &mut layout,
+            &mut actions,
+            &mut cmds,
+        );
     }
     if *on.get() == Screen::Ticket
         && let Some(t) = &state.ticket
@@ -115,7 +127,13 @@ fn screens(
                     if ui.button("Back to my card").clicked() {
                         cmds.write(KioskCmd::BackToCard);
                     }
-                    if ui.add(egui::Button::new(egui::RichText::new("I'm done — new card").color(egui::Color32::WHITE)).fill(MAKE)).clicked() {
+                    if ui
+                        .add(
+                            egui::Button::new(egui::RichText::new("I'm done — new card").color(egui::Color32::WHITE))
+                                .fill(MAKE),
+                        )
+                        .clicked()
+                    {
                         cmds.write(KioskCmd::NewVisitor);
                     }
                 });
@@ -138,13 +156,31 @@ fn attract_overlay(ctx: &egui::Context, screen: egui::Rect, doc: &Doc, now: f32)
     let painter = ctx.layer_painter(egui::LayerId::new(egui::Order::Foreground, egui::Id::new("attract")));
     let band = egui::Rect::from_min_max(egui::pos2(screen.min.x, screen.max.y - 200.0), screen.max);
     painter.rect_filled(band, 0.0, egui::Color32::from_black_alpha(170));
-    painter.text(band.center() - egui::vec2(0.0, 36.0), egui::Align2::CENTER_CENTER, "Make your own pop-up card!", egui::FontId::proportional(56.0), egui::Color32::WHITE);
+    painter.text(
+        band.center() - egui::vec2(0.0, 36.0),
+        egui::Align2::CENTER_CENTER,
+        "Make your own pop-up card!",
+        egui::FontId::proportional(56.0),
+        egui::Color32::WHITE,
+    );
     // A gentle pulse on the invitation.
     let a = (0.65 + 0.35 * (now * 2.5).sin()).clamp(0.0, 1.0);
     let c = egui::Color32::from_rgba_unmultiplied(255, 220, 90, (a * 255.0) as u8);
-    painter.text(band.center() + egui::vec2(0.0, 40.0), egui::Align2::CENTER_CENTER, "Tap anywhere to start", egui::FontId::proportional(38.0), c);
+    painter.text(
+        band.center() + egui::vec2(0.0, 40.0),
+        egui::Align2::CENTER_CENTER,
+        "Tap anywhere to start",
+        egui::FontId::proportional(38.0),
+        c,
+    );
     if let Some(name) = &doc.design.name {
-        painter.text(screen.min + egui::vec2(24.0, 24.0), egui::Align2::LEFT_TOP, format!("Example: {name}"), egui::FontId::proportional(26.0), egui::Color32::from_gray(220));
+        painter.text(
+            screen.min + egui::vec2(24.0, 24.0),
+            egui::Align2::LEFT_TOP,
+            format!("Example: {name}"),
+            egui::FontId::proportional(26.0),
+            egui::Color32::from_gray(220),
+        );
     }
     ctx.request_repaint();
 }
@@ -163,7 +199,11 @@ fn design_frame(
     actions: &mut MessageWriter<Action>,
     cmds: &mut MessageWriter<KioskCmd>,
 ) {
-    let mut root = egui::Ui::new(ctx.clone(), "kiosk frame".into(), egui::UiBuilder::new().layer_id(egui::LayerId::background()).max_rect(ctx.viewport_rect()));
+    let mut root = egui::Ui::new(
+        ctx.clone(),
+        "kiosk frame".into(),
+        egui::UiBuilder::new().layer_id(egui::LayerId::background()).max_rect(ctx.viewport_rect()),
+    );
     let bar = egui::Panel::top("kiosk toolbar").show(&mut root, |ui| {
         ui.add_space(4.0);
         ui.horizontal_wrapped(|ui| {
@@ -190,7 +230,10 @@ fn design_frame(
                 actions.write(Action::ToggleOpen);
             }
             ui.separator();
-            let make = egui::Button::new(egui::RichText::new("Make my card").size(28.0).strong().color(egui::Color32::WHITE)).fill(MAKE).min_size(egui::vec2(220.0, 56.0));
+            let make =
+                egui::Button::new(egui::RichText::new("Make my card").size(28.0).strong().color(egui::Color32::WHITE))
+                    .fill(MAKE)
+                    .min_size(egui::vec2(220.0, 56.0));
             if ui.add_enabled(!doc.design.features.is_empty(), make).clicked() {
                 cmds.write(KioskCmd::MakeCard);
             }
@@ -244,7 +287,8 @@ fn refresh(view: &mut OperatorView, kiosk: &Kiosk) {
         .into_iter()
         .map(|q| {
             let thumb = q.design.as_ref().map(gallery::thumb).unwrap_or_default();
-            let g = gallery::Entry { path: Some(q.design_path.clone()), name: q.name(), design: q.design.clone(), thumb };
+            let g =
+                gallery::Entry { path: Some(q.design_path.clone()), name: q.name(), design: q.design.clone(), thumb };
             (q, g)
         })
         .collect();
@@ -256,7 +300,14 @@ fn clock(t: SystemTime) -> String {
     format!("{:02}:{:02} UTC", s / 3600, s % 3600 / 60)
 }
 
-fn operator(ctx: &egui::Context, screen: egui::Rect, state: &KioskState, kiosk: &Kiosk, view: &mut OperatorView, cmds: &mut MessageWriter<KioskCmd>) {
+fn operator(
+    ctx: &egui::Context,
+    screen: egui::Rect,
+    state: &KioskState,
+    kiosk: &Kiosk,
+    view: &mut OperatorView,
+    cmds: &mut MessageWriter<KioskCmd>,
+) {
     if view.entries.is_none() {
         refresh(view, kiosk);
     }
@@ -268,7 +319,13 @@ fn operator(ctx: &egui::Context, screen: egui::Rect, state: &KioskState, kiosk: 
             ui.heading("Operator");
             ui.label(egui::RichText::new(format!("({CHORD} opens and closes this screen)")).small());
             ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
-                if ui.add(egui::Button::new(egui::RichText::new("Quit the kiosk").color(egui::Color32::WHITE)).fill(egui::Color32::from_rgb(150, 30, 30))).clicked() {
+                if ui
+                    .add(
+                        egui::Button::new(egui::RichText::new("Quit the kiosk").color(egui::Color32::WHITE))
+                            .fill(egui::Color32::from_rgb(150, 30, 30)),
+                    )
+                    .clicked()
+                {
                     cmds.write(KioskCmd::Quit);
                 }
                 if ui.button("Close").clicked() {
@@ -292,13 +349,15 @@ fn operator(ctx: &egui::Context, screen: egui::Rect, state: &KioskState, kiosk: 
         if s != kiosk.settings {
             cmds.write(KioskCmd::SetSettings(s));
         }
-        ui.label(egui::RichText::new(format!(
-            "Export folder: {} — idle reset after {} min — {} tickets since start",
-            kiosk.export_dir.display(),
-            kiosk.idle.as_secs() / 60,
-            state.tickets
-        ))
-        .small());
+        ui.label(
+            egui::RichText::new(format!(
+                "Export folder: {} — idle reset after {} min — {} tickets since start",
+                kiosk.export_dir.display(),
+                kiosk.idle.as_secs() / 60,
+                state.tickets
+            ))
+            .small(),
+        );
         if let Some(m) = &state.operator_message {
             ui.label(egui::RichText::new(m).color(egui::Color32::YELLOW));
         }
@@ -323,20 +382,35 @@ fn operator(ctx: &egui::Context, screen: egui::Rect, state: &KioskState, kiosk: 
                     let (rect, _) = ui.allocate_exact_size(egui::vec2(96.0, 96.0), egui::Sense::hover());
                     gallery::paint_thumb(ui, rect, g);
                     ui.vertical(|ui| {
-                        ui.label(egui::RichText::new(format!("No. {}  {}", kiosk::label(q.number), q.name())).size(24.0).strong());
-                        let made = if q.cutters.is_empty() { "left on screen (no cutter file yet)".to_string() } else { format!("{} cutter file(s)", q.cutters.len()) };
+                        ui.label(
+                            egui::RichText::new(format!("No. {}  {}", kiosk::label(q.number), q.name()))
+                                .size(24.0)
+                                .strong(),
+                        );
+                        let made = if q.cutters.is_empty() {
+                            "left on screen (no cutter file yet)".to_string()
+                        } else {
+                            format!("{} cutter file(s)", q.cutters.len())
+                        };
                         ui.label(egui::RichText::new(format!("{} — {made}", clock(q.modified))).small());
                         if let Err(e) = &q.design {
                             ui.colored_label(egui::Color32::LIGHT_RED, e);
                         }
                         ui.horizontal(|ui| {
                             let again = if q.cutters.is_empty() { "Export" } else { "Re-export" };
-                            if ui.add_enabled(q.design.is_ok(), egui::Button::new(again)).on_hover_text("A new cutter file with the current profile and flavour").clicked() {
+                            if ui
+                                .add_enabled(q.design.is_ok(), egui::Button::new(again))
+                                .on_hover_text("A new cutter file with the current profile and flavour")
+                                .clicked()
+                            {
                                 cmds.write(KioskCmd::Reexport(q.design_path.clone()));
                                 view.entries = None;
                             }
                             if view.confirm_delete.as_ref() == Some(&q.design_path) {
-                                if ui.add(egui::Button::new("Really delete").fill(egui::Color32::from_rgb(150, 30, 30))).clicked() {
+                                if ui
+                                    .add(egui::Button::new("Really delete").fill(egui::Color32::from_rgb(150, 30, 30)))
+                                    .clicked()
+                                {
                                     cmds.write(KioskCmd::Delete(q.design_path.clone()));
                                     view.confirm_delete = None;
                                     view.entries = None;

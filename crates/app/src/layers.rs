@@ -72,7 +72,10 @@ fn every_module_uses_only_the_layers_below_it() {
         let src = std::fs::read_to_string(&path).expect("readable");
         for used in uses(&src) {
             if let Some(them) = ORDER.iter().position(|m| *m == used) {
-                assert!(them < me, "{name} uses {used}, which is not below it in layers::ORDER ({used} is layer {them}, {name} is layer {me})");
+                assert!(
+                    them < me,
+                    "{name} uses {used}, which is not below it in layers::ORDER ({used} is layer {them}, {name} is layer {me})"
+                );
             }
         }
     }

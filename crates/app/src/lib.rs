@@ -38,21 +38,21 @@ pub mod folder;
 pub mod gallery;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod gpu;
-#[cfg(target_os = "linux")]
-pub mod plain_screen;
 pub mod guide;
 pub mod input;
 pub mod keys;
+pub mod kiosk;
 #[cfg(test)]
 mod layers;
-pub mod kiosk;
 pub mod mode;
 pub mod opening;
+#[cfg(target_os = "linux")]
+pub mod plain_screen;
 pub mod tools;
 pub mod triangulate;
 
-pub mod preview;
 pub mod kiosk_ui;
+pub mod preview;
 pub mod render;
 pub mod share;
 pub mod sketch;
@@ -103,7 +103,11 @@ pub fn software_renderer(info: Option<&bevy::render::renderer::RenderAdapterInfo
 
 /// On a software renderer (llvmpipe) multisampling costs about half the frame: turn it off
 /// unless `FOLDLINGS_MSAA` asks for it.
-pub(crate) fn software_msaa(info: Option<Res<bevy::render::renderer::RenderAdapterInfo>>, mut cams: Query<&mut Msaa, With<Camera>>, mut done: Local<bool>) {
+pub(crate) fn software_msaa(
+    info: Option<Res<bevy::render::renderer::RenderAdapterInfo>>,
+    mut cams: Query<&mut Msaa, With<Camera>>,
+    mut done: Local<bool>,
+) {
     if *done {
         return;
     }
@@ -173,10 +177,9 @@ fn keep_drawing(world: &mut World) {
     }
     // A notice disappears at its time: wake then, not up to IDLE_WAIT later.
     let vnow = world.get_resource::<Time>().map_or(0.0, |t| t.elapsed_secs());
-    let wait = world
-        .get_resource::<doc::Notice>()
-        .filter(|n| n.visible(vnow))
-        .map_or(IDLE_WAIT, |n| std::time::Duration::from_secs_f32((n.until - vnow).clamp(0.016, IDLE_WAIT.as_secs_f32())));
+    let wait = world.get_resource::<doc::Notice>().filter(|n| n.visible(vnow)).map_or(IDLE_WAIT, |n| {
+        std::time::Duration::from_secs_f32((n.until - vnow).clamp(0.016, IDLE_WAIT.as_secs_f32()))
+    });
     let mode = bevy::winit::UpdateMode::reactive_low_power(wait);
     if let Some(mut w) = world.get_resource_mut::<bevy::winit::WinitSettings>()
         && w.focused_mode != mode
@@ -244,7 +247,16 @@ pub fn logic_plugin(app: &mut App) {
         )
             .chain(),
     );
-    app.add_plugins((mode::plugin, doc::plugin, input::plugin, tools::plugin, entities::plugin, opening::plugin, guide::plugin, share::plugin));
+    app.add_plugins((
+        mode::plugin,
+        doc::plugin,
+        input::plugin,
+        tools::plugin,
+        entities::plugin,
+        opening::plugin,
+        guide::plugin,
+        share::plugin,
+    ));
 }
 
 /// The log's filter: Bevy's own messages at `info`, the renderer's only when they matter.
@@ -258,7 +270,11 @@ pub fn run(options: Options) -> Result<(), String> {
     let data_dir = if kiosk.is_some() { doc::data_dir().join("kiosk") } else { doc::data_dir() };
     // First run (nothing autosaved, no file given): start on the gallery, over the example.
     let first_run = options.design.is_none() && !store::exists(&doc::autosave_path(&data_dir));
-    let (doc, notice) = if kiosk.is_some() { (doc::Doc::new(kiosk::blank())?, None) } else { doc::Doc::open(options.design.as_deref(), &data_dir)? };
+    let (doc, notice) = if kiosk.is_some() {
+        (doc::Doc::new(kiosk::blank())?, None)
+    } else {
+        doc::Doc::open(options.design.as_deref(), &data_dir)?
+    };
     // A browser without usable storage: say so (the design still works, unsaved).
     let notice = notice.or_else(|| store::available().err());
     // FOLDLINGS_WINDOW_SIZE=WxH sets the window (tests of narrow, phone-like windows).
@@ -271,7 +287,13 @@ pub fn run(options: Options) -> Result<(), String> {
     let resolution = bevy::window::WindowResolution::new(size.x, size.y);
     let resolution = if options.render.is_some() { resolution.with_scale_factor_override(1.0) } else { resolution };
     // In a browser: draw into index.html's canvas, sized to the page (no effect elsewhere).
-    let mut window = Window { title: "Foldlings".into(), resolution, canvas: Some("#foldlings".into()), fit_canvas_to_parent: true, ..default() };
+    let mut window = Window {
+        title: "Foldlings".into(),
+        resolution,
+        canvas: Some("#foldlings".into()),
+        fit_canvas_to_parent: true,
+        ..default()
+    };
     let mut window_plugin = WindowPlugin::default();
     if kiosk.is_some() {
         // Fullscreen (kiosk_ui::fill_monitor, once the monitor is known), and closing the
@@ -287,11 +309,14 @@ pub fn run(options: Options) -> Result<(), String> {
     // The backend and adapter are chosen before Bevy starts (gpu.rs): no adapter is a clear
     // paragraph and exit status 2, never Bevy's panic.
     #[cfg(not(target_arch = "wasm32"))]
-    let (plugins, chosen) = match gpu::select().and_then(|c| gpu::render_creation(&c, default()).map(|r| (c, r)).map_err(Ok)) {
-        Ok((chosen, creation)) => (plugins.set(bevy::render::RenderPlugin { render_creation: creation, ..default() }), chosen),
-        Err(Err(bad_request)) => return Err(bad_request),
-        Err(Ok(none)) => return Err(no_adapter(none, kiosk.is_some())),
-    };
+    let (plugins, chosen) =
+        match gpu::select().and_then(|c| gpu::render_creation(&c, default()).map(|r| (c, r)).map_err(Ok)) {
+            Ok((chosen, creation)) => {
+                (plugins.set(bevy::render::RenderPlugin { render_creation: creation, ..default() }), chosen)
+            }
+            Err(Err(bad_request)) => return Err(bad_request),
+            Err(Ok(none)) => return Err(no_adapter(none, kiosk.is_some())),
+        };
     let mut app = App::new();
     app.add_plugins(plugins);
     #[cfg(not(target_arch = "wasm32"))]
@@ -401,11 +426,18 @@ mod tests {
         *world.resource_mut::<doc::Notice>() = doc::Notice::status("saved".into(), 0.0);
         world.resource_mut::<Time>().advance_by(std::time::Duration::from_secs_f32(doc::NOTICE_SECS - 0.3));
         assert_eq!(redraws(&mut world), 0, "a notice alone asks for no frame now");
-        let UpdateMode::Reactive { wait, .. } = world.resource::<WinitSettings>().focused_mode else { panic!("reactive") };
-        assert!((wait.as_secs_f32() - 0.3).abs() < 0.01, "the next frame comes when the notice goes (0.3 s), got {wait:?}");
+        let UpdateMode::Reactive { wait, .. } = world.resource::<WinitSettings>().focused_mode else {
+            panic!("reactive")
+        };
+        assert!(
+            (wait.as_secs_f32() - 0.3).abs() < 0.01,
+            "the next frame comes when the notice goes (0.3 s), got {wait:?}"
+        );
         world.resource_mut::<Time>().advance_by(std::time::Duration::from_secs(1));
         redraws(&mut world);
-        let UpdateMode::Reactive { wait, .. } = world.resource::<WinitSettings>().focused_mode else { panic!("reactive") };
+        let UpdateMode::Reactive { wait, .. } = world.resource::<WinitSettings>().focused_mode else {
+            panic!("reactive")
+        };
         assert_eq!(wait, IDLE_WAIT, "gone: back to the idle wait");
     }
 }

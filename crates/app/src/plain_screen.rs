@@ -111,8 +111,26 @@ impl PlainScreen {
             .background_pixel(BACKGROUND)
             .override_redirect(1)
             .event_mask(xproto::EventMask::EXPOSURE | xproto::EventMask::KEY_PRESS);
-        conn.create_window(depth, win, screen.root, 0, 0, width, height, 0, xproto::WindowClass::INPUT_OUTPUT, screen.root_visual, &aux)?;
-        conn.change_property8(xproto::PropMode::REPLACE, win, xproto::AtomEnum::WM_NAME, xproto::AtomEnum::STRING, b"Foldlings: no graphics")?;
+        conn.create_window(
+            depth,
+            win,
+            screen.root,
+            0,
+            0,
+            width,
+            height,
+            0,
+            xproto::WindowClass::INPUT_OUTPUT,
+            screen.root_visual,
+            &aux,
+        )?;
+        conn.change_property8(
+            xproto::PropMode::REPLACE,
+            win,
+            xproto::AtomEnum::WM_NAME,
+            xproto::AtomEnum::STRING,
+            b"Foldlings: no graphics",
+        )?;
         let gc = conn.generate_id()?;
         conn.create_gc(gc, win, &xproto::CreateGCAux::new().foreground(TEXT))?;
         conn.map_window(win)?;
@@ -121,14 +139,25 @@ impl PlainScreen {
         let (s, lines) = layout(text, width as u32, height as u32, cw, ch);
         let line_h = ch * s * 13 / 10;
         let top = (height as u32).saturating_sub(lines.len() as u32 * line_h) / 2;
-        let left = (width as u32).saturating_sub(lines.iter().map(|l| l.chars().count() as u32).max().unwrap_or(0) * cw * s) / 2;
+        let left = (width as u32)
+            .saturating_sub(lines.iter().map(|l| l.chars().count() as u32).max().unwrap_or(0) * cw * s)
+            / 2;
         let mut squares = Vec::new();
         for (row, line) in lines.iter().enumerate() {
             for (col, c) in line.chars().enumerate() {
-                let Some(g) = u8::try_from(c).ok().filter(|c| (FIRST..=LAST).contains(c)).map(|c| &glyphs[(c - FIRST) as usize]) else { continue };
+                let Some(g) =
+                    u8::try_from(c).ok().filter(|c| (FIRST..=LAST).contains(c)).map(|c| &glyphs[(c - FIRST) as usize])
+                else {
+                    continue;
+                };
                 let (x0, y0) = (left + col as u32 * cw * s, top + row as u32 * line_h);
                 for &(gx, gy) in g {
-                    squares.push(xproto::Rectangle { x: (x0 + gx * s) as i16, y: (y0 + gy * s) as i16, width: s as u16, height: s as u16 });
+                    squares.push(xproto::Rectangle {
+                        x: (x0 + gx * s) as i16,
+                        y: (y0 + gy * s) as i16,
+                        width: s as u16,
+                        height: s as u16,
+                    });
                 }
             }
         }
@@ -150,7 +179,14 @@ impl PlainScreen {
 
     /// The lit pixels of each printable ASCII glyph of `font` (drawn once into a pixmap and read
     /// back), as (x, y) from the glyph's top left.
-    fn read_glyphs(&self, font: xproto::Font, cw: u32, ch: u32, ascent: u32, depth: u8) -> Result<Vec<Vec<(u32, u32)>>, Box<dyn std::error::Error>> {
+    fn read_glyphs(
+        &self,
+        font: xproto::Font,
+        cw: u32,
+        ch: u32,
+        ascent: u32,
+        depth: u8,
+    ) -> Result<Vec<Vec<(u32, u32)>>, Box<dyn std::error::Error>> {
         let conn = &self.conn;
         let root = conn.setup().roots[self.screen].root;
         let all: Vec<u8> = (FIRST..=LAST).collect();
@@ -166,7 +202,12 @@ impl PlainScreen {
         let img = conn.get_image(xproto::ImageFormat::Z_PIXMAP, pix, 0, 0, w as u16, h as u16, !0)?.reply()?;
         conn.free_pixmap(pix)?;
         conn.free_gc(gc)?;
-        let format = conn.setup().pixmap_formats.iter().find(|f| f.depth == img.depth).ok_or("no pixmap format for the screen's depth")?;
+        let format = conn
+            .setup()
+            .pixmap_formats
+            .iter()
+            .find(|f| f.depth == img.depth)
+            .ok_or("no pixmap format for the screen's depth")?;
         let bpp = format.bits_per_pixel as usize;
         if bpp % 8 != 0 || bpp == 0 {
             return Err(format!("{bpp} bits a pixel is not handled").into());
@@ -178,7 +219,9 @@ impl PlainScreen {
             let at = y as usize * stride + x as usize * bytes;
             img.data.get(at..at + bytes).is_some_and(|p| p.iter().any(|&b| b != 0))
         };
-        Ok((0..all.len() as u32).map(|i| (0..ch).flat_map(|y| (0..cw).map(move |x| (x, y))).filter(|&(x, y)| lit(i * cw + x, y)).collect()).collect())
+        Ok((0..all.len() as u32)
+            .map(|i| (0..ch).flat_map(|y| (0..cw).map(move |x| (x, y))).filter(|&(x, y)| lit(i * cw + x, y)).collect())
+            .collect())
     }
 }
 
@@ -196,7 +239,11 @@ mod tests {
             assert_eq!(letters(&lines.concat()), letters(text), "every letter, in order, at {cols} columns");
             // Words no longer than a line ("OpenGL/GLES" is 11) are not cut.
             if cols >= 11 {
-                assert_eq!(lines.join(" ").split_whitespace().collect::<Vec<_>>(), text.split_whitespace().collect::<Vec<_>>(), "every word whole, in order, at {cols} columns");
+                assert_eq!(
+                    lines.join(" ").split_whitespace().collect::<Vec<_>>(),
+                    text.split_whitespace().collect::<Vec<_>>(),
+                    "every word whole, in order, at {cols} columns"
+                );
             }
         }
         assert_eq!(wrap("abcdefghij", 4), ["abcd", "efgh", "ij"], "a word longer than a line is cut");

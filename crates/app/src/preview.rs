@@ -15,12 +15,12 @@ use super::doc::Doc;
 use super::entities::{Facing, PlaneNode};
 use super::input::{Layout, Orbit};
 use super::sketch::{HORIZONTAL, VERTICAL, viewport};
-use foldlings_core::geom;
-use foldlings_core::model::{Model, Orientation};
 use bevy::asset::RenderAssetUsages;
 use bevy::camera::ClearColorConfig;
 use bevy::mesh::{Indices, PrimitiveTopology};
 use bevy::prelude::*;
+use foldlings_core::geom;
+use foldlings_core::model::{Model, Orientation};
 
 pub const PREVIEW_BACKGROUND: Color = Color::srgb(0.22, 0.24, 0.27);
 
@@ -116,7 +116,9 @@ impl PaperUniform {
         }
         let n = normal.normalize_or_zero();
         let n = if n.dot(to_eye) < 0.0 { -n } else { n };
-        let k = self.ambient.x + self.key.w * n.dot(self.key.truncate()).max(0.0) + self.fill.w * n.dot(self.fill.truncate()).max(0.0);
+        let k = self.ambient.x
+            + self.key.w * n.dot(self.key.truncate()).max(0.0)
+            + self.fill.w * n.dot(self.fill.truncate()).max(0.0);
         (c * k).min(Vec3::ONE)
     }
 }
@@ -159,7 +161,6 @@ pub fn plugin(app: &mut App) {
         .add_systems(Update, (plane_meshes, preview_camera).in_set(AppSet::Visuals))
         .add_systems(Update, plane_colours.in_set(AppSet::Visuals));
 }
-
 
 fn base_colour(f: Orientation) -> Color {
     match f {
@@ -249,13 +250,22 @@ fn plane_meshes(
         let Some(mesh) = plane_mesh(&doc.model, plane.index) else { continue };
         commands.entity(e).insert((Mesh3d(meshes.add(mesh)), MeshMaterial3d(mats.of(facing.0))));
         if let Some(lines) = outline_mesh(&doc.model, plane.index) {
-            commands.spawn((Mesh3d(meshes.add(lines)), MeshMaterial3d(mats.edge.clone()), Transform::IDENTITY, PlaneOutline, ChildOf(e)));
+            commands.spawn((
+                Mesh3d(meshes.add(lines)),
+                MeshMaterial3d(mats.edge.clone()),
+                Transform::IDENTITY,
+                PlaneOutline,
+                ChildOf(e),
+            ));
         }
     }
 }
 
 /// A plane whose orientation changed takes that orientation's material.
-fn plane_colours(mut planes: Query<(&Facing, &mut MeshMaterial3d<PaperMaterial>), (With<PlaneNode>, Changed<Facing>)>, mats: Res<PlaneMaterials>) {
+fn plane_colours(
+    mut planes: Query<(&Facing, &mut MeshMaterial3d<PaperMaterial>), (With<PlaneNode>, Changed<Facing>)>,
+    mats: Res<PlaneMaterials>,
+) {
     for (f, mut m) in &mut planes {
         let want = mats.of(f.0);
         if m.0 != want {
@@ -281,10 +291,14 @@ fn preview_camera(
             }
             let clears = layout.sketch().is_none();
             if clears != matches!(camera.clear_color, ClearColorConfig::Custom(_)) {
-                camera.clear_color = if clears { ClearColorConfig::Custom(PREVIEW_BACKGROUND) } else { ClearColorConfig::None };
+                camera.clear_color =
+                    if clears { ClearColorConfig::Custom(PREVIEW_BACKGROUND) } else { ClearColorConfig::None };
             }
             let vp = viewport(r, w.scale_factor(), w.physical_size());
-            let same = camera.viewport.as_ref().is_some_and(|v| v.physical_position == vp.physical_position && v.physical_size == vp.physical_size);
+            let same = camera
+                .viewport
+                .as_ref()
+                .is_some_and(|v| v.physical_position == vp.physical_position && v.physical_size == vp.physical_size);
             if !same {
                 camera.viewport = Some(vp);
             }
@@ -324,10 +338,16 @@ mod tests {
         let up = Vec3::Y;
         let front = shade(up, Vec3::new(0.0, 1.0, 0.2));
         let back = shade(-up, Vec3::new(0.0, 1.0, 0.2));
-        assert!((front - back).length() < 1e-6, "the side the eye sees is lit whichever way the normal points: {front} {back}");
+        assert!(
+            (front - back).length() < 1e-6,
+            "the side the eye sees is lit whichever way the normal points: {front} {back}"
+        );
         let toward_key = shade(KEY.0, KEY.0);
         let away = shade(Vec3::new(0.4, -1.0, -0.8).cross(Vec3::X).normalize(), Vec3::Z);
-        assert!(toward_key.x > front.x && toward_key.x > away.x, "facing the key light is brightest: {toward_key} {front} {away}");
+        assert!(
+            toward_key.x > front.x && toward_key.x > away.x,
+            "facing the key light is brightest: {toward_key} {front} {away}"
+        );
         let dark = shade(Vec3::new(1.0, -0.3, 0.2), Vec3::new(1.0, 0.0, 0.0));
         assert!(dark.x >= 0.5 * AMBIENT - 1e-6, "never darker than the ambient light: {dark}");
         let white = PaperMaterial::new(Color::WHITE, true).paper.shade(KEY.0, KEY.0);

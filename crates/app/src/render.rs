@@ -77,7 +77,9 @@ pub fn waiting_plugin(app: &mut App) {
     let waiting = Waiting::default();
     app.insert_resource(waiting.clone());
     if let Some(render) = app.get_sub_app_mut(bevy::render::RenderApp) {
-        render.insert_resource(waiting).add_systems(bevy::render::Render, count_waiting.in_set(bevy::render::RenderSystems::Cleanup));
+        render
+            .insert_resource(waiting)
+            .add_systems(bevy::render::Render, count_waiting.in_set(bevy::render::RenderSystems::Cleanup));
     }
 }
 
@@ -124,30 +126,32 @@ fn step(mut commands: Commands, job: Res<RenderJob>, mut progress: ResMut<Progre
             return;
         }
         let path = job.png.clone();
-        commands.spawn(Screenshot::primary_window()).observe(move |shot: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>, mut progress: ResMut<Progress>| {
-            let img = shot.image.clone().try_into_dynamic().map_err(|e| format!("{e:?}")).map(|i| i.to_rgb8());
-            if let Ok(rgb) = &img {
-                let first = rgb.pixels().next().copied();
-                let blank = rgb.pixels().all(|p| Some(*p) == first);
-                if blank && progress.retries < RETRIES {
-                    progress.retries += 1;
-                    progress.shot = false;
-                    progress.frames = 0;
-                    return;
+        commands.spawn(Screenshot::primary_window()).observe(
+            move |shot: On<ScreenshotCaptured>, mut exit: MessageWriter<AppExit>, mut progress: ResMut<Progress>| {
+                let img = shot.image.clone().try_into_dynamic().map_err(|e| format!("{e:?}")).map(|i| i.to_rgb8());
+                if let Ok(rgb) = &img {
+                    let first = rgb.pixels().next().copied();
+                    let blank = rgb.pixels().all(|p| Some(*p) == first);
+                    if blank && progress.retries < RETRIES {
+                        progress.retries += 1;
+                        progress.shot = false;
+                        progress.frames = 0;
+                        return;
+                    }
                 }
-            }
-            let saved = img.and_then(|rgb| rgb.save(&path).map_err(|e| e.to_string()));
-            match saved {
-                Ok(()) => {
-                    println!("wrote {}", path.display());
-                    exit.write(AppExit::Success);
+                let saved = img.and_then(|rgb| rgb.save(&path).map_err(|e| e.to_string()));
+                match saved {
+                    Ok(()) => {
+                        println!("wrote {}", path.display());
+                        exit.write(AppExit::Success);
+                    }
+                    Err(e) => {
+                        eprintln!("could not write {}: {e}", path.display());
+                        exit.write(AppExit::error());
+                    }
                 }
-                Err(e) => {
-                    eprintln!("could not write {}: {e}", path.display());
-                    exit.write(AppExit::error());
-                }
-            }
-        });
+            },
+        );
     }
 }
 
@@ -199,7 +203,10 @@ pub fn encode_gif(frames: &[image::RgbImage], delay: u16) -> Result<Vec<u8>, Str
     if frames.iter().any(|f| f.dimensions() != (w, h)) {
         return Err("the frames differ in size".into());
     }
-    let (w16, h16) = (u16::try_from(w).map_err(|_| "wider than a GIF can be")?, u16::try_from(h).map_err(|_| "taller than a GIF can be")?);
+    let (w16, h16) = (
+        u16::try_from(w).map_err(|_| "wider than a GIF can be")?,
+        u16::try_from(h).map_err(|_| "taller than a GIF can be")?,
+    );
     const CLEAR: u8 = 255;
     // About 40 000 pixels from each frame train the palette.
     let step = ((w as usize * h as usize) / 40_000).max(1);
@@ -213,7 +220,8 @@ pub fn encode_gif(frames: &[image::RgbImage], delay: u16) -> Result<Vec<u8>, Str
     let mut palette = quant.color_map_rgb();
     palette.resize(256 * 3, 0);
     let mut cache: std::collections::HashMap<[u8; 3], u8> = std::collections::HashMap::new();
-    let mut index = |p: &image::Rgb<u8>| *cache.entry(p.0).or_insert_with(|| quant.index_of(&[p[0], p[1], p[2], 255]) as u8);
+    let mut index =
+        |p: &image::Rgb<u8>| *cache.entry(p.0).or_insert_with(|| quant.index_of(&[p[0], p[1], p[2], 255]) as u8);
     let mut out = Vec::new();
     {
         let mut enc = gif::Encoder::new(&mut out, w16, h16, &palette).map_err(|e| e.to_string())?;
@@ -292,7 +300,16 @@ pub struct Recorder {
 
 impl Recorder {
     pub fn new(seconds: f32, deliver: Deliver, preview_only: bool, restore: Option<f32>) -> Recorder {
-        Recorder { angles: opening_angles(gif_frames(seconds)), frames: vec![], waiting: false, drawn: 0, deliver, preview_only, restore, retries: 0 }
+        Recorder {
+            angles: opening_angles(gif_frames(seconds)),
+            frames: vec![],
+            waiting: false,
+            drawn: 0,
+            deliver,
+            preview_only,
+            restore,
+            retries: 0,
+        }
     }
 }
 
@@ -317,7 +334,11 @@ fn record(
     let unreadable = rec.retries > 2 * RETRIES;
     if i == rec.angles.len() || unreadable {
         let delay = (100 / GIF_FPS) as u16;
-        let encoded = if unreadable { Err("the renderer's pictures could not be read".to_string()) } else { encode_gif(&rec.frames, delay) };
+        let encoded = if unreadable {
+            Err("the renderer's pictures could not be read".to_string())
+        } else {
+            encode_gif(&rec.frames, delay)
+        };
         if let Some(a) = rec.restore {
             opening.set(a, true);
         }
@@ -356,10 +377,16 @@ fn record(
     rec.drawn = 0;
     rec.waiting = true;
     if let (Deliver::Export(_), Some(n)) = (&rec.deliver, notice.as_mut()) {
-        **n = super::doc::Notice::status(format!("recording the opening: frame {} of {}", i + 1, rec.angles.len()), time.elapsed_secs());
+        **n = super::doc::Notice::status(
+            format!("recording the opening: frame {} of {}", i + 1, rec.angles.len()),
+            time.elapsed_secs(),
+        );
     }
     commands.spawn(Screenshot::primary_window()).observe(
-        |shot: On<ScreenshotCaptured>, rec: Option<ResMut<Recorder>>, layout: Res<Layout>, windows: Query<&Window, With<bevy::window::PrimaryWindow>>| {
+        |shot: On<ScreenshotCaptured>,
+         rec: Option<ResMut<Recorder>>,
+         layout: Res<Layout>,
+         windows: Query<&Window, With<bevy::window::PrimaryWindow>>| {
             let Some(mut rec) = rec else { return };
             rec.waiting = false;
             let Ok(img) = shot.image.clone().try_into_dynamic() else {
@@ -371,12 +398,18 @@ fn record(
                 let scale = windows.single().map_or(1.0, |w| w.scale_factor());
                 let r = layout.preview().unwrap_or(layout.canvas());
                 let (x, y) = ((r.min.x * scale) as u32, (r.min.y * scale) as u32);
-                let (w, h) = (((r.width() * scale) as u32).min(img.width().saturating_sub(x)).max(1), ((r.height() * scale) as u32).min(img.height().saturating_sub(y)).max(1));
+                let (w, h) = (
+                    ((r.width() * scale) as u32).min(img.width().saturating_sub(x)).max(1),
+                    ((r.height() * scale) as u32).min(img.height().saturating_sub(y)).max(1),
+                );
                 img = image::imageops::crop_imm(&img, x, y, w, h).to_image();
                 let side = img.width().max(img.height());
                 if side > GIF_MAX_SIDE {
                     let k = GIF_MAX_SIDE as f32 / side as f32;
-                    let (w, h) = (((img.width() as f32 * k).round() as u32).max(1), ((img.height() as f32 * k).round() as u32).max(1));
+                    let (w, h) = (
+                        ((img.width() as f32 * k).round() as u32).max(1),
+                        ((img.height() as f32 * k).round() as u32).max(1),
+                    );
                     img = image::imageops::resize(&img, w, h, image::imageops::FilterType::Triangle);
                 }
             }
@@ -400,13 +433,18 @@ pub fn frame_time_plugin(app: &mut App) {
     if std::env::var_os("FOLDLINGS_FRAME_LOG").is_some() && std::env::var_os("FOLDLINGS_PASS_TIMES").is_none() {
         app.add_plugins(bevy::diagnostic::LogDiagnosticsPlugin {
             wait_duration: std::time::Duration::from_secs(1),
-            filter: Some([FrameTimeDiagnosticsPlugin::FRAME_TIME, FrameTimeDiagnosticsPlugin::FRAME_COUNT].into_iter().collect()),
+            filter: Some(
+                [FrameTimeDiagnosticsPlugin::FRAME_TIME, FrameTimeDiagnosticsPlugin::FRAME_COUNT].into_iter().collect(),
+            ),
             ..default()
         });
     }
     // FOLDLINGS_PASS_TIMES=1: log the time of every render pass each second (profiling).
     if std::env::var_os("FOLDLINGS_PASS_TIMES").is_some() {
-        app.add_plugins((bevy::render::diagnostic::RenderDiagnosticsPlugin, bevy::diagnostic::LogDiagnosticsPlugin::default()));
+        app.add_plugins((
+            bevy::render::diagnostic::RenderDiagnosticsPlugin,
+            bevy::diagnostic::LogDiagnosticsPlugin::default(),
+        ));
     }
 }
 
@@ -456,7 +494,10 @@ mod tests {
         assert_eq!(a.len(), 50, "2 s at 25 frames a second");
         assert!((a[0] - GIF_CLOSED_DEG).abs() < 1e-4, "closed at the start: {}", a[0]);
         assert!((a[25] - 180.0).abs() < 1e-3, "flat in the middle: {}", a[25]);
-        assert!(a[..=25].windows(2).all(|w| w[1] > w[0]) && a[25..].windows(2).all(|w| w[1] < w[0]), "opens, then closes: {a:?}");
+        assert!(
+            a[..=25].windows(2).all(|w| w[1] > w[0]) && a[25..].windows(2).all(|w| w[1] < w[0]),
+            "opens, then closes: {a:?}"
+        );
         // The loop's seam (last frame to the first) is a step like the others: no repeated frame.
         assert!((a[49] - a[1]).abs() < 1e-3 && a[49] > a[0], "the last frame mirrors the second: {} {}", a[49], a[1]);
         let mut steps: Vec<f32> = a.windows(2).map(|w| (w[1] - w[0]).abs()).collect();
@@ -489,7 +530,12 @@ mod tests {
         assert_eq!(shown.len(), frames.len(), "one GIF frame per picture");
         assert!(delays.iter().all(|&d| d == 4), "4/100 s each: {delays:?}");
         for (k, (f, s)) in frames.iter().zip(&shown).enumerate() {
-            let worst = f.pixels().zip(s).map(|(p, q)| (0..3).map(|c| (p[c] as i32 - q[c] as i32).abs()).max().unwrap()).max().unwrap();
+            let worst = f
+                .pixels()
+                .zip(s)
+                .map(|(p, q)| (0..3).map(|c| (p[c] as i32 - q[c] as i32).abs()).max().unwrap())
+                .max()
+                .unwrap();
             assert!(worst <= 12, "frame {k}: every pixel within 12 levels of the picture (worst {worst})");
             assert!(s.iter().all(|p| p[3] == 255), "frame {k}: no hole where the background was kept");
         }
@@ -497,6 +543,9 @@ mod tests {
         let one = encode_gif(&frames[..1], 4).unwrap().len();
         assert!(bytes.len() < 3 * one, "{} bytes for 6 frames, {one} for one", bytes.len());
         assert!(encode_gif(&[], 4).is_err(), "no frames: an error");
-        assert!(encode_gif(&[frames[0].clone(), image::RgbImage::new(3, 3)], 4).is_err(), "frames of two sizes: an error");
+        assert!(
+            encode_gif(&[frames[0].clone(), image::RgbImage::new(3, 3)], 4).is_err(),
+            "frames of two sizes: an error"
+        );
     }
 }

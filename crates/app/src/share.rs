@@ -58,7 +58,8 @@ pub struct Opened {
 /// message to show; then nothing was written.
 pub fn open_link(data_dir: &Path, doc: &Doc, text: &str) -> Result<Opened, String> {
     let mut design = link::decode(text).map_err(|e| format!("could not open the link: {e}. Nothing was changed."))?;
-    foldlings_core::Model::solve(&design).map_err(|r| format!("could not open the link: its card does not fold ({r}). Nothing was changed."))?;
+    foldlings_core::Model::solve(&design)
+        .map_err(|r| format!("could not open the link: its card does not fold ({r}). Nothing was changed."))?;
     if design.name.as_deref().is_none_or(|n| n.trim().is_empty()) {
         design.name = Some("Shared card".into());
     }
@@ -70,13 +71,17 @@ pub fn open_link(data_dir: &Path, doc: &Doc, text: &str) -> Result<Opened, Strin
     } else {
         None
     };
-    let file = super::gallery::add(data_dir, &design).map_err(|e| format!("could not open the link: the card could not be added to the gallery ({e}). Nothing was changed."))?;
+    let file = super::gallery::add(data_dir, &design).map_err(|e| {
+        format!("could not open the link: the card could not be added to the gallery ({e}). Nothing was changed.")
+    })?;
     Ok(Opened { design, file, kept })
 }
 
 /// Opening links (headless: no window needed).
 pub fn plugin(app: &mut App) {
-    app.add_message::<OpenLink>().add_systems(Startup, start_link).add_systems(Update, open_links.in_set(AppSet::Tools));
+    app.add_message::<OpenLink>()
+        .add_systems(Startup, start_link)
+        .add_systems(Update, open_links.in_set(AppSet::Tools));
 }
 
 fn start_link(start: Option<Res<StartLink>>, mut links: MessageWriter<OpenLink>) {
@@ -102,7 +107,11 @@ fn open_links(
         match open_link(&dir.0, &doc, text) {
             Ok(o) => {
                 let name = o.design.name.clone().unwrap_or_default();
-                let kept = o.kept.as_ref().map(|k| format!(" (the design open before is kept in the gallery as {})", k.display())).unwrap_or_default();
+                let kept = o
+                    .kept
+                    .as_ref()
+                    .map(|k| format!(" (the design open before is kept in the gallery as {})", k.display()))
+                    .unwrap_or_default();
                 info!("opened a link: {name:?} as {}{kept}", o.file.display());
                 *notice = Notice::status(format!("opened “{name}” from the link as a new gallery entry{kept}"), now);
                 edits.write(Edit::Open { design: o.design, file: Some(o.file) });
@@ -121,7 +130,9 @@ fn open_links(
 
 /// The Export menu's Share and GIF (with a window: the clipboard, screenshots).
 pub fn ui_plugin(app: &mut App) {
-    app.add_message::<ShareAction>().add_plugins(super::render::recorder_plugin).add_systems(Update, share_actions.in_set(AppSet::Tools));
+    app.add_message::<ShareAction>()
+        .add_plugins(super::render::recorder_plugin)
+        .add_systems(Update, share_actions.in_set(AppSet::Tools));
     #[cfg(not(target_arch = "wasm32"))]
     app.init_non_send::<Clipboard>();
     // A link pasted into the address bar of the open page changes only its fragment: the page
@@ -177,7 +188,12 @@ fn share_actions(
                 }
                 let path = super::doc::export_dir(&dir.0).join(format!("{}.gif", slug(&doc.design)));
                 let deliver = super::render::Deliver::Export(path);
-                commands.insert_resource(super::render::Recorder::new(APP_GIF_SECONDS, deliver, true, Some(opening.target)));
+                commands.insert_resource(super::render::Recorder::new(
+                    APP_GIF_SECONDS,
+                    deliver,
+                    true,
+                    Some(opening.target),
+                ));
             }
             ShareAction::Share => {
                 let link = match link_of(&doc.design) {
@@ -191,7 +207,10 @@ fn share_actions(
                 #[cfg(not(target_arch = "wasm32"))]
                 {
                     let text = match clipboard.copy(&link) {
-                        Ok(()) => format!("copied a link to this card to the clipboard ({} characters): paste it in a message; Foldlings opens it as a new card", link.len()),
+                        Ok(()) => format!(
+                            "copied a link to this card to the clipboard ({} characters): paste it in a message; Foldlings opens it as a new card",
+                            link.len()
+                        ),
                         Err(e) => format!("could not copy the link to the clipboard ({e})"),
                     };
                     *notice = Notice::status(text, now);
@@ -261,17 +280,31 @@ mod web {
     /// browser can (a phone's share sheet; the link goes in the text), else downloads and the
     /// link on the clipboard. Called within the click's user activation (browsers allow a share
     /// for a few seconds after a tap; the screenshot takes a few frames).
-    pub fn share(commands: &mut Commands, doc: &Doc, data_dir: &Path, layout: &super::super::input::Layout, link: String) {
+    pub fn share(
+        commands: &mut Commands,
+        doc: &Doc,
+        data_dir: &Path,
+        layout: &super::super::input::Layout,
+        link: String,
+    ) {
         let name = slug(&doc.design);
         let title = doc.design.name.clone().unwrap_or_else(|| "A pop-up card".into());
         let svg = foldlings_export::svg(&doc.model, doc.design.name.as_deref());
         let folder = super::super::doc::export_dir(data_dir);
         let rect = layout.preview().unwrap_or(layout.canvas());
         commands.spawn(Screenshot::primary_window()).observe(
-            move |shot: On<ScreenshotCaptured>, mut notice: ResMut<Notice>, time: Res<Time>, windows: Query<&Window, With<bevy::window::PrimaryWindow>>| {
+            move |shot: On<ScreenshotCaptured>,
+                  mut notice: ResMut<Notice>,
+                  time: Res<Time>,
+                  windows: Query<&Window, With<bevy::window::PrimaryWindow>>| {
                 let scale = windows.single().map_or(1.0, |w| w.scale_factor());
                 let png = shot.image.clone().try_into_dynamic().map_err(|e| format!("{e:?}")).and_then(|img| {
-                    let img = img.crop_imm((rect.min.x * scale) as u32, (rect.min.y * scale) as u32, (rect.width() * scale) as u32, (rect.height() * scale) as u32);
+                    let img = img.crop_imm(
+                        (rect.min.x * scale) as u32,
+                        (rect.min.y * scale) as u32,
+                        (rect.width() * scale) as u32,
+                        (rect.height() * scale) as u32,
+                    );
                     let mut out = std::io::Cursor::new(Vec::new());
                     img.to_rgb8().write_to(&mut out, image::ImageFormat::Png).map_err(|e| e.to_string())?;
                     Ok(out.into_inner())
@@ -280,8 +313,15 @@ mod web {
                     Ok(png) => match web_share(&png, &svg, &name, &title, &link) {
                         Ok(true) => format!("sharing {name}.png and {name}.svg"),
                         Ok(false) | Err(_) => {
-                            let a = super::super::store::deliver(&folder.join(format!("{name}.png")), "image/png", &png).unwrap_or_else(|e| e);
-                            let b = super::super::store::deliver(&folder.join(format!("{name}.svg")), "image/svg+xml", svg.as_bytes()).unwrap_or_else(|e| e);
+                            let a =
+                                super::super::store::deliver(&folder.join(format!("{name}.png")), "image/png", &png)
+                                    .unwrap_or_else(|e| e);
+                            let b = super::super::store::deliver(
+                                &folder.join(format!("{name}.svg")),
+                                "image/svg+xml",
+                                svg.as_bytes(),
+                            )
+                            .unwrap_or_else(|e| e);
                             copy_text(&link);
                             format!("this browser cannot share files: {a}, {b}; the card's link is on the clipboard")
                         }
@@ -323,7 +363,10 @@ mod web {
     /// `navigator.clipboard.writeText` (needs a secure page and focus; a refusal is ignored: the
     /// files were downloaded).
     fn copy_text(text: &str) {
-        let f = js_sys::Function::new_with_args("t", "if (navigator.clipboard) navigator.clipboard.writeText(t).catch(function () {});");
+        let f = js_sys::Function::new_with_args(
+            "t",
+            "if (navigator.clipboard) navigator.clipboard.writeText(t).catch(function () {});",
+        );
         let _ = f.call1(&wasm_bindgen::JsValue::NULL, &wasm_bindgen::JsValue::from_str(text));
     }
 }

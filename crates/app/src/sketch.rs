@@ -11,13 +11,13 @@ use super::doc::{Doc, Notice, Selection};
 use super::entities::{EdgeNode, Facing, PlaneNode, Spawned};
 use super::input::{Layout, SketchView, TAP_PX, sheet_to_world2d};
 use super::tools::Tool;
-use foldlings_core::geom;
-use foldlings_core::model::{EdgeKind, Orientation};
-use foldlings_core::sketch::Sense;
 use bevy::camera::visibility::RenderLayers;
 use bevy::camera::{ClearColorConfig, Viewport};
 use bevy::prelude::*;
 use bevy_prototype_lyon::prelude::*;
+use foldlings_core::geom;
+use foldlings_core::model::{EdgeKind, Orientation};
+use foldlings_core::sketch::Sense;
 
 pub const SKETCH_LAYER: usize = 1;
 pub const BACKGROUND: Color = Color::srgb(0.16, 0.17, 0.19);
@@ -60,15 +60,22 @@ struct GuideShape;
 pub const OUTSIDE_SAFE_AREA: Color = Color::srgb(0.85, 0.2, 0.75);
 
 pub fn plugin(app: &mut App) {
-    app.add_plugins(ShapePlugin)
-        .insert_resource(ClearColor(BACKGROUND))
-        .add_systems(Startup, setup)
-        .add_systems(
-            Update,
-            (layout_from_window, sketch_camera, build_sketch, highlight, safe_area_marks, safe_area_guide, tool_preview, refused_shape, refusal_marks)
-                .chain()
-                .in_set(AppSet::Visuals),
-        );
+    app.add_plugins(ShapePlugin).insert_resource(ClearColor(BACKGROUND)).add_systems(Startup, setup).add_systems(
+        Update,
+        (
+            layout_from_window,
+            sketch_camera,
+            build_sketch,
+            highlight,
+            safe_area_marks,
+            safe_area_guide,
+            tool_preview,
+            refused_shape,
+            refusal_marks,
+        )
+            .chain()
+            .in_set(AppSet::Visuals),
+    );
 }
 
 fn setup(mut commands: Commands) {
@@ -80,11 +87,35 @@ fn setup(mut commands: Commands) {
     ));
     let hidden = Visibility::Hidden;
     commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 4.0), RenderLayers::layer(SKETCH_LAYER), Highlight));
-    commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 4.5), RenderLayers::layer(SKETCH_LAYER), SafeAreaShape));
-    commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 4.6), RenderLayers::layer(SKETCH_LAYER), GuideShape));
+    commands.spawn((
+        speck(),
+        hidden,
+        Transform::from_xyz(0.0, 0.0, 4.5),
+        RenderLayers::layer(SKETCH_LAYER),
+        SafeAreaShape,
+    ));
+    commands.spawn((
+        speck(),
+        hidden,
+        Transform::from_xyz(0.0, 0.0, 4.6),
+        RenderLayers::layer(SKETCH_LAYER),
+        GuideShape,
+    ));
     commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 5.0), RenderLayers::layer(SKETCH_LAYER), ToolShape));
-    commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 6.0), RenderLayers::layer(SKETCH_LAYER), RefusedShape));
-    commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 6.5), RenderLayers::layer(SKETCH_LAYER), RefusalMarks));
+    commands.spawn((
+        speck(),
+        hidden,
+        Transform::from_xyz(0.0, 0.0, 6.0),
+        RenderLayers::layer(SKETCH_LAYER),
+        RefusedShape,
+    ));
+    commands.spawn((
+        speck(),
+        hidden,
+        Transform::from_xyz(0.0, 0.0, 6.5),
+        RenderLayers::layer(SKETCH_LAYER),
+        RefusalMarks,
+    ));
 }
 
 /// Keep [`Layout`] in step with the window size.
@@ -222,7 +253,13 @@ fn build_sketch(
     let card = view.card;
     let w2 = |p: kurbo::Point| sheet_to_world2d(card, [p.x, p.y]);
     let paint = |commands: &mut Commands, shape: Shape, z: f32| {
-        commands.spawn((shape, Transform::from_xyz(0.0, 0.0, z), RenderLayers::layer(SKETCH_LAYER), SketchPaint, Spawned));
+        commands.spawn((
+            shape,
+            Transform::from_xyz(0.0, 0.0, z),
+            RenderLayers::layer(SKETCH_LAYER),
+            SketchPaint,
+            Spawned,
+        ));
     };
     // Fills by colour (`None`: holes, painted in the background colour above the paper). Planes
     // are faces of one planar graph and never overlap, so the even-odd rule over all the rings
@@ -230,7 +267,8 @@ fn build_sketch(
     let mut fills: Vec<(Option<Orientation>, Vec<Vec<Vec2>>)> = vec![];
     for (plane, facing) in &planes {
         let key = (!plane.hole).then_some(facing.0);
-        let rings = m.graph.face_rings(plane.index, geom::FLATTEN_TOL).into_iter().map(|r| r.into_iter().map(w2).collect());
+        let rings =
+            m.graph.face_rings(plane.index, geom::FLATTEN_TOL).into_iter().map(|r| r.into_iter().map(w2).collect());
         match fills.iter_mut().find(|(k, _)| *k == key) {
             Some((_, all)) => all.extend(rings),
             None => fills.push((key, rings.collect())),
@@ -270,7 +308,9 @@ fn build_sketch(
             }
         }
     }
-    for (lines, color, width, z) in [(borders, CUT, 1.5, 2.0), (valleys, VALLEY, 1.6, 2.5), (mountains, MOUNTAIN, 1.6, 2.5), (cuts, CUT, 2.0, 3.0)] {
+    for (lines, color, width, z) in
+        [(borders, CUT, 1.5, 2.0), (valleys, VALLEY, 1.6, 2.5), (mountains, MOUNTAIN, 1.6, 2.5), (cuts, CUT, 2.0, 3.0)]
+    {
         if drawable(&lines) {
             paint(&mut commands, stroke_shape(&lines, color, width * px), z);
         }
@@ -282,7 +322,9 @@ fn bez_points(path: &kurbo::BezPath) -> Vec<Vec<kurbo::Point>> {
     for seg in path.segments() {
         let pts = geom::flatten(&seg, geom::FLATTEN_TOL);
         match out.last_mut() {
-            Some(l) if l.last().is_some_and(|q| pts.first().is_some_and(|p| p.distance(*q) < 1e-9)) => l.extend(pts.into_iter().skip(1)),
+            Some(l) if l.last().is_some_and(|q| pts.first().is_some_and(|p| p.distance(*q) < 1e-9)) => {
+                l.extend(pts.into_iter().skip(1))
+            }
             _ => out.push(pts),
         }
     }
@@ -299,7 +341,12 @@ fn show(vis: &mut Visibility, on: bool) {
 /// The selected feature's outline (and its twin's), with its handles: a ring as large as a
 /// finger's tap ([`TAP_PX`]) at each corner, V-fold point and cut end, and at the middle of each
 /// fold that drags ([`super::tools::handles`]).
-fn highlight(doc: Res<Doc>, layout: Res<Layout>, selection: Res<Selection>, mut shape: Single<(&mut Shape, &mut Visibility), With<Highlight>>) {
+fn highlight(
+    doc: Res<Doc>,
+    layout: Res<Layout>,
+    selection: Res<Selection>,
+    mut shape: Single<(&mut Shape, &mut Visibility), With<Highlight>>,
+) {
     if !selection.is_changed() && !doc.is_changed() && !layout.is_changed() {
         return;
     }
@@ -311,7 +358,11 @@ fn highlight(doc: Res<Doc>, layout: Res<Layout>, selection: Res<Selection>, mut 
         .unwrap_or_default()
         .into_iter()
         .filter_map(|s| doc.model.features().get(s))
-        .flat_map(|f| bez_points(&f.outline).into_iter().map(|r| r.into_iter().map(|p| sheet_to_world2d(view.card, [p.x, p.y])).collect::<Vec<_>>()))
+        .flat_map(|f| {
+            bez_points(&f.outline)
+                .into_iter()
+                .map(|r| r.into_iter().map(|p| sheet_to_world2d(view.card, [p.x, p.y])).collect::<Vec<_>>())
+        })
         .collect();
     let handles = selection.0.map(|i| super::tools::handles(&doc, i)).unwrap_or_default();
     show(&mut shape.1, drawable(&lines));
@@ -332,7 +383,11 @@ fn highlight(doc: Res<Doc>, layout: Res<Layout>, selection: Res<Selection>, mut 
 
 /// Mark the features that stick out past the closed card (`fabrication::safe_area`): the card
 /// would not fit its envelope. The status bar counts them.
-fn safe_area_marks(doc: Res<Doc>, layout: Res<Layout>, mut shape: Single<(&mut Shape, &mut Visibility), With<SafeAreaShape>>) {
+fn safe_area_marks(
+    doc: Res<Doc>,
+    layout: Res<Layout>,
+    mut shape: Single<(&mut Shape, &mut Visibility), With<SafeAreaShape>>,
+) {
     if !doc.is_changed() && !layout.is_changed() {
         return;
     }
@@ -355,7 +410,12 @@ fn safe_area_marks(doc: Res<Doc>, layout: Res<Layout>, mut shape: Single<(&mut S
 
 /// While a box is dragged across the card's fold: dashed lines where its bottom (below) and top
 /// (above) may reach for it to stay inside the closed card (`fabrication::box_safe_limits`).
-fn safe_area_guide(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shape: Single<(&mut Shape, &mut Visibility), With<GuideShape>>) {
+fn safe_area_guide(
+    doc: Res<Doc>,
+    layout: Res<Layout>,
+    tool: Res<Tool>,
+    mut shape: Single<(&mut Shape, &mut Visibility), With<GuideShape>>,
+) {
     if !tool.is_changed() && !layout.is_changed() {
         return;
     }
@@ -363,7 +423,8 @@ fn safe_area_guide(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shap
     let card = doc.design.card;
     let mut lines = vec![];
     if let Tool::Box(super::tools::BoxTool::Dragging { from, to }) = &*tool
-        && let Some((bottom, top)) = foldlings_core::fabrication::box_safe_limits(card.height, from[1].min(to[1]), from[1].max(to[1]))
+        && let Some((bottom, top)) =
+            foldlings_core::fabrication::box_safe_limits(card.height, from[1].min(to[1]), from[1].max(to[1]))
     {
         let (x0, x1) = (from[0].min(to[0]) - 4.0, from[0].max(to[0]) + 4.0);
         for y in [bottom, top] {
@@ -377,7 +438,12 @@ fn safe_area_guide(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shap
     *shape.0 = stroke_shape(&lines, OUTSIDE_SAFE_AREA, 2.0 * view.mm_per_px);
 }
 
-fn tool_preview(doc: Res<Doc>, layout: Res<Layout>, tool: Res<Tool>, mut shape: Single<(&mut Shape, &mut Visibility), With<ToolShape>>) {
+fn tool_preview(
+    doc: Res<Doc>,
+    layout: Res<Layout>,
+    tool: Res<Tool>,
+    mut shape: Single<(&mut Shape, &mut Visibility), With<ToolShape>>,
+) {
     if !tool.is_changed() && !layout.is_changed() {
         return;
     }

@@ -64,7 +64,11 @@ mod imp {
     /// The files in `dir` (not below it) ending in `.ext`, sorted.
     pub fn list(dir: &Path, ext: &str) -> Vec<PathBuf> {
         let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-            .map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).filter(|p| p.extension().is_some_and(|x| x == ext)).collect())
+            .map(|rd| {
+                rd.filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| p.extension().is_some_and(|x| x == ext))
+                    .collect()
+            })
             .unwrap_or_default();
         files.sort();
         files
@@ -99,7 +103,9 @@ mod imp {
         let w = web_sys::window().ok_or_else(|| io::Error::other("no browser window"))?;
         match w.local_storage() {
             Ok(Some(s)) => Ok(s),
-            Ok(None) => Err(io::Error::other("this browser has no local storage: designs are not kept after the page closes")),
+            Ok(None) => {
+                Err(io::Error::other("this browser has no local storage: designs are not kept after the page closes"))
+            }
             Err(e) => Err(io::Error::other(format!(
                 "the browser refuses local storage ({}): designs are not kept after the page closes",
                 js_text(&e)
@@ -160,8 +166,11 @@ mod imp {
     }
 
     pub fn deliver(path: &Path, mime: &str, bytes: &[u8]) -> Result<String, String> {
-        let name = path.file_name().map_or_else(|| "foldlings-export".to_string(), |n| n.to_string_lossy().into_owned());
-        download(&name, mime, bytes).map(|()| format!("downloaded {name}")).map_err(|e| format!("could not download {name}: {}", js_text(&e)))
+        let name =
+            path.file_name().map_or_else(|| "foldlings-export".to_string(), |n| n.to_string_lossy().into_owned());
+        download(&name, mime, bytes)
+            .map(|()| format!("downloaded {name}"))
+            .map_err(|e| format!("could not download {name}: {}", js_text(&e)))
     }
 
     fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), wasm_bindgen::JsValue> {

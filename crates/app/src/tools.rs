@@ -17,14 +17,13 @@ use super::AppSet;
 use super::doc::{Action, Doc, Edit, Mirror, Selection};
 pub use super::input::{NUDGE_MM, NUDGE_SHIFT_MM, ToolEvent, ToolInput};
 use super::mode::Screen;
+use bevy::prelude::*;
 use foldlings_core::design::FeatureSpec;
 use foldlings_core::edit::{Edit as CoreEdit, End, Side};
 use foldlings_core::sketch::FoldRole;
-use bevy::prelude::*;
 use kurbo::Shape as _;
 
 pub type P = [f64; 2];
-
 
 /// What a machine needs to know about the world.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -52,7 +51,6 @@ pub enum Effect {
 /// at the default zoom): a finger's wobble stays a tap, a deliberate drag starts at once.
 pub const DRAG_START: f64 = 0.3;
 
-
 fn dist(a: P, b: P) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
 }
@@ -62,7 +60,10 @@ fn dist(a: P, b: P) -> f64 {
 pub enum BoxTool {
     #[default]
     Idle,
-    Dragging { from: P, to: P },
+    Dragging {
+        from: P,
+        to: P,
+    },
 }
 
 pub const MIN_SIDE: f64 = 1.0;
@@ -200,7 +201,9 @@ impl VfoldTool {
                 if c.len() >= 2 { (VfoldTool::Point(c, None), None) } else { (VfoldTool::Idle, None) }
             }
             (VfoldTool::Point(c, _), Hover(p) | Down(p) | Move(p)) => (VfoldTool::Point(c, Some(p)), None),
-            (VfoldTool::Point(c, _), Up(p)) => (VfoldTool::Idle, Some(Effect::Commit(FeatureSpec::Vfold { cut: c, point: p }))),
+            (VfoldTool::Point(c, _), Up(p)) => {
+                (VfoldTool::Idle, Some(Effect::Commit(FeatureSpec::Vfold { cut: c, point: p })))
+            }
             (_, Cancel) => (VfoldTool::Idle, None),
             (s, _) => (s, None),
         }
@@ -213,8 +216,13 @@ impl VfoldTool {
 pub enum SelectTool {
     #[default]
     Idle,
-    Pressed { at: P },
-    Dragging { at: P, last: P },
+    Pressed {
+        at: P,
+    },
+    Dragging {
+        at: P,
+        last: P,
+    },
 }
 
 impl SelectTool {
@@ -222,8 +230,12 @@ impl SelectTool {
         use ToolEvent::*;
         match (self, ev) {
             (SelectTool::Idle, Down(p)) => (SelectTool::Pressed { at: p }, None),
-            (SelectTool::Pressed { at }, Move(p)) if dist(at, p) > DRAG_START * ctx.tap => (SelectTool::Dragging { at, last: p }, Some(Effect::Drag { at, to: p })),
-            (SelectTool::Dragging { at, last }, Move(p)) if p != last => (SelectTool::Dragging { at, last: p }, Some(Effect::Drag { at, to: p })),
+            (SelectTool::Pressed { at }, Move(p)) if dist(at, p) > DRAG_START * ctx.tap => {
+                (SelectTool::Dragging { at, last: p }, Some(Effect::Drag { at, to: p }))
+            }
+            (SelectTool::Dragging { at, last }, Move(p)) if p != last => {
+                (SelectTool::Dragging { at, last: p }, Some(Effect::Drag { at, to: p }))
+            }
             (SelectTool::Pressed { at }, Up(_)) => (SelectTool::Idle, Some(Effect::SelectAt(at))),
             // One edit (one undo step) per drag, on release.
             (SelectTool::Dragging { at, .. }, Up(p)) => (SelectTool::Idle, Some(Effect::DragEnd { at, to: p })),
@@ -249,7 +261,11 @@ pub enum Grab {
 impl Grab {
     pub fn index(&self) -> usize {
         match *self {
-            Grab::Body { index, .. } | Grab::Fold { index, .. } | Grab::Corner { index, .. } | Grab::Point { index, .. } | Grab::CutEnd { index, .. } => index,
+            Grab::Body { index, .. }
+            | Grab::Fold { index, .. }
+            | Grab::Corner { index, .. }
+            | Grab::Point { index, .. }
+            | Grab::CutEnd { index, .. } => index,
         }
     }
 
@@ -261,7 +277,9 @@ impl Grab {
         match *self {
             Grab::Body { index, twin } => CoreEdit::Move { index, by: m(twin) },
             Grab::Fold { index, side, y } => CoreEdit::MoveFold { index, side, y: y + d[1] },
-            Grab::Corner { index, corner, from, twin } => CoreEdit::MoveCorner { index, corner, to: plus(from, m(twin)) },
+            Grab::Corner { index, corner, from, twin } => {
+                CoreEdit::MoveCorner { index, corner, to: plus(from, m(twin)) }
+            }
             Grab::Point { index, from, twin } => CoreEdit::MovePoint { index, to: plus(from, m(twin)) },
             Grab::CutEnd { index, end, from, twin } => CoreEdit::MoveCutEnd { index, end, to: plus(from, m(twin)) },
         }
@@ -287,7 +305,10 @@ pub fn handles(doc: &Doc, i: usize) -> Vec<Handle> {
         let place = |p: &P| if twin { [w - p[0], p[1]] } else { *p };
         match spec {
             FeatureSpec::Polygon { points } => {
-                out.extend(points.iter().enumerate().map(|(corner, p)| Handle { at: place(p), grab: Grab::Corner { index: i, corner, from: *p, twin } }));
+                out.extend(points.iter().enumerate().map(|(corner, p)| Handle {
+                    at: place(p),
+                    grab: Grab::Corner { index: i, corner, from: *p, twin },
+                }));
             }
             FeatureSpec::Vfold { cut, point } => {
                 out.push(Handle { at: place(point), grab: Grab::Point { index: i, from: *point, twin } });
@@ -331,9 +352,15 @@ pub fn grab_at(doc: &Doc, selected: Option<usize>, p: P, tap: f64) -> Option<Gra
         for s in doc.solved_of(i) {
             let Some(f) = doc.model.features().get(s) else { continue };
             for (role, side) in [(FoldRole::Top, Side::Top), (FoldRole::Bottom, Side::Bottom)] {
-                let Some(fl) = f.folds.iter().map(|&k| &doc.model.sketch.folds[k]).find(|fl| fl.role == role) else { continue };
+                let Some(fl) = f.folds.iter().map(|&k| &doc.model.sketch.folds[k]).find(|fl| fl.role == role) else {
+                    continue;
+                };
                 let (x0, x1) = (fl.line.p0.x.min(fl.line.p1.x), fl.line.p0.x.max(fl.line.p1.x));
-                if !matches!(doc.design.features[i], FeatureSpec::Vfold { .. }) && (p[1] - fl.line.p0.y).abs() <= tap && p[0] >= x0 - tap && p[0] <= x1 + tap {
+                if !matches!(doc.design.features[i], FeatureSpec::Vfold { .. })
+                    && (p[1] - fl.line.p0.y).abs() <= tap
+                    && p[0] >= x0 - tap
+                    && p[0] <= x1 + tap
+                {
                     return Some(Grab::Fold { index: i, side, y: fl.line.p0.y });
                 }
             }
@@ -491,8 +518,6 @@ pub fn vfold_apex(doc: &Doc, cut: &[P], at: P) -> Option<P> {
         .map(|(_, p)| [p.x, p.y])
 }
 
-
-
 pub fn plugin(app: &mut App) {
     app.add_message::<ToolInput>()
         .init_resource::<Tool>()
@@ -516,11 +541,13 @@ fn solved_at(doc: &Doc, p: P, tap: f64) -> Option<usize> {
         feats
             .iter()
             .rev()
-            .find(|f| f.bbox.inflate(tap, tap).contains(pt) && {
-                let r = f.bbox;
-                let dx = (pt.x - r.x0).abs().min((pt.x - r.x1).abs());
-                let dy = (pt.y - r.y0).abs().min((pt.y - r.y1).abs());
-                dx.min(dy) <= tap
+            .find(|f| {
+                f.bbox.inflate(tap, tap).contains(pt) && {
+                    let r = f.bbox;
+                    let dx = (pt.x - r.x0).abs().min((pt.x - r.x1).abs());
+                    let dy = (pt.y - r.y0).abs().min((pt.y - r.y1).abs());
+                    dx.min(dy) <= tap
+                }
             })
             .map(|f| f.index)
     })
@@ -529,7 +556,9 @@ fn solved_at(doc: &Doc, p: P, tap: f64) -> Option<usize> {
 fn spec_anchor(spec: &FeatureSpec) -> P {
     match spec {
         FeatureSpec::Box { from, .. } => *from,
-        FeatureSpec::Polygon { points } | FeatureSpec::Freeform { points } => points.first().copied().unwrap_or_default(),
+        FeatureSpec::Polygon { points } | FeatureSpec::Freeform { points } => {
+            points.first().copied().unwrap_or_default()
+        }
         FeatureSpec::Vfold { point, .. } => *point,
     }
 }
@@ -725,7 +754,10 @@ mod tests {
         }
         let (f, e) = f.step(ToolEvent::Up([0., 5.]), &CTX);
         assert_eq!(f, FreeformTool::Idle);
-        assert_eq!(e, Some(Effect::Commit(FeatureSpec::Freeform { points: vec![[0., 0.], [5., 0.], [5., 5.], [0., 5.]] })));
+        assert_eq!(
+            e,
+            Some(Effect::Commit(FeatureSpec::Freeform { points: vec![[0., 0.], [5., 0.], [5., 5.], [0., 5.]] }))
+        );
 
         let v = VfoldTool::Idle.step(ToolEvent::Down([50., 70.]), &CTX).0;
         let v = v.step(ToolEvent::Move([50., 140.]), &CTX).0;
@@ -734,7 +766,10 @@ mod tests {
         assert_eq!(v, VfoldTool::Point(vec![[50., 70.], [50., 140.]], None));
         let v = v.step(ToolEvent::Down([80., 105.]), &CTX).0;
         let (_, e) = v.step(ToolEvent::Up([80., 105.]), &CTX);
-        assert_eq!(e, Some(Effect::Commit(FeatureSpec::Vfold { cut: vec![[50., 70.], [50., 140.]], point: [80., 105.] })));
+        assert_eq!(
+            e,
+            Some(Effect::Commit(FeatureSpec::Vfold { cut: vec![[50., 70.], [50., 140.]], point: [80., 105.] }))
+        );
     }
 
     #[test]
@@ -748,7 +783,10 @@ mod tests {
         let (c, at) = t.preview().apex.expect("a marker follows the pointer");
         assert_eq!((c, at), (cut.clone(), [80., 99.]));
         let apex = vfold_apex(&doc, &cut, at).expect("the cut crosses the master fold");
-        assert!((apex[0] - 80.0).abs() < 1e-9 && (apex[1] - 105.0).abs() < 1e-9, "snapped onto the fold at y = 105: {apex:?}");
+        assert!(
+            (apex[0] - 80.0).abs() < 1e-9 && (apex[1] - 105.0).abs() < 1e-9,
+            "snapped onto the fold at y = 105: {apex:?}"
+        );
         assert_eq!(vfold_apex(&doc, &[[50., 20.], [50., 60.]], at), None, "a cut that crosses no fold has no point");
         // A finger resting before lifting moves the marker too.
         let (t, _) = t.step(ToolEvent::Down([90., 110.]), &CTX);
@@ -762,26 +800,43 @@ mod tests {
         let doc = Doc::new(d).expect("the trapezoid folds");
         let s = doc.solved_of(0)[0];
         let f = &doc.model.features()[s];
-        let y = |role| f.folds.iter().map(|&k| &doc.model.sketch.folds[k]).find(|fl| fl.role == role).map(|fl| fl.line.p0.y);
+        let y = |role| {
+            f.folds.iter().map(|&k| &doc.model.sketch.folds[k]).find(|fl| fl.role == role).map(|fl| fl.line.p0.y)
+        };
         let (top, bottom) = (y(FoldRole::Top).expect("top fold"), y(FoldRole::Bottom).expect("bottom fold"));
         assert!(top < 105.0 && bottom > 105.0, "folds either side of the card's fold: {top} {bottom}");
         let g = grab_at(&doc, Some(0), [70., top + 1.0], 4.0).expect("a grab");
         assert_eq!(g, Grab::Fold { index: 0, side: Side::Top, y: top }, "grabbed at the top fold");
-        assert_eq!(g.edit([70., top + 1.0], [71., top + 9.0]), CoreEdit::MoveFold { index: 0, side: Side::Top, y: top + 8.0 }, "follows the pointer's travel down");
+        assert_eq!(
+            g.edit([70., top + 1.0], [71., top + 9.0]),
+            CoreEdit::MoveFold { index: 0, side: Side::Top, y: top + 8.0 },
+            "follows the pointer's travel down"
+        );
         let g = grab_at(&doc, Some(0), [70., bottom - 1.0], 4.0).expect("a grab");
         assert_eq!(g, Grab::Fold { index: 0, side: Side::Bottom, y: bottom }, "grabbed at the bottom fold");
         let g = grab_at(&doc, Some(0), [101., 61.], 4.0).expect("a grab");
-        assert_eq!(g, Grab::Corner { index: 0, corner: 1, from: [100., 60.], twin: false }, "a corner before the fold near it");
+        assert_eq!(
+            g,
+            Grab::Corner { index: 0, corner: 1, from: [100., 60.], twin: false },
+            "a corner before the fold near it"
+        );
         assert_eq!(g.edit([101., 61.], [104., 59.]), CoreEdit::MoveCorner { index: 0, corner: 1, to: [103., 58.] });
         let g = grab_at(&doc, Some(0), [70., 125.], 4.0).expect("a grab");
         assert_eq!(g, Grab::Body { index: 0, twin: false }, "inside: the whole shape");
         assert_eq!(g.edit([70., 125.], [75., 128.]), CoreEdit::Move { index: 0, by: [5., 3.] }, "in x and y");
-        assert_eq!(grab_at(&doc, None, [70., top], 4.0), Some(Grab::Body { index: 0, twin: false }), "unselected: a press on it grabs it whole");
+        assert_eq!(
+            grab_at(&doc, None, [70., top], 4.0),
+            Some(Grab::Body { index: 0, twin: false }),
+            "unselected: a press on it grabs it whole"
+        );
         assert_eq!(grab_at(&doc, Some(0), [5., 5.], 4.0), None, "a drag that starts on bare paper grabs nothing");
         assert_eq!(handles(&doc, 0).len(), 6, "four corners and two folds");
         // Taps: on a corner, remove it; on an edge, add one there; elsewhere, nothing.
         assert_eq!(corner_tap(&doc, Some(0), [40.5, 60.5], 4.0), Some(CoreEdit::RemoveCorner { index: 0, corner: 0 }));
-        assert_eq!(corner_tap(&doc, Some(0), [70., 61.], 4.0), Some(CoreEdit::AddCorner { index: 0, after: 0, at: [70., 60.] }));
+        assert_eq!(
+            corner_tap(&doc, Some(0), [70., 61.], 4.0),
+            Some(CoreEdit::AddCorner { index: 0, after: 0, at: [70., 60.] })
+        );
         assert_eq!(corner_tap(&doc, Some(0), [70., 110.], 4.0), None, "inside is a selection tap");
         assert_eq!(corner_tap(&doc, None, [40., 60.], 4.0), None, "nothing selected");
     }
@@ -794,7 +849,11 @@ mod tests {
         let doc = Doc::new(d).expect("a mirrored V-fold folds");
         let g = grab_at(&doc, Some(0), [118.5, 105.], 4.0).expect("the twin's point");
         assert_eq!(g, Grab::Point { index: 0, from: [30., 105.], twin: true });
-        assert_eq!(g.edit([118., 105.], [113., 105.]), CoreEdit::MovePoint { index: 0, to: [35., 105.] }, "5 mm left on the twin is 5 mm right on the feature");
+        assert_eq!(
+            g.edit([118., 105.], [113., 105.]),
+            CoreEdit::MovePoint { index: 0, to: [35., 105.] },
+            "5 mm left on the twin is 5 mm right on the feature"
+        );
         let g = grab_at(&doc, Some(0), [98., 141.], 4.0).expect("the twin's cut end");
         assert_eq!(g, Grab::CutEnd { index: 0, end: End::Last, from: [50., 140.], twin: true });
     }
@@ -808,7 +867,14 @@ mod tests {
         assert_eq!(e, Some(Effect::Drag { at: [10., 10.], to: [10., 20.] }), "every move of the drag is shown");
         let (s, e) = s.step(ToolEvent::Move([10., 22.]), &CTX);
         assert_eq!(e, Some(Effect::Drag { at: [10., 10.], to: [10., 22.] }));
-        assert_eq!(s.clone().step(ToolEvent::Up([10., 22.]), &CTX), (SelectTool::Idle, Some(Effect::DragEnd { at: [10., 10.], to: [10., 22.] })));
-        assert_eq!(s.step(ToolEvent::Cancel, &CTX), (SelectTool::Idle, Some(Effect::DragCancel)), "a pinch abandons the drag");
+        assert_eq!(
+            s.clone().step(ToolEvent::Up([10., 22.]), &CTX),
+            (SelectTool::Idle, Some(Effect::DragEnd { at: [10., 10.], to: [10., 22.] }))
+        );
+        assert_eq!(
+            s.step(ToolEvent::Cancel, &CTX),
+            (SelectTool::Idle, Some(Effect::DragCancel)),
+            "a pinch abandons the drag"
+        );
     }
 }

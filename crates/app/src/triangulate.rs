@@ -17,7 +17,11 @@ pub fn triangulate(rings: &[Vec<kurbo::Point>]) -> Option<(Vec<[f32; 2]>, Vec<u1
     let path = b.build();
     let mut buffers: tess::VertexBuffers<tess::math::Point, u16> = tess::VertexBuffers::new();
     tess::FillTessellator::new()
-        .tessellate_path(&path, &tess::FillOptions::even_odd().with_tolerance(0.05), &mut tess::geometry_builder::simple_builder(&mut buffers))
+        .tessellate_path(
+            &path,
+            &tess::FillOptions::even_odd().with_tolerance(0.05),
+            &mut tess::geometry_builder::simple_builder(&mut buffers),
+        )
         .ok()?;
     if buffers.indices.is_empty() {
         return None;

@@ -6,14 +6,14 @@
 use super::AppSet;
 use super::doc::{Action, DataDir, Doc, Mirror, Notice, Selection, slug};
 use super::input::{Layout, STATUS_PX, SketchView, TOOLBAR_PX, UiCapture, Views};
-use super::opening::Opening;
 use super::keys;
+use super::mode::Screen;
+use super::opening::Opening;
 use super::tools::{Tool, ToolKind};
 use bevy::camera::ClearColorConfig;
 use bevy::camera::visibility::RenderLayers;
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
-use super::mode::Screen;
 use bevy_egui::input::EguiWantsInput;
 use bevy_egui::{EguiContexts, EguiGlobalSettings, EguiPlugin, EguiPrimaryContextPass, PrimaryEguiContext, egui};
 
@@ -29,7 +29,12 @@ pub fn plugin(app: &mut App) {
         // The kiosk has its own screens (kiosk_ui).
         .add_systems(
             EguiPrimaryContextPass,
-            (toolbar, card_screen, folder_screen, gallery_screen.run_if(in_state(Screen::Gallery).and_then(resource_exists::<super::gallery::Gallery>)))
+            (
+                toolbar,
+                card_screen,
+                folder_screen,
+                gallery_screen.run_if(in_state(Screen::Gallery).and_then(resource_exists::<super::gallery::Gallery>)),
+            )
                 .chain()
                 .run_if(not(resource_exists::<super::kiosk::Kiosk>)),
         );
@@ -75,20 +80,27 @@ fn png_export(
         let logical = layout.preview().unwrap_or(layout.canvas());
         // The screenshot is in physical pixels.
         let rect = Rect::from_corners(logical.min * scale, logical.max * scale);
-        commands.spawn(Screenshot::primary_window()).observe(move |shot: On<ScreenshotCaptured>, mut notice: ResMut<Notice>, time: Res<Time>| {
-            let text = match shot.image.clone().try_into_dynamic() {
-                Ok(img) => {
-                    let img = img.crop_imm(rect.min.x as u32, rect.min.y as u32, rect.width() as u32, rect.height() as u32);
-                    let mut png = std::io::Cursor::new(Vec::new());
-                    match img.to_rgb8().write_to(&mut png, image::ImageFormat::Png) {
-                        Ok(()) => super::store::deliver(&path, "image/png", png.get_ref()).unwrap_or_else(|e| e),
-                        Err(e) => format!("could not encode {}: {e}", path.display()),
+        commands.spawn(Screenshot::primary_window()).observe(
+            move |shot: On<ScreenshotCaptured>, mut notice: ResMut<Notice>, time: Res<Time>| {
+                let text = match shot.image.clone().try_into_dynamic() {
+                    Ok(img) => {
+                        let img = img.crop_imm(
+                            rect.min.x as u32,
+                            rect.min.y as u32,
+                            rect.width() as u32,
+                            rect.height() as u32,
+                        );
+                        let mut png = std::io::Cursor::new(Vec::new());
+                        match img.to_rgb8().write_to(&mut png, image::ImageFormat::Png) {
+                            Ok(()) => super::store::deliver(&path, "image/png", png.get_ref()).unwrap_or_else(|e| e),
+                            Err(e) => format!("could not encode {}: {e}", path.display()),
+                        }
                     }
-                }
-                Err(e) => format!("could not read the screenshot: {e:?}"),
-            };
-            *notice = Notice::status(text, time.elapsed_secs());
-        });
+                    Err(e) => format!("could not read the screenshot: {e:?}"),
+                };
+                *notice = Notice::status(text, time.elapsed_secs());
+            },
+        );
     }
 }
 
@@ -139,10 +151,18 @@ fn toolbar(
                 }
             }
             ui.separator();
-            if ui.add_enabled(!doc.undo.is_empty(), egui::Button::new("Undo")).on_hover_text(keys::shortcut(Action::Undo).unwrap_or_default()).clicked() {
+            if ui
+                .add_enabled(!doc.undo.is_empty(), egui::Button::new("Undo"))
+                .on_hover_text(keys::shortcut(Action::Undo).unwrap_or_default())
+                .clicked()
+            {
                 actions.write(Action::Undo);
             }
-            if ui.add_enabled(!doc.redo.is_empty(), egui::Button::new("Redo")).on_hover_text(keys::shortcut(Action::Redo).unwrap_or_default()).clicked() {
+            if ui
+                .add_enabled(!doc.redo.is_empty(), egui::Button::new("Redo"))
+                .on_hover_text(keys::shortcut(Action::Redo).unwrap_or_default())
+                .clicked()
+            {
                 actions.write(Action::Redo);
             }
             if ui.add_enabled(selection.0.is_some(), egui::Button::new("Delete")).on_hover_text("Delete").clicked() {
@@ -151,7 +171,11 @@ fn toolbar(
             if ui.selectable_label(mirror.0, "Mirror").on_hover_text("M").clicked() {
                 actions.write(Action::ToggleMirror);
             }
-            if ui.add_enabled(layout.zoom != 1.0, egui::Button::new("Fit")).on_hover_text("Home — the wheel over the sketch zooms").clicked() {
+            if ui
+                .add_enabled(layout.zoom != 1.0, egui::Button::new("Fit"))
+                .on_hover_text("Home — the wheel over the sketch zooms")
+                .clicked()
+            {
                 actions.write(Action::FitSketch);
             }
             if ui.selectable_label(layout.views != Views::Sketch, "Preview").on_hover_text("Tab").clicked() {
@@ -159,7 +183,11 @@ fn toolbar(
             }
             ui.separator();
             let mut a = opening.target;
-            if ui.add(egui::Slider::new(&mut a, 0.0..=180.0).suffix("°")).on_hover_text("Opening angle: ↑/↓, the wheel over the preview, two-finger pinch").changed() {
+            if ui
+                .add(egui::Slider::new(&mut a, 0.0..=180.0).suffix("°"))
+                .on_hover_text("Opening angle: ↑/↓, the wheel over the preview, two-finger pinch")
+                .changed()
+            {
                 actions.write(Action::SetAngle(a));
             }
             let label = if opening.target > 45.0 { "Close" } else { "Open" };
@@ -168,28 +196,52 @@ fn toolbar(
             }
             ui.separator();
             ui.menu_button("Export", |ui| {
-                if ui.button("SVG for a cutter").on_hover_text(keys::shortcut(Action::ExportSvg).unwrap_or_default()).clicked() {
+                if ui
+                    .button("SVG for a cutter")
+                    .on_hover_text(keys::shortcut(Action::ExportSvg).unwrap_or_default())
+                    .clicked()
+                {
                     actions.write(Action::ExportSvg);
                     ui.close();
                 }
-                if ui.button("FOLD (origami tools)").on_hover_text(keys::shortcut(Action::ExportFold).unwrap_or_default()).clicked() {
+                if ui
+                    .button("FOLD (origami tools)")
+                    .on_hover_text(keys::shortcut(Action::ExportFold).unwrap_or_default())
+                    .clicked()
+                {
                     actions.write(Action::ExportFold);
                     ui.close();
                 }
-                if ui.button("PNG picture of the 3D card").on_hover_text(keys::shortcut(Action::ExportPng).unwrap_or_default()).clicked() {
+                if ui
+                    .button("PNG picture of the 3D card")
+                    .on_hover_text(keys::shortcut(Action::ExportPng).unwrap_or_default())
+                    .clicked()
+                {
                     actions.write(Action::ExportPng);
                     ui.close();
                 }
-                if ui.button("DXF (cutter software)").on_hover_text("laser and plotter profiles: folds perforated").clicked() {
+                if ui
+                    .button("DXF (cutter software)")
+                    .on_hover_text("laser and plotter profiles: folds perforated")
+                    .clicked()
+                {
                     actions.write(Action::ExportDxf);
                     ui.close();
                 }
-                if ui.add_enabled(recording.is_none(), egui::Button::new("GIF of the card opening")).on_hover_text("2 s, closed to flat and back, looping: small enough to post").clicked() {
+                if ui
+                    .add_enabled(recording.is_none(), egui::Button::new("GIF of the card opening"))
+                    .on_hover_text("2 s, closed to flat and back, looping: small enough to post")
+                    .clicked()
+                {
                     share.write(super::share::ShareAction::Gif);
                     ui.close();
                 }
                 ui.separator();
-                let tip = if cfg!(target_arch = "wasm32") { "the PNG and SVG to the share sheet (downloads where the browser cannot share files)" } else { "copy a link that holds the whole card: opening it adds the card in Foldlings" };
+                let tip = if cfg!(target_arch = "wasm32") {
+                    "the PNG and SVG to the share sheet (downloads where the browser cannot share files)"
+                } else {
+                    "copy a link that holds the whole card: opening it adds the card in Foldlings"
+                };
                 if ui.button("Share").on_hover_text(tip).clicked() {
                     share.write(super::share::ShareAction::Share);
                     ui.close();
@@ -233,19 +285,29 @@ fn toolbar(
             if seen.1 != doc.revision {
                 // Collisions the solver lets through (only near closed) are flagged, as `check` does.
                 let found = foldlings_core::collision::sweep(&doc.model);
-                (seen.1, seen.2, seen.3) = (doc.revision, foldlings_core::fabrication::safe_area(&doc.model).len(), foldlings_core::collision::report(&doc.model, &found));
+                (seen.1, seen.2, seen.3) = (
+                    doc.revision,
+                    foldlings_core::fabrication::safe_area(&doc.model).len(),
+                    foldlings_core::collision::report(&doc.model, &found),
+                );
             }
             let outside = seen.2;
             if seen.3.iter().any(|l| l.starts_with("collision:")) {
                 ui.separator();
-                ui.colored_label(egui::Color32::from_rgb(230, 120, 30), "planes collide near closed").on_hover_text(seen.3.join("\n"));
+                ui.colored_label(egui::Color32::from_rgb(230, 120, 30), "planes collide near closed")
+                    .on_hover_text(seen.3.join("\n"));
             }
             if outside > 0 {
                 ui.separator();
-                ui.colored_label(egui::Color32::from_rgb(217, 51, 191), format!("{outside} outside the safe area (sticks out of the closed card)"))
-                    .on_hover_text("outlined in the sketch; the closed card would not fit its envelope");
+                ui.colored_label(
+                    egui::Color32::from_rgb(217, 51, 191),
+                    format!("{outside} outside the safe area (sticks out of the closed card)"),
+                )
+                .on_hover_text("outlined in the sketch; the closed card would not fit its envelope");
             }
-            if let Some(ft) = diagnostics.get(&bevy::diagnostic::FrameTimeDiagnosticsPlugin::FRAME_TIME).and_then(|d| d.smoothed()) {
+            if let Some(ft) =
+                diagnostics.get(&bevy::diagnostic::FrameTimeDiagnosticsPlugin::FRAME_TIME).and_then(|d| d.smoothed())
+            {
                 ui.separator();
                 ui.label(format!("{ft:.0} ms/frame"));
             }
@@ -268,16 +330,27 @@ fn toolbar(
     // Zoom buttons in the preview's corner (touch screens have no wheel; a pinch opens the card).
     // (Not while a GIF is recorded from the preview.)
     if let Some(r) = layout.preview().filter(|_| recording.is_none()) {
-        egui::Area::new(egui::Id::new("preview zoom")).fixed_pos(egui::pos2(r.max.x - 104.0, r.max.y - 48.0)).show(&ctx, |ui| {
-            ui.horizontal(|ui| {
-                if ui.add(egui::Button::new(egui::RichText::new(" + ").size(18.0))).on_hover_text("zoom in (Ctrl+wheel)").clicked() {
-                    actions.write(Action::ZoomPreview(1.25));
-                }
-                if ui.add(egui::Button::new(egui::RichText::new(" − ").size(18.0))).on_hover_text("zoom out").clicked() {
-                    actions.write(Action::ZoomPreview(0.8));
-                }
-            });
-        });
+        egui::Area::new(egui::Id::new("preview zoom")).fixed_pos(egui::pos2(r.max.x - 104.0, r.max.y - 48.0)).show(
+            &ctx,
+            |ui| {
+                ui.horizontal(|ui| {
+                    if ui
+                        .add(egui::Button::new(egui::RichText::new(" + ").size(18.0)))
+                        .on_hover_text("zoom in (Ctrl+wheel)")
+                        .clicked()
+                    {
+                        actions.write(Action::ZoomPreview(1.25));
+                    }
+                    if ui
+                        .add(egui::Button::new(egui::RichText::new(" − ").size(18.0)))
+                        .on_hover_text("zoom out")
+                        .clicked()
+                    {
+                        actions.write(Action::ZoomPreview(0.8));
+                    }
+                });
+            },
+        );
     }
     if notice.visible(now)
         && let Some(at) = notice.at

@@ -48,7 +48,8 @@ fn city() -> Design {
 }
 
 fn screen(app: &App, mm: [f64; 2]) -> Vec2 {
-    let view = SketchView::of(app.world().resource::<Layout>(), app.world().resource::<Doc>()).expect("sketch is shown");
+    let view =
+        SketchView::of(app.world().resource::<Layout>(), app.world().resource::<Doc>()).expect("sketch is shown");
     view.to_screen(mm)
 }
 
@@ -82,7 +83,14 @@ fn drag_mm(app: &mut App, from: [f64; 2], to: [f64; 2]) {
 
 fn key(app: &mut App, code: KeyCode, state: ButtonState) {
     let logical_key = Key::Character(format!("{code:?}").into());
-    app.world_mut().write_message(KeyboardInput { key_code: code, logical_key, state, text: None, repeat: false, window: W });
+    app.world_mut().write_message(KeyboardInput {
+        key_code: code,
+        logical_key,
+        state,
+        text: None,
+        repeat: false,
+        window: W,
+    });
 }
 
 fn tap_key(app: &mut App, code: KeyCode) {
@@ -154,7 +162,10 @@ fn a_whole_drag_within_one_slow_frame_keeps_its_order() {
     app.update();
     let f = &doc(&app).design.features;
     let Some(FeatureSpec::Box { from, to }) = f.first() else { panic!("one box: {f:?}") };
-    assert!((from[0] - 44.0).abs() < 0.5 && (from[1] - 80.0).abs() < 0.5, "starts where the button went down: {from:?}");
+    assert!(
+        (from[0] - 44.0).abs() < 0.5 && (from[1] - 80.0).abs() < 0.5,
+        "starts where the button went down: {from:?}"
+    );
     assert!((to[0] - 104.0).abs() < 0.5 && (to[1] - 130.0).abs() < 0.5, "ends where it came up: {to:?}");
 }
 
@@ -175,7 +186,11 @@ fn a_refused_box_leaves_the_design_and_says_why() {
     let before = doc(&app).design.clone();
     let rev = doc(&app).revision;
     // Crosses the card's left edge.
-    app.world_mut().write_message(Edit::Add { specs: vec![FeatureSpec::Box { from: [-10.0, 50.0], to: [60.0, 150.0] }], at: [0.0, 50.0], mirror: false });
+    app.world_mut().write_message(Edit::Add {
+        specs: vec![FeatureSpec::Box { from: [-10.0, 50.0], to: [60.0, 150.0] }],
+        at: [0.0, 50.0],
+        mirror: false,
+    });
     app.update();
     assert_eq!(doc(&app).design, before, "refused: design unchanged");
     assert_eq!(doc(&app).revision, rev);
@@ -196,12 +211,17 @@ fn undo_and_redo_keep_more_than_200_steps() {
     d.profile = "laser".into();
     let (mut app, _dir) = app_with(d);
     let mut y = 80.0;
-    app.world_mut().write_message(Edit::Add { specs: vec![FeatureSpec::Box { from: [40.0, y], to: [100.0, 130.0] }], at: [40.0, y], mirror: false });
+    app.world_mut().write_message(Edit::Add {
+        specs: vec![FeatureSpec::Box { from: [40.0, y], to: [100.0, 130.0] }],
+        at: [40.0, y],
+        mirror: false,
+    });
     app.update();
     let first = doc(&app).design.clone();
     for _ in 0..250 {
         y = if y > 90.0 { 80.0 } else { y + 0.05 };
-        app.world_mut().write_message(Edit::Replace { index: 0, spec: FeatureSpec::Box { from: [40.0, y], to: [100.0, 130.0] } });
+        app.world_mut()
+            .write_message(Edit::Replace { index: 0, spec: FeatureSpec::Box { from: [40.0, y], to: [100.0, 130.0] } });
         app.update();
     }
     let n = doc(&app).undo.len();
@@ -233,7 +253,12 @@ fn keyboard_shortcuts_undo_redo_and_switch_tools() {
     key(&mut app, KeyCode::ShiftLeft, ButtonState::Released);
     key(&mut app, KeyCode::ControlLeft, ButtonState::Released);
     app.update();
-    for (k, t) in [(KeyCode::KeyP, ToolKind::Polygon), (KeyCode::KeyF, ToolKind::Freeform), (KeyCode::KeyV, ToolKind::Vfold), (KeyCode::KeyB, ToolKind::Box)] {
+    for (k, t) in [
+        (KeyCode::KeyP, ToolKind::Polygon),
+        (KeyCode::KeyF, ToolKind::Freeform),
+        (KeyCode::KeyV, ToolKind::Vfold),
+        (KeyCode::KeyB, ToolKind::Box),
+    ] {
         tap_key(&mut app, k);
         assert_eq!(app.world().resource::<Tool>().kind(), t, "{k:?} picks {t:?}");
     }
@@ -261,7 +286,8 @@ fn keyboard_shortcuts_for_preview_exports_and_gallery() {
     tap_key(&mut app, KeyCode::KeyE);
     let fold = app.world().resource::<LastExport>().0.clone().expect("Ctrl+Shift+E exports");
     assert_eq!(fold.extension().and_then(|e| e.to_str()), Some("fold"), "Ctrl+Shift+E writes the FOLD file: {fold:?}");
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&fold).expect("the FOLD file is on disk")).expect("FOLD is JSON");
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&fold).expect("the FOLD file is on disk")).expect("FOLD is JSON");
     assert!(v["vertices_coords"].as_array().is_some_and(|a| a.len() > 10), "the FOLD file holds the card's vertices");
     key(&mut app, KeyCode::ShiftLeft, ButtonState::Released);
     key(&mut app, KeyCode::ControlLeft, ButtonState::Released);
@@ -296,7 +322,11 @@ fn tap_selects_and_delete_removes_the_feature_with_its_descendants() {
     let mut q = app.world_mut().query::<(&FeatureNode, Option<&DrawnOn>)>();
     let drawn: Vec<(usize, bool)> = q.iter(app.world()).map(|(f, d)| (f.index, d.is_some())).collect();
     for (i, has_parent) in drawn {
-        assert_eq!(has_parent, doc(&app).model.features()[i].parent.is_some(), "feature {i}'s DrawnOn matches the model");
+        assert_eq!(
+            has_parent,
+            doc(&app).model.features()[i].parent.is_some(),
+            "feature {i}'s DrawnOn matches the model"
+        );
     }
     let n = doc(&app).design.features.len();
     tap_key(&mut app, KeyCode::Delete);
@@ -452,7 +482,11 @@ fn export_dxf_writes_the_cutter_file_with_folds_as_the_designs_profile_makes_the
         assert!(p.starts_with(dir.path()) && p.extension().is_some_and(|e| e == "dxf"), "{profile}: {}", p.display());
         let text = std::fs::read_to_string(&p).unwrap();
         let want = foldlings_export::dxf::dxf(&app.world().resource::<Doc>().model, flavor);
-        assert!(text == want && text.contains("AC1009"), "{profile}: the R12 DXF `export --dxf --svg-flavor {}` writes", flavor.name());
+        assert!(
+            text == want && text.contains("AC1009"),
+            "{profile}: the R12 DXF `export --dxf --svg-flavor {}` writes",
+            flavor.name()
+        );
         assert!(app.world().resource::<Notice>().text.contains(".dxf"), "{profile}: file name shown");
     }
 }
@@ -477,7 +511,8 @@ fn gallery_new_open_rename_duplicate_delete_and_autosave_to_the_gallery_file() {
     assert_eq!(again.file.as_ref(), Some(&p));
     gallery::rename(&p, "My tower").unwrap();
     let copy = gallery::duplicate(dir.path(), &p).unwrap();
-    let names: Vec<String> = gallery::list(dir.path()).into_iter().filter(|e| e.path.is_some()).map(|e| e.name).collect();
+    let names: Vec<String> =
+        gallery::list(dir.path()).into_iter().filter(|e| e.path.is_some()).map(|e| e.name).collect();
     assert_eq!(names.len(), 2, "{names:?}");
     assert!(names.contains(&"My tower".to_string()) && names.contains(&"My tower copy".to_string()), "{names:?}");
     gallery::delete(&copy).unwrap();
@@ -511,13 +546,20 @@ fn polygon_taps_and_vfold_cut_then_point_become_features() {
     }
     click_mm(&mut app, [30.5, 80.5]);
     let f = &doc(&app).design.features;
-    assert!(matches!(f.as_slice(), [FeatureSpec::Polygon { points }] if points.len() == 4), "closed by tapping the first point: {f:?}");
+    assert!(
+        matches!(f.as_slice(), [FeatureSpec::Polygon { points }] if points.len() == 4),
+        "closed by tapping the first point: {f:?}"
+    );
     tap_key(&mut app, KeyCode::KeyV);
     drag_mm(&mut app, [90.0, 70.0], [90.0, 140.0]);
     assert_eq!(doc(&app).design.features.len(), 1, "the cut alone adds nothing");
     click_mm(&mut app, [120.0, 105.0]);
     let f = &doc(&app).design.features;
-    assert!(matches!(f.last(), Some(FeatureSpec::Vfold { .. })), "cut then point: a V-fold, or refused with a reason: {f:?} {:?}", app.world().resource::<LastRefusal>().0);
+    assert!(
+        matches!(f.last(), Some(FeatureSpec::Vfold { .. })),
+        "cut then point: a V-fold, or refused with a reason: {f:?} {:?}",
+        app.world().resource::<LastRefusal>().0
+    );
     assert_eq!(count::<FeatureNode>(&mut app), 2);
 }
 
@@ -545,7 +587,12 @@ fn dragging_a_polygons_bottom_fold_stores_it_and_the_solved_fold_follows() {
     let bottom = |app: &App| {
         let m = &doc(app).model;
         let f = &m.features()[0];
-        f.folds.iter().map(|&k| &m.sketch.folds[k]).find(|fl| fl.role == foldlings_core::sketch::FoldRole::Bottom).map(|fl| fl.line.p0.y).expect("a bottom fold")
+        f.folds
+            .iter()
+            .map(|&k| &m.sketch.folds[k])
+            .find(|fl| fl.role == foldlings_core::sketch::FoldRole::Bottom)
+            .map(|fl| fl.line.p0.y)
+            .expect("a bottom fold")
     };
     let before = bottom(&app);
     tap_key(&mut app, KeyCode::KeyS);
@@ -554,10 +601,20 @@ fn dragging_a_polygons_bottom_fold_stores_it_and_the_solved_fold_follows() {
     let undo = doc(&app).undo.len();
     drag_mm(&mut app, [70.0, before - 0.5], [70.0, before - 10.5]);
     let after = bottom(&app);
-    assert!((after - (before - 10.0)).abs() < 0.6, "the bottom fold moved up about 10 mm: {before} -> {after} ({:?})", app.world().resource::<LastRefusal>().0);
+    assert!(
+        (after - (before - 10.0)).abs() < 0.6,
+        "the bottom fold moved up about 10 mm: {before} -> {after} ({:?})",
+        app.world().resource::<LastRefusal>().0
+    );
     let o = doc(&app).design.options(0);
-    assert!(o.bottom_fold.is_some_and(|y| (y - after).abs() < 1e-6) && o.top_fold.is_none(), "stored in the design as bottom_fold: {o:?}");
-    assert!(matches!(&doc(&app).design.features[0], FeatureSpec::Polygon { points } if points[0] == [40., 60.]), "the outline stays");
+    assert!(
+        o.bottom_fold.is_some_and(|y| (y - after).abs() < 1e-6) && o.top_fold.is_none(),
+        "stored in the design as bottom_fold: {o:?}"
+    );
+    assert!(
+        matches!(&doc(&app).design.features[0], FeatureSpec::Polygon { points } if points[0] == [40., 60.]),
+        "the outline stays"
+    );
     assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step for the drag");
 }
 
@@ -569,7 +626,9 @@ fn a_box_drawn_sloppily_where_the_solver_refuses_it_is_nudged_into_place() {
     // 0.5 mm right of box 0's cut: the solver refuses that as drawn (closer than 1 mm).
     drag_mm(&mut app, [50.5, 70.0], [80.0, 140.0]);
     let f = &doc(&app).design.features;
-    let Some(FeatureSpec::Box { from, .. }) = f.get(1) else { panic!("the box is kept, nudged: {f:?} {:?}", app.world().resource::<LastRefusal>().0) };
+    let Some(FeatureSpec::Box { from, .. }) = f.get(1) else {
+        panic!("the box is kept, nudged: {f:?} {:?}", app.world().resource::<LastRefusal>().0)
+    };
     assert!((from[0] - 50.0).abs() < 1e-6, "moved 0.5 mm left, onto box 0's cut: {from:?}");
     let n = app.world().resource::<Notice>();
     assert!(n.text.contains("moved 0.50 mm"), "the notice says how far it moved: {}", n.text);
@@ -583,7 +642,9 @@ fn a_box_drawn_too_close_for_the_profile_is_nudged_and_says_so() {
     // 1.5 mm right of box 0: the solver would take it, the hand profile (2 mm) does not.
     drag_mm(&mut app, [51.5, 70.0], [80.0, 140.0]);
     let f = &doc(&app).design.features;
-    let Some(FeatureSpec::Box { from, .. }) = f.get(1) else { panic!("the box is kept, nudged: {f:?} {:?}", app.world().resource::<LastRefusal>().0) };
+    let Some(FeatureSpec::Box { from, .. }) = f.get(1) else {
+        panic!("the box is kept, nudged: {f:?} {:?}", app.world().resource::<LastRefusal>().0)
+    };
     assert!(from[0] >= 52.0 - 0.05 && from[0] <= 53.0, "nudged right to about 2 mm from box 0: {from:?}");
     let n = app.world().resource::<Notice>();
     assert!(n.text.contains("moved") && n.text.contains("hand"), "the notice says it moved and why: {}", n.text);
@@ -594,7 +655,10 @@ fn a_box_drawn_too_close_for_the_profile_is_nudged_and_says_so() {
     let (mut app, _dir) = app_with(d);
     drag_mm(&mut app, [51.5, 70.0], [80.0, 140.0]);
     let f = &doc(&app).design.features;
-    assert!(matches!(f.get(1), Some(FeatureSpec::Box { from, .. }) if (from[0] - 51.5).abs() < 0.2), "laser cuts 1.5 mm apart: {f:?}");
+    assert!(
+        matches!(f.get(1), Some(FeatureSpec::Box { from, .. }) if (from[0] - 51.5).abs() < 0.2),
+        "laser cuts 1.5 mm apart: {f:?}"
+    );
 }
 
 #[test]
@@ -608,7 +672,10 @@ fn resizing_the_card_keeps_features_about_the_fold_and_a_refused_size_changes_no
     let d = &doc(&app).design;
     assert_eq!((d.card.width, d.card.height), (210.0, 297.0), "resized: {:?}", app.world().resource::<LastRefusal>().0);
     let Some(FeatureSpec::Box { from, to }) = d.features.first() else { panic!("{:?}", d.features) };
-    assert!((from[0] - 75.0).abs() < 1e-9 && (from[1] - 123.5).abs() < 1e-9 && (to[1] - 173.5).abs() < 1e-9, "moved by half the change: {from:?} {to:?}");
+    assert!(
+        (from[0] - 75.0).abs() < 1e-9 && (from[1] - 123.5).abs() < 1e-9 && (to[1] - 173.5).abs() < 1e-9,
+        "moved by half the change: {from:?} {to:?}"
+    );
     assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step");
     let before = doc(&app).design.clone();
     app.world_mut().write_message(Edit::Resize { width: 60.0, height: 297.0 });
@@ -680,10 +747,16 @@ fn wheel_over_the_sketch_zooms_about_the_cursor_and_wheel_over_the_preview_turns
     let layout = *app.world().resource::<Layout>();
     assert!(layout.zoom > 1.9, "zoomed in: {}", layout.zoom);
     let back = SketchView::of(&layout, doc(&app)).unwrap().to_sheet(p);
-    assert!((back[0] - 40.0).abs() < 0.05 && (back[1] - 60.0).abs() < 0.05, "the point under the cursor stays: {back:?}");
+    assert!(
+        (back[0] - 40.0).abs() < 0.05 && (back[1] - 60.0).abs() < 0.05,
+        "the point under the cursor stays: {back:?}"
+    );
     drag_mm(&mut app, [44.0, 80.0], [104.0, 130.0]);
     let f = &doc(&app).design.features;
-    assert!(matches!(f.as_slice(), [FeatureSpec::Box { from, to }] if (from[0] - 44.0).abs() < 0.2 && (to[1] - 130.0).abs() < 0.2), "drawn in sheet mm while zoomed: {f:?}");
+    assert!(
+        matches!(f.as_slice(), [FeatureSpec::Box { from, to }] if (from[0] - 44.0).abs() < 0.2 && (to[1] - 130.0).abs() < 0.2),
+        "drawn in sheet mm while zoomed: {f:?}"
+    );
     tap_key(&mut app, KeyCode::Home);
     assert_eq!(app.world().resource::<Layout>().zoom, 1.0, "Home fits the card again");
     // Over the preview (right half) the wheel closes the card by 5° a line.
@@ -736,10 +809,15 @@ fn a_trembling_ellipse_drawn_with_the_freeform_tool_is_accepted_with_hinges_that
         let why = app.world().resource::<LastRefusal>().0.clone();
         assert!(why.is_none(), "{n} samples: accepted, not refused: {why:?}");
         let d = doc(&app);
-        assert!(matches!(d.design.features.as_slice(), [FeatureSpec::Freeform { .. }]), "{n} samples: one freeform feature from the stroke: {:?}", d.design.features.len());
+        assert!(
+            matches!(d.design.features.as_slice(), [FeatureSpec::Freeform { .. }]),
+            "{n} samples: one freeform feature from the stroke: {:?}",
+            d.design.features.len()
+        );
         let f = &d.model.features()[0];
         let folds = &d.model.sketch.folds;
-        let length = |role: FoldRole| f.folds.iter().map(|&k| &folds[k]).find(|x| x.role == role).map(|x| x.line.length());
+        let length =
+            |role: FoldRole| f.folds.iter().map(|&k| &folds[k]).find(|x| x.role == role).map(|x| x.line.length());
         let (top, bottom) = (length(FoldRole::Top), length(FoldRole::Bottom));
         assert!(top.is_some_and(|l| l >= 5.0), "{n} samples: the top fold is at least 5 mm long: {top:?}");
         assert!(bottom.is_some_and(|l| l >= 5.0), "{n} samples: the bottom fold is at least 5 mm long: {bottom:?}");
@@ -773,7 +851,11 @@ fn a_refused_stroke_rings_the_places_of_the_refusal_on_the_sketch_in_plain_words
     assert!(full.contains("feature 1 (freeform) refused: a cut of feature 1 comes"), "the refusal in full: {full}");
     let notice = app.world().resource::<Notice>().clone();
     assert!(notice.visible(app.world().resource::<Time>().elapsed_secs()), "shown now: {notice:?}");
-    assert!(notice.text.starts_with("these two cuts are 0.") && notice.text.ends_with("mm apart; paper needs 1 mm"), "plain words: {:?}", notice.text);
+    assert!(
+        notice.text.starts_with("these two cuts are 0.") && notice.text.ends_with("mm apart; paper needs 1 mm"),
+        "plain words: {:?}",
+        notice.text
+    );
     assert!(!notice.text.contains("feature"), "no internal numbers: {:?}", notice.text);
     // The places are the solver's: the refused design solved again gives the same spots.
     let mut refused = d.clone();
@@ -793,7 +875,10 @@ fn a_refused_stroke_rings_the_places_of_the_refusal_on_the_sketch_in_plain_words
     for ((centre, radius), place) in rings.iter().zip(&notice.places) {
         // The sketch's world is sheet mm, y up, the card's centre at the origin.
         let at = [f64::from(centre.x + view.card.x / 2.0), f64::from(view.card.y / 2.0 - centre.y)];
-        assert!((at[0] - place[0]).abs() < 1e-3 && (at[1] - place[1]).abs() < 1e-3, "the ring is centred on the place: {at:?} {place:?}");
+        assert!(
+            (at[0] - place[0]).abs() < 1e-3 && (at[1] - place[1]).abs() < 1e-3,
+            "the ring is centred on the place: {at:?} {place:?}"
+        );
         let px = radius / view.mm_per_px;
         assert!((px - foldlings_app::input::TAP_PX / 2.0).abs() < 1e-3, "as wide as a tap on screen: {px} px");
     }
@@ -801,7 +886,12 @@ fn a_refused_stroke_rings_the_places_of_the_refusal_on_the_sketch_in_plain_words
     app.world_mut().write_message(Action::Tool(ToolKind::Box));
     app.update();
     drag_mm(&mut app, [44.0, 80.0], [104.0, 130.0]);
-    assert_eq!(doc(&app).design.features.len(), 2, "the box is accepted: {:?}", app.world().resource::<LastRefusal>().0);
+    assert_eq!(
+        doc(&app).design.features.len(),
+        2,
+        "the box is accepted: {:?}",
+        app.world().resource::<LastRefusal>().0
+    );
     let notice = app.world().resource::<Notice>();
     assert!(notice.places.is_empty() && notice.shape.is_empty(), "no rings once the design changed: {notice:?}");
 }
@@ -821,7 +911,12 @@ fn a_stroke_refused_for_a_spot_offers_the_smallest_move_that_folds_in_one_tap() 
     let undo = doc(&app).undo.len();
     app.world_mut().write_message(fix.edit.clone());
     app.update();
-    assert_eq!(doc(&app).design.features.len(), 2, "the moved stroke is accepted: {:?}", app.world().resource::<LastRefusal>().0);
+    assert_eq!(
+        doc(&app).design.features.len(),
+        2,
+        "the moved stroke is accepted: {:?}",
+        app.world().resource::<LastRefusal>().0
+    );
     assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step");
     let m = foldlings_core::Model::solve(&doc(&app).design).expect("the fixed design folds");
     for theta in foldlings_core::model::CHECK_ANGLES {
@@ -896,7 +991,8 @@ fn select(app: &mut App, at: [f64; 2], index: usize) {
 
 /// The pointer's sheet position after the round trip through screen pixels (0.01 mm).
 fn mm_step(app: &App, p: [f64; 2]) -> [f64; 2] {
-    let view = SketchView::of(app.world().resource::<Layout>(), app.world().resource::<Doc>()).expect("sketch is shown");
+    let view =
+        SketchView::of(app.world().resource::<Layout>(), app.world().resource::<Doc>()).expect("sketch is shown");
     view.to_sheet(view.to_screen(p))
 }
 
@@ -919,7 +1015,12 @@ fn a_box_fold_follows_the_pointer_every_frame_and_the_release_is_one_undo_step()
         assert!((from[1] - want).abs() < 0.02, "move {k}: the top fold is under the pointer, {} vs {want}", from[1]);
         assert!((to[1] - 130.0).abs() < 1e-9, "move {k}: the bottom stays");
         assert_eq!(doc(app).undo.len(), undo, "move {k}: no undo step while dragging");
-        let top = doc(app).model.features()[0].folds.iter().map(|&f| &doc(app).model.sketch.folds[f]).find(|f| f.role == foldlings_core::sketch::FoldRole::Top).map(|f| f.line.p0.y);
+        let top = doc(app).model.features()[0]
+            .folds
+            .iter()
+            .map(|&f| &doc(app).model.sketch.folds[f])
+            .find(|f| f.role == foldlings_core::sketch::FoldRole::Top)
+            .map(|f| f.line.p0.y);
         assert!(top.is_some_and(|y| (y - want).abs() < 0.02), "move {k}: the solved top fold too: {top:?}");
         preview_matches(app, &format!("move {k}"));
         invariants_hold(app, &format!("move {k}"));
@@ -959,11 +1060,18 @@ fn a_feature_moves_in_x_and_y_with_what_is_drawn_on_it_and_stops_where_it_cannot
         let (child, _) = the_box(app, 1);
         let followed = (from[0] - (30.0 + by[0])).abs() < 0.02 && (from[1] - (60.0 + by[1])).abs() < 0.02;
         if followed {
-            assert!((child[0] - from[0] - 15.0).abs() < 1e-6 && (child[1] - from[1] - 25.0).abs() < 1e-6, "move {k}: box 1 moves with it: {child:?}");
+            assert!(
+                (child[0] - from[0] - 15.0).abs() < 1e-6 && (child[1] - from[1] - 25.0).abs() < 1e-6,
+                "move {k}: box 1 moves with it: {child:?}"
+            );
             last_good = the_box(app, 0);
         } else {
             refused_seen = true;
-            assert_eq!(the_box(app, 0), last_good, "move {k}: where it cannot fold, box 0 stays at the last place that folds");
+            assert_eq!(
+                the_box(app, 0),
+                last_good,
+                "move {k}: where it cannot fold, box 0 stays at the last place that folds"
+            );
             let n = app.world().resource::<Notice>();
             assert!(!n.text.is_empty() && n.at.is_some(), "move {k}: says why at the spot: {n:?}");
         }
@@ -1026,7 +1134,10 @@ fn a_closed_polygons_corners_drag_live_and_taps_add_and_remove_corners() {
         }
         let p = mm_step(app, path[k]);
         let c = corners(app)[2];
-        assert!((c[0] - (110.0 + p[0] - start[0])).abs() < 0.02 && (c[1] - (150.0 + p[1] - start[1])).abs() < 0.02, "move {k}: corner 2 follows: {c:?}");
+        assert!(
+            (c[0] - (110.0 + p[0] - start[0])).abs() < 0.02 && (c[1] - (150.0 + p[1] - start[1])).abs() < 0.02,
+            "move {k}: corner 2 follows: {c:?}"
+        );
         assert_eq!(corners(app)[0], [40., 60.], "move {k}: the other corners stay");
         preview_matches(app, &format!("move {k}"));
         invariants_hold(app, &format!("move {k}"));
@@ -1064,7 +1175,10 @@ fn arrow_keys_nudge_the_selected_feature_half_a_millimetre_and_shift_five() {
     key(&mut app, KeyCode::ShiftLeft, ButtonState::Released);
     app.update();
     let (from, to) = the_box(&app, 0);
-    assert!((from[0] - 39.5).abs() < 1e-9 && (from[1] - 64.5).abs() < 1e-9 && (to[0] - 99.5).abs() < 1e-9, "Shift: 5 mm left and up: {from:?} {to:?}");
+    assert!(
+        (from[0] - 39.5).abs() < 1e-9 && (from[1] - 64.5).abs() < 1e-9 && (to[0] - 99.5).abs() < 1e-9,
+        "Shift: 5 mm left and up: {from:?} {to:?}"
+    );
     tap_key(&mut app, KeyCode::ArrowDown);
     assert!((the_box(&app, 0).0[1] - 65.0).abs() < 1e-9, "down 0.5 mm: {:?}", the_box(&app, 0));
     assert_eq!(doc(&app).undo.len(), undo + 5, "each nudge one undo step");
@@ -1101,7 +1215,10 @@ fn a_vfolds_point_slides_along_its_fold_and_a_cut_end_drags_live() {
         }
         let p = mm_step(app, path[k]);
         let (_, point) = vf(app);
-        assert!((point[0] - (80.0 + p[0] - start[0])).abs() < 0.02, "move {k}: the point follows along the fold: {point:?}");
+        assert!(
+            (point[0] - (80.0 + p[0] - start[0])).abs() < 0.02,
+            "move {k}: the point follows along the fold: {point:?}"
+        );
         assert!((point[1] - 105.0).abs() < 1e-9, "move {k}: and stays on the card's fold: {point:?}");
         preview_matches(app, &format!("point move {k}"));
         invariants_hold(app, &format!("point move {k}"));
@@ -1117,7 +1234,10 @@ fn a_vfolds_point_slides_along_its_fold_and_a_cut_end_drags_live() {
         }
     });
     let (cut, _) = vf(&app);
-    assert!((cut[1][0] - 53.0).abs() < 0.05 && (cut[1][1] - 146.0).abs() < 0.05 && cut[0] == [50., 70.], "the last end moved, the first stayed: {cut:?}");
+    assert!(
+        (cut[1][0] - 53.0).abs() < 0.05 && (cut[1][1] - 146.0).abs() < 0.05 && cut[0] == [50., 70.],
+        "the last end moved, the first stayed: {cut:?}"
+    );
 }
 
 #[test]
@@ -1133,7 +1253,10 @@ fn a_mirrored_feature_dragged_by_its_twin_moves_both() {
         if k >= 3 {
             let (from, _) = the_box(app, 0);
             let twin = doc(app).model.features()[1].bbox;
-            assert!((twin.x0 - (148.0 - from[0] - 30.0)).abs() < 1e-6, "move {k}: the twin mirrors the feature: {twin:?} {from:?}");
+            assert!(
+                (twin.x0 - (148.0 - from[0] - 30.0)).abs() < 1e-6,
+                "move {k}: the twin mirrors the feature: {twin:?} {from:?}"
+            );
             assert!(from[0] < 20.0, "move {k}: the feature moves the other way: {from:?}");
             preview_matches(app, &format!("move {k}"));
         }
@@ -1177,13 +1300,20 @@ fn dragging_the_fold_of_a_feature_with_children_moves_them_or_says_why_on_the_sp
         bottoms.push(the_box(app, 0).1[1]);
         if k == 3 {
             let n = app.world().resource::<Notice>();
-            assert!(n.text.contains("cannot follow") && n.at.is_some(), "says on the spot why the children cannot follow: {n:?}");
+            assert!(
+                n.text.contains("cannot follow") && n.at.is_some(),
+                "says on the spot why the children cannot follow: {n:?}"
+            );
             assert!((bottoms[2] - bottoms[1]).abs() < 1e-9, "the fold stayed where box 1 still follows: {bottoms:?}");
         }
         preview_matches(app, &format!("move {k}"));
     });
     let dy2 = mm_step(&app, path[2])[1] - start[1];
-    assert!((the_box(&app, 0).1[1] - (138.0 + dy2)).abs() < 0.02, "released: the last height that folds: {:?}", the_box(&app, 0));
+    assert!(
+        (the_box(&app, 0).1[1] - (138.0 + dy2)).abs() < 0.02,
+        "released: the last height that folds: {:?}",
+        the_box(&app, 0)
+    );
     assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step");
     invariants_hold(&app, "after the refused drag");
 }
@@ -1228,8 +1358,15 @@ fn a_box_refused_across_a_hole_rings_where_it_crosses_in_plain_words() {
     assert!(full.contains("feature 1 (box) refused: it overlaps hole 0"), "the refusal in full names the hole: {full}");
     let notice = app.world().resource::<Notice>().clone();
     assert!(notice.text.starts_with("it overlaps a hole"), "plain words: {:?}", notice.text);
-    assert!(!notice.text.contains("hole 0") && !notice.text.contains("feature"), "no internal numbers: {:?}", notice.text);
+    assert!(
+        !notice.text.contains("hole 0") && !notice.text.contains("feature"),
+        "no internal numbers: {:?}",
+        notice.text
+    );
     assert_eq!(notice.places.len(), 1, "one place: {:?}", notice.places);
     let p = notice.places[0];
-    assert!((p[0] - 40.0).abs() < 0.5 && (p[1] - 30.0).abs() < 0.5, "where the box's top crosses the hole's right cut: {p:?}");
+    assert!(
+        (p[0] - 40.0).abs() < 0.5 && (p[1] - 30.0).abs() < 0.5,
+        "where the box's top crosses the hole's right cut: {p:?}"
+    );
 }

@@ -79,7 +79,10 @@ pub fn mesh_invariants(mesh: &Mesh) -> Vec<Violation> {
             area3 += (mesh.v3[ring[i]] - o3).cross(mesh.v3[ring[i + 1]] - o3) / 2.0;
         }
         if (area3.length() - area2.abs()).abs() > AREA_SHARE * area2.abs().max(1.0) {
-            out.push(Violation { what: "flat", detail: format!("face {f}: area {area2} flat, {} folded", area3.length()) });
+            out.push(Violation {
+                what: "flat",
+                detail: format!("face {f}: area {area2} flat, {} folded", area3.length()),
+            });
         }
     }
     // Nothing through the card: the base is the plane Y = 0 (design side up), the backdrop the
@@ -96,7 +99,10 @@ pub fn mesh_invariants(mesh: &Mesh) -> Vec<Violation> {
         }
     }
     if through > 0 {
-        out.push(Violation { what: "wedge", detail: format!("{through} vertices pass through the card, by up to {depth} mm") });
+        out.push(Violation {
+            what: "wedge",
+            detail: format!("{through} vertices pass through the card, by up to {depth} mm"),
+        });
     }
     for e in &mesh.edges {
         if matches!(e.assign, Assign::Mountain | Assign::Valley) && e.angle.abs() > 180.0 + ANGLE_SLACK {

@@ -299,7 +299,8 @@ impl<'m> Prepared<'m> {
             let (Some(parent), Some(e)) = (plane.parent, plane.parent_edge) else { continue };
             if let EdgeKind::Fold(f) = m.graph.edges[e].tag.kind {
                 let fold = &m.sketch.folds[f];
-                shear[p] = shear[parent] && fold.is_horizontal() && fold.joint == Joint::Parallel && fold.drive.is_empty();
+                shear[p] =
+                    shear[parent] && fold.is_horizontal() && fold.joint == Joint::Parallel && fold.drive.is_empty();
             }
         }
         let mut prepared = Prepared { m, paper, rings, shear, at90: vec![], box90: vec![] };
@@ -440,7 +441,14 @@ impl<'m> Prepared<'m> {
         let feature = |p: usize| self.m.planes[p].feature;
         // Pairs of shear planes: once at 90°, valid at every open angle.
         for (a, b, len) in self.shear_pairs() {
-            found.push(Collision { planes: (a, b), features: (feature(a), feature(b)), theta: lo, last: hi, crossing: len, worst: len });
+            found.push(Collision {
+                planes: (a, b),
+                features: (feature(a), feature(b)),
+                theta: lo,
+                last: hi,
+                crossing: len,
+                worst: len,
+            });
         }
         if (first && !found.is_empty()) || self.paper.iter().all(|&p| self.shear[p]) {
             return found;
@@ -453,7 +461,14 @@ impl<'m> Prepared<'m> {
                         c.last = c.last.max(theta);
                         c.worst = c.worst.max(len);
                     }
-                    None => found.push(Collision { planes: (a, b), features: (feature(a), feature(b)), theta, last: theta, crossing: len, worst: len }),
+                    None => found.push(Collision {
+                        planes: (a, b),
+                        features: (feature(a), feature(b)),
+                        theta,
+                        last: theta,
+                        crossing: len,
+                        worst: len,
+                    }),
                 }
             }
             if first && !found.is_empty() {
@@ -475,7 +490,10 @@ pub fn sweep(m: &Model) -> Vec<Collision> {
 pub fn display_collision(m: &Model) -> Option<Collision> {
     let found = Prepared::new(m).collisions(&display_angles(), true);
     let theta = found.iter().map(|c| c.theta).fold(f64::INFINITY, f64::min);
-    found.into_iter().filter(|c| c.theta == theta).max_by_key(|c| (c.newest().map_or(-1, |f| f as i64), std::cmp::Reverse(c.planes)))
+    found
+        .into_iter()
+        .filter(|c| c.theta == theta)
+        .max_by_key(|c| (c.newest().map_or(-1, |f| f as i64), std::cmp::Reverse(c.planes)))
 }
 
 /// A plane's owner as a phrase: "feature 2 (box)", "the backdrop", "the base".
@@ -583,8 +601,10 @@ mod tests {
     fn witness(m: &Model, pose: &Pose, p: usize, q: usize, step: f64, margin: f64) -> Option<DVec3> {
         let (rp, rq) = (m.graph.face_rings(p, 0.01), m.graph.face_rings(q, 0.01));
         let (n, o) = (pose.planes[q].rot * DVec3::Y, pose.planes[q].trans);
-        let (x0, x1) = rp.iter().flatten().fold((f64::INFINITY, f64::NEG_INFINITY), |b, pt| (b.0.min(pt.x), b.1.max(pt.x)));
-        let (y0, y1) = rp.iter().flatten().fold((f64::INFINITY, f64::NEG_INFINITY), |b, pt| (b.0.min(pt.y), b.1.max(pt.y)));
+        let (x0, x1) =
+            rp.iter().flatten().fold((f64::INFINITY, f64::NEG_INFINITY), |b, pt| (b.0.min(pt.x), b.1.max(pt.x)));
+        let (y0, y1) =
+            rp.iter().flatten().fold((f64::INFINITY, f64::NEG_INFINITY), |b, pt| (b.0.min(pt.y), b.1.max(pt.y)));
         let side = |g: Point| (pose.world(p, g) - o).dot(n);
         let (nx, ny) = (((x1 - x0) / step).ceil() as usize, ((y1 - y0) / step).ceil() as usize);
         for i in 0..=nx {
@@ -617,9 +637,10 @@ mod tests {
     /// foot on `q`'s plane lies inside `q` (an estimate from above of how close they come).
     fn gap(m: &Model, pose: &Pose, p: usize, q: usize, step: f64) -> f64 {
         let (rp, rq) = (m.graph.face_rings(p, 0.01), m.graph.face_rings(q, 0.01));
-        let b = rp.iter().flatten().fold((f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY), |b, pt| {
-            (b.0.min(pt.x), b.1.max(pt.x), b.2.min(pt.y), b.3.max(pt.y))
-        });
+        let b =
+            rp.iter().flatten().fold((f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY), |b, pt| {
+                (b.0.min(pt.x), b.1.max(pt.x), b.2.min(pt.y), b.3.max(pt.y))
+            });
         let mut best = f64::INFINITY;
         let mut x = b.0;
         while x <= b.1 {
@@ -694,10 +715,16 @@ mod tests {
         let hinge = placed(vec![square(DVec3::new(0.0, 0.0, 5.0), x, z, 5.0)]);
         assert_eq!(crossing(&a, &hinge), None, "a plane hinged on another touches it");
         // Edge-on inside a (a T): b's lower edge rests on a's middle. Not a crossing either.
-        let tee = placed(vec![vec![DVec3::new(-2.0, 0.0, 0.0), DVec3::new(2.0, 0.0, 0.0), DVec3::new(2.0, 0.0, 4.0), DVec3::new(-2.0, 0.0, 4.0)]]);
+        let tee = placed(vec![vec![
+            DVec3::new(-2.0, 0.0, 0.0),
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(2.0, 0.0, 4.0),
+            DVec3::new(-2.0, 0.0, 4.0),
+        ]]);
         assert_eq!(crossing(&a, &tee), None, "paper resting edge-on on paper touches it");
         // Meeting at one corner, b crossing a's plane: the sections meet at the corner only.
-        let corner = placed(vec![vec![DVec3::new(5.0, 5.0, 0.0), DVec3::new(9.0, 9.0, 3.0), DVec3::new(9.0, 9.0, -3.0)]]);
+        let corner =
+            placed(vec![vec![DVec3::new(5.0, 5.0, 0.0), DVec3::new(9.0, 9.0, 3.0), DVec3::new(9.0, 9.0, -3.0)]]);
         assert_eq!(crossing(&a, &corner), None, "a shared vertex is a touch");
         // A near miss: b above a by 0.5 mm, and b beside a by 0.5 mm.
         let above = placed(vec![square(DVec3::new(0.0, 0.0, 5.5), x, z, 5.0)]);
@@ -716,7 +743,8 @@ mod tests {
         let len = crossing(&holed, &wide).expect("cuts the rim");
         assert!((len - 2.0).abs() < 1e-9, "1 mm of rim on each side: {len}");
         // Slanted, crossing only near a corner: triangle poking 0.2 mm through.
-        let poke = placed(vec![vec![DVec3::new(0.0, 0.0, -0.2), DVec3::new(3.0, 0.0, 4.0), DVec3::new(-3.0, 0.0, 4.0)]]);
+        let poke =
+            placed(vec![vec![DVec3::new(0.0, 0.0, -0.2), DVec3::new(3.0, 0.0, 4.0), DVec3::new(-3.0, 0.0, 4.0)]]);
         let len = crossing(&a, &poke).expect("a poke through is a crossing");
         // At z = 0 the triangle is 6 · 0.2 / 4.2 mm wide.
         assert!((len - 6.0 * 0.2 / 4.2).abs() < 1e-9, "{len}");
@@ -780,18 +808,28 @@ mod tests {
             "names the box and the angle: {e}"
         );
         assert!(e.to_string().contains("pass through feature 0 (box) at an opening of 45°"), "{e}");
-        assert!(e.plain_words().starts_with("it would pass through another pop-up at an opening of 45°"), "{}", e.plain_words());
+        assert!(
+            e.plain_words().starts_with("it would pass through another pop-up at an opening of 45°"),
+            "{}",
+            e.plain_words()
+        );
         assert_eq!(e.at.len(), 2, "a collision is placed on both planes: {e:?}");
         // Independently: at 45° a grid point of a V-fold plane crosses a box plane inside both.
         let m = unchecked(&d);
         let pose = kinematics::pose(&m, 45.0);
-        let hit = planes_of(&m, 1).iter().flat_map(|&v| planes_of(&m, 0).into_iter().map(move |b| (v, b))).find_map(|(v, b)| witness(&m, &pose, v, b, 0.5, 0.05));
+        let hit = planes_of(&m, 1)
+            .iter()
+            .flat_map(|&v| planes_of(&m, 0).into_iter().map(move |b| (v, b)))
+            .find_map(|(v, b)| witness(&m, &pose, v, b, 0.5, 0.05));
         assert!(hit.is_some(), "a genuine crossing at 45° (grid witness)");
         // Drawn the other way round, the box is the newest, and it is the one refused.
         let d2 = design(box_v().into_iter().rev().collect());
         let e = Model::solve(&d2).expect_err("still colliding");
         assert_eq!(e.feature, 1, "{e}");
-        assert!(matches!(e.reason, crate::refusal::Reason::Collision { other: Some(crate::refusal::PlaneName::Feature(o, "vfold")), .. } if o.index == 0), "{e}");
+        assert!(
+            matches!(e.reason, crate::refusal::Reason::Collision { other: Some(crate::refusal::PlaneName::Feature(o, "vfold")), .. } if o.index == 0),
+            "{e}"
+        );
         // A later feature far away does not take the blame.
         let mut d3 = design(box_v());
         d3.features.push(FeatureSpec::Box { from: [120., 80.], to: [130., 120.] });
@@ -804,7 +842,10 @@ mod tests {
         let d = design(box_v());
         let m = unchecked(&d);
         let found = sweep(&m);
-        let c = found.iter().find(|c| c.features == (Some(0), Some(1)) || c.features == (Some(1), Some(0))).expect("box and V-fold collide");
+        let c = found
+            .iter()
+            .find(|c| c.features == (Some(0), Some(1)) || c.features == (Some(1), Some(0)))
+            .expect("box and V-fold collide");
         assert!(c.theta <= DISPLAY_RANGE.0 && c.last >= DISPLAY_RANGE.0, "the sweep sees the refused angle: {c:?}");
         assert!(c.last + STEP < 178.0, "it stops colliding before the card lies flat: {c:?}");
         // The crossing ends where it slides off the box's edge: a fine grid over the box plane.
@@ -845,10 +886,16 @@ mod tests {
             assert!(!one.is_empty(), "the box and the V-fold collide");
             assert_eq!(format!("{many:?}"), format!("{one:?}"), "the same collisions, first = {first}");
         }
-        assert_eq!(format!("{:?}", prepared.collisions(&display_angles(), true)), format!("{:?}", prepared.collisions_in(&display_angles(), true, false)));
+        assert_eq!(
+            format!("{:?}", prepared.collisions(&display_angles(), true)),
+            format!("{:?}", prepared.collisions_in(&display_angles(), true, false))
+        );
         let refused = Model::solve(&d).expect_err("the collision is refused");
         assert_eq!(refused.feature, 1, "the V-fold is refused: {refused:?}");
-        assert!(matches!(refused.reason, crate::refusal::Reason::Collision { theta, .. } if theta == 45.0), "{refused}");
+        assert!(
+            matches!(refused.reason, crate::refusal::Reason::Collision { theta, .. } if theta == 45.0),
+            "{refused}"
+        );
     }
 
     #[test]
@@ -859,10 +906,16 @@ mod tests {
         ];
         let e = Model::solve(&design(vv.clone())).expect_err("they pass through each other");
         assert_eq!(e.feature, 1, "{e}");
-        assert!(matches!(e.reason, crate::refusal::Reason::Collision { other: Some(crate::refusal::PlaneName::Feature(o, "vfold")), theta, .. } if o.index == 0 && theta == 45.0), "{e}");
+        assert!(
+            matches!(e.reason, crate::refusal::Reason::Collision { other: Some(crate::refusal::PlaneName::Feature(o, "vfold")), theta, .. } if o.index == 0 && theta == 45.0),
+            "{e}"
+        );
         let m = unchecked(&design(vv));
         let pose = kinematics::pose(&m, 45.0);
-        let hit = planes_of(&m, 1).iter().flat_map(|&v| planes_of(&m, 0).into_iter().map(move |b| (v, b))).find_map(|(v, b)| witness(&m, &pose, v, b, 0.5, 0.05));
+        let hit = planes_of(&m, 1)
+            .iter()
+            .flat_map(|&v| planes_of(&m, 0).into_iter().map(move |b| (v, b)))
+            .find_map(|(v, b)| witness(&m, &pose, v, b, 0.5, 0.05));
         assert!(hit.is_some(), "a genuine crossing (grid witness)");
     }
 
@@ -878,12 +931,17 @@ mod tests {
         for c in &found {
             assert!(c.last < DISPLAY_RANGE.0, "only below {}°: {c:?}", DISPLAY_RANGE.0);
             let pose = kinematics::pose(&m, c.theta);
-            let w = witness(&m, &pose, c.planes.0, c.planes.1, 0.25, 0.02).or_else(|| witness(&m, &pose, c.planes.1, c.planes.0, 0.25, 0.02));
+            let w = witness(&m, &pose, c.planes.0, c.planes.1, 0.25, 0.02)
+                .or_else(|| witness(&m, &pose, c.planes.1, c.planes.0, 0.25, 0.02));
             assert!(w.is_some(), "genuine at {}° (grid witness): {c:?}", c.theta);
         }
         let lines = report(&m, &found);
         assert_eq!(lines.len(), 1, "one line per pair of features: {lines:?}");
-        assert!(lines[0].starts_with("collision: feature 1 (vfold) and feature 0 (box) pass through each other from 2° to"), "{}", lines[0]);
+        assert!(
+            lines[0].starts_with("collision: feature 1 (vfold) and feature 0 (box) pass through each other from 2° to"),
+            "{}",
+            lines[0]
+        );
         assert!(lines[0].contains("nearly closed"), "{}", lines[0]);
     }
 
@@ -912,9 +970,15 @@ mod tests {
             let pose = kinematics::pose(&clear, theta);
             for &p in &v {
                 for &q in &b {
-                    assert!(witness(&clear, &pose, p, q, 0.5, 0.02).is_none(), "no crossing at {theta}° (box moved {dx} mm)");
+                    assert!(
+                        witness(&clear, &pose, p, q, 0.5, 0.02).is_none(),
+                        "no crossing at {theta}° (box moved {dx} mm)"
+                    );
                     if theta <= 10.0 {
-                        assert!(witness(&clear, &pose, q, p, 0.05, 1e-3).is_none(), "none on a fine grid either at {theta}°");
+                        assert!(
+                            witness(&clear, &pose, q, p, 0.05, 1e-3).is_none(),
+                            "none on a fine grid either at {theta}°"
+                        );
                     }
                     closest = closest.min(gap(&clear, &pose, p, q, 0.5));
                 }
@@ -949,7 +1013,10 @@ mod tests {
         let pose_of = |m: &Model| kinematics::pose(m, 60.0);
         let cross = |m: &Model| {
             let pose = pose_of(m);
-            planes_of(m, 0).into_iter().flat_map(|q| planes_of(m, 1).into_iter().map(move |p| (q, p))).any(|(q, p)| witness(m, &pose, q, p, 0.05, 1e-3).is_some())
+            planes_of(m, 0)
+                .into_iter()
+                .flat_map(|q| planes_of(m, 1).into_iter().map(move |p| (q, p)))
+                .any(|(q, p)| witness(m, &pose, q, p, 0.05, 1e-3).is_some())
         };
         let (clear, close) = (at(dx), at(dx - 0.1));
         assert!(!cross(&clear), "clear at {dx:.1} mm: no crossing on a 0.05 mm grid either");

@@ -156,19 +156,14 @@ impl Design {
     pub fn from_json(text: &str) -> Result<Design, DesignError> {
         // Read the version first, so a newer file is refused for that reason rather than for a
         // field this build does not know.
-        let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| DesignError::Syntax(e.to_string()))?;
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| DesignError::Syntax(e.to_string()))?;
         let version = value
             .get("foldlings")
             .ok_or_else(|| {
-                DesignError::Syntax(
-                    "missing the \"foldlings\" format number (is this a Foldlings design?)".into(),
-                )
+                DesignError::Syntax("missing the \"foldlings\" format number (is this a Foldlings design?)".into())
             })?
             .as_u64()
-            .ok_or_else(|| {
-                DesignError::Syntax("\"foldlings\" must be a whole number (the format)".into())
-            })?;
+            .ok_or_else(|| DesignError::Syntax("\"foldlings\" must be a whole number (the format)".into()))?;
         if version == 0 {
             return Err(DesignError::Syntax("format 0 does not exist; use 1".into()));
         }
@@ -176,13 +171,12 @@ impl Design {
             return Err(DesignError::Version(u32::try_from(version).unwrap_or(u32::MAX)));
         }
         // Parse the text again (not the value) so that errors carry line and column.
-        let mut design: Design =
-            serde_json::from_str(text).map_err(|e| DesignError::Syntax(e.to_string()))?;
+        let mut design: Design = serde_json::from_str(text).map_err(|e| DesignError::Syntax(e.to_string()))?;
         if let Some(list) = value.get("features").and_then(|f| f.as_array()) {
             let mut options = Vec::with_capacity(list.len());
             for (i, f) in list.iter().enumerate() {
-                let o: FeatureOptions = serde_json::from_value(f.clone())
-                    .map_err(|e| DesignError::Syntax(format!("feature {i}: {e}")))?;
+                let o: FeatureOptions =
+                    serde_json::from_value(f.clone()).map_err(|e| DesignError::Syntax(format!("feature {i}: {e}")))?;
                 options.push(o);
             }
             if options.iter().any(|o| *o != FeatureOptions::default()) {
@@ -195,8 +189,7 @@ impl Design {
 
     /// Read and parse a design file.
     pub fn load(path: &std::path::Path) -> Result<Design, DesignError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| DesignError::Io(format!("{}: {e}", path.display())))?;
+        let text = std::fs::read_to_string(path).map_err(|e| DesignError::Io(format!("{}: {e}", path.display())))?;
         Design::from_json(&text)
     }
 
@@ -218,7 +211,9 @@ impl Design {
         for (i, o) in self.options.iter().enumerate() {
             for y in [o.top_fold, o.bottom_fold].into_iter().flatten() {
                 if !y.is_finite() {
-                    return Err(DesignError::Invalid(format!("feature {i} has a fold height that is not a finite number")));
+                    return Err(DesignError::Invalid(format!(
+                        "feature {i} has a fold height that is not a finite number"
+                    )));
                 }
             }
         }
@@ -319,10 +314,8 @@ mod tests {
 
     #[test]
     fn unknown_kind_is_a_syntax_error_naming_it() {
-        let e = Design::from_json(
-            r#"{"foldlings":1,"card":{"width":10,"height":10},"features":[{"kind":"spiral"}]}"#,
-        )
-        .unwrap_err();
+        let e = Design::from_json(r#"{"foldlings":1,"card":{"width":10,"height":10},"features":[{"kind":"spiral"}]}"#)
+            .unwrap_err();
         assert!(matches!(e, DesignError::Syntax(_)), "{e:?}");
         assert!(e.to_string().contains("spiral"), "names the kind: {e}");
     }
@@ -360,7 +353,8 @@ mod tests {
         let d = Design::from_json(r#"{"foldlings":1,"card":{"width":148,"height":210}}"#).expect("no profile loads");
         assert_eq!(d.profile, "hand");
         assert!(!d.to_json().contains("profile"), "the default is not written: {}", d.to_json());
-        let d = Design::from_json(r#"{"foldlings":1,"card":{"width":148,"height":210},"profile":"laser"}"#).expect("loads");
+        let d =
+            Design::from_json(r#"{"foldlings":1,"card":{"width":148,"height":210},"profile":"laser"}"#).expect("loads");
         assert_eq!(d.profile, "laser");
         let back = Design::from_json(&d.to_json()).expect("round trip");
         assert_eq!(back.profile, "laser", "{}", d.to_json());

@@ -91,7 +91,9 @@ impl ResizeError {
         match self {
             ResizeError::Invalid { .. } => self.to_string(),
             ResizeError::Refused(r) => r.plain_words(),
-            ResizeError::AsItIs(r) => format!("the design does not fold as it is, so it is not resized: {}", r.plain_words()),
+            ResizeError::AsItIs(r) => {
+                format!("the design does not fold as it is, so it is not resized: {}", r.plain_words())
+            }
             ResizeError::Resized { width, height, refusal } => {
                 format!("resized to {width} × {height} mm, it does not fold: {}", refusal.plain_words())
             }
@@ -141,8 +143,12 @@ fn extent(design: &Design, i: usize) -> Option<Rect> {
             }
             Some(r)
         }
-        FeatureSpec::Polygon { points: pts } => Some(sketch::polygon_path(pts).map(|p| p.bounding_box()).ok().or_else(|| points(pts))?),
-        FeatureSpec::Freeform { points: pts } => Some(sketch::freeform_path(pts).map(|p| p.bounding_box()).ok().or_else(|| points(pts))?),
+        FeatureSpec::Polygon { points: pts } => {
+            Some(sketch::polygon_path(pts).map(|p| p.bounding_box()).ok().or_else(|| points(pts))?)
+        }
+        FeatureSpec::Freeform { points: pts } => {
+            Some(sketch::freeform_path(pts).map(|p| p.bounding_box()).ok().or_else(|| points(pts))?)
+        }
         FeatureSpec::Vfold { cut, point } => {
             let mut all = cut.clone();
             all.push(*point);
@@ -181,12 +187,8 @@ pub fn resize(design: &Design, width: f64, height: f64) -> Result<Design, Resize
     let fits = (w0 - 2.0 * (side_x - MIN_EDGE), h0 - 2.0 * (side_y - MIN_EDGE));
     for (i, r) in extents.iter().enumerate() {
         let Some(r) = r else { continue };
-        let margins = [
-            (r.x0 + dx, "left"),
-            (r.y0 + dy, "top"),
-            (width - (r.x1 + dx), "right"),
-            (height - (r.y1 + dy), "bottom"),
-        ];
+        let margins =
+            [(r.x0 + dx, "left"), (r.y0 + dy, "top"), (width - (r.x1 + dx), "right"), (height - (r.y1 + dy), "bottom")];
         let Some(&(m, side)) = margins.iter().min_by(|a, b| a.0.total_cmp(&b.0)) else { continue };
         if m < MIN_EDGE - EPS {
             let reason = Reason::OffResizedCard {
@@ -207,7 +209,9 @@ pub fn resize(design: &Design, width: f64, height: f64) -> Result<Design, Resize
             FeatureSpec::Box { from, to } => FeatureSpec::Box { from: shift(from), to: shift(to) },
             FeatureSpec::Polygon { points } => FeatureSpec::Polygon { points: points.iter().map(shift).collect() },
             FeatureSpec::Freeform { points } => FeatureSpec::Freeform { points: points.iter().map(shift).collect() },
-            FeatureSpec::Vfold { cut, point } => FeatureSpec::Vfold { cut: cut.iter().map(shift).collect(), point: shift(point) },
+            FeatureSpec::Vfold { cut, point } => {
+                FeatureSpec::Vfold { cut: cut.iter().map(shift).collect(), point: shift(point) }
+            }
         };
     }
     for o in &mut out.options {
@@ -348,7 +352,10 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
             finite(&[top.unwrap_or(0.0), bottom.unwrap_or(0.0)])?;
             let mut d = design.clone();
             let o = d.options(i);
-            d.set_options(i, FeatureOptions { top_fold: top.or(o.top_fold), bottom_fold: bottom.or(o.bottom_fold), ..o });
+            d.set_options(
+                i,
+                FeatureOptions { top_fold: top.or(o.top_fold), bottom_fold: bottom.or(o.bottom_fold), ..o },
+            );
             finish(d, Some(i))
         }
         Edit::Move { index, by } => {
@@ -372,7 +379,8 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
             finite(to)?;
             corners(design, *index, |pts| {
                 let n = pts.len();
-                let c = pts.get_mut(*corner).ok_or_else(|| format!("the polygon has no corner {corner} (it has {n})"))?;
+                let c =
+                    pts.get_mut(*corner).ok_or_else(|| format!("the polygon has no corner {corner} (it has {n})"))?;
                 *c = *to;
                 Ok(())
             })
@@ -401,11 +409,17 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
             let i = feature(design, *index)?;
             finite(to)?;
             let FeatureSpec::Vfold { cut, .. } = &design.features[i] else {
-                return Err(EditError::Invalid(format!("feature {i} is a {}, not a V-fold: it has no point to move", design.features[i].kind_name())));
+                return Err(EditError::Invalid(format!(
+                    "feature {i} is a {}, not a V-fold: it has no point to move",
+                    design.features[i].kind_name()
+                )));
             };
             let m = structure(design, model, &mut solved)?;
             let s = solved_of(m, i, false).ok_or_else(|| no_feature(design, i))?;
-            let fold = m.features()[s].driving.map(|k| m.sketch.folds[k].line).ok_or_else(|| EditError::Invalid("this V-fold stands on no fold".into()))?;
+            let fold = m.features()[s]
+                .driving
+                .map(|k| m.sketch.folds[k].line)
+                .ok_or_else(|| EditError::Invalid("this V-fold stands on no fold".into()))?;
             // The foot of `to` on the fold's line (the solver refuses a point off the paper).
             let (a, b) = (fold.p0, fold.p1);
             let (ux, uy) = (b.x - a.x, b.y - a.y);
@@ -419,7 +433,10 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
             let i = feature(design, *index)?;
             finite(to)?;
             let FeatureSpec::Vfold { cut, point } = &design.features[i] else {
-                return Err(EditError::Invalid(format!("feature {i} is a {}, not a V-fold: it has no cut ends to move", design.features[i].kind_name())));
+                return Err(EditError::Invalid(format!(
+                    "feature {i} is a {}, not a V-fold: it has no cut ends to move",
+                    design.features[i].kind_name()
+                )));
             };
             let mut cut = cut.clone();
             let k = match end {
@@ -455,7 +472,11 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
 }
 
 /// `model`, or `design` solved into `slot` (refused: the design does not fold as it is).
-fn structure<'a>(design: &Design, model: Option<&'a Model>, slot: &'a mut Option<Model>) -> Result<&'a Model, EditError> {
+fn structure<'a>(
+    design: &Design,
+    model: Option<&'a Model>,
+    slot: &'a mut Option<Model>,
+) -> Result<&'a Model, EditError> {
     if let Some(m) = model {
         return Ok(m);
     }
@@ -521,7 +542,9 @@ fn add(design: &Design, specs: &[FeatureSpec], mirror: bool) -> Result<Applied, 
                 let fix = (!refusal.at.is_empty() && specs.len() == 1 && !mirror)
                     .then(|| snap::suggest_move(&d, k, p))
                     .flatten()
-                    .and_then(|by| Some(Suggestion { by, spec: snap::translated(&d, k, by)?.features.get(k)?.clone() }));
+                    .and_then(|by| {
+                        Some(Suggestion { by, spec: snap::translated(&d, k, by)?.features.get(k)?.clone() })
+                    });
                 return Err(EditError::Refused { refusal, fix });
             }
         }
@@ -535,10 +558,17 @@ fn add(design: &Design, specs: &[FeatureSpec], mirror: bool) -> Result<Applied, 
 
 /// The polygon `index`'s corners changed by `change`; dragged fold heights are kept where the
 /// result still folds with them, else chosen afresh.
-fn corners(design: &Design, index: usize, change: impl FnOnce(&mut Vec<P>) -> Result<(), String>) -> Result<Applied, EditError> {
+fn corners(
+    design: &Design,
+    index: usize,
+    change: impl FnOnce(&mut Vec<P>) -> Result<(), String>,
+) -> Result<Applied, EditError> {
     let i = feature(design, index)?;
     let FeatureSpec::Polygon { points } = &design.features[i] else {
-        return Err(EditError::Invalid(format!("feature {i} is a {}, not a polygon: it has no corners to edit", design.features[i].kind_name())));
+        return Err(EditError::Invalid(format!(
+            "feature {i} is a {}, not a polygon: it has no corners to edit",
+            design.features[i].kind_name()
+        )));
     };
     let mut points = points.clone();
     change(&mut points).map_err(EditError::Invalid)?;
@@ -587,7 +617,8 @@ pub fn drawn_on(m: &Model, i: usize) -> Vec<(usize, bool)> {
 /// The heights of solved feature `s`'s top, middle and bottom folds.
 fn fold_heights(m: &Model, s: usize) -> [Option<f64>; 3] {
     let f = &m.features()[s];
-    let y = |role: FoldRole| f.folds.iter().map(|&k| &m.sketch.folds[k]).find(|fl| fl.role == role).map(|fl| fl.line.p0.y);
+    let y =
+        |role: FoldRole| f.folds.iter().map(|&k| &m.sketch.folds[k]).find(|fl| fl.role == role).map(|fl| fl.line.p0.y);
     [y(FoldRole::Top), y(FoldRole::Middle), y(FoldRole::Bottom)]
 }
 
@@ -602,7 +633,9 @@ fn move_fold(design: &Design, m: &Model, i: usize, side: Side, y: f64) -> Result
                 Side::Bottom => y1 = y,
             }
             if y0 >= y1 {
-                return Err(EditError::Invalid(format!("the top fold would come below the bottom fold ({y0:.2} mm ≥ {y1:.2} mm)")));
+                return Err(EditError::Invalid(format!(
+                    "the top fold would come below the bottom fold ({y0:.2} mm ≥ {y1:.2} mm)"
+                )));
             }
             let (x0, x1) = (from[0].min(to[0]), from[0].max(to[0]));
             d.features[i] = FeatureSpec::Box { from: [x0, y0], to: [x1, y1] };
@@ -616,7 +649,9 @@ fn move_fold(design: &Design, m: &Model, i: usize, side: Side, y: f64) -> Result
             d.set_options(i, o);
         }
         FeatureSpec::Vfold { .. } => {
-            return Err(EditError::Invalid("a V-fold has no top or bottom fold: drag its point along its fold, or the ends of its cut".into()));
+            return Err(EditError::Invalid(
+                "a V-fold has no top or bottom fold: drag its point along its fold, or the ends of its cut".into(),
+            ));
         }
     }
     let children = drawn_on(m, i);
@@ -661,7 +696,12 @@ fn move_fold(design: &Design, m: &Model, i: usize, side: Side, y: f64) -> Result
             // A hole, or on a slanted fold: with the fold nearest its middle.
             _ => {
                 let cy = (c.bbox.y0 + c.bbox.y1) / 2.0;
-                (0..3).filter(|&r| before[r].is_some()).min_by(|&a, &b| (before[a].unwrap_or(0.0) - cy).abs().total_cmp(&(before[b].unwrap_or(0.0) - cy).abs())).unwrap_or(1)
+                (0..3)
+                    .filter(|&r| before[r].is_some())
+                    .min_by(|&a, &b| {
+                        (before[a].unwrap_or(0.0) - cy).abs().total_cmp(&(before[b].unwrap_or(0.0) - cy).abs())
+                    })
+                    .unwrap_or(1)
             }
         };
         d = snap::translated(&d, k, [0.0, shift(role)]).ok_or_else(|| no_feature(design, k))?;
@@ -714,20 +754,28 @@ mod tests {
 
     /// Each feature's offsets from the central fold and from the centre line, per point.
     fn offsets(d: &Design) -> Vec<Vec<[f64; 2]>> {
-        d.features.iter().map(|f| f.points().iter().map(|p| [p[0] - d.card.width / 2.0, p[1] - d.card.height / 2.0]).collect()).collect()
+        d.features
+            .iter()
+            .map(|f| f.points().iter().map(|p| [p[0] - d.card.width / 2.0, p[1] - d.card.height / 2.0]).collect())
+            .collect()
     }
 
     fn assert_same_offsets(a: &Design, b: &Design) {
         for (i, (fa, fb)) in offsets(a).iter().zip(offsets(b)).enumerate() {
             for (p, q) in fa.iter().zip(&fb) {
-                assert!((p[0] - q[0]).abs() < 1e-9 && (p[1] - q[1]).abs() < 1e-9, "feature {i} keeps its place: {p:?} vs {q:?}");
+                assert!(
+                    (p[0] - q[0]).abs() < 1e-9 && (p[1] - q[1]).abs() < 1e-9,
+                    "feature {i} keeps its place: {p:?} vs {q:?}"
+                );
             }
         }
     }
 
     #[test]
     fn growing_keeps_features_in_place_relative_to_the_fold_and_centre_line() {
-        let city = Design::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/examples/city.json"))).expect("example loads");
+        let city =
+            Design::load(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/examples/city.json")))
+                .expect("example loads");
         let big = resize(&city, 200.0, 300.0).expect("growing always fits");
         assert_eq!((big.card.width, big.card.height), (200.0, 300.0), "new size");
         assert_eq!(big.features.len(), city.features.len(), "every feature kept");
@@ -741,14 +789,24 @@ mod tests {
         // Mirror twins stay mirrored and dragged folds move with their box.
         let mut d = boxes((148.0, 210.0), &[([20., 80.], [50., 130.]), ([60., 70.], [88., 140.])]);
         d.set_options(0, crate::design::FeatureOptions { mirror: true, ..Default::default() });
-        d.set_options(1, crate::design::FeatureOptions { top_fold: Some(75.0), bottom_fold: Some(135.0), ..Default::default() });
+        d.set_options(
+            1,
+            crate::design::FeatureOptions { top_fold: Some(75.0), bottom_fold: Some(135.0), ..Default::default() },
+        );
         let r = resize(&d, 160.0, 250.0).expect("fits");
         assert!(r.options(0).mirror, "still mirrored");
-        assert_eq!((r.options(1).top_fold, r.options(1).bottom_fold), (Some(95.0), Some(155.0)), "dragged folds follow: +20 mm");
+        assert_eq!(
+            (r.options(1).top_fold, r.options(1).bottom_fold),
+            (Some(95.0), Some(155.0)),
+            "dragged folds follow: +20 mm"
+        );
         let (m0, m1) = (Model::solve(&d).unwrap(), Model::solve(&r).unwrap());
         assert_eq!(m0.features().len(), m1.features().len(), "the twin is still there");
         let twin = &m1.features()[1].bbox;
-        assert!((twin.x0 - (160.0 - 56.0)).abs() < 1e-9 && (twin.x1 - (160.0 - 26.0)).abs() < 1e-9, "twin across the new centre line: {twin:?}");
+        assert!(
+            (twin.x0 - (160.0 - 56.0)).abs() < 1e-9 && (twin.x1 - (160.0 - 26.0)).abs() < 1e-9,
+            "twin across the new centre line: {twin:?}"
+        );
         // V-folds, polygons and freeform shapes too.
         let mixed = crate::testing::mixed(8);
         let r = resize(&mixed, mixed.card.width + 30.0, 260.0).expect("fits");
@@ -775,15 +833,26 @@ mod tests {
             matches!(e.reason, Reason::OffResizedCard { side: "left", margin, fits, .. } if (margin - 0.95).abs() < 1e-9 && (fits.0 - 110.0).abs() < 1e-9 && (fits.1 - 52.0).abs() < 1e-9),
             "0.95 mm from the left edge, and the smallest card: {e}"
         );
-        assert!(e.to_string().contains("0.95 mm from the card's left edge") && e.to_string().contains("from 110.00 × 52.00 mm"), "{e}");
+        assert!(
+            e.to_string().contains("0.95 mm from the card's left edge")
+                && e.to_string().contains("from 110.00 × 52.00 mm"),
+            "{e}"
+        );
         let e = resize(&d, 110.0, 51.9).expect_err("0.1 mm shorter does not fit");
         let t = e.to_string();
-        assert!(t.contains("at 110 × 51.9 mm it would come 0.95 mm from the card's") && (t.contains("top edge") || t.contains("bottom edge")), "{t}");
+        assert!(
+            t.contains("at 110 × 51.9 mm it would come 0.95 mm from the card's")
+                && (t.contains("top edge") || t.contains("bottom edge")),
+            "{t}"
+        );
         // Far too small: both boxes leave the card; the first is named.
         let e = resize(&d, 40.0, 52.0).expect_err("far too narrow");
         let ResizeError::Refused(e) = e else { panic!("a refusal: {e}") };
         assert_eq!(e.feature, 0, "{e}");
-        assert!(matches!(e.reason, Reason::OffResizedCard { side: "left", margin, .. } if margin < 0.0), "past the left edge: {e}");
+        assert!(
+            matches!(e.reason, Reason::OffResizedCard { side: "left", margin, .. } if margin < 0.0),
+            "past the left edge: {e}"
+        );
         assert_eq!(d, original, "the design given is untouched");
     }
 
@@ -798,7 +867,11 @@ mod tests {
             (9.99, 210.0, "outside"),
             (148.0, 1e5, "outside"),
         ] {
-            let bad = if w.is_finite() && (MIN_CARD_SIDE..=MAX_CARD_SIDE).contains(&w) { ("height", h) } else { ("width", w) };
+            let bad = if w.is_finite() && (MIN_CARD_SIDE..=MAX_CARD_SIDE).contains(&w) {
+                ("height", h)
+            } else {
+                ("width", w)
+            };
             match resize(&d, w, h) {
                 Err(e @ ResizeError::Invalid { side, value }) => {
                     assert!(side == bad.0 && (value == bad.1 || value.is_nan() && bad.1.is_nan()), "{w} × {h}: {e:?}");
@@ -850,7 +923,11 @@ mod tests {
             near(t1, [t0[0] + 4.0, t0[1] + 3.0], &format!("box {i} moved with box 0 (to)"));
         }
         folds_cleanly(&a.model, "the moved tower");
-        assert_eq!(apply(&d, &Edit::Move { index: 0, by: [4.0, 3.0] }).expect("the same without a model"), a.design, "solving the structure here gives the same");
+        assert_eq!(
+            apply(&d, &Edit::Move { index: 0, by: [4.0, 3.0] }).expect("the same without a model"),
+            a.design,
+            "solving the structure here gives the same"
+        );
         // Only box 2 moves when it is the one dragged.
         let a = apply(&d, &Edit::Move { index: 2, by: [-2.0, 0.0] }).expect("box 2 moves left");
         assert_eq!((bx(&a, 0), bx(&a, 1)), (bx(&d, 0), bx(&d, 1)), "what box 2 stands on stays");
@@ -882,7 +959,11 @@ mod tests {
     fn moving_a_fold_of_a_feature_with_children_moves_them_with_it_or_says_why() {
         let d = boxes((148.0, 210.0), &[([20., 50.], [128., 150.]), ([40., 85.], [60., 105.])]);
         let m = Model::solve(&d).expect("folds");
-        assert_eq!(fold_heights(&m, 0), [Some(50.0), Some(95.0), Some(150.0)], "box 0's folds (parallelogram: 50 + 150 − 105)");
+        assert_eq!(
+            fold_heights(&m, 0),
+            [Some(50.0), Some(95.0), Some(150.0)],
+            "box 0's folds (parallelogram: 50 + 150 − 105)"
+        );
         // Bottom fold up 10 mm: the middle fold goes up 10 mm (50 + 140 − 105), box 1 with it.
         let a = apply_solved(&d, Some(&m), &Edit::MoveFold { index: 0, side: Side::Bottom, y: 140.0 }).expect("folds");
         assert_eq!(bx(&a.design, 0), ([20., 50.], [128., 140.]), "box 0's bottom edge moved");
@@ -906,9 +987,18 @@ mod tests {
         // Bottom fold up to 112: the middle fold at 57, box 1 at 47..67 leaves box 0's top.
         let e = apply(&d, &Edit::MoveFold { index: 0, side: Side::Bottom, y: 112.0 }).expect_err("box 1 cannot follow");
         let EditError::Refused { refusal, .. } = &e else { panic!("a refusal: {e}") };
-        assert!(refusal.feature != 0 && matches!(refusal.reason, Reason::Edit { lead: EditLead::ChildCannotFollow, .. }), "says why the child cannot follow: {e}");
-        assert!(refusal.plain_words().starts_with("what is drawn on it cannot follow the fold there: "), "in words: {e}");
-        assert!(matches!(apply(&d, &Edit::MoveFold { index: 0, side: Side::Top, y: 160.0 }), Err(EditError::Invalid(_))), "top below bottom is bad input");
+        assert!(
+            refusal.feature != 0 && matches!(refusal.reason, Reason::Edit { lead: EditLead::ChildCannotFollow, .. }),
+            "says why the child cannot follow: {e}"
+        );
+        assert!(
+            refusal.plain_words().starts_with("what is drawn on it cannot follow the fold there: "),
+            "in words: {e}"
+        );
+        assert!(
+            matches!(apply(&d, &Edit::MoveFold { index: 0, side: Side::Top, y: 160.0 }), Err(EditError::Invalid(_))),
+            "top below bottom is bad input"
+        );
     }
 
     #[test]
@@ -934,7 +1024,13 @@ mod tests {
         let e = apply(&d, &Edit::MoveCorner { index: 0, corner: 7, to: [1., 1.] }).expect_err("no corner 7");
         assert!(e.to_string().contains("no corner 7 (it has 4)"), "{e}");
         let boxed = tower();
-        assert!(matches!(apply(&boxed, &Edit::MoveCorner { index: 0, corner: 0, to: [1., 1.] }), Err(EditError::Invalid(_))), "a box has no corners to edit");
+        assert!(
+            matches!(
+                apply(&boxed, &Edit::MoveCorner { index: 0, corner: 0, to: [1., 1.] }),
+                Err(EditError::Invalid(_))
+            ),
+            "a box has no corners to edit"
+        );
         // A corner dragged off the card is refused; the polygon stays.
         let e = apply(&d, &Edit::MoveCorner { index: 0, corner: 1, to: [160., 60.] }).expect_err("off the card");
         assert!(matches!(e, EditError::Refused { .. }), "{e}");
@@ -945,7 +1041,8 @@ mod tests {
         let mut d = Design::new(148.0, 210.0);
         d.features.push(FeatureSpec::Vfold { cut: vec![[50., 70.], [50., 140.]], point: [80., 105.] });
         let m = Model::solve(&d).expect("the V-fold folds");
-        let a = apply_solved(&d, Some(&m), &Edit::MovePoint { index: 0, to: [90., 97.] }).expect("a point further right folds");
+        let a = apply_solved(&d, Some(&m), &Edit::MovePoint { index: 0, to: [90., 97.] })
+            .expect("a point further right folds");
         let FeatureSpec::Vfold { point, .. } = &a.design.features[0] else { panic!("a V-fold") };
         near(*point, [90., 105.], "the point stays on the card's fold, at the foot of the pointer");
         folds_cleanly(&a.model, "moved point");
@@ -953,57 +1050,94 @@ mod tests {
         let FeatureSpec::Vfold { cut, .. } = &a.features[0] else { panic!("a V-fold") };
         assert_eq!(cut, &vec![[50., 70.], [54., 146.]], "the last end moved");
         let a = apply(&d, &Edit::MoveCutEnd { index: 0, end: End::First, to: [50., 64.] }).expect("folds");
-        assert!(matches!(&a.features[0], FeatureSpec::Vfold { cut, .. } if cut[0] == [50., 64.]), "the first end moved");
+        assert!(
+            matches!(&a.features[0], FeatureSpec::Vfold { cut, .. } if cut[0] == [50., 64.]),
+            "the first end moved"
+        );
         folds_cleanly(&Model::solve(&a).unwrap(), "moved cut end");
         // The point past the card's edge is refused; the V-fold stays.
         let e = apply(&d, &Edit::MovePoint { index: 0, to: [160., 90.] }).expect_err("a point off the card");
         assert!(matches!(e, EditError::Refused { .. } | EditError::Invalid(_)), "{e}");
-        assert!(matches!(apply(&d, &Edit::MoveFold { index: 0, side: Side::Top, y: 60.0 }), Err(EditError::Invalid(_))), "V-folds have no top fold");
+        assert!(
+            matches!(apply(&d, &Edit::MoveFold { index: 0, side: Side::Top, y: 60.0 }), Err(EditError::Invalid(_))),
+            "V-folds have no top fold"
+        );
     }
 
     #[test]
     fn mirrored_features_move_with_their_twin_and_adding_is_fitted() {
         let d = Design::new(148.0, 210.0);
-        let a = apply_solved(&d, None, &Edit::Add { specs: vec![FeatureSpec::Box { from: [20., 80.], to: [50., 130.] }], mirror: true }).expect("a mirrored box folds");
+        let a = apply_solved(
+            &d,
+            None,
+            &Edit::Add { specs: vec![FeatureSpec::Box { from: [20., 80.], to: [50., 130.] }], mirror: true },
+        )
+        .expect("a mirrored box folds");
         assert!(a.design.options(0).mirror, "stored mirrored");
         assert_eq!(a.model.features().len(), 2, "with its twin");
         // A box drawn on the twin (right half) stands on it.
-        let a = apply(&a.design, &Edit::Add { specs: vec![FeatureSpec::Box { from: [105., 95.], to: [120., 115.] }], mirror: false }).expect("on the twin");
+        let a = apply(
+            &a.design,
+            &Edit::Add { specs: vec![FeatureSpec::Box { from: [105., 95.], to: [120., 115.] }], mirror: false },
+        )
+        .expect("on the twin");
         let m = Model::solve(&a).unwrap();
         assert_eq!(drawn_on(&m, 0), vec![(1, true)], "box 1 stands on box 0's twin");
         let moved = apply(&a, &Edit::Move { index: 0, by: [3.0, 2.0] }).expect("the pair moves");
         let m = Model::solve(&moved).unwrap();
         let twin = m.features()[1].bbox;
-        assert!((twin.x0 - (148.0 - 53.0)).abs() < 1e-9 && (twin.y0 - 82.0).abs() < 1e-9, "the twin moved mirrored: {twin:?}");
+        assert!(
+            (twin.x0 - (148.0 - 53.0)).abs() < 1e-9 && (twin.y0 - 82.0).abs() < 1e-9,
+            "the twin moved mirrored: {twin:?}"
+        );
         let (f, t) = bx(&moved, 1);
         near(f, [102., 97.], "what stands on the twin moved as the twin did (from)");
         near(t, [117., 117.], "what stands on the twin moved as the twin did (to)");
         folds_cleanly(&m, "moved pair");
         // Adding a sloppy box nudges it; a refused one offers the smallest move.
         let d = boxes((148.0, 210.0), &[([20., 60.], [50., 150.])]);
-        let a = apply_solved(&d, None, &Edit::Add { specs: vec![FeatureSpec::Box { from: [50.5, 70.], to: [80., 140.] }], mirror: false }).expect("nudged");
-        assert!(a.nudged.is_some_and(|[dx, _]| (dx + 0.5).abs() < 1e-9), "moved onto the neighbour's cut: {:?}", a.nudged);
-        let e = apply(&d, &Edit::Add { specs: vec![FeatureSpec::Box { from: [0., 0.], to: [f64::NAN, 1.] }], mirror: false }).expect_err("not a number");
+        let a = apply_solved(
+            &d,
+            None,
+            &Edit::Add { specs: vec![FeatureSpec::Box { from: [50.5, 70.], to: [80., 140.] }], mirror: false },
+        )
+        .expect("nudged");
+        assert!(
+            a.nudged.is_some_and(|[dx, _]| (dx + 0.5).abs() < 1e-9),
+            "moved onto the neighbour's cut: {:?}",
+            a.nudged
+        );
+        let e = apply(
+            &d,
+            &Edit::Add { specs: vec![FeatureSpec::Box { from: [0., 0.], to: [f64::NAN, 1.] }], mirror: false },
+        )
+        .expect_err("not a number");
         assert!(matches!(e, EditError::Invalid(_)), "{e}");
     }
 
     #[test]
     fn replace_set_folds_delete_and_resize_through_apply() {
         let d = tower();
-        let a = apply(&d, &Edit::Replace { index: 2, spec: FeatureSpec::Box { from: [55., 80.], to: [93., 96.] } }).expect("narrower box 2");
+        let a = apply(&d, &Edit::Replace { index: 2, spec: FeatureSpec::Box { from: [55., 80.], to: [93., 96.] } })
+            .expect("narrower box 2");
         assert_eq!(bx(&a, 2), ([55., 80.], [93., 96.]));
         let a = apply_solved(&d, None, &Edit::Delete(1)).expect("delete");
         assert_eq!((a.removed.clone(), a.design.features.len()), (vec![1, 2], 1), "box 1 and what stands on it");
         folds_cleanly(&a.model, "after delete");
         let a = apply(&d, &Edit::Resize { width: 160.0, height: 220.0 }).expect("grows");
         assert_eq!((a.card.width, a.card.height), (160.0, 220.0));
-        assert!(matches!(apply(&d, &Edit::Resize { width: 1.0, height: 220.0 }), Err(EditError::Invalid(_))), "too small a card is bad input");
+        assert!(
+            matches!(apply(&d, &Edit::Resize { width: 1.0, height: 220.0 }), Err(EditError::Invalid(_))),
+            "too small a card is bad input"
+        );
         let mut p = Design::new(148.0, 210.0);
         p.features.push(FeatureSpec::Polygon { points: vec![[40., 60.], [100., 60.], [110., 150.], [30., 150.]] });
-        let a = apply_solved(&p, None, &Edit::SetFolds { index: 0, top: Some(75.0), bottom: None }).expect("top fold lower");
+        let a = apply_solved(&p, None, &Edit::SetFolds { index: 0, top: Some(75.0), bottom: None })
+            .expect("top fold lower");
         assert_eq!(a.design.options(0).top_fold, Some(75.0));
         assert_eq!(fold_heights(&a.model, 0)[0], Some(75.0), "the solved top fold is where it was dragged");
-        let a = apply_solved(&p, None, &Edit::MoveFold { index: 0, side: Side::Bottom, y: 140.0 }).expect("bottom fold higher");
+        let a = apply_solved(&p, None, &Edit::MoveFold { index: 0, side: Side::Bottom, y: 140.0 })
+            .expect("bottom fold higher");
         assert_eq!(fold_heights(&a.model, 0)[2], Some(140.0), "MoveFold on a polygon stores the height");
         folds_cleanly(&a.model, "dragged polygon fold");
     }

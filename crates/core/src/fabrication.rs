@@ -10,7 +10,7 @@ use crate::design::Card;
 use crate::geom::{self, EPS};
 use crate::graph;
 use crate::kinematics;
-use crate::model::{kind_name, latest_owner_at_ends, linked, short_between_junctions, EdgeKind, EdgeTag, Model};
+use crate::model::{EdgeKind, EdgeTag, Model, kind_name, latest_owner_at_ends, linked, short_between_junctions};
 use crate::motion::Sense;
 use kurbo::{ParamCurve, ParamCurveArclen, PathSeg};
 
@@ -200,7 +200,13 @@ impl Violation {
             Check::CutFold => "cut to fold",
             Check::CutCut => "cut to cut",
         };
-        format!("profile {}: {who}: {}; the limit is {} mm ({limit}) for {}", profile.name, self.what, num(self.limit), profile.about)
+        format!(
+            "profile {}: {who}: {}; the limit is {} mm ({limit}) for {}",
+            profile.name,
+            self.what,
+            num(self.limit),
+            profile.about
+        )
     }
 }
 
@@ -259,7 +265,11 @@ pub fn violations(m: &Model, p: &Profile) -> Vec<Violation> {
             check: Check::ShortEdge,
             feature,
             kind,
-            what: format!("a piece of {} between two junctions is {:.2} mm long", describe(m, &edge.tag, line), lengths[e]),
+            what: format!(
+                "a piece of {} between two junctions is {:.2} mm long",
+                describe(m, &edge.tag, line),
+                lengths[e]
+            ),
             measured: lengths[e],
             limit: p.min_edge,
         });
@@ -295,9 +305,13 @@ pub fn violations(m: &Model, p: &Profile) -> Vec<Violation> {
     for (_, d, a, b) in pairs {
         let (ea, eb) = (&g.edges[a], &g.edges[b]);
         let (la, lb) = (lines[a].unwrap_or(Line::Cut), lines[b].unwrap_or(Line::Cut));
-        let ((mine, lm), (other, lo)) =
-            if owner_key(ea.tag.owner) >= owner_key(eb.tag.owner) { ((ea, la), (eb, lb)) } else { ((eb, lb), (ea, la)) };
-        let (check, limit) = if la == Line::Cut && lb == Line::Cut { (Check::CutCut, p.cut_cut) } else { (Check::CutFold, p.cut_fold) };
+        let ((mine, lm), (other, lo)) = if owner_key(ea.tag.owner) >= owner_key(eb.tag.owner) {
+            ((ea, la), (eb, lb))
+        } else {
+            ((eb, lb), (ea, la))
+        };
+        let (check, limit) =
+            if la == Line::Cut && lb == Line::Cut { (Check::CutCut, p.cut_cut) } else { (Check::CutFold, p.cut_fold) };
         let (feature, kind) = blame(m, mine.tag.owner);
         out.push(Violation {
             check,
@@ -375,7 +389,11 @@ pub fn drawn(array: &[f64], len: f64) -> (Vec<f64>, Vec<f64>) {
     let mut i = 0;
     while at < len - geom::LEN_ZERO && !array.is_empty() {
         let step = array[i % array.len()].min(len - at);
-        if i % 2 == 0 { dashes.push(step) } else { gaps.push(step) }
+        if i % 2 == 0 {
+            dashes.push(step)
+        } else {
+            gaps.push(step)
+        }
         at += step;
         i += 1;
     }
@@ -484,8 +502,18 @@ pub const PRESETS: [Preset; 6] = [
     Preset { name: "a6", label: "A6 (105 × 148 mm folded)", folded_width: 105.0, folded_height: 148.0 },
     Preset { name: "a5", label: "A5 (148 × 210 mm folded)", folded_width: 148.0, folded_height: 210.0 },
     Preset { name: "a4", label: "A4 (210 × 297 mm folded)", folded_width: 210.0, folded_height: 297.0 },
-    Preset { name: "us-a2", label: "US A2 (4¼ × 5½ in folded)", folded_width: 4.25 * MM_PER_INCH, folded_height: 5.5 * MM_PER_INCH },
-    Preset { name: "5x7", label: "5 × 7 in (folded)", folded_width: 5.0 * MM_PER_INCH, folded_height: 7.0 * MM_PER_INCH },
+    Preset {
+        name: "us-a2",
+        label: "US A2 (4¼ × 5½ in folded)",
+        folded_width: 4.25 * MM_PER_INCH,
+        folded_height: 5.5 * MM_PER_INCH,
+    },
+    Preset {
+        name: "5x7",
+        label: "5 × 7 in (folded)",
+        folded_width: 5.0 * MM_PER_INCH,
+        folded_height: 7.0 * MM_PER_INCH,
+    },
     Preset { name: "square-150", label: "square 150 mm (folded)", folded_width: 150.0, folded_height: 150.0 },
 ];
 
@@ -501,7 +529,8 @@ mod tests {
 
     #[test]
     fn a_dragged_fold_shorter_than_a_hinge_is_among_the_warnings() {
-        let house = FeatureSpec::Polygon { points: vec![[44., 130.], [104., 130.], [104., 85.], [74., 60.], [44., 85.]] };
+        let house =
+            FeatureSpec::Polygon { points: vec![[44., 130.], [104., 130.], [104., 85.], [74., 60.], [44., 85.]] };
         let mut d = Design::new(148.0, 210.0);
         d.features.push(house);
         let m = crate::Model::solve(&d).expect("the house folds");
@@ -518,12 +547,20 @@ mod tests {
     fn the_box_guide_is_where_the_safe_area_check_starts_to_warn() {
         // The card's fold is at 105; a box from 60 (a = 45) may reach down to 105 + 60 = 165.
         let (lowest_bottom, highest_top) = box_safe_limits(210.0, 60.0, 150.0).expect("spans the fold");
-        assert!((lowest_bottom - 165.0).abs() < 1e-9 && (highest_top - 45.0).abs() < 1e-9, "{lowest_bottom} {highest_top}");
+        assert!(
+            (lowest_bottom - 165.0).abs() < 1e-9 && (highest_top - 45.0).abs() < 1e-9,
+            "{lowest_bottom} {highest_top}"
+        );
         for (bottom, sticks) in [(lowest_bottom - 0.5, false), (lowest_bottom + 0.5, true)] {
             let mut d = Design::new(148.0, 210.0);
             d.features.push(FeatureSpec::Box { from: [40., 60.], to: [80., bottom] });
             let m = Model::solve(&d).expect("folds");
-            assert_eq!(!safe_area(&m).is_empty(), sticks, "bottom at {bottom}: the guide at {lowest_bottom} agrees with the check {:?}", safe_area(&m));
+            assert_eq!(
+                !safe_area(&m).is_empty(),
+                sticks,
+                "bottom at {bottom}: the guide at {lowest_bottom} agrees with the check {:?}",
+                safe_area(&m)
+            );
         }
         assert_eq!(box_safe_limits(210.0, 20.0, 60.0), None, "a box above the fold (a hole) has no guide");
     }
@@ -557,7 +594,10 @@ mod tests {
         assert_eq!(profile_names(), "hand, laser, plotter");
         assert_eq!(PROFILES[0].name, DEFAULT_PROFILE);
         for p in &PROFILES {
-            assert!(p.min_edge > 0.0 && p.cut_fold > 0.0 && p.cut_cut > 0.0 && p.kerf > 0.0 && p.thickness > 0.0, "{p:?}");
+            assert!(
+                p.min_edge > 0.0 && p.cut_fold > 0.0 && p.cut_cut > 0.0 && p.kerf > 0.0 && p.thickness > 0.0,
+                "{p:?}"
+            );
         }
         let laser = profile("laser").unwrap();
         assert_eq!((laser.kerf, laser.min_edge, laser.cut_cut, laser.cut_fold), (0.08, 0.5, 1.0, 0.5));
@@ -570,15 +610,25 @@ mod tests {
         let hand = violations(&m, profile("hand").unwrap());
         let cf: Vec<&Violation> = hand.iter().filter(|v| v.check == Check::CutFold).collect();
         assert!(!cf.is_empty(), "each box's folds run 1.5 mm from the other's side cut: {hand:?}");
-        assert!(cf.iter().all(|v| v.feature == Some(1) && v.kind == "box" && (v.measured - 1.5).abs() < 1e-9), "{cf:?}");
+        assert!(
+            cf.iter().all(|v| v.feature == Some(1) && v.kind == "box" && (v.measured - 1.5).abs() < 1e-9),
+            "{cf:?}"
+        );
         let line = cf[0].line(profile("hand").unwrap());
         assert!(line.starts_with("profile hand: feature 1 (box): a "), "{line}");
-        assert!(line.contains(" comes 1.50 mm from a ") && line.contains("; the limit is 2 mm (cut to fold) for knife"), "{line}");
+        assert!(
+            line.contains(" comes 1.50 mm from a ") && line.contains("; the limit is 2 mm (cut to fold) for knife"),
+            "{line}"
+        );
         let texts: Vec<&String> = hand.iter().map(|v| &v.what).collect();
         let mut unique = texts.clone();
         unique.dedup();
         assert_eq!(texts, unique, "no line twice");
-        assert_eq!(violations(&m, profile("plotter").unwrap()), vec![], "plotter: 1 mm cut to fold and 1.5 mm edges, met");
+        assert_eq!(
+            violations(&m, profile("plotter").unwrap()),
+            vec![],
+            "plotter: 1 mm cut to fold and 1.5 mm edges, met"
+        );
         assert_eq!(violations(&m, profile("laser").unwrap()), vec![], "laser makes 1.5 mm");
     }
 
@@ -590,7 +640,11 @@ mod tests {
         assert!(v.iter().all(|v| v.check == Check::CutCut), "{v:?}");
         let between: Vec<&Violation> = v.iter().filter(|v| v.feature == Some(1)).collect();
         assert_eq!(between.len(), 1, "{v:?}");
-        assert!((between[0].measured - 1.5).abs() < 1e-9 && between[0].what == "a cut of feature 1 comes 1.50 mm from a cut of feature 0", "{between:?}");
+        assert!(
+            (between[0].measured - 1.5).abs() < 1e-9
+                && between[0].what == "a cut of feature 1 comes 1.50 mm from a cut of feature 0",
+            "{between:?}"
+        );
         let edge: Vec<&Violation> = v.iter().filter(|v| v.feature == Some(0)).collect();
         assert_eq!(edge.len(), 1, "{v:?}");
         assert!((edge[0].measured - 1.2).abs() < 1e-9 && edge[0].what.ends_with("from the sheet's edge"), "{edge:?}");
@@ -626,7 +680,10 @@ mod tests {
         assert!(short[0].what.contains("valley fold of the master card"), "{}", short[0].what);
         assert_eq!(short[0].feature, Some(1), "blamed on the later box");
         let plotter = violations(&m, profile("plotter").unwrap());
-        assert!(!plotter.iter().any(|v| v.check == Check::ShortEdge), "1.5 mm is exactly the plotter's limit: {plotter:?}");
+        assert!(
+            !plotter.iter().any(|v| v.check == Check::ShortEdge),
+            "1.5 mm is exactly the plotter's limit: {plotter:?}"
+        );
     }
 
     #[test]
@@ -645,15 +702,35 @@ mod tests {
                     d
                 });
                 if let Ok(m) = &at {
-                    assert!(!violations(m, p).iter().any(|v| v.check == check), "{}: {check:?} exactly at {limit} mm passes: {:?}", p.name, violations(m, p));
+                    assert!(
+                        !violations(m, p).iter().any(|v| v.check == check),
+                        "{}: {check:?} exactly at {limit} mm passes: {:?}",
+                        p.name,
+                        violations(m, p)
+                    );
                 } else {
-                    assert!(limit < crate::geom::MIN_EDGE, "{}: only a limit under the solver's 1 mm may be refused by the solver", p.name);
+                    assert!(
+                        limit < crate::geom::MIN_EDGE,
+                        "{}: only a limit under the solver's 1 mm may be refused by the solver",
+                        p.name
+                    );
                 }
                 let mut d = Design::new(148.0, 210.0);
                 d.features.extend(design(limit - 0.05).into_iter().map(|(from, to)| FeatureSpec::Box { from, to }));
                 match Model::solve(&d) {
-                    Ok(m) => assert!(violations(&m, p).iter().any(|v| v.check == check && (v.measured - (limit - 0.05)).abs() < 1e-6), "{}: {check:?} 0.05 mm under {limit} mm is reported: {:?}", p.name, violations(&m, p)),
-                    Err(r) => assert!(limit - 0.05 < crate::geom::MIN_EDGE, "{}: refused by the solver only under 1 mm: {r}", p.name),
+                    Ok(m) => assert!(
+                        violations(&m, p)
+                            .iter()
+                            .any(|v| v.check == check && (v.measured - (limit - 0.05)).abs() < 1e-6),
+                        "{}: {check:?} 0.05 mm under {limit} mm is reported: {:?}",
+                        p.name,
+                        violations(&m, p)
+                    ),
+                    Err(r) => assert!(
+                        limit - 0.05 < crate::geom::MIN_EDGE,
+                        "{}: refused by the solver only under 1 mm: {r}",
+                        p.name
+                    ),
                 }
             }
         }
@@ -678,7 +755,11 @@ mod tests {
         assert!((total - len).abs() < 1e-9, "{what}: fills the fold: {total} vs {len}");
         let last = *ds.last().unwrap();
         if array[0] <= len {
-            assert!((last - array[0]).abs() < 1e-9 || ds.len() == 1, "{what}: the last dash is a whole long dash: {last} vs {}", array[0]);
+            assert!(
+                (last - array[0]).abs() < 1e-9 || ds.len() == 1,
+                "{what}: the last dash is a whole long dash: {last} vs {}",
+                array[0]
+            );
         }
     }
 
@@ -760,7 +841,10 @@ mod tests {
         assert_eq!(preset("A5"), Some(Card { width: 148.0, height: 420.0 }));
         assert_eq!(preset("a4"), Some(Card { width: 210.0, height: 594.0 }));
         let a2 = preset("us-a2").unwrap();
-        assert!((a2.width - 107.95).abs() < 1e-9 && (a2.height - 279.4).abs() < 1e-9, "4.25 × 25.4, 2 × 5.5 × 25.4: {a2:?}");
+        assert!(
+            (a2.width - 107.95).abs() < 1e-9 && (a2.height - 279.4).abs() < 1e-9,
+            "4.25 × 25.4, 2 × 5.5 × 25.4: {a2:?}"
+        );
         let c = preset("5x7").unwrap();
         assert!((c.width - 127.0).abs() < 1e-9 && (c.height - 355.6).abs() < 1e-9, "{c:?}");
         assert_eq!(preset("square-150"), Some(Card { width: 150.0, height: 300.0 }));

@@ -25,9 +25,8 @@
 use kurbo::common::{factor_quartic_inner, solve_cubic, solve_itp, solve_quadratic};
 use kurbo::simplify::SimplifyBezPath;
 use kurbo::{
-    Affine, BezPath, CubicBez, Line, ParamCurve, ParamCurveArclen, ParamCurveDeriv, ParamCurveFit, ParamCurveNearest, PathEl,
-    PathSeg,
-    Point, QuadBez, Vec2,
+    Affine, BezPath, CubicBez, Line, ParamCurve, ParamCurveArclen, ParamCurveDeriv, ParamCurveFit, ParamCurveNearest,
+    PathEl, PathSeg, Point, QuadBez, Vec2,
 };
 use std::ops::Range;
 
@@ -428,7 +427,13 @@ const D_PENALTY_ELBOW: f64 = 0.65;
 const D_PENALTY_SLOPE: f64 = 2.0;
 
 /// kurbo's `try_fit_line` (the error is not needed).
-fn try_fit_line(source: &SimplifyBezPath, accuracy: f64, range: Range<f64>, start: Point, end: Point) -> Option<CubicBez> {
+fn try_fit_line(
+    source: &SimplifyBezPath,
+    accuracy: f64,
+    range: Range<f64>,
+    start: Point,
+    end: Point,
+) -> Option<CubicBez> {
     let acc2 = accuracy * accuracy;
     let chord_l = Line::new(start, end);
     const SHORT_N: usize = 7;
@@ -617,7 +622,8 @@ mod tests {
             let pts = crate::shape::thin_samples(pts, crate::sketch::SAMPLE_SPACING);
             let Some(spline) = crate::shape::catmull_rom_closed(&pts, 0.5) else { continue };
             for tol in [crate::sketch::SIMPLIFY_TOL, 0.005, 0.1] {
-                let want = kurbo::simplify::simplify_bezpath(spline.elements().iter().copied(), tol, &Default::default());
+                let want =
+                    kurbo::simplify::simplify_bezpath(spline.elements().iter().copied(), tol, &Default::default());
                 let got = simplify_bezpath(spline.elements().iter().copied(), tol);
                 assert_eq!(got.elements(), want.elements(), "stroke {k} at tolerance {tol}: the same path as kurbo's");
                 segs += got.segments().count();
@@ -639,7 +645,11 @@ mod tests {
         p.curve_to((25., 20.), (30., 25.), (30., 30.));
         for tol in [0.01, 0.5, 3.0] {
             let want = kurbo::simplify::simplify_bezpath(p.elements().iter().copied(), tol, &Default::default());
-            assert_eq!(simplify_bezpath(p.elements().iter().copied(), tol).elements(), want.elements(), "tolerance {tol}");
+            assert_eq!(
+                simplify_bezpath(p.elements().iter().copied(), tol).elements(),
+                want.elements(),
+                "tolerance {tol}"
+            );
         }
     }
 }

@@ -229,6 +229,9 @@ mod tests {
         assert_eq!(mesh.faces.len(), 2, "the hole is not a face");
         let big = mesh.faces.iter().max_by_key(|f| f.len()).unwrap();
         let area = geom::ring_area(&big.iter().map(|&i| mesh.v2[i]).collect::<Vec<_>>());
-        assert!((area.abs() - (148.0 * 105.0 - 400.0)).abs() < 1e-6, "keyhole area is the backdrop less the hole: {area}");
+        assert!(
+            (area.abs() - (148.0 * 105.0 - 400.0)).abs() < 1e-6,
+            "keyhole area is the backdrop less the hole: {area}"
+        );
     }
 }

@@ -499,10 +499,7 @@ pub fn interior_point(rings: &[Vec<Point>]) -> Option<Point> {
             }
         }
         xs.sort_by(f64::total_cmp);
-        let best = xs
-            .chunks_exact(2)
-            .map(|c| (c[1] - c[0], (c[0] + c[1]) / 2.0))
-            .max_by(|a, b| a.0.total_cmp(&b.0));
+        let best = xs.chunks_exact(2).map(|c| (c[1] - c[0], (c[0] + c[1]) / 2.0)).max_by(|a, b| a.0.total_cmp(&b.0));
         if let Some((w, x)) = best
             && w > LEN_ZERO
         {
@@ -600,7 +597,12 @@ mod tests {
             let pts = flatten(&seg, FLATTEN_TOL);
             assert_eq!((pts[0], *pts.last().unwrap()), (p0, p3), "the ends stay exact (curve {k})");
             for w in pts.windows(2) {
-                assert!(w[0].distance(w[1]) > FLATTEN_MERGE, "curve {k}: points {:?} and {:?} closer than {FLATTEN_MERGE}", w[0], w[1]);
+                assert!(
+                    w[0].distance(w[1]) > FLATTEN_MERGE,
+                    "curve {k}: points {:?} and {:?} closer than {FLATTEN_MERGE}",
+                    w[0],
+                    w[1]
+                );
             }
             checked += pts.len();
         }

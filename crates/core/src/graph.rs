@@ -154,14 +154,18 @@ impl<T: Clone> Graph<T> {
     pub fn build(inputs: &[Input<T>]) -> Graph<T> {
         let segs: Vec<PathSeg> = inputs.iter().map(|i| i.seg).collect();
         // Split parameters and the canonical point at each.
-        let mut splits: Vec<Vec<(f64, Point)>> =
-            segs.iter().map(|s| {
+        let mut splits: Vec<Vec<(f64, Point)>> = segs
+            .iter()
+            .map(|s| {
                 let mut v = Vec::with_capacity(4);
                 v.extend([(0.0, s.start()), (1.0, s.end())]);
                 v
-            }).collect();
+            })
+            .collect();
         let pairs = candidate_pairs(&segs, 2.0 * EPS);
-        for ((i, j), hits) in pairs.iter().copied().zip(par_map(&pairs, |&(i, j)| geom::intersections(&segs[i], &segs[j]))) {
+        for ((i, j), hits) in
+            pairs.iter().copied().zip(par_map(&pairs, |&(i, j)| geom::intersections(&segs[i], &segs[j])))
+        {
             for (ti, tj) in hits {
                 let p = segs[i].eval(ti);
                 splits[i].push((ti, p));
@@ -187,8 +191,10 @@ impl<T: Clone> Graph<T> {
                     // Coincident piece from an earlier input: the later input wins.
                     let mid = seg.eval(0.5);
                     let dup = seen.get(&key).and_then(|list| {
-                        list.iter().copied().find(|&e| (pieces[e].seg.eval(0.5) - mid).hypot() < SAME_PIECE
-                            || (pieces[e].seg.reverse().eval(0.5) - mid).hypot() < SAME_PIECE)
+                        list.iter().copied().find(|&e| {
+                            (pieces[e].seg.eval(0.5) - mid).hypot() < SAME_PIECE
+                                || (pieces[e].seg.reverse().eval(0.5) - mid).hypot() < SAME_PIECE
+                        })
                     });
                     match dup {
                         Some(e) => {
@@ -351,7 +357,8 @@ impl<T: Clone> Graph<T> {
         let mut flat = Vec::with_capacity(self.edges.len() * 4);
         let mut flat_at = Vec::with_capacity(self.edges.len() * 2 + 1);
         flat_at.push(0);
-        let curves: Vec<PathSeg> = (0..self.edges.len() * 2).map(|h| self.half_seg(h)).filter(|s| !matches!(s, PathSeg::Line(_))).collect();
+        let curves: Vec<PathSeg> =
+            (0..self.edges.len() * 2).map(|h| self.half_seg(h)).filter(|s| !matches!(s, PathSeg::Line(_))).collect();
         let mut curve_points = par_map(&curves, |s| geom::flatten(s, geom::FLATTEN_TOL)).into_iter();
         for h in 0..self.edges.len() * 2 {
             match self.half_seg(h) {
@@ -448,14 +455,22 @@ mod tests {
     fn cached_flattening_is_the_flattening_of_each_half_edge() {
         // A square with a curved side split by a curve crossing it: curves both ways along.
         let mut inp = rect(0., 0., 10., 10., 0);
-        inp[1] = Input { seg: PathSeg::Cubic(kurbo::CubicBez::new((10., 0.), (14., 3.), (6., 7.), (10., 10.))), tag: 0 };
-        inp.push(Input { seg: PathSeg::Cubic(kurbo::CubicBez::new((-1., 2.), (4., 9.), (8., -3.), (13., 6.))), tag: 1 });
+        inp[1] =
+            Input { seg: PathSeg::Cubic(kurbo::CubicBez::new((10., 0.), (14., 3.), (6., 7.), (10., 10.))), tag: 0 };
+        inp.push(Input {
+            seg: PathSeg::Cubic(kurbo::CubicBez::new((-1., 2.), (4., 9.), (8., -3.), (13., 6.))),
+            tag: 1,
+        });
         let g = Graph::build(&inp);
         assert!(g.edges.iter().any(|e| matches!(e.seg, PathSeg::Cubic(_))), "curved edges are in the graph");
         for h in 0..g.halves.len() {
             let want = geom::flatten(&g.half_seg(h), geom::FLATTEN_TOL);
             assert_eq!(g.half_points(h), &want[..], "half-edge {h}: the cache holds its flattening");
-            assert_eq!(&g.half_flattened(h, 0.01)[..], &geom::flatten(&g.half_seg(h), 0.01)[..], "half-edge {h} at another tolerance");
+            assert_eq!(
+                &g.half_flattened(h, 0.01)[..],
+                &geom::flatten(&g.half_seg(h), 0.01)[..],
+                "half-edge {h} at another tolerance"
+            );
         }
         let most = (0..g.halves.len()).map(|h| g.half_points(h).len()).max().unwrap_or(0);
         assert!(most > 4, "the curves were flattened into several points each: at most {most}");
@@ -503,7 +518,8 @@ mod tests {
 
     #[test]
     fn candidate_pairs_finds_only_near_boxes() {
-        let segs: Vec<PathSeg> = (0..50).map(|i| PathSeg::Line(Line::new((i as f64 * 10.0, 0.0), (i as f64 * 10.0 + 5.0, 0.0)))).collect();
+        let segs: Vec<PathSeg> =
+            (0..50).map(|i| PathSeg::Line(Line::new((i as f64 * 10.0, 0.0), (i as f64 * 10.0 + 5.0, 0.0)))).collect();
         assert!(candidate_pairs(&segs, 0.1).is_empty(), "disjoint");
         assert_eq!(candidate_pairs(&segs, 6.0).len(), 49, "neighbours only");
     }

@@ -184,13 +184,15 @@ mod tests {
             let t = theta.to_radians();
             let expect = |d: f64, h: f64, x: f64| DVec3::new(x, h * t.sin(), d + h * t.cos());
             // Roof (top plane) corner at the middle fold: (d, h) = (b, a).
-            let roof = m.paper().find(|&p| m.planes[p].feature == Some(0) && (m.planes[p].top - 70.0).abs() < 1e-9).unwrap();
+            let roof =
+                m.paper().find(|&p| m.planes[p].feature == Some(0) && (m.planes[p].top - 70.0).abs() < 1e-9).unwrap();
             let got = pz.world(roof, Point::new(44.0, 95.0));
             assert!((got - expect(b, a, 44.0)).length() < 1e-9, "θ {theta}: roof edge {got} vs {}", expect(b, a, 44.0));
             let got = pz.world(roof, Point::new(104.0, 70.0));
             assert!((got - expect(0.0, a, 104.0)).length() < 1e-9, "θ {theta}: top fold on the backdrop");
             // Front plane bottom at the base: (b, 0).
-            let front = m.paper().find(|&p| m.planes[p].feature == Some(0) && (m.planes[p].top - 95.0).abs() < 1e-9).unwrap();
+            let front =
+                m.paper().find(|&p| m.planes[p].feature == Some(0) && (m.planes[p].top - 95.0).abs() < 1e-9).unwrap();
             let got = pz.world(front, Point::new(60.0, 130.0));
             assert!((got - expect(b, 0.0, 60.0)).length() < 1e-9, "θ {theta}: bottom fold {got}");
         }

@@ -33,9 +33,9 @@ pub mod outline;
 pub mod pairs;
 pub mod refusal;
 pub mod shape;
+pub mod sketch;
 pub mod snap;
 pub mod solve;
-pub mod sketch;
 #[cfg(any(test, feature = "testing"))]
 pub mod testing;
 pub mod vfold;

@@ -60,7 +60,10 @@ impl std::fmt::Display for LinkError {
                 write!(f, "the link is {chars} characters long, more than the {MAX_LINK_CHARS} a design link may have")
             }
             LinkError::BadCharacter { at, found } => {
-                write!(f, "the link is damaged: {found:?} at character {at} of the design part cannot be in a design link")
+                write!(
+                    f,
+                    "the link is damaged: {found:?} at character {at} of the design part cannot be in a design link"
+                )
             }
             LinkError::Damaged(why) => write!(f, "the link is damaged or cut short ({why})"),
             LinkError::TooBig => {
@@ -125,14 +128,17 @@ pub fn decode(link: &str) -> Result<Design, LinkError> {
     if data.is_empty() {
         return Err(LinkError::Damaged("the design part is empty".into()));
     }
-    if let Some((at, found)) = data.chars().enumerate().find(|(_, c)| !(c.is_ascii_alphanumeric() || *c == '-' || *c == '_')) {
+    if let Some((at, found)) =
+        data.chars().enumerate().find(|(_, c)| !(c.is_ascii_alphanumeric() || *c == '-' || *c == '_'))
+    {
         return Err(LinkError::BadCharacter { at, found });
     }
     let bytes = URL_SAFE_NO_PAD.decode(data).map_err(|e| LinkError::Damaged(format!("not base64url: {e}")))?;
-    let json = miniz_oxide::inflate::decompress_to_vec_with_limit(&bytes, MAX_JSON_BYTES).map_err(|e| match e.status {
-        miniz_oxide::inflate::TINFLStatus::HasMoreOutput => LinkError::TooBig,
-        s => LinkError::Damaged(format!("the compressed design does not decompress: {s:?}")),
-    })?;
+    let json =
+        miniz_oxide::inflate::decompress_to_vec_with_limit(&bytes, MAX_JSON_BYTES).map_err(|e| match e.status {
+            miniz_oxide::inflate::TINFLStatus::HasMoreOutput => LinkError::TooBig,
+            s => LinkError::Damaged(format!("the compressed design does not decompress: {s:?}")),
+        })?;
     let text = String::from_utf8(json).map_err(|_| LinkError::Damaged("the design is not text".into()))?;
     Design::from_json(&text).map_err(LinkError::Design)
 }
@@ -178,7 +184,11 @@ mod tests {
             lens.push((name.to_string(), d.features.len(), json.len(), n));
         }
         for n in [1, 5, 20] {
-            for (kind, d) in [("side_by_side", testing::side_by_side(n)), ("nested", testing::nested(n)), ("mixed", testing::mixed(n))] {
+            for (kind, d) in [
+                ("side_by_side", testing::side_by_side(n)),
+                ("nested", testing::nested(n)),
+                ("mixed", testing::mixed(n)),
+            ] {
                 let m = crate::Model::solve(&d).expect("test designs fold");
                 let bad = crate::check::invariants(&m, 90.0);
                 assert!(bad.is_empty(), "{kind}({n}): invariants hold: {bad:?}");
@@ -213,7 +223,10 @@ mod tests {
         assert!(matches!(e, LinkError::Damaged(_)), "a link cut short: {e:?}");
         assert!(e.to_string().contains("damaged"), "plain words: {e}");
         assert_eq!(decode("https://example.com/page").unwrap_err(), LinkError::NoDesign, "an address without a design");
-        assert_eq!(decode("https://example.com/#d=").unwrap_err(), LinkError::Damaged("the design part is empty".into()));
+        assert_eq!(
+            decode("https://example.com/#d=").unwrap_err(),
+            LinkError::Damaged("the design part is empty".into())
+        );
         let e = decode(&link.replacen("#d=", "#d=%20", 1)).unwrap_err();
         assert_eq!(e, LinkError::BadCharacter { at: 0, found: '%' }, "a percent escape");
         // One character changed anywhere in the payload: an error or (rarely) another valid
@@ -229,11 +242,13 @@ mod tests {
         }
         assert!(errors > 0, "altered links are refused");
         // Valid base64url and DEFLATE, but not a design.
-        let not_design = format!("#d={}", URL_SAFE_NO_PAD.encode(miniz_oxide::deflate::compress_to_vec(b"{\"hello\":1}", 6)));
+        let not_design =
+            format!("#d={}", URL_SAFE_NO_PAD.encode(miniz_oxide::deflate::compress_to_vec(b"{\"hello\":1}", 6)));
         let e = decode(&not_design).unwrap_err();
         assert!(matches!(e, LinkError::Design(_)) && e.to_string().contains("foldlings"), "{e}");
         // Valid compressed data that is not UTF-8.
-        let binary = format!("#d={}", URL_SAFE_NO_PAD.encode(miniz_oxide::deflate::compress_to_vec(&[0xff, 0xfe, 0x00], 6)));
+        let binary =
+            format!("#d={}", URL_SAFE_NO_PAD.encode(miniz_oxide::deflate::compress_to_vec(&[0xff, 0xfe, 0x00], 6)));
         assert!(matches!(decode(&binary), Err(LinkError::Damaged(_))), "binary contents");
     }
 

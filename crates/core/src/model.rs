@@ -134,7 +134,8 @@ impl Model {
         let feats = &self.sketch.features;
         for (fi, face) in self.graph.faces.iter().enumerate() {
             let rings = self.graph.face_rings(fi, geom::FLATTEN_TOL);
-            let interior = geom::interior_point(&rings).unwrap_or_else(|| self.graph.vertices[self.graph.halves[face.outer].origin]);
+            let interior = geom::interior_point(&rings)
+                .unwrap_or_else(|| self.graph.vertices[self.graph.halves[face.outer].origin]);
             // The topmost (latest) feature holding the point decides what the region is. It is
             // the owner of one of the face's edges, or the parent of one: a region of feature f
             // is bounded by f's own edges and by the outlines of features drawn inside f.
@@ -221,9 +222,11 @@ impl Model {
             if self.planes[g].hole {
                 // Held by the paper plane across its outline.
                 let face = &self.graph.faces[g];
-                let holder = self.graph.ring(face.outer).into_iter().find_map(|h| {
-                    self.graph.halves[h ^ 1].face.filter(|&o| !self.planes[o].hole)
-                });
+                let holder = self
+                    .graph
+                    .ring(face.outer)
+                    .into_iter()
+                    .find_map(|h| self.graph.halves[h ^ 1].face.filter(|&o| !self.planes[o].hole));
                 self.planes[g].parent = holder;
                 if let Some(hp) = holder {
                     self.planes[g].orientation = self.planes[hp].orientation;
@@ -242,7 +245,9 @@ impl Model {
                 && self.planes[a].orientation == self.planes[b].orientation
             {
                 let seg = self.graph.edges[e].seg;
-                return Err(self.refuse(self.blame_edge(e), Reason::NoAlternation).at(vec![kurbo::ParamCurve::eval(&seg, 0.5)]));
+                return Err(self
+                    .refuse(self.blame_edge(e), Reason::NoAlternation)
+                    .at(vec![kurbo::ParamCurve::eval(&seg, 0.5)]));
             }
         }
         Ok(())
@@ -379,10 +384,11 @@ pub(crate) fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refu
             continue;
         }
         let f = latest_owner_at_ends(g, e).unwrap_or(0);
-        return Err(Refusal::new(f, s.features.get(f).map_or("card", kind_name), Reason::ShortPiece {
-            edge: edge_name(&edge.tag),
-            length: lengths[e],
-        })
+        return Err(Refusal::new(
+            f,
+            s.features.get(f).map_or("card", kind_name),
+            Reason::ShortPiece { edge: edge_name(&edge.tag), length: lengths[e] },
+        )
         .at(vec![kurbo::ParamCurve::start(&edge.seg), kurbo::ParamCurve::end(&edge.seg)]));
     }
     let mut worst: Option<(f64, usize, usize)> = None;
@@ -405,12 +411,20 @@ pub(crate) fn check_clearance(s: &Sketch, g: &Graph<EdgeTag>) -> Result<(), Refu
     }
     if let Some((d, a, b)) = worst {
         let (ea, eb) = (&g.edges[a], &g.edges[b]);
-        let (mine, other) = if ea.tag.owner.map_or(-1, |o| o as i64) >= eb.tag.owner.map_or(-1, |o| o as i64) { (ea, eb) } else { (eb, ea) };
+        let (mine, other) = if ea.tag.owner.map_or(-1, |o| o as i64) >= eb.tag.owner.map_or(-1, |o| o as i64) {
+            (ea, eb)
+        } else {
+            (eb, ea)
+        };
         let f = mine.tag.owner.unwrap_or(0);
         let kind = s.features.get(f).map_or("card", kind_name);
         let (p, q) = geom::closest_points(&mine.seg, &other.seg);
-        return Err(Refusal::new(f, kind, Reason::Clearance { mine: edge_name(&mine.tag), other: edge_name(&other.tag), gap: d })
-            .at(vec![p, q]));
+        return Err(Refusal::new(
+            f,
+            kind,
+            Reason::Clearance { mine: edge_name(&mine.tag), other: edge_name(&other.tag), gap: d },
+        )
+        .at(vec![p, q]));
     }
     Ok(())
 }
@@ -612,7 +626,12 @@ mod tests {
             let plane = &m.planes[p];
             let e = plane.parent_edge.expect("box planes have parents");
             let seg = m.edge_seg(e);
-            assert!((seg.start().y - plane.top).abs() < 1e-9, "parent across its top fold (y {} vs top {})", seg.start().y, plane.top);
+            assert!(
+                (seg.start().y - plane.top).abs() < 1e-9,
+                "parent across its top fold (y {} vs top {})",
+                seg.start().y,
+                plane.top
+            );
         }
         let top = m.paper().find(|&p| m.planes[p].feature == Some(0) && (m.planes[p].top - 80.0).abs() < 1e-9).unwrap();
         assert_eq!(m.planes[top].orientation, Orientation::Horizontal, "the roof is horizontal");
@@ -637,7 +656,11 @@ mod tests {
         assert_eq!(m.features().len(), 3, "one twin: the centred box is its own mirror image");
         assert_eq!(m.origin, vec![(0, false), (0, true), (1, false)]);
         let twin = &m.features()[1];
-        assert!((twin.bbox.x0 - 98.0).abs() < 1e-9 && (twin.bbox.x1 - 128.0).abs() < 1e-9, "148 - 50 .. 148 - 20: {:?}", twin.bbox);
+        assert!(
+            (twin.bbox.x0 - 98.0).abs() < 1e-9 && (twin.bbox.x1 - 128.0).abs() < 1e-9,
+            "148 - 50 .. 148 - 20: {:?}",
+            twin.bbox
+        );
         // A twin overlapping its original at the same heights joins it.
         let mut d = design(&[([60., 80.], [80., 130.])]);
         d.set_options(0, crate::design::FeatureOptions { mirror: true, ..Default::default() });
@@ -663,15 +686,23 @@ mod tests {
         assert_eq!(ys, vec![80.0, 115.0, 140.0], "middle follows: 80 + (140 - 105)");
         // A dragged polygon: folds where the user put them, middle by the rule.
         let mut p = Design::new(148.0, 210.0);
-        p.features.push(FeatureSpec::Polygon { points: vec![[44., 130.], [104., 130.], [104., 85.], [74., 60.], [44., 85.]] });
-        p.set_options(0, crate::design::FeatureOptions { top_fold: Some(70.0), bottom_fold: Some(125.0), ..Default::default() });
+        p.features.push(FeatureSpec::Polygon {
+            points: vec![[44., 130.], [104., 130.], [104., 85.], [74., 60.], [44., 85.]],
+        });
+        p.set_options(
+            0,
+            crate::design::FeatureOptions { top_fold: Some(70.0), bottom_fold: Some(125.0), ..Default::default() },
+        );
         let m = Model::solve(&p).expect("dragged house folds");
         let ys: Vec<f64> = m.features()[0].folds.iter().map(|&f| m.sketch.folds[f].line.p0.y).collect();
         assert_eq!(ys, vec![70.0, 90.0, 125.0], "70 + (125 - 105) = 90");
         p.set_options(0, crate::design::FeatureOptions { top_fold: Some(50.0), ..Default::default() });
         let e = Model::solve(&p).unwrap_err();
         assert!(
-            matches!(e.reason, Reason::Truncation(crate::shape::ShapeError::FoldAboveShape { side: crate::shape::Side::Top, .. })),
+            matches!(
+                e.reason,
+                Reason::Truncation(crate::shape::ShapeError::FoldAboveShape { side: crate::shape::Side::Top, .. })
+            ),
             "a fold dragged off the shape is refused by name: {e}"
         );
         d.features.push(FeatureSpec::Box { from: [50., 100.], to: [90., 125.] });
@@ -679,7 +710,11 @@ mod tests {
         assert_eq!(e.feature, 0, "{e}");
         assert_eq!(e.reason, Reason::DraggedUnder { child: FeatureRef::new(1) }, "{e}");
         assert!(e.to_string().contains("feature 1 is drawn on it"), "the check's line names it: {e}");
-        assert!(e.plain_words().contains("another feature is drawn on it"), "the app's words do not: {}", e.plain_words());
+        assert!(
+            e.plain_words().contains("another feature is drawn on it"),
+            "the app's words do not: {}",
+            e.plain_words()
+        );
     }
 
     #[test]
@@ -691,8 +726,16 @@ mod tests {
         r.map_features(|i| FeatureRef { index: origin[i].0, twin: origin[i].1 });
         assert_eq!((r.feature, r.twin), (2, false), "solved feature 3 is the design's 2");
         assert_eq!(r.reason, Reason::OverlapsHole { hole: FeatureRef::new(2) }, "the hole too");
-        assert_eq!(r.drawn_over, vec![FeatureRef { index: 0, twin: true }, FeatureRef::new(2)], "and those it is drawn over");
-        assert!(r.to_string().contains("it overlaps hole 2;") && r.to_string().contains("drawn over feature 0's mirror twin, feature 2"), "{r}");
+        assert_eq!(
+            r.drawn_over,
+            vec![FeatureRef { index: 0, twin: true }, FeatureRef::new(2)],
+            "and those it is drawn over"
+        );
+        assert!(
+            r.to_string().contains("it overlaps hole 2;")
+                && r.to_string().contains("drawn over feature 0's mirror twin, feature 2"),
+            "{r}"
+        );
         // Through a solve: box 1's twin... the design's box 2 overlaps the twin of box 0.
         let mut d = design(&[([10., 80.], [40., 130.]), ([60., 20.], [70., 30.]), ([100., 60.], [115., 110.])]);
         d.set_options(0, crate::design::FeatureOptions { mirror: true, ..Default::default() });
@@ -702,7 +745,10 @@ mod tests {
             Reason::Clearance { other: crate::refusal::EdgeName::Cut { owner: Some(o) } | crate::refusal::EdgeName::Fold { owner: Some(o) }, .. } => Some(o),
             _ => None,
         });
-        assert!(named.into_iter().any(|r| *r == FeatureRef { index: 0, twin: true }), "names the twin by the design's number: {e:?}");
+        assert!(
+            named.into_iter().any(|r| *r == FeatureRef { index: 0, twin: true }),
+            "names the twin by the design's number: {e:?}"
+        );
         assert!(e.to_string().contains("feature 0's mirror twin"), "{e}");
     }
 
@@ -721,16 +767,30 @@ mod tests {
     fn checks_side_by_side_refuse_as_one_after_the_other_does() {
         // Each defect beside mixed(60), moved right: the parallel path's refusal is the one of
         // the checks run in order, also when several checks fail.
-        let too_close = vec![FeatureSpec::Box { from: [20., 80.], to: [50., 130.] }, FeatureSpec::Box { from: [50.5, 80.], to: [80., 130.] }];
+        let too_close = vec![
+            FeatureSpec::Box { from: [20., 80.], to: [50., 130.] },
+            FeatureSpec::Box { from: [50.5, 80.], to: [80., 130.] },
+        ];
         let collide = vec![
             FeatureSpec::Box { from: [38., 40.], to: [54., 113.] },
             FeatureSpec::Vfold { cut: vec![[70., 40.], [137., 163.]], point: [58., 105.] },
         ];
-        let both: Vec<FeatureSpec> = collide.iter().cloned().chain(too_close.iter().map(|f| match f {
-            FeatureSpec::Box { from, to } => FeatureSpec::Box { from: [from[0], from[1] + 60.0], to: [to[0], to[1] + 40.0] },
-            other => other.clone(),
-        })).collect();
-        for (name, defect, clean) in [("clearance", too_close, false), ("collision", collide, false), ("both", both, false), ("none", vec![], true)] {
+        let both: Vec<FeatureSpec> = collide
+            .iter()
+            .cloned()
+            .chain(too_close.iter().map(|f| match f {
+                FeatureSpec::Box { from, to } => {
+                    FeatureSpec::Box { from: [from[0], from[1] + 60.0], to: [to[0], to[1] + 40.0] }
+                }
+                other => other.clone(),
+            }))
+            .collect();
+        for (name, defect, clean) in [
+            ("clearance", too_close, false),
+            ("collision", collide, false),
+            ("both", both, false),
+            ("none", vec![], true),
+        ] {
             let mut d = crate::testing::mixed(60);
             d.card.width += 160.0;
             for i in 0..d.features.len() {
@@ -750,7 +810,11 @@ mod tests {
                 } else {
                     matches!(r.reason, Reason::Clearance { .. } | Reason::ShortPiece { .. })
                 };
-                assert!(first, "{name}: the {} refusal comes first: {r:?}", if name == "collision" { "collision" } else { "clearance" });
+                assert!(
+                    first,
+                    "{name}: the {} refusal comes first: {r:?}",
+                    if name == "collision" { "collision" } else { "clearance" }
+                );
             }
         }
     }
@@ -762,7 +826,8 @@ mod tests {
         assert!(gap_of(&e).is_some_and(|g| (g - 0.5).abs() < 1e-9), "{e}");
         let e = Model::solve(&design(&[([20., 90.], [50., 119.5])])).unwrap_err();
         assert!(gap_of(&e).is_some_and(|g| (g - 0.5).abs() < 1e-9), "middle fold 0.5 mm from the driving fold: {e}");
-        Model::solve(&design(&[([20., 90.], [50., 120.])])).expect("a symmetric box folds (middle on the driving fold)");
+        Model::solve(&design(&[([20., 90.], [50., 120.])]))
+            .expect("a symmetric box folds (middle on the driving fold)");
     }
 
     #[test]
@@ -773,7 +838,9 @@ mod tests {
         // cut, so `linked` alone refused it.
         let v = 60.0 - 1.2 / 2f64.sqrt();
         let mut d = Design::new(148.0, 210.0);
-        d.features.push(FeatureSpec::Polygon { points: vec![[40., 85.], [100., 85.], [100., 125.], [80., 125.], [v, 45.0 + v]] });
+        d.features.push(FeatureSpec::Polygon {
+            points: vec![[40., 85.], [100., 85.], [100., 125.], [80., 125.], [v, 45.0 + v]],
+        });
         let m = Model::solve(&d).unwrap_or_else(|e| panic!("a 45° crossing folds: {e}"));
         let g = &m.graph;
         let lengths: Vec<f64> = g.edges.iter().map(|e| e.seg.arclen(1e-4)).collect();
@@ -781,13 +848,18 @@ mod tests {
         // The side's edge from the extra vertex up (to the middle fold's crossing).
         let vp = Point::new(v, 45.0 + v);
         let side = (0..g.edges.len())
-            .find(|&e| matches!(g.edges[e].tag.kind, EdgeKind::Cut) && {
-                let s = g.edges[e].seg;
-                (at(s.start(), vp) && s.end().y < vp.y - 0.5) || (at(s.end(), vp) && s.start().y < vp.y - 0.5)
+            .find(|&e| {
+                matches!(g.edges[e].tag.kind, EdgeKind::Cut) && {
+                    let s = g.edges[e].seg;
+                    (at(s.start(), vp) && s.end().y < vp.y - 0.5) || (at(s.end(), vp) && s.start().y < vp.y - 0.5)
+                }
             })
             .expect("the side's edge above the extra vertex");
         let fold = (0..g.edges.len())
-            .find(|&e| g.edges[e].tag.kind == EdgeKind::Fold(crate::sketch::MASTER_FOLD) && g.edges[e].seg.bounding_box().x1 <= 60.0 + 1e-6)
+            .find(|&e| {
+                g.edges[e].tag.kind == EdgeKind::Fold(crate::sketch::MASTER_FOLD)
+                    && g.edges[e].seg.bounding_box().x1 <= 60.0 + 1e-6
+            })
             .expect("the master fold left of the shape");
         let dist = geom::distance(&g.edges[side].seg, &g.edges[fold].seg);
         assert!(dist < MIN_EDGE - 0.1, "the side comes {dist:.2} mm from the fold");
@@ -808,12 +880,21 @@ mod tests {
         // comes 0.8 mm from hole 0's right cut (x = 40), along y 20..40.
         let d = design(&[([20., 20.], [40., 40.]), ([40.8, 25.], [60., 40.])]);
         let e = Model::solve(&d).unwrap_err();
-        assert!(matches!(e.reason, Reason::Clearance { gap, .. } if (gap - 0.8).abs() < 1e-9), "a clearance refusal: {e}");
+        assert!(
+            matches!(e.reason, Reason::Clearance { gap, .. } if (gap - 0.8).abs() < 1e-9),
+            "a clearance refusal: {e}"
+        );
         assert_eq!(e.at.len(), 2, "both places: {e:?}");
         let (p, q) = (e.at[0], e.at[1]);
         assert!(((p - q).hypot() - 0.8).abs() < 1e-6, "the places are the gap apart: {p:?} {q:?}");
-        assert!((p.x - 40.8).abs() < 1e-9 && (q.x - 40.0).abs() < 1e-9, "on the newer hole's cut, then the older's: {p:?} {q:?}");
-        assert!((25.0 - 1e-9..=40.0 + 1e-9).contains(&p.y) && (p.y - q.y).abs() < 1e-9, "across the gap where both cuts run: {p:?} {q:?}");
+        assert!(
+            (p.x - 40.8).abs() < 1e-9 && (q.x - 40.0).abs() < 1e-9,
+            "on the newer hole's cut, then the older's: {p:?} {q:?}"
+        );
+        assert!(
+            (25.0 - 1e-9..=40.0 + 1e-9).contains(&p.y) && (p.y - q.y).abs() < 1e-9,
+            "across the gap where both cuts run: {p:?} {q:?}"
+        );
         assert_eq!(e.plain_words(), "these two cuts are 0.80 mm apart; paper needs 1 mm", "{e:?}");
         assert!(!e.plain_words().contains("feature"), "no internal numbers: {}", e.plain_words());
         // A curve: the places are still the closest points, the reported gap apart.
@@ -831,15 +912,25 @@ mod tests {
         assert!(gap > 0.0 && gap < 1.0, "a clearance refusal of the round hole: {e}");
         assert_eq!(e.at.len(), 2, "{e:?}");
         let apart = (e.at[0] - e.at[1]).hypot();
-        assert!((apart - gap).abs() <= 0.005 + 1e-9, "the places are {apart:.4} mm apart, the refusal says {gap} mm: {e:?}");
+        assert!(
+            (apart - gap).abs() <= 0.005 + 1e-9,
+            "the places are {apart:.4} mm apart, the refusal says {gap} mm: {e:?}"
+        );
         // The gap the check measured, unrounded: the least distance between the circle's cuts and the box's.
         let g = build_graph(&Sketch::from_design(&d).expect("both features solve"));
-        let cuts = |f: usize| g.edges.iter().filter(move |x| x.tag == EdgeTag { kind: EdgeKind::Cut, owner: Some(f) }).map(|x| x.seg);
+        let cuts = |f: usize| {
+            g.edges.iter().filter(move |x| x.tag == EdgeTag { kind: EdgeKind::Cut, owner: Some(f) }).map(|x| x.seg)
+        };
         let least = cuts(1).flat_map(|a| cuts(0).map(move |b| geom::distance(&a, &b))).fold(f64::INFINITY, f64::min);
         assert!((apart - least).abs() < 1e-6, "the places are {apart} mm apart, the check's gap is {least} mm");
-        assert!((e.at[1].x - 40.0).abs() < 1e-9 && e.at[0].x > 40.0 && e.at[0].x < 41.0, "on the circle, then on the box's cut: {:?}", e.at);
+        assert!(
+            (e.at[1].x - 40.0).abs() < 1e-9 && e.at[0].x > 40.0 && e.at[0].x < 41.0,
+            "on the circle, then on the box's cut: {:?}",
+            e.at
+        );
         // Computed the way the check measures: exactly the distance it compares.
-        let (a, b) = (PathSeg::Line(Line::new((40.5, 0.0), (40.5, 10.0))), PathSeg::Line(Line::new((41.0, 12.0), (45.0, 10.5))));
+        let (a, b) =
+            (PathSeg::Line(Line::new((40.5, 0.0), (40.5, 10.0))), PathSeg::Line(Line::new((41.0, 12.0), (45.0, 10.5))));
         let (p, q) = geom::closest_points(&a, &b);
         assert!(((p - q).hypot() - geom::distance(&a, &b)).abs() < 1e-9, "{p:?} {q:?}");
     }
@@ -859,7 +950,11 @@ mod tests {
         for (got, want) in ends.iter().zip([Point::new(50.0, 105.0), Point::new(50.5, 105.0)]) {
             assert!((*got - want).hypot() < 1e-9, "the piece's ends are {ends:?}, want (50, 105) and (50.5, 105)");
         }
-        assert_eq!(e.plain_words(), "this piece of the card's middle fold is only 0.50 mm long; paper needs 1 mm", "{e:?}");
+        assert_eq!(
+            e.plain_words(),
+            "this piece of the card's middle fold is only 0.50 mm long; paper needs 1 mm",
+            "{e:?}"
+        );
     }
 
     #[test]
@@ -877,7 +972,10 @@ mod tests {
         );
         assert_eq!(e.at.len(), 2, "{e:?}");
         let xs = [e.at[0].x, e.at[1].x];
-        assert!((xs[0] - 74.4).abs() < 1e-9 && (xs[1] - 73.6).abs() < 1e-9, "the twin's cut, then the hole's, in design mm: {xs:?}");
+        assert!(
+            (xs[0] - 74.4).abs() < 1e-9 && (xs[1] - 73.6).abs() < 1e-9,
+            "the twin's cut, then the hole's, in design mm: {xs:?}"
+        );
         assert!(e.plain_words().starts_with("these two cuts are 0.80 mm apart"), "{e:?}");
     }
 

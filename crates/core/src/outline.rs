@@ -15,12 +15,16 @@ use std::fmt;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OutlineError {
     /// Fewer than 3 distinct points (`n`).
-    TooFewPoints { n: usize },
+    TooFewPoints {
+        n: usize,
+    },
     /// The polygon's points lie (nearly) on one line.
     Collinear,
     PolygonCrossesItself,
     /// Fewer than 3 usable samples (`n`).
-    StrokeTooShort { n: usize },
+    StrokeTooShort {
+        n: usize,
+    },
     NotSmoothed,
     EnclosesNoPaper,
     StrokeCrossesItself,
@@ -29,8 +33,12 @@ pub enum OutlineError {
 impl fmt::Display for OutlineError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            OutlineError::TooFewPoints { n } => write!(f, "a polygon needs at least 3 distinct points, this one has {n}"),
-            OutlineError::Collinear => f.write_str("the polygon's points lie (nearly) on one line: it encloses no paper"),
+            OutlineError::TooFewPoints { n } => {
+                write!(f, "a polygon needs at least 3 distinct points, this one has {n}")
+            }
+            OutlineError::Collinear => {
+                f.write_str("the polygon's points lie (nearly) on one line: it encloses no paper")
+            }
             OutlineError::PolygonCrossesItself => f.write_str("the polygon's outline crosses itself beyond repair"),
             OutlineError::StrokeTooShort { n } => {
                 write!(f, "the stroke is too short: {n} usable samples, at least 3 are needed")
@@ -201,7 +209,9 @@ impl<'a> Outlines<'a> {
             self.fit(k);
         }
         while self.done[k].get().is_none() {
-            let free = (k + 1..self.strokes.len()).rev().find(|&j| !self.claimed[j].load(std::sync::atomic::Ordering::Acquire));
+            let free = (k + 1..self.strokes.len())
+                .rev()
+                .find(|&j| !self.claimed[j].load(std::sync::atomic::Ordering::Acquire));
             match free {
                 Some(j) => {
                     if self.claim(j) {
@@ -236,7 +246,11 @@ pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, OutlineError> {
     // (twice the spacing a stroke is first thinned to): the spline through them strays from the
     // one through every sample by far less than the tolerance, and the refit of the spline,
     // which costs most, has half as many pieces to fit. A stroke without tremor is left as it is.
-    let pts = if tol > SIMPLIFY_TOL { shape::thin_samples(&shape::smooth_stroke(&pts, 3, tol), 2.0 * SAMPLE_SPACING) } else { pts };
+    let pts = if tol > SIMPLIFY_TOL {
+        shape::thin_samples(&shape::smooth_stroke(&pts, 3, tol), 2.0 * SAMPLE_SPACING)
+    } else {
+        pts
+    };
     if pts.len() < 3 {
         return Err(OutlineError::StrokeTooShort { n: pts.len() });
     }
@@ -253,7 +267,11 @@ pub fn freeform_path(points: &[[f64; 2]]) -> Result<BezPath, OutlineError> {
     let spline = if simple.segments().count() >= 3 { simple } else { spline };
     let repaired = shape::largest_simple_loop(&spline).ok_or_else(|| {
         // A stroke back and forth along a line has nothing to repair: it encloses nothing.
-        if Shape::area(&spline).abs() < MIN_EDGE * MIN_EDGE { OutlineError::EnclosesNoPaper } else { OutlineError::StrokeCrossesItself }
+        if Shape::area(&spline).abs() < MIN_EDGE * MIN_EDGE {
+            OutlineError::EnclosesNoPaper
+        } else {
+            OutlineError::StrokeCrossesItself
+        }
     })?;
     if Shape::area(&repaired).abs() < MIN_EDGE * MIN_EDGE {
         return Err(OutlineError::EnclosesNoPaper);
@@ -271,7 +289,8 @@ mod tests {
         let d = crate::testing::mixed(100);
         let strokes = d.features.iter().filter(|f| matches!(f, FeatureSpec::Freeform { .. })).count();
         assert!(strokes >= 20, "mixed(100) has many strokes ({strokes}): other threads fit some");
-        let got: Vec<Option<Result<BezPath, OutlineError>>> = Outlines::of(&d, |o| (0..d.features.len()).map(|i| o.get(i)).collect());
+        let got: Vec<Option<Result<BezPath, OutlineError>>> =
+            Outlines::of(&d, |o| (0..d.features.len()).map(|i| o.get(i)).collect());
         for (i, f) in d.features.iter().enumerate() {
             match f {
                 FeatureSpec::Freeform { points } => {
@@ -286,7 +305,10 @@ mod tests {
         let mut short = Design::new(148.0, 210.0);
         short.features = vec![FeatureSpec::Freeform { points: vec![[10.0, 10.0], [10.5, 10.0]] }; 6];
         let first = Outlines::of(&short, |o| o.get(0));
-        assert!(first.as_ref().is_some_and(|r| r.as_ref().is_err_and(|e| matches!(e, OutlineError::StrokeTooShort { .. }))), "{first:?}");
+        assert!(
+            first.as_ref().is_some_and(|r| r.as_ref().is_err_and(|e| matches!(e, OutlineError::StrokeTooShort { .. }))),
+            "{first:?}"
+        );
         // Solving that stops at once (the first feature refused) returns with the others still
         // to fit: the fitting thread stops.
         let mut bad = d.clone();
@@ -316,17 +338,33 @@ mod tests {
         let mut rng = crate::testing::Rng::new(5);
         let mut last = 0.0;
         for amp in [0.05, 0.15, 0.3, 2.0] {
-            let noisy: Vec<Point> = clean.iter().map(|p| Point::new(p.x + rng.range(-amp, amp), p.y + rng.range(-amp, amp))).collect();
+            let noisy: Vec<Point> =
+                clean.iter().map(|p| Point::new(p.x + rng.range(-amp, amp), p.y + rng.range(-amp, amp))).collect();
             let tol = fit_tolerance(&noisy);
-            assert!(tol >= last && tol <= MAX_FIT_TOL, "tremor {amp}: tolerance {tol} grows with it and stays within {MAX_FIT_TOL}");
+            assert!(
+                tol >= last && tol <= MAX_FIT_TOL,
+                "tremor {amp}: tolerance {tol} grows with it and stays within {MAX_FIT_TOL}"
+            );
             last = tol;
         }
         assert_eq!(last, MAX_FIT_TOL, "2 mm of jitter: the largest tolerance");
         // A 10 mm stroke: at most 2% of it.
-        let small: Vec<Point> = clean.iter().map(|p| Point::new(74.0 + (p.x - 74.0) / 4.0 + rng.range(-0.5, 0.5), 105.0 + (p.y - 105.0) / 2.4 + rng.range(-0.5, 0.5))).collect();
+        let small: Vec<Point> = clean
+            .iter()
+            .map(|p| {
+                Point::new(
+                    74.0 + (p.x - 74.0) / 4.0 + rng.range(-0.5, 0.5),
+                    105.0 + (p.y - 105.0) / 2.4 + rng.range(-0.5, 0.5),
+                )
+            })
+            .collect();
         let r = small.iter().fold(Rect::from_points(small[0], small[0]), |r, p| r.union_pt(*p));
         let side = r.width().min(r.height());
-        assert!(side < 12.0 && fit_tolerance(&small) <= 0.02 * side + 1e-12, "a {side:.1} mm stroke: {}", fit_tolerance(&small));
+        assert!(
+            side < 12.0 && fit_tolerance(&small) <= 0.02 * side + 1e-12,
+            "a {side:.1} mm stroke: {}",
+            fit_tolerance(&small)
+        );
         assert_eq!(fit_tolerance(&[]), SIMPLIFY_TOL, "no samples: the smallest tolerance, no panic");
     }
 
@@ -344,7 +382,10 @@ mod tests {
                 .iter()
                 .map(|p| path.segments().map(|s| s.nearest(*p, 1e-6).distance_sq.sqrt()).fold(f64::INFINITY, f64::min))
                 .fold(0.0, f64::max);
-            assert!(far <= DRAW_TOL + PINCH_WIDTH / 2.0, "stroke {k} ({kind:?}): a sample {far:.3} mm from the outline");
+            assert!(
+                far <= DRAW_TOL + PINCH_WIDTH / 2.0,
+                "stroke {k} ({kind:?}): a sample {far:.3} mm from the outline"
+            );
         }
     }
 }

@@ -262,7 +262,11 @@ mod tests {
             let b = 1000.0 - k as f64;
             rects.extend([Rect::new(a, a, b, a), Rect::new(a, b, b, b), Rect::new(a, a, a, b), Rect::new(b, a, b, b)]);
         }
-        assert_eq!(sweep_open(&rects, OPEN_BUDGET * rects.len()), None, "nested frames keep too many boxes open: the segment tree answers");
+        assert_eq!(
+            sweep_open(&rects, OPEN_BUDGET * rects.len()),
+            None,
+            "nested frames keep too many boxes open: the segment tree answers"
+        );
         let p = overlapping(&rects);
         assert_eq!(p.len(), 4 * 200, "each frame's four corners: {}", p.len());
         assert_eq!(p, brute(&rects));
@@ -320,7 +324,8 @@ impl<T: Clone> Grid<T> {
 
     /// The cells `r` touches, or `None` when they are too many (or `r` is not finite).
     fn span(r: &Rect) -> Option<(i64, i64, i64, i64)> {
-        (Self::cells_over(r) <= Self::MAX_CELLS as f64).then(|| (Self::cell(r.x0), Self::cell(r.y0), Self::cell(r.x1), Self::cell(r.y1)))
+        (Self::cells_over(r) <= Self::MAX_CELLS as f64)
+            .then(|| (Self::cell(r.x0), Self::cell(r.y0), Self::cell(r.x1), Self::cell(r.y1)))
     }
 
     /// How many cells `r` touches, at least (counted in floating point, so that a box as wide as
@@ -602,13 +607,18 @@ mod index_tests {
             let (r, id, _) = live[k];
             ix.remove(r, id);
         }
-        let live: Vec<(Rect, u64, usize)> = live.into_iter().enumerate().filter(|(i, _)| i % 5 != 0).map(|(_, e)| e).collect();
+        let live: Vec<(Rect, u64, usize)> =
+            live.into_iter().enumerate().filter(|(i, _)| i % 5 != 0).map(|(_, e)| e).collect();
         // Boxes and queries as wide as the numbers go, or not finite: no overflow, nothing lost.
         let wide = Rect::new(-1e300, 10.0, 1e300, 11.0);
         let wide_id = ix.insert(wide, 9999);
         let mut got = ix.query(Rect::new(-1e308, -1e308, 1e308, 1e308));
         got.sort();
-        assert!(got.contains(&9999) && got.len() == live.len() + 1, "a query over everything finds everything: {}", got.len());
+        assert!(
+            got.contains(&9999) && got.len() == live.len() + 1,
+            "a query over everything finds everything: {}",
+            got.len()
+        );
         assert_eq!(ix.query(Rect::new(0.0, 10.5, 1.0, 10.6)), vec![9999], "the wide box, from a small query");
         ix.remove(wide, wide_id);
         assert!(ix.query(Rect::new(f64::NAN, 0.0, 1.0, 1.0)).iter().all(|&k| k != 9999), "a NaN query does not panic");

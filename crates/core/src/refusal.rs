@@ -10,12 +10,11 @@
 //! resolved by reference ([`Refusal::map_features`]), never by rewriting text.
 
 use crate::geom::MIN_EDGE;
-pub use crate::shape::{ShapeError, Side};
 use crate::outline::OutlineError;
+pub use crate::shape::{ShapeError, Side};
 use crate::vfold::VFoldError;
 use kurbo::{Point, Rect};
 use std::fmt;
-
 
 /// A feature a refusal names: its index (in the solved sketch; in the design once
 /// [`crate::model::Model::solve`] has mapped mirror twins) and whether it is that feature's
@@ -64,8 +63,12 @@ impl fmt::Display for What {
 pub enum EdgeName {
     /// The sheet's edge.
     Border,
-    Cut { owner: Option<FeatureRef> },
-    Fold { owner: Option<FeatureRef> },
+    Cut {
+        owner: Option<FeatureRef>,
+    },
+    Fold {
+        owner: Option<FeatureRef>,
+    },
 }
 
 impl EdgeName {
@@ -211,36 +214,75 @@ impl Slanted {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Reason {
     /// A box's dragged top fold at or below its bottom fold.
-    FoldsCrossed { top: f64, bottom: f64 },
+    FoldsCrossed {
+        top: f64,
+        bottom: f64,
+    },
     /// Folds dragged on a V-fold, which has no top and bottom folds.
     NoFoldsToDrag,
     /// Folds dragged on a shape that spans no fold (a hole).
     HoleHasNoFolds,
     /// Folds dragged on a feature with another drawn on it.
-    DraggedUnder { child: FeatureRef },
+    DraggedUnder {
+        child: FeatureRef,
+    },
     /// A polygon's or stroke's points make no outline.
     Outline(OutlineError),
     /// A box dragged as a line.
-    DegenerateBox { width: f64, height: f64 },
+    DegenerateBox {
+        width: f64,
+        height: f64,
+    },
     /// Smaller than the shortest cuttable edge.
-    TooSmall { what: What, width: f64, height: f64 },
+    TooSmall {
+        what: What,
+        width: f64,
+        height: f64,
+    },
     /// Reaches past the sheet (`rect` is the feature's extent, `sheet` the card's size).
-    OffSheet { what: What, rect: Rect, sheet: (f64, f64) },
+    OffSheet {
+        what: What,
+        rect: Rect,
+        sheet: (f64, f64),
+    },
     /// Closer than [`MIN_EDGE`] to the sheet's edge.
-    NearSheetEdge { what: What, margin: f64 },
+    NearSheetEdge {
+        what: What,
+        margin: f64,
+    },
     /// Meets a slanted fold (a V-fold's diagonal) without standing on it.
-    SlantedFold { what: What },
+    SlantedFold {
+        what: What,
+    },
     /// Standing on a slanted fold is refused: see [`Slanted`].
-    Slanted { what: What, why: Slanted },
+    Slanted {
+        what: What,
+        why: Slanted,
+    },
     /// A box's top or bottom edge `gap` mm from a fold at `fold_y`.
-    NearFold { side: Side, gap: f64, fold_y: f64 },
+    NearFold {
+        side: Side,
+        gap: f64,
+        fold_y: f64,
+    },
     /// Spans several folds at the same depth (their heights).
-    SpansFolds { what: What, ys: Vec<f64> },
+    SpansFolds {
+        what: What,
+        ys: Vec<f64>,
+    },
     /// Reaches past the end of the fold it spans (at `fold_y`).
-    PastFoldEnd { fold_y: f64 },
-    OverlapsHole { hole: FeatureRef },
-    HidesFeature { other: FeatureRef },
-    InsideHole { hole: FeatureRef },
+    PastFoldEnd {
+        fold_y: f64,
+    },
+    OverlapsHole {
+        hole: FeatureRef,
+    },
+    HidesFeature {
+        other: FeatureRef,
+    },
+    InsideHole {
+        hole: FeatureRef,
+    },
     /// The shape's truncation into top, middle and bottom folds fails.
     Truncation(ShapeError),
     /// A V-fold's cut and point do not make a V-fold.
@@ -250,33 +292,65 @@ pub enum Reason {
     /// A V-fold's cut crossing no fold.
     VFoldCrossesNoFold,
     /// A V-fold's cut crossing several folds.
-    VFoldCrossesFolds { folds: usize },
+    VFoldCrossesFolds {
+        folds: usize,
+    },
     /// A V-fold drawn on another V-fold's diagonal fold.
     VFoldOnDiagonal,
     /// A V-fold's point and cut on different stretches of its fold.
     VFoldAcrossStretches,
     /// A piece of an edge between two junctions shorter than [`MIN_EDGE`].
-    ShortPiece { edge: EdgeName, length: f64 },
+    ShortPiece {
+        edge: EdgeName,
+        length: f64,
+    },
     /// Two edges that do not meet closer than [`MIN_EDGE`] (`mine` belongs to the refused feature).
-    Clearance { mine: EdgeName, other: EdgeName, gap: f64 },
+    Clearance {
+        mine: EdgeName,
+        other: EdgeName,
+        gap: f64,
+    },
     NoBackdrop,
     /// A piece of paper joined by no fold (a point inside it, mm).
-    FallsOut { inside: Point },
+    FallsOut {
+        inside: Point,
+    },
     NoAlternation,
     /// Folds that do not close up at `theta`° (by `gap` mm).
-    FoldsOpen { theta: f64, gap: f64 },
+    FoldsOpen {
+        theta: f64,
+        gap: f64,
+    },
     /// A plane through the card by `depth` mm at `theta`°.
-    ThroughCard { theta: f64, depth: f64 },
+    ThroughCard {
+        theta: f64,
+        depth: f64,
+    },
     /// Planes through each other at `theta`°, crossing along `crossing` mm (`other`: `None` when
     /// both are the refused feature's own).
-    Collision { other: Option<PlaneName>, theta: f64, crossing: f64 },
+    Collision {
+        other: Option<PlaneName>,
+        theta: f64,
+        crossing: f64,
+    },
     /// An edit named a feature the design does not have.
-    NoSuchFeature { count: usize },
+    NoSuchFeature {
+        count: usize,
+    },
     /// Resized to `width` × `height` mm, the feature would come `margin` mm from (negative: past)
     /// the card's `side` edge; the design fits cards from `fits` mm.
-    OffResizedCard { width: f64, height: f64, side: &'static str, margin: f64, fits: (f64, f64) },
+    OffResizedCard {
+        width: f64,
+        height: f64,
+        side: &'static str,
+        margin: f64,
+        fits: (f64, f64),
+    },
     /// The refusal of an edit: what the edit could not do, then the solver's reason.
-    Edit { lead: EditLead, inner: Box<Reason> },
+    Edit {
+        lead: EditLead,
+        inner: Box<Reason>,
+    },
 }
 
 /// What an edit could not do ([`Reason::Edit`]).
@@ -548,8 +622,7 @@ impl Refusal {
     }
 }
 
-const OVER_PLAIN: &str =
-    " (it is drawn over another pop-up: overlapping pop-ups fold only where their folds line up, so give them the same top and bottom folds or move it clear)";
+const OVER_PLAIN: &str = " (it is drawn over another pop-up: overlapping pop-ups fold only where their folds line up, so give them the same top and bottom folds or move it clear)";
 
 /// The line `foldlings check` prints: "feature 2 (box) refused: it overlaps hole 0; …".
 impl fmt::Display for Refusal {
@@ -669,7 +742,10 @@ mod tests {
             ),
             (
                 "a V-fold swinging through a box (the box's and the V-fold's planes)",
-                design(vec![bx([38., 40.], [54., 113.]), FeatureSpec::Vfold { cut: vec![[70., 40.], [137., 163.]], point: [58., 105.] }]),
+                design(vec![
+                    bx([38., 40.], [54., 113.]),
+                    FeatureSpec::Vfold { cut: vec![[70., 40.], [137., 163.]], point: [58., 105.] },
+                ]),
                 |r| matches!(r, Reason::Collision { .. }),
                 vec![],
             ),
@@ -682,11 +758,18 @@ mod tests {
             assert!(kind(&e.reason), "{what}: the kind of refusal: {e:?}");
             assert!(!e.at.is_empty(), "{what}: has a place: {e:?}");
             for p in &e.at {
-                assert!((0.0..=148.0).contains(&p.x) && (0.0..=210.0).contains(&p.y) || matches!(e.reason, Reason::OffSheet { .. }), "{what}: on the sheet: {p:?}");
+                assert!(
+                    (0.0..=148.0).contains(&p.x) && (0.0..=210.0).contains(&p.y)
+                        || matches!(e.reason, Reason::OffSheet { .. }),
+                    "{what}: on the sheet: {p:?}"
+                );
             }
             if spots.is_empty() {
                 // A collision's places are on its two planes: inside the features' outlines.
-                let m = crate::model::Model::without_collision_check(crate::sketch::Sketch::from_design(&d).expect("solves")).expect("folds but for the collision");
+                let m = crate::model::Model::without_collision_check(
+                    crate::sketch::Sketch::from_design(&d).expect("solves"),
+                )
+                .expect("folds but for the collision");
                 for p in &e.at {
                     let inside = m.features().iter().any(|f| f.bbox.contains(*p));
                     assert!(inside, "{what}: a place on one of the colliding features: {p:?} ({e:?})");
@@ -727,13 +810,23 @@ mod tests {
             assert!(!internal_numbers(&plain), "plain words with a number: {plain:?}");
             let line = refusal.to_string();
             assert!(line.starts_with("feature 4 (box) refused: "), "{line}");
-            assert!(line.contains("3's mirror twin") && line.contains("drawn over feature 1"), "the check's line names them: {line}");
+            assert!(
+                line.contains("3's mirror twin") && line.contains("drawn over feature 1"),
+                "the check's line names them: {line}"
+            );
         }
         // The words people read, a few in full.
-        let gap = Reason::Clearance { mine: EdgeName::Cut { owner: Some(f) }, other: EdgeName::Cut { owner: None }, gap: 0.8 };
+        let gap = Reason::Clearance {
+            mine: EdgeName::Cut { owner: Some(f) },
+            other: EdgeName::Cut { owner: None },
+            gap: 0.8,
+        };
         assert_eq!(gap.to_string(), "these two cuts are 0.80 mm apart; paper needs 1 mm");
         let near = Reason::NearFold { side: Side::Top, gap: 0.3, fold_y: 50.0 };
-        assert_eq!(near.to_string(), "its top edge is 0.30 mm from a fold at y = 50.00; keep at least 1 mm away, or cross the fold");
+        assert_eq!(
+            near.to_string(),
+            "its top edge is 0.30 mm from a fold at y = 50.00; keep at least 1 mm away, or cross the fold"
+        );
         let hole = Reason::OverlapsHole { hole: f };
         assert_eq!(hole.to_string(), "it overlaps a hole; draw it beside the hole (there is no paper in it to fold)");
     }

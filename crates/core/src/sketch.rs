@@ -19,12 +19,12 @@
 
 use crate::design::{Card, Design, FeatureOptions, FeatureSpec};
 use crate::geom::{self, EPS, MIN_EDGE};
+use crate::pairs::SegIndex;
 use crate::shape;
 use crate::vfold::{self, Diagonal, VFoldGeom};
 use kurbo::{Affine, BezPath, Line, ParamCurve, PathSeg, Point, Rect, Shape};
 use rstar::primitives::{GeomWithData, Rectangle};
 use rstar::{AABB, RTree};
-use crate::pairs::SegIndex;
 
 /// Which fold of its feature a fold line is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -168,15 +168,13 @@ pub struct Feature {
 }
 
 pub use crate::motion::Sense;
-pub use crate::outline::{
-    CLOSE_REACH, CLOSE_WINDOW, DRAW_TOL, MAX_FIT_TOL, OutlineError, PINCH_WIDTH, SAMPLE_SPACING, SIMPLIFY_TOL, fit_tolerance,
-    freeform_path, polygon_path,
-};
 use crate::outline::Outlines;
-pub use crate::refusal::{FeatureRef, Reason, Refusal, Slanted, What};
+pub use crate::outline::{
+    CLOSE_REACH, CLOSE_WINDOW, DRAW_TOL, MAX_FIT_TOL, OutlineError, PINCH_WIDTH, SAMPLE_SPACING, SIMPLIFY_TOL,
+    fit_tolerance, freeform_path, polygon_path,
+};
 use crate::refusal::Side;
-
-
+pub use crate::refusal::{FeatureRef, Reason, Refusal, Slanted, What};
 
 /// A reason and the places it has (sheet mm), before the refused feature is named.
 struct Why(Reason, Vec<Point>);
@@ -282,7 +280,9 @@ impl Sketch {
         let y = card.height / 2.0;
         let master = FoldLine::new(Line::new((0.0, y), (card.width, y)), Sense::Valley, None, FoldRole::Master);
         let mut s = Sketch { card, features: vec![], folds: vec![master], index: Index::default() };
-        s.index.folds.insert(Rect::from_points(s.folds[MASTER_FOLD].line.p0, s.folds[MASTER_FOLD].line.p1), MASTER_FOLD);
+        s.index
+            .folds
+            .insert(Rect::from_points(s.folds[MASTER_FOLD].line.p0, s.folds[MASTER_FOLD].line.p1), MASTER_FOLD);
         s
     }
 
@@ -354,7 +354,12 @@ impl Sketch {
 
     /// [`Sketch::add_with`], given the freeform's outline if it was computed already
     /// ([`freeform_path`] of its points).
-    fn add_prepared(&mut self, spec: &FeatureSpec, options: FeatureOptions, outline: Option<Result<BezPath, OutlineError>>) -> Result<(), Refusal> {
+    fn add_prepared(
+        &mut self,
+        spec: &FeatureSpec,
+        options: FeatureOptions,
+        outline: Option<Result<BezPath, OutlineError>>,
+    ) -> Result<(), Refusal> {
         let index = self.features.len();
         let refuse = |why: Why| Refusal::new(index, spec.kind_name(), why.0).at(why.1);
         let dragged = options.top_fold.is_some() || options.bottom_fold.is_some();
@@ -379,9 +384,7 @@ impl Sketch {
                 }
                 self.add_box(index, r).map_err(refuse)
             }
-            FeatureSpec::Vfold { .. } if dragged => {
-                Err(refuse(Reason::NoFoldsToDrag.into()))
-            }
+            FeatureSpec::Vfold { .. } if dragged => Err(refuse(Reason::NoFoldsToDrag.into())),
             FeatureSpec::Polygon { points } => {
                 let shape = polygon_path(points).map_err(|e| refuse(e.into()))?;
                 self.add_shape(index, Kind::Polygon, shape, options).map_err(refuse)
@@ -428,7 +431,8 @@ impl Sketch {
             } else if ((y - r.y0).abs() < MIN_EDGE && (y - r.y0).abs() > EPS)
                 || ((y - r.y1).abs() < MIN_EDGE && (y - r.y1).abs() > EPS)
             {
-                let (side, edge) = if (y - r.y0).abs() < (y - r.y1).abs() { (Side::Top, r.y0) } else { (Side::Bottom, r.y1) };
+                let (side, edge) =
+                    if (y - r.y0).abs() < (y - r.y1).abs() { (Side::Top, r.y0) } else { (Side::Bottom, r.y1) };
                 // The place: the middle of the stretch where the edge runs beside the fold.
                 let x = 0.5 * (a.max(r.x0) + b.min(r.x1));
                 return Err(Why(
@@ -488,8 +492,13 @@ impl Sketch {
         self.occlude_under(&outline, r);
         let mut folds = vec![];
         let drive = self.drive_through(driving);
-        for (y, role, s) in [(r.y0, FoldRole::Top, sense), (ym, FoldRole::Middle, sense.opposite()), (r.y1, FoldRole::Bottom, sense)] {
-            let f = FoldLine { drive: drive.clone(), ..FoldLine::new(Line::new((r.x0, y), (r.x1, y)), s, Some(index), role) };
+        for (y, role, s) in
+            [(r.y0, FoldRole::Top, sense), (ym, FoldRole::Middle, sense.opposite()), (r.y1, FoldRole::Bottom, sense)]
+        {
+            let f = FoldLine {
+                drive: drive.clone(),
+                ..FoldLine::new(Line::new((r.x0, y), (r.x1, y)), s, Some(index), role)
+            };
             folds.push(self.add_fold(f));
         }
         self.push_feature(Feature {
@@ -613,7 +622,8 @@ impl Sketch {
             let mut kept = vec![];
             for c in cuts {
                 let mut last = 0.0;
-                let mut ts: Vec<f64> = outline.segments().flat_map(|o| geom::intersections(&c, &o).into_iter().map(|h| h.0)).collect();
+                let mut ts: Vec<f64> =
+                    outline.segments().flat_map(|o| geom::intersections(&c, &o).into_iter().map(|h| h.0)).collect();
                 ts.push(1.0);
                 ts.sort_by(f64::total_cmp);
                 for t in ts {
@@ -684,8 +694,8 @@ impl Sketch {
         let (mut meeting, mut slanted): (Vec<usize>, Vec<usize>) = (vec![], vec![]);
         for (i, piece) in self.pieces_near(r, 0.0) {
             let seg = PathSeg::Line(piece);
-            let meets = segs.iter().any(|s| !geom::intersections(s, &seg).is_empty())
-                || shape.winding(piece.eval(0.5)) != 0;
+            let meets =
+                segs.iter().any(|s| !geom::intersections(s, &seg).is_empty()) || shape.winding(piece.eval(0.5)) != 0;
             if !meets {
                 continue;
             }
@@ -761,7 +771,10 @@ impl Sketch {
             (t.middle, FoldRole::Middle, sense.opposite()),
             (t.bottom, FoldRole::Bottom, sense),
         ] {
-            let f = FoldLine { drive: self.drive_through(driving), ..FoldLine::new(Line::new((x0, y), (x1, y)), s, Some(index), role) };
+            let f = FoldLine {
+                drive: self.drive_through(driving),
+                ..FoldLine::new(Line::new((x0, y), (x1, y)), s, Some(index), role)
+            };
             folds.push(self.add_fold(f));
         }
         let mut cuts = t.left.clone();
@@ -789,7 +802,8 @@ impl Sketch {
         if pts.len() < 2 {
             return Err(Reason::VFoldCutTooShort.into());
         }
-        let segs: Vec<PathSeg> = vfold::polyline(&pts).into_iter().filter(|s| (s.end() - s.start()).hypot() > EPS).collect();
+        let segs: Vec<PathSeg> =
+            vfold::polyline(&pts).into_iter().filter(|s| (s.end() - s.start()).hypot() > EPS).collect();
         if segs.is_empty() {
             return Err(Reason::VFoldCutTooShort.into());
         }
@@ -851,8 +865,11 @@ impl Sketch {
         self.occlude_under(&outline, br);
         let mut folds = vec![];
         let drive = self.drive_through(driving);
-        for (line, sense, diag) in [(g.a, sense_a, Diagonal::A), (g.b, sense_b, Diagonal::B), (g.m, sense_m, Diagonal::M)] {
-            let mut f = FoldLine { drive: drive.clone(), ..FoldLine::new(line, sense, Some(index), FoldRole::Diagonal(diag)) };
+        for (line, sense, diag) in
+            [(g.a, sense_a, Diagonal::A), (g.b, sense_b, Diagonal::B), (g.m, sense_m, Diagonal::M)]
+        {
+            let mut f =
+                FoldLine { drive: drive.clone(), ..FoldLine::new(line, sense, Some(index), FoldRole::Diagonal(diag)) };
             if diag != Diagonal::M {
                 f.joint = Joint::VDiagonal { phi: g.phi, theta_b: g.theta_b };
             }
@@ -890,7 +907,9 @@ impl Sketch {
         match (crossed.as_slice(), slanted) {
             (_, 0) => Ok(None),
             ([one], 1) => Ok(Some(*one)),
-            (many, _) => Err(Reason::Slanted { what: What::Box, why: Slanted::AcrossFolds { folds: many.len() } }.into()),
+            (many, _) => {
+                Err(Reason::Slanted { what: What::Box, why: Slanted::AcrossFolds { folds: many.len() } }.into())
+            }
         }
     }
 
@@ -949,7 +968,11 @@ impl Sketch {
         // It stands on one stretch of the fold, clear of its ends.
         let slack = MIN_EDGE / len;
         let (t0, t1) = (chord.0.min(chord.1) / len, chord.0.max(chord.1) / len);
-        if !d.visible_within(t0, t1).iter().any(|&(a, b)| a + slack <= t0 + geom::T_EXACT && t1 - geom::T_EXACT <= b - slack) {
+        if !d
+            .visible_within(t0, t1)
+            .iter()
+            .any(|&(a, b)| a + slack <= t0 + geom::T_EXACT && t1 - geom::T_EXACT <= b - slack)
+        {
             return Err(refused(Slanted::PastEnd { from: d.line.p0, to: d.line.p1 }).into());
         }
         // And across no other fold.
@@ -970,9 +993,11 @@ impl Sketch {
         self.occlude_under(&outline, bbox);
         let drive = self.drive_through(k);
         let mut folds = vec![];
-        for ((y, x0, x1), role, s) in
-            [(chords[0], FoldRole::Top, sense), (chords[1], FoldRole::Middle, sense.opposite()), (chords[2], FoldRole::Bottom, sense)]
-        {
+        for ((y, x0, x1), role, s) in [
+            (chords[0], FoldRole::Top, sense),
+            (chords[1], FoldRole::Middle, sense.opposite()),
+            (chords[2], FoldRole::Bottom, sense),
+        ] {
             let line = Line::new(from_frame * Point::new(x0, y), from_frame * Point::new(x1, y));
             let f = FoldLine { drive: drive.clone(), ..FoldLine::new(line, s, Some(index), role) };
             folds.push(self.add_fold(f));
@@ -1023,7 +1048,6 @@ enum OnSlanted {
     Shape(BezPath),
 }
 
-
 /// Accuracy of the nearest point in [`strictly_inside`] (mm): its distance is compared with
 /// [`EPS`], a thousand times more.
 const INSIDE_ACC: f64 = 1e-9;
@@ -1036,7 +1060,8 @@ fn strictly_inside(p: Point, outline: &BezPath) -> bool {
 
 /// Parameter intervals of `seg` strictly inside `outline`.
 fn inside_intervals(seg: &PathSeg, outline: &BezPath) -> Vec<(f64, f64)> {
-    let mut ts: Vec<f64> = outline.segments().flat_map(|o| geom::intersections(seg, &o).into_iter().map(|h| h.0)).collect();
+    let mut ts: Vec<f64> =
+        outline.segments().flat_map(|o| geom::intersections(seg, &o).into_iter().map(|h| h.0)).collect();
     ts.push(0.0);
     ts.push(1.0);
     ts.sort_by(f64::total_cmp);
@@ -1112,21 +1137,43 @@ mod tests {
         s.add(&bx([10., 10.], [30., 30.])).expect("hole on the backdrop");
         assert!(s.features[0].hole);
         let cases: [(FeatureSpec, &str, fn(&Reason) -> bool); 8] = [
-            (bx([10., 10.], [10., 50.]), "degenerate", |r| matches!(r, Reason::DegenerateBox { width, .. } if *width == 0.0)),
-            (bx([50., 100.], [50.5, 110.]), "shortest cuttable", |r| matches!(r, Reason::TooSmall { what: What::Box, width, .. } if *width == 0.5)),
-            (bx([140., 100.], [150., 110.]), "past the sheet", |r| matches!(r, Reason::OffSheet { what: What::Box, .. })),
-            (bx([20., 20.], [40., 40.]), "overlaps hole 0", |r| *r == Reason::OverlapsHole { hole: FeatureRef::new(0) }),
+            (
+                bx([10., 10.], [10., 50.]),
+                "degenerate",
+                |r| matches!(r, Reason::DegenerateBox { width, .. } if *width == 0.0),
+            ),
+            (
+                bx([50., 100.], [50.5, 110.]),
+                "shortest cuttable",
+                |r| matches!(r, Reason::TooSmall { what: What::Box, width, .. } if *width == 0.5),
+            ),
+            (bx([140., 100.], [150., 110.]), "past the sheet", |r| {
+                matches!(r, Reason::OffSheet { what: What::Box, .. })
+            }),
+            (bx([20., 20.], [40., 40.]), "overlaps hole 0", |r| {
+                *r == Reason::OverlapsHole { hole: FeatureRef::new(0) }
+            }),
             (bx([5., 5.], [50., 50.]), "hide feature 0", |r| *r == Reason::HidesFeature { other: FeatureRef::new(0) }),
             (bx([15., 15.], [20., 20.]), "inside hole 0", |r| *r == Reason::InsideHole { hole: FeatureRef::new(0) }),
-            (bx([60., 105.5], [80., 120.]), "from a fold", |r| matches!(r, Reason::NearFold { side: Side::Top, gap, fold_y } if (gap - 0.5).abs() < 1e-9 && *fold_y == 105.0)),
-            (FeatureSpec::Polygon { points: vec![[0., 0.]; 3] }, "at least 3 distinct points", |r| *r == Reason::Outline(OutlineError::TooFewPoints { n: 1 })),
+            (
+                bx([60., 105.5], [80., 120.]),
+                "from a fold",
+                |r| matches!(r, Reason::NearFold { side: Side::Top, gap, fold_y } if (gap - 0.5).abs() < 1e-9 && *fold_y == 105.0),
+            ),
+            (FeatureSpec::Polygon { points: vec![[0., 0.]; 3] }, "at least 3 distinct points", |r| {
+                *r == Reason::Outline(OutlineError::TooFewPoints { n: 1 })
+            }),
         ];
         for (spec, want, is) in cases {
             let before = s.features.len();
             let e = s.add(&spec).expect_err(want);
             assert!(is(&e.reason), "want {want:?}: {e:?}");
             assert!(e.to_string().contains(want), "the check's line names it ({want:?}): {e}");
-            assert!(!e.plain_words().contains("feature 0") && !e.plain_words().contains("hole 0"), "no internal numbers in the app's words: {}", e.plain_words());
+            assert!(
+                !e.plain_words().contains("feature 0") && !e.plain_words().contains("hole 0"),
+                "no internal numbers in the app's words: {}",
+                e.plain_words()
+            );
             assert_eq!(e.feature, before, "names the new feature");
             assert_eq!(s.features.len(), before, "a refusal changes nothing");
         }
@@ -1185,8 +1232,14 @@ mod tests {
             d.features.push(FeatureSpec::Freeform { points });
             let m = crate::model::Model::solve(&d).unwrap_or_else(|e| panic!("ellipse {k} ({n} samples) refused: {e}"));
             let (top, bottom) = hinge_lengths(&m, 0);
-            assert!(top >= 20.0 / 3.0 && bottom >= 20.0 / 3.0, "ellipse {k}: hinges {top:.2} and {bottom:.2} mm, at least a third of 20 mm");
-            assert!(top < 12.0 && bottom < 12.0, "ellipse {k}: hinges {top:.2}, {bottom:.2} near 0.4 of the width, not the middle");
+            assert!(
+                top >= 20.0 / 3.0 && bottom >= 20.0 / 3.0,
+                "ellipse {k}: hinges {top:.2} and {bottom:.2} mm, at least a third of 20 mm"
+            );
+            assert!(
+                top < 12.0 && bottom < 12.0,
+                "ellipse {k}: hinges {top:.2}, {bottom:.2} near 0.4 of the width, not the middle"
+            );
             for theta in crate::model::CHECK_ANGLES {
                 let v = crate::check::invariants(&m, theta);
                 assert!(v.is_empty(), "ellipse {k} at {theta}°: {v:?}");
@@ -1198,7 +1251,8 @@ mod tests {
     #[test]
     fn a_dragged_fold_shorter_than_a_hinge_is_a_warning_not_a_refusal() {
         // The house; its top fold dragged to where the roof is 4.8 mm wide.
-        let house = FeatureSpec::Polygon { points: vec![[44., 130.], [104., 130.], [104., 85.], [74., 60.], [44., 85.]] };
+        let house =
+            FeatureSpec::Polygon { points: vec![[44., 130.], [104., 130.], [104., 85.], [74., 60.], [44., 85.]] };
         let mut d = Design::new(148.0, 210.0);
         d.features.push(house);
         let m = crate::model::Model::solve(&d).expect("the house folds");

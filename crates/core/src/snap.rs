@@ -87,8 +87,9 @@ pub fn fit_solved(design: &Design, index: usize, p: &Profile) -> Result<(Design,
     };
     let first = blamed(&m, index, p);
     let Some(reason) = first.first() else { return Ok((design.clone(), m, None)) };
-    nudged(design, index, p, reach)
-        .ok_or_else(|| NotFitted::Profile(format!("{} (and no nudge of up to {:.1} mm fixes it)", reason.line(p), reach)))
+    nudged(design, index, p, reach).ok_or_else(|| {
+        NotFitted::Profile(format!("{} (and no nudge of up to {:.1} mm fixes it)", reason.line(p), reach))
+    })
 }
 
 /// The smallest move of feature `index` (of any kind), within the nudges' reach, after which
@@ -135,7 +136,10 @@ pub fn translated(design: &Design, index: usize, [dx, dy]: [f64; 2]) -> Option<D
     };
     d.features[index] = spec;
     let o = d.options(index);
-    d.set_options(index, FeatureOptions { top_fold: o.top_fold.map(|y| y + dy), bottom_fold: o.bottom_fold.map(|y| y + dy), ..o });
+    d.set_options(
+        index,
+        FeatureOptions { top_fold: o.top_fold.map(|y| y + dy), bottom_fold: o.bottom_fold.map(|y| y + dy), ..o },
+    );
     Some(d)
 }
 
@@ -161,7 +165,9 @@ mod tests {
         Model::solve(&d).expect("the solver accepts 1.5 mm");
         let m = Model::solve(&d).unwrap();
         assert!(!blamed(&m, 1, hand).is_empty(), "1.5 mm breaks the hand profile");
-        let Fit::Moved(moved, [dx, dy]) = fit(&d, 1, hand).expect("a nudge fixes it") else { panic!("expected a move") };
+        let Fit::Moved(moved, [dx, dy]) = fit(&d, 1, hand).expect("a nudge fixes it") else {
+            panic!("expected a move")
+        };
         assert!(dx > 0.0 && dy.abs() < 1e-9, "moved right, away from box 0: {dx} {dy}");
         assert!((0.5..=1.0 + 1e-9).contains(&dx), "by little more than the shortfall of 0.5 mm: {dx}");
         let m = Model::solve(&moved).expect("the moved design folds");
@@ -176,7 +182,11 @@ mod tests {
         let d = card_with(&[([20., 60.], [50., 150.]), ([53., 70.], [80., 140.])]);
         assert_eq!(fit(&d, 1, hand), Ok(Fit::AsDrawn(d.clone())), "3 mm apart is fine by hand");
         let close = card_with(&[([20., 60.], [50., 150.]), ([51.5, 70.], [80., 140.])]);
-        assert_eq!(fit(&close, 1, laser), Ok(Fit::AsDrawn(close.clone())), "1.5 mm is fine on a laser (1 mm between cuts)");
+        assert_eq!(
+            fit(&close, 1, laser),
+            Ok(Fit::AsDrawn(close.clone())),
+            "1.5 mm is fine on a laser (1 mm between cuts)"
+        );
     }
 
     #[test]
@@ -185,13 +195,27 @@ mod tests {
         // A box 5 mm from both sides of the sheet, for a profile whose shortest edge is 6 mm:
         // the card's fold is left 5 mm long each side, and moving away from one edge shortens
         // the other piece.
-        let wide = Profile { name: "wide", about: "a test profile", min_edge: 6.0, cut_fold: 2.0, cut_cut: 2.0, thickness: 0.3, kerf: 0.1 };
+        let wide = Profile {
+            name: "wide",
+            about: "a test profile",
+            min_edge: 6.0,
+            cut_fold: 2.0,
+            cut_cut: 2.0,
+            thickness: 0.3,
+            kerf: 0.1,
+        };
         let d = card_with(&[([5., 60.], [143., 150.])]);
         let m = Model::solve(&d).expect("the solver takes 5 mm margins");
         let v = blamed(&m, 0, &wide);
-        assert!(v.iter().any(|v| v.what.contains("between two junctions is 5.00 mm")), "the margins break the profile: {v:?}");
+        assert!(
+            v.iter().any(|v| v.what.contains("between two junctions is 5.00 mm")),
+            "the margins break the profile: {v:?}"
+        );
         let e = fit(&d, 0, &wide).expect_err("too wide for the profile wherever it goes");
-        assert!(matches!(&e, NotFitted::Profile(p) if p.contains("profile wide") && p.contains("no nudge")), "says the profile and that nudging did not help: {e}");
+        assert!(
+            matches!(&e, NotFitted::Profile(p) if p.contains("profile wide") && p.contains("no nudge")),
+            "says the profile and that nudging did not help: {e}"
+        );
         // Squeezed 1.5 mm between two boxes, the hand profile snaps the new box's side onto its
         // neighbour's cut (they become one cut), which the solver accepts.
         let d = card_with(&[([20., 60.], [50., 150.]), ([80., 60.], [110., 150.]), ([51.5, 70.], [78.5, 140.])]);
@@ -201,7 +225,10 @@ mod tests {
         // A design the solver refuses is refused with the solver's reason.
         let bad = card_with(&[([140., 60.], [160., 150.])]);
         let e = fit(&bad, 0, hand).expect_err("past the sheet's edge");
-        assert!(matches!(&e, NotFitted::Refused(r) if matches!(r.reason, crate::refusal::Reason::OffSheet { .. })), "the solver's own reason, not the profile's: {e}");
+        assert!(
+            matches!(&e, NotFitted::Refused(r) if matches!(r.reason, crate::refusal::Reason::OffSheet { .. })),
+            "the solver's own reason, not the profile's: {e}"
+        );
     }
 
     #[test]
@@ -225,7 +252,8 @@ mod tests {
         let d = card_with(&[([20., 50.], [128., 150.]), ([40., 50.3], [100., 120.])]);
         let r = Model::solve(&d).expect_err("a top 0.3 mm from a fold is refused");
         assert!(
-            r.feature == 1 && matches!(r.reason, crate::refusal::Reason::NearFold { side: crate::shape::Side::Top, gap, fold_y } if (gap - 0.3).abs() < 1e-9 && fold_y == 50.0),
+            r.feature == 1
+                && matches!(r.reason, crate::refusal::Reason::NearFold { side: crate::shape::Side::Top, gap, fold_y } if (gap - 0.3).abs() < 1e-9 && fold_y == 50.0),
             "the new box is refused for its top: {r:?}"
         );
         assert!(r.plain_words().contains("its top edge is 0.30 mm from a fold"), "{}", r.plain_words());
@@ -244,7 +272,10 @@ mod tests {
         vf.features.push(FeatureSpec::Vfold { cut: vec![[50., 70.], [50., 140.]], point: [80., 105.] });
         vf.features.push(FeatureSpec::Box { from: [55., 95.], to: [75., 115.] });
         let e = fit_solved(&vf, 1, hand).expect_err("no nudge takes it off the slanted folds");
-        assert!(matches!(&e, NotFitted::Refused(r) if matches!(r.reason, crate::refusal::Reason::SlantedFold { .. } | crate::refusal::Reason::Slanted { .. })), "the solver's refusal stands: {e}");
+        assert!(
+            matches!(&e, NotFitted::Refused(r) if matches!(r.reason, crate::refusal::Reason::SlantedFold { .. } | crate::refusal::Reason::Slanted { .. })),
+            "the solver's refusal stands: {e}"
+        );
     }
 
     #[test]
@@ -256,6 +287,10 @@ mod tests {
         assert_eq!(t.features[0], FeatureSpec::Polygon { points: vec![[41., 58.], [101., 58.], [111., 148.]] });
         assert_eq!(t.options(0).top_fold, Some(78.0), "the dragged fold moves with it");
         assert!(translated(&d, 3, [1.0, 0.0]).is_none(), "no feature 3");
-        assert_eq!(nudges(0.5)[..4], [[0.0, -0.25], [0.0, 0.25], [-0.25, 0.0], [0.25, 0.0]], "shortest, straight moves first");
+        assert_eq!(
+            nudges(0.5)[..4],
+            [[0.0, -0.25], [0.0, 0.25], [-0.25, 0.0], [0.25, 0.0]],
+            "shortest, straight moves first"
+        );
     }
 }

@@ -91,7 +91,8 @@ impl Model {
     /// 135° ([`crate::collision`], which also says what is only flagged).
     fn check_collisions(&self) -> Result<(), Refusal> {
         match crate::collision::display_collision(self) {
-            Some(c) => Err(self.refuse(c.newest(), crate::collision::refusal_reason(self, &c))
+            Some(c) => Err(self
+                .refuse(c.newest(), crate::collision::refusal_reason(self, &c))
                 .at(vec![self.planes[c.planes.0].interior, self.planes[c.planes.1].interior])),
             None => Ok(()),
         }
@@ -106,13 +107,15 @@ impl Model {
                 && gap > EPS
             {
                 let seg = self.graph.edges[e].seg;
-                return Err(self.refuse(self.blame_edge(e), Reason::FoldsOpen { theta, gap })
+                return Err(self
+                    .refuse(self.blame_edge(e), Reason::FoldsOpen { theta, gap })
                     .at(vec![kurbo::ParamCurve::eval(&seg, 0.5)]));
             }
             if let Some((plane, depth)) = kinematics::worst_wedge(self, &pose)
                 && depth > EPS
             {
-                return Err(self.refuse(self.blame_plane(plane), Reason::ThroughCard { theta, depth })
+                return Err(self
+                    .refuse(self.blame_plane(plane), Reason::ThroughCard { theta, depth })
                     .at(vec![self.planes[plane].interior]));
             }
         }

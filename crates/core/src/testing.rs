@@ -125,7 +125,8 @@ impl HandShape {
         match self {
             HandShape::Ellipse => (t.cos(), t.sin()),
             HandShape::Blob => {
-                let r = 1.0 + p[0] * (2.0 * t + p[3]).cos() + p[1] * (3.0 * t + p[4]).cos() + p[2] * (4.0 * t + p[5]).cos();
+                let r =
+                    1.0 + p[0] * (2.0 * t + p[3]).cos() + p[1] * (3.0 * t + p[4]).cos() + p[2] * (4.0 * t + p[5]).cos();
                 (r * t.cos(), r * t.sin())
             }
             HandShape::Heart => {

@@ -214,38 +214,75 @@ pub enum VFoldError {
     /// The driving fold has no length.
     NoFold,
     /// The point's foot lies beyond the fold's ends.
-    PointBeyondFold { point: Point },
+    PointBeyondFold {
+        point: Point,
+    },
     /// The minimum length is not a number ≥ 0.
-    BadMinimum { min_len: f64 },
+    BadMinimum {
+        min_len: f64,
+    },
     NoCut,
     /// Piece `piece` of the cut has a coordinate that is not a number.
-    PieceNotANumber { piece: usize },
+    PieceNotANumber {
+        piece: usize,
+    },
     /// A gap between pieces `piece` and `piece + 1`.
-    Gap { piece: usize, gap: f64 },
+    Gap {
+        piece: usize,
+        gap: f64,
+    },
     /// Piece `piece` runs along the fold.
-    AlongFold { piece: usize },
+    AlongFold {
+        piece: usize,
+    },
     CrossesNot,
     /// The cut crosses the fold's line `times` times.
-    CrossesMany { times: usize },
+    CrossesMany {
+        times: usize,
+    },
     /// An end of the cut `dist` mm from the fold.
-    EndNearFold { end: CutEnd, at: Point, dist: f64, min_len: f64 },
+    EndNearFold {
+        end: CutEnd,
+        at: Point,
+        dist: f64,
+        min_len: f64,
+    },
     /// Both ends on one side of the fold.
     OnlyTouches,
     /// The cut crosses the fold's line beyond its end.
     BeyondFoldEnd,
     /// The point `dist` mm from where the cut crosses the fold (at `crossing`).
-    PointNearCrossing { dist: f64, crossing: Point, min_len: f64 },
+    PointNearCrossing {
+        dist: f64,
+        crossing: Point,
+        min_len: f64,
+    },
     /// The point `dist` mm from the cut.
-    PointOnCut { dist: f64, point: Point },
+    PointOnCut {
+        dist: f64,
+        point: Point,
+    },
     /// The diagonals open by `phi` + `theta_b` ≥ 180°.
-    ReachesBack { phi: f64, theta_b: f64 },
+    ReachesBack {
+        phi: f64,
+        theta_b: f64,
+    },
     /// Diagonal to `end` only `length` mm long.
-    ShortDiagonal { end: CutEnd, length: f64, min_len: f64 },
+    ShortDiagonal {
+        end: CutEnd,
+        length: f64,
+        min_len: f64,
+    },
     /// Diagonal to `end` crosses the cut.
-    DiagonalCrossesCut { end: CutEnd },
+    DiagonalCrossesCut {
+        end: CutEnd,
+    },
     MiddleMissesCut,
     /// The middle fold only `length` mm long.
-    ShortMiddle { length: f64, min_len: f64 },
+    ShortMiddle {
+        length: f64,
+        min_len: f64,
+    },
 }
 
 impl std::fmt::Display for VFoldError {
@@ -259,16 +296,24 @@ impl std::fmt::Display for VFoldError {
                 "the V-fold's point ({:.1}, {:.1}) is beyond the end of its fold; pick a point along the fold",
                 point.x, point.y
             ),
-            VFoldError::BadMinimum { min_len } => write!(f, "the minimum length must be a non-negative number, not {min_len}"),
+            VFoldError::BadMinimum { min_len } => {
+                write!(f, "the minimum length must be a non-negative number, not {min_len}")
+            }
             VFoldError::NoCut => f.write_str("the V-fold has no cut"),
-            VFoldError::PieceNotANumber { piece } => write!(f, "piece {piece} of the cut has a coordinate that is not a number"),
+            VFoldError::PieceNotANumber { piece } => {
+                write!(f, "piece {piece} of the cut has a coordinate that is not a number")
+            }
             VFoldError::Gap { piece, gap } => write!(
                 f,
                 "the cut has a gap of {gap:.3} mm between its pieces {piece} and {}; draw it as one stroke",
                 piece + 1
             ),
-            VFoldError::AlongFold { piece } => write!(f, "piece {piece} of the cut runs along the fold; the cut must cross it"),
-            VFoldError::CrossesNot => f.write_str("the cut does not cross the fold; a V-fold's cut must cross its fold once"),
+            VFoldError::AlongFold { piece } => {
+                write!(f, "piece {piece} of the cut runs along the fold; the cut must cross it")
+            }
+            VFoldError::CrossesNot => {
+                f.write_str("the cut does not cross the fold; a V-fold's cut must cross its fold once")
+            }
             VFoldError::CrossesMany { times } => write!(
                 f,
                 "the cut crosses the fold (or its extension) {times} times; a V-fold's cut must cross it exactly once"
@@ -280,7 +325,9 @@ impl std::fmt::Display for VFoldError {
                 at.x,
                 at.y
             ),
-            VFoldError::OnlyTouches => f.write_str("the cut only touches the fold; it must cross from one side to the other"),
+            VFoldError::OnlyTouches => {
+                f.write_str("the cut only touches the fold; it must cross from one side to the other")
+            }
             VFoldError::BeyondFoldEnd => {
                 f.write_str("the cut crosses the line of the fold beyond the fold's end; it must cross the fold itself")
             }
@@ -846,7 +893,13 @@ mod tests {
     fn nested_v_folds_close_the_loop_at_two_and_three_levels() {
         let [g0, g1, g2] = three_levels();
         for (i, g) in [&g0, &g1, &g2].into_iter().enumerate() {
-            assert!((g.phi - g.theta_b).abs() > 0.05, "level {}: asymmetric, φ {} θ_b {}", i + 1, deg(g.phi), deg(g.theta_b));
+            assert!(
+                (g.phi - g.theta_b).abs() > 0.05,
+                "level {}: asymmetric, φ {} θ_b {}",
+                i + 1,
+                deg(g.phi),
+                deg(g.theta_b)
+            );
         }
         let root = pt(74., 200.);
         for theta in NESTED_THETAS {
@@ -904,7 +957,8 @@ mod tests {
             for (level, g, f) in [(1, &g0, &f0), (2, &g1, &f1), (3, &g2, &f2)] {
                 let m = f.p1.rot * (lift(g.m.p1) - lift(g.p));
                 let m = m / m.length();
-                let c = middle_fold_direction(g, &f.side_a, &f.side_b).unwrap_or_else(|e| panic!("level {level} θ {theta}: {e}"));
+                let c = middle_fold_direction(g, &f.side_a, &f.side_b)
+                    .unwrap_or_else(|e| panic!("level {level} θ {theta}: {e}"));
                 // Closed or flat, the two roots meet (r = 0) and the square root turns rounding
                 // of 1e-15 in r² into about 1e-7.
                 let tol = if theta == 0.0 || theta == 180.0 { 1e-6 } else { 1e-9 };
@@ -1162,9 +1216,16 @@ mod tests {
         assert_eq!(e, VFoldError::CrossesMany { times: 2 }, "{e}");
         let e = err(&[pt(74., 65.), pt(74., 145.)], pt(74., 105.));
         assert!(matches!(e, VFoldError::PointNearCrossing { dist, .. } if dist < 1e-9), "{e}");
-        assert!(e.places().iter().all(|p| (*p - pt(74., 105.)).hypot() < 0.5), "the place is the crossing: {:?}", e.places());
+        assert!(
+            e.places().iter().all(|p| (*p - pt(74., 105.)).hypot() < 0.5),
+            "the place is the crossing: {:?}",
+            e.places()
+        );
         let e = err(&[pt(74., 65.), pt(74., 145.)], pt(74.5, 105.));
-        assert!(matches!(e, VFoldError::PointNearCrossing { dist, .. } if (dist - 0.5).abs() < 1e-9), "within min_len of q: {e}");
+        assert!(
+            matches!(e, VFoldError::PointNearCrossing { dist, .. } if (dist - 0.5).abs() < 1e-9),
+            "within min_len of q: {e}"
+        );
         // A cut that bends back over the apex.
         let e = err(&[pt(30., 80.), pt(30., 104.5), pt(74., 104.5), pt(74., 145.)], pt(30., 105.));
         assert!(matches!(e, VFoldError::PointOnCut { .. }), "{e}");
@@ -1174,14 +1235,24 @@ mod tests {
         let e = err(&[pt(74., 105.), pt(74., 145.)], pt(34., 105.));
         assert!(matches!(e, VFoldError::EndNearFold { end: CutEnd::Start, dist, .. } if dist < 1e-9), "{e}");
         let e = err(&[pt(74., 104.5), pt(74., 145.)], pt(34., 105.));
-        assert!(matches!(e, VFoldError::EndNearFold { end: CutEnd::Start, dist, .. } if (dist - 0.5).abs() < 1e-9), "end within min_len of D: {e}");
-        assert!(e.places().iter().all(|p| (*p - pt(74., 104.5)).hypot() < 0.5), "the place is the cut's end: {:?}", e.places());
+        assert!(
+            matches!(e, VFoldError::EndNearFold { end: CutEnd::Start, dist, .. } if (dist - 0.5).abs() < 1e-9),
+            "end within min_len of D: {e}"
+        );
+        assert!(
+            e.places().iter().all(|p| (*p - pt(74., 104.5)).hypot() < 0.5),
+            "the place is the cut's end: {:?}",
+            e.places()
+        );
         let e = solve_polyline(d, Sense::Valley, &[pt(74., 65.), pt(74., 145.)], pt(72., 105.), 3.0).unwrap_err();
         assert!(matches!(e, VFoldError::PointNearCrossing { min_len, .. } if min_len == 3.0), "{e}");
         // Diagonal A would run through the cut's hook.
         let e = err(&[pt(74., 65.), pt(74., 80.), pt(40., 80.), pt(40., 120.), pt(74., 145.)], pt(20., 105.));
         assert_eq!(e, VFoldError::DiagonalCrossesCut { end: CutEnd::Start }, "{e}");
-        assert!(e.to_string().contains("diagonal fold A") && e.to_string().contains("crosses the cut"), "plain words: {e}");
+        assert!(
+            e.to_string().contains("diagonal fold A") && e.to_string().contains("crosses the cut"),
+            "plain words: {e}"
+        );
         let e = err(&[pt(160., 65.), pt(160., 145.)], pt(34., 105.));
         assert_eq!(e, VFoldError::BeyondFoldEnd, "{e}");
         let e = err(&[pt(74., 65.), pt(74., 145.)], pt(-10., 105.));

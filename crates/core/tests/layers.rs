@@ -38,7 +38,11 @@ fn code_outside_tests(src: &str) -> String {
     let mut lines = src.lines().peekable();
     while let Some(line) = lines.next() {
         let t = line.trim();
-        if t == "#[cfg(test)]" && lines.peek().is_some_and(|n| n.trim_start().starts_with("mod ") || n.trim_start().starts_with("pub mod ")) {
+        if t == "#[cfg(test)]"
+            && lines
+                .peek()
+                .is_some_and(|n| n.trim_start().starts_with("mod ") || n.trim_start().starts_with("pub mod "))
+        {
             // Skip to the matching closing brace (or the `;` of `mod tests;`).
             let mut depth = 0i32;
             let mut opened = false;
@@ -232,7 +236,8 @@ fn modules_use_only_lower_layers() {
 #[test]
 fn architecture_lists_the_same_layers() {
     let lib = std::fs::read_to_string(crate_dir().join("src/lib.rs")).expect("lib.rs");
-    let doc = std::fs::read_to_string(crate_dir().join("../../ARCHITECTURE.md")).expect("ARCHITECTURE.md at the workspace root");
+    let doc = std::fs::read_to_string(crate_dir().join("../../ARCHITECTURE.md"))
+        .expect("ARCHITECTURE.md at the workspace root");
     let (a, b) = (layer_list(&lib, "//! Layers, lowest first"), layer_list(&doc, "Layers, lowest first"));
     assert!(!a.is_empty(), "lib.rs has the layer list");
     assert_eq!(a, b, "lib.rs and ARCHITECTURE.md list the same layers in the same order");
@@ -243,16 +248,35 @@ fn the_check_finds_an_upward_import() {
     let order: Vec<String> = ["geom", "sketch", "model"].map(String::from).to_vec();
     let roots = HashMap::from([("Model".to_string(), "model".to_string())]);
     let upward = "use crate::geom::EPS;\nuse crate::{model::Model, geom};\n";
-    assert_eq!(violations("sketch", &code_outside_tests(upward), &order, &roots).len(), 1, "a grouped upward import is found");
+    assert_eq!(
+        violations("sketch", &code_outside_tests(upward), &order, &roots).len(),
+        1,
+        "a grouped upward import is found"
+    );
     let root = "fn f(m: &crate::Model) {}\n";
-    assert_eq!(violations("geom", &code_outside_tests(root), &order, &roots).len(), 1, "a root re-export maps to its module");
+    assert_eq!(
+        violations("geom", &code_outside_tests(root), &order, &roots).len(),
+        1,
+        "a root re-export maps to its module"
+    );
     let unknown = "use crate::nowhere::X;\n";
     assert_eq!(violations("model", unknown, &order, &roots).len(), 1, "a module missing from the list is reported");
     let fine = "use crate::geom; // crate::model in a comment\n/// [`crate::model::Model`]\n#[cfg(test)]\nmod tests {\n    use crate::model::Model;\n    fn g() { if true { } }\n}\nfn after() { crate::geom::x(); }\n";
     let code = code_outside_tests(fine);
     assert!(violations("sketch", &code, &order, &roots).is_empty(), "comments and test blocks are not imports: {code}");
     assert!(code.contains("fn after()"), "code after a test block is still read: {code}");
-    assert_eq!(violations("sketch", "let s = \"//\"; crate::model::f();", &order, &roots).len(), 1, "a // inside a string is no comment");
-    let declared = test_only_files(Path::new("/src/shape/mod.rs"), "mod real;\n#[cfg(test)]\nmod truncate_tests;\n#[cfg(test)]\nmod tests {\n}\n");
-    assert_eq!(declared, vec![PathBuf::from("/src/shape/truncate_tests.rs")], "a test-only module file is found, an inline one and a real one are not");
+    assert_eq!(
+        violations("sketch", "let s = \"//\"; crate::model::f();", &order, &roots).len(),
+        1,
+        "a // inside a string is no comment"
+    );
+    let declared = test_only_files(
+        Path::new("/src/shape/mod.rs"),
+        "mod real;\n#[cfg(test)]\nmod truncate_tests;\n#[cfg(test)]\nmod tests {\n}\n",
+    );
+    assert_eq!(
+        declared,
+        vec![PathBuf::from("/src/shape/truncate_tests.rs")],
+        "a test-only module file is found, an inline one and a real one are not"
+    );
 }

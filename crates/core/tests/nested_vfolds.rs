@@ -13,8 +13,10 @@ use foldlings_core::vfold::{self, Diagonal};
 const ANGLES: [f64; 7] = [0.0, 1.0, 30.0, 90.0, 150.0, 179.0, 180.0];
 
 fn design(features: &str) -> Design {
-    Design::from_json(&format!(r#"{{"foldlings":1,"name":"nested","card":{{"width":148,"height":210}},"features":[{features}]}}"#))
-        .expect("test design parses")
+    Design::from_json(&format!(
+        r#"{{"foldlings":1,"name":"nested","card":{{"width":148,"height":210}},"features":[{features}]}}"#
+    ))
+    .expect("test design parses")
 }
 
 const LEVEL1: &str = r#"{"kind":"vfold","cut":[[100,30],[100,190]],"point":[20,105]}"#;
@@ -83,7 +85,10 @@ fn two_and_three_level_v_folds_fold_exactly_at_every_opening() {
             assert!(gap < 1e-9, "{name} at {theta}°: fold piece {e} is {gap} mm apart in its two planes");
             for fi in 0..levels {
                 let (fk, closed) = middle_fold_vs_closed_form(&m, &pose, fi);
-                assert!((fk - closed).length() < tol(theta), "{name} at {theta}°: feature {fi}'s middle fold {fk} vs closed form {closed}");
+                assert!(
+                    (fk - closed).length() < tol(theta),
+                    "{name} at {theta}°: feature {fi}'s middle fold {fk} vs closed form {closed}"
+                );
             }
         }
         // The deepest V-fold really moves in 3D, and turns by its own angles.
@@ -94,7 +99,10 @@ fn two_and_three_level_v_folds_fold_exactly_at_every_opening() {
         let (ta, tp) = (kinematics::fold_turn(a, 90.0), kinematics::fold_turn(parent_a, 90.0));
         let g = deepest.vfold.as_ref().unwrap();
         let want = vfold::fold_turns_from(g, tp).0;
-        assert!((ta - want).abs() < 1e-12, "{name}: the deepest A turns by the formula of its driving fold's {tp}°: {ta} vs {want}");
+        assert!(
+            (ta - want).abs() < 1e-12,
+            "{name}: the deepest A turns by the formula of its driving fold's {tp}°: {ta} vs {want}"
+        );
         assert!((ta - vfold::fold_turns(g, 90.0).0).abs() > 1.0, "{name}: and not by the master card's");
         let (am, _) = beside(&m, deepest.folds[0], levels - 1);
         let moved = (pose.world(am, g.q) - pose.lift(g.q)).length();

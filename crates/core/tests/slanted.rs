@@ -17,8 +17,10 @@ const ANGLES: [f64; 7] = [0.0, 1.0, 30.0, 90.0, 150.0, 179.0, 180.0];
 const VFOLD: &str = r#"{"kind":"vfold","cut":[[100,30],[100,190]],"point":[20,105]}"#;
 
 fn design(features: &str) -> Design {
-    Design::from_json(&format!(r#"{{"foldlings":1,"name":"slanted","card":{{"width":148,"height":210}},"features":[{VFOLD},{features}]}}"#))
-        .expect("test design parses")
+    Design::from_json(&format!(
+        r#"{{"foldlings":1,"name":"slanted","card":{{"width":148,"height":210}},"features":[{VFOLD},{features}]}}"#
+    ))
+    .expect("test design parses")
 }
 
 fn solved(name: &str, d: &Design) -> Model {
@@ -94,7 +96,10 @@ fn a_box_across_a_diagonal_stands_square_to_it_and_folds_as_a_parallelogram() {
 
 #[test]
 fn a_polygon_across_a_diagonal_is_truncated_in_its_frame() {
-    let m = solved("triangle on A", &design(r#"{"kind":"polygon","points":[[45.99,66.927],[67.876,46.409],[71.98,72.718]]}"#));
+    let m = solved(
+        "triangle on A",
+        &design(r#"{"kind":"polygon","points":[[45.99,66.927],[67.876,46.409],[71.98,72.718]]}"#),
+    );
     let (k, _, u) = diagonal_a(&m);
     let t = &m.features()[1];
     assert_eq!((t.kind, t.driving, t.depth), (Kind::Polygon, Some(k), 2), "the triangle stands on A");
@@ -120,20 +125,20 @@ fn where_a_box_cannot_stand_on_a_slanted_fold_it_says_why() {
         (e.reason.clone(), e.plain_words())
     };
     use foldlings_core::refusal::{Reason, Slanted};
-    let (k, r) = refused("across A and the master fold", r#"{"kind":"box","from":[7.233,106.003],"to":[40.062,97.157]}"#);
+    let (k, r) =
+        refused("across A and the master fold", r#"{"kind":"box","from":[7.233,106.003],"to":[40.062,97.157]}"#);
     assert!(matches!(k, Reason::Slanted { why: Slanted::AcrossFolds { folds: 2 }, .. }), "{k:?}");
     assert!(r.contains("dragged across 2 folds") && r.contains("that fold only"), "{r}");
     let (k, r) = refused("past A's end", r#"{"kind":"box","from":[83.835,34.189],"to":[107.18,34.235]}"#);
     assert!(matches!(k, Reason::Slanted { why: Slanted::PastEnd { .. }, .. }), "{k:?}");
     assert!(r.contains("past the end of the slanted fold"), "{r}");
-    let (k, r) = refused(
-        "dragged folds",
-        r#"{"kind":"box","from":[40.974,68.888],"to":[77.907,64.419],"top_fold":60}"#,
-    );
+    let (k, r) =
+        refused("dragged folds", r#"{"kind":"box","from":[40.974,68.888],"to":[77.907,64.419],"top_fold":60}"#);
     assert!(matches!(k, Reason::Slanted { why: Slanted::Dragged, .. }), "{k:?}");
     assert!(r.contains("stands on a slanted fold") && r.contains("draw it again"), "{r}");
     // A triangle with one corner on A (at (60, 67.5)), the rest 8 mm past it.
-    let (k, r) = refused("a triangle touching A", r#"{"kind":"polygon","points":[[60,67.5],[76.415,63.077],[54.529,83.595]]}"#);
+    let (k, r) =
+        refused("a triangle touching A", r#"{"kind":"polygon","points":[[60,67.5],[76.415,63.077],[54.529,83.595]]}"#);
     assert!(matches!(k, Reason::Slanted { why: Slanted::TouchesOnly, .. }), "{k:?}");
     assert!(r.contains("without crossing it"), "{r}");
     // A box whose corner reaches over A, dragged between two corners on the same side of it.
@@ -158,6 +163,7 @@ fn a_box_on_a_nested_v_folds_diagonal_folds_too() {
     let bx = &m.features()[2];
     assert_eq!((bx.depth, bx.parent), (3, Some(1)), "on the second V-fold");
     assert_eq!(m.sketch.folds[bx.folds[0]].drive.len(), 2, "driven through two diagonals");
-    let edges = m.graph.edges.iter().filter(|e| matches!(e.tag.kind, EdgeKind::Fold(_)) && e.tag.owner == Some(2)).count();
+    let edges =
+        m.graph.edges.iter().filter(|e| matches!(e.tag.kind, EdgeKind::Fold(_)) && e.tag.owner == Some(2)).count();
     assert!(edges >= 3, "its three folds are in the graph ({edges} pieces)");
 }

@@ -20,7 +20,7 @@
 //!   stopped short of the cuts), every dash its own LINE, since cutter software does not
 //!   perforate by DXF linetypes.
 
-use crate::{write_num, Flavor};
+use crate::{Flavor, write_num};
 use foldlings_core::fabrication::{self, Line};
 use foldlings_core::geom::FLATTEN_TOL;
 use foldlings_core::model::Model;
@@ -266,11 +266,18 @@ mod tests {
     fn header_units_layers_and_the_sheet_outline_as_one_closed_loop() {
         let m = model(&[]);
         let t = dxf(&m, Flavor::Print);
-        assert!(t.starts_with("  0\r\nSECTION\r\n  2\r\nHEADER\r\n  9\r\n$ACADVER\r\n  1\r\nAC1009\r\n"), "R12 header: {}", &t[..80]);
+        assert!(
+            t.starts_with("  0\r\nSECTION\r\n  2\r\nHEADER\r\n  9\r\n$ACADVER\r\n  1\r\nAC1009\r\n"),
+            "R12 header: {}",
+            &t[..80]
+        );
         assert!(t.contains("  9\r\n$INSUNITS\r\n 70\r\n4\r\n"), "millimetres");
         assert!(t.ends_with("  0\r\nENDSEC\r\n  0\r\nEOF\r\n"), "ends with EOF");
         for (name, colour) in LAYERS {
-            assert!(t.contains(&format!("  0\r\nLAYER\r\n  2\r\n{name}\r\n 70\r\n0\r\n 62\r\n{colour}\r\n")), "layer {name} colour {colour}");
+            assert!(
+                t.contains(&format!("  0\r\nLAYER\r\n  2\r\n{name}\r\n 70\r\n0\r\n 62\r\n{colour}\r\n")),
+                "layer {name} colour {colour}"
+            );
         }
         let es = entities(&t);
         let cuts: Vec<_> = es.iter().filter(|e| e.0 == "CUT").collect();
@@ -282,7 +289,11 @@ mod tests {
         assert_eq!(corners, want, "the four corners and the master fold's ends, through which the outline runs");
         let folds: Vec<_> = es.iter().filter(|e| e.0 != "CUT").collect();
         assert_eq!(folds.len(), 1, "the master fold: {folds:?}");
-        assert_eq!((folds[0].0.as_str(), folds[0].2.clone()), ("VALLEY", vec![(0.0, 105.0), (148.0, 105.0)]), "a valley across the middle");
+        assert_eq!(
+            (folds[0].0.as_str(), folds[0].2.clone()),
+            ("VALLEY", vec![(0.0, 105.0), (148.0, 105.0)]),
+            "a valley across the middle"
+        );
     }
 
     #[test]
@@ -294,7 +305,11 @@ mod tests {
         assert_eq!(sides.len(), 2, "two side cuts, each one chain through the master fold: {es:?}");
         for s in &sides {
             let ys: Vec<f64> = s.2.iter().map(|p| p.1).collect();
-            assert_eq!((ys.first().unwrap().max(*ys.last().unwrap()), ys.first().unwrap().min(*ys.last().unwrap())), (130.0, 90.0), "from y 130 down to 90: {s:?}");
+            assert_eq!(
+                (ys.first().unwrap().max(*ys.last().unwrap()), ys.first().unwrap().min(*ys.last().unwrap())),
+                (130.0, 90.0),
+                "from y 130 down to 90: {s:?}"
+            );
         }
         let laser = fabrication::profile("laser").unwrap();
         let t = dxf(&m, Flavor::Laser);
@@ -308,7 +323,10 @@ mod tests {
             };
             let piece = fabrication::fold_piece(&m, e, laser);
             let sense = if k == 0 { Sense::Mountain } else { Sense::Valley };
-            let (dashes, _) = fabrication::drawn(&fabrication::fold_dash_array(fabrication::length(&piece), laser, sense), fabrication::length(&piece));
+            let (dashes, _) = fabrication::drawn(
+                &fabrication::fold_dash_array(fabrication::length(&piece), laser, sense),
+                fabrication::length(&piece),
+            );
             want[k] += dashes.iter().sum::<f64>();
             count[k] += dashes.len();
         }

@@ -141,14 +141,22 @@ impl SvgDoc {
             out,
             "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" \
              width=\"{}mm\" height=\"{}mm\" viewBox=\"0 0 {} {}\">",
-            num(w), num(h), num(w), num(h)
+            num(w),
+            num(h),
+            num(w),
+            num(h)
         );
         let _ = writeln!(out, "  <title>{}</title>", xml_escape(&self.title));
         if let Some(d) = &self.desc {
             let _ = writeln!(out, "  <desc>{d}</desc>");
         }
         for l in &self.layers {
-            let _ = writeln!(out, "  <g id=\"{id}\" inkscape:groupmode=\"layer\" inkscape:label=\"{id}\"{}>", l.style, id = l.id);
+            let _ = writeln!(
+                out,
+                "  <g id=\"{id}\" inkscape:groupmode=\"layer\" inkscape:label=\"{id}\"{}>",
+                l.style,
+                id = l.id
+            );
             out.push_str(&l.body);
             let _ = writeln!(out, "  </g>");
         }
@@ -192,7 +200,8 @@ fn print_doc(m: &Model, title: Option<&str>) -> SvgDoc {
     let mut doc = SvgDoc::new((m.sketch.card.width, m.sketch.card.height), title);
     for (id, dash, body) in groups {
         let dash_attr = if dash == "none" { String::new() } else { format!(" stroke-dasharray=\"{dash}\"") };
-        let style = format!(" fill=\"none\" stroke=\"#000000\" stroke-width=\"0.25\" stroke-linecap=\"round\"{dash_attr}");
+        let style =
+            format!(" fill=\"none\" stroke=\"#000000\" stroke-width=\"0.25\" stroke-linecap=\"round\"{dash_attr}");
         doc.layers.push(Layer { id, style, body });
     }
     doc
@@ -274,7 +283,11 @@ pub fn svg_doc(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: bool) 
             if w < SCALE_BAR + 2.0 * SCALE_BAR_MARGIN || h < 4.0 * SCALE_BAR_MARGIN {
                 return Err(format!(
                     "the card ({} × {} mm) is too small for the {} mm scale bar (it needs {} × {} mm)",
-                    num(w), num(h), num(SCALE_BAR), num(SCALE_BAR + 2.0 * SCALE_BAR_MARGIN), num(4.0 * SCALE_BAR_MARGIN)
+                    num(w),
+                    num(h),
+                    num(SCALE_BAR),
+                    num(SCALE_BAR + 2.0 * SCALE_BAR_MARGIN),
+                    num(4.0 * SCALE_BAR_MARGIN)
                 ));
             }
             let mut doc = print_doc(m, title);
@@ -283,9 +296,19 @@ pub fn svg_doc(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: bool) 
             let body = format!(
                 "    <path d=\"M{a} {y} L{b} {y} M{a} {t0} L{a} {t1} M{b} {t0} L{b} {t1}\"/>\n\
                  \x20   <text x=\"{a}\" y=\"{ty}\" font-family=\"sans-serif\" font-size=\"3\" fill=\"#000000\" stroke=\"none\">{len} mm</text>\n",
-                a = num(x0), b = num(x1), y = num(y), t0 = num(y - tick), t1 = num(y + tick), ty = num(y - 2.0 * tick), len = num(SCALE_BAR)
+                a = num(x0),
+                b = num(x1),
+                y = num(y),
+                t0 = num(y - tick),
+                t1 = num(y + tick),
+                ty = num(y - 2.0 * tick),
+                len = num(SCALE_BAR)
             );
-            doc.layers.push(Layer { id: "scale", style: " fill=\"none\" stroke=\"#000000\" stroke-width=\"0.25\"".into(), body });
+            doc.layers.push(Layer {
+                id: "scale",
+                style: " fill=\"none\" stroke=\"#000000\" stroke-width=\"0.25\"".into(),
+                body,
+            });
             return Ok(doc);
         }
         (_, true) => {
@@ -299,7 +322,9 @@ pub fn svg_doc(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: bool) 
     let p = flavor.profile().expect("cutting flavours have a profile");
     let (ids, colours, stroke) = match flavor {
         Flavor::Laser => (["cut", "mountain", "valley"], [LASER_CUT, LASER_MOUNTAIN, LASER_VALLEY], LASER_STROKE),
-        _ => (["cut", "score-mountain", "score-valley"], [PLOTTER_CUT, PLOTTER_MOUNTAIN, PLOTTER_VALLEY], PLOTTER_STROKE),
+        _ => {
+            (["cut", "score-mountain", "score-valley"], [PLOTTER_CUT, PLOTTER_MOUNTAIN, PLOTTER_VALLEY], PLOTTER_STROKE)
+        }
     };
     let mut bodies: [String; 3] = Default::default();
     for e in 0..m.graph.edges.len() {
@@ -321,10 +346,15 @@ pub fn svg_doc(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: bool) 
     doc.desc = Some(format!(
         "Foldlings {} export: folds are perforations for the {} profile (dashes at least {} mm, gaps at least {} mm), \
          stopped {} mm short of the cuts they meet.",
-        flavor.name(), p.name, num(p.min_edge), num(fabrication::min_gap(p)), num(p.cut_fold)
+        flavor.name(),
+        p.name,
+        num(p.min_edge),
+        num(fabrication::min_gap(p)),
+        num(p.cut_fold)
     ));
     for ((id, colour), body) in ids.into_iter().zip(colours).zip(bodies) {
-        let style = format!(" fill=\"none\" stroke=\"{colour}\" stroke-width=\"{}\" stroke-linecap=\"butt\"", num(stroke));
+        let style =
+            format!(" fill=\"none\" stroke=\"{colour}\" stroke-width=\"{}\" stroke-linecap=\"butt\"", num(stroke));
         doc.layers.push(Layer { id, style, body });
     }
     Ok(doc)
@@ -649,9 +679,9 @@ pub fn write_atomic(path: &std::path::Path, contents: &[u8]) -> std::io::Result<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use serde_json::json;
     use foldlings_core::design::{Design, FeatureSpec};
     use glam::DVec3;
+    use serde_json::json;
 
     fn model() -> Model {
         let mut d = Design::new(148.0, 210.0);
@@ -668,8 +698,33 @@ mod tests {
     #[test]
     fn numbers_are_written_as_float_formatting_would() {
         let mut state = 12345u64;
-        let mut values = vec![0.0, -0.0, 0.00004, -0.00004, 0.00005, -0.00005, 1.0, -1.0, 0.1, 0.25, 105.0, 1e-4, 123.45678,
-            -7.00001, 9.99995, 99999.99999, 1e8 + 0.1234, 1e9 - 1e-4, 4e9, 1e12, 1e20, -3e15, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+        let mut values = vec![
+            0.0,
+            -0.0,
+            0.00004,
+            -0.00004,
+            0.00005,
+            -0.00005,
+            1.0,
+            -1.0,
+            0.1,
+            0.25,
+            105.0,
+            1e-4,
+            123.45678,
+            -7.00001,
+            9.99995,
+            99999.99999,
+            1e8 + 0.1234,
+            1e9 - 1e-4,
+            4e9,
+            1e12,
+            1e20,
+            -3e15,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
         for _ in 0..20000 {
             state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             let u = (state >> 11) as f64 / (1u64 << 53) as f64;
@@ -694,7 +749,10 @@ mod tests {
         for id in ["cut", "mountain", "valley"] {
             assert!(s.contains(&format!("<g id=\"{id}\"")), "group {id}");
         }
-        assert!(s.contains(&format!("stroke-dasharray=\"{MOUNTAIN_DASH}\"")) && s.contains(&format!("stroke-dasharray=\"{VALLEY_DASH}\"")));
+        assert!(
+            s.contains(&format!("stroke-dasharray=\"{MOUNTAIN_DASH}\""))
+                && s.contains(&format!("stroke-dasharray=\"{VALLEY_DASH}\""))
+        );
         assert!(s.contains("a &lt;b&gt;"), "title escaped");
         let mountain = s.split("<g id=\"mountain\"").nth(1).unwrap().split("</g>").next().unwrap();
         assert_eq!(mountain.matches("<path").count(), 1, "one mountain fold (the middle)");
@@ -709,12 +767,20 @@ mod tests {
     #[test]
     fn print_flavour_is_todays_svg_and_the_scale_bar_is_opt_in() {
         let m = model();
-        assert_eq!(svg_flavored(&m, Some("t"), Flavor::Print, false).unwrap(), svg(&m, Some("t")), "print is unchanged");
+        assert_eq!(
+            svg_flavored(&m, Some("t"), Flavor::Print, false).unwrap(),
+            svg(&m, Some("t")),
+            "print is unchanged"
+        );
         let s = svg_flavored(&m, Some("t"), Flavor::Print, true).unwrap();
         let bar = group(&s, "scale");
         assert!(bar.contains("M5 205 L55 205"), "50 mm long, 5 mm from the bottom-left corner: {bar}");
         assert!(bar.contains(">50 mm</text>"), "{bar}");
-        assert_eq!(s.replace(&s[s.find("  <g id=\"scale\"").unwrap()..s.rfind("</svg>").unwrap()], ""), svg(&m, Some("t")), "only the bar is added");
+        assert_eq!(
+            s.replace(&s[s.find("  <g id=\"scale\"").unwrap()..s.rfind("</svg>").unwrap()], ""),
+            svg(&m, Some("t")),
+            "only the bar is added"
+        );
         let e = svg_flavored(&m, None, Flavor::Laser, true).unwrap_err();
         assert!(e.contains("only for --svg-flavor print"), "{e}");
         let small = Model::solve(&Design::new(40.0, 80.0)).unwrap();
@@ -727,32 +793,64 @@ mod tests {
         let m = model();
         for (flavor, ids, colours, width) in [
             (Flavor::Laser, ["cut", "mountain", "valley"], [LASER_CUT, LASER_MOUNTAIN, LASER_VALLEY], "0.01"),
-            (Flavor::Plotter, ["cut", "score-mountain", "score-valley"], [PLOTTER_CUT, PLOTTER_MOUNTAIN, PLOTTER_VALLEY], "0.1"),
+            (
+                Flavor::Plotter,
+                ["cut", "score-mountain", "score-valley"],
+                [PLOTTER_CUT, PLOTTER_MOUNTAIN, PLOTTER_VALLEY],
+                "0.1",
+            ),
         ] {
             let s = svg_flavored(&m, None, flavor, false).unwrap();
             assert!(s.contains("width=\"148mm\" height=\"210mm\" viewBox=\"0 0 148 210\""), "{flavor:?}: mm units");
             let p = flavor.profile().unwrap();
             for (id, colour) in ids.iter().zip(colours) {
                 let head = s.split(&format!("<g id=\"{id}\"")).nth(1).unwrap().split('>').next().unwrap();
-                assert!(head.contains(&format!("stroke=\"{colour}\"")) && head.contains(&format!("stroke-width=\"{width}\"")), "{flavor:?} {id}: {head}");
+                assert!(
+                    head.contains(&format!("stroke=\"{colour}\""))
+                        && head.contains(&format!("stroke-width=\"{width}\"")),
+                    "{flavor:?} {id}: {head}"
+                );
                 assert!(head.contains(&format!("inkscape:label=\"{id}\"")), "a layer: {head}");
             }
             let cut = group(&s, "cut");
             assert!(!cut.contains("dasharray"), "{flavor:?}: cuts solid");
-            assert_eq!(cut.matches("<path").count(), 4 + 2 + 2 + 2, "{flavor:?}: the sheet edge in 6 pieces (split by the master fold), the two sides in 2 each: {cut}");
+            assert_eq!(
+                cut.matches("<path").count(),
+                4 + 2 + 2 + 2,
+                "{flavor:?}: the sheet edge in 6 pieces (split by the master fold), the two sides in 2 each: {cut}"
+            );
             let mountain = group(&s, ids[1]);
             assert_eq!(mountain.matches("<path").count(), 1, "{flavor:?}: the middle fold");
             // The middle fold runs 44..104 at y = 105 and stops short of both side cuts.
             let a = num(44.0 + p.cut_fold);
             let b = num(104.0 - p.cut_fold);
-            assert!(mountain.contains(&format!("M{a} 105 L{b} 105")), "{flavor:?}: shortened by {}: {mountain}", p.cut_fold);
+            assert!(
+                mountain.contains(&format!("M{a} 105 L{b} 105")),
+                "{flavor:?}: shortened by {}: {mountain}",
+                p.cut_fold
+            );
             for (g, sense) in [(ids[1], Sense::Mountain), (ids[2], Sense::Valley)] {
                 for path in group(&s, g).split("<path").skip(1) {
-                    let dash: Vec<f64> = path.split("stroke-dasharray=\"").nth(1).unwrap().split('"').next().unwrap()
-                        .split(',').map(|v| v.parse().unwrap()).collect();
+                    let dash: Vec<f64> = path
+                        .split("stroke-dasharray=\"")
+                        .nth(1)
+                        .unwrap()
+                        .split('"')
+                        .next()
+                        .unwrap()
+                        .split(',')
+                        .map(|v| v.parse().unwrap())
+                        .collect();
                     assert_eq!(dash.len(), if sense == Sense::Mountain { 2 } else { 4 }, "{flavor:?} {g}: {path}");
-                    assert!(dash.iter().step_by(2).all(|&d| d >= p.min_edge - 1e-3), "{flavor:?}: dashes ≥ {}: {dash:?}", p.min_edge);
-                    assert!(dash.iter().skip(1).step_by(2).all(|&d| d >= fabrication::min_gap(p) - 1e-3), "{flavor:?}: gaps: {dash:?}");
+                    assert!(
+                        dash.iter().step_by(2).all(|&d| d >= p.min_edge - 1e-3),
+                        "{flavor:?}: dashes ≥ {}: {dash:?}",
+                        p.min_edge
+                    );
+                    assert!(
+                        dash.iter().skip(1).step_by(2).all(|&d| d >= fabrication::min_gap(p) - 1e-3),
+                        "{flavor:?}: gaps: {dash:?}"
+                    );
                 }
             }
         }
@@ -760,57 +858,64 @@ mod tests {
         assert_eq!(Flavor::parse("pdf"), None);
     }
 
-
     /// The FOLD file as [`fold`] built it before [`fold_file`]: a `Value` tree put together
     /// field by field.
     fn fold_by_value(m: &Model, theta: f64, title: Option<&str>) -> Value {
-
-    let mesh = folded::mesh(m, theta, FLATTEN_TOL);
-    let r = |v: f64| (v * 1e6).round() / 1e6;
-    let h = m.sketch.card.height;
-    let v2: Vec<Value> = mesh.v2.iter().map(|p| json!([r(p.x), r(h - p.y)])).collect();
-    let v3: Vec<Value> = mesh.v3.iter().map(|p| json!([r(p.x), r(p.y), r(p.z)])).collect();
-    let ev: Vec<Value> = mesh.edges.iter().map(|e| json!([e.a, e.b])).collect();
-    let ea: Vec<&str> = mesh.edges.iter().map(|e| if e.assign == Assign::Cut { "B" } else { e.assign.letter() }).collect();
-    let fa: Vec<Value> = mesh.edges.iter().map(|e| json!(r(e.angle))).collect();
-    let faces: Vec<Value> = mesh.faces.iter().map(|f| json!(f.iter().rev().collect::<Vec<_>>())).collect();
-    let attrs = vec!["2D"];
-    json!({
-        "file_spec": 1.2,
-        "file_creator": concat!("Foldlings ", env!("CARGO_PKG_VERSION")),
-        "file_title": title.unwrap_or("Foldlings pop-up card"),
-        "file_classes": ["singleModel"],
-        "frame_title": "crease pattern",
-        "frame_classes": ["creasePattern"],
-        "frame_attributes": attrs,
-        "frame_unit": "mm",
-        "vertices_coords": v2,
-        "edges_vertices": ev,
-        "edges_assignment": ea,
-        "edges_foldAngle": fa,
-        "faces_vertices": faces,
-        "foldlings:openingAngle": theta,
-        "file_frames": [{
-            "frame_title": format!("folded form at {theta}°"),
-            "frame_classes": ["foldedForm"],
-            "frame_attributes": ["3D"],
-            "frame_parent": 0,
-            "frame_inherit": true,
+        let mesh = folded::mesh(m, theta, FLATTEN_TOL);
+        let r = |v: f64| (v * 1e6).round() / 1e6;
+        let h = m.sketch.card.height;
+        let v2: Vec<Value> = mesh.v2.iter().map(|p| json!([r(p.x), r(h - p.y)])).collect();
+        let v3: Vec<Value> = mesh.v3.iter().map(|p| json!([r(p.x), r(p.y), r(p.z)])).collect();
+        let ev: Vec<Value> = mesh.edges.iter().map(|e| json!([e.a, e.b])).collect();
+        let ea: Vec<&str> =
+            mesh.edges.iter().map(|e| if e.assign == Assign::Cut { "B" } else { e.assign.letter() }).collect();
+        let fa: Vec<Value> = mesh.edges.iter().map(|e| json!(r(e.angle))).collect();
+        let faces: Vec<Value> = mesh.faces.iter().map(|f| json!(f.iter().rev().collect::<Vec<_>>())).collect();
+        let attrs = vec!["2D"];
+        json!({
+            "file_spec": 1.2,
+            "file_creator": concat!("Foldlings ", env!("CARGO_PKG_VERSION")),
+            "file_title": title.unwrap_or("Foldlings pop-up card"),
+            "file_classes": ["singleModel"],
+            "frame_title": "crease pattern",
+            "frame_classes": ["creasePattern"],
+            "frame_attributes": attrs,
             "frame_unit": "mm",
-            "vertices_coords": v3,
-        }],
-    })
-}
+            "vertices_coords": v2,
+            "edges_vertices": ev,
+            "edges_assignment": ea,
+            "edges_foldAngle": fa,
+            "faces_vertices": faces,
+            "foldlings:openingAngle": theta,
+            "file_frames": [{
+                "frame_title": format!("folded form at {theta}°"),
+                "frame_classes": ["foldedForm"],
+                "frame_attributes": ["3D"],
+                "frame_parent": 0,
+                "frame_inherit": true,
+                "frame_unit": "mm",
+                "vertices_coords": v3,
+            }],
+        })
+    }
 
     #[test]
     fn fold_text_is_the_text_of_the_value_built_field_by_field() {
-        let designs = [foldlings_core::testing::mixed(12), foldlings_core::testing::nested(5), foldlings_core::testing::side_by_side(3)];
+        let designs = [
+            foldlings_core::testing::mixed(12),
+            foldlings_core::testing::nested(5),
+            foldlings_core::testing::side_by_side(3),
+        ];
         for (k, d) in designs.iter().enumerate() {
             let m = Model::solve(d).expect("the generated design folds");
             for (theta, title) in [(90.0, None), (0.0, Some("A \"title\" ✓")), (37.5, None), (180.0, Some("x"))] {
                 let want = fold_by_value(&m, theta, title);
                 let file = fold_file(&m, theta, title);
-                assert_eq!(serde_json::to_string(&file).unwrap(), want.to_string(), "design {k} at {theta}°: compact text");
+                assert_eq!(
+                    serde_json::to_string(&file).unwrap(),
+                    want.to_string(),
+                    "design {k} at {theta}°: compact text"
+                );
                 assert_eq!(fold_text(&m, theta, title), want.to_string(), "design {k} at {theta}°: fold_text");
                 assert_eq!(
                     serde_json::to_vec_pretty(&file).unwrap(),
@@ -831,7 +936,27 @@ mod tests {
             rng ^= rng << 17;
             rng
         };
-        let mut values = vec![0.0, -0.0, 1.0, -1.0, 1.2, 90.0, 37.5, 1e-5, -1e-5, 9.99e-6, 1e-6, 1e-7, 123456.789012, 999_999_999.999_999, 1e9, 1e15, 1e16, 1e300, 5e-324];
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            1.2,
+            90.0,
+            37.5,
+            1e-5,
+            -1e-5,
+            9.99e-6,
+            1e-6,
+            1e-7,
+            123456.789012,
+            999_999_999.999_999,
+            1e9,
+            1e15,
+            1e16,
+            1e300,
+            5e-324,
+        ];
         for _ in 0..200_000 {
             let r = next();
             // Rounded to 10⁻⁶ as the FOLD fields are, at every scale, and raw doubles.
@@ -843,7 +968,12 @@ mod tests {
         for v in values.into_iter().filter(|v| v.is_finite()) {
             let mut j = Json(vec![]);
             j.float(v);
-            assert_eq!(String::from_utf8(j.0).unwrap(), serde_json::to_string(&v).unwrap(), "the number {v:e} ({:#x})", v.to_bits());
+            assert_eq!(
+                String::from_utf8(j.0).unwrap(),
+                serde_json::to_string(&v).unwrap(),
+                "the number {v:e} ({:#x})",
+                v.to_bits()
+            );
         }
         for s in ["", "plain", "A \"title\" ✓", "back\\slash", "tab\there", "line\nbreak", "\u{1}", "°é漢"] {
             let mut j = Json(vec![]);
@@ -876,7 +1006,8 @@ mod tests {
         let mut n = DVec3::ZERO;
         for (i, a) in ring.iter().enumerate() {
             let b = ring[(i + 1) % ring.len()];
-            n += DVec3::new((a[1] - b[1]) * (a[2] + b[2]), (a[2] - b[2]) * (a[0] + b[0]), (a[0] - b[0]) * (a[1] + b[1]));
+            n +=
+                DVec3::new((a[1] - b[1]) * (a[2] + b[2]), (a[2] - b[2]) * (a[0] + b[0]), (a[0] - b[0]) * (a[1] + b[1]));
         }
         n
     }
@@ -895,24 +1026,35 @@ mod tests {
             let top_left = v2.iter().position(|p| p[0] == 0.0 && p[1] == 210.0);
             assert!(top_left.is_some(), "{cuts:?}: the sheet's top-left corner is at (0, 210), y up: {v2:?}");
             for ring in &faces {
-                let area: f64 = (0..ring.len()).map(|i| {
-                    let (a, b) = (v2[ring[i]], v2[ring[(i + 1) % ring.len()]]);
-                    a[0] * b[1] - b[0] * a[1]
-                }).sum::<f64>() / 2.0;
+                let area: f64 = (0..ring.len())
+                    .map(|i| {
+                        let (a, b) = (v2[ring[i]], v2[ring[(i + 1) % ring.len()]]);
+                        a[0] * b[1] - b[0] * a[1]
+                    })
+                    .sum::<f64>()
+                    / 2.0;
                 assert!(area > 0.0, "{cuts:?}: face {ring:?} runs counter-clockwise in the file's x, y (area {area})");
                 // The face's top side (counter-clockwise) in 3D at 90°: the base's is up (+Y),
                 // the backdrop's toward the viewer (+Z), the design side of both.
                 let n = newell(&ring.iter().map(|&i| v3[i]).collect::<Vec<_>>()).normalize();
                 let backdrop = ring.iter().all(|&i| v2[i][1] >= 105.0 - 1e-9);
                 let want = if backdrop { DVec3::Z } else { DVec3::Y };
-                assert!((n - want).length() < 1e-9, "{cuts:?}: {} top side {n}, want {want}", if backdrop { "backdrop" } else { "base" });
+                assert!(
+                    (n - want).length() < 1e-9,
+                    "{cuts:?}: {} top side {n}, want {want}",
+                    if backdrop { "backdrop" } else { "base" }
+                );
             }
             // Those sides turn toward each other: the master fold is a valley, +90° at 90°.
             let a: Vec<String> = serde_json::from_value(f["edges_assignment"].clone()).unwrap();
             let angles: Vec<f64> = serde_json::from_value(f["edges_foldAngle"].clone()).unwrap();
             let master: Vec<usize> = (0..a.len()).filter(|&e| a[e] == "V" || a[e] == "M").collect();
             assert_eq!(master.len(), 1, "{cuts:?}: one fold");
-            assert_eq!((a[master[0]].as_str(), angles[master[0]]), ("V", 90.0), "{cuts:?}: the master fold is a valley of +90°");
+            assert_eq!(
+                (a[master[0]].as_str(), angles[master[0]]),
+                ("V", 90.0),
+                "{cuts:?}: the master fold is a valley of +90°"
+            );
         }
     }
 
@@ -1002,7 +1144,6 @@ pub fn svg_sheet(parts: &[(&Model, Option<&str>)], sheet: (f64, f64), flavor: Fl
     Ok(doc.write())
 }
 
-
 #[cfg(test)]
 mod sheet_tests {
     use super::*;
@@ -1017,7 +1158,11 @@ mod sheet_tests {
         assert_eq!(p[3], (469.0, 10.0), "the small card still fits in the first row");
         let p = layout(&[(300.0, 100.0), (300.0, 100.0)], (600.0, 500.0)).unwrap();
         assert_eq!(p[1], (10.0, 115.0), "a new row below the tallest of the first");
-        assert_eq!(layout(&[(300.0, 100.0); 5], (600.0, 300.0)), Err(2), "two rows of one fit, the third card does not");
+        assert_eq!(
+            layout(&[(300.0, 100.0); 5], (600.0, 300.0)),
+            Err(2),
+            "two rows of one fit, the third card does not"
+        );
         assert_eq!(layout(&[(700.0, 100.0)], (600.0, 300.0)), Err(0), "too wide for any row");
     }
 
@@ -1031,10 +1176,17 @@ mod sheet_tests {
             let s = svg_sheet(&[(&ma, None), (&mb, None)], (600.0, 400.0), flavor).unwrap();
             assert!(s.contains("width=\"600mm\" height=\"400mm\" viewBox=\"0 0 600 400\""), "{flavor:?}");
             assert_eq!(s.matches("translate(").count() % 2, 0, "{flavor:?}: each layer holds both designs");
-            assert!(s.contains("translate(10 10)") && s.contains("translate(163 10)"), "{flavor:?}: placed by the layout");
+            assert!(
+                s.contains("translate(10 10)") && s.contains("translate(163 10)"),
+                "{flavor:?}: placed by the layout"
+            );
             let single = svg_flavored(&ma, None, flavor, false).unwrap();
             let paths = |t: &str| t.matches("<path").count();
-            assert_eq!(paths(&s), paths(&single) + paths(&svg_flavored(&mb, None, flavor, false).unwrap()), "{flavor:?}: nothing lost");
+            assert_eq!(
+                paths(&s),
+                paths(&single) + paths(&svg_flavored(&mb, None, flavor, false).unwrap()),
+                "{flavor:?}: nothing lost"
+            );
         }
         let e = svg_sheet(&[(&ma, None), (&ma, None)], (300.0, 230.0), Flavor::Print).unwrap_err();
         assert!(e.contains("design 2"), "{e}");

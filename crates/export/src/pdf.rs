@@ -137,9 +137,10 @@ pub fn printable(m: &Model, title: Option<&str>, paper: Paper) -> Result<Vec<u8>
     }
     c.restore_state();
     text(&mut c, ph, sx + 53.0, sy + 1.0, 8.0, "50 mm (check this before cutting: printed at 1:1)");
-    for (i, label) in ["cut (solid)", "mountain fold (dotted): folds away from you", "valley fold (dot-dash): folds toward you"]
-        .iter()
-        .enumerate()
+    for (i, label) in
+        ["cut (solid)", "mountain fold (dotted): folds away from you", "valley fold (dot-dash): folds toward you"]
+            .iter()
+            .enumerate()
     {
         text(&mut c, ph, sx + 23.0, ly + 6.0 * i as f64 + 1.0, 8.0, label);
     }
@@ -268,7 +269,15 @@ mod tests {
             assert!(s.starts_with("%PDF-"), "{paper:?}: a PDF");
             assert!(s.contains("/Count 2"), "{paper:?}: two pages");
             assert!(s.contains(&format!("/MediaBox [0 0 {media}")), "{paper:?}: page size");
-            for want in ["(Test card) Tj", "(50 mm", "(mountain fold", "(valley fold", "(Folding guide) Tj", "Feature 0 (box)", "/Helvetica"] {
+            for want in [
+                "(Test card) Tj",
+                "(50 mm",
+                "(mountain fold",
+                "(valley fold",
+                "(Folding guide) Tj",
+                "Feature 0 (box)",
+                "/Helvetica",
+            ] {
                 assert!(s.contains(want), "{paper:?}: has {want:?}");
             }
             assert!(!s.contains("Feature 1 (box)"), "holes are not folding steps");

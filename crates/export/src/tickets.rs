@@ -59,7 +59,15 @@ pub fn load_settings(dir: &Path) -> (Settings, Option<String>) {
             Ok(s) if s.normalized() == s => (s, None),
             Ok(s) => {
                 let n = s.normalized();
-                (n.clone(), Some(format!("{}: unknown profile or flavour in {s:?}; using {} / {}", p.display(), n.profile, n.flavor)))
+                (
+                    n.clone(),
+                    Some(format!(
+                        "{}: unknown profile or flavour in {s:?}; using {} / {}",
+                        p.display(),
+                        n.profile,
+                        n.flavor
+                    )),
+                )
             }
             Err(e) => (Settings::default(), Some(format!("{} is broken ({e}); using the defaults", p.display()))),
         },
@@ -149,7 +157,8 @@ pub fn next_number(dir: &Path) -> u32 {
 /// Whether a file in `dir` starts with ticket number `n` already (put there by hand, or by an
 /// older kiosk without reservations).
 fn number_used(dir: &Path, n: u32) -> bool {
-    std::fs::read_dir(dir).is_ok_and(|rd| rd.flatten().any(|e| ticket_number(&e.file_name().to_string_lossy()) == Some(n)))
+    std::fs::read_dir(dir)
+        .is_ok_and(|rd| rd.flatten().any(|e| ticket_number(&e.file_name().to_string_lossy()) == Some(n)))
 }
 
 /// Create `path` with `bytes`; fails if it exists (never replaces a file). A failed write
@@ -201,7 +210,13 @@ pub fn write_ticket(dir: &Path, design: &Design, settings: &Settings, cutter: bo
 /// reservation `.tickets/NNN` with `create_new` (so of two kiosks on one folder only one gets
 /// it); a number whose files exist already (put there by hand, say) is skipped. Nothing that
 /// exists is ever replaced. Errors are messages for the screen; nothing is left half-written.
-pub fn write_ticket_from(dir: &Path, start: u32, design: &Design, settings: &Settings, cutter: bool) -> Result<Ticket, String> {
+pub fn write_ticket_from(
+    dir: &Path,
+    start: u32,
+    design: &Design,
+    settings: &Settings,
+    cutter: bool,
+) -> Result<Ticket, String> {
     let settings = settings.normalized();
     let mut d = design.clone();
     d.profile = settings.profile.clone();
@@ -280,7 +295,9 @@ fn stem_of(p: &Path) -> String {
 /// The ticketed designs (`NNN-….json`) in `dir` with their cutter files, newest ticket first.
 pub fn queue(dir: &Path) -> Vec<QueueEntry> {
     let files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .map(|rd| rd.filter_map(|e| e.ok()).filter(|e| e.file_type().is_ok_and(|t| t.is_file())).map(|e| e.path()).collect())
+        .map(|rd| {
+            rd.filter_map(|e| e.ok()).filter(|e| e.file_type().is_ok_and(|t| t.is_file())).map(|e| e.path()).collect()
+        })
         .unwrap_or_default();
     let name = |p: &Path| p.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let mut out: Vec<QueueEntry> = files
@@ -347,7 +364,6 @@ pub fn delete(dir: &Path, design_path: &Path) -> Result<usize, String> {
     Ok(n + 1)
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -376,7 +392,10 @@ mod tests {
         ] {
             let got = safe_name(name);
             assert_eq!(got, want, "safe name of {name:?}");
-            assert!(got.len() <= NAME_MAX && got.bytes().all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-'), "{got:?}");
+            assert!(
+                got.len() <= NAME_MAX && got.bytes().all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-'),
+                "{got:?}"
+            );
         }
     }
 
@@ -422,18 +441,35 @@ mod tests {
         let dir = root.path().join("queue");
         std::fs::create_dir_all(&dir).unwrap();
         // Files that would be the next tickets' names, put there by someone else.
-        let precious: Vec<PathBuf> = ["001-card.json", "002-card.print.svg", "003-etc-passwd.json", "004-card.print.svg"].iter().map(|n| dir.join(n)).collect();
+        let precious: Vec<PathBuf> =
+            ["001-card.json", "002-card.print.svg", "003-etc-passwd.json", "004-card.print.svg"]
+                .iter()
+                .map(|n| dir.join(n))
+                .collect();
         for p in &precious {
             std::fs::write(p, format!("precious {}", p.display())).unwrap();
         }
         let before = snapshot(root.path());
         let long = "ü/".repeat(5000);
-        let hostile = ["../../etc/passwd", "/etc/passwd", "..", "a\0b", long.as_str(), "日本語", "", "card", "CON", "nul.svg", "x/../../y"];
+        let hostile = [
+            "../../etc/passwd",
+            "/etc/passwd",
+            "..",
+            "a\0b",
+            long.as_str(),
+            "日本語",
+            "",
+            "card",
+            "CON",
+            "nul.svg",
+            "x/../../y",
+        ];
         let mut numbers = vec![];
         for (k, name) in hostile.iter().enumerate() {
             let d = card(Some(name));
             // Start at 1 on purpose: the numbers whose files exist are skipped, not reused.
-            let t = write_ticket_from(&dir, 1, &d, &Settings::default(), k % 2 == 0).unwrap_or_else(|e| panic!("ticket for {name:?}: {e}"));
+            let t = write_ticket_from(&dir, 1, &d, &Settings::default(), k % 2 == 0)
+                .unwrap_or_else(|e| panic!("ticket for {name:?}: {e}"));
             for p in std::iter::once(&t.design).chain(t.cutter.iter()) {
                 assert_eq!(p.parent(), Some(dir.as_path()), "{name:?} wrote {} outside the folder", p.display());
                 let f = p.file_name().unwrap().to_string_lossy().into_owned();
@@ -464,7 +500,19 @@ mod tests {
         let threads: Vec<_> = (0..6)
             .map(|k| {
                 let dir = dir.clone();
-                std::thread::spawn(move || (0..5).map(|i| write_ticket(&dir, &card(Some(&format!("kiosk {k} visitor {i}"))), &Settings::default(), true).expect("ticket")).collect::<Vec<_>>())
+                std::thread::spawn(move || {
+                    (0..5)
+                        .map(|i| {
+                            write_ticket(
+                                &dir,
+                                &card(Some(&format!("kiosk {k} visitor {i}"))),
+                                &Settings::default(),
+                                true,
+                            )
+                            .expect("ticket")
+                        })
+                        .collect::<Vec<_>>()
+                })
             })
             .collect();
         let tickets: Vec<Ticket> = threads.into_iter().flat_map(|t| t.join().expect("no panic")).collect();
@@ -531,5 +579,4 @@ mod tests {
         assert_eq!((s.profile.as_str(), s.flavor.as_str()), ("hand", "laser"));
         assert!(warn.is_some());
     }
-
 }

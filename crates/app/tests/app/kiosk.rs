@@ -37,7 +37,10 @@ fn kiosk_app(export_dir: &Path, idle_minutes: u64) -> Kiosk {
     let data = tempfile::tempdir().expect("temp dir");
     let mut app = base_app(data.path(), kiosk::blank());
     app.insert_resource(Guide::at_start(data.path(), true));
-    app.add_plugins(KioskPlugin(KioskOptions { export_dir: export_dir.to_path_buf(), idle: Duration::from_secs(idle_minutes * 60) }));
+    app.add_plugins(KioskPlugin(KioskOptions {
+        export_dir: export_dir.to_path_buf(),
+        idle: Duration::from_secs(idle_minutes * 60),
+    }));
     app.update();
     Kiosk { app, _data: data }
 }
@@ -145,7 +148,12 @@ fn idle_timeout_queues_the_design_clears_the_card_and_a_tap_starts_afresh() {
     start_visitor(&mut app);
     assert_eq!(app.world().resource::<Guide>().step, Some(Step::DrawBox), "every visitor gets the guide");
     drag_mm(&mut app, [44.0, 80.0], [104.0, 130.0]);
-    assert_eq!(design(&app).features.len(), 1, "the visitor drew a box ({:?})", app.world().resource::<LastRefusal>().0);
+    assert_eq!(
+        design(&app).features.len(),
+        1,
+        "the visitor drew a box ({:?})",
+        app.world().resource::<LastRefusal>().0
+    );
     let drawn = design(&app).clone();
     // Input keeps the card: 50 s, a touch of the mouse, 50 s more.
     seconds(&mut app, 50.0);
@@ -225,10 +233,18 @@ fn an_unwritable_export_folder_is_a_message_and_the_design_stays() {
 
 /// Stands in for the desktop: a system that quits the app on Escape, Ctrl+Q, Alt+F4 and a
 /// window close request, as a careless app or a window manager would.
-fn desktop_quits(keys: Res<ButtonInput<KeyCode>>, mut closed: MessageReader<WindowCloseRequested>, mut exit: MessageWriter<AppExit>) {
+fn desktop_quits(
+    keys: Res<ButtonInput<KeyCode>>,
+    mut closed: MessageReader<WindowCloseRequested>,
+    mut exit: MessageWriter<AppExit>,
+) {
     let ctrl = keys.pressed(KeyCode::ControlLeft);
     let alt = keys.pressed(KeyCode::AltLeft);
-    if keys.just_pressed(KeyCode::Escape) || (ctrl && keys.just_pressed(KeyCode::KeyQ)) || (alt && keys.just_pressed(KeyCode::F4)) || closed.read().count() > 0 {
+    if keys.just_pressed(KeyCode::Escape)
+        || (ctrl && keys.just_pressed(KeyCode::KeyQ))
+        || (alt && keys.just_pressed(KeyCode::F4))
+        || closed.read().count() > 0
+    {
         exit.write(AppExit::Success);
     }
 }
@@ -291,7 +307,11 @@ fn the_operator_screen_changes_the_profile_re_exports_and_deletes() {
     app.update();
     let q = kiosk::queue(out.path());
     assert_eq!(q[0].cutters.len(), 2, "a second cutter file: {:?} ({:?})", q[0].cutters, state(&app).operator_message);
-    assert!(q[0].cutters.iter().any(|c| c.to_string_lossy().contains(".laser")), "in the new flavour: {:?}", q[0].cutters);
+    assert!(
+        q[0].cutters.iter().any(|c| c.to_string_lossy().contains(".laser")),
+        "in the new flavour: {:?}",
+        q[0].cutters
+    );
     app.world_mut().write_message(KioskCmd::Delete(q[0].design_path.clone()));
     app.update();
     assert!(kiosk::queue(out.path()).is_empty(), "deleted: {:?}", state(&app).operator_message);
@@ -313,7 +333,12 @@ fn the_guide_follows_the_user_through_its_steps_and_is_not_shown_again() {
     add(&mut app, FeatureSpec::Box { from: [20.0, 20.0], to: [60.0, 50.0] });
     assert_eq!(step(&app), Some(Step::DrawBox), "a box away from the fold does not count");
     add(&mut app, across_fold());
-    assert_eq!(step(&app), Some(Step::OpenCard), "a box across the fold: next step ({:?})", app.world().resource::<LastRefusal>().0);
+    assert_eq!(
+        step(&app),
+        Some(Step::OpenCard),
+        "a box across the fold: next step ({:?})",
+        app.world().resource::<LastRefusal>().0
+    );
     app.world_mut().write_message(Action::ToggleOpen);
     frames(&mut app, 2);
     assert_eq!(step(&app), Some(Step::Freeform), "closing the card counts as opening and closing it");
@@ -370,6 +395,9 @@ fn a_skipped_guide_stays_away_but_every_kiosk_visitor_gets_it() {
     app.world_mut().write_message(KioskCmd::MakeCard);
     frames(&mut app, 2);
     assert_eq!(step(&app), Some(Step::Done), "Make my card is the kiosk's export");
-    assert_eq!(std::fs::read_to_string(guide::flag_path(_data.path())).unwrap(), "skipped", "the kiosk does not touch the flag");
+    assert_eq!(
+        std::fs::read_to_string(guide::flag_path(_data.path())).unwrap(),
+        "skipped",
+        "the kiosk does not touch the flag"
+    );
 }
-

@@ -40,13 +40,19 @@ fn a_link_opens_its_card_as_a_new_gallery_entry_and_keeps_the_design_open_before
     assert_eq!(d.design, shared(), "the link's card is open");
     let file = d.file.clone().expect("it autosaves to its gallery file");
     assert_eq!(Design::load(&file).expect("the gallery file loads"), shared(), "the gallery entry holds the card");
-    let names: Vec<String> = gallery::list(dir.path()).into_iter().filter(|e| e.path.is_some()).map(|e| e.name).collect();
+    let names: Vec<String> =
+        gallery::list(dir.path()).into_iter().filter(|e| e.path.is_some()).map(|e| e.name).collect();
     assert!(names.contains(&"Towers from a friend".to_string()), "a new gallery entry: {names:?}");
     // The design open before lived only in the autosave: it is kept as an entry of its own.
-    let kept: Vec<Design> = gallery_files(dir.path()).iter().filter(|p| **p != file).map(|p| Design::load(p).unwrap()).collect();
+    let kept: Vec<Design> =
+        gallery_files(dir.path()).iter().filter(|p| **p != file).map(|p| Design::load(p).unwrap()).collect();
     assert_eq!(kept, vec![mine], "the design open before is kept in the gallery");
     let n = app.world().resource::<Notice>();
-    assert!(n.text.contains("new gallery entry") && n.text.contains("Towers from a friend"), "the status bar says what opened: {}", n.text);
+    assert!(
+        n.text.contains("new gallery entry") && n.text.contains("Towers from a friend"),
+        "the status bar says what opened: {}",
+        n.text
+    );
     assert!(n.text.contains("kept"), "and that the previous design was kept: {}", n.text);
     // Undo does not go back to the design before: a new design starts its own history.
     assert!(doc(&app).undo.is_empty(), "the link's card has its own history");
@@ -81,7 +87,10 @@ fn a_damaged_oversized_or_unfoldable_link_opens_nothing_and_says_why() {
         assert!(d.file.is_none(), "{what}: still autosaving where it did");
         assert!(gallery_files(dir.path()).is_empty(), "{what}: nothing was added to the gallery");
         let n = &app.world().resource::<Notice>().text;
-        assert!(n.contains("could not open the link") && n.contains(why) && n.contains("Nothing was changed"), "{what}: the status bar says why: {n}");
+        assert!(
+            n.contains("could not open the link") && n.contains(why) && n.contains("Nothing was changed"),
+            "{what}: the status bar says why: {n}"
+        );
     }
 }
 

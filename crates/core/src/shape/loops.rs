@@ -38,7 +38,8 @@ pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
     let mut atoms: Vec<Atom> = vec![];
     for (i, seg) in segs.iter().enumerate() {
         let mut ts: Vec<f64> = vec![0.0];
-        let mut ex: Vec<f64> = seg.extrema().into_iter().filter(|t| *t > EXTREMA_END && *t < 1.0 - EXTREMA_END).collect();
+        let mut ex: Vec<f64> =
+            seg.extrema().into_iter().filter(|t| *t > EXTREMA_END && *t < 1.0 - EXTREMA_END).collect();
         ex.sort_by(f64::total_cmp);
         ts.extend(ex);
         ts.push(1.0);
@@ -68,8 +69,12 @@ pub fn largest_simple_loop(path: &BezPath) -> Option<BezPath> {
             let (first, second) = if next { (i, j) } else { (j, i) };
             let s = atoms[first].sub.end();
             let (f, g) = (exact[first], exact[second]);
-            let apart = |lo: f64, hi: f64, lo2: f64, hi2: f64, at: f64| (hi <= at && lo2 >= at) || (lo >= at && hi2 <= at);
-            if s == atoms[second].sub.start() && apart(f.x0, f.x1, g.x0, g.x1, s.x) && apart(f.y0, f.y1, g.y0, g.y1, s.y) {
+            let apart =
+                |lo: f64, hi: f64, lo2: f64, hi2: f64, at: f64| (hi <= at && lo2 >= at) || (lo >= at && hi2 <= at);
+            if s == atoms[second].sub.start()
+                && apart(f.x0, f.x1, g.x0, g.x1, s.x)
+                && apart(f.y0, f.y1, g.y0, g.y1, s.y)
+            {
                 continue;
             }
         }

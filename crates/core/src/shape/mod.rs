@@ -40,9 +40,9 @@ mod loops;
 mod path;
 mod section;
 mod stroke;
-mod truncate;
 #[cfg(test)]
 mod test_shapes;
+mod truncate;
 #[cfg(test)]
 mod truncate_tests;
 

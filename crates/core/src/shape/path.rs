@@ -54,47 +54,102 @@ pub enum ShapeError {
     /// The fold, the shortest fold length or the clearance is not a number ≥ 0.
     BadNumbers,
     /// A dragged fold's height is not a number.
-    BadFold { side: Side },
+    BadFold {
+        side: Side,
+    },
     /// The shape does not reach both sides of the fold.
     NotSpanning,
     /// The shape reaches less than `clearance` above or below the fold.
-    NotReaching { clearance: f64 },
+    NotReaching {
+        clearance: f64,
+    },
     /// The widest chord `across` is `width` mm, shorter than `needs`.
-    TooNarrow { across: Across, width: f64, needs: f64 },
+    TooNarrow {
+        across: Across,
+        width: f64,
+        needs: f64,
+    },
     /// Every horizontal line above (below) the fold crosses the outline more than twice.
-    NoChord { across: Across },
+    NoChord {
+        across: Across,
+    },
     /// The driving fold crosses the shape in more than one piece.
     SplitAtFold,
     /// No top or bottom fold keeps the middle fold clear of the side cuts' corners.
-    CornerEverywhere { dist: f64, mid: f64, corner: f64, clearance: f64 },
+    CornerEverywhere {
+        dist: f64,
+        mid: f64,
+        corner: f64,
+        clearance: f64,
+    },
     /// The middle fold `dist` mm from the driving fold (`dragged`: a fold was dragged).
-    MiddleNearFold { dist: f64, clearance: f64, dragged: bool },
+    MiddleNearFold {
+        dist: f64,
+        clearance: f64,
+        dragged: bool,
+    },
     /// The middle fold too close to the top or bottom fold.
-    MiddleNearEnds { clearance: f64 },
+    MiddleNearEnds {
+        clearance: f64,
+    },
     /// The middle fold's height crosses the shape in more than one piece.
     MiddleSplit,
     /// The middle fold `dist` mm from a corner of the side cuts.
-    MiddleNearCorner { mid: f64, corner: f64, dist: f64, clearance: f64 },
+    MiddleNearCorner {
+        mid: f64,
+        corner: f64,
+        dist: f64,
+        clearance: f64,
+    },
     /// The outline cannot be cut at a fold: it is not simple.
-    NotSimple { at: FoldAt },
+    NotSimple {
+        at: FoldAt,
+    },
     /// The outline reaches `past` mm past the top or bottom fold beside it.
-    PastFold { past: f64 },
+    PastFold {
+        past: f64,
+    },
     /// A side cut comes back to the top or bottom fold's line.
     SideCutBack,
     /// The side cuts cannot be found.
     Tangled,
     /// A dragged fold at `y` above the shape's top.
-    FoldAboveShape { side: Side, y: f64, top: f64 },
+    FoldAboveShape {
+        side: Side,
+        y: f64,
+        top: f64,
+    },
     /// A dragged fold at `y` below the shape's bottom.
-    FoldBelowShape { side: Side, y: f64, bottom: f64 },
+    FoldBelowShape {
+        side: Side,
+        y: f64,
+        bottom: f64,
+    },
     /// A dragged fold at `y` on the wrong side of the driving fold at `fold`.
-    FoldWrongSide { side: Side, y: f64, fold: f64 },
+    FoldWrongSide {
+        side: Side,
+        y: f64,
+        fold: f64,
+    },
     /// A dragged fold only `gap` mm from the driving fold.
-    FoldNearFold { side: Side, y: f64, gap: f64, clearance: f64 },
+    FoldNearFold {
+        side: Side,
+        y: f64,
+        gap: f64,
+        clearance: f64,
+    },
     /// A dragged fold crossing the shape in more than one piece.
-    FoldSplit { side: Side, y: f64 },
+    FoldSplit {
+        side: Side,
+        y: f64,
+    },
     /// A dragged fold only `length` mm long.
-    FoldShort { side: Side, y: f64, length: f64, needs: f64 },
+    FoldShort {
+        side: Side,
+        y: f64,
+        length: f64,
+        needs: f64,
+    },
 }
 
 /// Which fold [`ShapeError::NotSimple`] could not cut the shape at.
@@ -117,7 +172,9 @@ impl std::fmt::Display for ShapeError {
                 f.write_str("the fold position, the shortest fold length and the clearance must be valid numbers ≥ 0")
             }
             ShapeError::BadFold { side } => write!(f, "the {side} fold's position must be a valid number"),
-            ShapeError::NotSpanning => f.write_str("the shape does not span the fold: it must reach both above and below it"),
+            ShapeError::NotSpanning => {
+                f.write_str("the shape does not span the fold: it must reach both above and below it")
+            }
             ShapeError::NotReaching { clearance } => write!(
                 f,
                 "the shape must reach at least {clearance:.2} mm above and below the fold to get top and bottom folds"
@@ -179,7 +236,9 @@ impl std::fmt::Display for ShapeError {
                 f,
                 "the outline reaches {past:.3} mm past the top or bottom fold beside it: a fold must cross the shape in one piece"
             ),
-            ShapeError::SideCutBack => f.write_str("a side cut comes back to the top or bottom fold's line beside the fold"),
+            ShapeError::SideCutBack => {
+                f.write_str("a side cut comes back to the top or bottom fold's line beside the fold")
+            }
             ShapeError::Tangled => {
                 f.write_str("could not find the side cuts: the outline between the top and bottom folds is tangled")
             }

@@ -374,7 +374,12 @@ impl Section {
                     let w = width(y);
                     note(w);
                     if w >= min_len {
-                        found = Some(refine_crossing(|y| width(y) - min_len, (prev, wprev - min_len), (y, w - min_len), geom::T_EXACT));
+                        found = Some(refine_crossing(
+                            |y| width(y) - min_len,
+                            (prev, wprev - min_len),
+                            (y, w - min_len),
+                            geom::T_EXACT,
+                        ));
                         break;
                     }
                     (prev, wprev) = (y, w);
@@ -404,7 +409,10 @@ impl Section {
                 PathSeg::Quad(q) => [q.p0.x, q.p1.x, q.p2.x, q.p2.x],
                 PathSeg::Cubic(k) => [k.p0.x, k.p1.x, k.p2.x, k.p3.x],
             };
-            Some((xs.iter().copied().fold(f64::INFINITY, f64::min), xs.iter().copied().fold(f64::NEG_INFINITY, f64::max)))
+            Some((
+                xs.iter().copied().fold(f64::INFINITY, f64::min),
+                xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            ))
         };
         match (extent(left), extent(right)) {
             (Some((l0, _)), Some((_, r1))) => r1 - l0,
@@ -418,7 +426,12 @@ impl Section {
 /// height where `f < 0`. Regula falsi with the Illinois modification (superlinear on smooth `f`, and
 /// both ends of the bracket move), falling back to bisection whenever two steps did not halve the
 /// bracket; 200 steps at most.
-fn refine_crossing(f: impl Fn(f64) -> f64, (mut lo, mut flo): (f64, f64), (mut up, mut fup): (f64, f64), tol: f64) -> f64 {
+fn refine_crossing(
+    f: impl Fn(f64) -> f64,
+    (mut lo, mut flo): (f64, f64),
+    (mut up, mut fup): (f64, f64),
+    tol: f64,
+) -> f64 {
     // Which end moved last (-1 lo, +1 up), and the bracket width two steps ago.
     let mut side = 0;
     let mut widths = [up - lo; 2];

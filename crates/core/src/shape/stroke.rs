@@ -104,7 +104,8 @@ pub fn stroke_tremor(points: &[Point]) -> f64 {
             let tangent = d - b;
             let len = tangent.hypot();
             let miss = c.to_vec2() - pred;
-            (len > geom::LEN_ZERO && pred.x.is_finite() && pred.y.is_finite()).then(|| (miss.cross(tangent) / len).abs())
+            (len > geom::LEN_ZERO && pred.x.is_finite() && pred.y.is_finite())
+                .then(|| (miss.cross(tangent) / len).abs())
         })
         .collect();
     if misses.is_empty() {
@@ -385,7 +386,12 @@ mod tests {
             *p = Point::new(50.0 + (p.x - 50.0) * 1.02, 50.0 + (p.y - 50.0) * 1.02);
         }
         let closed = close_stroke(&pts, 15.0, 3.0);
-        assert!(closed.len() < pts.len() && closed.len() >= 95, "about one turn is kept: {} of {}", closed.len(), pts.len());
+        assert!(
+            closed.len() < pts.len() && closed.len() >= 95,
+            "about one turn is kept: {} of {}",
+            closed.len(),
+            pts.len()
+        );
         let (first, last) = (closed[0], closed[closed.len() - 1]);
         assert!((first - last).hypot() < 1.0, "it closes where its ends meet: {first:?} {last:?}");
         // The first sample kept lies past the last one along the stroke: no step back.
@@ -427,7 +433,8 @@ mod tests {
     fn smoothing_takes_the_jitter_out_and_moves_no_sample_past_its_limit() {
         let clean = ring(60.0, 60.0, 20.0, 12.0, 150, 1.0);
         let mut rng = crate::testing::Rng::new(3);
-        let noisy: Vec<Point> = clean.iter().map(|p| Point::new(p.x + rng.range(-0.3, 0.3), p.y + rng.range(-0.3, 0.3))).collect();
+        let noisy: Vec<Point> =
+            clean.iter().map(|p| Point::new(p.x + rng.range(-0.3, 0.3), p.y + rng.range(-0.3, 0.3))).collect();
         let smooth = smooth_stroke(&noisy, 3, 0.25);
         let moved = smooth.iter().zip(&noisy).map(|(a, b)| (*a - *b).hypot()).fold(0.0, f64::max);
         assert!(moved <= 0.25 + 1e-12, "no sample moves more than the limit: {moved}");

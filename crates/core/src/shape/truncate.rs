@@ -202,9 +202,15 @@ pub fn truncate_hinged(
 ) -> Result<Truncation, ShapeError> {
     let floor = || truncate_rule(shape, fold_y, top, bottom, [min_len; 2], min_len, clearance, false);
     let Ok(segs) = closed_segments(shape) else { return floor() };
-    let numbers = fold_y.is_finite() && min_len.is_finite() && clearance.is_finite() && min_len >= 0.0 && clearance >= 0.0;
+    let numbers =
+        fold_y.is_finite() && min_len.is_finite() && clearance.is_finite() && min_len >= 0.0 && clearance >= 0.0;
     let dragged = top.into_iter().chain(bottom).count();
-    if !numbers || dragged == 2 || top.is_some_and(|y| !y.is_finite()) || bottom.is_some_and(|y| !y.is_finite()) || !spans(shape, fold_y) {
+    if !numbers
+        || dragged == 2
+        || top.is_some_and(|y| !y.is_finite())
+        || bottom.is_some_and(|y| !y.is_finite())
+        || !spans(shape, fold_y)
+    {
         return floor();
     }
     let sec = Section::new(segs.clone());
@@ -313,7 +319,8 @@ fn truncate_in(
     }
     let corners = corner_heights(sec, segs);
     let split_margin = if search { clearance } else { 0.0 };
-    let rules = MiddleRules { sec, fold: fold_y, min_len, hinge: hinge[0], clearance, split_margin, corners: corners.clone() };
+    let rules =
+        MiddleRules { sec, fold: fold_y, min_len, hinge: hinge[0], clearance, split_margin, corners: corners.clone() };
     let overridden = top.is_some() || bottom.is_some();
     let flipped_rules = || MiddleRules {
         sec: flipped,
@@ -334,7 +341,13 @@ fn truncate_in(
     };
     let (top_y, bottom_y, mid_y) = match rules.middle(top_y, bottom_y) {
         Ok(m) => (top_y, bottom_y, m),
-        Err(MidFail::Split | MidFail::Narrow(_)) if !overridden && search && let Some(found) = moved(top_y, bottom_y) => found,
+        Err(MidFail::Split | MidFail::Narrow(_))
+            if !overridden
+                && search
+                && let Some(found) = moved(top_y, bottom_y) =>
+        {
+            found
+        }
         Err(MidFail::Corner { mid, corner, dist }) if !overridden => {
             let flipped_rules = flipped_rules();
             if let Some((t, m)) = rules.lower_top(top_y, bottom_y) {
@@ -349,16 +362,19 @@ fn truncate_in(
         // would leave an uncuttable sliver: move the bottom fold up, or the top fold down, by
         // that hair so that the middle fold lands exactly on the driving fold.
         Err(MidFail::Fold(_)) if !overridden => {
-            let level = [(top_y, 2.0 * fold_y - top_y), (2.0 * fold_y - bottom_y, bottom_y)]
-                .into_iter()
-                .find_map(|(t, b)| {
+            let level =
+                [(top_y, 2.0 * fold_y - top_y), (2.0 * fold_y - bottom_y, bottom_y)].into_iter().find_map(|(t, b)| {
                     let t = override_fold(sec, true, t, fold_y, hinge[0], clearance).ok()?;
                     let b = override_fold(sec, false, b, fold_y, hinge[1], clearance).ok()?;
                     rules.middle(t, b).ok().map(|m| (t, b, m))
                 });
             match level.or_else(|| if search { moved(top_y, bottom_y) } else { None }) {
                 Some(found) => found,
-                None => return Err(MidFail::Fold((top_y + bottom_y - 2.0 * fold_y).abs()).message(clearance, min_len, false)),
+                None => {
+                    return Err(
+                        MidFail::Fold((top_y + bottom_y - 2.0 * fold_y).abs()).message(clearance, min_len, false)
+                    );
+                }
             }
         }
         Err(e) => return Err(e.message(clearance, min_len, overridden)),
@@ -371,9 +387,11 @@ fn truncate_in(
     // The side cuts stay between the top and bottom folds (a cut rising past the top fold would
     // put paper behind the backdrop): a bump that reaches past a fold's line beside the fold's
     // chord, by less than the cross-section's tolerances tell, is caught here.
-    let past = left.iter().chain(&right).map(ParamCurveExtrema::bounding_box).fold(0.0f64, |worst, b| {
-        worst.max(top_y - b.y0).max(b.y1 - bottom_y)
-    });
+    let past = left
+        .iter()
+        .chain(&right)
+        .map(ParamCurveExtrema::bounding_box)
+        .fold(0.0f64, |worst, b| worst.max(top_y - b.y0).max(b.y1 - bottom_y));
     if past > EPS {
         return Err(ShapeError::PastFold { past });
     }
@@ -446,7 +464,14 @@ fn corner_heights(sec: &Section, segs: &[PathSeg]) -> Vec<f64> {
 /// Checks a dragged top (`is_top`) or bottom fold at `y`: within the shape, at least `clearance`
 /// from the fold on its own side, a single chord at least `min_len` long. Returns `y` snapped to
 /// a critical height within [`Y_TOL`].
-fn override_fold(sec: &Section, is_top: bool, y: f64, fold: f64, min_len: f64, clearance: f64) -> Result<f64, ShapeError> {
+fn override_fold(
+    sec: &Section,
+    is_top: bool,
+    y: f64,
+    fold: f64,
+    min_len: f64,
+    clearance: f64,
+) -> Result<f64, ShapeError> {
     let side = if is_top { Side::Top } else { Side::Bottom };
     let y = sec.snap(y);
     if y < sec.top() {
@@ -557,10 +582,8 @@ impl MiddleRules<'_> {
         if x1 - x0 < self.min_len - SLACK {
             return Err(MidFail::Narrow(x1 - x0));
         }
-        if let Some((h, d)) = self
-            .corner_offenders(t, b, m)
-            .map(|h| (h, (m - h).abs()))
-            .min_by(|x, y| x.1.total_cmp(&y.1))
+        if let Some((h, d)) =
+            self.corner_offenders(t, b, m).map(|h| (h, (m - h).abs())).min_by(|x, y| x.1.total_cmp(&y.1))
         {
             return Err(MidFail::Corner { mid: m, corner: h, dist: d });
         }
@@ -645,12 +668,8 @@ fn side_cuts(sec: &Section, top: f64, bottom: f64, xs: [f64; 4]) -> Result<(Vec<
         cuts.push((pc.seg, from.0, pc.t1, from.1, pc.p1));
     }
     let m = cuts.len();
-    let targets = [
-        Point::new(xs[0], top),
-        Point::new(xs[1], top),
-        Point::new(xs[2], bottom),
-        Point::new(xs[3], bottom),
-    ];
+    let targets =
+        [Point::new(xs[0], top), Point::new(xs[1], top), Point::new(xs[2], bottom), Point::new(xs[3], bottom)];
     let mut idx = [0usize; 4];
     for (k, t) in targets.iter().enumerate() {
         let (i, d) = cuts
@@ -680,7 +699,8 @@ fn side_cuts(sec: &Section, top: f64, bottom: f64, xs: [f64; 4]) -> Result<(Vec<
         }
         v
     };
-    let reversed = |v: Vec<Cut>| -> Vec<Cut> { v.into_iter().rev().map(|(s, t0, t1, p, q)| (s, t1, t0, q, p)).collect() };
+    let reversed =
+        |v: Vec<Cut>| -> Vec<Cut> { v.into_iter().rev().map(|(s, t0, t1, p, q)| (s, t1, t0, q, p)).collect() };
     let (left, right) = if pos(ib) < pos(id) && pos(id) < pos(ic) {
         (reversed(arc(ic, ia)), arc(ib, id))
     } else if pos(ic) < pos(id) && pos(id) < pos(ib) {

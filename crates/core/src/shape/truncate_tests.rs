@@ -1,8 +1,8 @@
 //! Tests of the truncation ([`super::truncate`]) and of [`super::spans`]: rectangles, houses,
 //! diamonds, arches, stars, dragged folds, hinges that hold, and the refusals.
 
-use super::*;
 use super::test_shapes::*;
+use super::*;
 use kurbo::{Line, Shape};
 
 // --- spans and truncate ---
@@ -205,7 +205,10 @@ fn when_no_fold_clears_the_corners_it_is_refused() {
     // With the bottom dragged to 102.5 the middle is at 96 + 2.5 = 98.5, 0.5 mm from the
     // corner at 98 (and 0.9 mm from 97.6 and 99.4): refused, nothing is moved.
     let e = truncate_at(&s, 100., None, Some(102.5), 1., 1.).expect_err("0.5 mm from the corner at 98");
-    assert!(matches!(e, ShapeError::MiddleNearCorner { dist, corner, .. } if close(dist, 0.5, 1e-9) && close(corner, 98.0, 1e-9)), "{e:?}");
+    assert!(
+        matches!(e, ShapeError::MiddleNearCorner { dist, corner, .. } if close(dist, 0.5, 1e-9) && close(corner, 98.0, 1e-9)),
+        "{e:?}"
+    );
     // With no clearance needed every fold is clear: the first choice stands.
     let t = truncate(&s, 100., 1., 0.).expect("no clearance");
     assert_eq!((t.top.0, t.bottom.0, t.middle.0), (96., 103., 99.), "first choice with 0 clearance");
@@ -240,7 +243,10 @@ fn dragged_folds_outside_the_shape_or_too_narrow_are_refused() {
     let e = truncate_at(&r, 100., None, Some(150.), 4., 2.).expect_err("below the shape");
     assert_eq!(e, ShapeError::FoldBelowShape { side: Side::Bottom, y: 150.0, bottom: 140.0 }, "{e}");
     let e = truncate_at(&r, 100., Some(99.5), None, 4., 2.).expect_err("too close to the fold");
-    assert!(matches!(e, ShapeError::FoldNearFold { side: Side::Top, y, gap, .. } if y == 99.5 && close(gap, 0.5, 1e-9)), "{e}");
+    assert!(
+        matches!(e, ShapeError::FoldNearFold { side: Side::Top, y, gap, .. } if y == 99.5 && close(gap, 0.5, 1e-9)),
+        "{e}"
+    );
     let e = truncate_at(&r, 100., None, Some(95.), 4., 2.).expect_err("on the wrong side");
     assert_eq!(e, ShapeError::FoldWrongSide { side: Side::Bottom, y: 95.0, fold: 100.0 }, "{e}");
     let e = truncate_at(&r, 100., Some(f64::NAN), None, 4., 2.).expect_err("not a number");
@@ -248,11 +254,17 @@ fn dragged_folds_outside_the_shape_or_too_narrow_are_refused() {
     // The house roof is 60 (y - 60) / 25 wide: 0.4 mm at y = 60 + 1/6.
     let h = poly(&[(44., 130.), (104., 130.), (104., 85.), (74., 60.), (44., 85.)]);
     let e = truncate_at(&h, 105., Some(60. + 1. / 6.), None, 1., 1.).expect_err("too narrow");
-    assert!(matches!(e, ShapeError::FoldShort { side: Side::Top, length, needs, .. } if close(length, 0.4, 1e-6) && needs == 1.0), "{e}");
+    assert!(
+        matches!(e, ShapeError::FoldShort { side: Side::Top, length, needs, .. } if close(length, 0.4, 1e-6) && needs == 1.0),
+        "{e}"
+    );
     // The diamond is 140 - y wide below its waist: 2 mm at y = 138.
     let d = poly(&[(30., 60.), (50., 100.), (30., 140.), (10., 100.)]);
     let e = truncate_at(&d, 100., None, Some(138.), 4., 2.).expect_err("too narrow");
-    assert!(matches!(e, ShapeError::FoldShort { side: Side::Bottom, y, length, .. } if y == 138.0 && close(length, 2.0, 1e-6)), "{e}");
+    assert!(
+        matches!(e, ShapeError::FoldShort { side: Side::Bottom, y, length, .. } if y == 138.0 && close(length, 2.0, 1e-6)),
+        "{e}"
+    );
     // The W's two peaks: at y = 55 the line crosses it twice.
     let w = poly(&[(10., 140.), (10., 70.), (20., 50.), (30., 65.), (40., 50.), (50., 70.), (50., 140.)]);
     let e = truncate_at(&w, 100., Some(55.), None, 4., 2.).expect_err("split");
@@ -314,7 +326,10 @@ fn a_narrow_chimney_is_cut_off_at_the_shoulder() {
     assert_eq!(t.left, vec![PathSeg::Line(Line::new((10., 60.), (10., 140.)))], "left wall, cut at 60");
     assert!(close(t.outline.area(), 1600., 1e-9), "20 x 80: {}", t.outline.area());
     let e = truncate(&s, 100., 25., 2.).expect_err("never 25 mm wide");
-    assert!(matches!(e, ShapeError::TooNarrow { across: Across::AboveFold | Across::BelowFold, width, needs } if close(width, 20.0, 1e-6) && needs == 25.0), "{e:?}");
+    assert!(
+        matches!(e, ShapeError::TooNarrow { across: Across::AboveFold | Across::BelowFold, width, needs } if close(width, 20.0, 1e-6) && needs == 25.0),
+        "{e:?}"
+    );
 }
 
 #[test]
@@ -400,7 +415,9 @@ fn the_quick_chord_search_finds_what_the_full_scan_finds() {
                 compared += 1;
                 found += usize::from(full.is_some());
                 match (quick, full) {
-                    (Some(q), Some(f)) => assert!((q - f).abs() <= 1e-12, "case {case}, min_len {min_len}: quick {q} vs full {f}"),
+                    (Some(q), Some(f)) => {
+                        assert!((q - f).abs() <= 1e-12, "case {case}, min_len {min_len}: quick {q} vs full {f}")
+                    }
                     (None, None) => {}
                     _ => panic!("case {case}, min_len {min_len}, from {from}: quick {quick:?} vs full {full:?}"),
                 }
@@ -475,14 +492,22 @@ fn random_star_shapes_get_the_highest_and_lowest_valid_chords() {
             // lowest height whose middle fold passes.
             assert!(top_first, "case {case}: the top fold and the bottom fold both moved: {t:?}");
             for y in (0..400).map(below).filter(|y| *y > t.bottom.0 + 1e-9) {
-                assert!(!(valid(y) && passes(t.top.0, y)), "case {case}: bottom fold {y} below {} would do", t.bottom.0);
+                assert!(
+                    !(valid(y) && passes(t.top.0, y)),
+                    "case {case}: bottom fold {y} below {} would do",
+                    t.bottom.0
+                );
             }
             moved_bottom += 1;
         }
         check_sides(&t);
         assert!(self_hits(&t.outline).is_empty(), "case {case}: the truncated outline is simple");
         let inside = shape.area().abs() + 1e-6;
-        assert!(t.outline.area() > 0.0 && t.outline.area() <= inside, "case {case}: area {} within {inside}", t.outline.area());
+        assert!(
+            t.outline.area() > 0.0 && t.outline.area() <= inside,
+            "case {case}: area {} within {inside}",
+            t.outline.area()
+        );
     }
     assert!(ok >= 30, "most random stars truncate: {ok} of 60");
     // The seed is fixed: 12 of the 48 stars that truncate need the top fold moved for the corner
@@ -559,7 +584,10 @@ fn refusals() {
     assert!((t.bottom.0 - 140.0).abs() < 1e-9 && (t.middle.0 - 100.0).abs() < 1e-9, "{:?} {:?}", t.bottom, t.middle);
     // ...but folds the user dragged there stay, and are refused.
     let e = truncate_at(&uneven, 100., Some(60.), Some(142.), 4., 5.).expect_err("middle too close");
-    assert!(matches!(e, ShapeError::MiddleNearFold { dist, clearance, dragged: true } if close(dist, 2.0, 1e-9) && clearance == 5.0), "{e:?}");
+    assert!(
+        matches!(e, ShapeError::MiddleNearFold { dist, clearance, dragged: true } if close(dist, 2.0, 1e-9) && clearance == 5.0),
+        "{e:?}"
+    );
     assert!(truncate(&uneven, 100., 4., 1.).is_ok(), "with 1 mm clearance it fits");
     let tall_top = poly(&[(10., 10.), (50., 10.), (50., 101.), (10., 101.)]);
     let e = truncate(&tall_top, 100., 4., 2.).expect_err("bottom too close to the fold");
@@ -567,7 +595,10 @@ fn refusals() {
     // An hourglass pinched at the fold.
     let pinch = poly(&[(10., 60.), (50., 60.), (30.5, 100.), (50., 140.), (10., 140.), (29.5, 100.)]);
     let e = truncate(&pinch, 100., 4., 2.).expect_err("pinched at the fold");
-    assert!(matches!(e, ShapeError::TooNarrow { across: Across::AtFold, width, .. } if close(width, 1.0, 1e-6)), "{e:?}");
+    assert!(
+        matches!(e, ShapeError::TooNarrow { across: Across::AtFold, width, .. } if close(width, 1.0, 1e-6)),
+        "{e:?}"
+    );
 }
 fn hinges(t: &Truncation) -> (f64, f64) {
     (t.top.2 - t.top.1, t.bottom.2 - t.bottom.1)
@@ -585,7 +616,10 @@ fn hinges_are_a_good_share_of_the_width_where_the_shape_allows() {
     let target = hinge_target(&e).expect("a closed shape");
     assert!(close(target, HINGE_SHARE * w, 0.05), "the target is {HINGE_SHARE} of the width: {target}");
     let (top, bottom) = hinges(&t);
-    assert!(close(top, target, 1e-6) && close(bottom, target, 1e-6), "both hinges {top} {bottom} are the target {target}");
+    assert!(
+        close(top, target, 1e-6) && close(bottom, target, 1e-6),
+        "both hinges {top} {bottom} are the target {target}"
+    );
     assert!(top >= (w / 3.0).max(MIN_HINGE), "at least a third of the width and 5 mm: {top}");
     // The middle fold follows the parallelogram rule.
     assert!(close(t.middle.0, t.top.0 + (t.bottom.0 - 105.0), 1e-9), "parallelogram rule");
@@ -599,7 +633,16 @@ fn hinges_are_a_good_share_of_the_width_where_the_shape_allows() {
 fn a_thin_spike_gets_the_widest_hinge_it_has() {
     // A 40 mm body below the fold with a 3 mm chimney rising above it: above the fold the
     // widest chord is the chimney's 3 mm.
-    let shape = poly(&[(40.0, 130.0), (80.0, 130.0), (80.0, 106.0), (61.5, 106.0), (61.5, 80.0), (58.5, 80.0), (58.5, 106.0), (40.0, 106.0)]);
+    let shape = poly(&[
+        (40.0, 130.0),
+        (80.0, 130.0),
+        (80.0, 106.0),
+        (61.5, 106.0),
+        (61.5, 80.0),
+        (58.5, 80.0),
+        (58.5, 106.0),
+        (40.0, 106.0),
+    ]);
     let t = truncate_hinged(&shape, 105.0, None, None, 1.0, 1.0).expect("it folds");
     let (top, bottom) = hinges(&t);
     assert!(close(top, 3.0, 1e-6), "the top hinge is the chimney's whole width: {top}");
@@ -641,7 +684,10 @@ fn dragged_folds_override_the_hinge_rule() {
     assert!(hinges(&t).0 < MIN_HINGE, "and is short: {}", hinges(&t).0);
     // Where the chord is under 1 mm it is still refused.
     let e2 = truncate_hinged(&e, 105.0, Some(90.0 + 1e-4), None, 1.0, 1.0);
-    assert!(e2.is_err_and(|e| matches!(e, ShapeError::FoldShort { side: Side::Top, .. })), "a dragged fold shorter than paper allows is refused");
+    assert!(
+        e2.is_err_and(|e| matches!(e, ShapeError::FoldShort { side: Side::Top, .. })),
+        "a dragged fold shorter than paper allows is refused"
+    );
 }
 
 #[test]
@@ -649,13 +695,44 @@ fn a_bump_touching_the_top_folds_line_beside_a_spike_moves_the_fold() {
     // Found by the property test: a wobbly star whose part above the fold is a thin spike and
     // a bump; the spike's widest chord was level with the bump's tip, which then touched the
     // top fold's line from below (drawn as a polyline, 1.7 µm behind the backdrop at 90°).
-    let points: Vec<[f64; 2]> = vec![[142.5549310931878, 112.58897360266619], [142.31627829831953, 114.55445619926823], [141.6141895466849, 116.4057120915943], [140.4894676845401, 118.0351530162238], [139.00747745831538, 119.34808178939404], [137.2543467531436, 120.26819576311027], [135.33196115323855, 120.74202125769831], [133.35204272207935, 120.74202125769831], [131.4296571221743, 120.26819576311027], [129.67652641700252, 119.34808178939404], [128.1945361907778, 118.0351530162238], [127.069814328633, 116.40571209159431], [126.36772557699835, 114.55445619926823], [122.33434557710825, 112.58897360266619], [126.36772557699835, 110.62349100606416], [127.069814328633, 108.77223511373808], [128.1945361907778, 107.14279418910857], [129.67652641700252, 105.82986541593833], [131.4296571221743, 104.9097514422221], [132.95877659142178, 101.19708796936047], [135.33196115323855, 104.43592594763406], [137.46079335600552, 104.36539648836622], [140.56396394829952, 103.5749054380317], [141.119194124699, 106.5849052449845], [141.6141895466849, 108.77223511373808], [142.31627829831953, 110.62349100606414]];
+    let points: Vec<[f64; 2]> = vec![
+        [142.5549310931878, 112.58897360266619],
+        [142.31627829831953, 114.55445619926823],
+        [141.6141895466849, 116.4057120915943],
+        [140.4894676845401, 118.0351530162238],
+        [139.00747745831538, 119.34808178939404],
+        [137.2543467531436, 120.26819576311027],
+        [135.33196115323855, 120.74202125769831],
+        [133.35204272207935, 120.74202125769831],
+        [131.4296571221743, 120.26819576311027],
+        [129.67652641700252, 119.34808178939404],
+        [128.1945361907778, 118.0351530162238],
+        [127.069814328633, 116.40571209159431],
+        [126.36772557699835, 114.55445619926823],
+        [122.33434557710825, 112.58897360266619],
+        [126.36772557699835, 110.62349100606416],
+        [127.069814328633, 108.77223511373808],
+        [128.1945361907778, 107.14279418910857],
+        [129.67652641700252, 105.82986541593833],
+        [131.4296571221743, 104.9097514422221],
+        [132.95877659142178, 101.19708796936047],
+        [135.33196115323855, 104.43592594763406],
+        [137.46079335600552, 104.36539648836622],
+        [140.56396394829952, 103.5749054380317],
+        [141.119194124699, 106.5849052449845],
+        [141.6141895466849, 108.77223511373808],
+        [142.31627829831953, 110.62349100606414],
+    ];
     let path = crate::sketch::freeform_path(&points).expect("the stroke fits");
     let t = truncate_hinged(&path, 105.0, None, None, 1.0, 1.0).expect("it is truncated");
     for seg in t.left.iter().chain(&t.right) {
         let b = ParamCurveExtrema::bounding_box(seg);
         let turns_up = b.y0 < seg.start().y - 1e-9;
-        assert!(!turns_up || b.y0 >= t.top.0 + FOLD_LINE_MARGIN - 1e-9, "a side cut comes back to the top fold's line: {b:?}, top {}", t.top.0);
+        assert!(
+            !turns_up || b.y0 >= t.top.0 + FOLD_LINE_MARGIN - 1e-9,
+            "a side cut comes back to the top fold's line: {b:?}, top {}",
+            t.top.0
+        );
     }
     let mut d = crate::design::Design::new(148.0, 210.0);
     d.features.push(crate::design::FeatureSpec::Freeform { points });
