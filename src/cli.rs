@@ -307,7 +307,10 @@ fn resize(file: &std::path::Path, size: &str, out: Option<&PathBuf>) -> Outcome 
         Err(e @ foldlings_core::edit::ResizeError::Invalid { .. }) => return Outcome::err(2, format!("resize: {e}\n")),
         Err(foldlings_core::edit::ResizeError::Refused(r)) => return failure(file, Failure::Refused(r)),
         Err(e) => {
-            return Outcome::err(1, format!("{}: {e}\n{}", file.display(), e.refusal().map(places).unwrap_or_default()));
+            return Outcome::err(
+                1,
+                format!("{}: {e}\n{}", file.display(), e.refusal().map(places).unwrap_or_default()),
+            );
         }
     };
     let text = resized.to_json() + "\n";

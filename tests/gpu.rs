@@ -65,7 +65,8 @@ fn assert_no_gpu_paragraph(o: &Output, what: &str, tried: &[&str]) {
 fn the_app_without_drivers_says_what_to_install_and_exits_2() {
     let data = tempfile::tempdir().expect("temp dir");
     let o = driverless(data.path()).arg(example()).output().expect("the binary runs");
-    assert_no_gpu_paragraph(&o, "the app (automatic backend)", &["Vulkan (", "OpenGL/GLES (EGL) ("]);
+    // GL is not tried automatically (gpu::AUTO_GL: it cannot present on X11 yet).
+    assert_no_gpu_paragraph(&o, "the app (automatic backend)", &["Vulkan ("]);
     assert!(!text(&o).contains("kiosk"), "not the kiosk: no word of it: {}", text(&o));
 }
 
@@ -102,12 +103,19 @@ fn a_forced_backend_that_is_not_there_is_the_same_clear_exit() {
         "Direct3D 12 (not built into this program)"
     };
     assert_no_gpu_paragraph(&o, &format!("FOLDLINGS_BACKEND={absent}"), &[name]);
-    assert!(!text(&o).contains("OpenGL"), "a forced backend is the only one tried: {}", text(&o));
+    let t = text(&o);
+    let tried = t.split("Tried ").nth(1).and_then(|r| r.split(". ").next()).unwrap_or("");
+    assert!(
+        !tried.is_empty() && !tried.contains("OpenGL") && !tried.contains("Vulkan"),
+        "a forced backend is the only one tried ({tried:?}): {t}"
+    );
     // With the machine's drivers left alone, an adapter name that no adapter has.
     let mut c = Command::new(env!("CARGO_BIN_EXE_foldlings"));
     let o = c
         .env("FOLDLINGS_DATA_DIR", data.path())
         .env("WGPU_ADAPTER_NAME", "no such graphics card 4711")
+        // Mesa's EGL complains on stderr without a runtime folder (root on a bare machine).
+        .env("XDG_RUNTIME_DIR", data.path())
         .env_remove("FOLDLINGS_BACKEND")
         .env_remove("WGPU_BACKEND")
         .arg(example())

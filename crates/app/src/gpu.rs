@@ -254,6 +254,14 @@ fn list_unguarded(api: Api) -> Listing {
 
 /// The backend to start Bevy with, from the environment and the adapters this machine has.
 /// `Err(Ok(..))`: no adapter; `Err(Err(..))`: a bad `FOLDLINGS_BACKEND`.
+/// Whether the automatic choice falls back to GL. Off: on X11, Bevy 0.19 makes the window's
+/// surface with winit's display connection while the GL instance here has its own, and wgpu
+/// refuses it (`CreateSurfaceError: MismatchingDisplayHandle`, a panic in Bevy's
+/// `create_surfaces`; seen under Xvfb with Mesa's llvmpipe). So a machine without Vulkan gets the
+/// clear paragraph and exit status 2 rather than that panic; `FOLDLINGS_BACKEND=gl` still forces
+/// GL, to work on.
+const AUTO_GL: bool = false;
+
 pub fn select() -> Result<Found, Result<NoGpu, String>> {
     let request = request_from_env().map_err(Err)?;
     let name = std::env::var("WGPU_ADAPTER_NAME").ok().filter(|s| !s.is_empty());
@@ -262,7 +270,7 @@ pub fn select() -> Result<Found, Result<NoGpu, String>> {
         Request::Only(api) => listings.push((api, list(api))),
         Request::Auto => {
             listings.push((Api::Vulkan, list(Api::Vulkan)));
-            if !settled(&listings) {
+            if AUTO_GL && !settled(&listings) {
                 listings.push((Api::Gl, list(Api::Gl)));
             }
         }
