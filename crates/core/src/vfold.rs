@@ -829,21 +829,15 @@ mod tests {
             }
         };
         let (side_a, side_b) = (moving(g.a_end), moving(g.b_end));
-        let (ra, rb, rm) = fold_turns(g, theta);
-        // Points on the right side of each fold: triangle centroids.
-        let c = |u: Point, v: Point, w: Point| pt((u.x + v.x + w.x) / 3.0, (u.y + v.y + w.y) / 3.0);
-        let in_p1 = c(g.p, g.a_end, g.m.p1);
-        let in_p2 = c(g.p, g.m.p1, g.b_end);
-        let p1 = side_a.then(&joint(g.a, in_p1, senses.0, ra, HH));
-        let p2 = p1.then(&joint(g.m, in_p2, senses.2, rm, HH));
-        let p2_via_b = side_b.then(&joint(g.b, in_p2, senses.1, rb, HH));
-        Fk { side_a, side_b, p1, p2, p2_via_b }
+        // The driving fold turns by 180° − θ (fold_turns).
+        fk_on(g, senses, side_a, side_b, 180.0 - theta.clamp(0.0, 180.0))
     }
 
     /// Independent forward kinematics of a V-fold whose driving fold's two sides are placed by
     /// `side_a` and `side_b` (wherever they are) and turn against each other by `rho_d`.
     fn fk_on(g: &VFoldGeom, senses: (Sense, Sense, Sense), side_a: Rigid, side_b: Rigid, rho_d: f64) -> Fk {
         let (ra, rb, rm) = fold_turns_from(g, rho_d);
+        // Points on the right side of each fold: triangle centroids.
         let c = |u: Point, v: Point, w: Point| pt((u.x + v.x + w.x) / 3.0, (u.y + v.y + w.y) / 3.0);
         let in_p1 = c(g.p, g.a_end, g.m.p1);
         let in_p2 = c(g.p, g.m.p1, g.b_end);
