@@ -5,7 +5,8 @@
 //! box, polygon and freeform has its top fold dragged (40 steps, ±6 mm); the median and worst
 //! step over all of them are printed, then over the steps that folded, with how many steps were
 //! refused (the feature then stays where it last folded), and the plain solve of the design
-//! (best of five) beside them.
+//! (best of five) beside them; the 99th percentile, the steps over the 8 ms budget, and the
+//! slowest step with what it was.
 //! Run: `cargo run --release --no-default-features --example drag`.
 use foldlings_core::Model;
 use foldlings_core::design::{Design, FeatureSpec};
@@ -17,6 +18,8 @@ use std::time::Instant;
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 const STEPS: usize = 40;
+/// The solve budget of a drag step (issue 15): steps over it are counted.
+const BUDGET_MS: f64 = 8.0;
 
 fn top_fold(m: &Model, i: usize) -> Option<f64> {
     let s = m.origin.iter().position(|&o| o == (i, false))?;
@@ -36,13 +39,15 @@ fn main() {
         designs.push((name.into(), d));
     }
     println!(
-        "{:>10} {:>8} {:>8} | {:>6} {:>9} {:>9} | {:>8} {:>9} {:>9} | {:>8}",
+        "{:>10} {:>8} {:>8} | {:>6} {:>9} {:>7} {:>9} {:>6} | {:>8} {:>9} {:>9} | {:>8}",
         "design",
         "features",
         "solve ms",
         "steps",
         "median ms",
+        "p99 ms",
         "worst ms",
+        "> 8 ms",
         "folded",
         "median ms",
         "worst ms",
@@ -60,10 +65,18 @@ fn main() {
             .fold(f64::MAX, f64::min);
         let (mut times, mut folded) = (vec![], vec![]);
         let mut refused = 0usize;
+        let mut slowest: (f64, String) = (0.0, String::new());
         let mut step = |e: Edit| {
             let t = Instant::now();
             let r = apply_solved(&d, Some(&m), &e);
             let ms = t.elapsed().as_secs_f64() * 1e3;
+            if ms > slowest.0 {
+                let outcome = match &r {
+                    Ok(_) => "folds".to_string(),
+                    Err(e) => format!("refused: {e}"),
+                };
+                slowest = (ms, format!("{e:?}, {outcome}"));
+            }
             times.push(ms);
             match r {
                 Ok(_) => folded.push(ms),
@@ -88,14 +101,17 @@ fn main() {
         }
         let stats = |t: &mut Vec<f64>| {
             t.sort_by(f64::total_cmp);
-            (t.get(t.len() / 2).copied().unwrap_or(0.0), t.last().copied().unwrap_or(0.0))
+            let at = |q: f64| t.get(((t.len() as f64 * q) as usize).min(t.len().saturating_sub(1))).copied();
+            (at(0.5).unwrap_or(0.0), at(0.99).unwrap_or(0.0), t.last().copied().unwrap_or(0.0))
         };
-        let ((median, worst), (fmed, fworst)) = (stats(&mut times), stats(&mut folded));
+        let over = times.iter().filter(|&&t| t > BUDGET_MS).count();
+        let ((median, p99, worst), (fmed, _, fworst)) = (stats(&mut times), stats(&mut folded));
         println!(
-            "{name:>10} {:>8} {solve:>8.2} | {:>6} {median:>9.2} {worst:>9.2} | {:>8} {fmed:>9.2} {fworst:>9.2} | {refused:>8}",
+            "{name:>10} {:>8} {solve:>8.2} | {:>6} {median:>9.2} {p99:>7.2} {worst:>9.2} {over:>6} | {:>8} {fmed:>9.2} {fworst:>9.2} | {refused:>8}",
             d.features.len(),
             times.len(),
             folded.len()
         );
+        println!("{:>10} slowest step {:.2} ms: {}", "", slowest.0, slowest.1);
     }
 }

@@ -1678,7 +1678,8 @@ fn kiosk_flags_are_checked_before_any_window_opens() {
 
 /// `foldlings 'https://…#d=…'` opens the link's card in the app; a link that would open nothing
 /// says why and exits 2 before any window opens (no display is given here: a link that got
-/// through would fail differently, without these words).
+/// through would fail differently, without these words). Only the app takes a link.
+#[cfg(feature = "app")]
 #[test]
 fn a_design_link_that_opens_nothing_says_why_before_any_window() {
     let city = Design::from_json(include_str!("../assets/examples/city.json")).unwrap();

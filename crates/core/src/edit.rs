@@ -345,7 +345,7 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
             d.features[i] = spec.clone();
             let o = d.options(i);
             d.set_options(i, FeatureOptions { top_fold: None, bottom_fold: None, ..o });
-            finish(d, Some(i))
+            finish(d, Some(i), model.is_some())
         }
         Edit::SetFolds { index, top, bottom } => {
             let i = feature(design, *index)?;
@@ -356,7 +356,7 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
                 i,
                 FeatureOptions { top_fold: top.or(o.top_fold), bottom_fold: bottom.or(o.bottom_fold), ..o },
             );
-            finish(d, Some(i))
+            finish(d, Some(i), model.is_some())
         }
         Edit::Move { index, by } => {
             let i = feature(design, *index)?;
@@ -367,7 +367,7 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
                 let by = if on_twin { [-by[0], by[1]] } else { *by };
                 d = snap::translated(&d, k, by).ok_or_else(|| no_feature(design, k))?;
             }
-            finish(d, Some(i))
+            finish(d, Some(i), true)
         }
         Edit::MoveFold { index, side, y } => {
             let i = feature(design, *index)?;
@@ -377,7 +377,7 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
         }
         Edit::MoveCorner { index, corner, to } => {
             finite(to)?;
-            corners(design, *index, |pts| {
+            corners(design, *index, model.is_some(), |pts| {
                 let n = pts.len();
                 let c =
                     pts.get_mut(*corner).ok_or_else(|| format!("the polygon has no corner {corner} (it has {n})"))?;
@@ -387,7 +387,7 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
         }
         Edit::AddCorner { index, after, at } => {
             finite(at)?;
-            corners(design, *index, |pts| {
+            corners(design, *index, model.is_some(), |pts| {
                 if *after >= pts.len() {
                     return Err(format!("the polygon has no corner {after} to add a corner after"));
                 }
@@ -395,7 +395,7 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
                 Ok(())
             })
         }
-        Edit::RemoveCorner { index, corner } => corners(design, *index, |pts| {
+        Edit::RemoveCorner { index, corner } => corners(design, *index, model.is_some(), |pts| {
             if *corner >= pts.len() {
                 return Err(format!("the polygon has no corner {corner}"));
             }
@@ -427,7 +427,7 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
             let point = [a.x + t * ux, a.y + t * uy];
             let mut d = design.clone();
             d.features[i] = FeatureSpec::Vfold { cut: cut.clone(), point };
-            finish(d, Some(i))
+            finish(d, Some(i), true)
         }
         Edit::MoveCutEnd { index, end, to } => {
             let i = feature(design, *index)?;
@@ -447,7 +447,7 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
             *c = *to;
             let mut d = design.clone();
             d.features[i] = FeatureSpec::Vfold { cut, point: *point };
-            finish(d, Some(i))
+            finish(d, Some(i), model.is_some())
         }
         Edit::Delete(index) => {
             let i = feature(design, *index)?;
@@ -455,12 +455,12 @@ pub fn apply_solved(design: &Design, model: Option<&Model>, edit: &Edit) -> Resu
                 r.reason = r.reason.behind(EditLead::CannotDelete);
                 EditError::from(r)
             })?;
-            let mut a = finish(d, None)?;
+            let mut a = finish(d, None, false)?;
             a.removed = removed;
             Ok(a)
         }
         Edit::Resize { width, height } => match resize(design, *width, *height) {
-            Ok(d) => finish(d, None),
+            Ok(d) => finish(d, None, false),
             Err(e @ ResizeError::Invalid { .. }) => Err(EditError::Invalid(e.to_string())),
             Err(ResizeError::Refused(r) | ResizeError::Resized { refusal: r, .. }) => Err(r.into()),
             Err(ResizeError::AsItIs(mut r)) => {
@@ -503,9 +503,12 @@ fn finite(v: &[f64]) -> Result<(), EditError> {
 }
 
 /// `d` validated and solved, feature `index` (if any) within the profile.
-fn finish(d: Design, index: Option<usize>) -> Result<Applied, EditError> {
+/// Validate and solve `d`, and check the edited feature `index` against the profile. `folds`:
+/// the design before the edit is known to fold, and features before `index` are as they were,
+/// so a refusal is looked for from `index` on ([`Model::solve_after`]).
+fn finish(d: Design, index: Option<usize>, folds: bool) -> Result<Applied, EditError> {
     d.validate().map_err(|e| EditError::Invalid(e.to_string()))?;
-    let model = Model::solve(&d)?;
+    let model = Model::solve_after(&d, index.filter(|_| folds).unwrap_or(0))?;
     if let Some(i) = index {
         let p = profile_of(&d);
         if let Some(v) = snap::blamed(&model, i, p).first() {
@@ -561,6 +564,7 @@ fn add(design: &Design, specs: &[FeatureSpec], mirror: bool) -> Result<Applied, 
 fn corners(
     design: &Design,
     index: usize,
+    folds: bool,
     change: impl FnOnce(&mut Vec<P>) -> Result<(), String>,
 ) -> Result<Applied, EditError> {
     let i = feature(design, index)?;
@@ -575,12 +579,12 @@ fn corners(
     let mut d = design.clone();
     d.features[i] = FeatureSpec::Polygon { points };
     let o = d.options(i);
-    let kept = finish(d.clone(), Some(i));
+    let kept = finish(d.clone(), Some(i), folds);
     if kept.is_ok() || (o.top_fold.is_none() && o.bottom_fold.is_none()) {
         return kept;
     }
     d.set_options(i, FeatureOptions { top_fold: None, bottom_fold: None, ..o });
-    finish(d, Some(i))
+    finish(d, Some(i), folds)
 }
 
 /// The solved feature design feature `i` became (its twin if `twin`).
@@ -656,7 +660,7 @@ fn move_fold(design: &Design, m: &Model, i: usize, side: Side, y: f64) -> Result
     }
     let children = drawn_on(m, i);
     if children.is_empty() {
-        return finish(d, Some(i));
+        return finish(d, Some(i), true);
     }
     // Where the feature's folds go without what stands on it, and so how far each moves.
     let gone: Vec<usize> = children.iter().map(|c| c.0).collect();
@@ -668,7 +672,7 @@ fn move_fold(design: &Design, m: &Model, i: usize, side: Side, y: f64) -> Result
         }
     }
     let j = i - gone.iter().filter(|&&k| k < i).count();
-    let ma = finish(alone, Some(j))?.model;
+    let ma = finish(alone, Some(j), true)?.model;
     let s = solved_of(m, i, false).ok_or_else(|| no_feature(design, i))?;
     let before = fold_heights(m, s);
     let after = fold_heights(&ma, solved_of(&ma, j, false).ok_or_else(|| no_feature(design, i))?);
@@ -706,7 +710,7 @@ fn move_fold(design: &Design, m: &Model, i: usize, side: Side, y: f64) -> Result
         };
         d = snap::translated(&d, k, [0.0, shift(role)]).ok_or_else(|| no_feature(design, k))?;
     }
-    finish(d, Some(i)).map_err(|e| match e {
+    finish(d, Some(i), true).map_err(|e| match e {
         EditError::Refused { mut refusal, fix } if refusal.feature != i => {
             refusal.reason = refusal.reason.behind(EditLead::ChildCannotFollow);
             EditError::Refused { refusal, fix }

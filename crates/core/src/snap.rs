@@ -105,7 +105,8 @@ pub fn suggest_move(design: &Design, index: usize, p: &Profile) -> Option<[f64; 
 fn nudged(design: &Design, index: usize, p: &Profile, reach: f64) -> Option<(Design, Model, Option<[f64; 2]>)> {
     nudges(reach).into_iter().find_map(|offset| {
         let moved = translated(design, index, offset).filter(|d| d.validate().is_ok())?;
-        let m = Model::solve(&moved).ok()?;
+        // Only whether it folds counts here, not which feature a refusal names.
+        let m = Model::solve_after(&moved, index).ok()?;
         blamed(&m, index, p).is_empty().then_some((moved, m, Some(offset)))
     })
 }

@@ -17,6 +17,16 @@ impl Model {
     /// Solve a design: every feature (and the mirror twins of mirrored ones), the graph, the
     /// planes, and the checks. A refusal names the design's feature.
     pub fn solve(design: &Design) -> Result<Model, Refusal> {
+        Model::solve_after(design, 0)
+    }
+
+    /// [`Model::solve`] of a design whose first `folds_before` features are known to fold
+    /// together (they are those of a design that solved, as when an edit changes feature
+    /// `folds_before` and what comes after it). The outcome is the same; a refusal is looked
+    /// for among the later features only, so it costs one or two solves of part of the design
+    /// instead of a search over all of it (a live drag that cannot fold pays this on every
+    /// pointer move). A wrong hint can only name a later feature than the first that breaks.
+    pub fn solve_after(design: &Design, folds_before: usize) -> Result<Model, Refusal> {
         let (effective, origin) = expand_mirrors(design);
         let map = |mut r: Refusal| {
             r.map_features(|i| {
@@ -31,7 +41,11 @@ impl Model {
                 m.origin = origin;
                 Ok(m)
             }
-            Err(r) => Err(map(first_failure(&effective, r))),
+            Err(r) => {
+                // The features before `folds_before`, counted in the design with its twins.
+                let known = origin.iter().take_while(|o| o.0 < folds_before).count();
+                Err(map(first_failure(&effective, r, known)))
+            }
         }
     }
 
@@ -126,8 +140,9 @@ impl Model {
 /// The checks of the whole card find *that* a design cannot fold, not which feature made it so.
 /// Name the feature whose addition first breaks it, as a user adding features one by one would
 /// have seen: the shortest failing prefix, found by binary search (a few more solves, only on
-/// refusal). Falls back to the whole design's refusal where prefixes do not behave.
-fn first_failure(design: &Design, whole: Refusal) -> Refusal {
+/// refusal; none past the `known` features that fold together when only the last is left).
+/// Falls back to the whole design's refusal where prefixes do not behave.
+fn first_failure(design: &Design, whole: Refusal, known: usize) -> Refusal {
     let prefix = |k: usize| -> Result<(), Refusal> {
         let mut d = Design { features: design.features[..k].to_vec(), options: vec![], ..design.clone() };
         for i in 0..k {
@@ -137,21 +152,69 @@ fn first_failure(design: &Design, whole: Refusal) -> Refusal {
         Model::from_sketch(sketch).map(|_| ())
     };
     let n = design.features.len();
-    // Invariant: prefix `lo` folds, prefix `hi` does not.
-    let (mut lo, mut hi) = (0usize, n);
-    if prefix(0).is_err() {
+    // Invariant: prefix `lo` folds, prefix `hi` does not, and `refused` is prefix `hi`'s
+    // refusal (`None`: the whole design's, `whole`).
+    let (mut lo, mut hi) = (known.min(n.saturating_sub(1)), n);
+    if lo == 0 && prefix(0).is_err() {
         return whole;
     }
+    let mut refused = None;
+    // Past a known prefix the first later feature is the likeliest to break (an edit changed
+    // it): try it before halving.
+    let mut first = lo > 0;
     while hi - lo > 1 {
-        let mid = (lo + hi) / 2;
-        if prefix(mid).is_ok() { lo = mid } else { hi = mid }
-    }
-    match prefix(hi) {
-        Err(mut r) => {
-            r.feature = hi - 1;
-            r.kind = design.features[hi - 1].kind_name();
-            r
+        let mid = if std::mem::take(&mut first) { lo + 1 } else { (lo + hi) / 2 };
+        match prefix(mid) {
+            Ok(()) => lo = mid,
+            Err(r) => {
+                hi = mid;
+                refused = Some(r);
+            }
         }
-        Ok(()) => whole,
+    }
+    let mut refused = refused.unwrap_or(whole);
+    refused.feature = hi - 1;
+    refused.kind = design.features[hi - 1].kind_name();
+    refused
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A hint that the features before the edited one fold changes neither whether a design
+    /// folds nor which feature a refusal names (on the mixed test card, every feature dragged
+    /// along a path that folds at some steps and is refused at others).
+    #[test]
+    fn a_known_prefix_names_the_same_feature() {
+        let d = crate::testing::mixed(12);
+        Model::solve(&d).expect("the mixed card folds");
+        let (mut refused, mut folded) = (0, 0);
+        for i in 0..d.features.len() {
+            for k in 1..=6 {
+                let a = std::f64::consts::TAU * k as f64 / 6.0;
+                let by = [4.0 * a.cos(), 4.0 * a.sin()];
+                let Some(moved) = crate::snap::translated(&d, i, by) else { panic!("feature {i} moves") };
+                let (all, after) = (Model::solve(&moved), Model::solve_after(&moved, i));
+                match (&all, &after) {
+                    (Ok(_), Ok(_)) => folded += 1,
+                    (Err(a), Err(b)) => {
+                        refused += 1;
+                        assert_eq!(
+                            (a.feature, a.twin, &a.reason),
+                            (b.feature, b.twin, &b.reason),
+                            "feature {i} moved by {by:?}: the same refusal with the hint"
+                        );
+                        assert!(a.feature >= i, "feature {i} moved by {by:?}: an earlier feature is named: {a}");
+                    }
+                    _ => panic!(
+                        "feature {i} moved by {by:?}: folds {} without the hint, {} with it",
+                        all.is_ok(),
+                        after.is_ok()
+                    ),
+                }
+            }
+        }
+        assert!(refused > 5 && folded > 5, "the path both folds and is refused ({folded} folded, {refused} refused)");
     }
 }
