@@ -1511,16 +1511,17 @@ fn check_prints_where_a_refusal_is_in_millimetres() {
         "straight across the gap, where both cuts run: {at:?}"
     );
     assert!(at.contains(" mm and (") && at.ends_with(" mm"), "millimetres, two places: {at:?}");
-    // A refusal with no single place prints no location line: folds dragged on a box with
-    // another drawn on it.
-    let dragged = design_json(
-        r#"[{"kind":"box","from":[30,70],"to":[118,140],"top_fold":75},{"kind":"box","from":[50,100],"to":[90,125]}]"#,
-    );
+    // A refusal with no single place prints no location line: folds dragged on a hole (a
+    // polygon that spans no fold).
+    let dragged = design_json(r#"[{"kind":"polygon","points":[[50,30],[90,30],[90,60],[50,60]],"top_fold":40}]"#);
     let p = write(dir.path(), "dragged.json", &dragged.to_json());
     let o = run(&["check", p.to_str().unwrap()]);
     let t = text(&o);
     assert_eq!(o.status.code(), Some(1), "refused: {t}");
-    assert!(t.contains("feature 0 (box) refused: its folds were dragged, but feature 1 is drawn on it"), "{t}");
+    assert!(
+        t.contains("feature 0 (polygon) refused: it spans no fold, so it is a hole and has no folds to drag"),
+        "{t}"
+    );
     assert!(!t.lines().any(|l| l.starts_with("at (")), "no place to give: {t}");
 }
 

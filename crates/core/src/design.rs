@@ -52,8 +52,8 @@ fn is_default_profile(p: &str) -> bool {
 /// - `"mirror": true` keeps a mirrored twin of the feature across the card's vertical centre
 ///   line (`x ↦ width − x`), solved right after it.
 /// - `"top_fold": y` and `"bottom_fold": y` (mm) are where the user dragged the top and bottom
-///   folds of a leaf feature (one with nothing drawn on it); the middle fold follows the
-///   parallelogram rule. For a box they replace the y of its top and bottom edges; for a polygon
+///   folds of a feature; the middle fold follows the parallelogram rule, and what is drawn on
+///   the feature stands on the folds where they are (an edit that drags them moves it along). For a box they replace the y of its top and bottom edges; for a polygon
 ///   or freeform shape they replace the heights truncation would choose. V-folds have none.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct FeatureOptions {

@@ -1005,6 +1005,66 @@ mod tests {
         );
     }
 
+    /// A polygon's and a freeform's dragged folds carry what is drawn on them, as a box's do.
+    #[test]
+    fn dragging_a_fold_of_a_shape_with_a_box_on_it_moves_the_box() {
+        let house = vec![[24., 150.], [124., 150.], [124., 80.], [74., 40.], [24., 80.]];
+        let round: Vec<[f64; 2]> = (0..24)
+            .map(|k| {
+                let a = std::f64::consts::TAU * k as f64 / 24.0;
+                [74.0 + 50.0 * a.cos(), 100.0 + 55.0 * a.sin()]
+            })
+            .collect();
+        for (name, shape) in
+            [("polygon", FeatureSpec::Polygon { points: house }), ("freeform", FeatureSpec::Freeform { points: round })]
+        {
+            let mut d = Design::new(148.0, 210.0);
+            d.features.push(shape);
+            let m = Model::solve(&d).unwrap_or_else(|e| panic!("the {name} folds: {e}"));
+            let [Some(top), Some(mid), Some(bottom)] = fold_heights(&m, 0) else {
+                panic!("the {name} has three folds: {:?}", fold_heights(&m, 0))
+            };
+            // A box standing on the shape's middle fold.
+            d.features.push(FeatureSpec::Box { from: [60., mid - 8.0], to: [88., mid + 10.0] });
+            let m = Model::solve(&d).unwrap_or_else(|e| panic!("a box on the {name}'s middle fold folds: {e}"));
+            assert_eq!(m.features()[1].parent, Some(0), "the box stands on the {name}");
+            // The top fold 6 mm lower: the middle fold goes 6 mm lower (parallelogram), the box with it.
+            for (step, dy) in [1.0, 2.0, -1.5, -3.0].into_iter().enumerate() {
+                let a = apply_solved(&d, Some(&m), &Edit::MoveFold { index: 0, side: Side::Top, y: top + dy })
+                    .unwrap_or_else(|e| panic!("{name}, step {step}: the top fold {dy} mm lower folds: {e}"));
+                let h = fold_heights(&a.model, 0);
+                assert!(
+                    h[0].is_some_and(|y| (y - (top + dy)).abs() < 1e-6),
+                    "{name}, step {step}: the top fold is where it was dragged: {h:?}"
+                );
+                let moved = h[1].map(|y| y - mid).unwrap_or(f64::NAN);
+                let (f, t) = bx(&a.design, 1);
+                near(
+                    f,
+                    [60., mid - 8.0 + moved],
+                    &format!("{name}, step {step}: the box followed the middle fold (from)"),
+                );
+                near(
+                    t,
+                    [88., mid + 10.0 + moved],
+                    &format!("{name}, step {step}: the box followed the middle fold (to)"),
+                );
+                assert!(moved.abs() > 0.1, "{name}, step {step}: the middle fold moved ({moved} mm)");
+                assert_eq!(a.model.features()[1].parent, Some(0), "{name}, step {step}: the box still stands on it");
+                folds_cleanly(&a.model, &format!("{name} after a top fold drag of {dy} mm"));
+            }
+            // The bottom fold 40 mm up: the middle fold 40 mm up, and the box would cross the
+            // top fold. Refused, saying that what is drawn on it cannot follow.
+            let e = apply_solved(&d, Some(&m), &Edit::MoveFold { index: 0, side: Side::Bottom, y: bottom - 40.0 })
+                .expect_err("the box cannot follow");
+            let EditError::Refused { refusal, .. } = &e else { panic!("{name}: a refusal: {e}") };
+            assert!(
+                matches!(refusal.reason, Reason::Edit { lead: EditLead::ChildCannotFollow, .. }),
+                "{name}: says why the box cannot follow: {e}"
+            );
+        }
+    }
+
     #[test]
     fn polygon_corners_move_insert_and_remove_and_three_must_stay() {
         let mut d = Design::new(148.0, 210.0);

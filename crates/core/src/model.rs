@@ -678,7 +678,7 @@ mod tests {
     }
 
     #[test]
-    fn dragged_folds_move_a_leaf_box_and_not_a_parent() {
+    fn dragged_folds_move_a_box_and_a_polygon_and_carry_what_stands_on_them() {
         let mut d = design(&[([30., 70.], [118., 140.])]);
         d.set_options(0, crate::design::FeatureOptions { top_fold: Some(80.0), ..Default::default() });
         let m = Model::solve(&d).expect("dragged top fold");
@@ -705,16 +705,13 @@ mod tests {
             ),
             "a fold dragged off the shape is refused by name: {e}"
         );
+        // A box drawn across the dragged box's middle fold (115) stands on it: dragged folds
+        // are the feature's folds, children or not.
         d.features.push(FeatureSpec::Box { from: [50., 100.], to: [90., 125.] });
-        let e = Model::solve(&d).unwrap_err();
-        assert_eq!(e.feature, 0, "{e}");
-        assert_eq!(e.reason, Reason::DraggedUnder { child: FeatureRef::new(1) }, "{e}");
-        assert!(e.to_string().contains("feature 1 is drawn on it"), "the check's line names it: {e}");
-        assert!(
-            e.plain_words().contains("another feature is drawn on it"),
-            "the app's words do not: {}",
-            e.plain_words()
-        );
+        let m = Model::solve(&d).unwrap_or_else(|e| panic!("a box on a dragged box's middle fold folds: {e}"));
+        assert_eq!(m.features()[1].parent, Some(0), "it stands on the dragged box");
+        let drive = m.features()[1].driving.map(|k| m.sketch.folds[k].line.p0.y);
+        assert_eq!(drive, Some(115.0), "on the middle fold where the drag put it");
     }
 
     #[test]

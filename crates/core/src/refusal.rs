@@ -222,10 +222,6 @@ pub enum Reason {
     NoFoldsToDrag,
     /// Folds dragged on a shape that spans no fold (a hole).
     HoleHasNoFolds,
-    /// Folds dragged on a feature with another drawn on it.
-    DraggedUnder {
-        child: FeatureRef,
-    },
     /// A polygon's or stroke's points make no outline.
     Outline(OutlineError),
     /// A box dragged as a line.
@@ -393,11 +389,6 @@ impl Reason {
                 f.write_str("a V-fold has no top and bottom folds to drag; move its point or its cut instead")
             }
             Reason::HoleHasNoFolds => f.write_str("it spans no fold, so it is a hole and has no folds to drag"),
-            Reason::DraggedUnder { child } => write!(
-                f,
-                "its folds were dragged, but {} is drawn on it; only features with nothing on them can have their folds moved",
-                other(child, "feature", "another feature")
-            ),
             Reason::Outline(e) => fmt::Display::fmt(e, f),
             Reason::DegenerateBox { width, height } => {
                 write!(f, "the box is degenerate ({width:.3} × {height:.3} mm): drag a diagonal, not a line")
@@ -549,10 +540,9 @@ impl Reason {
     /// Every feature the reason names, to renumber ([`Refusal::map_features`]).
     fn refs_mut(&mut self) -> Vec<&mut FeatureRef> {
         match self {
-            Reason::DraggedUnder { child: r }
-            | Reason::OverlapsHole { hole: r }
-            | Reason::HidesFeature { other: r }
-            | Reason::InsideHole { hole: r } => vec![r],
+            Reason::OverlapsHole { hole: r } | Reason::HidesFeature { other: r } | Reason::InsideHole { hole: r } => {
+                vec![r]
+            }
             Reason::ShortPiece { edge, .. } => edge.owner_mut().into_iter().collect(),
             Reason::Clearance { mine, other, .. } => mine.owner_mut().into_iter().chain(other.owner_mut()).collect(),
             Reason::Collision { other: Some(PlaneName::Feature(r, _)), .. } => vec![r],
@@ -795,7 +785,6 @@ mod tests {
         let f = FeatureRef { index: 3, twin: true };
         let edge = EdgeName::Cut { owner: Some(f) };
         let reasons = [
-            Reason::DraggedUnder { child: f },
             Reason::OverlapsHole { hole: f },
             Reason::HidesFeature { other: f },
             Reason::InsideHole { hole: f },

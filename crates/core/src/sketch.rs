@@ -296,26 +296,7 @@ impl Sketch {
             }
             Ok(())
         })?;
-        s.check_fold_drags(design)?;
         Ok(s)
-    }
-
-    /// Dragged folds belong to leaf features: a feature with something drawn on it keeps the
-    /// folds its children stand on.
-    fn check_fold_drags(&self, design: &Design) -> Result<(), Refusal> {
-        for f in &self.features {
-            let o = design.options(f.index);
-            if (o.top_fold.is_some() || o.bottom_fold.is_some())
-                && let Some(child) = self.features.iter().find(|c| c.parent == Some(f.index))
-            {
-                return Err(Refusal::new(
-                    f.index,
-                    design.features[f.index].kind_name(),
-                    Reason::DraggedUnder { child: FeatureRef::new(child.index) },
-                ));
-            }
-        }
-        Ok(())
     }
 
     /// The top and bottom folds of polygons and freeforms shorter than [`shape::MIN_HINGE`]
