@@ -161,16 +161,22 @@ fn violations(module: &str, code: &str, order: &[String], roots: &HashMap<String
 }
 
 /// The files of modules declared test-only in `src` (`#[cfg(test)] mod name;` in `dir/x.rs` or
-/// `dir/mod.rs`: `dir/name.rs`), which are tests like `#[cfg(test)] mod tests { … }` blocks.
+/// `dir/mod.rs`: `dir/name.rs`; with `#[path = "file.rs"]` between them: `dir/file.rs`), which
+/// are tests like `#[cfg(test)] mod tests { … }` blocks.
 fn test_only_files(path: &Path, src: &str) -> Vec<PathBuf> {
     let dir = path.parent().expect("a file in a folder");
     let lines: Vec<&str> = src.lines().map(str::trim).collect();
-    lines
-        .windows(2)
-        .filter(|w| w[0] == "#[cfg(test)]")
-        .filter_map(|w| w[1].strip_prefix("mod ").and_then(|m| m.strip_suffix(';')))
-        .map(|name| dir.join(format!("{name}.rs")))
-        .collect()
+    let mut out = vec![];
+    for (k, line) in lines.iter().enumerate() {
+        if *line != "#[cfg(test)]" {
+            continue;
+        }
+        let file = lines.get(k + 1).and_then(|l| l.strip_prefix("#[path = \"")).and_then(|l| l.strip_suffix("\"]"));
+        let decl = lines.get(k + 1 + usize::from(file.is_some()));
+        let Some(name) = decl.and_then(|l| l.strip_prefix("mod ")).and_then(|m| m.strip_suffix(';')) else { continue };
+        out.push(dir.join(file.map_or_else(|| format!("{name}.rs"), str::to_string)));
+    }
+    out
 }
 
 /// Every `.rs` file under `dir`, with the module it belongs to (its first component under src).
@@ -272,11 +278,11 @@ fn the_check_finds_an_upward_import() {
     );
     let declared = test_only_files(
         Path::new("/src/shape/mod.rs"),
-        "mod real;\n#[cfg(test)]\nmod truncate_tests;\n#[cfg(test)]\nmod tests {\n}\n",
+        "mod real;\n#[cfg(test)]\nmod truncate_tests;\n#[cfg(test)]\nmod tests {\n}\n#[cfg(test)]\n#[path = \"real_tests.rs\"]\nmod tests;\n",
     );
     assert_eq!(
         declared,
-        vec![PathBuf::from("/src/shape/truncate_tests.rs")],
+        vec![PathBuf::from("/src/shape/truncate_tests.rs"), PathBuf::from("/src/shape/real_tests.rs")],
         "a test-only module file is found, an inline one and a real one are not"
     );
 }
