@@ -1318,6 +1318,63 @@ fn dragging_the_fold_of_a_feature_with_children_moves_them_or_says_why_on_the_sp
     invariants_hold(&app, "after the refused drag");
 }
 
+/// The height of solved feature 0's fold with `role`.
+fn fold_y(app: &App, role: foldlings_core::sketch::FoldRole) -> f64 {
+    let m = &doc(app).model;
+    m.features()[0]
+        .folds
+        .iter()
+        .map(|&k| &m.sketch.folds[k])
+        .find(|fl| fl.role == role)
+        .map(|fl| fl.line.p0.y)
+        .unwrap_or_else(|| panic!("feature 0 has a {role:?} fold"))
+}
+
+#[test]
+fn dragging_the_top_fold_of_a_polygon_with_a_box_on_it_carries_the_box_every_frame() {
+    use foldlings_core::sketch::FoldRole;
+    let mut d = empty();
+    d.features
+        .push(FeatureSpec::Polygon { points: vec![[24., 150.], [124., 150.], [124., 80.], [74., 40.], [24., 80.]] });
+    let (mut app, _dir) = app_with(d);
+    let (top, mid) = (fold_y(&app, FoldRole::Top), fold_y(&app, FoldRole::Middle));
+    // A box standing on the house's middle fold, drawn through the app.
+    let mut d = doc(&app).design.clone();
+    d.features.push(FeatureSpec::Box { from: [60., mid - 8.0], to: [88., mid + 10.0] });
+    let (mut app, _dir) = app_with(d);
+    select(&mut app, [35., 130.], 0);
+    let undo = doc(&app).undo.len();
+    // The top fold up in 0.6 mm steps, 6 mm in all: the middle fold and the box follow (checked
+    // from 3 mm on, once the pointer has gone far enough to start a drag).
+    let path: Vec<[f64; 2]> = (0..=10).map(|k| [90.0, top - 0.6 * k as f64]).collect();
+    let start = mm_step(&app, path[0]);
+    drag_path(&mut app, &path, |app, k| {
+        if k < 5 {
+            return;
+        }
+        let dy = mm_step(app, path[k])[1] - start[1];
+        assert!(
+            (fold_y(app, FoldRole::Top) - (top + dy)).abs() < 0.02,
+            "move {k}: the top fold follows the pointer ({} vs {})",
+            fold_y(app, FoldRole::Top),
+            top + dy
+        );
+        let moved = fold_y(app, FoldRole::Middle) - mid;
+        assert!(moved < -1.0, "move {k}: the middle fold moved up ({moved} mm)");
+        let (from, _) = the_box(app, 1);
+        assert!(
+            (from[1] - (mid - 8.0 + moved)).abs() < 0.02,
+            "move {k}: the box moves with the middle fold: {from:?}, fold moved {moved} mm"
+        );
+        assert_eq!(doc(app).model.features()[1].parent, Some(0), "move {k}: the box still stands on the house");
+        preview_matches(app, &format!("move {k}"));
+        invariants_hold(app, &format!("move {k}"));
+    });
+    let o = doc(&app).design.options(0);
+    assert!(o.top_fold.is_some_and(|y| (y - (top - 6.0)).abs() < 0.05), "stored as top_fold, 6 mm higher: {o:?}");
+    assert_eq!(doc(&app).undo.len(), undo + 1, "one undo step for the drag");
+}
+
 #[test]
 fn escape_abandons_a_drag_and_the_design_is_as_before_it() {
     let mut d = empty();
