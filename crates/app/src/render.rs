@@ -359,7 +359,14 @@ fn record(
                 exit.write(AppExit::error());
             }
             (Deliver::Export(path), r) => {
-                let text = r.and_then(|b| super::store::deliver(path, "image/gif", &b)).unwrap_or_else(|e| e);
+                let text = r
+                    .and_then(|b| {
+                        let n = b.len();
+                        super::store::deliver(path, "image/gif", &b)
+                            .map(|t| format!("{t} ({} frames, {n} bytes)", rec.frames.len()))
+                    })
+                    .unwrap_or_else(|e| e);
+                info!("{text}");
                 if let Some(n) = notice.as_mut() {
                     **n = super::doc::Notice::status(text, time.elapsed_secs());
                 }

@@ -16,7 +16,7 @@
 //!   preview by [`super::render::Recorder`], saved to the export folder (downloaded in a browser).
 
 use super::AppSet;
-use super::doc::{DataDir, Doc, EXAMPLES, Edit, Notice, slug};
+use super::doc::{DataDir, Doc, EXAMPLES, Edit, NOTICE_SECS, Notice, slug};
 use super::mode::Screen;
 use bevy::prelude::*;
 use foldlings_core::design::Design;
@@ -103,6 +103,9 @@ fn open_links(
 ) {
     for OpenLink(text) in links.read() {
         let now = time.elapsed_secs();
+        // Twice as long as other notices: the person arrives from another app (a message), often
+        // on a page still starting, and needs to read what the link did.
+        let say = |text: String| Notice { until: now + 2.0 * NOTICE_SECS, ..Notice::status(text, now) };
         let Some(dir) = dir.as_ref() else { continue };
         match open_link(&dir.0, &doc, text) {
             Ok(o) => {
@@ -112,8 +115,10 @@ fn open_links(
                     .as_ref()
                     .map(|k| format!(" (the design open before is kept in the gallery as {})", k.display()))
                     .unwrap_or_default();
-                info!("opened a link: {name:?} as {}{kept}", o.file.display());
-                *notice = Notice::status(format!("opened “{name}” from the link as a new gallery entry{kept}"), now);
+                // The status bar's words, also in the log (a browser's console: tests/web.mjs).
+                let text = format!("opened “{name}” from the link as a new gallery entry{kept}");
+                info!("{text} ({})", o.file.display());
+                *notice = say(text);
                 edits.write(Edit::Open { design: o.design, file: Some(o.file) });
                 // The card is shown: the gallery, if it was open, gives way to it.
                 if *screen.get() == Screen::Gallery {
@@ -122,7 +127,7 @@ fn open_links(
             }
             Err(e) => {
                 warn!("{e}");
-                *notice = Notice::status(e, now);
+                *notice = say(e);
             }
         }
     }
@@ -328,6 +333,7 @@ mod web {
                     },
                     Err(e) => format!("could not read the picture to share ({e})"),
                 };
+                info!("{text}");
                 *notice = Notice::status(text, time.elapsed_secs());
             },
         );

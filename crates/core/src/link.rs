@@ -137,7 +137,11 @@ pub fn decode(link: &str) -> Result<Design, LinkError> {
     let json =
         miniz_oxide::inflate::decompress_to_vec_with_limit(&bytes, MAX_JSON_BYTES).map_err(|e| match e.status {
             miniz_oxide::inflate::TINFLStatus::HasMoreOutput => LinkError::TooBig,
-            s => LinkError::Damaged(format!("the compressed design does not decompress: {s:?}")),
+            // A stream cut short cannot go on; anything else is altered data.
+            miniz_oxide::inflate::TINFLStatus::FailedCannotMakeProgress => {
+                LinkError::Damaged("its compressed design ends too early".into())
+            }
+            _ => LinkError::Damaged("its compressed design is garbled".into()),
         })?;
     let text = String::from_utf8(json).map_err(|_| LinkError::Damaged("the design is not text".into()))?;
     Design::from_json(&text).map_err(LinkError::Design)
