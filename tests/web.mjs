@@ -6,11 +6,16 @@
 // reported without losing the open design, after one visit the app opens and draws with the
 // network off (the service worker) and a new build's worker replaces the cache, and on a
 // phone-sized portrait page a finger drag adds a box and a two-finger pinch turns the 3D card.
+// Sharing (issue 16): a design link (`#d=…`) opens as a new gallery entry and a damaged one
+// opens nothing and says why; Export › Share downloads the PNG and SVG where the browser cannot
+// share files and hands them (and the card's link) to navigator.share where it can (both
+// stubbed); Export › GIF downloads the opening, whose frames, size and bytes are checked. The
+// first picture of the empty window (`?floor`) is measured beside the app's (reported only).
 // Run by tests/web.sh, which serves a copy of dist/ (SITE) and passes URL, SITE, OUT
 // (screenshots, console log, measured.json), PW_DIR (playwright-core's folder) and CHROMIUM.
 import { createRequire } from 'node:module';
 import { readFileSync, writeFileSync } from 'node:fs';
-import { inflateSync, gzipSync } from 'node:zlib';
+import { inflateSync, gzipSync, deflateRawSync, inflateRawSync } from 'node:zlib';
 import { loadavg } from 'node:os';
 
 const { URL: url, SITE: site, OUT: out, PW_DIR: pwDir, CHROMIUM: chromiumPath } = process.env;
@@ -159,6 +164,22 @@ async function timeFirstPicture(page, x, yMax, seconds) {
   }
 }
 
+// Milliseconds from the start of the navigation to the first screenshot whose pixel at `[x, y]`
+// is exactly `colour` (the empty window's clear colour), with the screenshot before it, as
+// [`timeFirstPicture`]; null after `seconds`.
+async function timeFirstClear(page, [x, y], colour, seconds) {
+  const origin = await page.evaluate(() => performance.timeOrigin);
+  const until = Date.now() + seconds * 1000;
+  let before = origin;
+  for (;;) {
+    const img = decodePng(await page.screenshot({ clip: { x, y, width: 1, height: 1 } }));
+    const done = Date.now();
+    if (near(at(img, 0, 0), colour, 0)) return { ms: Math.round(done - origin), after: Math.round(before - origin) };
+    if (done > until) return null;
+    before = done;
+  }
+}
+
 // The app's own frame time (it logs its smoothed frame time every 5 s; the status bar shows the
 // same number): the first report from the page `tag` that comes 3 s or more from now (the
 // app's first report, at its start, averages only its first frames).
@@ -221,8 +242,9 @@ async function waitForFeatures(page, n, seconds) {
   }
 }
 
-async function newPage(options, seed) {
+async function newPage(options, seed, init) {
   const ctx = await browser.newContext({ acceptDownloads: true, ...options });
+  if (init) await ctx.addInitScript(init);
   if (seed) {
     // Start on an empty card (as the desktop smoke test does): written once, before the app starts.
     // A returning user: the first-run guide was already seen (it would cover the phone's views).
@@ -239,6 +261,148 @@ async function newPage(options, seed) {
   page.on('console', (m) => logs.push(`[${tag}] ${m.type()}: ${m.text()}`));
   page.on('pageerror', (e) => logs.push(`[${tag}] page error: ${e}`));
   return { ctx, page };
+}
+
+// The examples the app ships (assets/examples), and the app's own constants for its GIF
+// (crates/app/src/share.rs APP_GIF_SECONDS, render.rs GIF_FPS and GIF_MAX_SIDE), read from the
+// source so the checks follow the code.
+const repo = new URL('..', import.meta.url);
+const example = (name) => JSON.parse(readFileSync(new URL(`assets/examples/${name}.json`, repo), 'utf8'));
+const rustConst = (file, name) => {
+  const m = new RegExp(`pub const ${name}: \\w+ = ([\\d.]+);`).exec(readFileSync(new URL(file, repo), 'utf8'));
+  if (!m) throw new Error(`no ${name} in ${file}`);
+  return Number(m[1]);
+};
+const GIF_SECONDS = rustConst('crates/app/src/share.rs', 'APP_GIF_SECONDS');
+const GIF_FPS = rustConst('crates/app/src/render.rs', 'GIF_FPS');
+const GIF_MAX_SIDE = rustConst('crates/app/src/render.rs', 'GIF_MAX_SIDE');
+const GIF_MAX_BYTES = 2 * MIB;
+
+// A design link's payload as crates/core/src/link.rs writes it: the design's compact JSON, raw
+// DEFLATE, base64url without padding; it goes after `#d=` in the address.
+const linkPayload = (design) => deflateRawSync(Buffer.from(JSON.stringify(design)), { level: 9 }).toString('base64url');
+// The design a link holds (the same steps back).
+const linkDesign = (link) => JSON.parse(inflateRawSync(Buffer.from(link.split('#d=')[1].split('&')[0], 'base64url')).toString('utf8'));
+
+// Whether two designs' features are the same (numbers within 1e-9: the JSON writers differ in
+// how they print 10.0).
+function sameFeatures(a, b) {
+  const same = (x, y) => {
+    if (typeof x === 'number' && typeof y === 'number') return Math.abs(x - y) <= 1e-9;
+    if (Array.isArray(x) && Array.isArray(y)) return x.length === y.length && x.every((v, i) => same(v, y[i]));
+    if (x && y && typeof x === 'object' && typeof y === 'object') {
+      const k = Object.keys(x).sort();
+      return same(k, Object.keys(y).sort()) && k.every((key) => same(x[key], y[key]));
+    }
+    return x === y;
+  };
+  return Array.isArray(a?.features) && same(a.features, b?.features);
+}
+
+// A GIF's structure: the logical screen, the image descriptors (frames), the Graphic Control
+// Extensions and their delays, the looping (NETSCAPE2.0) extension and the trailer.
+function parseGif(buf) {
+  const sig = buf.toString('latin1', 0, 6);
+  if (sig !== 'GIF89a' && sig !== 'GIF87a') throw new Error(`not a GIF (${JSON.stringify(sig)})`);
+  const w = buf.readUInt16LE(6), h = buf.readUInt16LE(8), packed = buf[10];
+  let pos = 13;
+  if (packed & 0x80) pos += 3 << ((packed & 7) + 1);
+  const subBlocks = () => {
+    while (buf[pos] !== 0) {
+      pos += buf[pos] + 1;
+      if (pos >= buf.length) throw new Error('the GIF is cut short');
+    }
+    pos++;
+  };
+  const g = { w, h, images: 0, gces: 0, delays: [], loop: false, trailer: false, outside: 0, full_first: false };
+  while (pos < buf.length) {
+    const b = buf[pos++];
+    if (b === 0x3b) {
+      g.trailer = true;
+      break;
+    } else if (b === 0x21) {
+      const label = buf[pos++];
+      if (label === 0xf9) {
+        g.gces++;
+        g.delays.push(buf.readUInt16LE(pos + 2));
+      } else if (label === 0xff && buf.toString('latin1', pos + 1, pos + 12) === 'NETSCAPE2.0') g.loop = true;
+      subBlocks();
+    } else if (b === 0x2c) {
+      const [left, top, fw, fh] = [0, 2, 4, 6].map((o) => buf.readUInt16LE(pos + o));
+      if (left + fw > w || top + fh > h) g.outside++;
+      if (g.images === 0) g.full_first = left === 0 && top === 0 && fw === w && fh === h;
+      g.images++;
+      const lp = buf[pos + 8];
+      pos += 9;
+      if (lp & 0x80) pos += 3 << ((lp & 7) + 1);
+      pos++; // the LZW minimum code size
+      subBlocks();
+    } else {
+      throw new Error(`unknown GIF block 0x${b.toString(16)} at byte ${pos - 1}`);
+    }
+  }
+  return g;
+}
+
+// The downloads that `act` starts within `seconds` (waits until `n` came, then a second more
+// for any extra one).
+async function downloadsOf(page, n, seconds, act) {
+  const got = [];
+  const on = (d) => got.push(d);
+  page.on('download', on);
+  try {
+    await act();
+    const until = Date.now() + seconds * 1000;
+    while (got.length < n && Date.now() < until) await page.waitForTimeout(250);
+    await page.waitForTimeout(1000);
+  } finally {
+    page.off('download', on);
+  }
+  return got;
+}
+
+// Up to `seconds` for a console line from the page `tag` (from the log's index `from`) that
+// holds `text`; the line or null.
+async function logLine(tag, text, from, seconds) {
+  const until = Date.now() + seconds * 1000;
+  for (;;) {
+    const line = logs.slice(from).find((l) => l.startsWith(`[${tag}]`) && l.includes(text));
+    if (line || Date.now() > until) return line ?? null;
+    await new Promise((r) => setTimeout(r, 250));
+  }
+}
+
+// Whether the SVG text parses as SVG (the browser's own XML parser).
+const svgParses = (page, text) => page.evaluate((t) => {
+  const d = new DOMParser().parseFromString(t, 'image/svg+xml');
+  return !d.querySelector('parsererror') && d.documentElement.nodeName === 'svg';
+}, text);
+
+// The end of the status bar at 1280×800, right of the design's summary and the frame time,
+// where a notice is shown.
+const STATUS_NOTICE = [680, 772, 1280, 800];
+
+const PNG_SIGNATURE = Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]);
+
+// The toolbar's Export menu at 1280×800 (one toolbar row) and its items' rows (page pixels).
+const EXPORT_MENU = [1020, 18];
+const EXPORT_ITEM_X = 1050;
+const EXPORT_ITEMS = { svg: 57, fold: 95, png: 133, dxf: 171, gif: 209, share: 259 };
+// Open the menu, wait until its item is drawn (a busy machine draws a frame in half a second,
+// and egui lays a new menu out over two frames), then click the item.
+async function exportMenu(page, item) {
+  const y = EXPORT_ITEMS[item];
+  const clip = { x: EXPORT_ITEM_X - 50, y: y - 10, width: 150, height: 20 };
+  const before = decodePng(await page.screenshot({ clip }));
+  await page.mouse.click(...EXPORT_MENU);
+  const until = Date.now() + 20000;
+  for (;;) {
+    await page.waitForTimeout(300);
+    const now = decodePng(await page.screenshot({ clip }));
+    if (changed(before, now, [0, 0, now.w, now.h]) > 0.05 || Date.now() > until) break;
+  }
+  await page.waitForTimeout(300);
+  await page.mouse.click(EXPORT_ITEM_X, y);
 }
 
 const t0 = Date.now();
@@ -329,9 +493,7 @@ try {
       // Export: the toolbar's Export menu (one toolbar row at this width), "SVG for a cutter",
       // downloads web.svg.
       const download = page.waitForEvent('download', { timeout: 20000 }).catch((e) => e);
-      await page.mouse.click(1020, 18);
-      await page.waitForTimeout(800);
-      await page.mouse.click(1050, 57);
+      await exportMenu(page, 'svg');
       const dl = await download;
       const name = dl instanceof Error ? String(dl) : dl.suggestedFilename();
       let svg = '';
@@ -340,9 +502,7 @@ try {
 
       // The PNG button downloads a picture of the 3D view (the right half of the canvas).
       const pngDownload = page.waitForEvent('download', { timeout: 30000 }).catch((e) => e);
-      await page.mouse.click(1020, 18);
-      await page.waitForTimeout(800);
-      await page.mouse.click(1050, 133);
+      await exportMenu(page, 'png');
       const pdl = await pngDownload;
       let pngInfo = String(pdl);
       let pngOk = false;
@@ -365,9 +525,7 @@ try {
 
       // The DXF button, below PNG, downloads an R12 DXF in millimetres with the cut layer.
       const dxfDownload = page.waitForEvent('download', { timeout: 20000 }).catch((e) => e);
-      await page.mouse.click(1020, 18);
-      await page.waitForTimeout(800);
-      await page.mouse.click(1050, 171);
+      await exportMenu(page, 'dxf');
       const ddl = await dxfDownload;
       const dxfName = ddl instanceof Error ? String(ddl) : ddl.suggestedFilename();
       let dxf = '';
@@ -383,13 +541,214 @@ try {
   // of this build costs in this browser; the app's frame at 1280×800 is compared with it.
   {
     const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, null);
-    await page.goto(`${url}?floor`);
+    await page.goto(`${url}?floor`, { waitUntil: 'commit' });
+    // Its first picture: the window cleared to Bevy's default colour (43, 44, 47; the page
+    // behind the canvas is #292b30), timed as the app's first picture above (report only).
+    const first = await timeFirstClear(page, [640, 100], [43, 44, 47], 240);
+    if (first) {
+      measured.first_picture_ms_1280x800_floor = first.ms;
+      const app = measured.first_picture_ms_1280x800;
+      if (app > 0) measured.first_picture_ratio_1280x800 = Number((app / first.ms).toFixed(2));
+      console.log(`web: first picture of the empty window (?floor) ${first.ms} ms after navigation (the screenshot before it: ${first.after} ms); the app's ${app} ms: ${measured.first_picture_ratio_1280x800}×`);
+    } else {
+      console.log('web: the empty window (?floor) drew no picture in 240 s');
+    }
     measured.frame_ms_1280x800_floor = await frameTime('1280x800', 25);
     const app = measured.frame_ms_1280x800;
     const floor = measured.frame_ms_1280x800_floor;
     if (check(floor > 0, 'the empty window (?floor) runs and reports its frame time', String(floor)) && app > 0) {
       measured.frame_ratio_1280x800 = Number((app / floor).toFixed(2));
       console.log(`web: frame time at 1280x800: the app ${app} ms, an empty Bevy window ${floor} ms: ${measured.frame_ratio_1280x800}× (issue 17's goal: at most 1.5×)`);
+    }
+    await ctx.close();
+  }
+
+  // --- Design links (issue 16): the page opened at `#d=…` (a link made here as
+  // crates/core/src/link.rs makes them) adds the link's card to the gallery as a new entry,
+  // opens it and clears the address's fragment; a damaged link opens nothing and says why.
+  {
+    const towers = example('towers');
+    const payload = linkPayload(towers);
+    const link = `${url}#d=${payload}`;
+    Object.assign(measured, { link_chars_towers: link.length, link_payload_chars_towers: payload.length, towers_json_bytes: JSON.stringify(towers).length });
+    console.log(`web: the link of ${towers.name} (${towers.features.length} features): ${link.length} characters (its compact JSON ${JSON.stringify(towers).length} bytes)`);
+    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
+    const from = logs.length;
+    await page.goto(link);
+    const { card } = await waitForCard(page, 'link-open', () => 320, (i) => i.h, 120);
+    const said = await logLine('1280x800', `opened “${towers.name}” from the link as a new gallery entry`, from, 30);
+    const withNotice = await shot(page, 'link-open');
+    // The status bar's words are also in the console (the app logs them): here they are shown
+    // right of the design's summary, and gone once the notice has timed out (8 s).
+    await page.waitForTimeout(12000);
+    const later = await shot(page, 'link-open-later');
+    const bar = changed(withNotice, later, STATUS_NOTICE);
+    check(!!said && bar > 0.02, 'a design link: the status bar says its card opened as a new gallery entry',
+      `${logs.slice(from).filter((l) => /link/.test(l)).join(' | ') || 'no line about the link'}; ${(bar * 100).toFixed(1)} % of the status bar's end changed`);
+    const stored = await page.evaluate(() => Object.fromEntries(Object.keys(localStorage).map((k) => [k, localStorage.getItem(k)])));
+    const key = 'foldlings/designs/twenty-towers.json';
+    const designs = Object.keys(stored).filter((k) => k.startsWith('foldlings/designs/'));
+    let entry = null;
+    try {
+      entry = JSON.parse(stored[key] ?? 'null');
+    } catch {}
+    check(designs.length === 1 && designs[0] === key && sameFeatures(entry, towers) && entry?.name === towers.name,
+      `a design link: the card is in localStorage as a new gallery entry (${key}) with the example's ${towers.features.length} features`,
+      `${JSON.stringify(designs)}: ${entry?.features?.length} features, name ${entry?.name}`);
+    const open = await autosaved(page);
+    check(stored['foldlings/autosave.file'] === key && sameFeatures(open, towers) && !!card,
+      'a design link: its card is the open design (autosaved, linked to its entry, drawn)', `${stored['foldlings/autosave.file']}; ${open?.features?.length} features`);
+    const address = await page.evaluate(() => location.href);
+    check(address === url, 'a design link: the address\'s #d= part is cleared once opened (a reload does not add it again)', address);
+    await ctx.close();
+
+    // Damaged: the payload cut short (at a length base64url can end on, so it is the DEFLATE
+    // stream that is broken). Nothing is stored; the status says why.
+    let cut = Math.floor(payload.length / 2);
+    if (cut % 4 === 1) cut++;
+    const damaged = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
+    const from2 = logs.length;
+    await damaged.page.goto(`${url}#d=${payload.slice(0, cut)}`);
+    const shown = await waitForCard(damaged.page, 'link-damaged', () => 320, (i) => i.h, 120);
+    const why = await logLine('1280x800', 'could not open the link: the link is damaged', from2, 30);
+    const withWhy = await shot(damaged.page, 'link-damaged');
+    await damaged.page.waitForTimeout(12000);
+    const later2 = await shot(damaged.page, 'link-damaged-later');
+    const bar2 = changed(withWhy, later2, STATUS_NOTICE);
+    check(!!why && why.includes('Nothing was changed') && bar2 > 0.02, 'a damaged link: the status bar says the link could not be opened because it is damaged',
+      `${logs.slice(from2).filter((l) => /link/.test(l)).join(' | ') || 'no line about the link'}; ${(bar2 * 100).toFixed(1)} % of the status bar's end changed`);
+    const keys = await damaged.page.evaluate(() => Object.keys(localStorage));
+    const kept = await autosaved(damaged.page);
+    const href = await damaged.page.evaluate(() => location.href);
+    check(!keys.some((k) => k.startsWith('foldlings/designs/')) && kept?.features?.length === 0 && !!shown.card && href === url,
+      'a damaged link: nothing new in localStorage, the open (empty) card stays, the fragment is cleared', `${JSON.stringify(keys)}; ${kept?.features?.length} features; ${href}`);
+    // (The console's line: `%cWARN%c file:line%c words` and three CSS styles.)
+    if (why) measured.damaged_link_message = why.replace(/^.*?could not open/, 'could not open').replace(/ color: .*$/, '');
+    await damaged.ctx.close();
+  }
+
+  // --- Export ▸ Share where the browser cannot share files (navigator.canShare says no): the
+  // PNG of the 3D card and the SVG download. Then Export ▸ GIF: the card opening, downloaded.
+  {
+    const garden = example('garden');
+    const noShare = () => {
+      window.__shares = [];
+      Object.defineProperty(navigator, 'canShare', { configurable: true, value: () => false });
+      Object.defineProperty(navigator, 'share', { configurable: true, value: async (d) => { window.__shares.push(d); } });
+    };
+    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, JSON.stringify(garden), noShare);
+    await page.goto(url);
+    const { card } = await waitForCard(page, 'share-start', () => 320, (i) => i.h, 120);
+    await page.waitForTimeout(1500);
+    let previewSize = null;
+    if (check(!!card, 'share: the garden card is drawn')) {
+      const dls = await downloadsOf(page, 2, 30, () => exportMenu(page, 'share'));
+      const names = dls.map((d) => d.suggestedFilename()).sort();
+      const png = dls.find((d) => d.suggestedFilename() === 'garden.png');
+      const svgDl = dls.find((d) => d.suggestedFilename() === 'garden.svg');
+      const pngBytes = png ? readFileSync(await png.path()) : Buffer.alloc(0);
+      const svg = svgDl ? readFileSync(await svgDl.path(), 'utf8') : '';
+      let pic = null;
+      try {
+        pic = decodePng(pngBytes);
+      } catch {}
+      previewSize = pic && [pic.w, pic.h];
+      const parses = svg ? await svgParses(page, svg) : false;
+      const calls = await page.evaluate(() => window.__shares.length);
+      check(names.length === 2 && names[0] === 'garden.png' && names[1] === 'garden.svg'
+        && pngBytes.subarray(0, 8).equals(PNG_SIGNATURE) && pic?.w > 500 && pic?.h > 500 && colours(pic) > 6
+        && parses && svg.includes('210mm') && calls === 0,
+        'Export › Share without the Web Share API for files: garden.png (the 3D card) and garden.svg download',
+        `${JSON.stringify(names)}; PNG ${pngBytes.length} bytes ${pic ? `${pic.w}x${pic.h}` : 'unreadable'}; SVG ${svg.length} bytes, parses: ${parses}; navigator.share called ${calls}×`);
+
+      // GIF: 2 s of the opening at 25 frames a second, the preview scaled to 480 px at most.
+      const want = Math.max(2, Math.round(GIF_SECONDS * GIF_FPS));
+      const start = Date.now();
+      const gifs = await downloadsOf(page, 1, 300, () => exportMenu(page, 'gif'));
+      const took = (Date.now() - start) / 1000;
+      const gif = gifs.find((d) => d.suggestedFilename() === 'garden.gif');
+      let g = null, info = `${gifs.map((d) => d.suggestedFilename())} after ${took.toFixed(1)} s`;
+      if (gif) {
+        const bytes = readFileSync(await gif.path());
+        try {
+          g = { ...parseGif(bytes), bytes: bytes.length };
+        } catch (e) {
+          info += `: ${e}`;
+        }
+      }
+      const side = previewSize ? Math.max(...previewSize) : 0;
+      const k = side > GIF_MAX_SIDE ? GIF_MAX_SIDE / side : 1;
+      const size = previewSize && previewSize.map((n) => Math.max(1, Math.round(n * k)));
+      if (g) {
+        const { delays, ...rest } = g;
+        info += `: ${JSON.stringify({ ...rest, delays: [...new Set(delays)] })}; the preview ${previewSize} → ${size}`;
+        Object.assign(measured, { gif_bytes: g.bytes, gif_frames: g.images, gif_size: `${g.w}x${g.h}`, gif_seconds_to_record: Number(took.toFixed(1)) });
+        console.log(`web: Export › GIF: ${g.images} frames, ${g.w}x${g.h}, ${g.bytes} bytes, downloaded ${took.toFixed(1)} s after the click`);
+      }
+      check(gifs.length === 1 && !!g && g.images === want && g.gces === want && g.delays.every((d) => d === Math.round(100 / GIF_FPS))
+        && g.loop && g.trailer && g.outside === 0 && g.full_first && g.bytes <= GIF_MAX_BYTES
+        && !!size && g.w === size[0] && g.h === size[1],
+        `Export › GIF downloads garden.gif: ${want} frames (${GIF_SECONDS} s at ${GIF_FPS}/s), looping, the 3D preview at ${GIF_MAX_SIDE} px at most, ≤ ${GIF_MAX_BYTES / MIB} MiB`, info);
+      await shot(page, 'share-gif');
+    }
+    await ctx.close();
+  }
+
+  // --- Export ▸ Share with the Web Share API for files (navigator.canShare and share stubbed,
+  // as on a phone): the share gets the PNG and the SVG, and the text holds the card's link,
+  // which holds the open design (made by the app: crates/core/src/link.rs in the wasm).
+  {
+    const garden = example('garden');
+    const canShare = () => {
+      window.__shares = [];
+      Object.defineProperty(navigator, 'canShare', { configurable: true, value: (d) => Array.isArray(d?.files) && d.files.length > 0 });
+      Object.defineProperty(navigator, 'share', {
+        configurable: true,
+        value: async (d) => {
+          const files = await Promise.all((d.files ?? []).map(async (f) => ({
+            name: f.name, type: f.type, size: f.size,
+            head: Array.from(new Uint8Array(await f.slice(0, 8).arrayBuffer())),
+            text: f.type === 'image/svg+xml' ? await f.text() : '',
+          })));
+          window.__shares.push({ title: d.title, text: d.text, url: d.url, files });
+        },
+      });
+    };
+    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, JSON.stringify(garden), canShare);
+    await page.goto(url);
+    const { card } = await waitForCard(page, 'share-api-start', () => 320, (i) => i.h, 120);
+    await page.waitForTimeout(1500);
+    if (check(!!card, 'share sheet: the garden card is drawn')) {
+      const dls = [];
+      page.on('download', (d) => dls.push(d));
+      await exportMenu(page, 'share');
+      const until = Date.now() + 30000;
+      let shares = [];
+      while (Date.now() < until && !(shares = await page.evaluate(() => window.__shares)).length) await page.waitForTimeout(250);
+      await page.waitForTimeout(1000);
+      shares = await page.evaluate(() => window.__shares);
+      const s = shares[0];
+      const png = s?.files?.find((f) => f.name === 'garden.png');
+      const svg = s?.files?.find((f) => f.name === 'garden.svg');
+      const parses = svg ? await svgParses(page, svg.text) : false;
+      const files = s?.files?.map((f) => `${f.name} ${f.type} ${f.size} bytes`);
+      check(shares.length === 1 && s.files.length === 2 && png?.type === 'image/png' && png.size > 1000
+        && Buffer.from(png.head).equals(PNG_SIGNATURE) && svg?.type === 'image/svg+xml' && svg.size > 100 && parses && dls.length === 0,
+        'Export › Share with the Web Share API: navigator.share gets garden.png (image/png) and garden.svg (image/svg+xml), nothing downloads',
+        `${shares.length} shares: ${JSON.stringify(files)}; SVG parses: ${parses}; ${dls.length} downloads`);
+      const text = `${s?.text ?? ''} ${s?.url ?? ''}`;
+      const m = /(\S*#d=[A-Za-z0-9_-]+)/.exec(text);
+      let linked = null;
+      try {
+        linked = m && linkDesign(m[1]);
+      } catch {}
+      if (m) {
+        measured.link_chars_garden_app = m[1].length;
+        console.log(`web: the app's link of ${garden.name}: ${m[1].length} characters`);
+      }
+      check(!!m && m[1].startsWith(`${url}#d=`) && s?.title === garden.name && sameFeatures(linked, garden),
+        'Export › Share with the Web Share API: its text holds the card\'s link (#d= at the page\'s address), which holds the open design',
+        `title ${s?.title}; text ${text.slice(0, 120)}…; the link's design: ${linked ? `${linked.features?.length} features` : 'unreadable'}`);
     }
     await ctx.close();
   }

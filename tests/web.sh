@@ -3,7 +3,9 @@
 # first picture's time and the frame times are measured, the page draws the card, a mouse drag
 # adds a box autosaved in localStorage (kept over a reload), the app opens and draws with the
 # network off after one visit (service worker) and a new build replaces the cached one, and on
-# a 390×844 portrait phone page a finger drag adds a box and a pinch turns the 3D card.
+# a 390×844 portrait phone page a finger drag adds a box and a pinch turns the 3D card; a design
+# link opens as a new gallery entry (a damaged one says why), Export › Share downloads or shares
+# the PNG and SVG (the Web Share API stubbed both ways) and Export › GIF downloads the opening.
 #   scripts/web-build && sh tests/web.sh [dist]
 # Installs Debian's chromium if it is missing and playwright-core from npm into
 # ~/.cache/foldlings/playwright (no browser download: it drives /usr/bin/chromium).
