@@ -405,6 +405,9 @@ async function exportMenu(page, item) {
   await page.mouse.click(EXPORT_ITEM_X, y);
 }
 
+// The card's link the app put in its share (Export › Share), opened again later.
+let appLink = null;
+
 const t0 = Date.now();
 const browser = await chromium.launch({
   executablePath: chromiumPath,
@@ -743,6 +746,7 @@ try {
         linked = m && linkDesign(m[1]);
       } catch {}
       if (m) {
+        appLink = m[1];
         measured.link_chars_garden_app = m[1].length;
         console.log(`web: the app's link of ${garden.name}: ${m[1].length} characters`);
       }
@@ -750,6 +754,25 @@ try {
         'Export › Share with the Web Share API: its text holds the card\'s link (#d= at the page\'s address), which holds the open design',
         `title ${s?.title}; text ${text.slice(0, 120)}…; the link's design: ${linked ? `${linked.features?.length} features` : 'unreadable'}`);
     }
+    await ctx.close();
+  }
+
+  // --- The app's own link (the share's, made by the wasm) opened in a fresh browser: the card
+  // comes back as a gallery entry.
+  if (appLink) {
+    const garden = example('garden');
+    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
+    const from = logs.length;
+    await page.goto(appLink);
+    await waitForCard(page, 'link-app', () => 320, (i) => i.h, 120);
+    const said = await logLine('1280x800', `opened “${garden.name}” from the link as a new gallery entry`, from, 30);
+    const stored = await page.evaluate(() => localStorage.getItem('foldlings/designs/garden.json'));
+    let entry = null;
+    try {
+      entry = JSON.parse(stored ?? 'null');
+    } catch {}
+    check(!!said && sameFeatures(entry, garden), 'the app\'s shared link opens in a fresh browser as a gallery entry with the card\'s features',
+      `${said ? 'opened' : 'no line about the link'}; ${entry?.features?.length} features`);
     await ctx.close();
   }
 
