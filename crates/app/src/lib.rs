@@ -28,7 +28,9 @@
 //! key is held (dragging), while shaders compile, and on the kiosk's attract screen. Otherwise it
 //! wakes once every [`IDLE_WAIT`] (clocks, idle timers) or when a notice is due to disappear.
 //! `FOLDLINGS_REDRAW=continuous` draws every frame (frame-time measurements); `foldlings render`
-//! always does.
+//! always does. `FOLDLINGS_REDRAW_LOG=1` logs what asked for frames ([`redraw_log_plugin`]).
+//! Egui asks for a frame after any input it gets, so the UI passes it only changes of the
+//! modifier keys (`ui::quiet_modifiers`: bevy_egui sends them every frame).
 
 pub mod card;
 pub mod doc;
@@ -170,22 +172,117 @@ pub fn redraw_plugin(app: &mut App) {
     app.add_systems(Last, keep_drawing);
 }
 
+/// The notice deadline (in `Time` seconds) the idle wait was last shortened for, if any.
+#[derive(Resource, Default)]
+struct ShortWait(Option<f32>);
+
 fn keep_drawing(world: &mut World) {
     if busy(world).is_some() {
         world.write_message(bevy::window::RequestRedraw);
         return;
     }
-    // A notice disappears at its time: wake then, not up to IDLE_WAIT later.
+    // A notice disappears at its time: wake then, not up to IDLE_WAIT later. The wait is set once
+    // for that moment: a wait changed every frame would itself make Bevy draw every frame (it
+    // redraws at once when the update mode changes).
     let vnow = world.get_resource::<Time>().map_or(0.0, |t| t.elapsed_secs());
-    let wait = world.get_resource::<doc::Notice>().filter(|n| n.visible(vnow)).map_or(IDLE_WAIT, |n| {
-        std::time::Duration::from_secs_f32((n.until - vnow).clamp(0.016, IDLE_WAIT.as_secs_f32()))
-    });
+    let due = world
+        .get_resource::<doc::Notice>()
+        .filter(|n| n.visible(vnow) && n.until - vnow < IDLE_WAIT.as_secs_f32())
+        .map(|n| n.until);
+    let mut short = world.get_resource_or_init::<ShortWait>();
+    if short.0 == due {
+        return;
+    }
+    short.0 = due;
+    let wait = due.map_or(IDLE_WAIT, |until| std::time::Duration::from_secs_f32((until - vnow).max(0.016)));
     let mode = bevy::winit::UpdateMode::reactive_low_power(wait);
     if let Some(mut w) = world.get_resource_mut::<bevy::winit::WinitSettings>()
         && w.focused_mode != mode
     {
         w.focused_mode = mode;
         w.unfocused_mode = mode;
+    }
+}
+
+/// `FOLDLINGS_REDRAW_LOG=1`: log once a second how many frames ran and what asked for them (the
+/// frames that wrote a `RequestRedraw`, [`busy`]'s reasons, egui's repaint causes, changes of the
+/// update mode). For finding what keeps an idle window drawing.
+pub fn redraw_log_plugin(app: &mut App) {
+    app.init_resource::<RedrawLog>();
+    app.add_systems(Last, (redraw_log_busy, redraw_log).chain().after(keep_drawing));
+}
+
+#[derive(Default, Resource)]
+struct RedrawLog {
+    since: f64,
+    frames: u32,
+    requested: u32,
+    egui: u32,
+    reasons: std::collections::BTreeMap<String, u32>,
+    mode: Option<bevy::winit::UpdateMode>,
+    mode_changes: u32,
+}
+
+fn redraw_log(
+    mut log: ResMut<RedrawLog>,
+    time: Res<Time<Real>>,
+    mut redraws: MessageReader<bevy::window::RequestRedraw>,
+    mut contexts: Query<&mut bevy_egui::EguiContext>,
+    settings: Option<Res<bevy::winit::WinitSettings>>,
+) {
+    log.frames += 1;
+    if redraws.read().count() > 0 {
+        log.requested += 1;
+    }
+    for mut c in &mut contexts {
+        let ctx = c.get_mut();
+        if ctx.has_requested_repaint() {
+            log.egui += 1;
+            let (events, delta) = ctx.input(|i| {
+                (
+                    i.raw
+                        .events
+                        .iter()
+                        .map(|e| format!("{e:?}").chars().take(40).collect::<String>())
+                        .collect::<Vec<_>>(),
+                    i.pointer.delta(),
+                )
+            });
+            for e in events {
+                *log.reasons.entry(format!("egui event {e}")).or_default() += 1;
+            }
+            if delta != bevy_egui::egui::Vec2::ZERO {
+                *log.reasons.entry("egui pointer moved".into()).or_default() += 1;
+            }
+            for cause in ctx.repaint_causes() {
+                *log.reasons.entry(format!("egui {}:{} {}", cause.file, cause.line, cause.reason)).or_default() += 1;
+            }
+        }
+    }
+    let mode = settings.map(|s| s.focused_mode);
+    if mode != log.mode {
+        log.mode_changes += 1;
+        log.mode = mode;
+    }
+    let now = time.elapsed_secs_f64();
+    if now - log.since >= 1.0 {
+        info!(
+            "redraw log: {} frames in {:.2} s, {} wrote RequestRedraw, egui asked in {}, update mode changed {} times; {:?}",
+            log.frames,
+            now - log.since,
+            log.requested,
+            log.egui,
+            log.mode_changes,
+            log.reasons
+        );
+        *log = RedrawLog { since: now, mode: log.mode, ..default() };
+    }
+}
+
+/// `busy`'s reason, counted for [`redraw_log`].
+fn redraw_log_busy(world: &mut World) {
+    if let Some(why) = busy(world) {
+        *world.resource_mut::<RedrawLog>().reasons.entry(format!("busy: {why}")).or_default() += 1;
     }
 }
 
@@ -331,6 +428,9 @@ pub fn run(options: Options) -> Result<(), String> {
         app.insert_resource(bevy::winit::WinitSettings::continuous());
     }
     app.add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default());
+    if std::env::var_os("FOLDLINGS_REDRAW_LOG").is_some() {
+        app.add_plugins(redraw_log_plugin);
+    }
     app.insert_resource(doc);
     app.insert_resource(doc::DataDir(data_dir.clone()));
     if let Some(n) = notice {
@@ -439,5 +539,26 @@ mod tests {
             panic!("reactive")
         };
         assert_eq!(wait, IDLE_WAIT, "gone: back to the idle wait");
+    }
+
+    /// Bevy draws a frame at once whenever the update mode changes, so a wait recomputed every
+    /// frame (the time left of a notice) drew every frame while a notice showed.
+    #[test]
+    fn the_wait_for_a_notice_is_set_once_not_every_frame() {
+        let mut world = still_world();
+        let mode = |w: &World| w.resource::<WinitSettings>().focused_mode;
+        *world.resource_mut::<doc::Notice>() = doc::Notice::status("saved".into(), 0.0);
+        world.resource_mut::<Time>().advance_by(std::time::Duration::from_secs_f32(0.5));
+        redraws(&mut world);
+        assert_eq!(mode(&world), UpdateMode::reactive_low_power(IDLE_WAIT), "the notice is far: the idle wait");
+        world.resource_mut::<Time>().advance_by(std::time::Duration::from_secs_f32(doc::NOTICE_SECS - 1.3));
+        redraws(&mut world);
+        let first = mode(&world);
+        assert_ne!(first, UpdateMode::reactive_low_power(IDLE_WAIT), "the notice goes in 0.8 s: a shorter wait");
+        for _ in 0..5 {
+            world.resource_mut::<Time>().advance_by(std::time::Duration::from_millis(30));
+            assert_eq!(redraws(&mut world), 0, "no frame asked for");
+            assert_eq!(mode(&world), first, "frames before the notice goes leave the update mode alone");
+        }
     }
 }

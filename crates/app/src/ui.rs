@@ -23,6 +23,12 @@ pub fn plugin(app: &mut App) {
         .add_systems(Startup, setup)
         .add_systems(Update, (capture, png_export).in_set(AppSet::Input))
         .add_systems(Update, one_window_write.in_set(AppSet::Visuals))
+        .add_systems(
+            PreUpdate,
+            quiet_modifiers
+                .after(bevy_egui::EguiPreUpdateSet::ProcessInput)
+                .before(bevy_egui::EguiPreUpdateSet::BeginPass),
+        )
         .init_resource::<super::card::CardPanel>()
         .init_resource::<super::card::Units>()
         .init_resource::<super::folder::FolderChooser>()
@@ -47,6 +53,42 @@ fn setup(mut commands: Commands) {
         PrimaryEguiContext,
         Name::new("ui camera"),
     ));
+}
+
+/// bevy_egui 0.42 gives egui a `ModifiersChanged` event every frame, changed or not; egui
+/// takes any event as input that needs a repaint, and bevy_egui answers egui's repaint request
+/// with a `RequestRedraw`: an idle window drew every frame (issue 17). Only a change of the
+/// modifier keys reaches egui now (see [`drop_repeated_modifiers`]).
+fn quiet_modifiers(
+    mut inputs: Query<(Entity, &mut bevy_egui::EguiInput)>,
+    mut last: Local<bevy::platform::collections::HashMap<Entity, egui::Modifiers>>,
+) {
+    for (e, mut input) in &mut inputs {
+        if input.events.iter().any(|ev| matches!(ev, egui::Event::ModifiersChanged(_))) {
+            // egui starts with no modifiers held, as `last` does.
+            drop_repeated_modifiers(&mut input.events, last.entry(e).or_default());
+        }
+    }
+}
+
+/// Remove the `ModifiersChanged` events that do not change the modifiers egui last got
+/// (`last`, updated). A lost window focus makes egui forget its modifiers, so after
+/// `WindowFocused(false)` the next state is passed on whatever it is.
+pub fn drop_repeated_modifiers(events: &mut Vec<egui::Event>, last: &mut egui::Modifiers) {
+    let mut known = true;
+    events.retain(|ev| match ev {
+        egui::Event::WindowFocused(false) => {
+            known = false;
+            true
+        }
+        egui::Event::ModifiersChanged(m) => {
+            let keep = !known || m != last;
+            *last = *m;
+            known = true;
+            keep
+        }
+        _ => true,
+    });
 }
 
 /// The cameras share one picture of the window; each would copy all of it to the screen (a
@@ -427,4 +469,65 @@ fn gallery_screen(
         screen.set(Screen::Design);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// One egui pass of `events` on `ctx`; whether egui then asks for another frame.
+    fn pass_asks_for_repaint(ctx: &egui::Context, events: Vec<egui::Event>, t: f64) -> bool {
+        let input = egui::RawInput { events, time: Some(t), ..Default::default() };
+        let mut out = ctx.run_ui(input, |ui| {
+            ui.label("status: 17 ms/frame");
+        });
+        // No painter here: the font texture is not uploaded anywhere.
+        out.textures_delta.clear();
+        ctx.has_requested_repaint()
+    }
+
+    #[test]
+    fn a_modifiers_event_every_frame_keeps_egui_repainting_unless_unchanged_ones_are_dropped() {
+        // As bevy_egui 0.42 feeds egui: the same ModifiersChanged(NONE) each frame.
+        let every_frame = || vec![egui::Event::ModifiersChanged(egui::Modifiers::NONE)];
+        let ctx = egui::Context::default();
+        for i in 0..4 {
+            pass_asks_for_repaint(&ctx, every_frame(), i as f64 * 0.1);
+        }
+        assert!(
+            pass_asks_for_repaint(&ctx, every_frame(), 0.5),
+            "egui takes the repeated event as input and asks for a repaint (the cause of issue 17's busy idle)"
+        );
+        let ctx = egui::Context::default();
+        let mut last = egui::Modifiers::NONE;
+        let mut asked = vec![];
+        for i in 0..6 {
+            let mut ev = every_frame();
+            drop_repeated_modifiers(&mut ev, &mut last);
+            asked.push(pass_asks_for_repaint(&ctx, ev, i as f64 * 0.1));
+        }
+        assert_eq!(asked[3..], [false, false, false], "filtered, a still UI stops asking for frames: {asked:?}");
+    }
+
+    #[test]
+    fn only_changes_of_the_modifiers_are_passed_on() {
+        use egui::{Event, Modifiers};
+        let mut last = Modifiers::NONE;
+        let mut ev = vec![Event::ModifiersChanged(Modifiers::NONE), Event::Text("a".into())];
+        drop_repeated_modifiers(&mut ev, &mut last);
+        assert_eq!(ev, vec![Event::Text("a".into())], "unchanged: dropped, other events kept");
+        let mut ev = vec![Event::ModifiersChanged(Modifiers::CTRL)];
+        drop_repeated_modifiers(&mut ev, &mut last);
+        assert_eq!(ev, vec![Event::ModifiersChanged(Modifiers::CTRL)], "Ctrl pressed: passed on");
+        assert_eq!(last, Modifiers::CTRL, "remembered");
+        let mut ev = vec![Event::ModifiersChanged(Modifiers::CTRL)];
+        drop_repeated_modifiers(&mut ev, &mut last);
+        assert!(ev.is_empty(), "Ctrl still held: nothing new");
+        let mut ev = vec![Event::ModifiersChanged(Modifiers::NONE)];
+        drop_repeated_modifiers(&mut ev, &mut last);
+        assert_eq!(ev, vec![Event::ModifiersChanged(Modifiers::NONE)], "Ctrl released: passed on");
+        let mut ev = vec![Event::WindowFocused(false), Event::ModifiersChanged(Modifiers::NONE)];
+        drop_repeated_modifiers(&mut ev, &mut last);
+        assert_eq!(ev.len(), 2, "after a lost focus the state is passed on even if unchanged: {ev:?}");
+    }
 }
