@@ -5,7 +5,8 @@
 # 20-feature example is opened and animated (Space pressed repeatedly) and the frame time that
 # FrameTimeDiagnosticsPlugin measured is printed.
 #
-# The app is meant to draw only on change (reactive): the idle app's CPU is measured and reported.
+# The app draws only on change (reactive): the idle app's CPU must be under 40 % of drawing every
+# frame, at most 3 frames a second, and Space must wake it to animate the card.
 #
 # FOLDLINGS_BACKEND=vulkan|gl picks the graphics backend (default: automatic; Vulkan on
 # lavapipe here) and the log must show that backend was used. SMOKE_NO_VULKAN=1 is a machine
@@ -133,27 +134,52 @@ if [ "${SMOKE_QUICK:-}" = 1 ]; then
 fi
 
 # Idle: the design open, nothing moving, no input for 8 s. Drawing only on change, the app wakes
-# about once a second; drawing every frame (FOLDLINGS_REDRAW=continuous) it would keep a core
-# busy. CPU seconds from /proc (utime + stime, in clock ticks).
+# once a second (lib.rs IDLE_WAIT); drawing every frame (FOLDLINGS_REDRAW=continuous) it keeps a
+# core busy. CPU seconds from /proc (utime + stime, in clock ticks); frames from the app's redraw
+# log (FOLDLINGS_REDRAW_LOG=1: a line a second with the frames drawn and what asked for them).
+# Then Space on the idle app: the card must animate at once, frame after frame.
 xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
   cpu() { awk -v t="$(getconf CLK_TCK)" "{ printf \"%.2f\", (\$14 + \$15) / t }" "/proc/$1/stat"; }
+  lines() { grep -c "redraw log: " "$1" || true; }
   for mode in reactive continuous; do
-    FOLDLINGS_REDRAW=$mode "$0" "$2/assets/examples/towers.json" > "$1/idle-$mode.log" 2>&1 &
+    log="$1/idle-$mode.log"
+    FOLDLINGS_REDRAW_LOG=1 FOLDLINGS_REDRAW=$mode "$0" "$2/assets/examples/towers.json" > "$log" 2>&1 &
     app=$!
-    xdotool search --sync --onlyvisible --name Foldlings > /dev/null
+    wid=$(xdotool search --sync --onlyvisible --name Foldlings | head -1)
     sleep 4
-    a=$(cpu $app); sleep 8; b=$(cpu $app)
-    echo "$mode $a $b" >> "$1/idle.txt"
+    a=$(cpu $app); l1=$(lines "$log"); sleep 8; b=$(cpu $app); l2=$(lines "$log")
+    echo "$mode $a $b $l1 $l2" >> "$1/idle.txt"
+    if [ $mode = reactive ]; then
+      xdotool windowfocus --sync "$wid" || true
+      xdotool key space
+      sleep 3
+    fi
     kill $app; wait $app || true
   done
 ' "$BIN" "$OUT" "$HERE"
 idle=$(awk '$1 == "reactive" { print $3 - $2 }' "$OUT/idle.txt")
 busy=$(awk '$1 == "continuous" { print $3 - $2 }' "$OUT/idle.txt")
-echo "smoke: idle for 8 s: $idle CPU-s drawing on change, $busy CPU-s drawing every frame"
-# Reported, not yet required: on llvmpipe the reactive app still draws about as often as the
-# continuous one (issue 17: something keeps asking for frames; not found yet).
-awk -v i="$idle" -v b="$busy" 'BEGIN { exit !(i < 0.25 * b && i < 2.0) }' \
-  || echo "smoke: NOTE: the idle app is not idle yet: $idle CPU-s in 8 s (every frame: $busy)"
+# Frames a second in the 8 s (the log's lines that ended in them), in each mode.
+fps() {
+  set -- $(awk -v m="$1" '$1 == m { print $4, $5 }' "$OUT/idle.txt") "$OUT/idle-$1.log"
+  grep "redraw log: " "$3" | sed -n "$(($1 + 1)),$2p" \
+    | sed 's/.*redraw log: \([0-9]*\) frames in \([0-9.]*\) s.*/\1 \2/' \
+    | awk '{ f += $1; t += $2 } END { if (t > 0) printf "%.1f", f / t; else print "none" }'
+}
+idle_fps=$(fps reactive)
+busy_fps=$(fps continuous)
+echo "smoke: idle for 8 s: $idle CPU-s and $idle_fps frames/s drawing on change; $busy CPU-s and $busy_fps frames/s drawing every frame"
+[ "$idle_fps" != none ] || fail "no redraw log from the idle app: $(tail -3 "$OUT/idle-reactive.log")"
+# Robust on a loaded machine: the idle app wakes once a second, the busy one draws all it can.
+awk -v i="$idle" -v b="$busy" 'BEGIN { exit !(i < 0.4 * b) }' \
+  || fail "the idle app is not idle: $idle CPU-s in 8 s, not under 40 % of drawing every frame ($busy); what asked for frames: $(grep "redraw log: " "$OUT/idle-reactive.log" | tail -1 | sed 's/.*redraw log: //')"
+awk -v f="$idle_fps" 'BEGIN { exit !(f <= 3) }' \
+  || fail "the idle app drew $idle_fps frames a second (at most 3: it wakes once a second); $(grep "redraw log: " "$OUT/idle-reactive.log" | tail -1 | sed 's/.*redraw log: //')"
+# Space on the idle app: a second of the log with the card animating and several frames in it.
+anim=$(grep "redraw log: " "$OUT/idle-reactive.log" | sed -n "$(awk '$1 == "reactive" { print $5 + 1 }' "$OUT/idle.txt"),\$p" \
+  | grep "busy: animating" | sed 's/.*redraw log: \([0-9]*\) frames.*/\1/' | sort -n | tail -1)
+[ "${anim:-0}" -ge 4 ] || fail "Space on the idle app did not animate the card frame after frame (best second: ${anim:-no} frames while animating): $(grep "redraw log: " "$OUT/idle-reactive.log" | tail -3 | sed 's/.*redraw log: //')"
+echo "smoke: Space on the idle app animates at once ($anim frames in its busiest second)"
 
 # Frame time with a 20-feature design animating (Space every 0.7 s for ~20 s), every frame drawn.
 xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
