@@ -65,8 +65,8 @@ fn assert_no_gpu_paragraph(o: &Output, what: &str, tried: &[&str]) {
 fn the_app_without_drivers_says_what_to_install_and_exits_2() {
     let data = tempfile::tempdir().expect("temp dir");
     let o = driverless(data.path()).arg(example()).output().expect("the binary runs");
-    // GL is not tried automatically (gpu::AUTO_GL: it cannot present on X11 yet).
-    assert_no_gpu_paragraph(&o, "the app (automatic backend)", &["Vulkan ("]);
+    // The automatic choice tries Vulkan, then GL (gpu::AUTO_GL).
+    assert_no_gpu_paragraph(&o, "the app (automatic backend)", &["Vulkan (", "OpenGL/GLES (EGL) ("]);
     assert!(!text(&o).contains("kiosk"), "not the kiosk: no word of it: {}", text(&o));
 }
 
@@ -76,14 +76,14 @@ fn render_and_kiosk_without_drivers_exit_2_and_the_kiosk_says_it_cannot_show_it(
     let png = data.path().join("out.png");
     let o =
         driverless(data.path()).arg("render").arg(example()).arg("--png").arg(&png).output().expect("the binary runs");
-    assert_no_gpu_paragraph(&o, "render", &["Vulkan ("]);
+    assert_no_gpu_paragraph(&o, "render", &["Vulkan (", "OpenGL/GLES (EGL) ("]);
     assert!(!png.exists(), "no picture was written");
     let o = driverless(data.path())
         .args(["--kiosk", "--export-dir"])
         .arg(data.path().join("kiosk"))
         .output()
         .expect("the binary runs");
-    assert_no_gpu_paragraph(&o, "the kiosk", &["Vulkan ("]);
+    assert_no_gpu_paragraph(&o, "the kiosk", &["Vulkan (", "OpenGL/GLES (EGL) ("]);
     assert!(
         text(&o).contains("The kiosk cannot show this on its screen (no X display: DISPLAY is unset)"),
         "the kiosk says why the screen stays dark: {}",

@@ -30,15 +30,11 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let creation = foldlings_app::gpu::render_creation(&chosen, default()).unwrap_or_else(|e| {
-        eprintln!("{e}");
-        std::process::exit(2)
-    });
-    app.add_plugins(
-        DefaultPlugins
-            .set(WindowPlugin { primary_window: Some(window), ..default() })
-            .set(bevy::render::RenderPlugin { render_creation: creation, ..default() }),
-    );
+    app.add_plugins(foldlings_app::gpu::with_renderer(
+        DefaultPlugins.set(WindowPlugin { primary_window: Some(window), ..default() }),
+        &chosen,
+        default(),
+    ));
     app.add_systems(Startup, |info: Res<bevy::render::renderer::RenderAdapterInfo>| {
         info!("graphics: {:?} on {} ({})", info.backend, info.name, info.driver)
     });

@@ -15,11 +15,17 @@
 //!   install, that the command line still works); the program exits with status 2. Nothing here
 //!   panics: a backend whose driver panics while it is listed counts as one without adapters.
 //!
-//! * On GL the app makes the renderer itself ([`render_creation`]): Bevy 0.19 creates its wgpu
-//!   instance without a display, so EGL falls back to Mesa's surfaceless platform, whose
-//!   configurations cannot draw into a window (Bevy then stops at an empty list of present
-//!   modes). Here the instance gets X11's default display (`$DISPLAY`; the app's winit is built
-//!   for X11 only), and the device is asked for as Bevy asks (its `Functionality` priority).
+//! * On GL the app makes the renderer itself ([`with_renderer`], [`GlRender`]): Bevy 0.19 creates
+//!   its wgpu instance without a display (`bevy_render::renderer::initialize_renderer`:
+//!   `display: None`), so EGL falls back to Mesa's surfaceless platform, whose configurations
+//!   cannot draw into a window. An instance on a display of its own does not do either: wgpu 29
+//!   refuses a window surface whose display handle is not the instance's
+//!   (`CreateSurfaceError::MismatchingDisplayHandle`, wgpu-core `Instance::create_surface`), and
+//!   Bevy's window surfaces carry winit's connection. So the GL instance is made on winit's own
+//!   display connection: `bevy_winit` keeps it as `DisplayHandleWrapper` from the moment its
+//!   event loop exists (`WinitPlugin::build`, before `RenderPlugin`), and [`GlRender`] takes
+//!   `RenderPlugin`'s place in the plugin group, makes the device there (as Bevy asks for it: its
+//!   `Functionality` priority) and adds `RenderPlugin` with it.
 //!
 //! Listing the adapters creates a wgpu instance per backend; it takes tens of milliseconds with
 //! Mesa (the note in BENCHMARKS.md, *Graphics backends*).
@@ -252,16 +258,12 @@ fn list_unguarded(api: Api) -> Listing {
         .collect())
 }
 
+/// Whether the automatic choice falls back to GL (when Vulkan has no graphics card). It was off
+/// while GL could not present on X11 (module documentation); [`GlRender`] makes it draw there.
+const AUTO_GL: bool = true;
+
 /// The backend to start Bevy with, from the environment and the adapters this machine has.
 /// `Err(Ok(..))`: no adapter; `Err(Err(..))`: a bad `FOLDLINGS_BACKEND`.
-/// Whether the automatic choice falls back to GL. Off: on X11, Bevy 0.19 makes the window's
-/// surface with winit's display connection while the GL instance here has its own, and wgpu
-/// refuses it (`CreateSurfaceError: MismatchingDisplayHandle`, a panic in Bevy's
-/// `create_surfaces`; seen under Xvfb with Mesa's llvmpipe). So a machine without Vulkan gets the
-/// clear paragraph and exit status 2 rather than that panic; `FOLDLINGS_BACKEND=gl` still forces
-/// GL, to work on.
-const AUTO_GL: bool = false;
-
 pub fn select() -> Result<Found, Result<NoGpu, String>> {
     let request = request_from_env().map_err(Err)?;
     let name = std::env::var("WGPU_ADAPTER_NAME").ok().filter(|s| !s.is_empty());
@@ -278,40 +280,65 @@ pub fn select() -> Result<Found, Result<NoGpu, String>> {
     choose(&listings, name.as_deref()).map_err(Ok)
 }
 
-/// X11's default display (the server `$DISPLAY` names), for EGL: a null Xlib display asks EGL
-/// to open it itself.
-#[derive(Debug)]
-struct DefaultX11Display;
+/// `plugins` (Bevy's `DefaultPlugins`, set up) with the renderer for the chosen adapter: on Vulkan
+/// (and Metal, Direct3D) Bevy's own `RenderPlugin` made from `settings` limited to that backend; on
+/// GL a [`GlRender`] in its place (module documentation).
+pub fn with_renderer(
+    plugins: bevy::app::PluginGroupBuilder,
+    chosen: &Found,
+    mut settings: bevy::render::settings::WgpuSettings,
+) -> bevy::app::PluginGroupBuilder {
+    use bevy::render::RenderPlugin;
+    settings.backends = Some(chosen.api.backends());
+    if chosen.api != Api::Gl {
+        return plugins.set(RenderPlugin { render_creation: settings.into(), ..Default::default() });
+    }
+    plugins.disable::<RenderPlugin>().add_after::<RenderPlugin>(GlRender { chosen: chosen.clone(), settings })
+}
 
-impl wgpu::rwh::HasDisplayHandle for DefaultX11Display {
-    fn display_handle(&self) -> Result<wgpu::rwh::DisplayHandle<'_>, wgpu::rwh::HandleError> {
-        let raw = wgpu::rwh::RawDisplayHandle::Xlib(wgpu::rwh::XlibDisplayHandle::new(None, 0));
-        // SAFETY: the handle points at nothing (EGL opens the default display), so nothing it
-        // borrows can go away.
-        Ok(unsafe { wgpu::rwh::DisplayHandle::borrow_raw(raw) })
+/// Bevy's `RenderPlugin` on GL, made on winit's display connection once `WinitPlugin` has made
+/// its event loop (module documentation). Without winit (no `DisplayHandleWrapper`) Bevy makes
+/// it as usual. The adapter listed before but not found on that display: the paragraph of
+/// [`NoGpu`] and exit status 2, as for no adapter at all.
+pub struct GlRender {
+    pub chosen: Found,
+    pub settings: bevy::render::settings::WgpuSettings,
+}
+
+impl bevy::app::Plugin for GlRender {
+    fn build(&self, app: &mut bevy::app::App) {
+        let display = app.world().get_resource::<bevy::winit::DisplayHandleWrapper>().map(|d| d.0.clone());
+        let render_creation = match display {
+            None => self.settings.clone().into(),
+            Some(display) => {
+                gl_render_creation(&self.chosen, &self.settings, Box::new(display)).unwrap_or_else(|none| {
+                    eprintln!("{none}");
+                    std::process::exit(2)
+                })
+            }
+        };
+        app.add_plugins(bevy::render::RenderPlugin { render_creation, ..Default::default() });
     }
 }
 
-/// How Bevy's renderer is made for the chosen adapter: on Vulkan (and Metal, Direct3D) Bevy makes
-/// it from `settings` limited to that backend; on GL it is made here on X11's display (module
-/// documentation). `Err`: the GL adapter listed before could not be had on the display.
-pub fn render_creation(
+/// Storage textures a shader stage may use on GL (see [`gl_render_creation`]).
+const GL_STORAGE_TEXTURES: u32 = 4;
+
+/// The GL renderer on `display` (winit's): instance, the adapter chosen from the listing (by
+/// name; else the display's first), device and queue, as Bevy would ask for them.
+fn gl_render_creation(
     chosen: &Found,
-    mut settings: bevy::render::settings::WgpuSettings,
+    settings: &bevy::render::settings::WgpuSettings,
+    display: Box<dyn wgpu::wgt::WgpuHasDisplayHandle>,
 ) -> Result<bevy::render::settings::RenderCreation, NoGpu> {
-    settings.backends = Some(chosen.api.backends());
-    if chosen.api != Api::Gl || std::env::var_os("DISPLAY").is_none_or(|d| d.is_empty()) {
-        return Ok(settings.into());
-    }
     let fail = |why: String| NoGpu { tried: vec![(Api::Gl, why)], name: None, kiosk: KioskScreen::No };
-    let mut desc = wgpu::InstanceDescriptor::new_with_display_handle(Box::new(DefaultX11Display));
+    let mut desc = wgpu::InstanceDescriptor::new_with_display_handle(display);
     desc.backends = wgpu::Backends::GL;
     desc.flags = settings.instance_flags;
     desc.memory_budget_thresholds = settings.instance_memory_budget_thresholds;
     desc.backend_options.gl.gles_minor_version = settings.gles3_minor_version;
     let instance = wgpu::Instance::new(desc);
     let adapters = bevy::tasks::block_on(instance.enumerate_adapters(wgpu::Backends::GL));
-    // The adapter chosen from the surfaceless listing, by name; else the display's first.
     let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
     let Some(adapter) = adapters
         .iter()
@@ -319,11 +346,7 @@ pub fn render_creation(
         .or((!adapters.is_empty()).then_some(0))
         .map(|i| adapters[i].clone())
     else {
-        return Err(fail(format!(
-            "{} was listed, but no adapter on the X display {:?}",
-            chosen.name,
-            std::env::var("DISPLAY").unwrap_or_default()
-        )));
+        return Err(fail(format!("{} was listed, but the window's display has no GL adapter", chosen.name)));
     };
     let info = adapter.get_info();
     // As bevy_render's initialize_renderer with its default priority (Functionality).
@@ -339,6 +362,13 @@ pub fn render_creation(
     if let Some(c) = settings.constrained_limits.as_ref() {
         limits = limits.or_worse_values_from(c);
     }
+    // Bevy's SSAO makes its compute pipelines at start on any device with 5 storage textures a
+    // stage, and naga 29 writes its depth gather (`preprocess_depth.wgsl`: textureGather with an
+    // offset on a depth texture) as GLSL that Mesa refuses (`textureGatherOffset(sampler2DShadow,
+    // vec2, ivec2, int)`); Bevy 0.19 quits on that error. The app has no SSAO: with 4 the plugin
+    // leaves itself out (its own check).
+    limits.max_storage_textures_per_shader_stage =
+        limits.max_storage_textures_per_shader_stage.min(GL_STORAGE_TEXTURES);
     let device_desc = wgpu::DeviceDescriptor {
         label: settings.device_label.as_deref(),
         required_features: features,
@@ -369,6 +399,19 @@ mod tests {
 
     fn found(api: Api, name: &str, software: bool) -> Found {
         Found { api, name: name.into(), driver: String::new(), software }
+    }
+
+    #[test]
+    fn gl_takes_the_render_plugins_place_and_vulkan_keeps_bevys() {
+        use bevy::app::PluginGroup;
+        use bevy::render::RenderPlugin;
+        let vk = with_renderer(bevy::DefaultPlugins.build(), &found(Api::Vulkan, "llvmpipe", true), Default::default());
+        assert!(vk.enabled::<RenderPlugin>() && !vk.contains::<GlRender>(), "Vulkan: Bevy's RenderPlugin makes it");
+        let gl = with_renderer(bevy::DefaultPlugins.build(), &found(Api::Gl, "llvmpipe", true), Default::default());
+        assert!(
+            !gl.enabled::<RenderPlugin>() && gl.enabled::<GlRender>(),
+            "GL: GlRender in RenderPlugin's place (it adds RenderPlugin on winit's display)"
+        );
     }
 
     #[test]

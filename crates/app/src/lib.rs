@@ -406,14 +406,11 @@ pub fn run(options: Options) -> Result<(), String> {
     // The backend and adapter are chosen before Bevy starts (gpu.rs): no adapter is a clear
     // paragraph and exit status 2, never Bevy's panic.
     #[cfg(not(target_arch = "wasm32"))]
-    let (plugins, chosen) =
-        match gpu::select().and_then(|c| gpu::render_creation(&c, default()).map(|r| (c, r)).map_err(Ok)) {
-            Ok((chosen, creation)) => {
-                (plugins.set(bevy::render::RenderPlugin { render_creation: creation, ..default() }), chosen)
-            }
-            Err(Err(bad_request)) => return Err(bad_request),
-            Err(Ok(none)) => return Err(no_adapter(none, kiosk.is_some())),
-        };
+    let (plugins, chosen) = match gpu::select() {
+        Ok(chosen) => (gpu::with_renderer(plugins, &chosen, default()), chosen),
+        Err(Err(bad_request)) => return Err(bad_request),
+        Err(Ok(none)) => return Err(no_adapter(none, kiosk.is_some())),
+    };
     let mut app = App::new();
     app.add_plugins(plugins);
     #[cfg(not(target_arch = "wasm32"))]
