@@ -62,6 +62,8 @@ fn style(ctx: &egui::Context) {
         s.spacing.interact_size = egui::vec2(48.0, 52.0);
         s.spacing.item_spacing = egui::vec2(10.0, 8.0);
         s.spacing.icon_width = 26.0;
+        // No blinking cursor: each blink would draw frames without end (ui.rs, issue 17).
+        s.visuals.text_cursor.blink = false;
     });
 }
 

@@ -174,6 +174,9 @@ fn toolbar(
             s.spacing.interact_size.y = 32.0;
             s.spacing.item_spacing = egui::vec2(5.0, 6.0);
             s.spacing.slider_width = 90.0;
+            // A blinking text cursor asks egui for a frame at each blink, and bevy_egui draws at
+            // once for any such request: a focused text field drew every frame (issue 17).
+            s.visuals.text_cursor.blink = false;
         });
         seen.0 = true;
     }
