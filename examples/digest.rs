@@ -32,17 +32,19 @@ fn main() {
                     foldlings_export::fold_text(&m, a, None).hash(&mut files);
                 }
                 format!("{:?}", foldlings_core::collision::sweep(&m)).hash(&mut files);
-                // The cutter flavours, the print flavour's scale bar, and a sheet of two copies.
+                // The cutter flavours, the print flavour's scale bar, and a sheet of two copies. An
+                // error is hashed as its words (`Err("…")`), as when errors were text.
+                let words = |r: Result<String, foldlings_export::SvgError>| r.map_err(|e| e.to_string());
                 for flavor in foldlings_export::Flavor::ALL {
-                    format!("{:?}", foldlings_export::svg_flavored(&m, Some(name.as_str()), flavor, false))
+                    format!("{:?}", words(foldlings_export::svg_flavored(&m, Some(name.as_str()), flavor, false)))
                         .hash(&mut files);
                     format!(
                         "{:?}",
-                        foldlings_export::svg_sheet(&[(&m, None), (&m, Some("two"))], (600.0, 400.0), flavor)
+                        words(foldlings_export::svg_sheet(&[(&m, None), (&m, Some("two"))], (600.0, 400.0), flavor))
                     )
                     .hash(&mut files);
                 }
-                format!("{:?}", foldlings_export::svg_flavored(&m, None, foldlings_export::Flavor::Print, true))
+                format!("{:?}", words(foldlings_export::svg_flavored(&m, None, foldlings_export::Flavor::Print, true)))
                     .hash(&mut files);
                 for e in &m.graph.edges {
                     format!("{:?}", e.seg).hash(&mut edges);

@@ -10,7 +10,7 @@
 use super::AppSet;
 use super::store;
 use bevy::prelude::*;
-use foldlings_core::design::{Design, FeatureSpec};
+use foldlings_core::design::{Design, DesignError, FeatureSpec};
 use foldlings_core::edit::{self as core_edit, EditError};
 use foldlings_core::model::Model;
 use foldlings_export as export;
@@ -45,24 +45,50 @@ pub struct Doc {
     pub drag: Option<(Design, Model)>,
 }
 
+/// Why [`Doc::open`] found no design to open: the file given (`None`: the built-in example) does
+/// not load or does not fold. Its words are the command line's message.
+#[derive(Debug)]
+pub enum OpenError {
+    Load(Option<PathBuf>, DesignError),
+    Refused(Option<PathBuf>, foldlings_core::Refusal),
+}
+
+impl std::fmt::Display for OpenError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (OpenError::Load(p, _) | OpenError::Refused(p, _)) = self;
+        if let Some(p) = p {
+            write!(f, "{}: ", p.display())?;
+        }
+        match self {
+            OpenError::Load(_, e) => e.fmt(f),
+            OpenError::Refused(_, r) => r.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for OpenError {}
+
 impl Doc {
-    /// A document for an already valid design. Errors: the core's refusal, as text.
-    pub fn new(design: Design) -> Result<Doc, String> {
-        let model = Model::solve(&design).map_err(|r| r.to_string())?;
+    /// A document for an already valid design. Errors: the core's refusal.
+    pub fn new(design: Design) -> Result<Doc, foldlings_core::Refusal> {
+        let model = Model::solve(&design)?;
         Ok(Doc { design, model, undo: vec![], redo: vec![], revision: 1, solves: 1, file: None, drag: None })
     }
 
     /// The design to open: `path` if given, else the autosave in `data_dir`, else the city
     /// example. A broken autosave falls back to the example with a notice (second value).
-    pub fn open(path: Option<&Path>, data_dir: &Path) -> Result<(Doc, Option<String>), String> {
+    pub fn open(path: Option<&Path>, data_dir: &Path) -> Result<(Doc, Option<String>), OpenError> {
         if let Some(p) = path {
-            let d = Design::load(p).map_err(|e| format!("{}: {e}", p.display()))?;
-            return Doc::new(d).map(|d| (d, None)).map_err(|e| format!("{}: {e}", p.display()));
+            let d = Design::load(p).map_err(|e| OpenError::Load(Some(p.to_path_buf()), e))?;
+            return Doc::new(d).map(|d| (d, None)).map_err(|r| OpenError::Refused(Some(p.to_path_buf()), r));
         }
         let auto = autosave_path(data_dir);
         let mut notice = None;
         if store::exists(&auto) {
-            match store::load_design(&auto).map_err(|e| e.to_string()).and_then(Doc::new) {
+            match store::load_design(&auto)
+                .map_err(|e| e.to_string())
+                .and_then(|d| Doc::new(d).map_err(|r| r.to_string()))
+            {
                 Ok(mut d) => {
                     let link = auto.with_extension("file");
                     d.file = store::read(&link).ok().map(|s| PathBuf::from(s.trim())).filter(|p| store::exists(p));
@@ -71,8 +97,8 @@ impl Doc {
                 Err(e) => notice = Some(format!("could not reopen the autosaved design ({e}); opened the example")),
             }
         }
-        let city = Design::from_json(EXAMPLES[0].1).map_err(|e| e.to_string())?;
-        Ok((Doc::new(city)?, notice))
+        let city = Design::from_json(EXAMPLES[0].1).map_err(|e| OpenError::Load(None, e))?;
+        Ok((Doc::new(city).map_err(|r| OpenError::Refused(None, r))?, notice))
     }
 
     /// Try a new design: solved and accepted (undo step recorded), or refused (unchanged).

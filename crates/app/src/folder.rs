@@ -57,22 +57,54 @@ pub fn subfolders(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
+/// Why [`choose`] refused a folder; its words are the chooser's message.
+#[derive(Debug)]
+pub enum FolderError {
+    /// Not an absolute path.
+    NotFullPath(PathBuf),
+    /// A file is there.
+    NotAFolder(PathBuf),
+    /// The folder could not be made.
+    Make(PathBuf, std::io::Error),
+    /// The folder does not take a file.
+    Write(PathBuf, std::io::Error),
+    /// The data folder could not be made.
+    DataDir(std::io::Error),
+    /// The choice could not be written into the data folder.
+    Remember(std::io::Error),
+}
+
+impl std::fmt::Display for FolderError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FolderError::NotFullPath(d) => write!(f, "{} is not a full path (start it with /)", d.display()),
+            FolderError::NotAFolder(d) => write!(f, "{} is a file, not a folder", d.display()),
+            FolderError::Make(d, e) => write!(f, "cannot make the folder {}: {e}", d.display()),
+            FolderError::Write(d, e) => write!(f, "cannot write in {}: {e}", d.display()),
+            FolderError::DataDir(e) => e.fmt(f),
+            FolderError::Remember(e) => write!(f, "cannot remember the folder: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for FolderError {}
+
 /// Make `dir` the export folder: it is created if missing and must take a file; the choice is
 /// remembered in the data folder. Errors say what is wrong, and nothing is remembered then.
-pub fn choose(data_dir: &Path, dir: &Path) -> Result<PathBuf, String> {
+pub fn choose(data_dir: &Path, dir: &Path) -> Result<PathBuf, FolderError> {
     if !dir.is_absolute() {
-        return Err(format!("{} is not a full path (start it with /)", dir.display()));
+        return Err(FolderError::NotFullPath(dir.to_path_buf()));
     }
     if dir.exists() && !dir.is_dir() {
-        return Err(format!("{} is a file, not a folder", dir.display()));
+        return Err(FolderError::NotAFolder(dir.to_path_buf()));
     }
-    std::fs::create_dir_all(dir).map_err(|e| format!("cannot make the folder {}: {e}", dir.display()))?;
+    std::fs::create_dir_all(dir).map_err(|e| FolderError::Make(dir.to_path_buf(), e))?;
     let probe = dir.join(".foldlings-write-test");
-    std::fs::write(&probe, b"").map_err(|e| format!("cannot write in {}: {e}", dir.display()))?;
+    std::fs::write(&probe, b"").map_err(|e| FolderError::Write(dir.to_path_buf(), e))?;
     let _ = std::fs::remove_file(&probe);
-    std::fs::create_dir_all(data_dir).map_err(|e| e.to_string())?;
+    std::fs::create_dir_all(data_dir).map_err(FolderError::DataDir)?;
     foldlings_export::write_atomic(&data_dir.join(PICK_FILE), dir.to_string_lossy().as_bytes())
-        .map_err(|e| format!("cannot remember the folder: {e}"))?;
+        .map_err(FolderError::Remember)?;
     Ok(dir.to_path_buf())
 }
 
@@ -146,7 +178,7 @@ pub fn show(ctx: &egui::Context, st: &mut FolderChooser, data_dir: &Path) -> Opt
                         chosen = Some(format!("exports go to {}", p.display()));
                         st.message = None;
                     }
-                    Err(e) => st.message = Some(e),
+                    Err(e) => st.message = Some(e.to_string()),
                 }
             }
             if ui.button("Default").on_hover_text("the documents folder").clicked() {
@@ -176,15 +208,17 @@ mod tests {
         let target = tempfile::tempdir().expect("temp dir");
         assert_eq!(export_dir(data.path()), data.path().join("exports"), "a test data folder exports into itself");
         let pick = target.path().join("cards").join("2026");
-        assert_eq!(choose(data.path(), &pick), Ok(pick.clone()), "a missing folder is made");
+        assert_eq!(choose(data.path(), &pick).unwrap(), pick, "a missing folder is made");
         assert!(pick.is_dir(), "made");
         assert_eq!(export_dir(data.path()), pick, "remembered and used");
         let file = target.path().join("note.txt");
         std::fs::write(&file, "x").unwrap();
         let e = choose(data.path(), &file).expect_err("a file is not a folder");
-        assert!(e.contains("is a file"), "{e}");
+        assert!(matches!(&e, FolderError::NotAFolder(p) if *p == file), "{e:?}");
+        assert!(e.to_string().contains("is a file"), "{e}");
         let e = choose(data.path(), Path::new("relative/dir")).expect_err("relative");
-        assert!(e.contains("full path"), "{e}");
+        assert!(matches!(e, FolderError::NotFullPath(_)), "{e:?}");
+        assert!(e.to_string().contains("full path"), "{e}");
         assert_eq!(export_dir(data.path()), pick, "a refused pick changes nothing");
         std::fs::create_dir_all(pick.join("sub")).unwrap();
         std::fs::create_dir_all(pick.join(".hidden")).unwrap();

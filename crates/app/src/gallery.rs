@@ -4,7 +4,7 @@
 
 use super::doc::{self, DataDir, Doc, EXAMPLES, Edit};
 use super::store;
-use foldlings_core::design::Design;
+use foldlings_core::design::{Design, DesignError};
 use foldlings_core::model::{Model, Orientation};
 use std::path::{Path, PathBuf};
 
@@ -18,7 +18,7 @@ pub struct Entry {
     /// `None`: a built-in example.
     pub path: Option<PathBuf>,
     pub name: String,
-    pub design: Result<Design, String>,
+    pub design: Result<Design, DesignError>,
     /// Thumbnail: triangles of each paper plane in sheet mm (vertices, indices), by orientation.
     pub thumb: Vec<(Vec<[f32; 2]>, Vec<u16>, Orientation)>,
 }
@@ -33,7 +33,7 @@ pub fn thumb(d: &Design) -> Vec<(Vec<[f32; 2]>, Vec<u16>, Orientation)> {
         .collect()
 }
 
-fn entry(path: Option<PathBuf>, fallback: &str, design: Result<Design, String>) -> Entry {
+fn entry(path: Option<PathBuf>, fallback: &str, design: Result<Design, DesignError>) -> Entry {
     let name = design.as_ref().ok().and_then(|d| d.name.clone()).unwrap_or_else(|| fallback.to_string());
     let thumb = design.as_ref().map(thumb).unwrap_or_default();
     Entry { path, name, design, thumb }
@@ -46,12 +46,12 @@ pub fn list(data_dir: &Path) -> Vec<Entry> {
         .into_iter()
         .map(|p| {
             let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-            let d = store::load_design(&p).map_err(|e| e.to_string());
+            let d = store::load_design(&p);
             entry(Some(p), &stem, d)
         })
         .collect();
     for (name, json) in EXAMPLES {
-        out.push(entry(None, name, Design::from_json(json).map_err(|e| e.to_string())));
+        out.push(entry(None, name, Design::from_json(json)));
     }
     out
 }
@@ -82,21 +82,44 @@ pub fn new_design(data_dir: &Path) -> std::io::Result<(PathBuf, Design)> {
     add(data_dir, &d).map(|p| (p, d))
 }
 
-pub fn duplicate(data_dir: &Path, path: &Path) -> Result<PathBuf, String> {
-    let mut d = store::load_design(path).map_err(|e| e.to_string())?;
-    d.name = Some(format!("{} copy", d.name.as_deref().unwrap_or("card")));
-    add(data_dir, &d).map_err(|e| e.to_string())
+/// Why a gallery file operation failed; its words are the gallery's message.
+#[derive(Debug)]
+pub enum GalleryError {
+    /// The design file does not load.
+    Load(DesignError),
+    /// The design file could not be written.
+    Save(std::io::Error),
+    /// The file at the path could not be removed.
+    Delete(PathBuf, std::io::Error),
 }
 
-pub fn rename(path: &Path, name: &str) -> Result<(), String> {
-    let mut d = store::load_design(path).map_err(|e| e.to_string())?;
+impl std::fmt::Display for GalleryError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            GalleryError::Load(e) => e.fmt(f),
+            GalleryError::Save(e) => e.fmt(f),
+            GalleryError::Delete(p, e) => write!(f, "cannot delete {}: {e}", p.display()),
+        }
+    }
+}
+
+impl std::error::Error for GalleryError {}
+
+pub fn duplicate(data_dir: &Path, path: &Path) -> Result<PathBuf, GalleryError> {
+    let mut d = store::load_design(path).map_err(GalleryError::Load)?;
+    d.name = Some(format!("{} copy", d.name.as_deref().unwrap_or("card")));
+    add(data_dir, &d).map_err(GalleryError::Save)
+}
+
+pub fn rename(path: &Path, name: &str) -> Result<(), GalleryError> {
+    let mut d = store::load_design(path).map_err(GalleryError::Load)?;
     let name = name.trim();
     d.name = (!name.is_empty()).then(|| name.to_string());
-    doc::save_to(path, &d).map_err(|e| e.to_string())
+    doc::save_to(path, &d).map_err(GalleryError::Save)
 }
 
-pub fn delete(path: &Path) -> Result<(), String> {
-    store::remove(path).map_err(|e| format!("cannot delete {}: {e}", path.display()))
+pub fn delete(path: &Path) -> Result<(), GalleryError> {
+    store::remove(path).map_err(|e| GalleryError::Delete(path.to_path_buf(), e))
 }
 
 /// The gallery's contents (egui); it is on screen in [`crate::mode::Screen::Gallery`].
@@ -175,13 +198,13 @@ pub fn show(ctx: &bevy_egui::egui::Context, g: &mut Gallery, dir: &DataDir, doc:
                                         }
                                         if ui.button("Duplicate").clicked() {
                                             if let Err(m) = duplicate(&dir.0, p) {
-                                                g.message = Some(m);
+                                                g.message = Some(m.to_string());
                                             }
                                             refresh = true;
                                         }
                                         if ui.button("Delete").clicked() {
                                             if let Err(m) = delete(p) {
-                                                g.message = Some(m);
+                                                g.message = Some(m.to_string());
                                             }
                                             refresh = true;
                                         }
@@ -196,7 +219,7 @@ pub fn show(ctx: &bevy_egui::egui::Context, g: &mut Gallery, dir: &DataDir, doc:
                                         match rename(&rp, &text) {
                                             Ok(()) if doc.file.as_ref() == Some(&rp) => edits.push(Edit::Rename(text)),
                                             Ok(()) => {}
-                                            Err(m) => g.message = Some(m),
+                                            Err(m) => g.message = Some(m.to_string()),
                                         }
                                         g.renaming = None;
                                         refresh = true;
@@ -212,7 +235,7 @@ pub fn show(ctx: &bevy_egui::egui::Context, g: &mut Gallery, dir: &DataDir, doc:
                                             Ok(p) => edits.push(Edit::Open { design: d.clone(), file: Some(p) }),
                                             Err(err) => g.message = Some(format!("cannot copy the example: {err}")),
                                         },
-                                        (Err(m), _) => g.message = Some(m.clone()),
+                                        (Err(m), _) => g.message = Some(m.to_string()),
                                     }
                                     if !edits.is_empty() {
                                         stay = false;

@@ -291,7 +291,7 @@ fn recover(dir: Option<Res<doc::DataDir>>, kiosk: Res<Kiosk>, mut state: ResMut<
                 Some(format!("the design left on screen at the last stop is queued as ticket {}", label(t.number)));
             let _ = std::fs::remove_file(doc::autosave_path(&dir.0));
         }
-        Err(e) => state.operator_message = Some(e),
+        Err(e) => state.operator_message = Some(e.to_string()),
     }
 }
 
@@ -414,13 +414,13 @@ fn commands(
             KioskCmd::Reexport(p) if operating => {
                 state.operator_message = Some(match reexport(&kiosk.export_dir, p, &kiosk.settings) {
                     Ok(out) => format!("wrote {}", out.display()),
-                    Err(e) => e,
+                    Err(e) => e.to_string(),
                 });
             }
             KioskCmd::Delete(p) if operating => {
                 state.operator_message = Some(match delete(&kiosk.export_dir, p) {
                     Ok(n) => format!("deleted {} ({n} files)", p.display()),
-                    Err(e) => e,
+                    Err(e) => e.to_string(),
                 });
             }
             KioskCmd::SetSettings(s) if operating => {

@@ -394,7 +394,7 @@ fn operator(
                         };
                         ui.label(egui::RichText::new(format!("{} — {made}", clock(q.modified))).small());
                         if let Err(e) = &q.design {
-                            ui.colored_label(egui::Color32::LIGHT_RED, e);
+                            ui.colored_label(egui::Color32::LIGHT_RED, e.to_string());
                         }
                         ui.horizontal(|ui| {
                             let again = if q.cutters.is_empty() { "Export" } else { "Re-export" };

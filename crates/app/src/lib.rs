@@ -271,9 +271,9 @@ pub fn run(options: Options) -> Result<(), String> {
     // First run (nothing autosaved, no file given): start on the gallery, over the example.
     let first_run = options.design.is_none() && !store::exists(&doc::autosave_path(&data_dir));
     let (doc, notice) = if kiosk.is_some() {
-        (doc::Doc::new(kiosk::blank())?, None)
+        (doc::Doc::new(kiosk::blank()).map_err(|r| r.to_string())?, None)
     } else {
-        doc::Doc::open(options.design.as_deref(), &data_dir)?
+        doc::Doc::open(options.design.as_deref(), &data_dir).map_err(|e| e.to_string())?
     };
     // A browser without usable storage: say so (the design still works, unsaved).
     let notice = notice.or_else(|| store::available().err());

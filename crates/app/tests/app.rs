@@ -145,6 +145,15 @@ fn dragging_a_box_adds_a_feature_its_entities_an_undo_step_and_an_autosave() {
     let (reopened, notice) = Doc::open(None, dir.path()).expect("reopens");
     assert_eq!(reopened.design.to_json(), saved.to_json());
     assert!(notice.is_none());
+    // A file given that does not load is an error naming it (the command line prints it).
+    let broken = dir.path().join("broken.json");
+    std::fs::write(&broken, "{ nope").unwrap();
+    let e = Doc::open(Some(&broken), dir.path()).err().expect("a broken file is refused");
+    assert!(
+        matches!(&e, doc::OpenError::Load(Some(p), foldlings_core::design::DesignError::Syntax(_)) if *p == broken),
+        "{e:?}"
+    );
+    assert!(e.to_string().starts_with(&format!("{}: not a valid design file", broken.display())), "{e}");
 }
 
 #[test]
@@ -517,7 +526,9 @@ fn gallery_new_open_rename_duplicate_delete_and_autosave_to_the_gallery_file() {
     assert!(names.contains(&"My tower".to_string()) && names.contains(&"My tower copy".to_string()), "{names:?}");
     gallery::delete(&copy).unwrap();
     assert_eq!(gallery::list(dir.path()).iter().filter(|e| e.path.is_some()).count(), 1);
-    assert!(gallery::delete(&copy).unwrap_err().contains("cannot delete"), "a clear message, no panic");
+    let e = gallery::delete(&copy).unwrap_err();
+    assert!(matches!(&e, gallery::GalleryError::Delete(p, _) if *p == copy), "{e:?}");
+    assert!(e.to_string().contains("cannot delete"), "a clear message, no panic");
     std::fs::write(gallery::designs_dir(dir.path()).join("broken.json"), "{ not json").unwrap();
     let broken = gallery::list(dir.path()).into_iter().find(|e| e.name == "broken").expect("listed");
     assert!(broken.design.is_err(), "a broken file is shown as broken, not a crash");

@@ -265,30 +265,68 @@ pub const PLOTTER_STROKE: f64 = 0.1;
 pub const SCALE_BAR: f64 = 50.0;
 pub const SCALE_BAR_MARGIN: f64 = 5.0;
 
+/// Why an SVG could not be made ([`svg_flavored`], [`svg_doc`], [`svg_sheet`]); its words are
+/// the command line's and the app's message.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SvgError {
+    /// A scale bar was asked of a cutting flavour (which would cut it).
+    ScaleBarFlavor(Flavor),
+    /// The card (width, height in mm) is too small to hold the scale bar.
+    ScaleBarTooSmall { width: f64, height: f64 },
+    /// Design `index` (from 0) of a sheet, `card` (width, height in mm), does not fit on the
+    /// `sheet` after the ones before it.
+    SheetFull { index: usize, card: (f64, f64), sheet: (f64, f64) },
+}
+
+impl std::fmt::Display for SvgError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            SvgError::ScaleBarFlavor(flavor) => write!(
+                f,
+                "a scale bar is only for --svg-flavor print: a {} would cut it",
+                if flavor == Flavor::Laser { "laser" } else { "plotter" }
+            ),
+            SvgError::ScaleBarTooSmall { width, height } => write!(
+                f,
+                "the card ({} × {} mm) is too small for the {} mm scale bar (it needs {} × {} mm)",
+                num(width),
+                num(height),
+                num(SCALE_BAR),
+                num(SCALE_BAR + 2.0 * SCALE_BAR_MARGIN),
+                num(4.0 * SCALE_BAR_MARGIN)
+            ),
+            SvgError::SheetFull { index, card, sheet } => write!(
+                f,
+                "design {} ({} × {} mm) does not fit on the {} × {} mm sheet after the ones before it",
+                index + 1,
+                card.0,
+                card.1,
+                sheet.0,
+                sheet.1
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SvgError {}
+
 /// SVG of the flat pattern in a flavour. `Print` without a scale bar is exactly [`svg`]. The
 /// scale bar (print only; a 50 mm line with end ticks in a group `scale`, 5 mm from the
 /// bottom-left corner) is for checking a print's size; it is not a cut, mountain or valley
 /// line, so a checker that wants every line to be one refuses it, and a cutter would cut it.
 /// Errors: a scale bar on another flavour, or on a card too small to hold it.
-pub fn svg_flavored(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: bool) -> Result<String, String> {
+pub fn svg_flavored(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: bool) -> Result<String, SvgError> {
     Ok(svg_doc(m, title, flavor, scale_bar)?.write())
 }
 
 /// [`svg_flavored`] before it is written: its layers, for a sheet of several designs or a test.
-pub fn svg_doc(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: bool) -> Result<SvgDoc, String> {
+pub fn svg_doc(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: bool) -> Result<SvgDoc, SvgError> {
     let (w, h) = (m.sketch.card.width, m.sketch.card.height);
     match (flavor, scale_bar) {
         (Flavor::Print, false) => return Ok(print_doc(m, title)),
         (Flavor::Print, true) => {
             if w < SCALE_BAR + 2.0 * SCALE_BAR_MARGIN || h < 4.0 * SCALE_BAR_MARGIN {
-                return Err(format!(
-                    "the card ({} × {} mm) is too small for the {} mm scale bar (it needs {} × {} mm)",
-                    num(w),
-                    num(h),
-                    num(SCALE_BAR),
-                    num(SCALE_BAR + 2.0 * SCALE_BAR_MARGIN),
-                    num(4.0 * SCALE_BAR_MARGIN)
-                ));
+                return Err(SvgError::ScaleBarTooSmall { width: w, height: h });
             }
             let mut doc = print_doc(m, title);
             let (x0, x1, y) = (SCALE_BAR_MARGIN, SCALE_BAR_MARGIN + SCALE_BAR, h - SCALE_BAR_MARGIN);
@@ -312,10 +350,7 @@ pub fn svg_doc(m: &Model, title: Option<&str>, flavor: Flavor, scale_bar: bool) 
             return Ok(doc);
         }
         (_, true) => {
-            return Err(format!(
-                "a scale bar is only for --svg-flavor print: a {} would cut it",
-                if flavor == Flavor::Laser { "laser" } else { "plotter" }
-            ));
+            return Err(SvgError::ScaleBarFlavor(flavor));
         }
         _ => {}
     }
@@ -782,10 +817,12 @@ mod tests {
             "only the bar is added"
         );
         let e = svg_flavored(&m, None, Flavor::Laser, true).unwrap_err();
-        assert!(e.contains("only for --svg-flavor print"), "{e}");
+        assert_eq!(e, SvgError::ScaleBarFlavor(Flavor::Laser));
+        assert!(e.to_string().contains("only for --svg-flavor print"), "{e}");
         let small = Model::solve(&Design::new(40.0, 80.0)).unwrap();
         let e = svg_flavored(&small, None, Flavor::Print, true).unwrap_err();
-        assert!(e.contains("too small"), "{e}");
+        assert_eq!(e, SvgError::ScaleBarTooSmall { width: 40.0, height: 80.0 });
+        assert!(e.to_string().contains("too small"), "{e}");
     }
 
     #[test]
@@ -1113,18 +1150,9 @@ pub fn layout(cards: &[(f64, f64)], sheet: (f64, f64)) -> Result<Vec<(f64, f64)>
 
 /// Several designs on one cutter sheet: each design's layers (as its flavour draws them) go
 /// into the sheet's layers of the same id, moved into place with a translation.
-pub fn svg_sheet(parts: &[(&Model, Option<&str>)], sheet: (f64, f64), flavor: Flavor) -> Result<String, String> {
+pub fn svg_sheet(parts: &[(&Model, Option<&str>)], sheet: (f64, f64), flavor: Flavor) -> Result<String, SvgError> {
     let cards: Vec<(f64, f64)> = parts.iter().map(|(m, _)| (m.sketch.card.width, m.sketch.card.height)).collect();
-    let places = layout(&cards, sheet).map_err(|i| {
-        format!(
-            "design {} ({} × {} mm) does not fit on the {} × {} mm sheet after the ones before it",
-            i + 1,
-            cards[i].0,
-            cards[i].1,
-            sheet.0,
-            sheet.1
-        )
-    })?;
+    let places = layout(&cards, sheet).map_err(|index| SvgError::SheetFull { index, card: cards[index], sheet })?;
     // Each layer of the sheet holds that layer of every design, moved into place (the style of
     // the first design that has it; a flavour styles a layer the same in every design).
     let mut doc = SvgDoc::new(sheet, Some(&format!("{} Foldlings designs on one sheet", parts.len())));
@@ -1189,7 +1217,8 @@ mod sheet_tests {
             );
         }
         let e = svg_sheet(&[(&ma, None), (&ma, None)], (300.0, 230.0), Flavor::Print).unwrap_err();
-        assert!(e.contains("design 2"), "{e}");
+        assert!(matches!(e, SvgError::SheetFull { index: 1, sheet: (300.0, 230.0), .. }), "{e:?}");
+        assert!(e.to_string().contains("design 2"), "{e}");
     }
 
     #[test]

@@ -78,16 +78,34 @@ fn draw(c: &mut Content, seg: &PathSeg, ox: f64, oy: f64) {
     c.stroke();
 }
 
+/// Why [`printable`] refused: the card (width, height in mm) does not fit on the paper at 1:1
+/// with its scale bar and legend.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TooBig {
+    pub card: (f64, f64),
+    pub paper: Paper,
+}
+
+impl std::fmt::Display for TooBig {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let ((w, h), (pw, ph)) = (self.card, self.paper.size());
+        write!(
+            f,
+            "the {w} × {h} mm card does not fit on {} ({pw} × {ph} mm) at 1:1 with its scale bar; \
+             print the SVG on a larger sheet",
+            if self.paper == Paper::A4 { "A4" } else { "US Letter" }
+        )
+    }
+}
+
+impl std::error::Error for TooBig {}
+
 /// The printable PDF of a solved design.
-pub fn printable(m: &Model, title: Option<&str>, paper: Paper) -> Result<Vec<u8>, String> {
+pub fn printable(m: &Model, title: Option<&str>, paper: Paper) -> Result<Vec<u8>, TooBig> {
     let (pw, ph) = paper.size();
     let (w, h) = (m.sketch.card.width, m.sketch.card.height);
     if w > pw - 2.0 * MARGIN || h > ph - 2.0 * MARGIN - BELOW - 8.0 {
-        return Err(format!(
-            "the {w} × {h} mm card does not fit on {} ({pw} × {ph} mm) at 1:1 with its scale bar; \
-             print the SVG on a larger sheet",
-            if paper == Paper::A4 { "A4" } else { "US Letter" }
-        ));
+        return Err(TooBig { card: (w, h), paper });
     }
     let (ox, oy) = ((pw - w) / 2.0, MARGIN + 8.0);
     let mm = [PT as f32, 0.0, 0.0, -(PT as f32), 0.0, (ph * PT) as f32];
@@ -290,7 +308,8 @@ mod tests {
     fn a_card_too_big_for_the_paper_is_refused() {
         let m = Model::solve(&Design::new(200.0, 280.0)).unwrap();
         let e = printable(&m, None, Paper::A4).unwrap_err();
-        assert!(e.contains("does not fit on A4"), "{e}");
+        assert_eq!(e, TooBig { card: (200.0, 280.0), paper: Paper::A4 });
+        assert!(e.to_string().contains("does not fit on A4"), "{e}");
         assert_eq!(Paper::parse("Letter"), Some(Paper::Letter));
         assert_eq!(Paper::parse("a3"), None);
     }

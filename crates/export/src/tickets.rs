@@ -6,14 +6,68 @@
 //! the folder; and the operator's queue ([`queue`], [`reexport`], [`delete`]).
 
 use crate as export;
-use crate::Flavor;
-use foldlings_core::design::Design;
+use crate::{Flavor, SvgError};
+use foldlings_core::Refusal;
+use foldlings_core::design::{Design, DesignError};
 use foldlings_core::fabrication::{self, Profile};
 use foldlings_core::model::Model;
 use serde::{Deserialize, Serialize};
 use std::io::Write as _;
 use std::path::{Component, Path, PathBuf};
 use std::time::SystemTime;
+
+// ---------------------------------------------------------------------------------------------
+// Errors
+
+/// Why a ticket, a re-export or a deletion failed. Its words are the operator's and the visitor's
+/// message (the kiosk shows them as they are).
+#[derive(Debug)]
+pub enum TicketError {
+    /// A file name that is not one plain name in its folder ([`file_in`]).
+    RefusedName(String),
+    /// The design does not fold, so there is no cutter file.
+    DoesNotFold(Refusal),
+    /// The cutter SVG could not be made.
+    Svg(SvgError),
+    /// The export folder `dir` cannot be written ([`folder_error`]'s words).
+    Folder { dir: PathBuf, error: std::io::Error },
+    /// Every ticket number tried was taken.
+    NoFreeNumber { dir: PathBuf },
+    /// The path is not a ticketed design directly in the folder.
+    NotQueued(PathBuf),
+    /// A queued design file does not load.
+    Load { path: PathBuf, error: DesignError },
+    /// Every cutter file name tried for the design `stem` was taken.
+    NoFreeName { stem: String, dir: PathBuf },
+    /// A file (named as `what`) could not be removed.
+    Delete { what: String, error: std::io::Error },
+}
+
+impl std::fmt::Display for TicketError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            TicketError::RefusedName(name) => write!(f, "refused file name {name:?}"),
+            TicketError::DoesNotFold(r) => write!(f, "the design does not fold: {r}"),
+            TicketError::Svg(e) => e.fmt(f),
+            TicketError::Folder { dir, error } => f.write_str(&folder_error(dir, error)),
+            TicketError::NoFreeNumber { dir } => {
+                write!(f, "no free ticket number in {} after {MAX_TRIES} tries", dir.display())
+            }
+            TicketError::NotQueued(p) => write!(f, "{} is not a design in the queue", p.display()),
+            TicketError::Load { path, error } => write!(f, "{}: {error}", path.display()),
+            TicketError::NoFreeName { stem, dir } => write!(f, "no free file name for {stem} in {}", dir.display()),
+            TicketError::Delete { what, error } => write!(f, "cannot delete {what}: {error}"),
+        }
+    }
+}
+
+impl std::error::Error for TicketError {}
+
+impl From<SvgError> for TicketError {
+    fn from(e: SvgError) -> Self {
+        TicketError::Svg(e)
+    }
+}
 
 // ---------------------------------------------------------------------------------------------
 // Settings
@@ -123,11 +177,11 @@ pub fn safe_name(name: &str) -> String {
 }
 
 /// `dir/name`, refused unless `name` is one plain file name (no separators, `..`, root or NUL).
-pub fn file_in(dir: &Path, name: &str) -> Result<PathBuf, String> {
+pub fn file_in(dir: &Path, name: &str) -> Result<PathBuf, TicketError> {
     let mut parts = Path::new(name).components();
     let plain = matches!(parts.next(), Some(Component::Normal(_))) && parts.next().is_none();
     if !plain || name.contains(['/', '\\', '\0']) || name.starts_with('.') {
-        return Err(format!("refused file name {name:?}"));
+        return Err(TicketError::RefusedName(name.into()));
     }
     Ok(dir.join(name))
 }
@@ -189,9 +243,9 @@ fn cutter_name(stem: &str, flavor: Flavor, k: u32) -> String {
     if k <= 1 { format!("{stem}.{}.svg", flavor.name()) } else { format!("{stem}.{}-{k}.svg", flavor.name()) }
 }
 
-fn cutter_svg(design: &Design, settings: &Settings) -> Result<String, String> {
-    let m = Model::solve(design).map_err(|r| format!("the design does not fold: {r}"))?;
-    export::svg_flavored(&m, design.name.as_deref(), settings.flavor(), false)
+fn cutter_svg(design: &Design, settings: &Settings) -> Result<String, TicketError> {
+    let m = Model::solve(design).map_err(TicketError::DoesNotFold)?;
+    Ok(export::svg_flavored(&m, design.name.as_deref(), settings.flavor(), false)?)
 }
 
 /// A problem with the export folder, in words for the operator.
@@ -202,7 +256,7 @@ pub fn folder_error(dir: &Path, e: impl std::fmt::Display) -> String {
 /// Save `design` under a new ticket in `dir`: `NNN-name.json` (with the operator's profile)
 /// and, with `cutter`, `NNN-name.FLAVOR.svg`. The number is the next free one
 /// ([`next_number`]); see [`write_ticket_from`].
-pub fn write_ticket(dir: &Path, design: &Design, settings: &Settings, cutter: bool) -> Result<Ticket, String> {
+pub fn write_ticket(dir: &Path, design: &Design, settings: &Settings, cutter: bool) -> Result<Ticket, TicketError> {
     write_ticket_from(dir, next_number(dir), design, settings, cutter)
 }
 
@@ -216,14 +270,15 @@ pub fn write_ticket_from(
     design: &Design,
     settings: &Settings,
     cutter: bool,
-) -> Result<Ticket, String> {
+) -> Result<Ticket, TicketError> {
     let settings = settings.normalized();
     let mut d = design.clone();
     d.profile = settings.profile.clone();
     let json = d.to_json();
     let svg = if cutter { Some(cutter_svg(&d, &settings)?) } else { None };
     let reserved = dir.join(TICKETS);
-    std::fs::create_dir_all(&reserved).map_err(|e| folder_error(dir, e))?;
+    let folder = |error| TicketError::Folder { dir: dir.to_path_buf(), error };
+    std::fs::create_dir_all(&reserved).map_err(folder)?;
     let name = safe_name(d.name.as_deref().unwrap_or(""));
     let mut n = start.max(1);
     for _ in 0..MAX_TRIES {
@@ -232,7 +287,7 @@ pub fn write_ticket_from(
         match write_new(&file_in(&reserved, &label(this))?, b"") {
             Ok(()) => {}
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(folder_error(dir, e)),
+            Err(e) => return Err(folder(e)),
         }
         if number_used(dir, this) {
             continue;
@@ -242,7 +297,7 @@ pub fn write_ticket_from(
         match write_new(&design_path, json.as_bytes()) {
             Ok(()) => {}
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(folder_error(dir, e)),
+            Err(e) => return Err(folder(e)),
         }
         let Some(svg) = &svg else { return Ok(Ticket { number: this, design: design_path, cutter: None }) };
         let cut = file_in(dir, &cutter_name(&stem, settings.flavor(), 1))?;
@@ -251,12 +306,12 @@ pub fn write_ticket_from(
             Err(e) => {
                 let _ = std::fs::remove_file(&design_path);
                 if e.kind() != std::io::ErrorKind::AlreadyExists {
-                    return Err(folder_error(dir, e));
+                    return Err(folder(e));
                 }
             }
         }
     }
-    Err(format!("no free ticket number in {} after {MAX_TRIES} tries", dir.display()))
+    Err(TicketError::NoFreeNumber { dir: dir.to_path_buf() })
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -267,7 +322,7 @@ pub fn write_ticket_from(
 pub struct QueueEntry {
     pub number: u32,
     pub design_path: PathBuf,
-    pub design: Result<Design, String>,
+    pub design: Result<Design, DesignError>,
     /// Cutter files written for it, oldest name first.
     pub cutters: Vec<PathBuf>,
     pub modified: SystemTime,
@@ -313,7 +368,7 @@ pub fn queue(dir: &Path) -> Vec<QueueEntry> {
                 .collect();
             cutters.sort();
             let modified = std::fs::metadata(p).and_then(|m| m.modified()).unwrap_or(SystemTime::UNIX_EPOCH);
-            let design = Design::load(p).map_err(|e| e.to_string());
+            let design = Design::load(p);
             Some(QueueEntry { number, design_path: p.clone(), design, cutters, modified })
         })
         .collect();
@@ -322,18 +377,19 @@ pub fn queue(dir: &Path) -> Vec<QueueEntry> {
 }
 
 /// A queued design file: directly in `dir` and named like one.
-fn queued(dir: &Path, design_path: &Path) -> Result<(), String> {
+fn queued(dir: &Path, design_path: &Path) -> Result<(), TicketError> {
     let name = design_path.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     let inside = design_path.parent() == Some(dir) && ticket_number(&name).is_some() && name.ends_with(".json");
-    if inside { Ok(()) } else { Err(format!("{} is not a design in the queue", design_path.display())) }
+    if inside { Ok(()) } else { Err(TicketError::NotQueued(design_path.to_path_buf())) }
 }
 
 /// Write a new cutter file for a queued design with `settings` (never replacing one): returns
 /// its path.
-pub fn reexport(dir: &Path, design_path: &Path, settings: &Settings) -> Result<PathBuf, String> {
+pub fn reexport(dir: &Path, design_path: &Path, settings: &Settings) -> Result<PathBuf, TicketError> {
     queued(dir, design_path)?;
     let settings = settings.normalized();
-    let mut d = Design::load(design_path).map_err(|e| format!("{}: {e}", design_path.display()))?;
+    let mut d =
+        Design::load(design_path).map_err(|error| TicketError::Load { path: design_path.to_path_buf(), error })?;
     d.profile = settings.profile.clone();
     let svg = cutter_svg(&d, &settings)?;
     let stem = stem_of(design_path);
@@ -342,25 +398,25 @@ pub fn reexport(dir: &Path, design_path: &Path, settings: &Settings) -> Result<P
         match write_new(&p, svg.as_bytes()) {
             Ok(()) => return Ok(p),
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(folder_error(dir, e)),
+            Err(error) => return Err(TicketError::Folder { dir: dir.to_path_buf(), error }),
         }
     }
-    Err(format!("no free file name for {stem} in {}", dir.display()))
+    Err(TicketError::NoFreeName { stem, dir: dir.to_path_buf() })
 }
 
 /// Delete a queued design and its cutter files (its ticket number is never given out again).
 /// Returns the files removed.
-pub fn delete(dir: &Path, design_path: &Path) -> Result<usize, String> {
+pub fn delete(dir: &Path, design_path: &Path) -> Result<usize, TicketError> {
     queued(dir, design_path)?;
     let stem = stem_of(design_path);
     let mut n = 0;
     if let Some(e) = queue(dir).into_iter().find(|e| e.design_path == design_path) {
         for c in &e.cutters {
-            std::fs::remove_file(c).map_err(|err| format!("cannot delete {}: {err}", c.display()))?;
+            std::fs::remove_file(c).map_err(|error| TicketError::Delete { what: c.display().to_string(), error })?;
             n += 1;
         }
     }
-    std::fs::remove_file(design_path).map_err(|e| format!("cannot delete {stem}: {e}"))?;
+    std::fs::remove_file(design_path).map_err(|error| TicketError::Delete { what: stem, error })?;
     Ok(n + 1)
 }
 
@@ -402,9 +458,11 @@ mod tests {
     #[test]
     fn file_in_refuses_anything_but_a_plain_name() {
         let d = Path::new("/tmp/q");
-        assert_eq!(file_in(d, "001-card.json"), Ok(d.join("001-card.json")));
+        assert_eq!(file_in(d, "001-card.json").unwrap(), d.join("001-card.json"));
         for bad in ["../x", "/etc/passwd", "a/b", "..", ".", "", ".hidden", "a\0b", "a\\b"] {
-            assert!(file_in(d, bad).is_err(), "{bad:?} refused");
+            let e = file_in(d, bad).expect_err("refused");
+            assert!(matches!(&e, TicketError::RefusedName(n) if n == bad), "{bad:?} refused: {e:?}");
+            assert_eq!(e.to_string(), format!("refused file name {bad:?}"));
         }
     }
 
@@ -545,9 +603,12 @@ mod tests {
         assert_ne!(r1, r2, "a second re-export gets its own file");
         assert!(std::fs::read_to_string(&r1).unwrap().contains(export::LASER_CUT), "laser flavour");
         assert_eq!(queue(dir).iter().find(|e| e.number == a.number).unwrap().cutters.len(), 3);
-        assert!(reexport(dir, Path::new("/etc/passwd"), &laser).is_err(), "only queued designs");
-        assert!(delete(dir, &dir.join("../x.json")).is_err(), "only queued designs");
-        assert_eq!(delete(dir, &a.design), Ok(4), "the design and its three cutter files");
+        let e = reexport(dir, Path::new("/etc/passwd"), &laser).unwrap_err();
+        assert!(matches!(e, TicketError::NotQueued(_)), "only queued designs: {e:?}");
+        assert_eq!(e.to_string(), "/etc/passwd is not a design in the queue");
+        let e = delete(dir, &dir.join("../x.json")).unwrap_err();
+        assert!(matches!(e, TicketError::NotQueued(_)), "only queued designs: {e:?}");
+        assert_eq!(delete(dir, &a.design).unwrap(), 4, "the design and its three cutter files");
         assert_eq!(queue(dir).len(), 1);
         let c = write_ticket(dir, &card(None), &Settings::default(), false).unwrap();
         assert!(c.number > a.number.max(b.number), "a deleted ticket's number is not reused");
@@ -559,7 +620,8 @@ mod tests {
         let file = root.path().join("not-a-folder");
         std::fs::write(&file, "x").unwrap();
         let e = write_ticket(&file, &card(None), &Settings::default(), true).unwrap_err();
-        assert!(e.contains("cannot write to the export folder"), "{e}");
+        assert!(matches!(&e, TicketError::Folder { dir, .. } if *dir == file), "{e:?}");
+        assert!(e.to_string().contains("cannot write to the export folder"), "{e}");
         assert!(queue(&file).is_empty());
     }
 
