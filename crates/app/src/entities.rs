@@ -254,10 +254,10 @@ pub fn propagate_orientation(
             // A joint flips what it passes on.
             inherited.flip()
         } else {
-            if let Ok((_, mut f)) = planes.get_mut(e) {
-                if f.0 != inherited {
-                    f.0 = inherited;
-                }
+            if let Ok((_, mut f)) = planes.get_mut(e)
+                && f.0 != inherited
+            {
+                f.0 = inherited;
             }
             inherited
         };

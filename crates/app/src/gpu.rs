@@ -284,6 +284,7 @@ pub fn select() -> Result<Found, Result<NoGpu, String>> {
 struct DefaultX11Display;
 
 impl wgpu::rwh::HasDisplayHandle for DefaultX11Display {
+    #[allow(unsafe_code, reason = "raw-window-handle has no safe constructor for a borrowed Xlib display")]
     fn display_handle(&self) -> Result<wgpu::rwh::DisplayHandle<'_>, wgpu::rwh::HandleError> {
         let raw = wgpu::rwh::RawDisplayHandle::Xlib(wgpu::rwh::XlibDisplayHandle::new(None, 0));
         // SAFETY: the handle points at nothing (EGL opens the default display), so nothing it
@@ -339,6 +340,7 @@ pub fn render_creation(
     if let Some(c) = settings.constrained_limits.as_ref() {
         limits = limits.or_worse_values_from(c);
     }
+    #[allow(unsafe_code, reason = "wgpu's experimental features are enabled only through an unsafe call")]
     let device_desc = wgpu::DeviceDescriptor {
         label: settings.device_label.as_deref(),
         required_features: features,

@@ -167,7 +167,7 @@ pub struct Attract {
 }
 
 /// What the kiosk's screens show (which screen is on is the [`Screen`] state).
-#[derive(Resource, Clone, Debug)]
+#[derive(Resource, Clone, Debug, Default)]
 pub struct KioskState {
     pub attract: Attract,
     /// The last ticket, shown large on [`Screen::Ticket`].
@@ -182,20 +182,6 @@ pub struct KioskState {
     pub queued_revision: Option<u64>,
     /// Tickets written since start.
     pub tickets: u32,
-}
-
-impl Default for KioskState {
-    fn default() -> Self {
-        KioskState {
-            attract: Attract::default(),
-            ticket: None,
-            exit_allowed: false,
-            problem: None,
-            operator_message: None,
-            queued_revision: None,
-            tickets: 0,
-        }
-    }
 }
 
 /// Commands from the kiosk's screens (and tests).

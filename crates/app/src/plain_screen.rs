@@ -209,7 +209,7 @@ impl PlainScreen {
             .find(|f| f.depth == img.depth)
             .ok_or("no pixmap format for the screen's depth")?;
         let bpp = format.bits_per_pixel as usize;
-        if bpp % 8 != 0 || bpp == 0 {
+        if !bpp.is_multiple_of(8) || bpp == 0 {
             return Err(format!("{bpp} bits a pixel is not handled").into());
         }
         let pad = format.scanline_pad as usize;

@@ -112,7 +112,7 @@ impl FreeformTool {
                 if pts.last().is_none_or(|&l| dist(l, p) >= SAMPLE_MM) {
                     pts.push(p);
                 }
-                let fx = (pts.len() >= 3).then(|| Effect::Commit(FeatureSpec::Freeform { points: pts }));
+                let fx = (pts.len() >= 3).then_some(Effect::Commit(FeatureSpec::Freeform { points: pts }));
                 (FreeformTool::Idle, fx)
             }
             (_, Cancel) => (FreeformTool::Idle, None),
@@ -675,12 +675,10 @@ pub fn tool_system(
                     edits.write(Edit::EndDrag);
                 }
             }
-            Some(Effect::DragCancel) => {
-                if grab.0.take().is_some() {
-                    edits.write(Edit::CancelDrag);
-                }
+            Some(Effect::DragCancel) if grab.0.take().is_some() => {
+                edits.write(Edit::CancelDrag);
             }
-            None => {}
+            Some(Effect::DragCancel) | None => {}
         }
     }
 }

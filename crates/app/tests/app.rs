@@ -551,7 +551,7 @@ fn polygon_taps_and_vfold_cut_then_point_become_features() {
         click_mm(&mut app, p);
     }
     assert!(doc(&app).design.features.is_empty(), "not closed yet");
-    match &*app.world().resource::<Tool>() {
+    match app.world().resource::<Tool>() {
         Tool::Polygon(t) => assert_eq!(t.points.len(), 4, "four vertices placed"),
         t => panic!("polygon tool expected, got {t:?}"),
     }
