@@ -369,6 +369,7 @@ fn gl_render_creation(
     // leaves itself out (its own check).
     limits.max_storage_textures_per_shader_stage =
         limits.max_storage_textures_per_shader_stage.min(GL_STORAGE_TEXTURES);
+    #[allow(unsafe_code, reason = "wgpu's experimental features are enabled only through an unsafe call")]
     let device_desc = wgpu::DeviceDescriptor {
         label: settings.device_label.as_deref(),
         required_features: features,

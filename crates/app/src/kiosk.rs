@@ -167,7 +167,7 @@ pub struct Attract {
 }
 
 /// What the kiosk's screens show (which screen is on is the [`Screen`] state).
-#[derive(Resource, Clone, Debug)]
+#[derive(Resource, Clone, Debug, Default)]
 pub struct KioskState {
     pub attract: Attract,
     /// The last ticket, shown large on [`Screen::Ticket`].
@@ -182,20 +182,6 @@ pub struct KioskState {
     pub queued_revision: Option<u64>,
     /// Tickets written since start.
     pub tickets: u32,
-}
-
-impl Default for KioskState {
-    fn default() -> Self {
-        KioskState {
-            attract: Attract::default(),
-            ticket: None,
-            exit_allowed: false,
-            problem: None,
-            operator_message: None,
-            queued_revision: None,
-            tickets: 0,
-        }
-    }
 }
 
 /// Commands from the kiosk's screens (and tests).
@@ -291,7 +277,7 @@ fn recover(dir: Option<Res<doc::DataDir>>, kiosk: Res<Kiosk>, mut state: ResMut<
                 Some(format!("the design left on screen at the last stop is queued as ticket {}", label(t.number)));
             let _ = std::fs::remove_file(doc::autosave_path(&dir.0));
         }
-        Err(e) => state.operator_message = Some(e),
+        Err(e) => state.operator_message = Some(e.to_string()),
     }
 }
 
@@ -414,13 +400,13 @@ fn commands(
             KioskCmd::Reexport(p) if operating => {
                 state.operator_message = Some(match reexport(&kiosk.export_dir, p, &kiosk.settings) {
                     Ok(out) => format!("wrote {}", out.display()),
-                    Err(e) => e,
+                    Err(e) => e.to_string(),
                 });
             }
             KioskCmd::Delete(p) if operating => {
                 state.operator_message = Some(match delete(&kiosk.export_dir, p) {
                     Ok(n) => format!("deleted {} ({n} files)", p.display()),
-                    Err(e) => e,
+                    Err(e) => e.to_string(),
                 });
             }
             KioskCmd::SetSettings(s) if operating => {
