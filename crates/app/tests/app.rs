@@ -1347,9 +1347,9 @@ fn dragging_the_top_fold_of_a_polygon_with_a_box_on_it_carries_the_box_every_fra
     let mut d = empty();
     d.features
         .push(FeatureSpec::Polygon { points: vec![[24., 150.], [124., 150.], [124., 80.], [74., 40.], [24., 80.]] });
-    let (mut app, _dir) = app_with(d);
+    let (app, _dir) = app_with(d);
     let (top, mid) = (fold_y(&app, FoldRole::Top), fold_y(&app, FoldRole::Middle));
-    // A box standing on the house's middle fold, drawn through the app.
+    // A box standing on the house's middle fold: the app opened on both.
     let mut d = doc(&app).design.clone();
     d.features.push(FeatureSpec::Box { from: [60., mid - 8.0], to: [88., mid + 10.0] });
     let (mut app, _dir) = app_with(d);
