@@ -78,7 +78,25 @@ pub fn plugin(app: &mut App) {
     );
 }
 
-fn setup(mut commands: Commands) {
+/// The sketch's one material: opaque (every colour of the sketch is), so its meshes go through
+/// the 2D opaque pass with a depth test instead of the blended transparent pass, which on a
+/// software renderer reads every covered pixel back to blend it (issue 17).
+/// `FOLDLINGS_SKETCH_BLEND=1` draws them blended as before (measurements).
+#[derive(Resource)]
+pub struct SketchMaterial(pub Handle<ColorMaterial>);
+
+fn setup(mut commands: Commands, materials: Option<ResMut<Assets<ColorMaterial>>>) {
+    let alpha_mode = if std::env::var_os("FOLDLINGS_SKETCH_BLEND").is_some() {
+        bevy::sprite_render::AlphaMode2d::Blend
+    } else {
+        bevy::sprite_render::AlphaMode2d::Opaque
+    };
+    // (Headless tests have no renderer and no material assets.)
+    let material = materials
+        .map(|mut m| m.add(ColorMaterial { color: Color::WHITE, alpha_mode, ..default() }))
+        .unwrap_or_default();
+    commands.insert_resource(SketchMaterial(material.clone()));
+    let mat = || MeshMaterial2d(material.clone());
     commands.spawn((
         super::flat_camera(0, ClearColorConfig::Custom(BACKGROUND)),
         RenderLayers::layer(SKETCH_LAYER),
@@ -86,9 +104,17 @@ fn setup(mut commands: Commands) {
         Name::new("sketch camera"),
     ));
     let hidden = Visibility::Hidden;
-    commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 4.0), RenderLayers::layer(SKETCH_LAYER), Highlight));
     commands.spawn((
         speck(),
+        mat(),
+        hidden,
+        Transform::from_xyz(0.0, 0.0, 4.0),
+        RenderLayers::layer(SKETCH_LAYER),
+        Highlight,
+    ));
+    commands.spawn((
+        speck(),
+        mat(),
         hidden,
         Transform::from_xyz(0.0, 0.0, 4.5),
         RenderLayers::layer(SKETCH_LAYER),
@@ -96,14 +122,23 @@ fn setup(mut commands: Commands) {
     ));
     commands.spawn((
         speck(),
+        mat(),
         hidden,
         Transform::from_xyz(0.0, 0.0, 4.6),
         RenderLayers::layer(SKETCH_LAYER),
         GuideShape,
     ));
-    commands.spawn((speck(), hidden, Transform::from_xyz(0.0, 0.0, 5.0), RenderLayers::layer(SKETCH_LAYER), ToolShape));
     commands.spawn((
         speck(),
+        mat(),
+        hidden,
+        Transform::from_xyz(0.0, 0.0, 5.0),
+        RenderLayers::layer(SKETCH_LAYER),
+        ToolShape,
+    ));
+    commands.spawn((
+        speck(),
+        mat(),
         hidden,
         Transform::from_xyz(0.0, 0.0, 6.0),
         RenderLayers::layer(SKETCH_LAYER),
@@ -111,6 +146,7 @@ fn setup(mut commands: Commands) {
     ));
     commands.spawn((
         speck(),
+        mat(),
         hidden,
         Transform::from_xyz(0.0, 0.0, 6.5),
         RenderLayers::layer(SKETCH_LAYER),
@@ -240,6 +276,7 @@ fn build_sketch(
     edges: Query<&EdgeNode>,
     new_edges: Query<(), Added<EdgeNode>>,
     old: Query<Entity, With<SketchPaint>>,
+    material: Res<SketchMaterial>,
 ) {
     if new_edges.is_empty() && new_facing.is_empty() && !layout.is_changed() {
         return;
@@ -255,17 +292,23 @@ fn build_sketch(
     let paint = |commands: &mut Commands, shape: Shape, z: f32| {
         commands.spawn((
             shape,
+            MeshMaterial2d(material.0.clone()),
             Transform::from_xyz(0.0, 0.0, z),
             RenderLayers::layer(SKETCH_LAYER),
             SketchPaint,
             Spawned,
         ));
     };
-    // Fills by colour (`None`: holes, painted in the background colour above the paper). Planes
-    // are faces of one planar graph and never overlap, so the even-odd rule over all the rings
-    // of one colour fills exactly those planes.
+    // Fills by colour. Planes are faces of one planar graph and never overlap, so the even-odd
+    // rule over all the rings of one colour fills exactly those planes. Holes are not filled:
+    // no paper covers them, so they show the background the camera clears to (painting them in
+    // that colour shaded their pixels twice; `FOLDLINGS_HOLE_FILL=1` does, for measurements).
+    let hole_fill = std::env::var_os("FOLDLINGS_HOLE_FILL").is_some();
     let mut fills: Vec<(Option<Orientation>, Vec<Vec<Vec2>>)> = vec![];
     for (plane, facing) in &planes {
+        if plane.hole && !hole_fill {
+            continue;
+        }
         let key = (!plane.hole).then_some(facing.0);
         let rings =
             m.graph.face_rings(plane.index, geom::FLATTEN_TOL).into_iter().map(|r| r.into_iter().map(w2).collect());
