@@ -140,8 +140,9 @@ impl Model {
 /// The checks of the whole card find *that* a design cannot fold, not which feature made it so.
 /// Name the feature whose addition first breaks it, as a user adding features one by one would
 /// have seen: the shortest failing prefix, found by binary search (a few more solves, only on
-/// refusal; none past the `known` features that fold together when only the last is left).
-/// Falls back to the whole design's refusal where prefixes do not behave.
+/// refusal). When the first `known` features are known to fold together, the search starts
+/// after them and tries the next one first: when that one breaks, one solve of part of the
+/// design names it. The whole design's refusal stands when even the empty card does not fold.
 fn first_failure(design: &Design, whole: Refusal, known: usize) -> Refusal {
     let prefix = |k: usize| -> Result<(), Refusal> {
         let mut d = Design { features: design.features[..k].to_vec(), options: vec![], ..design.clone() };
