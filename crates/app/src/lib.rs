@@ -177,26 +177,32 @@ pub fn redraw_plugin(app: &mut App) {
 struct ShortWait(Option<f32>);
 
 fn keep_drawing(world: &mut World) {
-    if busy(world).is_some() {
+    use bevy::winit::{UpdateMode, WinitSettings};
+    let current = world.get_resource::<WinitSettings>().map(|w| w.focused_mode);
+    let mode = if busy(world).is_some() {
+        // Frame after frame while something moves: continuous until it stops, and a redraw asked
+        // for as well. A redraw request alone once stalled under load (two frames of an opening,
+        // then none until the next input: tests/smoke.sh).
         world.write_message(bevy::window::RequestRedraw);
-        return;
-    }
-    // A notice disappears at its time: wake then, not up to IDLE_WAIT later. The wait is set once
-    // for that moment: a wait changed every frame would itself make Bevy draw every frame (it
-    // redraws at once when the update mode changes).
-    let vnow = world.get_resource::<Time>().map_or(0.0, |t| t.elapsed_secs());
-    let due = world
-        .get_resource::<doc::Notice>()
-        .filter(|n| n.visible(vnow) && n.until - vnow < IDLE_WAIT.as_secs_f32())
-        .map(|n| n.until);
-    let mut short = world.get_resource_or_init::<ShortWait>();
-    if short.0 == due {
-        return;
-    }
-    short.0 = due;
-    let wait = due.map_or(IDLE_WAIT, |until| std::time::Duration::from_secs_f32((until - vnow).max(0.016)));
-    let mode = bevy::winit::UpdateMode::reactive_low_power(wait);
-    if let Some(mut w) = world.get_resource_mut::<bevy::winit::WinitSettings>()
+        UpdateMode::Continuous
+    } else {
+        // A notice disappears at its time: wake then, not up to IDLE_WAIT later. The wait is set
+        // once for that moment: a wait changed every frame would itself make Bevy draw every
+        // frame (it redraws at once when the update mode changes).
+        let vnow = world.get_resource::<Time>().map_or(0.0, |t| t.elapsed_secs());
+        let due = world
+            .get_resource::<doc::Notice>()
+            .filter(|n| n.visible(vnow) && n.until - vnow < IDLE_WAIT.as_secs_f32())
+            .map(|n| n.until);
+        let mut short = world.get_resource_or_init::<ShortWait>();
+        if short.0 == due && current != Some(UpdateMode::Continuous) {
+            return;
+        }
+        short.0 = due;
+        let wait = due.map_or(IDLE_WAIT, |until| std::time::Duration::from_secs_f32((until - vnow).max(0.016)));
+        UpdateMode::reactive_low_power(wait)
+    };
+    if let Some(mut w) = world.get_resource_mut::<WinitSettings>()
         && w.focused_mode != mode
     {
         w.focused_mode = mode;
@@ -500,8 +506,16 @@ mod tests {
         world.resource_mut::<opening::Opening>().set(0.0, false);
         assert_eq!(busy(&world), Some("animating"), "the card closing animates");
         assert_eq!(redraws(&mut world), 1, "one redraw requested while it animates");
+        let mode = || world.resource::<WinitSettings>().focused_mode;
+        assert_eq!(mode(), UpdateMode::Continuous, "drawn continuously while it animates");
         world.resource_mut::<opening::Opening>().set(0.0, true);
         assert_eq!(busy(&world), None, "arrived: still again");
+        keep_drawing(&mut world);
+        assert_eq!(
+            world.resource::<WinitSettings>().focused_mode,
+            UpdateMode::reactive_low_power(IDLE_WAIT),
+            "back to drawing on change, waking every IDLE_WAIT"
+        );
         world.resource_mut::<ButtonInput<MouseButton>>().press(MouseButton::Left);
         assert_eq!(busy(&world), Some("dragging"), "a held button is a drag");
         world.resource_mut::<ButtonInput<MouseButton>>().release(MouseButton::Left);
