@@ -21,13 +21,15 @@ xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
   xdotool mousemove 231 321 mousedown 1
   for p in "260 350" "300 390" "340 430" "380 470" "408 483"; do xdotool mousemove $p; sleep 0.3; done
   xdotool mouseup 1; sleep 3
-  xdotool mousemove 1068 34 click 1; sleep 3
+  # Buttons as a hand presses them: the pointer there first, then the press (a move, press and
+  # release in one burst on the sleeping app once lost the Quit click, see the note on issue 17).
+  xdotool mousemove 1068 34; sleep 0.5; xdotool click 1; sleep 3
   import -window root "$1/ticket.png"
   for k in Escape ctrl+q alt+F4 ctrl+w; do xdotool key $k; sleep 1; done
   kill -0 $app || { echo "quit by a visitor key" > "$1/verdict"; exit 0; }
   xdotool key ctrl+alt+shift+o; sleep 3
   import -window root "$1/operator.png"
-  xdotool mousemove 1164 66 click 1
+  xdotool mousemove 1164 66; sleep 0.5; xdotool click 1
   for i in $(seq 1 20); do kill -0 $app 2>/dev/null || break; sleep 1; done
   if kill -0 $app 2>/dev/null; then echo "Quit did not quit" > "$1/verdict"; kill $app; else wait $app && echo ok > "$1/verdict" || echo "exit code $?" > "$1/verdict"; fi
 ' "$BIN" "$OUT"
