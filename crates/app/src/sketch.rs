@@ -103,55 +103,16 @@ fn setup(mut commands: Commands, materials: Option<ResMut<Assets<ColorMaterial>>
         SketchCamera,
         Name::new("sketch camera"),
     ));
-    let hidden = Visibility::Hidden;
-    commands.spawn((
-        speck(),
-        mat(),
-        hidden,
-        Transform::from_xyz(0.0, 0.0, 4.0),
-        RenderLayers::layer(SKETCH_LAYER),
-        Highlight,
-    ));
-    commands.spawn((
-        speck(),
-        mat(),
-        hidden,
-        Transform::from_xyz(0.0, 0.0, 4.5),
-        RenderLayers::layer(SKETCH_LAYER),
-        SafeAreaShape,
-    ));
-    commands.spawn((
-        speck(),
-        mat(),
-        hidden,
-        Transform::from_xyz(0.0, 0.0, 4.6),
-        RenderLayers::layer(SKETCH_LAYER),
-        GuideShape,
-    ));
-    commands.spawn((
-        speck(),
-        mat(),
-        hidden,
-        Transform::from_xyz(0.0, 0.0, 5.0),
-        RenderLayers::layer(SKETCH_LAYER),
-        ToolShape,
-    ));
-    commands.spawn((
-        speck(),
-        mat(),
-        hidden,
-        Transform::from_xyz(0.0, 0.0, 6.0),
-        RenderLayers::layer(SKETCH_LAYER),
-        RefusedShape,
-    ));
-    commands.spawn((
-        speck(),
-        mat(),
-        hidden,
-        Transform::from_xyz(0.0, 0.0, 6.5),
-        RenderLayers::layer(SKETCH_LAYER),
-        RefusalMarks,
-    ));
+    // The overlays, hidden until there is something to show, each at its depth above the sketch.
+    let overlay = |z: f32| {
+        (speck(), mat(), Visibility::Hidden, Transform::from_xyz(0.0, 0.0, z), RenderLayers::layer(SKETCH_LAYER))
+    };
+    commands.spawn((overlay(4.0), Highlight));
+    commands.spawn((overlay(4.5), SafeAreaShape));
+    commands.spawn((overlay(4.6), GuideShape));
+    commands.spawn((overlay(5.0), ToolShape));
+    commands.spawn((overlay(6.0), RefusedShape));
+    commands.spawn((overlay(6.5), RefusalMarks));
 }
 
 /// Keep [`Layout`] in step with the window size.
