@@ -209,7 +209,9 @@ fn design_frame(
     let bar = egui::Panel::top("kiosk toolbar").show(&mut root, |ui| {
         ui.add_space(4.0);
         ui.horizontal_wrapped(|ui| {
-            for k in [ToolKind::Box, ToolKind::Freeform, ToolKind::Polygon, ToolKind::Vfold, ToolKind::Select] {
+            // The drawing tools first (a visitor starts by drawing), Select last.
+            let kinds = ToolKind::ALL.into_iter().filter(|k| *k != ToolKind::Select);
+            for k in kinds.chain([ToolKind::Select]) {
                 // Without the keyboard shortcut.
                 let name = k.name();
                 if ui.selectable_label(tool.kind() == k, egui::RichText::new(name).size(24.0)).clicked() {
