@@ -1,13 +1,13 @@
 //! The design as the world's source of truth: the [`Doc`] resource holds the [`Design`], its
 //! solved [`Model`], the undo history and a revision counter. All changes arrive as [`Edit`]
-//! messages and are applied in [`AppSet::Solve`](super::AppSet::Solve) by the core's
+//! messages and are applied in [`AppSet::Solve`](super::schedule::AppSet::Solve) by the core's
 //! [`edit::apply`](foldlings_core::edit::apply); the core solves only when an edit arrives, and a
 //! refused edit never changes the design. A live drag ([`Edit::Live`]) solves on every pointer
 //! move from the design as it was when the drag began, shows each position that folds without
 //! an undo step, keeps the last one that folds where a position does not, and becomes one undo
 //! step on release ([`Edit::EndDrag`]).
 
-use super::AppSet;
+use super::schedule::AppSet;
 use super::store;
 use bevy::prelude::*;
 use foldlings_core::design::{Design, DesignError, FeatureSpec};

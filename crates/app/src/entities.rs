@@ -1,4 +1,4 @@
-//! The solved model as entities. Rebuilt (in [`AppSet::Solve`](super::AppSet::Solve), after the
+//! The solved model as entities. Rebuilt (in [`AppSet::Solve`](super::schedule::AppSet::Solve), after the
 //! edit is applied) only when the design's revision changes.
 //!
 //! Hierarchy:
@@ -11,9 +11,9 @@
 //!   rotation about the fold the plane hangs from, so Bevy's transform propagation does the
 //!   forward kinematics. Holes are children of the plane they are cut from.
 
-use super::AppSet;
 use super::doc::Doc;
 use super::opening::Opening;
+use super::schedule::AppSet;
 use bevy::prelude::*;
 use foldlings_core::kinematics;
 use foldlings_core::model::{EdgeKind, Orientation};

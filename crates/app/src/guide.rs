@@ -4,9 +4,9 @@
 //! a "next" button. Skippable; once done or skipped a flag file in the data folder keeps it
 //! away for good. In kiosk mode every visitor gets it (and nothing is remembered).
 
-use super::AppSet;
 use super::doc::{Doc, LastExport};
 use super::opening::Opening;
+use super::schedule::AppSet;
 use bevy::prelude::*;
 use foldlings_core::design::{Design, FeatureSpec};
 use std::path::{Path, PathBuf};

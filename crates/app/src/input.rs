@@ -8,9 +8,9 @@
 //! cancelled. The wheel over the preview turns the opening angle; with Ctrl it zooms, as do a trackpad pinch
 //! (macOS/iOS) and the preview's +/− buttons.
 
-use super::AppSet;
 use super::doc::{Action, Doc};
 use super::opening::Opening;
+use super::schedule::AppSet;
 use bevy::input::ButtonState;
 use bevy::input::mouse::MouseScrollUnit;
 use bevy::input::touch::TouchPhase;

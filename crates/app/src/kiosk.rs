@@ -14,11 +14,11 @@
 //! [`KioskCmd`] messages from the screens, and an exit guard that drops every [`AppExit`] unless
 //! the operator asked to quit.
 
-use super::AppSet;
 use super::doc::{self, Doc, EXAMPLES, Edit, LastExport};
 use super::input::{Layout, Views};
 pub use super::mode::{Operator, Screen};
 use super::opening::Opening;
+use super::schedule::AppSet;
 use bevy::app::MainScheduleOrder;
 use bevy::ecs::schedule::ScheduleLabel;
 use bevy::input::ButtonState;

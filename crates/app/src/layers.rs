@@ -7,6 +7,7 @@
 /// Lowest first: the frame's order, plain storage and states, the document and its messages,
 /// then input, the tools, the views, the kiosk and the panels.
 const ORDER: &[&str] = &[
+    "schedule",
     "gpu",
     "plain_screen",
     "store",

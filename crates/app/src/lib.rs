@@ -3,20 +3,9 @@
 //!
 //! # Frame order
 //!
-//! Every frame's `Update` runs these sets in this order ([`AppSet`]):
-//!
-//! 1. [`AppSet::Input`] — raw mouse, touch, wheel and keys become [`input::PointerMsg`],
-//!    [`input::WheelMsg`] and [`doc::Action`] messages (window pixels, nothing interpreted).
-//! 2. [`AppSet::Gestures`] — pointers are routed by where they went down: the sketch (tool
-//!    input in sheet millimetres), the preview (orbit), two fingers anywhere (pinch: angle).
-//! 3. [`AppSet::Tools`] — the current tool's state machine steps and may emit [`doc::Edit`]s.
-//! 4. [`AppSet::Solve`] — edits are applied to the design and the core solves it; a refusal
-//!    leaves the design alone and shows why. Only when the design changed are the feature,
-//!    plane, joint and edge entities rebuilt, and the design autosaved.
-//! 5. [`AppSet::Orientation`] — each plane's orientation is propagated down the plane tree.
-//! 6. [`AppSet::Animation`] — the opening angle eases to its target and every joint entity is
-//!    turned about its fold; Bevy's transform hierarchy then places the planes.
-//! 7. [`AppSet::Visuals`] — sketch shapes, meshes, cameras (only with the render plugins).
+//! Every frame's `Update` runs the sets of [`schedule::AppSet`] in their order (Input, Gestures,
+//! Tools, Solve, Orientation, Animation, Visuals; each documented there, with what it may
+//! assume).
 //!
 //! [`logic_plugin`] is everything except rendering and windows, so tests run it headless with
 //! `MinimalPlugins`.
@@ -56,6 +45,7 @@ pub mod triangulate;
 pub mod kiosk_ui;
 pub mod preview;
 pub mod render;
+pub mod schedule;
 pub mod share;
 pub mod sketch;
 pub mod store;
@@ -63,18 +53,6 @@ pub mod ui;
 
 use bevy::prelude::*;
 use std::path::PathBuf;
-
-/// The ordered stages of a frame; see the module documentation.
-#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum AppSet {
-    Input,
-    Gestures,
-    Tools,
-    Solve,
-    Orientation,
-    Animation,
-    Visuals,
-}
 
 /// A 2D camera that draws flat colours as given (no tonemapping or dithering pass), in the
 /// shared window's multisampling, at draw order `order`.
@@ -334,23 +312,11 @@ pub struct Options {
 }
 
 /// The app's logic, without windows or rendering: messages, resources, and the systems of
-/// every set up to [`AppSet::Animation`]. Needs `TransformPlugin`, `InputPlugin` and time
+/// every set up to [`schedule::AppSet::Animation`]. Needs `TransformPlugin`, `InputPlugin` and time
 /// (`MinimalPlugins` gives time); [`doc::Doc`] must be inserted (see [`doc::Doc::new`]).
 pub fn logic_plugin(app: &mut App) {
-    app.configure_sets(
-        Update,
-        (
-            AppSet::Input,
-            AppSet::Gestures,
-            AppSet::Tools,
-            AppSet::Solve,
-            AppSet::Orientation,
-            AppSet::Animation,
-            AppSet::Visuals,
-        )
-            .chain(),
-    );
     app.add_plugins((
+        schedule::plugin,
         mode::plugin,
         doc::plugin,
         input::plugin,
@@ -441,7 +407,10 @@ pub fn run(options: Options) -> Result<(), String> {
     }
     app.add_plugins(logic_plugin);
     app.add_plugins((sketch::plugin, preview::plugin));
-    app.add_systems(Update, software_msaa.run_if(not(resource_exists::<render::RenderJob>)).in_set(AppSet::Visuals));
+    app.add_systems(
+        Update,
+        software_msaa.run_if(not(resource_exists::<render::RenderJob>)).in_set(schedule::AppSet::Visuals),
+    );
     if let Some(job) = options.render {
         app.insert_resource(job);
         app.add_plugins(render::plugin);

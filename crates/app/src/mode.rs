@@ -10,7 +10,7 @@
 //! - [`Operator`]: the kiosk operator's screen, over whatever the visitor sees (only the
 //!   operator's key chord opens it).
 
-use super::AppSet;
+use super::schedule::AppSet;
 use bevy::prelude::*;
 use bevy::state::app::StatesPlugin;
 use bevy::state::state::StateTransition;

@@ -1,8 +1,8 @@
 //! The card's opening angle (degrees: 0 closed, 90 standard, 180 flat). Input sets `target`;
 //! [`ease_angle`] moves `angle` toward it smoothly, so open/close animates.
 
-use super::AppSet;
 use super::doc::Action;
+use super::schedule::AppSet;
 use bevy::prelude::*;
 
 pub const OPEN: f32 = 90.0;

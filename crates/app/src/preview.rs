@@ -10,10 +10,10 @@
 //! each frame: every plane of one orientation shares one material, so an opening card changes
 //! no asset (42 materials changed a frame cost more than the drawing).
 
-use super::AppSet;
 use super::doc::Doc;
 use super::entities::{Facing, PlaneNode};
 use super::input::{Layout, Orbit};
+use super::schedule::AppSet;
 use super::sketch::{HORIZONTAL, VERTICAL, viewport};
 use bevy::asset::RenderAssetUsages;
 use bevy::camera::ClearColorConfig;

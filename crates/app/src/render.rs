@@ -6,9 +6,9 @@
 //! Units: angles in degrees (0 closed, 180 flat), sizes in physical pixels, GIF delays in
 //! hundredths of a second (the format's unit).
 
-use super::AppSet;
 use super::input::{Layout, Views};
 use super::opening::Opening;
+use super::schedule::AppSet;
 use bevy::diagnostic::{DiagnosticsStore, FrameTimeDiagnosticsPlugin};
 use bevy::prelude::*;
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};

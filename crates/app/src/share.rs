@@ -15,9 +15,9 @@
 //! - **GIF** (Export menu): the card opening from closed to flat and back, recorded from the 3D
 //!   preview by [`super::render::Recorder`], saved to the export folder (downloaded in a browser).
 
-use super::AppSet;
 use super::doc::{DataDir, Doc, EXAMPLES, Edit, NOTICE_SECS, Notice, slug};
 use super::mode::Screen;
+use super::schedule::AppSet;
 use bevy::prelude::*;
 use foldlings_core::design::Design;
 use foldlings_core::link;

@@ -6,10 +6,10 @@
 //! World units are millimetres with y up and the card centred on the origin
 //! ([`sheet_to_world2d`]); the camera's orthographic scale is the view's mm per pixel.
 
-use super::AppSet;
 use super::doc::{Doc, Notice, Selection};
 use super::entities::{EdgeNode, Facing, PlaneNode, Spawned};
 use super::input::{Layout, SketchView, TAP_PX, sheet_to_world2d};
+use super::schedule::AppSet;
 use super::tools::Tool;
 use bevy::camera::visibility::RenderLayers;
 use bevy::camera::{ClearColorConfig, Viewport};

@@ -3,12 +3,12 @@
 //! refused shape. Egui draws through its own full-window camera so the two canvas cameras keep
 //! their viewports.
 
-use super::AppSet;
 use super::doc::{Action, DataDir, Doc, Mirror, Notice, Selection, slug};
 use super::input::{Layout, STATUS_PX, SketchView, TOOLBAR_PX, UiCapture, Views};
 use super::keys;
 use super::mode::Screen;
 use super::opening::Opening;
+use super::schedule::AppSet;
 use super::tools::{Tool, ToolKind};
 use bevy::camera::ClearColorConfig;
 use bevy::camera::visibility::RenderLayers;

@@ -13,10 +13,10 @@
 //! The tools: [`select`] (taps select, drags edit in place, see there), [`boxes`], [`freeform`],
 //! [`polygon`], [`vfold`].
 
-use super::AppSet;
 use super::doc::{Action, Doc, Edit, Mirror, Selection};
 pub use super::input::{NUDGE_MM, NUDGE_SHIFT_MM, ToolEvent, ToolInput};
 use super::mode::Screen;
+use super::schedule::AppSet;
 use bevy::prelude::*;
 use foldlings_core::design::FeatureSpec;
 use foldlings_core::edit::Edit as CoreEdit;
