@@ -5,7 +5,7 @@
 //! 2 the file is not a valid design, or the command line or an output file is wrong.
 
 use clap::{Parser, Subcommand};
-use foldlings_core::design::{Design, DesignError};
+use foldlings_core::design::{Design, DesignError, DesignProfile, ProfileName};
 use foldlings_core::fabrication;
 use foldlings_core::model::Model;
 use foldlings_core::sketch::Refusal;
@@ -331,16 +331,21 @@ fn preset_names() -> String {
 pub fn run(cmd: &Command) -> Outcome {
     match cmd {
         Command::Check { file, profile, strict } => {
-            if let Some(name) = profile
-                && fabrication::profile(name).is_none()
-            {
-                return unknown_profile(name, "--profile");
-            }
+            // The flag's name is read first: an unknown one is refused before the file.
+            let flag = match profile.as_deref() {
+                Some(name) => match ProfileName::parse(name) {
+                    Some(k) => Some(k),
+                    None => return unknown_profile(name, "--profile"),
+                },
+                None => None,
+            };
             match load(file) {
                 Ok((d, m)) => {
-                    let name = profile.as_deref().unwrap_or(&d.profile);
-                    let Some(p) = fabrication::profile(name) else {
-                        return unknown_profile(name, &format!("{}: the design's \"profile\"", file.display()));
+                    let p = match (flag, &d.profile) {
+                        (Some(k), _) | (None, &DesignProfile::Known(k)) => k.limits(),
+                        (None, DesignProfile::Unknown(name)) => {
+                            return unknown_profile(name, &format!("{}: the design's \"profile\"", file.display()));
+                        }
                     };
                     let mut out = summary(&d, &m);
                     let v = fabrication::violations(&m, p);

@@ -848,7 +848,7 @@ fn check_reports_the_profile_and_strict_fails_on_violations() {
     assert!(t.contains("profile laser: ") && t.contains("no violations") && !t.contains("profile hand"), "{t}");
     // The design's own profile is the default; the flag overrides it.
     let mut laser = close.clone();
-    laser.profile = "laser".into();
+    laser.profile = foldlings_core::design::ProfileName::Laser.into();
     let p2 = write(dir.path(), "laser.json", &laser.to_json());
     assert!(std::fs::read_to_string(&p2).unwrap().contains("\"profile\": \"laser\""));
     let o = run(&["check", p2.to_str().unwrap(), "--strict"]);
@@ -861,7 +861,7 @@ fn check_reports_the_profile_and_strict_fails_on_violations() {
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));
     assert!(text(&o).contains("unknown profile \"waterjet\"; known profiles: hand, laser, plotter"), "{}", text(&o));
     let mut odd = close.clone();
-    odd.profile = "waterjet".into();
+    odd.profile = foldlings_core::design::DesignProfile::Unknown("waterjet".into());
     let p3 = write(dir.path(), "odd.json", &odd.to_json());
     let o = run(&["check", p3.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));

@@ -8,7 +8,7 @@
 use super::doc::{Doc, Edit};
 use bevy::prelude::*;
 use bevy_egui::egui;
-use foldlings_core::fabrication::{MM_PER_INCH, PRESETS, PROFILES};
+use foldlings_core::fabrication::{MM_PER_INCH, PRESETS, ProfileName};
 
 /// The units lengths are shown and typed in.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -132,8 +132,9 @@ pub fn show(ctx: &egui::Context, panel: &mut CardPanel, units: &mut Units, doc: 
         });
         ui.separator();
         ui.label("Made by (limits new drawing keeps to):");
-        for p in PROFILES {
-            let current = doc.design.profile.eq_ignore_ascii_case(p.name);
+        for kind in ProfileName::ALL {
+            let p = kind.limits();
+            let current = doc.design.profile.known() == Some(kind);
             let text = format!(
                 "{} — {}; shortest edge {}, cut to fold {}",
                 p.name,
@@ -142,7 +143,7 @@ pub fn show(ctx: &egui::Context, panel: &mut CardPanel, units: &mut Units, doc: 
                 units.show(p.cut_fold)
             );
             if ui.radio(current, text).clicked() && !current {
-                edits.push(Edit::SetProfile(p.name.to_string()));
+                edits.push(Edit::SetProfile(kind));
             }
         }
     });

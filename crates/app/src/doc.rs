@@ -10,7 +10,7 @@
 use super::schedule::AppSet;
 use super::store;
 use bevy::prelude::*;
-use foldlings_core::design::{Design, DesignError, FeatureSpec};
+use foldlings_core::design::{Design, DesignError, FeatureSpec, ProfileName};
 use foldlings_core::edit::{self as core_edit, EditError};
 use foldlings_core::model::Model;
 use foldlings_export as export;
@@ -268,8 +268,8 @@ pub enum Edit {
         width: f64,
         height: f64,
     },
-    /// Choose the fabrication profile by name (`hand`, `laser`, `plotter`).
-    SetProfile(String),
+    /// Choose the fabrication profile.
+    SetProfile(ProfileName),
     /// Any edit of the core's, in one undo step (nudges, corners added or removed).
     Change(core_edit::Edit),
     /// One pointer position of a live drag: the edit from the design as it was when the drag
@@ -705,21 +705,10 @@ pub fn apply_edits(
                     refuse(why, None, vec![]);
                 }
             },
-            Edit::SetProfile(name) => {
-                let Some(p) = foldlings_core::fabrication::profile(name) else {
-                    refuse(
-                        format!(
-                            "no profile called {name:?}; the profiles are {}",
-                            foldlings_core::fabrication::profile_names()
-                        )
-                        .into(),
-                        None,
-                        vec![],
-                    );
-                    continue;
-                };
+            Edit::SetProfile(kind) => {
+                let p = kind.limits();
                 let mut d = doc.design.clone();
-                d.profile = p.name.to_string();
+                d.profile = (*kind).into();
                 if d != doc.design {
                     // Choosing a profile never refuses: what the design already holds is
                     // reported (as `foldlings check --profile` would), new drawing keeps to it.
@@ -825,7 +814,7 @@ fn export_actions(
                 ("fold", "application/json", serde_json::to_vec_pretty(&v).unwrap_or_default())
             }
             Action::ExportDxf => {
-                let flavor = export::Flavor::parse(&doc.design.profile).unwrap_or(export::Flavor::Print);
+                let flavor = export::Flavor::of_profile(&doc.design.profile);
                 ("dxf", "image/vnd.dxf", foldlings_export::dxf::dxf(&doc.model, flavor).into_bytes())
             }
             _ => continue,

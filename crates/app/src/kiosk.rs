@@ -410,7 +410,7 @@ fn commands(
                 });
             }
             KioskCmd::SetSettings(s) if operating => {
-                kiosk.settings = s.normalized();
+                kiosk.settings = *s;
                 state.operator_message = Some(match save_settings(&kiosk.export_dir, &kiosk.settings) {
                     Ok(()) => format!(
                         "profile {}, flavour {} saved in {}",

@@ -12,7 +12,7 @@ use super::opening::Opening;
 use super::tools::{Tool, ToolKind};
 use bevy::prelude::*;
 use bevy_egui::{EguiContexts, EguiPrimaryContextPass, egui};
-use foldlings_core::fabrication;
+use foldlings_core::fabrication::ProfileName;
 use foldlings_export::Flavor;
 use std::path::PathBuf;
 use std::time::SystemTime;
@@ -338,16 +338,17 @@ fn operator(
             });
         });
         ui.separator();
-        let mut s: Settings = kiosk.settings.clone();
+        let mut s: Settings = kiosk.settings;
         ui.horizontal_wrapped(|ui| {
             ui.label("Profile:");
-            for p in &fabrication::PROFILES {
-                ui.selectable_value(&mut s.profile, p.name.to_string(), p.name).on_hover_text(p.about);
+            for kind in ProfileName::ALL {
+                let p = kind.limits();
+                ui.selectable_value(&mut s.profile, kind, p.name).on_hover_text(p.about);
             }
             ui.separator();
             ui.label("Cutter file:");
             for f in Flavor::ALL {
-                ui.selectable_value(&mut s.flavor, f.name().to_string(), f.name());
+                ui.selectable_value(&mut s.flavor, f, f.name());
             }
         });
         if s != kiosk.settings {

@@ -14,7 +14,7 @@ use foldlings_app::entities::{CardRoot, DrawnOn, EdgeNode, Facing, FeatureNode, 
 use foldlings_app::input::{Layout, SketchView, pinch_angle};
 use foldlings_app::opening::Opening;
 use foldlings_app::tools::{Tool, ToolKind};
-use foldlings_core::design::{Design, FeatureSpec};
+use foldlings_core::design::{Design, DesignProfile, FeatureSpec, ProfileName};
 use foldlings_core::kinematics;
 use std::time::Duration;
 
@@ -217,7 +217,7 @@ fn undo_and_redo_keep_more_than_200_steps() {
     // Laser limits: the 0.05 mm steps pass through folds 1.95 mm apart, which the hand profile
     // (2 mm) refuses.
     let mut d = empty();
-    d.profile = "laser".into();
+    d.profile = ProfileName::Laser.into();
     let (mut app, _dir) = app_with(d);
     let mut y = 80.0;
     app.world_mut().write_message(Edit::Add {
@@ -481,7 +481,11 @@ fn mirror_adds_both_halves_in_one_undo_step_and_exports_name_the_file() {
 #[test]
 fn export_dxf_writes_the_cutter_file_with_folds_as_the_designs_profile_makes_them() {
     use foldlings_export::Flavor;
-    for (profile, flavor) in [("hand", Flavor::Print), ("laser", Flavor::Laser), ("plotter", Flavor::Plotter)] {
+    for (profile, flavor) in [
+        (ProfileName::Hand, Flavor::Print),
+        (ProfileName::Laser, Flavor::Laser),
+        (ProfileName::Plotter, Flavor::Plotter),
+    ] {
         let mut d = city();
         d.profile = profile.into();
         let (mut app, dir) = app_with(d);
@@ -662,7 +666,7 @@ fn a_box_drawn_too_close_for_the_profile_is_nudged_and_says_so() {
     // On a laser profile the same stroke stays where it was drawn.
     let mut d = empty();
     d.features.push(FeatureSpec::Box { from: [20., 60.], to: [50., 150.] });
-    d.profile = "laser".into();
+    d.profile = ProfileName::Laser.into();
     let (mut app, _dir) = app_with(d);
     drag_mm(&mut app, [51.5, 70.0], [80.0, 140.0]);
     let f = &doc(&app).design.features;
@@ -700,16 +704,16 @@ fn resizing_the_card_keeps_features_about_the_fold_and_a_refused_size_changes_no
 }
 
 #[test]
-fn choosing_a_profile_is_stored_and_an_unknown_one_is_refused() {
+fn choosing_a_profile_is_stored_in_the_design() {
     let (mut app, _dir) = app_with(empty());
-    app.world_mut().write_message(Edit::SetProfile("laser".into()));
+    app.world_mut().write_message(Edit::SetProfile(ProfileName::Laser));
     app.update();
-    assert_eq!(doc(&app).design.profile, "laser", "stored in the design");
-    app.world_mut().write_message(Edit::SetProfile("waterjet".into()));
+    assert_eq!(doc(&app).design.profile, DesignProfile::Known(ProfileName::Laser), "stored in the design");
+    assert_eq!(doc(&app).undo.len(), 1, "one undo step");
+    app.world_mut().write_message(Edit::SetProfile(ProfileName::Hand));
     app.update();
-    assert_eq!(doc(&app).design.profile, "laser", "an unknown profile changes nothing");
-    let why = app.world().resource::<LastRefusal>().0.clone().unwrap_or_default();
-    assert!(why.contains("hand, laser, plotter"), "lists the profiles: {why}");
+    assert_eq!(doc(&app).design.profile, DesignProfile::default(), "back to the default");
+    assert!(!doc(&app).design.to_json().contains("profile"), "which is not written");
 }
 
 #[test]

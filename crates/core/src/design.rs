@@ -22,10 +22,10 @@ pub struct Design {
     pub card: Card,
     /// How the card will be made: a fabrication profile's name (`hand`, `laser`, `plotter`,
     /// see `crate::fabrication::PROFILES`), checked by `foldlings check`. Missing means
-    /// `hand`, which is not written; an unknown name loads (a later version may know it) and
-    /// is reported when a check needs it.
-    #[serde(default = "default_profile", skip_serializing_if = "is_default_profile")]
-    pub profile: String,
+    /// `hand`, which is not written; an unknown name loads (a later version may know it), is
+    /// written back as it was, and is reported when a check needs it ([`DesignProfile`]).
+    #[serde(default, skip_serializing_if = "DesignProfile::is_default")]
+    pub profile: DesignProfile,
     #[serde(default)]
     pub features: Vec<FeatureSpec>,
     /// Optional per-feature settings, stored in the file inside each feature's object (see
@@ -35,16 +35,119 @@ pub struct Design {
     pub options: Vec<FeatureOptions>,
 }
 
-/// The default profile's name (a design without a `"profile"` field uses it; the profiles
-/// themselves are [`crate::fabrication::PROFILES`], whose first entry it names).
-pub const DEFAULT_PROFILE: &str = "hand";
-
-fn default_profile() -> String {
-    DEFAULT_PROFILE.to_string()
+/// A fabrication profile, by the name the design file gives it: how the card will be made.
+/// Their limits are [`crate::fabrication::PROFILES`], in this order; the first is the default
+/// (a design without a `"profile"` field uses it).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ProfileName {
+    /// Knife or scissors on a printed template.
+    #[default]
+    Hand,
+    /// A laser cutter.
+    Laser,
+    /// A cutting plotter with a drag blade.
+    Plotter,
 }
 
-fn is_default_profile(p: &str) -> bool {
-    p == DEFAULT_PROFILE
+impl ProfileName {
+    pub const ALL: [ProfileName; 3] = [ProfileName::Hand, ProfileName::Laser, ProfileName::Plotter];
+
+    /// Its name in files, messages and on the command line: `hand`, `laser`, `plotter`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            ProfileName::Hand => "hand",
+            ProfileName::Laser => "laser",
+            ProfileName::Plotter => "plotter",
+        }
+    }
+
+    /// A profile by name: case-insensitive, spaces around it ignored.
+    pub fn parse(name: &str) -> Option<ProfileName> {
+        ProfileName::ALL.into_iter().find(|p| p.name().eq_ignore_ascii_case(name.trim()))
+    }
+
+    /// The known names, for messages: `hand, laser, plotter`.
+    pub fn names() -> String {
+        ProfileName::ALL.map(ProfileName::name).join(", ")
+    }
+}
+
+impl fmt::Display for ProfileName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Written as its name.
+impl Serialize for ProfileName {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+/// A design's `"profile"`, decided when the file is read: a profile this version knows (by
+/// [`ProfileName::parse`]), or a name it does not.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum DesignProfile {
+    Known(ProfileName),
+    /// A name this version does not know (a later version's profile, a typo): kept as written,
+    /// so that saving the design loses nothing. New drawing keeps to the default's limits
+    /// ([`DesignProfile::or_default`]); `foldlings check` refuses it with the known names.
+    Unknown(String),
+}
+
+impl Default for DesignProfile {
+    fn default() -> Self {
+        DesignProfile::Known(ProfileName::default())
+    }
+}
+
+impl From<ProfileName> for DesignProfile {
+    fn from(p: ProfileName) -> Self {
+        DesignProfile::Known(p)
+    }
+}
+
+impl DesignProfile {
+    /// The profile, if this version knows it.
+    pub fn known(&self) -> Option<ProfileName> {
+        match self {
+            DesignProfile::Known(p) => Some(*p),
+            DesignProfile::Unknown(_) => None,
+        }
+    }
+
+    /// The profile whose limits apply: an unknown name's are the default's.
+    pub fn or_default(&self) -> ProfileName {
+        self.known().unwrap_or_default()
+    }
+
+    /// The default is not written.
+    fn is_default(&self) -> bool {
+        *self == DesignProfile::default()
+    }
+}
+
+/// A known profile is written by its name, an unknown one as it was read.
+impl Serialize for DesignProfile {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            DesignProfile::Known(p) => s.serialize_str(p.name()),
+            DesignProfile::Unknown(name) => s.serialize_str(name),
+        }
+    }
+}
+
+/// Any string: a known name in any case (and spaces around it) is that profile, anything else
+/// [`DesignProfile::Unknown`]. Not a string is a syntax error.
+impl<'de> Deserialize<'de> for DesignProfile {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        Ok(match ProfileName::parse(&name) {
+            Some(p) => DesignProfile::Known(p),
+            None => DesignProfile::Unknown(name),
+        })
+    }
 }
 
 /// Optional fields of a feature object in the design file. A file without them loads as before.
@@ -146,7 +249,7 @@ impl Design {
             foldlings: FORMAT,
             name: None,
             card: Card { width, height },
-            profile: default_profile(),
+            profile: DesignProfile::default(),
             features: vec![],
             options: vec![],
         }
@@ -351,13 +454,30 @@ mod tests {
     #[test]
     fn profile_is_optional_defaults_to_hand_and_is_written_only_when_set() {
         let d = Design::from_json(r#"{"foldlings":1,"card":{"width":148,"height":210}}"#).expect("no profile loads");
-        assert_eq!(d.profile, "hand");
+        assert_eq!(d.profile, DesignProfile::Known(ProfileName::Hand));
         assert!(!d.to_json().contains("profile"), "the default is not written: {}", d.to_json());
         let d =
             Design::from_json(r#"{"foldlings":1,"card":{"width":148,"height":210},"profile":"laser"}"#).expect("loads");
-        assert_eq!(d.profile, "laser");
+        assert_eq!(d.profile, DesignProfile::Known(ProfileName::Laser));
         let back = Design::from_json(&d.to_json()).expect("round trip");
-        assert_eq!(back.profile, "laser", "{}", d.to_json());
+        assert_eq!(back.profile, DesignProfile::Known(ProfileName::Laser), "{}", d.to_json());
+        // Written as the strings were: the name, and nothing for the default.
+        for p in ProfileName::ALL {
+            let mut d = Design::new(148.0, 210.0);
+            d.profile = p.into();
+            let field = format!("\"profile\": \"{}\"", p.name());
+            assert_eq!(d.to_json().contains(&field), p != ProfileName::Hand, "{p:?}: {}", d.to_json());
+        }
+        // Names are read as the profile lookup reads them: any case, spaces around ignored.
+        let d = Design::from_json(r#"{"foldlings":1,"card":{"width":148,"height":210},"profile":" Plotter"}"#)
+            .expect("loads");
+        assert_eq!(d.profile, DesignProfile::Known(ProfileName::Plotter));
+        // An unknown name loads, applies the default's limits, and is written back as it was.
+        let d = Design::from_json(r#"{"foldlings":1,"card":{"width":148,"height":210},"profile":"waterjet"}"#)
+            .expect("an unknown profile loads");
+        assert_eq!(d.profile, DesignProfile::Unknown("waterjet".into()));
+        assert_eq!((d.profile.known(), d.profile.or_default()), (None, ProfileName::Hand));
+        assert!(d.to_json().contains("\"profile\": \"waterjet\""), "nothing lost: {}", d.to_json());
         let e = Design::from_json(r#"{"foldlings":1,"card":{"width":148,"height":210},"profile":3}"#).unwrap_err();
         assert!(matches!(e, DesignError::Syntax(_)) && e.to_string().contains("string"), "{e}");
     }

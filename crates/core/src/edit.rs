@@ -13,7 +13,7 @@
 //! guide only with its tests, which exercise this module's rules on whole designs).
 
 use crate::design::{Card, Design, FeatureOptions, FeatureSpec, MAX_CARD_SIDE};
-use crate::fabrication::{self, Profile};
+use crate::fabrication::Profile;
 use crate::geom::{EPS, MIN_EDGE};
 use crate::model::Model;
 use crate::refusal::{EditLead, Reason};
@@ -324,7 +324,7 @@ pub struct Applied {
 
 /// The design's fabrication profile (an unknown name falls back to the default).
 pub fn profile_of(d: &Design) -> &'static Profile {
-    fabrication::profile(&d.profile).unwrap_or(&fabrication::PROFILES[0])
+    d.profile.or_default().limits()
 }
 
 /// Apply `edit` to `design`: the new design, which solves. See [`apply_solved`].

@@ -122,18 +122,25 @@ pub const PROFILES: [Profile; 3] = [
     },
 ];
 
-/// The default profile's name (a design without a `"profile"` field uses it; the file format
-/// owns it, [`crate::design::DEFAULT_PROFILE`]).
-pub use crate::design::DEFAULT_PROFILE;
+/// The profiles by the names the design file gives them (the file format owns the names,
+/// [`crate::design::ProfileName`]; the default is the first).
+pub use crate::design::ProfileName;
 
-/// A profile by name (case-insensitive).
+impl ProfileName {
+    /// Its limits: its entry of [`PROFILES`].
+    pub fn limits(self) -> &'static Profile {
+        &PROFILES[self as usize]
+    }
+}
+
+/// A profile by name (case-insensitive, spaces around it ignored).
 pub fn profile(name: &str) -> Option<&'static Profile> {
-    PROFILES.iter().find(|p| p.name.eq_ignore_ascii_case(name.trim()))
+    ProfileName::parse(name).map(ProfileName::limits)
 }
 
 /// The names of the known profiles, for messages: `hand, laser, plotter`.
 pub fn profile_names() -> String {
-    PROFILES.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+    ProfileName::names()
 }
 
 /// How an edge of the solved card is made.

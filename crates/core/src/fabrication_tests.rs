@@ -62,7 +62,12 @@ fn profiles_by_name_and_never_below_what_the_solver_allows_for_hand() {
     assert_eq!(profile(" LASER ").unwrap().name, "laser", "case and spaces do not matter");
     assert!(profile("waterjet").is_none());
     assert_eq!(profile_names(), "hand, laser, plotter");
-    assert_eq!(PROFILES[0].name, DEFAULT_PROFILE);
+    assert_eq!(PROFILES[0].name, ProfileName::default().name(), "the first profile is the default");
+    assert_eq!(PROFILES.len(), ProfileName::ALL.len(), "a name for every profile");
+    for k in ProfileName::ALL {
+        assert_eq!(k.limits().name, k.name(), "{k:?}'s limits are its entry of PROFILES");
+        assert_eq!(profile(&k.name().to_uppercase()), Some(k.limits()), "{k:?} by name, in any case");
+    }
     for p in &PROFILES {
         assert!(p.min_edge > 0.0 && p.cut_fold > 0.0 && p.cut_cut > 0.0 && p.kerf > 0.0 && p.thickness > 0.0, "{p:?}");
     }

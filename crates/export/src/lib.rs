@@ -8,7 +8,8 @@ pub mod dxf;
 pub mod pdf;
 pub mod tickets;
 
-use foldlings_core::fabrication::{self, Line, Profile};
+use foldlings_core::design::DesignProfile;
+use foldlings_core::fabrication::{self, Line, Profile, ProfileName};
 use foldlings_core::folded::{self, Assign};
 use foldlings_core::geom::FLATTEN_TOL;
 use foldlings_core::model::{EdgeKind, Model};
@@ -242,9 +243,32 @@ impl Flavor {
     pub fn profile(self) -> Option<&'static Profile> {
         match self {
             Flavor::Print => None,
-            Flavor::Laser => fabrication::profile("laser"),
-            Flavor::Plotter => fabrication::profile("plotter"),
+            Flavor::Laser => Some(ProfileName::Laser.limits()),
+            Flavor::Plotter => Some(ProfileName::Plotter.limits()),
         }
+    }
+
+    /// The cutter flavour a design's profile makes (the DXF's folds): laser and plotter their
+    /// own, print for hand and for a profile this version does not know.
+    pub fn of_profile(p: &DesignProfile) -> Flavor {
+        match p.known() {
+            Some(ProfileName::Laser) => Flavor::Laser,
+            Some(ProfileName::Plotter) => Flavor::Plotter,
+            Some(ProfileName::Hand) | None => Flavor::Print,
+        }
+    }
+}
+
+impl std::fmt::Display for Flavor {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Written as its name (the kiosk's `kiosk.json`).
+impl serde::Serialize for Flavor {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
     }
 }
 
@@ -893,6 +917,12 @@ mod tests {
         }
         assert_eq!(Flavor::parse("Laser"), Some(Flavor::Laser));
         assert_eq!(Flavor::parse("pdf"), None);
+        let of = |p: &str| Flavor::of_profile(&serde_json::from_value(serde_json::json!(p)).expect("any name"));
+        assert_eq!(
+            [of("hand"), of("laser"), of("Plotter"), of("waterjet")],
+            [Flavor::Print, Flavor::Laser, Flavor::Plotter, Flavor::Print],
+            "a design's profile gives its DXF's flavour"
+        );
     }
 
     /// The FOLD file as [`fold`] built it before [`fold_file`]: a `Value` tree put together

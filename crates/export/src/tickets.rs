@@ -9,9 +9,9 @@ use crate as export;
 use crate::{Flavor, SvgError};
 use foldlings_core::Refusal;
 use foldlings_core::design::{Design, DesignError};
-use foldlings_core::fabrication::{self, Profile};
+use foldlings_core::fabrication::ProfileName;
 use foldlings_core::model::Model;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::io::Write as _;
 use std::path::{Component, Path, PathBuf};
 use std::time::SystemTime;
@@ -72,57 +72,56 @@ impl From<SvgError> for TicketError {
 // ---------------------------------------------------------------------------------------------
 // Settings
 
-/// The operator's settings, kept in `kiosk.json` of the export folder.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// The operator's settings, kept in `kiosk.json` of the export folder (written by their names:
+/// `{"profile": "laser", "flavor": "laser"}`; read by [`load_settings`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub struct Settings {
     /// Fabrication profile (`hand`, `laser`, `plotter`), written into every design file.
-    pub profile: String,
+    pub profile: ProfileName,
     /// SVG flavour of the cutter file (`print`, `laser`, `plotter`).
-    pub flavor: String,
+    pub flavor: Flavor,
 }
 
 impl Default for Settings {
     fn default() -> Self {
-        Settings { profile: fabrication::DEFAULT_PROFILE.into(), flavor: Flavor::Print.name().into() }
+        Settings { profile: ProfileName::default(), flavor: Flavor::Print }
     }
 }
 
-impl Settings {
-    pub fn flavor(&self) -> Flavor {
-        Flavor::parse(&self.flavor).unwrap_or(Flavor::Print)
-    }
-    pub fn profile(&self) -> &'static Profile {
-        fabrication::profile(&self.profile).unwrap_or(&fabrication::PROFILES[0])
-    }
-    /// Unknown names replaced by the defaults.
-    pub fn normalized(&self) -> Settings {
-        Settings { profile: self.profile().name.into(), flavor: self.flavor().name().into() }
+/// `kiosk.json` as written, before its names are read: [`load_settings`] decides, once, what
+/// an unknown one means.
+mod written {
+    #[derive(Debug, serde::Deserialize)]
+    pub struct Settings {
+        pub profile: String,
+        pub flavor: String,
     }
 }
 
 pub const SETTINGS_FILE: &str = "kiosk.json";
 
 /// The settings in `dir`: the defaults when there is no file; a broken file gives the
-/// defaults and a message saying so.
+/// defaults and a message saying so, and so does an unknown name (case and spaces around a name
+/// do not matter) for its setting, keeping the other.
 pub fn load_settings(dir: &Path) -> (Settings, Option<String>) {
     let p = dir.join(SETTINGS_FILE);
     match std::fs::read_to_string(&p) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => (Settings::default(), None),
         Err(e) => (Settings::default(), Some(format!("cannot read {}: {e}; using the defaults", p.display()))),
-        Ok(text) => match serde_json::from_str::<Settings>(&text) {
-            Ok(s) if s.normalized() == s => (s, None),
-            Ok(s) => {
-                let n = s.normalized();
-                (
-                    n.clone(),
-                    Some(format!(
-                        "{}: unknown profile or flavour in {s:?}; using {} / {}",
+        Ok(text) => match serde_json::from_str::<written::Settings>(&text) {
+            Ok(w) => match (ProfileName::parse(&w.profile), Flavor::parse(&w.flavor)) {
+                (Some(profile), Some(flavor)) => (Settings { profile, flavor }, None),
+                (profile, flavor) => {
+                    let n = Settings { profile: profile.unwrap_or_default(), flavor: flavor.unwrap_or(Flavor::Print) };
+                    let why = format!(
+                        "{}: unknown profile or flavour in {w:?}; using {} / {}",
                         p.display(),
                         n.profile,
                         n.flavor
-                    )),
-                )
-            }
+                    );
+                    (n, Some(why))
+                }
+            },
             Err(e) => (Settings::default(), Some(format!("{} is broken ({e}); using the defaults", p.display()))),
         },
     }
@@ -245,7 +244,7 @@ fn cutter_name(stem: &str, flavor: Flavor, k: u32) -> String {
 
 fn cutter_svg(design: &Design, settings: &Settings) -> Result<String, TicketError> {
     let m = Model::solve(design).map_err(TicketError::DoesNotFold)?;
-    Ok(export::svg_flavored(&m, design.name.as_deref(), settings.flavor(), false)?)
+    Ok(export::svg_flavored(&m, design.name.as_deref(), settings.flavor, false)?)
 }
 
 /// A problem with the export folder, in words for the operator.
@@ -271,11 +270,10 @@ pub fn write_ticket_from(
     settings: &Settings,
     cutter: bool,
 ) -> Result<Ticket, TicketError> {
-    let settings = settings.normalized();
     let mut d = design.clone();
-    d.profile = settings.profile.clone();
+    d.profile = settings.profile.into();
     let json = d.to_json();
-    let svg = if cutter { Some(cutter_svg(&d, &settings)?) } else { None };
+    let svg = if cutter { Some(cutter_svg(&d, settings)?) } else { None };
     let reserved = dir.join(TICKETS);
     let folder = |error| TicketError::Folder { dir: dir.to_path_buf(), error };
     std::fs::create_dir_all(&reserved).map_err(folder)?;
@@ -300,7 +298,7 @@ pub fn write_ticket_from(
             Err(e) => return Err(folder(e)),
         }
         let Some(svg) = &svg else { return Ok(Ticket { number: this, design: design_path, cutter: None }) };
-        let cut = file_in(dir, &cutter_name(&stem, settings.flavor(), 1))?;
+        let cut = file_in(dir, &cutter_name(&stem, settings.flavor, 1))?;
         match write_new(&cut, svg.as_bytes()) {
             Ok(()) => return Ok(Ticket { number: this, design: design_path, cutter: Some(cut) }),
             Err(e) => {
@@ -387,14 +385,13 @@ fn queued(dir: &Path, design_path: &Path) -> Result<(), TicketError> {
 /// its path.
 pub fn reexport(dir: &Path, design_path: &Path, settings: &Settings) -> Result<PathBuf, TicketError> {
     queued(dir, design_path)?;
-    let settings = settings.normalized();
     let mut d =
         Design::load(design_path).map_err(|error| TicketError::Load { path: design_path.to_path_buf(), error })?;
-    d.profile = settings.profile.clone();
-    let svg = cutter_svg(&d, &settings)?;
+    d.profile = settings.profile.into();
+    let svg = cutter_svg(&d, settings)?;
     let stem = stem_of(design_path);
     for k in 1..MAX_TRIES {
-        let p = file_in(dir, &cutter_name(&stem, settings.flavor(), k))?;
+        let p = file_in(dir, &cutter_name(&stem, settings.flavor, k))?;
         match write_new(&p, svg.as_bytes()) {
             Ok(()) => return Ok(p),
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
@@ -597,7 +594,7 @@ mod tests {
         assert_eq!(q.iter().map(|e| e.number).collect::<Vec<_>>(), vec![b.number, a.number], "newest first");
         assert!(q[0].cutters.is_empty() && q[1].cutters.len() == 1, "only Alice's was made");
         assert!(q.iter().all(|e| e.today(SystemTime::now())), "written today");
-        let laser = Settings { profile: "laser".into(), flavor: "laser".into() };
+        let laser = Settings { profile: ProfileName::Laser, flavor: Flavor::Laser };
         let r1 = reexport(dir, &a.design, &laser).unwrap();
         let r2 = reexport(dir, &a.design, &laser).unwrap();
         assert_ne!(r1, r2, "a second re-export gets its own file");
@@ -629,16 +626,43 @@ mod tests {
     fn settings_round_trip_and_broken_files_fall_back() {
         let root = tempfile::tempdir().unwrap();
         assert_eq!(load_settings(root.path()), (Settings::default(), None));
-        let s = Settings { profile: "plotter".into(), flavor: "plotter".into() };
+        let s = Settings { profile: ProfileName::Plotter, flavor: Flavor::Plotter };
         save_settings(root.path(), &s).unwrap();
+        assert_eq!(
+            std::fs::read_to_string(root.path().join(SETTINGS_FILE)).unwrap(),
+            "{\n  \"profile\": \"plotter\",\n  \"flavor\": \"plotter\"\n}",
+            "written by their names, as the strings were"
+        );
         assert_eq!(load_settings(root.path()), (s, None));
+        std::fs::write(root.path().join(SETTINGS_FILE), r#"{"profile":" Laser","flavor":"PLOTTER"}"#).unwrap();
+        assert_eq!(
+            load_settings(root.path()),
+            (Settings { profile: ProfileName::Laser, flavor: Flavor::Plotter }, None),
+            "names in any case"
+        );
         std::fs::write(root.path().join(SETTINGS_FILE), "{ nope").unwrap();
         let (s, warn) = load_settings(root.path());
         assert_eq!(s, Settings::default());
         assert!(warn.is_some_and(|w| w.contains("broken")));
         std::fs::write(root.path().join(SETTINGS_FILE), r#"{"profile":"waterjet","flavor":"laser"}"#).unwrap();
         let (s, warn) = load_settings(root.path());
-        assert_eq!((s.profile.as_str(), s.flavor.as_str()), ("hand", "laser"));
-        assert!(warn.is_some());
+        assert_eq!(s, Settings { profile: ProfileName::Hand, flavor: Flavor::Laser }, "the known flavour is kept");
+        let warn = warn.expect("an unknown profile is said");
+        assert!(
+            warn.ends_with(
+                "kiosk.json: unknown profile or flavour in Settings { profile: \"waterjet\", flavor: \"laser\" }; using hand / laser"
+            ),
+            "{warn}"
+        );
+        std::fs::write(root.path().join(SETTINGS_FILE), r#"{"profile":"laser","flavor":"pdf"}"#).unwrap();
+        assert_eq!(
+            load_settings(root.path()).0,
+            Settings { profile: ProfileName::Laser, flavor: Flavor::Print },
+            "an unknown flavour: print, the profile kept"
+        );
+        std::fs::write(root.path().join(SETTINGS_FILE), r#"{"profile":"laser"}"#).unwrap();
+        let (s, warn) = load_settings(root.path());
+        assert_eq!(s, Settings::default(), "a missing setting: the defaults");
+        assert!(warn.is_some_and(|w| w.contains("broken")), "a missing setting is a broken file");
     }
 }

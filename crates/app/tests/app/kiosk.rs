@@ -9,7 +9,8 @@ use foldlings_app::doc::{Action, DataDir, Doc, Edit, LastRefusal};
 use foldlings_app::guide::{self, Guide, GuideCmd, Step};
 use foldlings_app::kiosk::{self, Idle, KioskCmd, KioskOptions, KioskPlugin, KioskState, Operator, Screen, Settings};
 use foldlings_app::opening::Opening;
-use foldlings_core::design::{Design, FeatureSpec};
+use foldlings_core::design::{Design, FeatureSpec, ProfileName};
+use foldlings_export::Flavor;
 use std::path::Path;
 use std::time::Duration;
 
@@ -182,7 +183,7 @@ fn idle_timeout_queues_the_design_clears_the_card_and_a_tap_starts_afresh() {
 #[test]
 fn make_my_card_writes_a_ticket_with_the_operators_flavour_and_never_overwrites() {
     let out = tempfile::tempdir().unwrap();
-    kiosk::save_settings(out.path(), &Settings { profile: "laser".into(), flavor: "laser".into() }).unwrap();
+    kiosk::save_settings(out.path(), &Settings { profile: ProfileName::Laser, flavor: Flavor::Laser }).unwrap();
     std::fs::write(out.path().join("001-card.json"), "someone else's").unwrap();
     let Kiosk { mut app, .. } = kiosk_app(out.path(), 3);
     start_visitor(&mut app);
@@ -195,7 +196,11 @@ fn make_my_card_writes_a_ticket_with_the_operators_flavour_and_never_overwrites(
     assert_eq!(std::fs::read_to_string(out.path().join("001-card.json")).unwrap(), "someone else's", "not overwritten");
     let svg = std::fs::read_to_string(t.cutter.as_ref().expect("a cutter file")).unwrap();
     assert!(svg.contains(foldlings_export::LASER_CUT), "the operator's laser flavour");
-    assert_eq!(Design::load(&t.design).unwrap().profile, "laser", "the design file names the operator's profile");
+    assert_eq!(
+        Design::load(&t.design).unwrap().profile,
+        ProfileName::Laser.into(),
+        "the design file names the operator's profile"
+    );
     // Back to the card, change it, make it again: a new ticket.
     app.world_mut().write_message(KioskCmd::BackToCard);
     app.update();
@@ -293,12 +298,12 @@ fn the_operator_screen_changes_the_profile_re_exports_and_deletes() {
     add(&mut app, across_fold());
     app.world_mut().write_message(KioskCmd::MakeCard);
     app.update();
-    let laser = Settings { profile: "laser".into(), flavor: "laser".into() };
-    app.world_mut().write_message(KioskCmd::SetSettings(laser.clone()));
+    let laser = Settings { profile: ProfileName::Laser, flavor: Flavor::Laser };
+    app.world_mut().write_message(KioskCmd::SetSettings(laser));
     app.update();
     assert_ne!(app.world().resource::<kiosk::Kiosk>().settings, laser, "settings need the operator screen");
     chord(&mut app, &[KeyCode::ControlLeft, KeyCode::AltLeft, KeyCode::ShiftLeft], KeyCode::KeyO);
-    app.world_mut().write_message(KioskCmd::SetSettings(laser.clone()));
+    app.world_mut().write_message(KioskCmd::SetSettings(laser));
     app.update();
     assert_eq!(kiosk::load_settings(out.path()).0, laser, "saved in kiosk.json");
     let q = kiosk::queue(out.path());
