@@ -46,9 +46,9 @@ pub fn run() -> Result<(), String> {
     );
     app.add_plugins((bevy::diagnostic::FrameTimeDiagnosticsPlugin::default(), crate::render::frame_time_plugin));
     app.add_systems(Startup, |mut commands: Commands| {
-        commands.spawn(crate::flat_camera(0, bevy::camera::ClearColorConfig::Default));
+        commands.spawn(crate::camera::flat_camera(0, bevy::camera::ClearColorConfig::Default));
     });
-    app.add_systems(Update, crate::software_msaa);
+    app.add_systems(Update, crate::camera::software_msaa);
     info!("an empty window: the floor of a frame");
     match app.run() {
         AppExit::Success => Ok(()),
@@ -74,7 +74,7 @@ pub fn stack() {
     app.add_systems(
         Startup,
         |mut commands: Commands, mut meshes: ResMut<Assets<Mesh>>, mut materials: ResMut<Assets<StandardMaterial>>| {
-            commands.spawn(crate::flat_camera(1, bevy::camera::ClearColorConfig::None));
+            commands.spawn(crate::camera::flat_camera(1, bevy::camera::ClearColorConfig::None));
             commands.spawn((Camera3d::default(), Transform::from_xyz(2.0, 2.0, 4.0).looking_at(Vec3::ZERO, Vec3::Y)));
             commands.spawn((
                 DirectionalLight::default(),

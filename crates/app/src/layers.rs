@@ -4,10 +4,12 @@
 //! submodule): its submodules take its place in the order and may use what it may use, and
 //! each other.
 
-/// Lowest first: the frame's order, plain storage and states, the document and its messages,
-/// then input, the tools, the views, the kiosk and the panels.
+/// Lowest first: the frame's order and the cameras' settings, plain storage and states, the
+/// document and its messages, then input, the tools, the views, the kiosk, the panels and
+/// redrawing.
 const ORDER: &[&str] = &[
     "schedule",
+    "camera",
     "gpu",
     "plain_screen",
     "store",
@@ -30,6 +32,7 @@ const ORDER: &[&str] = &[
     "render",
     "share",
     "ui",
+    "redraw",
     "floor",
 ];
 

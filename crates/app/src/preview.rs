@@ -185,7 +185,7 @@ fn setup(
     });
     let mut camera = commands.spawn((
         Camera3d::default(),
-        super::msaa(),
+        super::camera::msaa(),
         // Colours are final (see `PaperUniform::shade`): no tonemapping or dithering pass.
         bevy::core_pipeline::tonemapping::Tonemapping::None,
         bevy::core_pipeline::tonemapping::DebandDither::Disabled,
@@ -202,7 +202,7 @@ fn setup(
     ));
     // On a software renderer, draw the few hundred plane meshes directly: GPU-driven indirect
     // drawing adds compute passes (mesh preprocessing, bin unpacking: 1–2 ms a frame there).
-    if super::software_renderer(adapter.as_deref()) {
+    if super::camera::software_renderer(adapter.as_deref()) {
         camera.insert(bevy::render::view::NoIndirectDrawing);
     }
 }

@@ -98,7 +98,7 @@ fn setup(mut commands: Commands, materials: Option<ResMut<Assets<ColorMaterial>>
     commands.insert_resource(SketchMaterial(material.clone()));
     let mat = || MeshMaterial2d(material.clone());
     commands.spawn((
-        super::flat_camera(0, ClearColorConfig::Custom(BACKGROUND)),
+        super::camera::flat_camera(0, ClearColorConfig::Custom(BACKGROUND)),
         RenderLayers::layer(SKETCH_LAYER),
         SketchCamera,
         Name::new("sketch camera"),

@@ -48,7 +48,7 @@ pub fn plugin(app: &mut App) {
 
 fn setup(mut commands: Commands) {
     commands.spawn((
-        super::flat_camera(10, ClearColorConfig::None),
+        super::camera::flat_camera(10, ClearColorConfig::None),
         RenderLayers::none(),
         PrimaryEguiContext,
         Name::new("ui camera"),
