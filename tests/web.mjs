@@ -438,8 +438,8 @@ try {
     Object.assign(measured, { version: build.version, wasm_bytes: wasm.length, wasm_gzip_bytes: gz, wasm_brotli_bytes: br, js_bytes: js.length, js_gzip_bytes: gzipSync(js, { level: 9 }).length });
     const mib = (n) => `${(n / MIB).toFixed(2)} MiB`;
     console.log(`web: ${build.wasm}: ${mib(wasm.length)}, ${mib(gz)} gzipped (-9), ${mib(br)} brotli (11); ${build.js}: ${js.length} bytes`);
-    // The size goal is the deployed build's (scripts/web-build's `web` profile); CI builds the
-    // tests' `dev` profile (FOLDLINGS_WEB_PROFILE=dev in scripts/test), four times larger.
+    // The size goal is the deployed build's (scripts/web-build's `web` profile), which
+    // scripts/test builds; a dev build (FOLDLINGS_WEB_PROFILE=dev) is four times larger.
     // Both sizes of the floor's ratio are scripts/web-build's (gzip -9), so they compare.
     const floor = build.floor_gzip_bytes;
     if (build.profile === 'web' && floor > 0) {
