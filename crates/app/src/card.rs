@@ -9,6 +9,7 @@ use super::doc::{Doc, Edit};
 use bevy::prelude::*;
 use bevy_egui::egui;
 use foldlings_core::fabrication::{MM_PER_INCH, PRESETS, ProfileName};
+use foldlings_core::geom;
 
 /// The units lengths are shown and typed in.
 #[derive(Resource, Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -121,7 +122,8 @@ pub fn show(ctx: &egui::Context, panel: &mut CardPanel, units: &mut Units, doc: 
                     *v = units.to_mm(shown);
                 }
             }
-            let changed = (panel.width - card.width).abs() > 1e-6 || (panel.height - card.height).abs() > 1e-6;
+            let changed =
+                (panel.width - card.width).abs() > geom::EPS || (panel.height - card.height).abs() > geom::EPS;
             if ui
                 .add_enabled(changed, egui::Button::new("Resize"))
                 .on_hover_text("features keep their place about the central fold")

@@ -180,7 +180,7 @@ pub fn dashes(points: &[Vec2], pattern: &[f32]) -> Vec<Vec<Vec2>> {
             seg -= step;
             left -= step;
             a = p;
-            if left <= 1e-6 {
+            if left <= geom::EPS as f32 {
                 if k % 2 == 0 && cur.len() >= 2 {
                     out.push(std::mem::take(&mut cur));
                 }
@@ -326,7 +326,7 @@ fn bez_points(path: &kurbo::BezPath) -> Vec<Vec<kurbo::Point>> {
     for seg in path.segments() {
         let pts = geom::flatten(&seg, geom::FLATTEN_TOL);
         match out.last_mut() {
-            Some(l) if l.last().is_some_and(|q| pts.first().is_some_and(|p| p.distance(*q) < 1e-9)) => {
+            Some(l) if l.last().is_some_and(|q| pts.first().is_some_and(|p| p.distance(*q) < geom::LEN_ZERO)) => {
                 l.extend(pts.into_iter().skip(1))
             }
             _ => out.push(pts),

@@ -3,6 +3,7 @@
 use super::{Ctx, Effect, P, SAMPLE_MM, ToolEvent, ToolMachine, ToolPreview, dist};
 use crate::doc::Doc;
 use foldlings_core::design::FeatureSpec;
+use foldlings_core::geom;
 use foldlings_core::sketch::FoldRole;
 
 /// V-fold: drag the cut (crossing a fold), then tap the point on the fold.
@@ -73,7 +74,7 @@ pub fn vfold_apex(doc: &Doc, cut: &[P], at: P) -> Option<P> {
         .flat_map(|f| f.visible.iter().map(move |&(a, b)| Line::new(f.line.eval(a), f.line.eval(b))))
         .filter(|l| crosses(l))
         .map(|l| {
-            let n = l.nearest(pt(&at), 1e-9);
+            let n = l.nearest(pt(&at), geom::NEAREST_ACC);
             (n.distance_sq, l.eval(n.t))
         })
         .min_by(|a, b| a.0.total_cmp(&b.0))
