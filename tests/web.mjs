@@ -473,8 +473,12 @@ try {
       measured.first_picture_ms_1280x800 = first.ms;
       console.log(`web: first picture ${first.ms} ms after navigation (the screenshot before it: ${first.after} ms; goal ${FIRST_PICTURE_GOAL_MS} ms: ${first.ms <= FIRST_PICTURE_GOAL_MS ? 'met' : 'NOT met'}), a fresh browser context, ${((Date.now() - nav) / 1000).toFixed(1)} s since goto`);
     }
-    measured.frame_ms_1280x800 = await frameTime('1280x800');
-    console.log(`web: frame time at 1280x800 (the empty card): ${measured.frame_ms_1280x800} ms`);
+    // The app draws only on change (issue 17), so its smoothed frame time here is the time
+    // between the frames it chose to draw, not what one costs (that is measured below, with
+    // `?redraw=continuous`): reported as the idle page's frames a second.
+    const idle = await frameTime('1280x800');
+    if (idle > 0) measured.idle_frames_per_second_1280x800 = Number((1000 / idle).toFixed(1));
+    console.log(`web: the idle empty card draws ${measured.idle_frames_per_second_1280x800} frames a second (drawing on change; smoothed interval ${idle} ms)`);
     const n = colours(img);
     check(n > 50, 'the page is not blank', `${n} colours`);
     if (check(!!card, 'the empty card is drawn in the sketch (both paper colours on its middle column)')) {
@@ -549,6 +553,18 @@ try {
       check(dxfName === 'web.dxf' && dxf.includes('AC1009') && /\$INSUNITS\s+70\s+4\b/.test(dxf) && dxf.includes('CUT'),
         'Export › DXF downloads web.dxf (R12, mm, a CUT layer)', `${dxfName}: ${dxf.length} bytes`);
     }
+    await ctx.close();
+  }
+
+  // --- The app's frame (issue 17): `?redraw=continuous` draws every frame, as the empty window
+  // below does, so the two frame times compare (the app otherwise draws only on change).
+  {
+    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
+    await page.goto(`${url}?redraw=continuous`, { waitUntil: 'commit' });
+    const { card } = await waitForCard(page, 'continuous-start', () => 320, (i) => i.h, 240);
+    check(!!card, 'with ?redraw=continuous the empty card is drawn');
+    measured.frame_ms_1280x800 = await frameTime('1280x800');
+    console.log(`web: frame time at 1280x800 (the empty card, every frame drawn): ${measured.frame_ms_1280x800} ms`);
     await ctx.close();
   }
 
@@ -848,7 +864,7 @@ try {
   // new design in localStorage and opens it.
   {
     const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, null);
-    await page.goto(url);
+    await page.goto(`${url}?redraw=continuous`);
     const { card } = await waitForCard(page, 'gallery-start', () => 320, (i) => i.h, 120);
     measured.frame_ms_1280x800_gallery = await frameTime('1280x800');
     console.log(`web: frame time at 1280x800 with the gallery open: ${measured.frame_ms_1280x800_gallery} ms`);
@@ -910,7 +926,8 @@ try {
   {
     const viewport = { width: 390, height: 844 };
     const { ctx, page } = await newPage({ viewport, isMobile: true, hasTouch: true }, EMPTY);
-    await page.goto(url, { waitUntil: 'commit' });
+    // Every frame drawn, so the frame time below is what a frame costs (as at 1280×800).
+    await page.goto(`${url}?redraw=continuous`, { waitUntil: 'commit' });
     const x = viewport.width / 2;
     // Portrait: the sketch is above the preview, so the card is in the upper part.
     const first = await timeFirstPicture(page, x, Math.round(viewport.height * 0.62), 120);

@@ -16,17 +16,10 @@
 use bevy::prelude::*;
 
 /// Whether the page asked for the empty window: `floor` among the parameters of its address
-/// (`index.html?floor`).
-#[cfg(target_arch = "wasm32")]
+/// (`index.html?floor`). Outside a browser the empty window is only asked for by name (no
+/// address to read).
 pub fn requested() -> bool {
-    let search = web_sys::window().and_then(|w| w.location().search().ok()).unwrap_or_default();
-    search.trim_start_matches('?').split('&').any(|p| p == "floor")
-}
-
-/// Outside a browser the empty window is only asked for by name (no address to read).
-#[cfg(not(target_arch = "wasm32"))]
-pub fn requested() -> bool {
-    false
+    crate::store::page_param("floor").is_some()
 }
 
 /// Open the empty window (blocks until it closes, natively).

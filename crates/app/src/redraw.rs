@@ -16,12 +16,32 @@ use bevy::prelude::*;
 pub const IDLE_WAIT: std::time::Duration = std::time::Duration::from_secs(1);
 
 /// Whether the window app draws every frame (`FOLDLINGS_REDRAW=continuous`) or only on change
-/// (the default; `reactive`).
+/// (the default; `reactive`). In a browser, where there is no environment, the page's address
+/// says it (`index.html?redraw=continuous`, for frame-time measurements as on the desktop); a
+/// value it does not know there is a warning in the console and the default, not a page that
+/// does not start.
 pub fn continuous_from_env() -> Result<bool, String> {
-    match std::env::var("FOLDLINGS_REDRAW").as_deref().map(str::trim) {
-        Err(_) | Ok("") | Ok("reactive") => Ok(false),
-        Ok("continuous") => Ok(true),
-        Ok(other) => Err(format!("FOLDLINGS_REDRAW must be reactive or continuous, got {other:?}")),
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        redraw_setting("FOLDLINGS_REDRAW", std::env::var("FOLDLINGS_REDRAW").ok().as_deref())
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        Ok(redraw_setting("the page's redraw parameter", super::store::page_param("redraw").as_deref()).unwrap_or_else(
+            |e| {
+                warn!("{e}; drawing on change");
+                false
+            },
+        ))
+    }
+}
+
+/// `reactive` (or nothing) and `continuous`, from `source` (named in the error).
+fn redraw_setting(source: &str, value: Option<&str>) -> Result<bool, String> {
+    match value.map(str::trim) {
+        None | Some("") | Some("reactive") => Ok(false),
+        Some("continuous") => Ok(true),
+        Some(other) => Err(format!("{source} must be reactive or continuous, got {other:?}")),
     }
 }
 
@@ -186,6 +206,16 @@ mod tests {
     use super::*;
     use bevy::window::RequestRedraw;
     use bevy::winit::{UpdateMode, WinitSettings};
+
+    #[test]
+    fn the_redraw_setting_is_reactive_unless_it_says_continuous() {
+        assert_eq!(redraw_setting("X", None), Ok(false), "nothing set: draw on change");
+        assert_eq!(redraw_setting("X", Some(" reactive ")), Ok(false), "reactive, spaces around");
+        assert_eq!(redraw_setting("X", Some("")), Ok(false), "empty (a bare ?redraw): the default");
+        assert_eq!(redraw_setting("X", Some("continuous")), Ok(true), "continuous: every frame");
+        let e = redraw_setting("the page's redraw parameter", Some("always")).expect_err("unknown value");
+        assert!(e.contains("the page's redraw parameter") && e.contains("\"always\""), "names where and what: {e}");
+    }
 
     /// A world as the window app's `Last` sees it, with nothing moving.
     fn still_world() -> World {

@@ -82,6 +82,36 @@ mod imp {
     }
 }
 
+/// The parameters of an address's query (`?floor&redraw=continuous`, with or without the `?`):
+/// each name with its value (`""` for a bare name), in order.
+pub fn query_params(search: &str) -> Vec<(String, String)> {
+    search
+        .trim_start_matches('?')
+        .split('&')
+        .filter(|p| !p.is_empty())
+        .map(|p| match p.split_once('=') {
+            Some((k, v)) => (k.to_string(), v.to_string()),
+            None => (p.to_string(), String::new()),
+        })
+        .collect()
+}
+
+/// In a browser, the value of the page's address parameter `name` (`index.html?name=value`;
+/// `Some("")` for a bare `?name`), `None` when the address has none. Outside a browser there is no
+/// address: always `None`.
+pub fn page_param(name: &str) -> Option<String> {
+    #[cfg(target_arch = "wasm32")]
+    {
+        let search = web_sys::window().and_then(|w| w.location().search().ok()).unwrap_or_default();
+        query_params(&search).into_iter().find(|(k, _)| k == name).map(|(_, v)| v)
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let _ = name;
+        None
+    }
+}
+
 #[cfg(target_arch = "wasm32")]
 mod imp {
     use super::*;
@@ -200,6 +230,15 @@ mod imp {
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_address_query_gives_its_parameters_in_order() {
+        let p = |s: &str| query_params(s).into_iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>();
+        assert_eq!(p("?floor&redraw=continuous"), ["floor=", "redraw=continuous"], "bare names and values");
+        assert_eq!(p("redraw=a=b"), ["redraw=a=b"], "the value is all after the first =");
+        assert!(p("").is_empty() && p("?").is_empty() && p("?&").is_empty(), "no parameters: {:?}", p("?&"));
+        assert_eq!(page_param("floor"), None, "outside a browser there is no address");
+    }
 
     #[test]
     fn files_round_trip_and_list_by_extension() {
