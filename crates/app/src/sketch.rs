@@ -335,11 +335,10 @@ fn bez_points(path: &kurbo::BezPath) -> Vec<Vec<kurbo::Point>> {
     out
 }
 
-fn show(vis: &mut Visibility, on: bool) {
-    let want = if on { Visibility::Inherited } else { Visibility::Hidden };
-    if *vis != want {
-        *vis = want;
-    }
+/// Show or hide an overlay, marking its visibility changed only when it changes (a redraw of
+/// the sketch follows any change: `partial`).
+fn show(vis: &mut Mut<Visibility>, on: bool) {
+    vis.set_if_neq(if on { Visibility::Inherited } else { Visibility::Hidden });
 }
 
 /// The selected feature's outline (and its twin's), with its handles: a ring as large as a
