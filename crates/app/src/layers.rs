@@ -25,6 +25,7 @@ const ORDER: &[&str] = &[
     "kiosk",
     "kiosk_ui",
     "render",
+    "partial",
     "share",
     "ui",
     "floor",

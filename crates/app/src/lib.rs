@@ -31,6 +31,9 @@
 //! always does. `FOLDLINGS_REDRAW_LOG=1` logs what asked for frames ([`redraw_log_plugin`]).
 //! Egui asks for a frame after any input it gets, so the UI passes it only changes of the
 //! modifier keys (`ui::quiet_modifiers`: bevy_egui sends them every frame).
+//!
+//! A frame in which only the 3D card moved draws only where the card is and was, and where egui's
+//! shapes changed; the rest of the window's picture is kept from the frame before ([`partial`]).
 
 pub mod card;
 pub mod doc;
@@ -48,6 +51,7 @@ pub mod kiosk;
 mod layers;
 pub mod mode;
 pub mod opening;
+pub mod partial;
 #[cfg(target_os = "linux")]
 pub mod plain_screen;
 pub mod tools;
@@ -446,7 +450,7 @@ pub fn run(options: Options) -> Result<(), String> {
         app.insert_resource(job);
         app.add_plugins(render::plugin);
     } else {
-        app.add_plugins((ui::plugin, render::frame_time_plugin, guide::ui_plugin, share::ui_plugin));
+        app.add_plugins((ui::plugin, render::frame_time_plugin, guide::ui_plugin, share::ui_plugin, partial::plugin));
         app.insert_resource(guide::Guide::at_start(&data_dir, kiosk.is_some()));
         match kiosk {
             Some(k) => {

@@ -1,0 +1,604 @@
+//! Partial frames (issue 17): while only the 3D card moves, the window keeps its last picture
+//! and only the preview's area is drawn again.
+//!
+//! The cameras draw into one picture of the window (Bevy's main texture of the window target,
+//! the same texture from frame to frame while the window keeps its size), which the UI camera
+//! copies to the screen. The sketch camera clears all of it and draws the sketch; the preview
+//! camera draws the card over it in its viewport; egui draws last. When, since the last frame,
+//! nothing drawn in the sketch changed (its meshes, materials, visibility, transforms, camera),
+//! egui's output is the same, the window has its size and no pipeline is compiling, then the
+//! pixels outside the preview would be drawn exactly as they are: on such a frame
+//!
+//! - the sketch camera is off (no clear, no sketch);
+//! - the patch camera (2D, the whole window) paints the background the sketch's clear would
+//!   have left, with opaque quads of [`BACKGROUND`], over the areas drawn again: where the card
+//!   is and where it was the frame before (its meshes' bounds seen by the preview camera,
+//!   [`card_area`]), and where egui's shapes changed (the status bar's frame time, the toolbar's
+//!   angle while the card moves), if none of these is in the sketch's viewport;
+//! - the preview camera draws the card as always (all of it is in those areas);
+//! - egui's shapes are clipped to those areas (those outside them dropped), so egui is drawn
+//!   again only over the pixels drawn again.
+//!
+//! Every pixel drawn again gets what a whole frame gives it: the same background, card and egui
+//! shapes in the same order; every other pixel would have been drawn as it is. Egui's changes are
+//! found job by job and triangle by triangle ([`changed_area`]); where they cannot be drawn
+//! again apart (in the sketch's viewport) the frame is whole. Any other change makes the frame
+//! whole, and so do the [`SETTLE`]` - 1` frames after it (a mesh or a pipeline may be ready a frame or two
+//! after the change that asked for it). On a software renderer the pixels are the frame's cost:
+//! a frame of the opening card shades the preview's area instead of the whole window.
+//! `FOLDLINGS_PARTIAL=0` draws every frame whole.
+//!
+//! Only when the sketch and the preview are both shown, side by side (with the sketch hidden the
+//! preview clears the picture itself), and without multisampling (a pass's resolve rewrites all
+//! of the picture): on a software renderer, where multisampling is off (`software_msaa`), not on
+//! a GPU drawing 4× (the desktop's and the browser's default).
+
+use super::input::{Layout, SketchView};
+use super::sketch::{BACKGROUND, SketchCamera};
+use bevy::asset::AssetEventSystems;
+use bevy::camera::visibility::{RenderLayers, VisibilitySystems};
+use bevy::camera::{ClearColorConfig, Viewport};
+use bevy::math::Affine3A;
+use bevy::prelude::*;
+use bevy_egui::{EguiContext, EguiPostUpdateSet, EguiRenderOutput, PrimaryEguiContext, egui};
+
+/// The patch camera's render layer (its background quad only).
+pub const PATCH_LAYER: usize = 2;
+
+/// Whole frames drawn for a change (its frame and the next ones) before frames are partial
+/// again; one for a change of egui's shapes alone.
+pub const SETTLE: u32 = 3;
+
+#[derive(Component)]
+pub struct PatchCamera;
+
+/// One of the patch camera's background quads (a unit square scaled over an area, or to nothing).
+#[derive(Component)]
+pub struct PatchQuad;
+
+/// The most areas a partial frame draws again (more: a whole frame).
+pub const MAX_AREAS: usize = 6;
+
+/// The frames drawn whole and partial, and what the last frame drew (to compare with).
+#[derive(Resource, Default)]
+pub struct PartialFrames {
+    pub whole: u64,
+    pub partial: u64,
+    /// Whole frames still to draw before a partial one.
+    settle: u32,
+    last_egui: Vec<egui::ClippedPrimitive>,
+    last_view: Option<ViewState>,
+    /// Where the card was drawn in the last frame.
+    last_card: Option<PxRect>,
+    /// Why frames were whole: the view, sketch meshes, removals, mesh assets, material
+    /// assets, compiling pipelines, egui's textures, egui's shapes (`FOLDLINGS_FRAME_LOG`).
+    pub causes: [u64; 8],
+}
+
+/// What the sketch camera and the window were when last compared.
+#[derive(Clone, PartialEq)]
+struct ViewState {
+    layout: Layout,
+    window_px: UVec2,
+    scale: f32,
+    sketch_active: bool,
+    sketch_viewport: Option<(UVec2, UVec2)>,
+    sketch_projection: Option<(f32, Vec2)>,
+    sketch_translation: Vec3,
+}
+
+pub fn plugin(app: &mut App) {
+    if matches!(std::env::var("FOLDLINGS_PARTIAL").as_deref(), Ok("0") | Ok("off")) {
+        info!("partial frames off (FOLDLINGS_PARTIAL)");
+        return;
+    }
+    app.init_resource::<PartialFrames>().add_systems(Startup, setup).add_systems(
+        PostUpdate,
+        plan_frame
+            .after(EguiPostUpdateSet::ProcessOutput)
+            .after(AssetEventSystems)
+            .after(bevy::transform::TransformSystems::Propagate)
+            .before(VisibilitySystems::CheckVisibility),
+    );
+    if std::env::var_os("FOLDLINGS_FRAME_LOG").is_some() {
+        app.add_systems(Last, log_frames);
+    }
+}
+
+fn setup(
+    mut commands: Commands,
+    mut meshes: Option<ResMut<Assets<Mesh>>>,
+    mut materials: Option<ResMut<Assets<ColorMaterial>>>,
+) {
+    let (Some(meshes), Some(materials)) = (meshes.as_mut(), materials.as_mut()) else { return };
+    commands
+        .spawn((super::flat_camera(-1, ClearColorConfig::None), RenderLayers::layer(PATCH_LAYER), PatchCamera))
+        .insert((
+            Camera { order: -1, clear_color: ClearColorConfig::None, is_active: false, ..default() },
+            Name::new("patch camera"),
+        ));
+    let mesh = meshes.add(Rectangle::new(1.0, 1.0));
+    let material = materials.add(ColorMaterial {
+        color: background_u8(),
+        alpha_mode: bevy::sprite_render::AlphaMode2d::Opaque,
+        ..default()
+    });
+    for _ in 0..MAX_AREAS {
+        commands.spawn((
+            Mesh2d(mesh.clone()),
+            MeshMaterial2d(material.clone()),
+            Transform::from_scale(Vec3::ZERO),
+            RenderLayers::layer(PATCH_LAYER),
+            PatchQuad,
+            // Always visible to the patch camera, moved and scaled only: a change of visibility
+            // after Bevy propagated it would be seen a frame late.
+            bevy::camera::visibility::NoFrustumCulling,
+        ));
+    }
+}
+
+/// [`BACKGROUND`] as the sketch's clear stores it, in whole steps of 8-bit sRGB. A shader's
+/// colour converted to sRGB as it is written can round the other way than the clear (llvmpipe:
+/// blue 49 against the clear's 48, the colour being 48.45): a colour on the step is converted
+/// the same way by both.
+pub fn background_u8() -> Color {
+    let c = bevy::color::Srgba::from(BACKGROUND);
+    let q = |v: f32| (v * 255.0).round() as u8;
+    Color::srgb_u8(q(c.red), q(c.green), q(c.blue))
+}
+
+/// A rectangle of window pixels (min inclusive, max exclusive).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PxRect {
+    pub min: UVec2,
+    pub max: UVec2,
+}
+
+impl PxRect {
+    fn is_empty(&self) -> bool {
+        self.min.x >= self.max.x || self.min.y >= self.max.y
+    }
+    fn intersects(&self, o: &PxRect) -> bool {
+        self.min.x < o.max.x && o.min.x < self.max.x && self.min.y < o.max.y && o.min.y < self.max.y
+    }
+    #[cfg(test)]
+    fn contains(&self, o: &PxRect) -> bool {
+        self.min.cmple(o.min).all() && o.max.cmple(self.max).all()
+    }
+    fn union(&self, o: &PxRect) -> PxRect {
+        PxRect { min: self.min.min(o.min), max: self.max.max(o.max) }
+    }
+    fn of_viewport(v: &Viewport) -> PxRect {
+        PxRect { min: v.physical_position, max: v.physical_position + v.physical_size }
+    }
+    /// The pixels a rectangle of egui points can touch (rounded out), within `window`.
+    fn around(r: egui::Rect, ppp: f32, window: UVec2) -> PxRect {
+        let min = Vec2::new(r.min.x * ppp, r.min.y * ppp).floor().max(Vec2::ZERO);
+        let max = Vec2::new(r.max.x * ppp, r.max.y * ppp).ceil().max(Vec2::ZERO);
+        PxRect { min: min.as_uvec2().min(window), max: max.as_uvec2().min(window) }
+    }
+    fn points(&self, ppp: f32) -> egui::Rect {
+        egui::Rect::from_min_max(
+            egui::pos2(self.min.x as f32 / ppp, self.min.y as f32 / ppp),
+            egui::pos2(self.max.x as f32 / ppp, self.max.y as f32 / ppp),
+        )
+    }
+}
+
+/// The triangles of a mesh, by their vertices' values.
+fn triangles(m: &egui::epaint::Mesh) -> Vec<[egui::epaint::Vertex; 3]> {
+    m.indices
+        .chunks_exact(3)
+        .map(|t| [m.vertices[t[0] as usize], m.vertices[t[1] as usize], m.vertices[t[2] as usize]])
+        .collect()
+}
+
+fn bounds(tris: &[[egui::epaint::Vertex; 3]]) -> egui::Rect {
+    let mut r = egui::Rect::NOTHING;
+    for v in tris.iter().flatten() {
+        r.extend_with(v.pos);
+    }
+    r
+}
+
+/// Where egui's output `new` draws differently from `old` (points; `Rect::NOTHING`: nowhere),
+/// or `None` when that is not known (a paint callback). The paint jobs both draw first and last
+/// are the same; of those between, if as many, each pair's triangles both draw first and last
+/// are the same ones in the same order. Every pixel outside the bounds of the rest (within their
+/// clips) is covered by the same triangles in the same order, so it is drawn the same.
+pub fn changed_area(new: &[egui::ClippedPrimitive], old: &[egui::ClippedPrimitive]) -> Option<egui::Rect> {
+    fn mesh(j: &egui::ClippedPrimitive) -> Option<&egui::epaint::Mesh> {
+        match &j.primitive {
+            egui::epaint::Primitive::Mesh(m) => Some(m),
+            egui::epaint::Primitive::Callback(_) => None,
+        }
+    }
+    if new.iter().chain(old).any(|j| mesh(j).is_none()) {
+        return None;
+    }
+    let same =
+        |n: &egui::ClippedPrimitive, o: &egui::ClippedPrimitive| n.clip_rect == o.clip_rect && mesh(n) == mesh(o);
+    let first = new.iter().zip(old).take_while(|(n, o)| same(n, o)).count();
+    let (new, old) = (&new[first..], &old[first..]);
+    let last = new.iter().rev().zip(old.iter().rev()).take_while(|(n, o)| same(n, o)).count();
+    let (new, old) = (&new[..new.len() - last], &old[..old.len() - last]);
+    let mut area = egui::Rect::NOTHING;
+    if new.len() != old.len() {
+        for j in new.iter().chain(old) {
+            area = area.union(mesh(j)?.calc_bounds().intersect(j.clip_rect));
+        }
+        return Some(area);
+    }
+    for (n, o) in new.iter().zip(old) {
+        let (Some(nm), Some(om)) = (mesh(n), mesh(o)) else { return None };
+        if same(n, o) {
+            continue;
+        }
+        let (nt, ot) = (triangles(nm), triangles(om));
+        let (mut a, mut b) = (nt.as_slice(), ot.as_slice());
+        if n.clip_rect == o.clip_rect && nm.texture_id == om.texture_id {
+            let first = a.iter().zip(b).take_while(|(x, y)| x == y).count();
+            (a, b) = (&a[first..], &b[first..]);
+            let last = a.iter().rev().zip(b.iter().rev()).take_while(|(x, y)| x == y).count();
+            (a, b) = (&a[..a.len() - last], &b[..b.len() - last]);
+        }
+        area = area.union(bounds(a).intersect(n.clip_rect)).union(bounds(b).intersect(o.clip_rect));
+    }
+    Some(area)
+}
+
+/// Egui's shapes clipped to each of `areas` (disjoint), in egui's order, those that draw
+/// nothing in an area left out: so bevy_egui, which rounds a clip rectangle to pixels, never gets
+/// an empty one (bevy_egui 0.42 skips such a command without moving past its indices).
+pub fn clip_shapes(jobs: &[egui::ClippedPrimitive], areas: &[PxRect], ppp: f32) -> Vec<egui::ClippedPrimitive> {
+    let mut out = vec![];
+    for job in jobs {
+        let egui::epaint::Primitive::Mesh(mesh) = &job.primitive else { continue };
+        let b = mesh.calc_bounds();
+        for a in areas {
+            let clip = job.clip_rect.intersect(a.points(ppp));
+            let px = |v: f32| (v * ppp).round();
+            let touched = clip.intersect(b);
+            let drawn = touched.min.x < touched.max.x && touched.min.y < touched.max.y;
+            if px(clip.min.x) < px(clip.max.x) && px(clip.min.y) < px(clip.max.y) && drawn {
+                out.push(egui::ClippedPrimitive { clip_rect: clip, primitive: job.primitive.clone() });
+            }
+        }
+    }
+    out
+}
+
+/// The areas a partial frame draws again: each of `rects` (pixels), merged where they meet;
+/// `None` if one is in the sketch's viewport, or more than [`MAX_AREAS`].
+pub fn areas(sketch: PxRect, rects: &[PxRect]) -> Option<Vec<PxRect>> {
+    let mut out: Vec<PxRect> = vec![];
+    for e in rects.iter().filter(|e| !e.is_empty()) {
+        let mut r = *e;
+        // Merge with every area it meets until it meets none.
+        while let Some(i) = out.iter().position(|o| o.intersects(&r)) {
+            r = r.union(&out.swap_remove(i));
+        }
+        out.push(r);
+    }
+    (out.iter().all(|r| !r.intersects(&sketch)) && out.len() <= MAX_AREAS).then_some(out)
+}
+
+/// The pixels the preview camera can draw in: its meshes' bounds (`boxes`: world transform and
+/// box) seen by the camera, two pixels more on every side, within its viewport; all the viewport
+/// when a box is not wholly in front of the camera.
+pub fn card_area(
+    clip_from_world: Mat4,
+    viewport: PxRect,
+    boxes: impl IntoIterator<Item = (Affine3A, Vec3, Vec3)>,
+) -> PxRect {
+    let (vmin, size) = (viewport.min.as_vec2(), (viewport.max - viewport.min).as_vec2());
+    let (mut lo, mut hi) = (Vec2::INFINITY, Vec2::NEG_INFINITY);
+    for (tf, center, half) in boxes {
+        for i in 0..8 {
+            let corner = center + half * Vec3::new([-1.0, 1.0][i & 1], [-1.0, 1.0][(i >> 1) & 1], [-1.0, 1.0][i >> 2]);
+            let clip = clip_from_world * tf.transform_point3(corner).extend(1.0);
+            if clip.w < 1e-3 {
+                return viewport;
+            }
+            let ndc = clip.truncate().truncate() / clip.w;
+            let p = vmin + Vec2::new((ndc.x + 1.0) / 2.0, (1.0 - ndc.y) / 2.0) * size;
+            (lo, hi) = (lo.min(p), hi.max(p));
+        }
+    }
+    if lo.x > hi.x {
+        return PxRect { min: viewport.min, max: viewport.min };
+    }
+    let clamp = |v: Vec2| v.clamp(viewport.min.as_vec2(), viewport.max.as_vec2()).as_uvec2();
+    PxRect { min: clamp((lo - 2.0).floor()), max: clamp((hi + 2.0).ceil()) }
+}
+
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+fn plan_frame(
+    mut frames: ResMut<PartialFrames>,
+    layout: Res<Layout>,
+    doc: Res<super::doc::Doc>,
+    windows: Query<&Window, With<bevy::window::PrimaryWindow>>,
+    mut sketch_cam: Query<(&mut Camera, &Projection, &Transform, &Msaa), (With<SketchCamera>, Without<PatchCamera>)>,
+    mut patch_cam: Query<&mut Camera, (With<PatchCamera>, Without<SketchCamera>)>,
+    preview_cam: Query<
+        (&Camera, &GlobalTransform),
+        (With<super::preview::PreviewCamera>, Without<SketchCamera>, Without<PatchCamera>, Without<PatchQuad>),
+    >,
+    card: Query<(&GlobalTransform, &bevy::camera::primitives::Aabb), (With<Mesh3d>, Without<PatchQuad>)>,
+    mut quads: Query<(&mut Transform, &mut GlobalTransform), (With<PatchQuad>, Without<SketchCamera>)>,
+    mut egui_out: Query<(&mut EguiRenderOutput, &mut EguiContext), With<PrimaryEguiContext>>,
+    changed: Query<
+        (),
+        (
+            With<Mesh2d>,
+            Without<PatchQuad>,
+            Or<(
+                Changed<Mesh2d>,
+                Changed<MeshMaterial2d<ColorMaterial>>,
+                Changed<Visibility>,
+                Changed<GlobalTransform>,
+                Changed<RenderLayers>,
+            )>,
+        ),
+    >,
+    mut removed: RemovedComponents<Mesh2d>,
+    mut mesh_events: MessageReader<AssetEvent<Mesh>>,
+    mut material_events: MessageReader<AssetEvent<ColorMaterial>>,
+    waiting: Option<Res<super::render::Waiting>>,
+) {
+    let (Ok(w), Ok((mut sketch, projection, sketch_tf, msaa)), Ok(mut patch)) =
+        (windows.single(), sketch_cam.single_mut(), patch_cam.single_mut())
+    else {
+        return;
+    };
+    let sketch_active = SketchView::of(&layout, &doc).is_some();
+    let view = ViewState {
+        layout: *layout,
+        window_px: w.physical_size(),
+        scale: w.scale_factor(),
+        sketch_active,
+        sketch_viewport: sketch.viewport.as_ref().map(|v| (v.physical_position, v.physical_size)),
+        sketch_projection: match projection {
+            Projection::Orthographic(o) => Some((o.scale, o.area.size())),
+            _ => None,
+        },
+        sketch_translation: sketch_tf.translation,
+    };
+    let view_changed = frames.last_view.as_ref() != Some(&view);
+    frames.last_view = Some(view);
+    // (Every reader drained, whatever the answer.)
+    let mut causes = [
+        view_changed,
+        !changed.is_empty(),
+        removed.read().count() > 0,
+        mesh_events.read().count() > 0,
+        material_events.read().count() > 0,
+        waiting.is_some_and(|w| w.count() > 0),
+        false,
+        false,
+    ];
+    let mut egui = egui_out.single_mut().ok();
+    let ppp = egui.as_mut().map_or(1.0, |(_, ctx)| ctx.get_mut().pixels_per_point());
+    let window = w.physical_size();
+    let mut extra = vec![];
+    if let Some((out, _)) = &egui {
+        causes[6] = !out.textures_delta.is_empty();
+        match changed_area(&out.paint_jobs, &frames.last_egui) {
+            Some(a) if a == egui::Rect::NOTHING => {}
+            Some(a) => extra.push(PxRect::around(a, ppp, window)),
+            None => causes[7] = true,
+        }
+        frames.last_egui.clone_from(&out.paint_jobs);
+    }
+    // Side by side (the sketch's meshes stay in its viewport, the card in the preview's).
+    let preview = preview_cam.single().ok().filter(|(c, _)| c.is_active);
+    let card_now = preview.and_then(|(c, gt)| {
+        let vp = PxRect::of_viewport(c.viewport.as_ref()?);
+        let clip_from_world = c.clip_from_view() * gt.affine().inverse();
+        let boxes = card.iter().map(|(tf, b)| (tf.affine(), Vec3::from(b.center), Vec3::from(b.half_extents)));
+        Some(card_area(clip_from_world, vp, boxes))
+    });
+    let card_before = std::mem::replace(&mut frames.last_card, card_now);
+    let sketch_vp = sketch.viewport.clone().filter(|_| sketch_active && layout.sketch().is_some());
+    // With multisampling every pass resolves the samples into all of the picture, wiping egui's
+    // pixels (egui draws on the resolved picture): whole frames only (the cameras share one
+    // setting).
+    let planned = match (card_now, card_before, sketch_vp) {
+        (Some(now), Some(before), Some(s)) if *msaa == Msaa::Off => {
+            extra.extend([now, before]);
+            areas(PxRect::of_viewport(&s), &extra)
+        }
+        _ => None,
+    };
+    if planned.is_none() {
+        causes[7] = true;
+    }
+    for (n, c) in frames.causes.iter_mut().zip(causes) {
+        *n += c as u64;
+    }
+    // A change of egui's shapes alone needs no frames after it (nothing is prepared for it later).
+    if causes[..7].iter().any(|&c| c) {
+        frames.settle = SETTLE;
+    } else if causes[7] {
+        frames.settle = frames.settle.max(1);
+    }
+    let planned = planned.filter(|_| frames.settle == 0);
+    frames.settle = frames.settle.saturating_sub(1);
+    let partial = planned.is_some();
+    // The sketch camera's own system sets whether it is active (on a change of view); turning it
+    // off for a partial frame is not a change of the sketch's (so not seen above).
+    if sketch.is_active != (sketch_active && !partial) {
+        sketch.bypass_change_detection().is_active = sketch_active && !partial;
+    }
+    if patch.is_active != partial {
+        patch.is_active = partial;
+    }
+    let Some(areas) = planned else {
+        frames.whole += 1;
+        return;
+    };
+    frames.partial += 1;
+    // The patch camera's world units are window pixels, its origin the window's centre, y up.
+    let half = window.as_vec2() / 2.0;
+    let mut rects = areas.iter();
+    for (mut tf, mut gt) in &mut quads {
+        let place = match rects.next() {
+            Some(r) => {
+                let (min, max) = (r.min.as_vec2(), r.max.as_vec2());
+                let c = (min + max) / 2.0;
+                Transform::from_xyz(c.x - half.x, half.y - c.y, 0.0).with_scale((max - min).extend(1.0))
+            }
+            None => Transform::from_scale(Vec3::ZERO),
+        };
+        if *tf != place {
+            *tf = place;
+            // Transforms were propagated already this frame.
+            *gt = GlobalTransform::from(place);
+        }
+    }
+    if let Some((out, _)) = egui.as_mut() {
+        out.paint_jobs = clip_shapes(&out.paint_jobs, &areas, ppp);
+    }
+}
+
+fn log_frames(frames: Res<PartialFrames>, time: Res<Time<Real>>, mut next: Local<f32>) {
+    let now = time.elapsed_secs();
+    if now >= *next {
+        *next = now + 1.0;
+        info!("frames drawn whole {}, partial {}; whole for {:?}", frames.whole, frames.partial, frames.causes);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use bevy::camera::CameraProjection;
+    use egui::epaint::{Mesh, Primitive};
+
+    fn rect(x0: f32, y0: f32, x1: f32, y1: f32) -> egui::Rect {
+        egui::Rect::from_min_max(egui::pos2(x0, y0), egui::pos2(x1, y1))
+    }
+    fn px(x0: u32, y0: u32, x1: u32, y1: u32) -> PxRect {
+        PxRect { min: UVec2::new(x0, y0), max: UVec2::new(x1, y1) }
+    }
+    /// One job of filled rectangles (points).
+    fn job(clip: egui::Rect, rects: &[egui::Rect]) -> egui::ClippedPrimitive {
+        let mut m = Mesh::default();
+        for r in rects {
+            m.add_colored_rect(*r, egui::Color32::WHITE);
+        }
+        egui::ClippedPrimitive { clip_rect: clip, primitive: Primitive::Mesh(m) }
+    }
+    const SCREEN: egui::Rect = egui::Rect { min: egui::pos2(0.0, 0.0), max: egui::pos2(1280.0, 800.0) };
+
+    #[test]
+    fn the_same_shapes_change_nothing() {
+        let a = vec![job(SCREEN, &[rect(0.0, 0.0, 1280.0, 48.0), rect(10.0, 10.0, 40.0, 30.0)])];
+        assert_eq!(changed_area(&a, &a.clone()), Some(egui::Rect::NOTHING));
+    }
+
+    #[test]
+    fn a_change_is_bounded_by_the_triangles_that_differ() {
+        let bar = rect(0.0, 772.0, 1280.0, 800.0);
+        let old = vec![job(SCREEN, &[bar, rect(550.0, 780.0, 560.0, 790.0), rect(1000.0, 780.0, 1010.0, 790.0)])];
+        // Two rectangles where there was one, between the same first and last ones.
+        let new = vec![job(
+            SCREEN,
+            &[
+                bar,
+                rect(552.0, 780.0, 556.0, 790.0),
+                rect(557.0, 780.0, 566.0, 790.0),
+                rect(1000.0, 780.0, 1010.0, 790.0),
+            ],
+        )];
+        assert_eq!(changed_area(&new, &old), Some(rect(550.0, 780.0, 566.0, 790.0)));
+        // The old shapes' place counts as well as the new ones'.
+        let moved = vec![job(SCREEN, &[bar, rect(600.0, 780.0, 610.0, 790.0), rect(1000.0, 780.0, 1010.0, 790.0)])];
+        assert_eq!(changed_area(&moved, &old), Some(rect(550.0, 780.0, 610.0, 790.0)));
+    }
+
+    #[test]
+    fn another_number_of_jobs_or_a_new_clip_changes_all_of_those_jobs() {
+        let a = vec![job(SCREEN, &[rect(0.0, 0.0, 10.0, 10.0)])];
+        // One job more (a tooltip's), after the same one: its shapes only.
+        let b = vec![a[0].clone(), job(SCREEN, &[rect(20.0, 20.0, 30.0, 40.0)])];
+        assert_eq!(changed_area(&b, &a), Some(rect(20.0, 20.0, 30.0, 40.0)));
+        assert_eq!(changed_area(&a, &b), Some(rect(20.0, 20.0, 30.0, 40.0)));
+        // One job fewer between the same first and last: the one gone and the one changed.
+        let c = vec![a[0].clone(), job(SCREEN, &[rect(50.0, 50.0, 60.0, 60.0)]), b[1].clone()];
+        let d = vec![a[0].clone(), b[1].clone()];
+        assert_eq!(changed_area(&d, &c), Some(rect(50.0, 50.0, 60.0, 60.0)));
+        // A new clip rectangle: all of the job's shapes, old and new, within their clips.
+        let clipped = vec![job(rect(0.0, 0.0, 5.0, 5.0), &[rect(0.0, 0.0, 10.0, 10.0)])];
+        assert_eq!(changed_area(&clipped, &a), Some(rect(0.0, 0.0, 10.0, 10.0)));
+    }
+
+    #[test]
+    fn areas_merge_where_they_meet_and_keep_out_of_the_sketch() {
+        let sketch = px(0, 48, 640, 772);
+        let (card, card_before) = (px(700, 300, 1200, 600), px(710, 310, 1210, 590));
+        assert_eq!(areas(sketch, &[card, card_before]), Some(vec![px(700, 300, 1210, 600)]));
+        // In the status bar, twice, touching: one area more; inside the card's: none.
+        let mut got =
+            areas(sketch, &[card, px(550, 780, 560, 790), px(559, 781, 570, 791), px(800, 400, 900, 500)]).unwrap();
+        got.sort_by_key(|r| (r.min.x, r.min.y));
+        assert_eq!(got, vec![px(550, 780, 570, 791), card]);
+        // Partly over the preview's viewport is fine (the card is drawn wherever it is), in the
+        // sketch's not: a whole frame.
+        assert_eq!(areas(sketch, &[px(900, 20, 1000, 60)]), Some(vec![px(900, 20, 1000, 60)]));
+        assert_eq!(areas(sketch, &[card, px(100, 100, 120, 120)]), None);
+        assert_eq!(areas(sketch, &[card, px(600, 20, 700, 60)]), None);
+        // Too many apart.
+        let many: Vec<PxRect> = (0..=MAX_AREAS as u32).map(|i| px(i * 20, 0, i * 20 + 10, 10)).collect();
+        assert_eq!(areas(sketch, &many), None);
+    }
+
+    #[test]
+    fn the_card_area_bounds_its_boxes_on_screen() {
+        let vp = px(640, 48, 1280, 772);
+        let cam = Transform::from_xyz(0.0, 0.0, 10.0).looking_at(Vec3::ZERO, Vec3::Y);
+        let proj = PerspectiveProjection { aspect_ratio: 640.0 / 724.0, ..default() };
+        let clip_from_world = proj.get_clip_from_view() * cam.to_matrix().inverse();
+        // A unit box at the origin: around the viewport's centre, symmetric, and inside it.
+        let a = card_area(clip_from_world, vp, [(Affine3A::IDENTITY, Vec3::ZERO, Vec3::splat(0.5))]);
+        let c = (vp.min + vp.max) / 2;
+        assert!(a.min.x < c.x && c.x < a.max.x && a.min.y < c.y && c.y < a.max.y, "{a:?}");
+        assert!(vp.contains(&a) && a != vp, "{a:?}");
+        assert!((a.min.x + a.max.x).abs_diff(2 * c.x) <= 1 && (a.min.y + a.max.y).abs_diff(2 * c.y) <= 1, "{a:?}");
+        // Moved right: the area too; nothing: no area; behind the camera: the whole viewport.
+        let right =
+            card_area(clip_from_world, vp, [(Affine3A::from_translation(Vec3::X), Vec3::ZERO, Vec3::splat(0.5))]);
+        assert!(right.min.x > a.min.x && right.max.x > a.max.x);
+        assert!(card_area(clip_from_world, vp, []).is_empty());
+        let behind = Affine3A::from_translation(Vec3::new(0.0, 0.0, 20.0));
+        assert_eq!(card_area(clip_from_world, vp, [(behind, Vec3::ZERO, Vec3::splat(0.5))]), vp);
+    }
+
+    #[test]
+    fn shapes_are_clipped_to_each_area_in_order_and_dropped_outside() {
+        let jobs = vec![
+            job(SCREEN, &[rect(0.0, 772.0, 1280.0, 800.0)]),
+            job(SCREEN, &[rect(100.0, 100.0, 200.0, 200.0)]),
+            job(SCREEN, &[rect(700.0, 100.0, 800.0, 200.0), rect(0.0, 0.0, 1.0, 1.0)]),
+        ];
+        let areas = [px(640, 48, 1280, 772), px(550, 780, 570, 791)];
+        let out = clip_shapes(&jobs, &areas, 1.0);
+        let clips: Vec<egui::Rect> = out.iter().map(|j| j.clip_rect).collect();
+        // The bar's job touches the status area only (its clip meets the preview's in a line of
+        // no pixels); the sketch's rectangle is nowhere; the third job is in the preview.
+        assert_eq!(clips, vec![rect(550.0, 780.0, 570.0, 791.0), rect(640.0, 48.0, 1280.0, 772.0)]);
+        // At 1.5 pixels a point, clips stay whole pixels.
+        let out = clip_shapes(&jobs, &[px(825, 1170, 856, 1187)], 1.5);
+        assert_eq!(out.len(), 1);
+        let c = out[0].clip_rect;
+        assert_eq!(((c.min.x * 1.5).round(), (c.max.x * 1.5).round()), (825.0, 856.0));
+    }
+
+    #[test]
+    fn the_quads_colour_is_the_background_on_an_8_bit_step() {
+        let (a, b) = (bevy::color::Srgba::from(background_u8()), bevy::color::Srgba::from(BACKGROUND));
+        for (x, y) in [(a.red, b.red), (a.green, b.green), (a.blue, b.blue)] {
+            assert!((x * 255.0 - (x * 255.0).round()).abs() < 1e-3 && (x - y).abs() <= 0.5 / 255.0);
+        }
+    }
+}
