@@ -30,6 +30,7 @@ const ORDER: &[&str] = &[
     "kiosk",
     "kiosk_ui",
     "render",
+    "partial",
     "share",
     "ui",
     "redraw",

@@ -12,7 +12,9 @@
 //!
 //! # Redrawing
 //!
-//! The window app draws only when something changes; see [`redraw`].
+//! The window app draws only when something changes; see [`redraw`]. A frame in which only the
+//! 3D card moved draws only where the card is and was, and where egui's shapes changed; the rest
+//! of the window's picture is kept from the frame before ([`partial`]).
 
 pub mod camera;
 pub mod card;
@@ -31,6 +33,7 @@ pub mod kiosk;
 mod layers;
 pub mod mode;
 pub mod opening;
+pub mod partial;
 #[cfg(target_os = "linux")]
 pub mod plain_screen;
 pub mod tools;
@@ -194,7 +197,7 @@ pub fn run(options: Options) -> Result<(), String> {
         app.insert_resource(job);
         app.add_plugins(render::plugin);
     } else {
-        app.add_plugins((ui::plugin, render::frame_time_plugin, guide::ui_plugin, share::ui_plugin));
+        app.add_plugins((ui::plugin, render::frame_time_plugin, guide::ui_plugin, share::ui_plugin, partial::plugin));
         app.insert_resource(guide::Guide::at_start(&data_dir, kiosk.is_some()));
         match kiosk {
             Some(k) => {
