@@ -152,7 +152,10 @@ xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
     if [ $mode = reactive ]; then
       xdotool windowfocus --sync "$wid" || true
       xdotool key space
-      sleep 3
+      # 6 s, not 3: under Xvfb and lavapipe the frames of the window sometimes stop for about 1.9 s
+      # and then go on (seen in 6 of 15 runs, before and after partial frames, with and without
+      # vsync; BENCHMARKS.md), and the log line with the frames of the opening came after 3 s.
+      sleep 6
     fi
     kill $app; wait $app || true
   done
