@@ -1,6 +1,6 @@
 //! The Freeform tool: one continuous drag, closed and committed on release.
 
-use super::{Ctx, Effect, P, SAMPLE_MM, ToolEvent, ToolMachine, ToolPreview, dist};
+use super::{Ctx, Effect, P, ToolEvent, ToolMachine, ToolPreview, sample};
 use foldlings_core::design::FeatureSpec;
 
 /// Freeform: one continuous drag, closed and committed on release.
@@ -16,16 +16,12 @@ impl ToolMachine for FreeformTool {
         use ToolEvent::*;
         match (self, ev) {
             (FreeformTool::Idle, Down(p)) => (FreeformTool::Stroke(vec![p]), None),
-            (FreeformTool::Stroke(mut pts), Move(p) | Up(p)) if !matches!(ev, Up(_)) => {
-                if pts.last().is_none_or(|&l| dist(l, p) >= SAMPLE_MM) {
-                    pts.push(p);
-                }
+            (FreeformTool::Stroke(mut pts), Move(p)) => {
+                sample(&mut pts, p);
                 (FreeformTool::Stroke(pts), None)
             }
             (FreeformTool::Stroke(mut pts), Up(p)) => {
-                if pts.last().is_none_or(|&l| dist(l, p) >= SAMPLE_MM) {
-                    pts.push(p);
-                }
+                sample(&mut pts, p);
                 let fx = (pts.len() >= 3).then_some(Effect::Commit(FeatureSpec::Freeform { points: pts }));
                 (FreeformTool::Idle, fx)
             }

@@ -66,6 +66,13 @@ fn dist(a: P, b: P) -> f64 {
 /// one are dropped (mm).
 pub const SAMPLE_MM: f64 = 0.5;
 
+/// Add `p` to a drawn stroke unless it is closer than [`SAMPLE_MM`] to the last sample.
+fn sample(stroke: &mut Vec<P>, p: P) {
+    if stroke.last().is_none_or(|&l| dist(l, p) >= SAMPLE_MM) {
+        stroke.push(p);
+    }
+}
+
 /// A tool's pure state machine: pointer events in, [`Effect`]s out, nothing of the world.
 pub trait ToolMachine: Clone + Default + PartialEq {
     /// One transition: the state after `ev`, and what it asks the app to do.

@@ -1,6 +1,6 @@
 //! The V-fold tool: drag the cut (crossing a fold), then tap the point on the fold.
 
-use super::{Ctx, Effect, P, SAMPLE_MM, ToolEvent, ToolMachine, ToolPreview, dist};
+use super::{Ctx, Effect, P, ToolEvent, ToolMachine, ToolPreview, sample};
 use crate::doc::Doc;
 use foldlings_core::design::FeatureSpec;
 use foldlings_core::geom;
@@ -23,15 +23,11 @@ impl ToolMachine for VfoldTool {
         match (self, ev) {
             (VfoldTool::Idle, Down(p)) => (VfoldTool::Cutting(vec![p]), None),
             (VfoldTool::Cutting(mut c), Move(p)) => {
-                if c.last().is_none_or(|&l| dist(l, p) >= SAMPLE_MM) {
-                    c.push(p);
-                }
+                sample(&mut c, p);
                 (VfoldTool::Cutting(c), None)
             }
             (VfoldTool::Cutting(mut c), Up(p)) => {
-                if c.last().is_none_or(|&l| dist(l, p) >= SAMPLE_MM) {
-                    c.push(p);
-                }
+                sample(&mut c, p);
                 if c.len() >= 2 { (VfoldTool::Point(c, None), None) } else { (VfoldTool::Idle, None) }
             }
             (VfoldTool::Point(c, _), Hover(p) | Down(p) | Move(p)) => (VfoldTool::Point(c, Some(p)), None),
