@@ -179,7 +179,8 @@ pub fn run(options: Options) -> Result<(), String> {
         app.insert_resource(bevy::winit::WinitSettings::continuous());
     }
     app.add_plugins(bevy::diagnostic::FrameTimeDiagnosticsPlugin::default());
-    if std::env::var_os("FOLDLINGS_REDRAW_LOG").is_some() {
+    // (In a browser: `index.html?redraw_log`.)
+    if std::env::var_os("FOLDLINGS_REDRAW_LOG").is_some() || store::page_param("redraw_log").is_some() {
         app.add_plugins(redraw::redraw_log_plugin);
     }
     app.insert_resource(doc);

@@ -3,8 +3,10 @@
 //! button, finger or key is held (dragging), while shaders compile, and on the kiosk's attract
 //! screen. Otherwise it wakes once every [`IDLE_WAIT`] (clocks, idle timers) or when a notice is
 //! due to disappear. `FOLDLINGS_REDRAW=continuous` draws every frame (frame-time measurements);
-//! `foldlings render` always does. `FOLDLINGS_REDRAW_LOG=1` logs what asked for frames
-//! ([`redraw_log_plugin`]).
+//! `foldlings render` always does. `FOLDLINGS_REDRAW_LOG=1` (in a browser `?redraw_log`) logs
+//! what asked for frames ([`redraw_log_plugin`]). "Compiling" leaves out the pipelines that never
+//! compile: compute pipelines where there are no compute shaders (WebGL2), and any pipeline
+//! that has waited for its shader longer than `render::STUCK_AFTER` (`render::count_waiting`).
 //! Egui asks for a frame after any input it gets, so the UI passes it only changes of the
 //! modifier keys (`ui::quiet_modifiers`: bevy_egui sends them every frame).
 

@@ -83,8 +83,89 @@ pub fn waiting_plugin(app: &mut App) {
     }
 }
 
-fn count_waiting(cache: Res<bevy::render::render_resource::PipelineCache>, waiting: Res<Waiting>) {
-    waiting.0.store(cache.waiting_pipelines().count(), std::sync::atomic::Ordering::Relaxed);
+/// How long a pipeline may wait for its shader (an asset still loading, an import not yet
+/// registered) before it is taken to wait for good: it then no longer counts as compiling, and
+/// is named once in a warning. A pipeline the renderer is creating always counts, however long
+/// it takes (llvmpipe under load: seconds). Counted for good, a pipeline that never compiles kept
+/// the idle browser page drawing every frame (Bevy's sparse buffer update pipeline on WebGL2).
+pub const STUCK_AFTER: std::time::Duration = std::time::Duration::from_secs(5);
+
+/// Since when each waiting pipeline has waited, and which were reported as stuck
+/// ([`STUCK_AFTER`]). Pure: the render world's `count_waiting` feeds it the cache's queue.
+#[derive(Default)]
+pub struct WaitClock {
+    since: std::collections::HashMap<usize, std::time::Duration>,
+    reported: std::collections::HashSet<usize>,
+}
+
+impl WaitClock {
+    /// Take the waiting pipelines at time `now` (any clock that only goes forward), each with
+    /// whether the renderer is creating it. Returns how many count as compiling, and the ones
+    /// that became stuck at this call (each once, until it leaves the queue and comes back).
+    pub fn update(
+        &mut self,
+        now: std::time::Duration,
+        waiting: impl IntoIterator<Item = (usize, bool)>,
+    ) -> (usize, Vec<usize>) {
+        let waiting: Vec<(usize, bool)> = waiting.into_iter().collect();
+        self.since.retain(|id, _| waiting.iter().any(|(w, _)| w == id));
+        self.reported.retain(|id| self.since.contains_key(id));
+        let (mut count, mut stuck) = (0, vec![]);
+        for (id, creating) in waiting {
+            let since = *self.since.entry(id).or_insert(now);
+            if creating || now.saturating_sub(since) < STUCK_AFTER {
+                count += 1;
+            } else if self.reported.insert(id) {
+                stuck.push(id);
+            }
+        }
+        stuck.sort_unstable();
+        (count, stuck)
+    }
+}
+
+/// Counts the pipelines still compiling into [`Waiting`]. A compute pipeline on a device without
+/// compute shaders (WebGL2: Bevy queues its sparse buffer update pipeline anyway) never compiles
+/// and never counts; any other that waits for its shader longer than [`STUCK_AFTER`] stops
+/// counting ([`WaitClock`]).
+fn count_waiting(
+    cache: Res<bevy::render::render_resource::PipelineCache>,
+    adapter: Option<Res<bevy::render::renderer::RenderAdapter>>,
+    waiting: Res<Waiting>,
+    mut clock: Local<WaitClock>,
+    mut start: Local<Option<bevy::platform::time::Instant>>,
+) {
+    use bevy::render::render_resource::{CachedPipelineState, DownlevelFlags, PipelineDescriptor};
+    let now = start.get_or_insert_with(bevy::platform::time::Instant::now).elapsed();
+    let compute =
+        adapter.is_none_or(|a| a.get_downlevel_capabilities().flags.contains(DownlevelFlags::COMPUTE_SHADERS));
+    let pipelines: Vec<_> = cache.pipelines().collect();
+    let queue = cache.waiting_pipelines().filter_map(|id| {
+        let p = pipelines.get(id)?;
+        if !compute && matches!(p.descriptor, PipelineDescriptor::ComputePipelineDescriptor(_)) {
+            return None;
+        }
+        Some((id, matches!(p.state, CachedPipelineState::Creating(_))))
+    });
+    let (count, stuck) = clock.update(now, queue);
+    for id in stuck {
+        let Some(p) = pipelines.get(id) else { continue };
+        let label = match &p.descriptor {
+            PipelineDescriptor::RenderPipelineDescriptor(d) => d.label.clone(),
+            PipelineDescriptor::ComputePipelineDescriptor(d) => d.label.clone(),
+        };
+        let why = match &p.state {
+            CachedPipelineState::Err(e) => e.to_string(),
+            CachedPipelineState::Queued => "queued".into(),
+            _ => "waiting".into(),
+        };
+        warn!(
+            "pipeline {id} ({}) has waited {} s for its shader ({why}); no longer drawing frames for it",
+            label.as_deref().unwrap_or("unnamed"),
+            STUCK_AFTER.as_secs()
+        );
+    }
+    waiting.0.store(count, std::sync::atomic::Ordering::Relaxed);
 }
 
 /// Frames with nothing compiling before the picture is taken, and the most frames to wait.
@@ -455,21 +536,81 @@ pub fn frame_time_plugin(app: &mut App) {
     }
 }
 
-fn report_frame_time(store: Res<DiagnosticsStore>, time: Res<Time<Real>>, mut next: Local<f32>) {
-    let now = time.elapsed_secs();
-    if now < *next {
+/// Seconds between two reports of [`report_frame_time`].
+const REPORT_EVERY: f64 = 5.0;
+
+/// The frames since the last report ([`report_frame_time`]).
+#[derive(Default)]
+struct FrameWindow {
+    since: f64,
+    frames: u32,
+}
+
+/// Every [`REPORT_EVERY`] seconds: the mean frame time over the frames since the last report
+/// (the time between them divided by their number, so also an idle window's interval), then
+/// the last frame's. Bevy's smoothed frame time follows the last frame alone once frames are
+/// more than 16 ms apart, which made one slow or fast frame the measurement (the browser test
+/// read 24.8 ms in one run and 136.5 ms in another for the same page).
+fn report_frame_time(store: Res<DiagnosticsStore>, time: Res<Time<Real>>, mut window: Local<FrameWindow>) {
+    let now = time.elapsed_secs_f64();
+    window.frames += 1;
+    if now - window.since < REPORT_EVERY {
         return;
     }
-    *next = now + 5.0;
-    if let Some(ft) = store.get(&FrameTimeDiagnosticsPlugin::FRAME_TIME).and_then(|d| d.smoothed()) {
-        let fps = store.get(&FrameTimeDiagnosticsPlugin::FPS).and_then(|d| d.smoothed()).unwrap_or(0.0);
-        info!("frame time {ft:.1} ms ({fps:.0} fps)");
+    let (mean, fps) = mean_frame(now - window.since, window.frames);
+    let last = store.get(&FrameTimeDiagnosticsPlugin::FRAME_TIME).and_then(|d| d.value()).unwrap_or(0.0);
+    info!(
+        "frame time {mean:.1} ms ({fps:.1} fps: {} frames in {:.1} s; the last {last:.1} ms)",
+        window.frames,
+        now - window.since
+    );
+    *window = FrameWindow { since: now, frames: 0 };
+}
+
+/// The mean frame time (ms) and rate (frames a second) of `frames` frames in `seconds`.
+pub fn mean_frame(seconds: f64, frames: u32) -> (f64, f64) {
+    if frames == 0 || seconds <= 0.0 {
+        return (0.0, 0.0);
     }
+    (1000.0 * seconds / frames as f64, frames as f64 / seconds)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_mean_frame_is_the_window_over_its_frames() {
+        let (ms, fps) = mean_frame(5.0, 50);
+        assert!(
+            (ms - 100.0).abs() < 1e-9 && (fps - 10.0).abs() < 1e-9,
+            "50 frames in 5 s: 100 ms, 10 fps; got {ms} ms, {fps} fps"
+        );
+        let (ms, _) = mean_frame(5.2, 5);
+        assert!((ms - 1040.0).abs() < 1e-9, "an idle window waking once a second: about 1 s a frame; got {ms} ms");
+        assert_eq!(mean_frame(0.0, 0), (0.0, 0.0), "no frames: nothing, not a division by zero");
+    }
+
+    #[test]
+    fn a_pipeline_waiting_for_a_shader_stops_counting_after_the_grace_and_is_named_once() {
+        let s = std::time::Duration::from_secs_f64;
+        let mut clock = WaitClock::default();
+        assert_eq!(clock.update(s(0.0), [(3, false), (7, true)]), (2, vec![]), "both count while new");
+        assert_eq!(clock.update(s(4.9), [(3, false), (7, true)]), (2, vec![]), "inside the grace both count");
+        assert_eq!(
+            clock.update(s(5.1), [(3, false), (7, true)]),
+            (1, vec![3]),
+            "after the grace the one waiting for its shader is stuck (named once); the one being created counts"
+        );
+        assert_eq!(clock.update(s(60.0), [(3, false), (7, true)]), (1, vec![]), "a stuck pipeline is named only once");
+        assert_eq!(clock.update(s(61.0), []), (0, vec![]), "an empty queue counts nothing");
+        assert_eq!(
+            clock.update(s(62.0), [(3, false)]),
+            (1, vec![]),
+            "a pipeline back in the queue has a new grace (its clock restarted)"
+        );
+        assert_eq!(clock.update(s(67.5), [(3, false)]), (0, vec![3]), "and is named again when stuck again");
+    }
 
     /// Decode a GIF into its frames as shown (each composited over the last: disposal Keep).
     fn shown(bytes: &[u8]) -> (u32, u32, Vec<Vec<[u8; 4]>>, Vec<u16>) {
