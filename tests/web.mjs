@@ -137,9 +137,23 @@ function changed(a, b, [x0, y0, x1, y1]) {
   return n / Math.max(all, 1);
 }
 
+// A screenshot of the page (Playwright's options). Chromium sometimes answers "Unable to
+// capture screenshot" while its GPU process is busy (software WebGL drawing every frame; once
+// in a CI run on a fresh machine): asked again, up to four times in all.
+async function screenshot(page, options) {
+  for (let attempt = 1; ; attempt++) {
+    try {
+      return await page.screenshot(options);
+    } catch (e) {
+      if (attempt >= 4 || !/Unable to capture screenshot/.test(String(e))) throw e;
+      logs.push(`[test] screenshot: ${String(e).split('\n')[0]}; asking again (${attempt})`);
+      await page.waitForTimeout(1000);
+    }
+  }
+}
+
 async function shot(page, name) {
-  const buf = await page.screenshot({ path: `${out}/${name}.png` });
-  return decodePng(buf);
+  return decodePng(await screenshot(page, { path: `${out}/${name}.png` }));
 }
 
 // Screenshots until the card is on the column (the wasm has loaded, WebGL2 draws).
@@ -153,46 +167,59 @@ async function waitForCard(page, name, column, yMax, seconds) {
   }
 }
 
-// Milliseconds from the start of the navigation to the first screenshot that shows the card on
-// the column x (looking at that column only, so screenshots come fast): an upper bound on when
-// it was drawn; `after` is when the screenshot before it was taken (a lower bound).
-async function timeFirstPicture(page, x, yMax, seconds) {
-  const origin = await page.evaluate(() => performance.timeOrigin);
-  const until = Date.now() + seconds * 1000;
-  let before = origin;
-  for (;;) {
-    const img = decodePng(await page.screenshot({ clip: { x, y: 0, width: 1, height: yMax } }));
-    const done = Date.now();
-    if (cardOnColumn(img, 0, img.h)) return { ms: Math.round(done - origin), after: Math.round(before - origin) };
-    if (done > until) return null;
-    before = done;
-  }
+// The page as the compositor shows it, for timing a first picture: a CDP screencast started
+// before the navigation, each frame with the time it was swapped to the screen. Screenshots
+// cannot time it: they wait while the page's thread is in a long frame (the first came back
+// 3.0-7.5 s after navigation with the card long drawn), so they gave upper bounds only.
+async function screencast(page) {
+  const cdp = await page.context().newCDPSession(page);
+  const frames = [];
+  cdp.on('Page.screencastFrame', (f) => {
+    frames.push({ t: f.metadata.timestamp * 1000, data: f.data });
+    cdp.send('Page.screencastFrameAck', { sessionId: f.sessionId }).catch(() => {});
+  });
+  await cdp.send('Page.startScreencast', { format: 'png' });
+  const stop = () => cdp.send('Page.stopScreencast').then(() => cdp.detach()).catch(() => {});
+  return {
+    // Milliseconds from the start of the (last) navigation to the first frame for which
+    // `shows(img)` holds, and `after`, the frame before it (0 if none): null after `seconds`.
+    async first(shows, seconds) {
+      const origin = await page.evaluate(() => performance.timeOrigin);
+      const until = Date.now() + seconds * 1000;
+      let seen = 0, before = origin;
+      for (;;) {
+        for (; seen < frames.length; seen++) {
+          const f = frames[seen];
+          if (f.t < origin) continue;
+          if (shows(decodePng(Buffer.from(f.data, 'base64')))) {
+            await stop();
+            return { ms: Math.round(f.t - origin), after: Math.round(before - origin) };
+          }
+          before = f.t;
+          f.data = null;
+        }
+        if (Date.now() > until) {
+          await stop();
+          return null;
+        }
+        await new Promise((r) => setTimeout(r, 100));
+      }
+    },
+  };
 }
 
-// Milliseconds from the start of the navigation to the first screenshot whose pixel at `[x, y]`
-// is exactly `colour` (the empty window's clear colour), with the screenshot before it, as
-// [`timeFirstPicture`]; null after `seconds`.
-async function timeFirstClear(page, [x, y], colour, seconds) {
-  const origin = await page.evaluate(() => performance.timeOrigin);
-  const until = Date.now() + seconds * 1000;
-  let before = origin;
-  for (;;) {
-    const img = decodePng(await page.screenshot({ clip: { x, y, width: 1, height: 1 } }));
-    const done = Date.now();
-    if (near(at(img, 0, 0), colour, 0)) return { ms: Math.round(done - origin), after: Math.round(before - origin) };
-    if (done > until) return null;
-    before = done;
-  }
-}
+// The card on the column at `fx` of the picture's width, looking down `fy` of its height.
+const showsCard = (fx, fy) => (img) => !!cardOnColumn(img, Math.round(img.w * fx), Math.round(img.h * fy));
 
-// The app's own frame time (it logs its smoothed frame time every 5 s; the status bar shows the
-// same number): the first report from the page `tag` that comes 3 s or more from now (the
-// app's first report, at its start, averages only its first frames).
-async function frameTime(tag, seconds = 15) {
+// The app's own frame time (every 5 s it logs the mean over the frames since its last report,
+// crates/app/src/render.rs report_frame_time): the first report from the page `tag` that comes
+// `skipMs` or more from now, so that its frames are all drawn after this call (not the first
+// frames of the page, which compile its pipelines).
+async function frameTime(tag, seconds = 20, skipMs = 5500) {
   let from = logs.length;
   const start = Date.now();
   while (Date.now() < start + seconds * 1000) {
-    const early = Date.now() - start < 3000;
+    const early = Date.now() - start < skipMs;
     for (; from < logs.length; from++) {
       const m = logs[from].startsWith(`[${tag}]`) && /frame time ([\d.]+) ms/.exec(logs[from]);
       if (m && !early) return Number(m[1]);
@@ -398,12 +425,12 @@ const EXPORT_ITEMS = { svg: 57, fold: 95, png: 133, dxf: 171, gif: 209, share: 2
 async function exportMenu(page, item) {
   const y = EXPORT_ITEMS[item];
   const clip = { x: EXPORT_ITEM_X - 50, y: y - 10, width: 150, height: 20 };
-  const before = decodePng(await page.screenshot({ clip }));
+  const before = decodePng(await screenshot(page, { clip }));
   await page.mouse.click(...EXPORT_MENU);
   const until = Date.now() + 20000;
   for (;;) {
     await page.waitForTimeout(300);
-    const now = decodePng(await page.screenshot({ clip }));
+    const now = decodePng(await screenshot(page, { clip }));
     if (changed(before, now, [0, 0, now.w, now.h]) > 0.05 || Date.now() > until) break;
   }
   await page.waitForTimeout(300);
@@ -463,22 +490,27 @@ try {
   {
     const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
     const nav = Date.now();
+    const cast = await screencast(page);
     await page.goto(url, { waitUntil: 'commit' });
     // The sketch is the left half: look down its middle column.
-    const first = await timeFirstPicture(page, 320, 800, 240);
+    const first = await cast.first(showsCard(0.25, 1), 240);
     const webgl2 = await page.evaluate(() => !!document.createElement('canvas').getContext('webgl2'));
     check(webgl2, 'the browser has WebGL2');
     const { img, card } = await waitForCard(page, 'desktop-start', () => 320, (i) => i.h, 240);
     if (first) {
       measured.first_picture_ms_1280x800 = first.ms;
-      console.log(`web: first picture ${first.ms} ms after navigation (the screenshot before it: ${first.after} ms; goal ${FIRST_PICTURE_GOAL_MS} ms: ${first.ms <= FIRST_PICTURE_GOAL_MS ? 'met' : 'NOT met'}), a fresh browser context, ${((Date.now() - nav) / 1000).toFixed(1)} s since goto`);
+      console.log(`web: first picture ${first.ms} ms after navigation (the frame on screen before it: ${first.after} ms; goal ${FIRST_PICTURE_GOAL_MS} ms: ${first.ms <= FIRST_PICTURE_GOAL_MS ? 'met' : 'NOT met'}), a fresh browser context, ${((Date.now() - nav) / 1000).toFixed(1)} s since goto`);
     }
     // The app draws only on change (issue 17), so its smoothed frame time here is the time
     // between the frames it chose to draw, not what one costs (that is measured below, with
     // `?redraw=continuous`): reported as the idle page's frames a second.
-    const idle = await frameTime('1280x800');
+    // Its mean frame over 5 s that begin 5 s from now, when its pipelines have long compiled:
+    // an idle page wakes only for its clock (crates/app/src/redraw.rs IDLE_WAIT, 1 s). Until
+    // render.rs stopped counting a pipeline WebGL2 never compiles, it drew 4-10 frames a second.
+    const idle = await frameTime('1280x800', 30, 10000);
     if (idle > 0) measured.idle_frames_per_second_1280x800 = Number((1000 / idle).toFixed(1));
-    console.log(`web: the idle empty card draws ${measured.idle_frames_per_second_1280x800} frames a second (drawing on change; smoothed interval ${idle} ms)`);
+    console.log(`web: the idle empty card draws ${measured.idle_frames_per_second_1280x800} frames a second (drawing on change; a frame every ${idle} ms on average)`);
+    check(idle >= 500, 'the idle page draws at most 2 frames a second (it sleeps until input, or a second for its clock)', `a frame every ${idle} ms`);
     const n = colours(img);
     check(n > 50, 'the page is not blank', `${n} colours`);
     if (check(!!card, 'the empty card is drawn in the sketch (both paper colours on its middle column)')) {
@@ -573,15 +605,14 @@ try {
   // of this build costs in this browser; the app's frame at 1280×800 is compared with it.
   {
     const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, null);
+    const cast = await screencast(page);
     await page.goto(`${url}?floor`, { waitUntil: 'commit' });
     // Its first picture: the window cleared to Bevy's default colour (43, 44, 47; the page
-    // behind the canvas is #292b30), timed as the app's first picture above (report only).
-    const first = await timeFirstClear(page, [640, 100], [43, 44, 47], 240);
+    // behind the canvas is #292b30), timed as the app's first picture above.
+    const first = await cast.first((img) => near(at(img, Math.round(img.w / 2), Math.round(img.h / 8)), [43, 44, 47], 0), 240);
     if (first) {
       measured.first_picture_ms_1280x800_floor = first.ms;
-      const app = measured.first_picture_ms_1280x800;
-      if (app > 0) measured.first_picture_ratio_1280x800 = Number((app / first.ms).toFixed(2));
-      console.log(`web: first picture of the empty window (?floor) ${first.ms} ms after navigation (the screenshot before it: ${first.after} ms); the app's ${app} ms: ${measured.first_picture_ratio_1280x800}×`);
+      console.log(`web: first picture of the empty window (?floor) ${first.ms} ms after navigation (the frame on screen before it: ${first.after} ms)`);
     } else {
       console.log('web: the empty window (?floor) drew no picture in 240 s');
     }
@@ -593,6 +624,33 @@ try {
       console.log(`web: frame time at 1280x800: the app ${app} ms, an empty Bevy window ${floor} ms: ${measured.frame_ratio_1280x800}× (issue 17's goal: at most 1.5×)`);
     }
     await ctx.close();
+  }
+
+  // --- The first picture against the empty window's: each is a page of its own in a fresh
+  // context, and one cold start varies by a second here, so two more of each, alternating;
+  // the least of each is compared (the first page of the browser, above, also pays for starting
+  // its GPU process).
+  {
+    const apps = [measured.first_picture_ms_1280x800].filter((v) => v > 0);
+    const floors = [measured.first_picture_ms_1280x800_floor].filter((v) => v > 0);
+    for (let i = 0; i < 2; i++) {
+      for (const floorPage of [false, true]) {
+        const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, floorPage ? null : EMPTY);
+        const cast = await screencast(page);
+        await page.goto(floorPage ? `${url}?floor` : url, { waitUntil: 'commit' });
+        const first = await cast.first(floorPage
+          ? (img) => near(at(img, Math.round(img.w / 2), Math.round(img.h / 8)), [43, 44, 47], 0)
+          : showsCard(0.25, 1), 120);
+        if (first) (floorPage ? floors : apps).push(first.ms);
+        await ctx.close();
+      }
+    }
+    Object.assign(measured, { first_picture_samples_1280x800: apps, first_picture_samples_1280x800_floor: floors });
+    if (apps.length && floors.length) {
+      const [a, f] = [Math.min(...apps), Math.min(...floors)];
+      measured.first_picture_ratio_1280x800 = Number((a / f).toFixed(2));
+      console.log(`web: first pictures, 1280x800, fresh contexts: the app ${apps.join(', ')} ms, the empty window ${floors.join(', ')} ms; the least of each: ${a} and ${f} ms, ${measured.first_picture_ratio_1280x800}× (goal ${FIRST_PICTURE_GOAL_MS} ms: ${a <= FIRST_PICTURE_GOAL_MS ? 'met' : 'NOT met'})`);
+    }
   }
 
   // --- Design links (issue 16): the page opened at `#d=…` (a link made here as
@@ -826,8 +884,9 @@ try {
     await page.waitForTimeout(300);
     for (let i = probe; i < logs.length; i++) logs[i] = logs[i].replace(/ error: (Failed to load resource: net::ERR_)/, ' expected offline: $1');
     check(outside.startsWith('failed'), 'offline: the network is off (a file outside the build does not load)', outside);
+    const cast = await screencast(page);
     await page.reload({ waitUntil: 'commit' });
-    const first = await timeFirstPicture(page, 320, 800, 120);
+    const first = await cast.first(showsCard(0.25, 1), 120);
     const { img, card } = await waitForCard(page, 'offline-reload', () => 320, (i) => i.h, 60);
     if (first) {
       measured.first_picture_ms_offline = first.ms;
@@ -927,10 +986,11 @@ try {
     const viewport = { width: 390, height: 844 };
     const { ctx, page } = await newPage({ viewport, isMobile: true, hasTouch: true }, EMPTY);
     // Every frame drawn, so the frame time below is what a frame costs (as at 1280×800).
+    const cast = await screencast(page);
     await page.goto(`${url}?redraw=continuous`, { waitUntil: 'commit' });
     const x = viewport.width / 2;
     // Portrait: the sketch is above the preview, so the card is in the upper part.
-    const first = await timeFirstPicture(page, x, Math.round(viewport.height * 0.62), 120);
+    const first = await cast.first(showsCard(0.5, 0.62), 120);
     const { img, card } = await waitForCard(page, 'phone-start', () => x, (i) => Math.round(i.h * 0.62), 120);
     if (first) {
       measured.first_picture_ms_390x844 = first.ms;
