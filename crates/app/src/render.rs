@@ -139,9 +139,11 @@ fn count_waiting(
     let now = start.get_or_insert_with(bevy::platform::time::Instant::now).elapsed();
     let compute =
         adapter.is_none_or(|a| a.get_downlevel_capabilities().flags.contains(DownlevelFlags::COMPUTE_SHADERS));
-    let pipelines: Vec<_> = cache.pipelines().collect();
+    // The queue is empty in nearly every frame: look each waiting pipeline up (no copy of the
+    // cache's list).
+    let pipeline = |id: usize| cache.pipelines().nth(id);
     let queue = cache.waiting_pipelines().filter_map(|id| {
-        let p = pipelines.get(id)?;
+        let p = pipeline(id)?;
         if !compute && matches!(p.descriptor, PipelineDescriptor::ComputePipelineDescriptor(_)) {
             return None;
         }
@@ -149,7 +151,7 @@ fn count_waiting(
     });
     let (count, stuck) = clock.update(now, queue);
     for id in stuck {
-        let Some(p) = pipelines.get(id) else { continue };
+        let Some(p) = pipeline(id) else { continue };
         let label = match &p.descriptor {
             PipelineDescriptor::RenderPipelineDescriptor(d) => d.label.clone(),
             PipelineDescriptor::ComputePipelineDescriptor(d) => d.label.clone(),
