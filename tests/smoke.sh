@@ -16,7 +16,7 @@
 # SMOKE_QUICK=1 skips the frame-time and idle parts (the GL run in scripts/test: the drawing,
 # the render).
 #
-# Needs: xvfb-run, xdotool, ImageMagick (import, convert); a built binary:
+# Needs: xvfb-run, xdotool, ImageMagick (import, convert), xclip; a built binary:
 #   cargo build && sh tests/smoke.sh [path/to/foldlings]
 # Exit 0 on success; the screenshots stay in $OUT (default: a temporary folder).
 set -eu
@@ -183,6 +183,38 @@ anim=$(grep "redraw log: " "$OUT/idle-reactive.log" | sed -n "$(awk '$1 == "reac
   | grep "busy: animating" | sed 's/.*redraw log: \([0-9]*\) frames.*/\1/' | sort -n | tail -1)
 [ "${anim:-0}" -ge 4 ] || fail "Space on the idle app did not animate the card frame after frame (best second: ${anim:-no} frames while animating): $(grep "redraw log: " "$OUT/idle-reactive.log" | tail -3 | sed 's/.*redraw log: //')"
 echo "smoke: Space on the idle app animates at once ($anim frames in its busiest second)"
+
+# Export > Share on the desktop copies the card as a link to the clipboard (issue 16): the
+# towers example open, the Export menu and its Share item clicked (where the browser test clicks
+# them at 1280x800), the clipboard read with xclip while the app still holds it. The link must
+# hold the whole design: its #d= part is the design compact JSON, raw DEFLATE, base64url.
+xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
+  "$0" "$2/assets/examples/towers.json" > "$1/share.log" 2>&1 &
+  app=$!
+  wid=$(xdotool search --sync --onlyvisible --name Foldlings | head -1)
+  sleep 5
+  xdotool windowfocus --sync "$wid" || true
+  xdotool mousemove 1020 18 click 1
+  sleep 2
+  xdotool mousemove 1050 259 click 1
+  for i in $(seq 1 20); do
+    xclip -o -selection clipboard > "$1/share.txt" 2> /dev/null && [ -s "$1/share.txt" ] && break
+    sleep 0.5
+  done
+  import -window root "$1/share.png"
+  kill $app; wait $app || true
+' "$BIN" "$OUT" "$HERE"
+python3 - "$OUT/share.txt" "$HERE/assets/examples/towers.json" <<'PY' || fail "Export > Share did not copy the card as a link: $(head -c 200 "$OUT/share.txt" 2>/dev/null) $(grep -i link "$OUT/share.log" | tail -2)"
+import base64, json, sys, zlib
+link = open(sys.argv[1]).read().strip()
+assert link.startswith("https://") and "#d=" in link, link[:80]
+payload = link.split("#d=", 1)[1].split("&")[0]
+design = json.loads(zlib.decompress(base64.urlsafe_b64decode(payload + "=" * (-len(payload) % 4)), -15))
+want = json.load(open(sys.argv[2]))
+assert len(design["features"]) == len(want["features"]), (len(design["features"]), len(want["features"]))
+assert design["card"] == want["card"], (design["card"], want["card"])
+print(f"smoke: Export > Share copied a link of {len(link)} characters holding the card ({len(design['features'])} features)")
+PY
 
 # Frame time with a 20-feature design animating (Space every 0.7 s for ~20 s), every frame drawn.
 xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
