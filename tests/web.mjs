@@ -735,6 +735,9 @@ try {
       window.__shares = [];
       Object.defineProperty(navigator, 'canShare', { configurable: true, value: () => false });
       Object.defineProperty(navigator, 'share', { configurable: true, value: async (d) => { window.__shares.push(d); } });
+      // The fallback puts the card's link on the clipboard (headless Chromium has none to read).
+      window.__clipboard = [];
+      Object.defineProperty(navigator, 'clipboard', { configurable: true, value: { writeText: async (t) => { window.__clipboard.push(t); } } });
     };
     const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, JSON.stringify(garden), noShare);
     await page.goto(url);
@@ -760,6 +763,14 @@ try {
         && parses && svg.includes('210mm') && calls === 0,
         'Export › Share without the Web Share API for files: garden.png (the 3D card) and garden.svg download',
         `${JSON.stringify(names)}; PNG ${pngBytes.length} bytes ${pic ? `${pic.w}x${pic.h}` : 'unreadable'}; SVG ${svg.length} bytes, parses: ${parses}; navigator.share called ${calls}×`);
+      const copied = await page.evaluate(() => window.__clipboard);
+      let copiedDesign = null;
+      try {
+        copiedDesign = copied.length === 1 ? linkDesign(copied[0]) : null;
+      } catch {}
+      check(copied.length === 1 && copied[0].startsWith(`${url}#d=`) && sameFeatures(copiedDesign, garden),
+        'Export › Share without the Web Share API for files: the card\'s link (#d= at the page\'s address) is put on the clipboard and holds the open design',
+        `${copied.length} clipboard writes: ${String(copied[0]).slice(0, 80)}…; the link's design: ${copiedDesign ? `${copiedDesign.features?.length} features` : 'unreadable'}`);
 
       // GIF: 2 s of the opening at 25 frames a second, the preview scaled to 480 px at most.
       const want = Math.max(2, Math.round(GIF_SECONDS * GIF_FPS));
