@@ -184,6 +184,45 @@ anim=$(grep "redraw log: " "$OUT/idle-reactive.log" | sed -n "$(awk '$1 == "reac
 [ "${anim:-0}" -ge 4 ] || fail "Space on the idle app did not animate the card frame after frame (best second: ${anim:-no} frames while animating): $(grep "redraw log: " "$OUT/idle-reactive.log" | tail -3 | sed 's/.*redraw log: //')"
 echo "smoke: Space on the idle app animates at once ($anim frames in its busiest second)"
 
+# Partial frames (crates/app/src/partial.rs) draw what whole frames draw: the towers example,
+# every frame drawn, closed with Space (the toolbar's label and angle change), turned by a drag
+# in the 3D view (the card moves, egui does not change), then still while the pointer moves over
+# toolbar buttons and over the guide's button above the 3D view (egui changes outside the card:
+# partial frames with the card left as it is, the preview camera off); a screenshot. The same
+# again with every frame whole (FOLDLINGS_PARTIAL=0). The two may differ only in the status bar
+# (its frame time). A build that left the card as it was after the drag failed here, and so did
+# one that missed new glyphs in egui's font atlas (the toolbar read "en" for "Open").
+for partial in 1 0; do
+  xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
+    FOLDLINGS_PARTIAL=$3 FOLDLINGS_REDRAW=continuous FOLDLINGS_FRAME_LOG=1 "$0" "$2/assets/examples/towers.json" > "$1/partial-$3.log" 2>&1 &
+    app=$!
+    wid=$(xdotool search --sync --onlyvisible --name Foldlings | head -1)
+    sleep 5
+    xdotool windowfocus --sync "$wid" || true
+    xdotool mousemove 900 400; sleep 0.3; xdotool key space; sleep 3
+    # The 3D view turned by a drag in it (the card moves on screen, egui does not change).
+    xdotool mousemove 900 620 mousedown 1
+    for x in 920 940 960 980 1000; do xdotool mousemove $x 600; sleep 0.1; done
+    xdotool mouseup 1; sleep 1
+    xdotool mousemove 60 20; sleep 1.5; xdotool mousemove 140 20; sleep 1.5
+    xdotool mousemove 982 277; sleep 2
+    import -window root "$1/partial-$3.png"
+    kill $app; wait $app || true
+  ' "$BIN" "$OUT" "$HERE" "$partial"
+done
+still=$(grep "frames drawn whole" "$OUT/partial-1.log" | tail -1 | sed -n "s/.*(\([0-9]*\) with the card still).*/\1/p")
+[ "${still:-0}" -gt 10 ] || fail "no partial frames with the card still: $(grep "frames drawn whole" "$OUT/partial-1.log" | tail -1)"
+convert "$OUT/partial-1.png" -crop 640x400+640+200 +repage -unique-colors txt: | tail -n +2 | wc -l > "$OUT/partial-colours.txt"
+[ "$(cat "$OUT/partial-colours.txt")" -gt 8 ] || fail "the 3D view of the partial frames shows no card ($(cat "$OUT/partial-colours.txt") colours)"
+diff_box=$(convert "$OUT/partial-1.png" "$OUT/partial-0.png" -compose difference -composite -threshold 0 -format "%@" info:)
+case "$diff_box" in
+  # %@ of an image with no difference: ImageMagick gives its whole size or a 0x0 box.
+  0x0+*|1280x800+0+0) ;;
+  *) y=$(echo "$diff_box" | sed 's/^[0-9]*x[0-9]*+[0-9]*+\([0-9]*\)$/\1/')
+     [ "$y" -ge 772 ] || fail "partial and whole frames differ outside the status bar, in $diff_box (screenshots $OUT/partial-1.png, $OUT/partial-0.png)" ;;
+esac
+echo "smoke: partial frames ($still with the card still) draw what whole frames draw (differing only in $diff_box, the status bar)"
+
 # Export > Share on the desktop copies the card as a link to the clipboard (issue 16): the
 # towers example open, the Export menu and its Share item clicked (where the browser test clicks
 # them at 1280x800), the clipboard read with xclip while the app still holds it. The link must

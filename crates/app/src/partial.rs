@@ -15,13 +15,21 @@
 //!   is and where it was the frame before (its meshes' bounds seen by the preview camera,
 //!   [`card_area`]), and where egui's shapes changed (the status bar's frame time, the toolbar's
 //!   angle while the card moves), if none of these is in the sketch's viewport;
-//! - the preview camera draws the card as always (all of it is in those areas);
+//! - the preview camera draws the card as always (all of it is in those areas), unless the card
+//!   is still: nothing of it and of the preview camera changed since the frame before (its
+//!   meshes, materials, visibility, transforms, the camera's view and viewport) and no other
+//!   area meets it; then the preview camera is off too and the card's area is not drawn again
+//!   (a still card drawn again over its own pixels would cover egui's shapes over it, which are
+//!   drawn again only in the areas);
 //! - egui's shapes are clipped to those areas (those outside them dropped), so egui is drawn
 //!   again only over the pixels drawn again.
 //!
 //! Every pixel drawn again gets what a whole frame gives it: the same background, card and egui
 //! shapes in the same order; every other pixel would have been drawn as it is. Egui's changes are
-//! found job by job and triangle by triangle ([`changed_area`]); where they cannot be drawn
+//! found job by job and, by a diff of their triangles, change by change ([`changed_area`]: a
+//! hovered button and the status bar's text are two small areas, not one box over the panels
+//! drawn between them); a frame that changes egui's textures (new glyphs in its font atlas) is
+//! whole, and so are the frames after it. Where they cannot be drawn
 //! again apart (in the sketch's viewport) the frame is whole. Any other change makes the frame
 //! whole, and so do the [`SETTLE`]` - 1` frames after it (a mesh or a pipeline may be ready a frame or two
 //! after the change that asked for it). On a software renderer the pixels are the frame's cost:
@@ -34,6 +42,7 @@
 //! a GPU drawing 4× (the desktop's and the browser's default).
 
 use super::input::{Layout, SketchView};
+use super::preview::PaperMaterial;
 use super::sketch::{BACKGROUND, SketchCamera};
 use bevy::asset::AssetEventSystems;
 use bevy::camera::visibility::{RenderLayers, VisibilitySystems};
@@ -70,6 +79,12 @@ pub struct PartialFrames {
     last_view: Option<ViewState>,
     /// Where the card was drawn in the last frame.
     last_card: Option<PxRect>,
+    /// The preview camera's view (clip from world) and viewport in the last frame.
+    last_preview: Option<(Mat4, PxRect)>,
+    /// Frames still to draw the card in after a change of it (see [`SETTLE`]).
+    card_settle: u32,
+    /// Partial frames with the card still (the preview camera off).
+    pub still: u64,
     /// Why frames were whole: the view, sketch meshes, removals, mesh assets, material
     /// assets, compiling pipelines, egui's textures, egui's shapes (`FOLDLINGS_FRAME_LOG`).
     pub causes: [u64; 8],
@@ -96,8 +111,12 @@ pub fn plugin(app: &mut App) {
         PostUpdate,
         plan_frame
             .after(EguiPostUpdateSet::ProcessOutput)
+            // Before bevy_egui's texture update drains the frame's texture changes (new glyphs
+            // in the font atlas), which make the frame whole.
+            .before(EguiPostUpdateSet::PostProcessOutput)
             .after(AssetEventSystems)
             .after(bevy::transform::TransformSystems::Propagate)
+            .after(VisibilitySystems::VisibilityPropagate)
             .before(VisibilitySystems::CheckVisibility),
     );
     if std::env::var_os("FOLDLINGS_FRAME_LOG").is_some() {
@@ -201,12 +220,19 @@ fn bounds(tris: &[[egui::epaint::Vertex; 3]]) -> egui::Rect {
     r
 }
 
-/// Where egui's output `new` draws differently from `old` (points; `Rect::NOTHING`: nowhere),
-/// or `None` when that is not known (a paint callback). The paint jobs both draw first and last
-/// are the same; of those between, if as many, each pair's triangles both draw first and last
-/// are the same ones in the same order. Every pixel outside the bounds of the rest (within their
-/// clips) is covered by the same triangles in the same order, so it is drawn the same.
-pub fn changed_area(new: &[egui::ClippedPrimitive], old: &[egui::ClippedPrimitive]) -> Option<egui::Rect> {
+/// The longest a diff of one job's triangles may take ([`changed_area`]); past it the rest of
+/// the job counts as changed (a longer list of areas, never a wrong one).
+const DIFF_DEADLINE: std::time::Duration = std::time::Duration::from_millis(1);
+
+/// Where egui's output `new` draws differently from `old` (rectangles in points, perhaps
+/// overlapping; none: nowhere), or `None` when that is not known (a paint callback). The paint
+/// jobs both draw first and last are the same; of those between, if as many, each pair's
+/// triangles are compared by Myers' diff (`similar`): the triangles one draws and the other does
+/// not, in each run of such triangles, give one rectangle (their bounds within the job's clip).
+/// The triangles both draw keep their order, so every pixel outside those rectangles is covered
+/// by the same triangles in the same order: it is drawn the same. Jobs not paired (another
+/// number of them) give one rectangle each.
+pub fn changed_area(new: &[egui::ClippedPrimitive], old: &[egui::ClippedPrimitive]) -> Option<Vec<egui::Rect>> {
     fn mesh(j: &egui::ClippedPrimitive) -> Option<&egui::epaint::Mesh> {
         match &j.primitive {
             egui::epaint::Primitive::Mesh(m) => Some(m),
@@ -222,12 +248,17 @@ pub fn changed_area(new: &[egui::ClippedPrimitive], old: &[egui::ClippedPrimitiv
     let (new, old) = (&new[first..], &old[first..]);
     let last = new.iter().rev().zip(old.iter().rev()).take_while(|(n, o)| same(n, o)).count();
     let (new, old) = (&new[..new.len() - last], &old[..old.len() - last]);
-    let mut area = egui::Rect::NOTHING;
+    let mut areas = vec![];
+    let mut push = |r: egui::Rect| {
+        if r.is_positive() {
+            areas.push(r);
+        }
+    };
     if new.len() != old.len() {
         for j in new.iter().chain(old) {
-            area = area.union(mesh(j)?.calc_bounds().intersect(j.clip_rect));
+            push(mesh(j)?.calc_bounds().intersect(j.clip_rect));
         }
-        return Some(area);
+        return Some(areas);
     }
     for (n, o) in new.iter().zip(old) {
         let (Some(nm), Some(om)) = (mesh(n), mesh(o)) else { return None };
@@ -235,16 +266,47 @@ pub fn changed_area(new: &[egui::ClippedPrimitive], old: &[egui::ClippedPrimitiv
             continue;
         }
         let (nt, ot) = (triangles(nm), triangles(om));
-        let (mut a, mut b) = (nt.as_slice(), ot.as_slice());
-        if n.clip_rect == o.clip_rect && nm.texture_id == om.texture_id {
-            let first = a.iter().zip(b).take_while(|(x, y)| x == y).count();
-            (a, b) = (&a[first..], &b[first..]);
-            let last = a.iter().rev().zip(b.iter().rev()).take_while(|(x, y)| x == y).count();
-            (a, b) = (&a[..a.len() - last], &b[..b.len() - last]);
+        if n.clip_rect != o.clip_rect || nm.texture_id != om.texture_id {
+            push(bounds(&nt).intersect(n.clip_rect));
+            push(bounds(&ot).intersect(o.clip_rect));
+            continue;
         }
-        area = area.union(bounds(a).intersect(n.clip_rect)).union(bounds(b).intersect(o.clip_rect));
+        let mut runs = Runs::default();
+        let deadline = similar::Instant::now().checked_add(DIFF_DEADLINE);
+        let Ok(()) = similar::algorithms::myers::diff_deadline(&mut runs, &ot, 0..ot.len(), &nt, 0..nt.len(), deadline);
+        for (olds, news) in runs.0 {
+            push(bounds(&ot[olds]).union(bounds(&nt[news])).intersect(n.clip_rect));
+        }
     }
-    Some(area)
+    Some(areas)
+}
+
+/// The runs of a diff's edit script: for each, the old triangles it drops and the new ones it
+/// draws instead (either may be empty), a deletion and an insertion at one place being one run.
+#[derive(Default)]
+struct Runs(Vec<(std::ops::Range<usize>, std::ops::Range<usize>)>);
+
+impl similar::algorithms::DiffHook for Runs {
+    type Error = std::convert::Infallible;
+    fn delete(&mut self, old: usize, len: usize, new: usize) -> Result<(), Self::Error> {
+        self.edit(old..old + len, new..new);
+        Ok(())
+    }
+    fn insert(&mut self, old: usize, new: usize, len: usize) -> Result<(), Self::Error> {
+        self.edit(old..old, new..new + len);
+        Ok(())
+    }
+}
+
+impl Runs {
+    fn edit(&mut self, olds: std::ops::Range<usize>, news: std::ops::Range<usize>) {
+        match self.0.last_mut() {
+            Some((o, n)) if o.end == olds.start && n.end == news.start => {
+                (o.end, n.end) = (olds.end, news.end);
+            }
+            _ => self.0.push((olds, news)),
+        }
+    }
 }
 
 /// Egui's shapes clipped to each of `areas` (disjoint), in egui's order, those that draw
@@ -312,6 +374,40 @@ pub fn card_area(
     PxRect { min: clamp((lo - 2.0).floor()), max: clamp((hi + 2.0).ceil()) }
 }
 
+/// What changes the preview's picture of the card: its meshes (which, their visibility, where),
+/// their materials, a mesh gone. (New mesh assets, and the preview camera's view, are watched
+/// beside it.)
+#[derive(bevy::ecs::system::SystemParam)]
+pub struct CardChanges<'w, 's> {
+    #[allow(clippy::type_complexity)]
+    changed: Query<
+        'w,
+        's,
+        (),
+        (
+            With<Mesh3d>,
+            Without<PatchQuad>,
+            Or<(
+                Changed<Mesh3d>,
+                Changed<MeshMaterial3d<PaperMaterial>>,
+                Changed<InheritedVisibility>,
+                Changed<GlobalTransform>,
+            )>,
+        ),
+    >,
+    removed: RemovedComponents<'w, 's, Mesh3d>,
+    materials: MessageReader<'w, 's, AssetEvent<PaperMaterial>>,
+}
+
+impl CardChanges<'_, '_> {
+    /// Whether the card changed since the last call (every reader drained).
+    fn any(&mut self) -> bool {
+        let removed = self.removed.read().count() > 0;
+        let materials = self.materials.read().count() > 0;
+        !self.changed.is_empty() || removed || materials
+    }
+}
+
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn plan_frame(
     mut frames: ResMut<PartialFrames>,
@@ -320,10 +416,11 @@ fn plan_frame(
     windows: Query<&Window, With<bevy::window::PrimaryWindow>>,
     mut sketch_cam: Query<(&mut Camera, &Projection, &Transform, &Msaa), (With<SketchCamera>, Without<PatchCamera>)>,
     mut patch_cam: Query<&mut Camera, (With<PatchCamera>, Without<SketchCamera>)>,
-    preview_cam: Query<
-        (&Camera, &GlobalTransform),
+    mut preview_cam: Query<
+        (&mut Camera, &GlobalTransform),
         (With<super::preview::PreviewCamera>, Without<SketchCamera>, Without<PatchCamera>, Without<PatchQuad>),
     >,
+    mut card_changes: CardChanges,
     card: Query<(&GlobalTransform, &bevy::camera::primitives::Aabb), (With<Mesh3d>, Without<PatchQuad>)>,
     mut quads: Query<(&mut Transform, &mut GlobalTransform), (With<PatchQuad>, Without<SketchCamera>)>,
     mut egui_out: Query<(&mut EguiRenderOutput, &mut EguiContext), With<PrimaryEguiContext>>,
@@ -384,28 +481,42 @@ fn plan_frame(
     if let Some((out, _)) = &egui {
         causes[6] = !out.textures_delta.is_empty();
         match changed_area(&out.paint_jobs, &frames.last_egui) {
-            Some(a) if a == egui::Rect::NOTHING => {}
-            Some(a) => extra.push(PxRect::around(a, ppp, window)),
+            Some(rects) => extra.extend(rects.into_iter().map(|a| PxRect::around(a, ppp, window))),
             None => causes[7] = true,
         }
         frames.last_egui.clone_from(&out.paint_jobs);
     }
     // Side by side (the sketch's meshes stay in its viewport, the card in the preview's).
-    let preview = preview_cam.single().ok().filter(|(c, _)| c.is_active);
-    let card_now = preview.and_then(|(c, gt)| {
-        let vp = PxRect::of_viewport(c.viewport.as_ref()?);
-        let clip_from_world = c.clip_from_view() * gt.affine().inverse();
+    let mut preview = preview_cam.single_mut().ok().filter(|(c, _)| c.is_active);
+    let view_now = preview.as_ref().and_then(|(c, gt)| {
+        Some((c.clip_from_view() * gt.affine().inverse(), PxRect::of_viewport(c.viewport.as_ref()?)))
+    });
+    let card_now = view_now.map(|(clip_from_world, vp)| {
         let boxes = card.iter().map(|(tf, b)| (tf.affine(), Vec3::from(b.center), Vec3::from(b.half_extents)));
-        Some(card_area(clip_from_world, vp, boxes))
+        card_area(clip_from_world, vp, boxes)
     });
     let card_before = std::mem::replace(&mut frames.last_card, card_now);
+    // The card is still when nothing of it or of the preview's view changed, in this frame and
+    // the [`SETTLE`]` - 1` before it (a changed mesh or material may be drawn a frame late).
+    let card_changed = card_changes.any() || causes[3] || frames.last_preview != view_now;
+    frames.last_preview = view_now;
+    if card_changed {
+        frames.card_settle = SETTLE;
+    }
+    let card_still = frames.card_settle == 0;
+    frames.card_settle = frames.card_settle.saturating_sub(1);
+    let mut drawn_still = false;
     let sketch_vp = sketch.viewport.clone().filter(|_| sketch_active && layout.sketch().is_some());
     // With multisampling every pass resolves the samples into all of the picture, wiping egui's
     // pixels (egui draws on the resolved picture): whole frames only (the cameras share one
     // setting).
     let planned = match (card_now, card_before, sketch_vp) {
         (Some(now), Some(before), Some(s)) if *msaa == Msaa::Off => {
-            extra.extend([now, before]);
+            // A still card met by no other area is left as it is (the preview camera off).
+            drawn_still = card_still && !extra.iter().any(|e| e.intersects(&now) || e.intersects(&before));
+            if !drawn_still {
+                extra.extend([now, before]);
+            }
             areas(PxRect::of_viewport(&s), &extra)
         }
         _ => None,
@@ -433,11 +544,20 @@ fn plan_frame(
     if patch.is_active != partial {
         patch.is_active = partial;
     }
+    // The preview camera's own system turns it on in every frame it is shown; off for this
+    // frame only when the card is left as it is.
+    if let Some((camera, _)) = preview.as_mut()
+        && partial
+        && drawn_still
+    {
+        camera.bypass_change_detection().is_active = false;
+    }
     let Some(areas) = planned else {
         frames.whole += 1;
         return;
     };
     frames.partial += 1;
+    frames.still += drawn_still as u64;
     // The patch camera's world units are window pixels, its origin the window's centre, y up.
     let half = window.as_vec2() / 2.0;
     let mut rects = areas.iter();
@@ -465,7 +585,10 @@ fn log_frames(frames: Res<PartialFrames>, time: Res<Time<Real>>, mut next: Local
     let now = time.elapsed_secs();
     if now >= *next {
         *next = now + 1.0;
-        info!("frames drawn whole {}, partial {}; whole for {:?}", frames.whole, frames.partial, frames.causes);
+        info!(
+            "frames drawn whole {}, partial {} ({} with the card still); whole for {:?}",
+            frames.whole, frames.partial, frames.still, frames.causes
+        );
     }
 }
 
@@ -494,7 +617,7 @@ mod tests {
     #[test]
     fn the_same_shapes_change_nothing() {
         let a = vec![job(SCREEN, &[rect(0.0, 0.0, 1280.0, 48.0), rect(10.0, 10.0, 40.0, 30.0)])];
-        assert_eq!(changed_area(&a, &a.clone()), Some(egui::Rect::NOTHING));
+        assert_eq!(changed_area(&a, &a.clone()), Some(vec![]), "the same shapes: no area");
     }
 
     #[test]
@@ -511,10 +634,35 @@ mod tests {
                 rect(1000.0, 780.0, 1010.0, 790.0),
             ],
         )];
-        assert_eq!(changed_area(&new, &old), Some(rect(550.0, 780.0, 566.0, 790.0)));
+        assert_eq!(
+            changed_area(&new, &old),
+            Some(vec![rect(550.0, 780.0, 566.0, 790.0)]),
+            "the rectangles that differ"
+        );
         // The old shapes' place counts as well as the new ones'.
         let moved = vec![job(SCREEN, &[bar, rect(600.0, 780.0, 610.0, 790.0), rect(1000.0, 780.0, 1010.0, 790.0)])];
-        assert_eq!(changed_area(&moved, &old), Some(rect(550.0, 780.0, 610.0, 790.0)));
+        assert_eq!(changed_area(&moved, &old), Some(vec![rect(550.0, 780.0, 610.0, 790.0)]), "old and new places");
+    }
+
+    #[test]
+    fn changes_far_apart_in_one_job_are_apart_and_reordered_shapes_count() {
+        // A toolbar button's fill and the status bar's text change; a panel between them does not.
+        let (button, panel, text) =
+            (rect(10.0, 5.0, 60.0, 30.0), rect(0.0, 48.0, 640.0, 772.0), rect(550.0, 780.0, 560.0, 790.0));
+        let old = vec![job(SCREEN, &[button, panel, text])];
+        let mut new = vec![job(SCREEN, &[button, panel, rect(552.0, 780.0, 562.0, 790.0)])];
+        let egui::epaint::Primitive::Mesh(m) = &mut new[0].primitive else { unreachable!() };
+        m.vertices[0].color = egui::Color32::RED;
+        let got = changed_area(&new, &old).expect("meshes only");
+        // The button's first triangle (its top-left half) and the text's place, old and new.
+        assert_eq!(got.len(), 2, "two areas, not one box over the panel between: {got:?}");
+        assert!(got[0].max.y <= 30.0 && got[0].min.x >= 10.0, "the button's area: {:?}", got[0]);
+        assert_eq!(got[1], rect(550.0, 780.0, 562.0, 790.0), "the text's area, old and new");
+        // Two shapes swapped: both places count (their order changed where they overlap).
+        let (a, b) = (rect(100.0, 100.0, 200.0, 200.0), rect(150.0, 150.0, 250.0, 250.0));
+        let swapped = changed_area(&[job(SCREEN, &[b, a])], &[job(SCREEN, &[a, b])]).expect("meshes only");
+        let cover = swapped.iter().fold(egui::Rect::NOTHING, |u, r| u.union(*r));
+        assert!(cover.contains_rect(a.intersect(b)), "the overlap of swapped shapes is in an area: {swapped:?}");
     }
 
     #[test]
@@ -522,15 +670,19 @@ mod tests {
         let a = vec![job(SCREEN, &[rect(0.0, 0.0, 10.0, 10.0)])];
         // One job more (a tooltip's), after the same one: its shapes only.
         let b = vec![a[0].clone(), job(SCREEN, &[rect(20.0, 20.0, 30.0, 40.0)])];
-        assert_eq!(changed_area(&b, &a), Some(rect(20.0, 20.0, 30.0, 40.0)));
-        assert_eq!(changed_area(&a, &b), Some(rect(20.0, 20.0, 30.0, 40.0)));
+        assert_eq!(changed_area(&b, &a), Some(vec![rect(20.0, 20.0, 30.0, 40.0)]), "a job more");
+        assert_eq!(changed_area(&a, &b), Some(vec![rect(20.0, 20.0, 30.0, 40.0)]), "a job fewer");
         // One job fewer between the same first and last: the one gone and the one changed.
         let c = vec![a[0].clone(), job(SCREEN, &[rect(50.0, 50.0, 60.0, 60.0)]), b[1].clone()];
         let d = vec![a[0].clone(), b[1].clone()];
-        assert_eq!(changed_area(&d, &c), Some(rect(50.0, 50.0, 60.0, 60.0)));
+        assert_eq!(changed_area(&d, &c), Some(vec![rect(50.0, 50.0, 60.0, 60.0)]), "the job gone between");
         // A new clip rectangle: all of the job's shapes, old and new, within their clips.
         let clipped = vec![job(rect(0.0, 0.0, 5.0, 5.0), &[rect(0.0, 0.0, 10.0, 10.0)])];
-        assert_eq!(changed_area(&clipped, &a), Some(rect(0.0, 0.0, 10.0, 10.0)));
+        assert_eq!(
+            changed_area(&clipped, &a),
+            Some(vec![rect(0.0, 0.0, 5.0, 5.0), rect(0.0, 0.0, 10.0, 10.0)]),
+            "a new clip: old and new shapes within their clips"
+        );
     }
 
     #[test]
