@@ -309,21 +309,43 @@ impl Runs {
     }
 }
 
-/// Egui's shapes clipped to each of `areas` (disjoint), in egui's order, those that draw
-/// nothing in an area left out: so bevy_egui, which rounds a clip rectangle to pixels, never gets
-/// an empty one (bevy_egui 0.42 skips such a command without moving past its indices).
+/// Egui's shapes clipped to each of `areas` (disjoint), in egui's order: for each job and area,
+/// the job's triangles whose bounds overlap the area, in their order, with
+/// their vertices; jobs with none there left out. So a job is drawn again only where it is drawn
+/// again (the toolbar's and the panels' job, which spans the window, is not drawn whole for each
+/// small area), and bevy_egui, which rounds a clip rectangle to pixels, never gets an empty one
+/// (bevy_egui 0.42 skips such a command without moving past its indices).
 pub fn clip_shapes(jobs: &[egui::ClippedPrimitive], areas: &[PxRect], ppp: f32) -> Vec<egui::ClippedPrimitive> {
     let mut out = vec![];
+    let mut remap: Vec<u32> = vec![];
     for job in jobs {
         let egui::epaint::Primitive::Mesh(mesh) = &job.primitive else { continue };
-        let b = mesh.calc_bounds();
         for a in areas {
             let clip = job.clip_rect.intersect(a.points(ppp));
             let px = |v: f32| (v * ppp).round();
-            let touched = clip.intersect(b);
-            let drawn = touched.min.x < touched.max.x && touched.min.y < touched.max.y;
-            if px(clip.min.x) < px(clip.max.x) && px(clip.min.y) < px(clip.max.y) && drawn {
-                out.push(egui::ClippedPrimitive { clip_rect: clip, primitive: job.primitive.clone() });
+            if !(px(clip.min.x) < px(clip.max.x) && px(clip.min.y) < px(clip.max.y)) {
+                continue;
+            }
+            let mut part = egui::epaint::Mesh::with_texture(mesh.texture_id);
+            remap.clear();
+            remap.resize(mesh.vertices.len(), u32::MAX);
+            for t in mesh.indices.chunks_exact(3) {
+                let v = [t[0], t[1], t[2]].map(|i| mesh.vertices[i as usize]);
+                let meets = egui::Rect::from_points(&[v[0].pos, v[1].pos, v[2].pos]).intersect(clip);
+                if !(meets.min.x < meets.max.x && meets.min.y < meets.max.y) {
+                    continue;
+                }
+                for (&i, vertex) in t.iter().zip(v) {
+                    let slot = &mut remap[i as usize];
+                    if *slot == u32::MAX {
+                        *slot = part.vertices.len() as u32;
+                        part.vertices.push(vertex);
+                    }
+                    part.indices.push(*slot);
+                }
+            }
+            if !part.indices.is_empty() {
+                out.push(egui::ClippedPrimitive { clip_rect: clip, primitive: egui::epaint::Primitive::Mesh(part) });
             }
         }
     }
@@ -739,6 +761,11 @@ mod tests {
         // The bar's job touches the status area only (its clip meets the preview's in a line of
         // no pixels); the sketch's rectangle is nowhere; the third job is in the preview.
         assert_eq!(clips, vec![rect(550.0, 780.0, 570.0, 791.0), rect(640.0, 48.0, 1280.0, 772.0)]);
+        // Only the triangles there: the third job's two in the preview's area, not the one at the
+        // window's corner.
+        let egui::epaint::Primitive::Mesh(m) = &out[1].primitive else { unreachable!() };
+        assert_eq!((m.indices.len(), m.vertices.len()), (6, 4), "one rectangle's two triangles and four vertices");
+        assert!(m.vertices.iter().all(|v| v.pos.x >= 700.0), "the corner's rectangle is left out: {:?}", m.vertices);
         // At 1.5 pixels a point, clips stay whole pixels.
         let out = clip_shapes(&jobs, &[px(825, 1170, 856, 1187)], 1.5);
         assert_eq!(out.len(), 1);
