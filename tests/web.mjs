@@ -606,6 +606,34 @@ try {
     await ctx.close();
   }
 
+  // --- The app's frame with a card opening and closing (issue 17), as the desktop's
+  // scripts/frame-ratio measures it: Twenty towers (from a link), Space every 0.7 s, every frame
+  // drawn. Reported beside the empty card's: partial frames leave a still card as it is, so the
+  // empty card's frame is the app's least, and this one its most on the same page size.
+  {
+    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
+    await page.goto(`${url}?redraw=continuous#d=${linkPayload(example('towers'))}`, { waitUntil: 'commit' });
+    const { card } = await waitForCard(page, 'animating-start', () => 320, (i) => i.h, 240);
+    if (check(!!card, 'with ?redraw=continuous and a link, Twenty towers is drawn')) {
+      const before = await shot(page, 'animating-before');
+      let pressing = true;
+      const presses = (async () => {
+        while (pressing) {
+          await page.keyboard.press('Space');
+          await page.waitForTimeout(700);
+        }
+      })();
+      await page.waitForTimeout(350);
+      const moving = changed(before, await shot(page, 'animating-during'), [640, 48, 1280, 772]);
+      measured.frame_ms_1280x800_animating = await frameTime('1280x800');
+      pressing = false;
+      await presses;
+      measured.animating_preview_changed = Number(moving.toFixed(3));
+      console.log(`web: frame time at 1280x800 with Twenty towers opening and closing: ${measured.frame_ms_1280x800_animating} ms (the 3D view changed in ${(moving * 100).toFixed(1)} % of its pixels 0.35 s after the first Space)`);
+    }
+    await ctx.close();
+  }
+
   // --- The floor (issue 17): `?floor` opens an empty Bevy window instead of the app (the same
   // plugins, window and camera settings, nothing drawn), whose frame time is the least a frame
   // of this build costs in this browser; the app's frame at 1280×800 is compared with it.
@@ -628,6 +656,11 @@ try {
     if (check(floor > 0, 'the empty window (?floor) runs and reports its frame time', String(floor)) && app > 0) {
       measured.frame_ratio_1280x800 = Number((app / floor).toFixed(2));
       console.log(`web: frame time at 1280x800: the app ${app} ms, an empty Bevy window ${floor} ms: ${measured.frame_ratio_1280x800}× (issue 17's goal: at most 1.5×)`);
+      const moving = measured.frame_ms_1280x800_animating;
+      if (moving > 0) {
+        measured.frame_ratio_1280x800_animating = Number((moving / floor).toFixed(2));
+        console.log(`web: frame time at 1280x800 with Twenty towers opening and closing: ${moving} ms, ${measured.frame_ratio_1280x800_animating}× the empty window's (reported)`);
+      }
     }
     await ctx.close();
   }
