@@ -15,6 +15,7 @@ const ORDER: &[&str] = &[
     "store",
     "mode",
     "triangulate",
+    "skin",
     "folder",
     "doc",
     "keys",

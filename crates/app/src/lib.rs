@@ -46,6 +46,7 @@ pub mod render;
 pub mod schedule;
 pub mod share;
 pub mod sketch;
+pub mod skin;
 pub mod store;
 pub mod ui;
 

@@ -12,7 +12,7 @@
 //! - the sketch camera is off (no clear, no sketch);
 //! - the patch camera (2D, the whole window) paints the background the sketch's clear would
 //!   have left, with opaque quads of [`BACKGROUND`], over the areas drawn again: where the card
-//!   is and where it was the frame before (its meshes' bounds seen by the preview camera,
+//!   is and where it was the frame before (its planes' bounds seen by the preview camera,
 //!   [`card_area`]), and where egui's shapes changed (the status bar's frame time, the toolbar's
 //!   angle while the card moves), if none of these is in the sketch's viewport;
 //! - the preview camera draws the card as always (all of it is in those areas), unless the card
@@ -42,7 +42,7 @@
 //! a GPU drawing 4× (the desktop's and the browser's default).
 
 use super::input::{Layout, SketchView};
-use super::preview::PaperMaterial;
+use super::preview::{PaperBounds, PaperMaterial};
 use super::sketch::{BACKGROUND, SketchCamera};
 use bevy::asset::AssetEventSystems;
 use bevy::camera::visibility::{RenderLayers, VisibilitySystems};
@@ -396,13 +396,13 @@ pub fn card_area(
     PxRect { min: clamp((lo - 2.0).floor()), max: clamp((hi + 2.0).ceil()) }
 }
 
-/// What changes the preview's picture of the card: its meshes (which, their visibility, where),
-/// their materials, a mesh gone. (New mesh assets, and the preview camera's view, are watched
-/// beside it.)
+/// What changes the preview's picture of the card: its meshes (which, their visibility), their
+/// materials, a mesh gone, a plane turned or moved (the planes are the meshes' joints), a plane's
+/// bounds. (New mesh assets, and the preview camera's view, are watched beside it.)
 #[derive(bevy::ecs::system::SystemParam)]
 pub struct CardChanges<'w, 's> {
     #[allow(clippy::type_complexity)]
-    changed: Query<
+    meshes: Query<
         'w,
         's,
         (),
@@ -417,6 +417,13 @@ pub struct CardChanges<'w, 's> {
             )>,
         ),
     >,
+    #[allow(clippy::type_complexity)]
+    planes: Query<
+        'w,
+        's,
+        (),
+        (Or<(Changed<GlobalTransform>, Changed<PaperBounds>)>, With<PaperBounds>, Without<PatchQuad>),
+    >,
     removed: RemovedComponents<'w, 's, Mesh3d>,
     materials: MessageReader<'w, 's, AssetEvent<PaperMaterial>>,
 }
@@ -426,7 +433,7 @@ impl CardChanges<'_, '_> {
     fn any(&mut self) -> bool {
         let removed = self.removed.read().count() > 0;
         let materials = self.materials.read().count() > 0;
-        !self.changed.is_empty() || removed || materials
+        !self.meshes.is_empty() || !self.planes.is_empty() || removed || materials
     }
 }
 
@@ -443,7 +450,7 @@ fn plan_frame(
         (With<super::preview::PreviewCamera>, Without<SketchCamera>, Without<PatchCamera>, Without<PatchQuad>),
     >,
     mut card_changes: CardChanges,
-    card: Query<(&GlobalTransform, &bevy::camera::primitives::Aabb), (With<Mesh3d>, Without<PatchQuad>)>,
+    card: Query<(&GlobalTransform, &PaperBounds), Without<PatchQuad>>,
     mut quads: Query<(&mut Transform, &mut GlobalTransform), (With<PatchQuad>, Without<SketchCamera>)>,
     mut egui_out: Query<(&mut EguiRenderOutput, &mut EguiContext), With<PrimaryEguiContext>>,
     changed: Query<
@@ -514,7 +521,7 @@ fn plan_frame(
         Some((c.clip_from_view() * gt.affine().inverse(), PxRect::of_viewport(c.viewport.as_ref()?)))
     });
     let card_now = view_now.map(|(clip_from_world, vp)| {
-        let boxes = card.iter().map(|(tf, b)| (tf.affine(), Vec3::from(b.center), Vec3::from(b.half_extents)));
+        let boxes = card.iter().map(|(tf, b)| (tf.affine(), Vec3::from(b.0.center), Vec3::from(b.0.half_extents)));
         card_area(clip_from_world, vp, boxes)
     });
     let card_before = std::mem::replace(&mut frames.last_card, card_now);

@@ -1,7 +1,8 @@
-//! The 3D fold preview: one double-sided mesh per paper plane, in the plane's flat frame
-//! (`(x, 0, y − H/2)`), on the plane entity; the joint entities above it turn it about its
-//! folds, so the transform hierarchy folds the card. Shaded by orientation, soft light; the
-//! camera orbits the card ([`Orbit`]).
+//! The 3D fold preview: each paper plane, double-sided, in its flat frame (`(x, 0, y − H/2)`),
+//! is turned by its plane entity, and the joint entities above it turn that about its folds, so
+//! the transform hierarchy folds the card. The planes are drawn as a few skinned meshes, each
+//! plane entity a joint ([`super::skin`]: three draws for the card, not two a plane). Shaded
+//! by orientation, soft light; the camera orbits the card ([`Orbit`]).
 //!
 //! The light is a small sum ([`PaperUniform::shade`]: ambient plus two soft directional lights on the side of
 //! the paper the camera sees), computed by `paper.wgsl` from the plane's normal, with no
@@ -11,13 +12,12 @@
 //! no asset (42 materials changed a frame cost more than the drawing).
 
 use super::doc::Doc;
-use super::entities::{Facing, PlaneNode};
+use super::entities::{Facing, PlaneNode, Spawned};
 use super::input::{Layout, Orbit};
 use super::schedule::AppSet;
 use super::sketch::{HORIZONTAL, VERTICAL, viewport};
-use bevy::asset::RenderAssetUsages;
+use super::skin::{Kind, MAX_JOINTS, PlanePaper, groups};
 use bevy::camera::ClearColorConfig;
-use bevy::mesh::{Indices, PrimitiveTopology};
 use bevy::prelude::*;
 use foldlings_core::geom;
 use foldlings_core::model::{Model, Orientation};
@@ -27,8 +27,9 @@ pub const PREVIEW_BACKGROUND: Color = Color::srgb(0.22, 0.24, 0.27);
 #[derive(Component)]
 pub struct PreviewCamera;
 
-#[derive(Resource)]
-struct PlaneMaterials {
+/// The card's three materials (`Default`: handles to nothing, for tests without a renderer).
+#[derive(Resource, Default)]
+pub struct PlaneMaterials {
     edge: Handle<PaperMaterial>,
     vertical: Handle<PaperMaterial>,
     horizontal: Handle<PaperMaterial>,
@@ -123,43 +124,58 @@ impl PaperUniform {
     }
 }
 
-/// The outline of a plane in 3D (child of the plane entity).
-#[derive(Component)]
-pub struct PlaneOutline;
-
 /// Outline lines sit this far off the paper on both sides (mm), so they are not hidden in it.
 const OUTLINE_LIFT: f32 = 0.25;
 
-/// Line segments around a plane, just off both faces, in its flat frame.
-pub fn outline_mesh(m: &Model, plane: usize) -> Option<Mesh> {
+/// One plane's paper and outline in its flat frame (`(x, 0, y − H/2)`; `None`: a hole, or
+/// nothing to fill): triangles counter-clockwise seen from the design side (+Y, the front face),
+/// outline segments just off both faces.
+pub fn plane_paper(m: &Model, plane: usize) -> Option<PlanePaper> {
+    if m.planes[plane].hole {
+        return None;
+    }
     let hh = m.sketch.card.height as f32 / 2.0;
-    let mut pos: Vec<[f32; 3]> = vec![];
-    for r in m.graph.face_rings(plane, geom::FLATTEN_TOL) {
+    let rings = m.graph.face_rings(plane, geom::FLATTEN_TOL);
+    let (verts, indices) = triangulate(&rings)?;
+    let positions: Vec<[f32; 3]> = verts.iter().map(|p| [p[0], 0.0, p[1] - hh]).collect();
+    let mut triangles: Vec<u32> = vec![];
+    for t in indices.chunks_exact(3) {
+        let [a, b, c] = [t[0] as usize, t[1] as usize, t[2] as usize];
+        let (pa, pb, pc) = (Vec3::from(positions[a]), Vec3::from(positions[b]), Vec3::from(positions[c]));
+        if (pb - pa).cross(pc - pa).y >= 0.0 {
+            triangles.extend([a as u32, b as u32, c as u32]);
+        } else {
+            triangles.extend([a as u32, c as u32, b as u32]);
+        }
+    }
+    let mut outline: Vec<[f32; 3]> = vec![];
+    for r in &rings {
         for i in 0..r.len() {
             let (a, b) = (r[i], r[(i + 1) % r.len()]);
             for y in [OUTLINE_LIFT, -OUTLINE_LIFT] {
-                pos.push([a.x as f32, y, a.y as f32 - hh]);
-                pos.push([b.x as f32, y, b.y as f32 - hh]);
+                outline.push([a.x as f32, y, a.y as f32 - hh]);
+                outline.push([b.x as f32, y, b.y as f32 - hh]);
             }
         }
     }
-    if pos.is_empty() {
-        return None;
-    }
-    let normals = vec![[0.0, 1.0, 0.0]; pos.len()];
-    Some(
-        Mesh::new(PrimitiveTopology::LineList, RenderAssetUsages::default())
-            .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, pos)
-            .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals),
-    )
+    Some(PlanePaper { positions, triangles, outline })
 }
+
+/// The box around a plane's paper and outline in its flat frame (what the preview draws of it,
+/// turned by its joints; partial frames find the card's area from it).
+#[derive(Component, Debug, Clone, Copy)]
+pub struct PaperBounds(pub bevy::camera::primitives::Aabb);
+
+/// One of the card's skinned meshes ([`super::skin`]): the paper of one orientation's planes, or
+/// their outlines.
+#[derive(Component)]
+pub struct CardMesh;
 
 pub fn plugin(app: &mut App) {
     bevy::asset::embedded_asset!(app, "paper.wgsl");
     app.add_plugins(MaterialPlugin::<PaperMaterial>::default())
         .add_systems(Startup, setup)
-        .add_systems(Update, (plane_meshes, preview_camera).in_set(AppSet::Visuals))
-        .add_systems(Update, plane_colours.in_set(AppSet::Visuals));
+        .add_systems(Update, (card_meshes, preview_camera).in_set(AppSet::Visuals));
 }
 
 fn base_colour(f: Orientation) -> Color {
@@ -200,8 +216,8 @@ fn setup(
         // llvmpipe).
         bevy::light::cluster::ClusterConfig::Single,
     ));
-    // On a software renderer, draw the few hundred plane meshes directly: GPU-driven indirect
-    // drawing adds compute passes (mesh preprocessing, bin unpacking: 1–2 ms a frame there).
+    // On a software renderer, draw the card's few meshes directly: GPU-driven indirect drawing
+    // adds compute passes (mesh preprocessing, bin unpacking: 1–2 ms a frame there).
     if super::camera::software_renderer(adapter.as_deref()) {
         camera.insert(bevy::render::view::NoIndirectDrawing);
     }
@@ -209,68 +225,60 @@ fn setup(
 
 pub use super::triangulate::triangulate;
 
-/// Triangulate one plane in its flat frame (`None`: a hole, or nothing to fill).
-pub fn plane_mesh(m: &Model, plane: usize) -> Option<Mesh> {
-    if m.planes[plane].hole {
-        return None;
-    }
-    let hh = m.sketch.card.height / 2.0;
-    let rings = m.graph.face_rings(plane, geom::FLATTEN_TOL);
-    let (verts, indices) = triangulate(&rings)?;
-    let buffers = (verts, indices);
-    let pos: Vec<[f32; 3]> = buffers.0.iter().map(|p| [p[0], 0.0, p[1] - hh as f32]).collect();
-    let mut idx: Vec<u32> = vec![];
-    for t in buffers.1.chunks_exact(3) {
-        let [a, b, c] = [t[0] as usize, t[1] as usize, t[2] as usize];
-        let (pa, pb, pc) = (Vec3::from(pos[a]), Vec3::from(pos[b]), Vec3::from(pos[c]));
-        // Counter-clockwise seen from the design side (+Y), so that side is the front face.
-        if (pb - pa).cross(pc - pa).y >= 0.0 {
-            idx.extend([a as u32, b as u32, c as u32]);
-        } else {
-            idx.extend([a as u32, c as u32, b as u32]);
-        }
-    }
-    let normals = vec![[0.0, 1.0, 0.0]; pos.len()];
-    Some(
-        Mesh::new(PrimitiveTopology::TriangleList, RenderAssetUsages::default())
-            .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, pos)
-            .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, normals)
-            .with_inserted_indices(Indices::U32(idx)),
-    )
-}
-
-fn plane_meshes(
+/// When planes were spawned (a new revision) or turned to another orientation: the card's
+/// skinned meshes built again, each plane a joint, and each plane's [`PaperBounds`].
+#[allow(clippy::too_many_arguments)]
+pub fn card_meshes(
     mut commands: Commands,
     doc: Res<Doc>,
-    planes: Query<(Entity, &PlaneNode, &Facing), Added<PlaneNode>>,
+    added: Query<(), Added<PlaneNode>>,
+    turned: Query<(), (With<PlaneNode>, Changed<Facing>)>,
+    planes: Query<(Entity, &PlaneNode, &Facing)>,
+    old: Query<Entity, With<CardMesh>>,
     mut meshes: ResMut<Assets<Mesh>>,
+    mut bindposes: ResMut<Assets<bevy::mesh::skinning::SkinnedMeshInverseBindposes>>,
     mats: Res<PlaneMaterials>,
 ) {
-    for (e, plane, facing) in &planes {
-        let Some(mesh) = plane_mesh(&doc.model, plane.index) else { continue };
-        commands.entity(e).insert((Mesh3d(meshes.add(mesh)), MeshMaterial3d(mats.of(facing.0))));
-        if let Some(lines) = outline_mesh(&doc.model, plane.index) {
-            commands.spawn((
-                Mesh3d(meshes.add(lines)),
-                MeshMaterial3d(mats.edge.clone()),
-                Transform::IDENTITY,
-                PlaneOutline,
-                ChildOf(e),
-            ));
-        }
+    if added.is_empty() && turned.is_empty() {
+        return;
     }
-}
-
-/// A plane whose orientation changed takes that orientation's material.
-fn plane_colours(
-    mut planes: Query<(&Facing, &mut MeshMaterial3d<PaperMaterial>), (With<PlaneNode>, Changed<Facing>)>,
-    mats: Res<PlaneMaterials>,
-) {
-    for (f, mut m) in &mut planes {
-        let want = mats.of(f.0);
-        if m.0 != want {
-            m.0 = want;
+    for e in &old {
+        commands.entity(e).try_despawn();
+    }
+    let mut list: Vec<(Entity, usize, Orientation)> = planes.iter().map(|(e, p, f)| (e, p.index, f.0)).collect();
+    list.sort_by_key(|&(_, index, _)| index);
+    let mut papers: Vec<(Entity, Orientation, PlanePaper)> = vec![];
+    for (e, index, facing) in list {
+        let Some(paper) = plane_paper(&doc.model, index) else { continue };
+        if let Some((lo, hi)) = paper.bounds() {
+            let aabb = bevy::camera::primitives::Aabb::from_min_max(Vec3::from(lo), Vec3::from(hi));
+            commands.entity(e).insert(PaperBounds(aabb));
         }
+        papers.push((e, facing, paper));
+    }
+    let input: Vec<(Orientation, &PlanePaper)> = papers.iter().map(|(_, o, p)| (*o, p)).collect();
+    // Every vertex is already in its joint's frame: the bind poses are the identity.
+    let identity = bindposes.add(vec![Mat4::IDENTITY; MAX_JOINTS]);
+    for g in groups(&input, MAX_JOINTS) {
+        let material = match g.kind {
+            Kind::Paper(o) => mats.of(o),
+            Kind::Outline => mats.edge.clone(),
+        };
+        commands.spawn((
+            Mesh3d(meshes.add(g.mesh())),
+            MeshMaterial3d(material),
+            bevy::mesh::skinning::SkinnedMesh {
+                inverse_bindposes: identity.clone(),
+                joints: g.joints.iter().map(|&i| papers[i].0).collect(),
+            },
+            // Its vertices are in the planes' frames, so the mesh's own bounds say nothing of
+            // where it is drawn; the card is always in view.
+            bevy::camera::visibility::NoFrustumCulling,
+            Transform::IDENTITY,
+            CardMesh,
+            Spawned,
+            Name::new("card mesh"),
+        ));
     }
 }
 

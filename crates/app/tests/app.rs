@@ -1442,3 +1442,88 @@ fn a_box_refused_across_a_hole_rings_where_it_crosses_in_plain_words() {
         "where the box's top crosses the hole's right cut: {p:?}"
     );
 }
+
+/// The 3D preview draws the card as a few skinned meshes (issue 17): every vertex, turned by the
+/// plane entity it is bound to, is where the core's kinematics puts that point of that plane, and
+/// every plane with paper is in one paper mesh and one outline mesh.
+#[test]
+fn the_card_is_skinned_meshes_whose_joints_are_its_plane_entities() {
+    use bevy::mesh::VertexAttributeValues;
+    use bevy::mesh::skinning::{SkinnedMesh, SkinnedMeshInverseBindposes};
+    use foldlings_app::preview::{self, CardMesh, PaperBounds, PlaneMaterials};
+    let (mut app, _dir) = app_with(city());
+    app.init_resource::<Assets<Mesh>>()
+        .init_resource::<Assets<SkinnedMeshInverseBindposes>>()
+        .init_resource::<PlaneMaterials>()
+        .add_systems(Update, preview::card_meshes.in_set(foldlings_app::schedule::AppSet::Visuals));
+    for theta in [90.0f32, 35.0] {
+        app.world_mut().resource_mut::<Opening>().set(theta, true);
+        app.update();
+        app.update();
+        let model = doc(&app).model.clone();
+        let pose = kinematics::pose(&model, f64::from(theta));
+        let hh = model.sketch.card.height;
+        let boxes: Vec<kurbo::Rect> = (0..model.planes.len())
+            .map(|p| {
+                let pts = model.graph.face_rings(p, foldlings_core::geom::FLATTEN_TOL).concat();
+                pts.iter().fold(kurbo::Rect::from_points(pts[0], pts[0]), |r, q| r.union_pt(*q))
+            })
+            .collect();
+        let mut q = app.world_mut().query::<(&Mesh3d, &SkinnedMesh, &CardMesh)>();
+        let skins: Vec<(Handle<Mesh>, Vec<Entity>)> =
+            q.iter(app.world()).map(|(m, s, _)| (m.0.clone(), s.joints.clone())).collect();
+        assert!(
+            (3..=4).contains(&skins.len()),
+            "θ {theta}: a few meshes for the card's {} planes, not two a plane: {}",
+            model.planes.len(),
+            skins.len()
+        );
+        let (mut paper_of, mut outline_of) = (vec![0; model.planes.len()], vec![0; model.planes.len()]);
+        let mut checked = 0;
+        for (handle, joints) in &skins {
+            let world = app.world();
+            let mesh = world.resource::<Assets<Mesh>>().get(handle).expect("the card mesh is an asset");
+            let Some(VertexAttributeValues::Float32x3(pos)) = mesh.attribute(Mesh::ATTRIBUTE_POSITION) else {
+                panic!("a card mesh has positions")
+            };
+            let Some(VertexAttributeValues::Uint16x4(ji)) = mesh.attribute(Mesh::ATTRIBUTE_JOINT_INDEX) else {
+                panic!("a card mesh has joint indices")
+            };
+            let lines = mesh.primitive_topology() == bevy::mesh::PrimitiveTopology::LineList;
+            for &j in joints {
+                let plane = world.get::<PlaneNode>(j).expect("every joint is a plane entity").index;
+                if lines { outline_of[plane] += 1 } else { paper_of[plane] += 1 }
+            }
+            for (p, j) in pos.iter().zip(ji) {
+                let e = joints[usize::from(j[0])];
+                let plane = world.get::<PlaneNode>(e).expect("a plane entity").index;
+                let got = world.get::<GlobalTransform>(e).expect("placed").transform_point(Vec3::from(*p));
+                let flat = kurbo::Point::new(f64::from(p[0]), f64::from(p[2]) + hh / 2.0);
+                // The vertex is of this plane's outline or inside it (its box, in the sketch).
+                let b = boxes[plane];
+                assert!(
+                    flat.x > b.x0 - 0.01 && flat.x < b.x1 + 0.01 && flat.y > b.y0 - 0.01 && flat.y < b.y1 + 0.01,
+                    "θ {theta}: a vertex at {flat:?} bound to plane {plane}, whose sketch box is {b:?}"
+                );
+                let want = pose.world(plane, flat).as_vec3();
+                // Outlines sit 0.25 mm off the paper.
+                assert!(
+                    got.distance(want) < 0.3,
+                    "θ {theta}: a vertex of plane {plane} drawn at {got}, the core puts it at {want}"
+                );
+                checked += 1;
+            }
+        }
+        for (i, pl) in model.planes.iter().enumerate() {
+            let want = usize::from(!pl.hole);
+            assert_eq!((paper_of[i], outline_of[i]), (want, want), "θ {theta}: plane {i} (hole {}) in meshes", pl.hole);
+        }
+        let mut b = app.world_mut().query::<(&PlaneNode, &PaperBounds)>();
+        assert_eq!(
+            b.iter(app.world()).count(),
+            model.planes.iter().filter(|p| !p.hole).count(),
+            "θ {theta}: every plane with paper has its bounds (partial frames find the card by them)"
+        );
+        assert!(checked > 100, "θ {theta}: the card's vertices were checked ({checked})");
+    }
+}
