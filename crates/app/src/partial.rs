@@ -119,7 +119,8 @@ pub fn plugin(app: &mut App) {
             .after(VisibilitySystems::VisibilityPropagate)
             .before(VisibilitySystems::CheckVisibility),
     );
-    if std::env::var_os("FOLDLINGS_FRAME_LOG").is_some() {
+    // (In a browser: `?frame_log`.)
+    if std::env::var_os("FOLDLINGS_FRAME_LOG").is_some() || super::store::page_param("frame_log").is_some() {
         app.add_systems(Last, log_frames);
     }
 }
