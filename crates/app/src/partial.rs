@@ -333,7 +333,7 @@ pub fn clip_shapes(jobs: &[egui::ClippedPrimitive], areas: &[PxRect], ppp: f32) 
             for t in mesh.indices.chunks_exact(3) {
                 let v = [t[0], t[1], t[2]].map(|i| mesh.vertices[i as usize]);
                 let meets = egui::Rect::from_points(&[v[0].pos, v[1].pos, v[2].pos]).intersect(clip);
-                if !(meets.min.x < meets.max.x && meets.min.y < meets.max.y) {
+                if !meets.is_positive() {
                     continue;
                 }
                 for (&i, vertex) in t.iter().zip(v) {
