@@ -16,6 +16,7 @@
 //! 3D card moved draws only where the card is and was, and where egui's shapes changed; the rest
 //! of the window's picture is kept from the frame before ([`partial`]).
 
+pub mod backdrop;
 pub mod camera;
 pub mod card;
 pub mod doc;
@@ -48,6 +49,7 @@ pub mod share;
 pub mod sketch;
 pub mod skin;
 pub mod store;
+pub mod tiles;
 pub mod ui;
 
 use bevy::prelude::*;

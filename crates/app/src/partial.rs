@@ -10,11 +10,15 @@
 //! pixels outside the preview would be drawn exactly as they are: on such a frame
 //!
 //! - the sketch camera is off (no clear, no sketch);
-//! - the patch camera (2D, the whole window) paints the background the sketch's clear would
-//!   have left, with opaque quads of [`BACKGROUND`], over the areas drawn again: where the card
-//!   is and where it was the frame before (its planes' bounds seen by the preview camera,
-//!   [`card_area`]), and where egui's shapes changed (the status bar's frame time, the toolbar's
-//!   angle while the card moves), if none of these is in the sketch's viewport;
+//! - the background the sketch's clear would have left ([`BACKGROUND`]) is painted again over
+//!   the areas drawn again: where the card is and where it was the frame before (the tiles that
+//!   its planes' bounds, seen by the preview camera, meet: [`card_area`], [`super::tiles`]; a
+//!   slanted card is a diagonal strip, of half the pixels of the box around it), and where
+//!   egui's shapes changed (the status bar's frame time, the toolbar's angle while the card
+//!   moves), if none of these is in the sketch's viewport. The areas inside the preview's
+//!   viewport are painted by the preview camera itself, after the card, only where the card left
+//!   no paper ([`super::backdrop`]); the others, and all of them when the card is left as it is,
+//!   by the patch camera (2D, the whole window, opaque quads before the card);
 //! - the preview camera draws the card as always (all of it is in those areas), unless the card
 //!   is still: nothing of it and of the preview camera changed since the frame before (its
 //!   meshes, materials, visibility, transforms, the camera's view and viewport) and no other
@@ -41,6 +45,7 @@
 //! of the picture): on a software renderer, where multisampling is off (`software_msaa`), not on
 //! a GPU drawing 4× (the desktop's and the browser's default).
 
+use super::backdrop::{BackdropMaterial, BackdropQuad};
 use super::input::{Layout, SketchView};
 use super::preview::{PaperBounds, PaperMaterial};
 use super::sketch::{BACKGROUND, SketchCamera};
@@ -65,8 +70,12 @@ pub struct PatchCamera;
 #[derive(Component)]
 pub struct PatchQuad;
 
-/// The most areas a partial frame draws again (more: a whole frame).
-pub const MAX_AREAS: usize = 6;
+/// The most areas a partial frame draws again (more: a whole frame): the card's rectangles and
+/// a few of egui's.
+pub const MAX_AREAS: usize = 48;
+
+/// The most rectangles the card's tiles are drawn again as (more: the box around them).
+pub const MAX_CARD_RECTS: usize = 40;
 
 /// The frames drawn whole and partial, and what the last frame drew (to compare with).
 #[derive(Resource, Default)]
@@ -77,8 +86,8 @@ pub struct PartialFrames {
     settle: u32,
     last_egui: Vec<egui::ClippedPrimitive>,
     last_view: Option<ViewState>,
-    /// Where the card was drawn in the last frame.
-    last_card: Option<PxRect>,
+    /// Where the card was drawn in the last frame (its tiles' rectangles).
+    last_card: Option<Vec<PxRect>>,
     /// The preview camera's view (clip from world) and viewport in the last frame.
     last_preview: Option<(Mat4, PxRect)>,
     /// Frames still to draw the card in after a change of it (see [`SETTLE`]).
@@ -88,6 +97,10 @@ pub struct PartialFrames {
     /// Why frames were whole: the view, sketch meshes, removals, mesh assets, material
     /// assets, compiling pipelines, egui's textures, egui's shapes (`FOLDLINGS_FRAME_LOG`).
     pub causes: [u64; 8],
+    /// Window pixels the partial frames drew again (their areas), in all, and those of them in
+    /// the backdrop's areas.
+    pub patched_px: u64,
+    pub backdrop_px: u64,
 }
 
 /// What the sketch camera and the window were when last compared.
@@ -107,6 +120,7 @@ pub fn plugin(app: &mut App) {
         info!("partial frames off (FOLDLINGS_PARTIAL)");
         return;
     }
+    app.add_plugins(super::backdrop::plugin);
     app.init_resource::<PartialFrames>().add_systems(Startup, setup).add_systems(
         PostUpdate,
         plan_frame
@@ -129,8 +143,12 @@ fn setup(
     mut commands: Commands,
     mut meshes: Option<ResMut<Assets<Mesh>>>,
     mut materials: Option<ResMut<Assets<ColorMaterial>>>,
+    mut backdrops: Option<ResMut<Assets<BackdropMaterial>>>,
 ) {
-    let (Some(meshes), Some(materials)) = (meshes.as_mut(), materials.as_mut()) else { return };
+    let (Some(meshes), Some(materials), Some(backdrops)) = (meshes.as_mut(), materials.as_mut(), backdrops.as_mut())
+    else {
+        return;
+    };
     commands
         .spawn((super::camera::flat_camera(-1, ClearColorConfig::None), RenderLayers::layer(PATCH_LAYER), PatchCamera))
         .insert((
@@ -155,6 +173,18 @@ fn setup(
             bevy::camera::visibility::NoFrustumCulling,
         ));
     }
+    // The card's backdrop, drawn by the preview camera (its render layer) after the card.
+    let backdrop = backdrops.add(BackdropMaterial { color: background_u8().to_linear() });
+    for _ in 0..MAX_AREAS {
+        commands.spawn((
+            Mesh3d(mesh.clone()),
+            MeshMaterial3d(backdrop.clone()),
+            Transform::from_scale(Vec3::ZERO),
+            BackdropQuad,
+            bevy::camera::visibility::NoFrustumCulling,
+            Name::new("backdrop quad"),
+        ));
+    }
 }
 
 /// [`BACKGROUND`] as the sketch's clear stores it, in whole steps of 8-bit sRGB. A shader's
@@ -167,27 +197,16 @@ pub fn background_u8() -> Color {
     Color::srgb_u8(q(c.red), q(c.green), q(c.blue))
 }
 
-/// A rectangle of window pixels (min inclusive, max exclusive).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct PxRect {
-    pub min: UVec2,
-    pub max: UVec2,
+pub use super::tiles::PxRect;
+use super::tiles::Tiles;
+
+trait PxRectExt {
+    fn of_viewport(v: &Viewport) -> PxRect;
+    fn around(r: egui::Rect, ppp: f32, window: UVec2) -> PxRect;
+    fn points(&self, ppp: f32) -> egui::Rect;
 }
 
-impl PxRect {
-    fn is_empty(&self) -> bool {
-        self.min.x >= self.max.x || self.min.y >= self.max.y
-    }
-    fn intersects(&self, o: &PxRect) -> bool {
-        self.min.x < o.max.x && o.min.x < self.max.x && self.min.y < o.max.y && o.min.y < self.max.y
-    }
-    #[cfg(test)]
-    fn contains(&self, o: &PxRect) -> bool {
-        self.min.cmple(o.min).all() && o.max.cmple(self.max).all()
-    }
-    fn union(&self, o: &PxRect) -> PxRect {
-        PxRect { min: self.min.min(o.min), max: self.max.max(o.max) }
-    }
+impl PxRectExt for PxRect {
     fn of_viewport(v: &Viewport) -> PxRect {
         PxRect { min: v.physical_position, max: v.physical_position + v.physical_size }
     }
@@ -321,8 +340,15 @@ pub fn clip_shapes(jobs: &[egui::ClippedPrimitive], areas: &[PxRect], ppp: f32) 
     let mut remap: Vec<u32> = vec![];
     for job in jobs {
         let egui::epaint::Primitive::Mesh(mesh) = &job.primitive else { continue };
+        let mut reach = egui::Rect::NOTHING;
+        for v in &mesh.vertices {
+            reach.extend_with(v.pos);
+        }
         for a in areas {
             let clip = job.clip_rect.intersect(a.points(ppp));
+            if !clip.intersect(reach).is_positive() {
+                continue;
+            }
             let px = |v: f32| (v * ppp).round();
             if !(px(clip.min.x) < px(clip.max.x) && px(clip.min.y) < px(clip.max.y)) {
                 continue;
@@ -368,33 +394,31 @@ pub fn areas(sketch: PxRect, rects: &[PxRect]) -> Option<Vec<PxRect>> {
     (out.iter().all(|r| !r.intersects(&sketch)) && out.len() <= MAX_AREAS).then_some(out)
 }
 
-/// The pixels the preview camera can draw in: its meshes' bounds (`boxes`: world transform and
-/// box) seen by the camera, two pixels more on every side, within its viewport; all the viewport
-/// when a box is not wholly in front of the camera.
+/// The tiles the preview camera can draw in ([`super::tiles`]): each of its meshes' bounds
+/// (`boxes`: world transform and box) seen by the camera, the hull of its corners two pixels more
+/// on every side, within its viewport; all the viewport when a box is not wholly in front of the
+/// camera.
 pub fn card_area(
     clip_from_world: Mat4,
     viewport: PxRect,
     boxes: impl IntoIterator<Item = (Affine3A, Vec3, Vec3)>,
-) -> PxRect {
+) -> Tiles {
     let (vmin, size) = (viewport.min.as_vec2(), (viewport.max - viewport.min).as_vec2());
-    let (mut lo, mut hi) = (Vec2::INFINITY, Vec2::NEG_INFINITY);
+    let mut tiles = Tiles::new(viewport);
     for (tf, center, half) in boxes {
-        for i in 0..8 {
+        let mut corners = [Vec2::ZERO; 8];
+        for (i, p) in corners.iter_mut().enumerate() {
             let corner = center + half * Vec3::new([-1.0, 1.0][i & 1], [-1.0, 1.0][(i >> 1) & 1], [-1.0, 1.0][i >> 2]);
             let clip = clip_from_world * tf.transform_point3(corner).extend(1.0);
             if clip.w < 1e-3 {
-                return viewport;
+                return Tiles::all(viewport);
             }
             let ndc = clip.truncate().truncate() / clip.w;
-            let p = vmin + Vec2::new((ndc.x + 1.0) / 2.0, (1.0 - ndc.y) / 2.0) * size;
-            (lo, hi) = (lo.min(p), hi.max(p));
+            *p = vmin + Vec2::new((ndc.x + 1.0) / 2.0, (1.0 - ndc.y) / 2.0) * size;
         }
+        tiles.cover_hull(&corners, 2.0);
     }
-    if lo.x > hi.x {
-        return PxRect { min: viewport.min, max: viewport.min };
-    }
-    let clamp = |v: Vec2| v.clamp(viewport.min.as_vec2(), viewport.max.as_vec2()).as_uvec2();
-    PxRect { min: clamp((lo - 2.0).floor()), max: clamp((hi + 2.0).ceil()) }
+    tiles
 }
 
 /// What changes the preview's picture of the card: its meshes (which, their visibility), their
@@ -410,6 +434,7 @@ pub struct CardChanges<'w, 's> {
         (
             With<Mesh3d>,
             Without<PatchQuad>,
+            Without<BackdropQuad>,
             Or<(
                 Changed<Mesh3d>,
                 Changed<MeshMaterial3d<PaperMaterial>>,
@@ -423,7 +448,12 @@ pub struct CardChanges<'w, 's> {
         'w,
         's,
         (),
-        (Or<(Changed<GlobalTransform>, Changed<PaperBounds>)>, With<PaperBounds>, Without<PatchQuad>),
+        (
+            Or<(Changed<GlobalTransform>, Changed<PaperBounds>)>,
+            With<PaperBounds>,
+            Without<PatchQuad>,
+            Without<BackdropQuad>,
+        ),
     >,
     removed: RemovedComponents<'w, 's, Mesh3d>,
     materials: MessageReader<'w, 's, AssetEvent<PaperMaterial>>,
@@ -438,6 +468,21 @@ impl CardChanges<'_, '_> {
     }
 }
 
+/// The patch camera's quads and the backdrop's.
+#[derive(bevy::ecs::system::SystemParam)]
+pub struct Quads<'w, 's> {
+    #[allow(clippy::type_complexity)]
+    patch:
+        Query<'w, 's, (&'static mut Transform, &'static mut GlobalTransform), (With<PatchQuad>, Without<SketchCamera>)>,
+    #[allow(clippy::type_complexity)]
+    backdrop: Query<
+        'w,
+        's,
+        (&'static mut Transform, &'static mut GlobalTransform),
+        (With<BackdropQuad>, Without<PatchQuad>, Without<SketchCamera>),
+    >,
+}
+
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
 fn plan_frame(
     mut frames: ResMut<PartialFrames>,
@@ -448,17 +493,24 @@ fn plan_frame(
     mut patch_cam: Query<&mut Camera, (With<PatchCamera>, Without<SketchCamera>)>,
     mut preview_cam: Query<
         (&mut Camera, &GlobalTransform),
-        (With<super::preview::PreviewCamera>, Without<SketchCamera>, Without<PatchCamera>, Without<PatchQuad>),
+        (
+            With<super::preview::PreviewCamera>,
+            Without<SketchCamera>,
+            Without<PatchCamera>,
+            Without<PatchQuad>,
+            Without<BackdropQuad>,
+        ),
     >,
     mut card_changes: CardChanges,
-    card: Query<(&GlobalTransform, &PaperBounds), Without<PatchQuad>>,
-    mut quads: Query<(&mut Transform, &mut GlobalTransform), (With<PatchQuad>, Without<SketchCamera>)>,
+    card: Query<(&GlobalTransform, &PaperBounds), (Without<PatchQuad>, Without<BackdropQuad>)>,
+    mut quads: Quads,
     mut egui_out: Query<(&mut EguiRenderOutput, &mut EguiContext), With<PrimaryEguiContext>>,
     changed: Query<
         (),
         (
             With<Mesh2d>,
             Without<PatchQuad>,
+            Without<BackdropQuad>,
             Or<(
                 Changed<Mesh2d>,
                 Changed<MeshMaterial2d<ColorMaterial>>,
@@ -525,7 +577,7 @@ fn plan_frame(
         let boxes = card.iter().map(|(tf, b)| (tf.affine(), Vec3::from(b.0.center), Vec3::from(b.0.half_extents)));
         card_area(clip_from_world, vp, boxes)
     });
-    let card_before = std::mem::replace(&mut frames.last_card, card_now);
+    let card_before = std::mem::replace(&mut frames.last_card, card_now.as_ref().map(Tiles::rects));
     // The card is still when nothing of it or of the preview's view changed, in this frame and
     // the [`SETTLE`]` - 1` before it (a changed mesh or material may be drawn a frame late).
     let card_changed = card_changes.any() || causes[3] || frames.last_preview != view_now;
@@ -542,10 +594,20 @@ fn plan_frame(
     // setting).
     let planned = match (card_now, card_before, sketch_vp) {
         (Some(now), Some(before), Some(s)) if *msaa == Msaa::Off => {
+            // Where the card is and was: both frames' tiles, or the box around them if they are
+            // more rectangles than the patch has quads for.
+            let mut both = now;
+            for r in &before {
+                both.cover_rect(*r);
+            }
+            let mut card = both.rects();
+            if card.len() > MAX_CARD_RECTS {
+                card = vec![both.bounds()];
+            }
             // A still card met by no other area is left as it is (the preview camera off).
-            drawn_still = card_still && !extra.iter().any(|e| e.intersects(&now) || e.intersects(&before));
+            drawn_still = card_still && !extra.iter().any(|e| card.iter().any(|c| e.intersects(c)));
             if !drawn_still {
-                extra.extend([now, before]);
+                extra.extend(card);
             }
             areas(PxRect::of_viewport(&s), &extra)
         }
@@ -566,13 +628,19 @@ fn plan_frame(
     let planned = planned.filter(|_| frames.settle == 0);
     frames.settle = frames.settle.saturating_sub(1);
     let partial = planned.is_some();
+    // Where the preview camera draws the card, it paints the background itself, after the card
+    // and only where the card left no paper (the backdrop); the patch camera paints the rest.
+    let preview_vp = view_now.map(|(_, vp)| vp).filter(|_| !drawn_still);
+    let (inside, outside): (Vec<PxRect>, Vec<PxRect>) =
+        planned.iter().flatten().partition(|r| preview_vp.is_some_and(|vp| vp.contains(r)));
     // The sketch camera's own system sets whether it is active (on a change of view); turning it
     // off for a partial frame is not a change of the sketch's (so not seen above).
     if sketch.is_active != (sketch_active && !partial) {
         sketch.bypass_change_detection().is_active = sketch_active && !partial;
     }
-    if patch.is_active != partial {
-        patch.is_active = partial;
+    let patching = partial && !outside.is_empty();
+    if patch.is_active != patching {
+        patch.is_active = patching;
     }
     // The preview camera's own system turns it on in every frame it is shown; off for this
     // frame only when the card is left as it is.
@@ -582,16 +650,10 @@ fn plan_frame(
     {
         camera.bypass_change_detection().is_active = false;
     }
-    let Some(areas) = planned else {
-        frames.whole += 1;
-        return;
-    };
-    frames.partial += 1;
-    frames.still += drawn_still as u64;
     // The patch camera's world units are window pixels, its origin the window's centre, y up.
     let half = window.as_vec2() / 2.0;
-    let mut rects = areas.iter();
-    for (mut tf, mut gt) in &mut quads {
+    let mut rects = outside.iter();
+    for (mut tf, mut gt) in &mut quads.patch {
         let place = match rects.next() {
             Some(r) => {
                 let (min, max) = (r.min.as_vec2(), r.max.as_vec2());
@@ -606,6 +668,26 @@ fn plan_frame(
             *gt = GlobalTransform::from(place);
         }
     }
+    // (Nothing in a whole frame, whose sketch camera clears the window.)
+    let mut rects = inside.iter();
+    for (mut tf, mut gt) in &mut quads.backdrop {
+        let place = match (rects.next(), preview_vp) {
+            (Some(r), Some(vp)) => super::backdrop::place(*r, vp),
+            _ => Transform::from_scale(Vec3::ZERO),
+        };
+        if *tf != place {
+            *tf = place;
+            *gt = GlobalTransform::from(place);
+        }
+    }
+    let Some(areas) = planned else {
+        frames.whole += 1;
+        return;
+    };
+    frames.partial += 1;
+    frames.still += drawn_still as u64;
+    frames.patched_px += areas.iter().map(PxRect::area).sum::<u64>();
+    frames.backdrop_px += inside.iter().map(PxRect::area).sum::<u64>();
     if let Some((out, _)) = egui.as_mut() {
         out.paint_jobs = clip_shapes(&out.paint_jobs, &areas, ppp);
     }
@@ -616,8 +698,13 @@ fn log_frames(frames: Res<PartialFrames>, time: Res<Time<Real>>, mut next: Local
     if now >= *next {
         *next = now + 1.0;
         info!(
-            "frames drawn whole {}, partial {} ({} with the card still); whole for {:?}",
-            frames.whole, frames.partial, frames.still, frames.causes
+            "frames drawn whole {}, partial {} ({} with the card still); {} pixels drawn again in each, on average, {} of them behind the card; whole for {:?}",
+            frames.whole,
+            frames.partial,
+            frames.still,
+            frames.patched_px / frames.partial.max(1),
+            frames.backdrop_px / frames.partial.max(1),
+            frames.causes
         );
     }
 }
@@ -736,24 +823,46 @@ mod tests {
     }
 
     #[test]
-    fn the_card_area_bounds_its_boxes_on_screen() {
+    fn the_card_area_covers_its_boxes_on_screen() {
         let vp = px(640, 48, 1280, 772);
         let cam = Transform::from_xyz(0.0, 0.0, 10.0).looking_at(Vec3::ZERO, Vec3::Y);
         let proj = PerspectiveProjection { aspect_ratio: 640.0 / 724.0, ..default() };
         let clip_from_world = proj.get_clip_from_view() * cam.to_matrix().inverse();
-        // A unit box at the origin: around the viewport's centre, symmetric, and inside it.
-        let a = card_area(clip_from_world, vp, [(Affine3A::IDENTITY, Vec3::ZERO, Vec3::splat(0.5))]);
+        // A unit box at the origin: around the viewport's centre, symmetric within a tile, and
+        // inside the viewport.
+        let a = card_area(clip_from_world, vp, [(Affine3A::IDENTITY, Vec3::ZERO, Vec3::splat(0.5))]).bounds();
         let c = (vp.min + vp.max) / 2;
-        assert!(a.min.x < c.x && c.x < a.max.x && a.min.y < c.y && c.y < a.max.y, "{a:?}");
-        assert!(vp.contains(&a) && a != vp, "{a:?}");
-        assert!((a.min.x + a.max.x).abs_diff(2 * c.x) <= 1 && (a.min.y + a.max.y).abs_diff(2 * c.y) <= 1, "{a:?}");
+        assert!(a.min.x < c.x && c.x < a.max.x && a.min.y < c.y && c.y < a.max.y, "{a:?} around the centre");
+        assert!(vp.contains(&a) && a != vp, "{a:?} inside the viewport, not all of it");
+        let tile = super::super::tiles::TILE;
+        assert!(
+            (a.min.x + a.max.x).abs_diff(2 * c.x) <= tile && (a.min.y + a.max.y).abs_diff(2 * c.y) <= tile,
+            "{a:?} symmetric about the centre within a tile"
+        );
         // Moved right: the area too; nothing: no area; behind the camera: the whole viewport.
         let right =
-            card_area(clip_from_world, vp, [(Affine3A::from_translation(Vec3::X), Vec3::ZERO, Vec3::splat(0.5))]);
-        assert!(right.min.x > a.min.x && right.max.x > a.max.x);
-        assert!(card_area(clip_from_world, vp, []).is_empty());
+            card_area(clip_from_world, vp, [(Affine3A::from_translation(Vec3::X), Vec3::ZERO, Vec3::splat(0.5))])
+                .bounds();
+        assert!(right.min.x > a.min.x && right.max.x > a.max.x, "{right:?} right of {a:?}");
+        assert!(card_area(clip_from_world, vp, []).is_empty(), "no boxes: no tiles");
         let behind = Affine3A::from_translation(Vec3::new(0.0, 0.0, 20.0));
-        assert_eq!(card_area(clip_from_world, vp, [(behind, Vec3::ZERO, Vec3::splat(0.5))]), vp);
+        assert_eq!(card_area(clip_from_world, vp, [(behind, Vec3::ZERO, Vec3::splat(0.5))]).rects(), vec![vp]);
+        // A flat square turned 45° about the view axis (a diamond on screen): its corners
+        // covered, and the tiles well under the box around them.
+        let turned = Affine3A::from_rotation_z(std::f32::consts::FRAC_PI_4);
+        let flat = (turned, Vec3::ZERO, Vec3::new(2.0, 2.0, 0.0));
+        let tiles = card_area(clip_from_world, vp, [flat]);
+        let rects = tiles.rects();
+        let in_rects = |p: Vec2| rects.iter().any(|r| r.min.as_vec2().cmple(p).all() && p.cmplt(r.max.as_vec2()).all());
+        for corner in [Vec3::new(2.0, 2.0, 0.0), Vec3::new(-2.0, 2.0, 0.0), Vec3::new(2.0, -2.0, 0.0)] {
+            let clip = clip_from_world * turned.transform_point3(corner).extend(1.0);
+            let ndc = clip.truncate().truncate() / clip.w;
+            let p =
+                vp.min.as_vec2() + Vec2::new((ndc.x + 1.0) / 2.0, (1.0 - ndc.y) / 2.0) * (vp.max - vp.min).as_vec2();
+            assert!(in_rects(p), "the diamond's corner {p} is covered by {rects:?}");
+        }
+        let (area, bbox) = (rects.iter().map(PxRect::area).sum::<u64>(), tiles.bounds().area());
+        assert!(area * 10 < bbox * 7, "a diamond's tiles ({area} px) are well under its box ({bbox} px)");
     }
 
     #[test]
