@@ -168,8 +168,8 @@ fn setup(
             Transform::from_scale(Vec3::ZERO),
             RenderLayers::layer(PATCH_LAYER),
             PatchQuad,
-            // Always visible to the patch camera, moved and scaled only: a change of visibility
-            // after Bevy propagated it would be seen a frame late.
+            // Hidden when not in use (not drawn), never culled ([`show_quad`]).
+            Visibility::Hidden,
             bevy::camera::visibility::NoFrustumCulling,
         ));
     }
@@ -181,6 +181,7 @@ fn setup(
             MeshMaterial3d(backdrop.clone()),
             Transform::from_scale(Vec3::ZERO),
             BackdropQuad,
+            Visibility::Hidden,
             bevy::camera::visibility::NoFrustumCulling,
             Name::new("backdrop quad"),
         ));
@@ -468,19 +469,41 @@ impl CardChanges<'_, '_> {
     }
 }
 
+/// A quad's place, visibility and their values as Bevy propagated them.
+type QuadParts =
+    (&'static mut Transform, &'static mut GlobalTransform, &'static mut Visibility, &'static mut InheritedVisibility);
+
 /// The patch camera's quads and the backdrop's.
 #[derive(bevy::ecs::system::SystemParam)]
 pub struct Quads<'w, 's> {
-    #[allow(clippy::type_complexity)]
-    patch:
-        Query<'w, 's, (&'static mut Transform, &'static mut GlobalTransform), (With<PatchQuad>, Without<SketchCamera>)>,
-    #[allow(clippy::type_complexity)]
-    backdrop: Query<
-        'w,
-        's,
-        (&'static mut Transform, &'static mut GlobalTransform),
-        (With<BackdropQuad>, Without<PatchQuad>, Without<SketchCamera>),
-    >,
+    patch: Query<'w, 's, QuadParts, (With<PatchQuad>, Without<SketchCamera>)>,
+    backdrop: Query<'w, 's, QuadParts, (With<BackdropQuad>, Without<PatchQuad>, Without<SketchCamera>)>,
+}
+
+/// Put a quad at `place`, or hide it (`None`: not drawn at all). Transforms and visibility were
+/// propagated already this frame, so their propagated values are set too (Bevy's visibility
+/// check, after this, reads them); next frame's propagation gives them the same values.
+fn show_quad(
+    (mut tf, mut gt, mut vis, mut inherited): (
+        Mut<Transform>,
+        Mut<GlobalTransform>,
+        Mut<Visibility>,
+        Mut<InheritedVisibility>,
+    ),
+    place: Option<Transform>,
+) {
+    let shown = place.is_some();
+    if let Some(place) = place
+        && *tf != place
+    {
+        *tf = place;
+        *gt = GlobalTransform::from(place);
+    }
+    let want = if shown { Visibility::Inherited } else { Visibility::Hidden };
+    if *vis != want {
+        *vis = want;
+        *inherited = if shown { InheritedVisibility::VISIBLE } else { InheritedVisibility::HIDDEN };
+    }
 }
 
 #[allow(clippy::too_many_arguments, clippy::type_complexity)]
@@ -653,32 +676,18 @@ fn plan_frame(
     // The patch camera's world units are window pixels, its origin the window's centre, y up.
     let half = window.as_vec2() / 2.0;
     let mut rects = outside.iter();
-    for (mut tf, mut gt) in &mut quads.patch {
-        let place = match rects.next() {
-            Some(r) => {
-                let (min, max) = (r.min.as_vec2(), r.max.as_vec2());
-                let c = (min + max) / 2.0;
-                Transform::from_xyz(c.x - half.x, half.y - c.y, 0.0).with_scale((max - min).extend(1.0))
-            }
-            None => Transform::from_scale(Vec3::ZERO),
-        };
-        if *tf != place {
-            *tf = place;
-            // Transforms were propagated already this frame.
-            *gt = GlobalTransform::from(place);
-        }
+    for q in &mut quads.patch {
+        let place = rects.next().map(|r| {
+            let (min, max) = (r.min.as_vec2(), r.max.as_vec2());
+            let c = (min + max) / 2.0;
+            Transform::from_xyz(c.x - half.x, half.y - c.y, 0.0).with_scale((max - min).extend(1.0))
+        });
+        show_quad(q, place);
     }
-    // (Nothing in a whole frame, whose sketch camera clears the window.)
+    // (None in a whole frame, whose sketch camera clears the window.)
     let mut rects = inside.iter();
-    for (mut tf, mut gt) in &mut quads.backdrop {
-        let place = match (rects.next(), preview_vp) {
-            (Some(r), Some(vp)) => super::backdrop::place(*r, vp),
-            _ => Transform::from_scale(Vec3::ZERO),
-        };
-        if *tf != place {
-            *tf = place;
-            *gt = GlobalTransform::from(place);
-        }
+    for q in &mut quads.backdrop {
+        show_quad(q, rects.next().zip(preview_vp).map(|(r, vp)| super::backdrop::place(*r, vp)));
     }
     let Some(areas) = planned else {
         frames.whole += 1;
