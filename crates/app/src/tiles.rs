@@ -92,23 +92,22 @@ impl Tiles {
             (lo, hi) = (lo.min(p), hi.max(p));
         }
         let Some((from, to)) = self.span(lo - margin, hi + margin) else { return };
-        let normals: Vec<Vec2> = (0..hull.len())
-            .map(|i| (hull[(i + 1) % hull.len()] - hull[i]).perp())
-            .filter(|n| *n != Vec2::ZERO)
-            .collect();
+        // The tiles of that span meet the hull's box (the x and y axes); the hull's own axes are
+        // its edges' normals, each with the hull's extent along it.
         let extent = |n: Vec2, pts: &mut dyn Iterator<Item = Vec2>| {
             pts.fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), p| (a.min(n.dot(p)), b.max(n.dot(p))))
         };
+        let axes: Vec<(Vec2, (f32, f32))> = (0..hull.len())
+            .map(|i| (hull[(i + 1) % hull.len()] - hull[i]).perp())
+            .filter(|n| *n != Vec2::ZERO)
+            .map(|n| (n, extent(n, &mut hull.iter().copied())))
+            .collect();
         for r in from.y..to.y {
             for c in from.x..to.x {
                 let t = self.tile(c, r);
                 let (tlo, thi) = (t.min.as_vec2() - margin, t.max.as_vec2() + margin);
-                if tlo.x > hi.x || thi.x < lo.x || tlo.y > hi.y || thi.y < lo.y {
-                    continue;
-                }
                 let corners = [tlo, Vec2::new(thi.x, tlo.y), thi, Vec2::new(tlo.x, thi.y)];
-                let apart = normals.iter().any(|&n| {
-                    let (pa, pb) = extent(n, &mut hull.iter().copied());
+                let apart = axes.iter().any(|&(n, (pa, pb))| {
                     let (ta, tb) = extent(n, &mut corners.iter().copied());
                     ta > pb || tb < pa
                 });
