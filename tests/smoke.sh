@@ -235,7 +235,10 @@ xvfb-run -a -s "-screen 0 1280x800x24" sh -eu -c '
   xdotool windowfocus --sync "$wid" || true
   xdotool mousemove 1020 18 click 1
   sleep 2
-  xdotool mousemove 1050 259 click 1
+  # Onto the item first, then the click, as a hand does (kiosk_smoke.sh likewise): idle, the
+  # app draws on input only, and a move and a click in one frame were not always a click on
+  # the item of the menu (seen on a fresh machine, in two runs of two).
+  xdotool mousemove 1050 259; sleep 1; xdotool click 1
   for i in $(seq 1 20); do
     xclip -o -selection clipboard > "$1/share.txt" 2> /dev/null && [ -s "$1/share.txt" ] && break
     sleep 0.5
