@@ -2,7 +2,7 @@
 //! again by the preview camera itself, after the card, and only where the card left no paper.
 //!
 //! A partial frame paints the background again where the card is and was
-//! ([`super::partial`]). Painted first (by the patch camera), each pixel the card then covers is
+//! ([`super::partial`]). Painted first (by a camera before the card), each pixel the card then covers is
 //! painted twice, and a slanted card covers about half of the tiles around it. The backdrop's
 //! quads are drawn in the preview camera's transparent phase, which comes after the opaque card,
 //! at the far end of the depth range, with the depth test on, no blending and no depth written.

@@ -18,7 +18,11 @@
 //!   moves), if none of these is in the sketch's viewport. The areas inside the preview's
 //!   viewport are painted by the preview camera itself, after the card, only where the card left
 //!   no paper ([`super::backdrop`]); the others, and all of them when the card is left as it is,
-//!   by the patch camera (2D, the whole window, opaque quads before the card);
+//!   by the UI camera, as opaque quads before egui's shapes (none of these areas has any of the
+//!   card in it: outside the preview there is none, and a still card is left as it is only where
+//!   no area meets it). A camera of their own cost a frame a depth clear of the whole window:
+//!   every active 2D camera clears its depth in its transparent pass, even an empty one, and in
+//!   a browser on SwiftShader that clear cost about as much as a frame of the empty window's;
 //! - the preview camera draws the card as always (all of it is in those areas), unless the card
 //!   is still: nothing of it and of the preview camera changed since the frame before (its
 //!   meshes, materials, visibility, transforms, the camera's view and viewport) and no other
@@ -50,23 +54,20 @@ use super::input::{Layout, SketchView};
 use super::preview::{PaperBounds, PaperMaterial};
 use super::sketch::{BACKGROUND, SketchCamera};
 use bevy::asset::AssetEventSystems;
+use bevy::camera::Viewport;
 use bevy::camera::visibility::{RenderLayers, VisibilitySystems};
-use bevy::camera::{ClearColorConfig, Viewport};
 use bevy::math::Affine3A;
 use bevy::prelude::*;
 use bevy_egui::{EguiContext, EguiPostUpdateSet, EguiRenderOutput, PrimaryEguiContext, egui};
 
-/// The patch camera's render layer (its background quad only).
+/// The patch's render layer (its background quads only), drawn by the UI camera.
 pub const PATCH_LAYER: usize = 2;
 
 /// Whole frames drawn for a change (its frame and the next ones) before frames are partial
 /// again; one for a change of egui's shapes alone.
 pub const SETTLE: u32 = 3;
 
-#[derive(Component)]
-pub struct PatchCamera;
-
-/// One of the patch camera's background quads (a unit square scaled over an area, or to nothing).
+/// One of the patch's background quads (a unit square scaled over an area, or hidden).
 #[derive(Component)]
 pub struct PatchQuad;
 
@@ -149,12 +150,6 @@ fn setup(
     else {
         return;
     };
-    commands
-        .spawn((super::camera::flat_camera(-1, ClearColorConfig::None), RenderLayers::layer(PATCH_LAYER), PatchCamera))
-        .insert((
-            Camera { order: -1, clear_color: ClearColorConfig::None, is_active: false, ..default() },
-            Name::new("patch camera"),
-        ));
     let mesh = meshes.add(Rectangle::new(1.0, 1.0));
     let material = materials.add(ColorMaterial {
         color: background_u8(),
@@ -469,11 +464,21 @@ impl CardChanges<'_, '_> {
     }
 }
 
+/// Where a patch quad (a unit square) covers `r` (window pixels) for the UI camera, whose world
+/// units are the window's logical pixels (`scale` physical pixels each), its origin the window's
+/// centre, y up.
+pub fn patch_place(r: PxRect, window_px: UVec2, scale: f32) -> Transform {
+    let scale = if scale > 0.0 { scale } else { 1.0 };
+    let (min, max) = (r.min.as_vec2(), r.max.as_vec2());
+    let c = ((min + max) / 2.0 - window_px.as_vec2() / 2.0) / scale;
+    Transform::from_xyz(c.x, -c.y, 0.0).with_scale(((max - min) / scale).extend(1.0))
+}
+
 /// A quad's place, visibility and their values as Bevy propagated them.
 type QuadParts =
     (&'static mut Transform, &'static mut GlobalTransform, &'static mut Visibility, &'static mut InheritedVisibility);
 
-/// The patch camera's quads and the backdrop's.
+/// The patch's quads and the backdrop's.
 #[derive(bevy::ecs::system::SystemParam)]
 pub struct Quads<'w, 's> {
     patch: Query<'w, 's, QuadParts, (With<PatchQuad>, Without<SketchCamera>)>,
@@ -512,17 +517,10 @@ fn plan_frame(
     layout: Res<Layout>,
     doc: Res<super::doc::Doc>,
     windows: Query<&Window, With<bevy::window::PrimaryWindow>>,
-    mut sketch_cam: Query<(&mut Camera, &Projection, &Transform, &Msaa), (With<SketchCamera>, Without<PatchCamera>)>,
-    mut patch_cam: Query<&mut Camera, (With<PatchCamera>, Without<SketchCamera>)>,
+    mut sketch_cam: Query<(&mut Camera, &Projection, &Transform, &Msaa), With<SketchCamera>>,
     mut preview_cam: Query<
         (&mut Camera, &GlobalTransform),
-        (
-            With<super::preview::PreviewCamera>,
-            Without<SketchCamera>,
-            Without<PatchCamera>,
-            Without<PatchQuad>,
-            Without<BackdropQuad>,
-        ),
+        (With<super::preview::PreviewCamera>, Without<SketchCamera>, Without<PatchQuad>, Without<BackdropQuad>),
     >,
     mut card_changes: CardChanges,
     card: Query<(&GlobalTransform, &PaperBounds), (Without<PatchQuad>, Without<BackdropQuad>)>,
@@ -548,9 +546,7 @@ fn plan_frame(
     mut material_events: MessageReader<AssetEvent<ColorMaterial>>,
     waiting: Option<Res<super::render::Waiting>>,
 ) {
-    let (Ok(w), Ok((mut sketch, projection, sketch_tf, msaa)), Ok(mut patch)) =
-        (windows.single(), sketch_cam.single_mut(), patch_cam.single_mut())
-    else {
+    let (Ok(w), Ok((mut sketch, projection, sketch_tf, msaa))) = (windows.single(), sketch_cam.single_mut()) else {
         return;
     };
     let sketch_active = SketchView::of(&layout, &doc).is_some();
@@ -652,7 +648,8 @@ fn plan_frame(
     frames.settle = frames.settle.saturating_sub(1);
     let partial = planned.is_some();
     // Where the preview camera draws the card, it paints the background itself, after the card
-    // and only where the card left no paper (the backdrop); the patch camera paints the rest.
+    // and only where the card left no paper (the backdrop); the UI camera paints the rest (the
+    // patch), before egui's shapes.
     let preview_vp = view_now.map(|(_, vp)| vp).filter(|_| !drawn_still);
     let (inside, outside): (Vec<PxRect>, Vec<PxRect>) =
         planned.iter().flatten().partition(|r| preview_vp.is_some_and(|vp| vp.contains(r)));
@@ -660,10 +657,6 @@ fn plan_frame(
     // off for a partial frame is not a change of the sketch's (so not seen above).
     if sketch.is_active != (sketch_active && !partial) {
         sketch.bypass_change_detection().is_active = sketch_active && !partial;
-    }
-    let patching = partial && !outside.is_empty();
-    if patch.is_active != patching {
-        patch.is_active = patching;
     }
     // The preview camera's own system turns it on in every frame it is shown; off for this
     // frame only when the card is left as it is.
@@ -673,16 +666,9 @@ fn plan_frame(
     {
         camera.bypass_change_detection().is_active = false;
     }
-    // The patch camera's world units are window pixels, its origin the window's centre, y up.
-    let half = window.as_vec2() / 2.0;
     let mut rects = outside.iter();
     for q in &mut quads.patch {
-        let place = rects.next().map(|r| {
-            let (min, max) = (r.min.as_vec2(), r.max.as_vec2());
-            let c = (min + max) / 2.0;
-            Transform::from_xyz(c.x - half.x, half.y - c.y, 0.0).with_scale((max - min).extend(1.0))
-        });
-        show_quad(q, place);
+        show_quad(q, rects.next().map(|r| patch_place(*r, window, w.scale_factor())));
     }
     // (None in a whole frame, whose sketch camera clears the window.)
     let mut rects = inside.iter();
@@ -897,6 +883,33 @@ mod tests {
         assert_eq!(out.len(), 1);
         let c = out[0].clip_rect;
         assert_eq!(((c.min.x * 1.5).round(), (c.max.x * 1.5).round()), (825.0, 856.0));
+    }
+
+    #[test]
+    fn a_patch_quad_covers_its_pixels_through_the_ui_cameras_projection() {
+        // The UI camera's projection as Bevy sets it: the window's logical size, origin at the centre.
+        for (window, scale) in
+            [(UVec2::new(1280, 800), 1.0), (UVec2::new(780, 1688), 2.0), (UVec2::new(1170, 2532), 3.0)]
+        {
+            let mut proj = OrthographicProjection::default_2d();
+            let logical = window.as_vec2() / scale;
+            proj.update(logical.x, logical.y);
+            let clip_from_world = proj.get_clip_from_view();
+            let r = px(100, 40, 260, 71);
+            let tf = patch_place(r, window, scale);
+            let to_px = |corner: Vec3| {
+                let c = clip_from_world * tf.transform_point(corner).extend(1.0);
+                let ndc = c.truncate().truncate() / c.w;
+                Vec2::new((ndc.x + 1.0) / 2.0, (1.0 - ndc.y) / 2.0) * window.as_vec2()
+            };
+            let (lo, hi) = (to_px(Vec3::new(-0.5, 0.5, 0.0)), to_px(Vec3::new(0.5, -0.5, 0.0)));
+            assert!(
+                lo.abs_diff_eq(r.min.as_vec2(), 1e-3) && hi.abs_diff_eq(r.max.as_vec2(), 1e-3),
+                "scale {scale}: the quad covers {lo}..{hi}, not the area {:?}..{:?}",
+                r.min,
+                r.max
+            );
+        }
     }
 
     #[test]

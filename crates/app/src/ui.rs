@@ -49,7 +49,9 @@ pub fn plugin(app: &mut App) {
 fn setup(mut commands: Commands) {
     commands.spawn((
         super::camera::flat_camera(10, ClearColorConfig::None),
-        RenderLayers::none(),
+        // Nothing of the sketch: only a partial frame's patch of background under egui's
+        // changed shapes (`partial`), drawn before them.
+        RenderLayers::layer(super::partial::PATCH_LAYER),
         PrimaryEguiContext,
         Name::new("ui camera"),
     ));
