@@ -36,8 +36,10 @@
 //! shapes in the same order; every other pixel would have been drawn as it is. Egui's changes are
 //! found job by job and, by a diff of their triangles, change by change ([`changed_area`]: a
 //! hovered button and the status bar's text are two small areas, not one box over the panels
-//! drawn between them); a frame that changes egui's textures (new glyphs in its font atlas) is
-//! whole, and so are the frames after it. Where they cannot be drawn
+//! drawn between them); a frame that changes a texture of egui's where it was drawn (an image,
+//! the whole font atlas: [`changes_drawn_texels`]) is whole, and so are the frames after it; new
+//! glyphs in the font atlas (the status bar's first "7") change no pixel drawn before them, and
+//! the text that uses them is a change of egui's shapes. Where they cannot be drawn
 //! again apart (in the sketch's viewport) the frame is whole. Any other change makes the frame
 //! whole, and so do the [`SETTLE`]` - 1` frames after it (a mesh or a pipeline may be ready a frame or two
 //! after the change that asked for it). On a software renderer the pixels are the frame's cost:
@@ -218,6 +220,20 @@ impl PxRectExt for PxRect {
             egui::pos2(self.max.x as f32 / ppp, self.max.y as f32 / ppp),
         )
     }
+}
+
+/// Whether a change of egui's textures can change pixels drawn before it (the frame must be
+/// whole). New glyphs in the font atlas cannot: egui writes them to places no glyph had, as a
+/// part of the atlas (the part may take in glyphs around them, written again as they were), and
+/// every other pixel of the atlas stays as it was. A whole atlas, another texture (an image, a
+/// gallery's thumbnail) and a freed one can; so can the atlas placed anew (on a change of fonts
+/// or scale), but then every text's triangles change too (their texture coordinates).
+pub fn changes_drawn_texels(delta: &egui::TexturesDelta) -> bool {
+    !delta.free.is_empty()
+        || delta
+            .set
+            .iter()
+            .any(|(id, parts)| *id != egui::TextureId::default() || parts.iter().any(|d| d.pos.is_none()))
 }
 
 /// The triangles of a mesh, by their vertices' values.
@@ -580,7 +596,7 @@ fn plan_frame(
     let window = w.physical_size();
     let mut extra = vec![];
     if let Some((out, _)) = &egui {
-        causes[6] = !out.textures_delta.is_empty();
+        causes[6] = changes_drawn_texels(&out.textures_delta);
         match changed_area(&out.paint_jobs, &frames.last_egui) {
             Some(rects) => extra.extend(rects.into_iter().map(|a| PxRect::around(a, ppp, window))),
             None => causes[7] = true,
@@ -910,6 +926,30 @@ mod tests {
                 r.max
             );
         }
+    }
+
+    #[test]
+    fn new_glyphs_in_the_font_atlas_leave_the_frame_partial_and_other_textures_do_not() {
+        use egui::{ColorImage, ImageData, TextureId, TextureOptions, epaint::ImageDelta};
+        let image = || ImageData::Color(std::sync::Arc::new(ColorImage::filled([4, 4], egui::Color32::WHITE)));
+        let part = || ImageDelta::partial([8, 16], image(), TextureOptions::LINEAR);
+        let full = || ImageDelta::full(image(), TextureOptions::LINEAR);
+        // (A delta must be cleared before it is dropped: egui checks that each was applied.)
+        let judge = |set: Option<(TextureId, ImageDelta)>, free: Option<TextureId>| {
+            let mut t = egui::TexturesDelta::default();
+            if let Some((id, d)) = set {
+                t.set.insert(id, [d].into_iter().collect());
+            }
+            t.free.extend(free);
+            let whole = changes_drawn_texels(&t);
+            t.clear();
+            whole
+        };
+        assert!(!judge(None, None), "no change");
+        assert!(!judge(Some((TextureId::default(), part())), None), "new glyphs in the font atlas");
+        assert!(judge(Some((TextureId::default(), full())), None), "the whole font atlas");
+        assert!(judge(Some((TextureId::Managed(3), part())), None), "part of another texture (an image)");
+        assert!(judge(None, Some(TextureId::Managed(3))), "a texture freed");
     }
 
     #[test]
