@@ -606,63 +606,88 @@ try {
     await ctx.close();
   }
 
-  // --- The app's frame with a card opening and closing (issue 17), as the desktop's
-  // scripts/frame-ratio measures it: Twenty towers (from a link), Space every 0.7 s, every frame
-  // drawn. Reported beside the empty card's: partial frames leave a still card as it is, so the
-  // empty card's frame is the app's least, and this one its most on the same page size.
-  {
-    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
-    await page.goto(`${url}?redraw=continuous#d=${linkPayload(example('towers'))}`, { waitUntil: 'commit' });
-    const { card } = await waitForCard(page, 'animating-start', () => 320, (i) => i.h, 240);
-    if (check(!!card, 'with ?redraw=continuous and a link, Twenty towers is drawn')) {
-      const before = await shot(page, 'animating-before');
-      let pressing = true;
-      const presses = (async () => {
-        while (pressing) {
-          await page.keyboard.press('Space');
-          await page.waitForTimeout(700);
+  // --- The app's frame with a card opening and closing against the empty window's (issue 17),
+  // as the desktop's scripts/frame-ratio measures them: Twenty towers (from a link), Space every
+  // 0.7 s, every frame drawn, and the empty window (`?floor`: the same plugins, window and camera
+  // settings, nothing drawn: the least a frame of this build costs in this browser), each a page
+  // of its own, in turn, FRAME_ROUNDS times, one 5 s report of each a round. This machine's
+  // speed moves from minute to minute by more than the goal's margin (two CI runs of nearly the
+  // same build read 1.45× and 1.9× from one report of each), so the ratio is of the medians, as
+  // on the desktop, and each round's own is logged beside it. Partial frames leave a still card
+  // as it is, so the empty card's frame (above) is the app's least and this one its most.
+  const FRAME_ROUNDS = Math.max(1, Number(process.env.FOLDLINGS_FRAME_ROUNDS || 3));
+  const towersMs = [];
+  const floorMs = [];
+  for (let round = 1; round <= FRAME_ROUNDS; round++) {
+    {
+      const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
+      await page.goto(`${url}?redraw=continuous#d=${linkPayload(example('towers'))}`, { waitUntil: 'commit' });
+      const { card } = await waitForCard(page, `animating-start-${round}`, () => 320, (i) => i.h, 240);
+      if (check(!!card, `round ${round}: with ?redraw=continuous and a link, Twenty towers is drawn`)) {
+        const before = round === 1 ? await shot(page, 'animating-before') : null;
+        let pressing = true;
+        const presses = (async () => {
+          while (pressing) {
+            await page.keyboard.press('Space');
+            await page.waitForTimeout(700);
+          }
+        })();
+        await page.waitForTimeout(350);
+        const moving = before && changed(before, await shot(page, 'animating-during'), [640, 48, 1280, 772]);
+        const ms = await frameTime('1280x800');
+        pressing = false;
+        await presses;
+        if (ms > 0) towersMs.push(ms);
+        if (before) measured.animating_preview_changed = Number(moving.toFixed(3));
+        console.log(`web: round ${round}: frame time at 1280x800 with Twenty towers opening and closing: ${ms} ms${before ? ` (the 3D view changed in ${(moving * 100).toFixed(1)} % of its pixels 0.35 s after the first Space)` : ''}`);
+      }
+      await ctx.close();
+    }
+    {
+      const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, null);
+      const cast = await screencast(page);
+      await page.goto(`${url}?floor`, { waitUntil: 'commit' });
+      // Its first picture: the window cleared to Bevy's default colour (43, 44, 47; the page
+      // behind the canvas is #292b30), timed as the app's first picture above (the first round's
+      // is kept). The frame time is measured after it, as the app's is after its card is drawn.
+      const first = await cast.first((img) => near(at(img, Math.round(img.w / 2), Math.round(img.h / 8)), [43, 44, 47], 0), 240);
+      if (round === 1) {
+        if (first) {
+          measured.first_picture_ms_1280x800_floor = first.ms;
+          console.log(`web: first picture of the empty window (?floor) ${first.ms} ms after navigation (the frame on screen before it: ${first.after} ms)`);
+        } else {
+          console.log('web: the empty window (?floor) drew no picture in 240 s');
         }
-      })();
-      await page.waitForTimeout(350);
-      const moving = changed(before, await shot(page, 'animating-during'), [640, 48, 1280, 772]);
-      measured.frame_ms_1280x800_animating = await frameTime('1280x800');
-      pressing = false;
-      await presses;
-      measured.animating_preview_changed = Number(moving.toFixed(3));
-      console.log(`web: frame time at 1280x800 with Twenty towers opening and closing: ${measured.frame_ms_1280x800_animating} ms (the 3D view changed in ${(moving * 100).toFixed(1)} % of its pixels 0.35 s after the first Space)`);
+      }
+      const ms = await frameTime('1280x800', 25);
+      check(ms > 0, `round ${round}: the empty window (?floor) runs and reports its frame time`, String(ms));
+      if (ms > 0) floorMs.push(ms);
+      console.log(`web: round ${round}: frame time at 1280x800 of the empty window (?floor): ${ms} ms`);
+      await ctx.close();
     }
-    await ctx.close();
   }
-
-  // --- The floor (issue 17): `?floor` opens an empty Bevy window instead of the app (the same
-  // plugins, window and camera settings, nothing drawn), whose frame time is the least a frame
-  // of this build costs in this browser; the app's frame at 1280×800 is compared with it.
   {
-    const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, null);
-    const cast = await screencast(page);
-    await page.goto(`${url}?floor`, { waitUntil: 'commit' });
-    // Its first picture: the window cleared to Bevy's default colour (43, 44, 47; the page
-    // behind the canvas is #292b30), timed as the app's first picture above.
-    const first = await cast.first((img) => near(at(img, Math.round(img.w / 2), Math.round(img.h / 8)), [43, 44, 47], 0), 240);
-    if (first) {
-      measured.first_picture_ms_1280x800_floor = first.ms;
-      console.log(`web: first picture of the empty window (?floor) ${first.ms} ms after navigation (the frame on screen before it: ${first.after} ms)`);
-    } else {
-      console.log('web: the empty window (?floor) drew no picture in 240 s');
-    }
-    measured.frame_ms_1280x800_floor = await frameTime('1280x800', 25);
-    const app = measured.frame_ms_1280x800;
-    const floor = measured.frame_ms_1280x800_floor;
-    if (check(floor > 0, 'the empty window (?floor) runs and reports its frame time', String(floor)) && app > 0) {
-      measured.frame_ratio_1280x800 = Number((app / floor).toFixed(2));
-      console.log(`web: frame time at 1280x800: the app ${app} ms, an empty Bevy window ${floor} ms: ${measured.frame_ratio_1280x800}× (issue 17's goal: at most 1.5×)`);
-      const moving = measured.frame_ms_1280x800_animating;
-      if (moving > 0) {
+    const median = (v) => {
+      const s = [...v].sort((a, b) => a - b);
+      return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2;
+    };
+    Object.assign(measured, { frame_ms_1280x800_animating_rounds: towersMs, frame_ms_1280x800_floor_rounds: floorMs });
+    if (floorMs.length) {
+      const floor = Number(median(floorMs).toFixed(1));
+      measured.frame_ms_1280x800_floor = floor;
+      const app = measured.frame_ms_1280x800;
+      if (app > 0) {
+        measured.frame_ratio_1280x800 = Number((app / floor).toFixed(2));
+        console.log(`web: frame time at 1280x800: the empty card ${app} ms, an empty Bevy window ${floor} ms (the median of ${floorMs.join(', ')}): ${measured.frame_ratio_1280x800}× (issue 17's goal: at most 1.5×)`);
+      }
+      if (towersMs.length) {
+        const moving = Number(median(towersMs).toFixed(1));
+        measured.frame_ms_1280x800_animating = moving;
         measured.frame_ratio_1280x800_animating = Number((moving / floor).toFixed(2));
-        console.log(`web: frame time at 1280x800 with Twenty towers opening and closing: ${moving} ms, ${measured.frame_ratio_1280x800_animating}× the empty window's (reported)`);
+        const byRound = towersMs.map((t, i) => (floorMs[i] > 0 ? (t / floorMs[i]).toFixed(2) : '?')).join(', ');
+        console.log(`web: frame time at 1280x800 with Twenty towers opening and closing: ${moving} ms (the median of ${towersMs.join(', ')}), ${measured.frame_ratio_1280x800_animating}× the empty window's (by round: ${byRound}; issue 17's goal: at most 1.5×, reported)`);
       }
     }
-    await ctx.close();
   }
 
   // --- The first picture against the empty window's: each is a page of its own in a fresh
