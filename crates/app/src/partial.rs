@@ -20,9 +20,8 @@
 //!   no paper ([`super::backdrop`]); the others, and all of them when the card is left as it is,
 //!   by the UI camera, as opaque quads before egui's shapes (none of these areas has any of the
 //!   card in it: outside the preview there is none, and a still card is left as it is only where
-//!   no area meets it). A camera of their own cost a frame a depth clear of the whole window:
-//!   every active 2D camera clears its depth in its transparent pass, even an empty one, and in
-//!   a browser on SwiftShader that clear cost about as much as a frame of the empty window's;
+//!   no area meets it). A camera of their own would run its own passes for them (every active
+//!   2D camera clears the window's depth in its transparent pass, even an empty one);
 //! - the preview camera draws the card as always (all of it is in those areas), unless the card
 //!   is still: nothing of it and of the preview camera changed since the frame before (its
 //!   meshes, materials, visibility, transforms, the camera's view and viewport) and no other
