@@ -618,7 +618,10 @@ try {
   const FRAME_ROUNDS = Math.max(1, Number(process.env.FOLDLINGS_FRAME_ROUNDS || 3));
   const towersMs = [];
   const floorMs = [];
+  // Each round's own ratio, of the two pages of that round (none where either gave no report).
+  const byRound = [];
   for (let round = 1; round <= FRAME_ROUNDS; round++) {
+    let towersThisRound = null;
     {
       const { ctx, page } = await newPage({ viewport: { width: 1280, height: 800 } }, EMPTY);
       await page.goto(`${url}?redraw=continuous#d=${linkPayload(example('towers'))}`, { waitUntil: 'commit' });
@@ -638,6 +641,7 @@ try {
         pressing = false;
         await presses;
         if (ms > 0) towersMs.push(ms);
+        towersThisRound = ms;
         if (before) measured.animating_preview_changed = Number(moving.toFixed(3));
         console.log(`web: round ${round}: frame time at 1280x800 with Twenty towers opening and closing: ${ms} ms${before ? ` (the 3D view changed in ${(moving * 100).toFixed(1)} % of its pixels 0.35 s after the first Space)` : ''}`);
       }
@@ -662,6 +666,7 @@ try {
       const ms = await frameTime('1280x800', 25);
       check(ms > 0, `round ${round}: the empty window (?floor) runs and reports its frame time`, String(ms));
       if (ms > 0) floorMs.push(ms);
+      if (ms > 0 && towersThisRound > 0) byRound.push((towersThisRound / ms).toFixed(2));
       console.log(`web: round ${round}: frame time at 1280x800 of the empty window (?floor): ${ms} ms`);
       await ctx.close();
     }
@@ -684,8 +689,7 @@ try {
         const moving = Number(median(towersMs).toFixed(1));
         measured.frame_ms_1280x800_animating = moving;
         measured.frame_ratio_1280x800_animating = Number((moving / floor).toFixed(2));
-        const byRound = towersMs.map((t, i) => (floorMs[i] > 0 ? (t / floorMs[i]).toFixed(2) : '?')).join(', ');
-        console.log(`web: frame time at 1280x800 with Twenty towers opening and closing: ${moving} ms (the median of ${towersMs.join(', ')}), ${measured.frame_ratio_1280x800_animating}× the empty window's (by round: ${byRound}; issue 17's goal: at most 1.5×, reported)`);
+        console.log(`web: frame time at 1280x800 with Twenty towers opening and closing: ${moving} ms (the median of ${towersMs.join(', ')}), ${measured.frame_ratio_1280x800_animating}× the empty window's (by round: ${byRound.join(', ')}; issue 17's goal: at most 1.5×, reported)`);
       }
     }
   }
